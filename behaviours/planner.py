@@ -1,0 +1,287 @@
+"""The planner: a time-cost model of a route, the exact best visiting order, rough angles.
+
+A route starts at the start pose, stops at blue balls, returns to the start and turns to
+face the basket. Its cost in seconds (the 2019 model, made exact):
+
+- every straight leg at ``straight_speed_mps``;
+- every turn at ``turn_rate_deg_s``: at the start, at each stop, at home to face the basket;
+- for each red ball within ``red_safe_range_m`` of a leg, one dodge: the robot shifts
+  sideways until the ball is at the safe range, on two diagonals of half-length
+  ``dodge_half_length_m`` at ``dodge_speed_mps`` (their extra time over the straight they
+  replace), plus ``dodge_switches`` × ``dodge_switch_s`` and ``dodge_overhead_s``.
+
+Changes to the 2019 model, and why:
+- a blue ball within ``pickup_halfwidth_m`` of a leg is collected on the way (the roller
+  eats what it drives over), so that order costs no extra stop or turn, instead of being
+  thrown out;
+- the dodge's extra distance is computed from how far the ball is from the leg, not a
+  fixed penalty, so a ball that barely grazes a leg costs less than one on it.
+
+The exact search is brute force over every order for small N and a dynamic program over
+(collected set, last stop, previous stop) for larger N: the previous stop is what the turn
+at the last stop needs. Both share :class:`CostModel`, so they agree on every input.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from perception.geometry import Point, bearing, distance, segment_offset, wrap
+from perception.observation import Observation
+
+Mode = Literal["optimal", "occluded", "greedy"]
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Weights of the cost model and rules of the plan (config key ``planner``)."""
+
+    mode: Literal["optimal", "greedy"]
+    expected_blue: int = field(metadata={"range": (1, 12)})
+    straight_speed_mps: float = field(metadata={"range": (0.01, 5.0)})
+    turn_rate_deg_s: float = field(metadata={"range": (0.1, 720.0)})
+    dodge_speed_mps: float = field(metadata={"range": (0.01, 5.0)})
+    dodge_half_length_m: float = field(metadata={"range": (0.01, 2.0)})
+    dodge_switches: int = field(metadata={"range": (0, 10)})
+    dodge_switch_s: float = field(metadata={"range": (0.0, 10.0)})
+    dodge_overhead_s: float = field(metadata={"range": (0.0, 30.0)})
+    red_safe_range_m: float = field(metadata={"range": (0.0, 2.0)})
+    pickup_halfwidth_m: float = field(metadata={"range": (0.0, 0.5)})
+    small_angle_deg: float = field(metadata={"range": (0.0, 45.0)})
+    first_nudge_deg: float = field(metadata={"range": (0.0, 45.0)})
+    hidden_gap_m: float = field(metadata={"range": (0.0, 5.0)})
+    brute_force_max: int = field(metadata={"range": (0, 8)})
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The route to drive. ``order`` indexes the survey's blue list (-1: the hidden ball);
+    ``angles`` are the rough turns in radians (counter-clockwise +) at the start, at each stop,
+    the last one toward home; ``unseen`` balls are left to search for."""
+
+    mode: Mode
+    order: tuple[int, ...]
+    targets: tuple[Point, ...]
+    angles: tuple[float, ...]
+    cost_s: float
+    dodges: int
+    unseen: int = 0
+
+
+class CostModel:
+    """Leg costs, headings and on-the-way pick-ups between the start (node N) and N balls."""
+
+    def __init__(self, blue: list[Point], red: list[Point], s: PlannerSettings,
+                 start: Point = (0.0, 0.0), yaw0: float = 0.0) -> None:
+        self.s = s
+        self.n = n = len(blue)
+        self.pts = pts = [*blue, start]
+        self.yaw0, self.yaw_final = yaw0, wrap(yaw0 + math.pi)
+        self.omega = math.radians(s.turn_rate_deg_s)
+        self.leg = np.zeros((n + 1, n + 1))
+        self.dodges = np.zeros((n + 1, n + 1), dtype=int)
+        self.head = np.zeros((n + 1, n + 1))
+        self.onway = np.zeros((n + 1, n + 1), dtype=np.int64)
+        for a, b in itertools.permutations(range(n + 1), 2):
+            self.head[a, b] = bearing(pts[a], pts[b])
+            cost, dodges = distance(pts[a], pts[b]) / s.straight_speed_mps, 0
+            for r in red:
+                extra = self.dodge_cost(r, pts[a], pts[b])
+                if extra is not None:
+                    cost, dodges = cost + extra, dodges + 1
+            self.leg[a, b], self.dodges[a, b] = cost, dodges
+            for m in range(n):
+                if m not in (a, b):
+                    t, off = segment_offset(pts[m], pts[a], pts[b])
+                    if 0.0 < t < 1.0 and abs(off) <= s.pickup_halfwidth_m:
+                        self.onway[a, b] |= 1 << m
+
+    def dodge_cost(self, red: Point, a: Point, b: Point) -> float | None:
+        """Extra seconds of one dodge around ``red`` on leg a→b, None when no dodge is needed."""
+        s = self.s
+        off = abs(segment_offset(red, a, b)[1])
+        if off >= s.red_safe_range_m:
+            return None
+        shift, half = s.red_safe_range_m - off, s.dodge_half_length_m
+        diagonal = 2 * math.hypot(half, shift) / s.dodge_speed_mps
+        return (diagonal - 2 * half / s.straight_speed_mps
+                + s.dodge_switches * s.dodge_switch_s + s.dodge_overhead_s)
+
+    def turn(self, h_in: float, h_out: float) -> float:
+        return abs(wrap(h_out - h_in)) / self.omega
+
+    def route(self, stops: list[int]) -> tuple[float, int, int]:
+        """(cost, dodges, collected mask) of driving ``stops`` then home; the same sums, in the
+        same order, as the dynamic program."""
+        home, cur, h, cost, dodges, got = self.n, self.n, self.yaw0, 0.0, 0, 0
+        for k in [*stops, home]:
+            cost = cost + self.turn(h, self.head[cur, k])
+            cost = cost + self.leg[cur, k]
+            dodges += int(self.dodges[cur, k])
+            got |= int(self.onway[cur, k]) | (1 << k if k < home else 0)
+            h, cur = self.head[cur, k], k
+        return cost + self.turn(h, self.yaw_final), dodges, got
+
+    @property
+    def full(self) -> int:
+        return (1 << self.n) - 1
+
+
+def brute_force(model: CostModel) -> tuple[float, list[int]]:
+    """Cheapest stop sequence by trying every order; a ball already collected on the way is
+    skipped, and going home early counts when the home leg collects the rest."""
+    best: tuple[float, list[int]] = (math.inf, [])
+    for perm in itertools.permutations(range(model.n)):
+        stops: list[int] = []
+        got = 0
+        for k in [*perm, None]:
+            cur = stops[-1] if stops else model.n
+            if got | int(model.onway[cur, model.n]) == model.full:
+                cost, _, _ = model.route(stops)
+                best = min(best, (cost, list(stops)))
+            if k is None:
+                break
+            if not got >> k & 1:
+                got |= int(model.onway[cur, k]) | 1 << k
+                stops.append(k)
+    return best
+
+
+def dynamic_program(model: CostModel) -> tuple[float, list[int]]:
+    """Cheapest stop sequence by a DP over (collected mask, last stop j, previous stop i),
+    vectorised over all masks with the same number of balls."""
+    n, home = model.n, model.n
+    if n == 0:
+        return model.route([])[0], []
+    size = 1 << n
+    inf = math.inf
+    value = np.full((size, n, n + 1), inf)
+    heads = model.head
+    # turn[i, j, k]: at stop j, arriving from i and leaving for k
+    turn = np.abs((heads[None, :n, :] - heads[:, :n, None] + math.pi) % (2 * math.pi) - math.pi)
+    turn = turn / model.omega
+    for j in range(n):
+        first = model.turn(model.yaw0, heads[home, j]) + model.leg[home, j]
+        mask = (1 << j) | int(model.onway[home, j])
+        value[mask, j, home] = min(value[mask, j, home], first)
+    masks = np.arange(size)
+    pop = np.array([bin(m).count("1") for m in range(size)])
+    bits = 1 << np.arange(n)
+    onway = model.onway[:n, :n]
+    leg = model.leg[:n, :n]
+    turn_t = turn.transpose(1, 0, 2)[:, :, :n]  # [j, i, k]
+    for c in range(1, n):
+        layer = masks[pop == c]
+        # only (mask, j) pairs with j in mask can hold a value: gather those rows alone
+        mi, jj = np.nonzero((layer[:, None] & bits[None, :]) != 0)
+        src, here = layer[mi], value[layer[mi], jj]  # here: [pair, i]
+        for k in range(n):
+            free = (src & bits[k]) == 0
+            cand = np.min(here[free] + turn_t[jj[free], :, k], axis=1) + leg[jj[free], k]
+            target = src[free] | bits[k] | onway[jj[free], k]
+            np.minimum.at(value, (target, k, jj[free]), cand)
+    # close: go home from (mask, j, i) when the home leg collects what is left
+    close = (value + turn[:, :, home].T[None]) + model.leg[:n, home][None, :, None]
+    close = close + np.array([model.turn(heads[j, home], model.yaw_final) for j in range(n)])[
+        None, :, None]
+    done = (masks[:, None] | model.onway[:n, home][None, :]) == model.full  # [mask, j]
+    close = np.where(done[:, :, None], close, inf)
+    best = np.unravel_index(int(np.argmin(close)), close.shape)
+    return float(close[best]), _backtrack(model, value, turn, int(best[0]), int(best[1]),
+                                          int(best[2]))
+
+
+def _backtrack(model: CostModel, value: np.ndarray, turn: np.ndarray, mask: int, j: int,
+               i: int) -> list[int]:
+    """Recover the stops of state (mask, j, i) by finding, step by step, the state it came from."""
+    n, home = model.n, model.n
+    stops = [j]
+    while i != home:
+        target = value[mask, j, i]
+        prev_mask = next(
+            m for m in range(1 << n)
+            if (m >> i & 1) and not (m >> j & 1)
+            and (m | 1 << j | int(model.onway[i, j])) == mask
+            and np.any(np.isclose(value[m, i, :] + turn[:, i, j] + model.leg[i, j], target,
+                                  rtol=1e-12, atol=1e-9))
+        )
+        row = value[prev_mask, i, :] + turn[:, i, j] + model.leg[i, j]
+        h = int(np.argmin(np.abs(row - target)))
+        stops.append(i)
+        mask, j, i = prev_mask, i, h
+    return stops[::-1]
+
+
+def best_order(model: CostModel) -> list[int]:
+    """Brute force where it is cheap, the dynamic program beyond."""
+    if model.n <= model.s.brute_force_max:
+        return brute_force(model)[1]
+    return dynamic_program(model)[1]
+
+
+def greedy_order(model: CostModel) -> list[int]:
+    """The baseline: always the nearest ball not yet collected."""
+    stops: list[int] = []
+    got, cur = 0, model.n
+    while got != model.full:
+        k = min((k for k in range(model.n) if not got >> k & 1),
+                key=lambda k: distance(model.pts[cur], model.pts[k]))
+        got |= int(model.onway[cur, k]) | 1 << k
+        stops.append(k)
+        cur = k
+    return stops
+
+
+def rough_angles(model: CostModel, stops: list[int], others: list[Point]) -> tuple[float, ...]:
+    """The turn at the start, at each stop and toward home; small ones become 0, and the first
+    is nudged away from the ball nearest in bearing to the first target, so the tracker locks
+    onto the right one."""
+    s = model.s
+    small = math.radians(s.small_angle_deg)
+    angles, h, cur = [], model.yaw0, model.n
+    for k in [*stops, model.n]:
+        a = wrap(model.head[cur, k] - h)
+        angles.append(0.0 if abs(a) < small else a)
+        h, cur = model.head[cur, k], k
+    if stops and others and s.first_nudge_deg > 0:
+        start, target = model.pts[model.n], model.pts[stops[0]]
+        aim = bearing(start, target)
+        side = min((wrap(bearing(start, p) - aim) for p in others if p != target), key=abs,
+                   default=None)
+        if side is not None:
+            angles[0] -= math.copysign(math.radians(s.first_nudge_deg), side)
+    return tuple(angles)
+
+
+def make_plan(obs: Observation, s: PlannerSettings) -> Plan:
+    """Plan from a survey taken at the start pose (robot frame: start at origin, facing +x)."""
+    blue = [b.xy for b in obs.blue]
+    red = [b.xy for b in obs.red]
+    hidden = obs.blue_hidden_behind
+    if s.mode == "optimal" and hidden is not None and len(blue) + 1 >= s.expected_blue:
+        mode: Mode = "occluded"
+        front = blue[hidden]
+        reach = math.hypot(*front)
+        behind = (front[0] * (reach + s.hidden_gap_m) / reach,
+                  front[1] * (reach + s.hidden_gap_m) / reach)
+        points, index = [*blue, behind], [*range(len(blue)), -1]
+        model = CostModel(points, red, s)
+        rest = [k for k in range(len(blue)) if k != hidden]
+        stops = min(([hidden, len(blue), *p] for p in itertools.permutations(rest)),
+                    key=lambda st: model.route(st)[0])
+    else:
+        mode = "optimal" if s.mode == "optimal" and len(blue) >= s.expected_blue else "greedy"
+        points, index = blue, list(range(len(blue)))
+        model = CostModel(points, red, s)
+        stops = best_order(model) if mode == "optimal" else greedy_order(model)
+    cost, dodges, got = model.route(stops)
+    others = [p for p in [*points, *red]]
+    return Plan(mode=mode, order=tuple(index[k] for k in stops),
+                targets=tuple(points[k] for k in stops),
+                angles=rough_angles(model, stops, others), cost_s=cost, dodges=dodges,
+                unseen=max(0, s.expected_blue - bin(got).count("1")))

@@ -1,0 +1,1 @@
+"""Configuration files: ``default.yaml`` holds every tunable of corral."""

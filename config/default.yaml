@@ -1,0 +1,53 @@
+# corral — every tunable of the system, with its unit. `--config FILE` overlays a file of
+# the same shape; an unknown key, a wrong type or an out-of-range value stops start-up.
+# Inside the code all is SI (m, s, rad); degrees appear only in keys ending in _deg.
+
+camera:                       # Intel RealSense colour stream and its mounting on the robot
+  width: 1280                 # colour image width, px
+  height: 720                 # colour image height, px
+  fps: 30                     # frame rate, frames/s
+  fx: 927.0                   # focal length along x, px
+  fy: 927.0                   # focal length along y, px
+  cx: 661.0                   # principal point x, px
+  cy: 363.0                   # principal point y, px
+  depth_scale_m: 0.001        # metres per Z16 depth unit, m
+  mount_forward_m: 0.15       # camera ahead of the robot's centre of rotation, m
+  mount_left_m: 0.0           # camera left of the centreline, m
+  mount_height_m: 0.30        # camera above the floor, m
+  pitch_deg: 18.0             # camera tilted down from horizontal, deg
+
+planner:                      # the route cost model (2019 weights) and the plan rules
+  mode: optimal               # optimal: exact best order; greedy: nearest ball first (baseline)
+  expected_blue: 3            # blue balls in the arena, count
+  straight_speed_mps: 0.20    # straight driving speed assumed by the cost model, m/s
+  turn_rate_deg_s: 10.0       # turn rate assumed by the cost model, deg/s
+  dodge_speed_mps: 0.10       # speed on a dodge's diagonals, m/s
+  dodge_half_length_m: 0.35   # along-path length of each of a dodge's two diagonals, m
+  dodge_switches: 2           # motion switches per dodge, count
+  dodge_switch_s: 1.0         # time lost per motion switch, s
+  dodge_overhead_s: 3.0       # fixed overhead per dodge, s
+  red_safe_range_m: 0.30      # a red ball nearer than this to a leg forces a dodge, m
+  pickup_halfwidth_m: 0.10    # a blue ball this near a leg is collected on the way, m
+  small_angle_deg: 5.0        # rough turns smaller than this become 0, deg
+  first_nudge_deg: 5.0        # first turn is nudged this far away from the neighbouring ball, deg
+  hidden_gap_m: 0.50          # assumed distance of a hidden blue ball behind its front ball, m
+  brute_force_max: 7          # up to this many balls, try every order; beyond, the DP, count
+
+myrio:                        # TCP link to the NI myRIO
+  host: 172.16.0.1            # myRIO address (the PC is the TCP client)
+  port: 4000                  # myRIO TCP port
+  connect_timeout_s: 0.5      # give up one connection attempt after, s
+  send_timeout_s: 0.2         # a send blocked this long drops the link, s
+  backoff_initial_s: 0.05     # first wait before reconnecting, s
+  backoff_max_s: 1.0          # longest wait between reconnection attempts, s
+  frame:                      # where each command goes in the 24 float32 frame (2019 map)
+    forward_index: 1          # forward velocity, index
+    left_index: 0             # lateral velocity, index
+    turn_index: 4             # rotation rate, index
+    roller_index: 14          # roller reverse (1 while releasing), index
+    lift_index: 17            # lift the pick-up module (1 = up), index
+    forward_sign: 1           # +1: frame + is forward
+    left_sign: -1             # -1: frame + is right, ours is left
+    turn_sign: -1             # -1: frame + is clockwise, ours is counter-clockwise
+    roller_sign: 1            # +1: frame 1 reverses the roller
+    lift_sign: 1              # +1: frame 1 lifts the module

@@ -1,0 +1,95 @@
+"""The one home of corral's geometry helpers: angles, segments, poses and camera rays.
+
+Pure math on floats and numpy arrays, shared by perception, the planner, the behaviours
+and the simulator (which may import this module and the Frame types, nothing else).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.frame import Intrinsics, Mounting
+
+Point = tuple[float, float]
+
+
+def wrap(angle: float) -> float:
+    """Angle in radians, wrapped to [-pi, pi)."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def bearing(a: Point, b: Point) -> float:
+    """Direction from a to b, radians counter-clockwise from +x."""
+    return math.atan2(b[1] - a[1], b[0] - a[0])
+
+
+def distance(a: Point, b: Point) -> float:
+    return math.hypot(b[0] - a[0], b[1] - a[1])
+
+
+def segment_offset(p: Point, a: Point, b: Point) -> tuple[float, float]:
+    """Where p lies relative to segment a→b: (fraction t along it, clamped to [0, 1],
+    and the signed lateral offset, + to the left of the direction of travel)."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length2 = dx * dx + dy * dy
+    if length2 == 0.0:
+        return 0.0, distance(p, a)
+    t = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length2
+    t = min(1.0, max(0.0, t))
+    cx, cy = a[0] + t * dx, a[1] + t * dy
+    side = 1.0 if dx * (p[1] - a[1]) - dy * (p[0] - a[0]) >= 0 else -1.0
+    return t, side * math.hypot(p[0] - cx, p[1] - cy)
+
+
+def segment_distance(p: Point, a: Point, b: Point) -> float:
+    return abs(segment_offset(p, a, b)[1])
+
+
+def to_frame(p: Point, origin: Point, yaw: float) -> Point:
+    """World point p in the frame of a pose (origin, yaw)."""
+    dx, dy = p[0] - origin[0], p[1] - origin[1]
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (c * dx + s * dy, -s * dx + c * dy)
+
+
+def from_frame(p: Point, origin: Point, yaw: float) -> Point:
+    """Point p given in the frame of a pose (origin, yaw), back in the outer frame."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (origin[0] + c * p[0] - s * p[1], origin[1] + s * p[0] + c * p[1])
+
+
+def camera_rotation(pitch_rad: float) -> np.ndarray:
+    """Rotation taking camera-optical vectors (x right, y down, z forward) to the robot frame
+    (x forward, y left, z up), for a camera pitched down by ``pitch_rad``."""
+    c, s = math.cos(pitch_rad), math.sin(pitch_rad)
+    # optical axis z_c → (c, 0, -s); right x_c → (0, -1, 0); down y_c → (-s, 0, -c)
+    return np.array([[0.0, -s, c], [-1.0, 0.0, 0.0], [0.0, -c, -s]])
+
+
+def camera_to_robot(points_c: np.ndarray, mount: Mounting) -> np.ndarray:
+    """(N, 3) camera-optical points → (N, 3) robot-frame points."""
+    rot = camera_rotation(mount.pitch_rad)
+    offset = np.array([mount.forward_m, mount.left_m, mount.height_m])
+    return np.asarray(points_c, dtype=float) @ rot.T + offset
+
+
+def robot_to_camera(points_r: np.ndarray, mount: Mounting) -> np.ndarray:
+    """(N, 3) robot-frame points → (N, 3) camera-optical points."""
+    rot = camera_rotation(mount.pitch_rad)
+    offset = np.array([mount.forward_m, mount.left_m, mount.height_m])
+    return (np.asarray(points_r, dtype=float) - offset) @ rot
+
+
+def deproject(intr: Intrinsics, u: np.ndarray, v: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Pixels (u, v) at optical depth z → (N, 3) camera-optical points (pinhole, no distortion)."""
+    u, v, z = np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float), np.asarray(z, float))
+    return np.stack([(u - intr.cx) * z / intr.fx, (v - intr.cy) * z / intr.fy, z], axis=-1)
+
+
+def project(intr: Intrinsics, points_c: np.ndarray) -> np.ndarray:
+    """(N, 3) camera-optical points → (N, 2) pixels."""
+    p = np.asarray(points_c, dtype=float)
+    return np.stack([intr.fx * p[:, 0] / p[:, 2] + intr.cx, intr.fy * p[:, 1] / p[:, 2] + intr.cy],
+                    axis=-1)

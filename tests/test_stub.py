@@ -1,0 +1,36 @@
+"""``corral myrio-stub`` receives and prints frames sent by the real client."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from tests.conftest import link_to
+from transport.client import MyRioClient
+from transport.codec import MotionCommand
+
+
+def test_stub_prints_frames_from_client(settings):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "3"],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        first = proc.stdout.readline()
+        assert first.startswith("myrio-stub listening on 127.0.0.1:")
+        port = int(first.rsplit(":", 1)[1])
+        with MyRioClient(link_to(settings, port)) as client:
+            lines = []
+            for cmd in (MotionCommand(forward=0.5), MotionCommand(left=-0.25),
+                        MotionCommand(turn=0.125, lift=1.0)):
+                client.send(cmd)
+                line = proc.stdout.readline()
+                while not line.startswith("frame"):
+                    line = proc.stdout.readline()
+                lines.append(line.strip())
+        assert proc.wait(timeout=30) == 0
+    finally:
+        proc.kill()
+    assert lines[0] == ("frame 1: forward=+0.500 left=+0.000 turn=+0.000 roller=+0.000 "
+                        "lift=+0.000")
+    assert "left=-0.250" in lines[1]
+    assert "turn=+0.125" in lines[2] and "lift=+1.000" in lines[2]

@@ -1,0 +1,168 @@
+"""Settings loading: ``config/default.yaml`` overlaid with a user file, into frozen dataclasses.
+
+Each settings type lives with the part that uses it; this module only assembles them and
+checks every value against the field's type and its ``range``/``choices`` metadata, so a
+bad file stops start-up with one line naming the file, the key path and what was expected.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+from behaviours.planner import PlannerSettings
+from perception.frame import CameraSettings
+from transport.client import LinkSettings
+
+
+class SettingsError(ValueError):
+    """A user's configuration mistake; its message is the one line the CLI prints."""
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Every tunable of corral, grouped as in ``config/default.yaml``."""
+
+    camera: CameraSettings
+    planner: PlannerSettings
+    myrio: LinkSettings
+    source: str  # the file(s) the settings came from, for start-up reports
+
+
+def default_path() -> Path:
+    return Path(str(resources.files("config").joinpath("default.yaml")))
+
+
+def _read(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SettingsError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", exc)
+        raise SettingsError(f"{path}: invalid YAML{where}: {problem}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise SettingsError(f"{path}: expected a mapping of settings, got {type(data).__name__}")
+    return data
+
+
+def _overlay(base: dict[str, Any], user: dict[str, Any], path: Path, prefix: str = "") -> None:
+    """Merge ``user`` into ``base`` in place; a key the defaults do not have is an error."""
+    for key, value in user.items():
+        where = f"{prefix}{key}"
+        if key not in base:
+            known = ", ".join(sorted(map(str, base)))
+            raise SettingsError(f"{path}: {where}: unknown key (expected one of: {known})")
+        if isinstance(base[key], dict):
+            if not isinstance(value, dict):
+                raise SettingsError(f"{path}: {where}: expected a mapping, got {value!r}")
+            _overlay(base[key], value, path, f"{where}.")
+        else:
+            base[key] = value
+
+
+def _describe(tp: Any, meta: typing.Mapping[str, Any]) -> str:
+    if "choices" in meta:
+        return "one of " + ", ".join(map(str, meta["choices"]))
+    if typing.get_origin(tp) is Literal:
+        return "one of " + ", ".join(map(str, typing.get_args(tp)))
+    name = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}.get(tp)
+    if typing.get_origin(tp) is tuple:
+        name = "a list of numbers"
+    if "range" in meta:
+        lo, hi = meta["range"]
+        return f"{name} in [{lo}, {hi}]"
+    return name or str(tp)
+
+
+def _convert(tp: Any, meta: typing.Mapping[str, Any], value: Any) -> Any:
+    """Return ``value`` as ``tp`` or raise TypeError/ValueError; no silent coercion of text."""
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        if value not in typing.get_args(tp):
+            raise ValueError
+        return value
+    if origin is tuple:
+        elem = typing.get_args(tp)[0]
+        if not isinstance(value, list) or not value:
+            raise TypeError
+        return tuple(_convert(elem, meta, v) for v in value)
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise TypeError
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise TypeError
+    elif tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise TypeError
+        value = float(value)
+    elif tp is str:
+        if not isinstance(value, str):
+            raise TypeError
+    if "choices" in meta and value not in meta["choices"]:
+        raise ValueError
+    if "range" in meta and not (meta["range"][0] <= value <= meta["range"][1]):
+        raise ValueError
+    return value
+
+
+def build(cls: type, data: Any, path: Path, prefix: str = "") -> Any:
+    """Build the frozen dataclass ``cls`` from ``data``, checking every field."""
+    if not isinstance(data, dict):
+        raise SettingsError(f"{path}: {prefix.rstrip('.')}: expected a mapping, got {data!r}")
+    hints = typing.get_type_hints(cls)
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        where = f"{prefix}{f.name}"
+        if f.name not in data:
+            raise SettingsError(f"{path}: {where}: missing")
+        tp, value = hints[f.name], data[f.name]
+        if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+            kwargs[f.name] = build(tp, value, path, f"{where}.")
+            continue
+        if isinstance(tp, types.UnionType):
+            tp = next(a for a in typing.get_args(tp) if a is not type(None))
+        try:
+            kwargs[f.name] = _convert(tp, f.metadata, value)
+        except (TypeError, ValueError):
+            raise SettingsError(
+                f"{path}: {where}: expected {_describe(tp, f.metadata)}, got {value!r}"
+            ) from None
+    extra = set(data) - {f.name for f in dataclasses.fields(cls)}
+    if extra:
+        raise SettingsError(f"{path}: {prefix}{sorted(extra)[0]}: unknown key")
+    try:
+        return cls(**kwargs)
+    except ValueError as exc:
+        raise SettingsError(f"{path}: {prefix.rstrip('.') or cls.__name__}: {exc}") from None
+
+
+def load_settings(user_file: str | Path | None = None) -> Settings:
+    """Defaults, overlaid with ``user_file`` when given; raises SettingsError on any mistake."""
+    base_path = default_path()
+    merged = _read(base_path)
+    source = str(base_path)
+    blame = base_path
+    if user_file is not None:
+        blame = Path(user_file)
+        _overlay(merged, _read(blame), blame)
+        source = f"{base_path} + {blame}"
+    merged["source"] = source
+    return build(Settings, merged, blame)
