@@ -125,7 +125,7 @@ class CostModel:
             dodges += int(self.dodges[cur, k])
             got |= int(self.onway[cur, k]) | (1 << k if k < home else 0)
             h, cur = self.head[cur, k], k
-        return cost + self.turn(h, self.yaw_final), dodges, got
+        return float(cost + self.turn(h, self.yaw_final)), dodges, got
 
     @property
     def full(self) -> int:
