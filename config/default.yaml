@@ -16,6 +16,28 @@ camera:                       # Intel RealSense colour stream and its mounting o
   mount_height_m: 0.30        # camera above the floor, m
   pitch_deg: 18.0             # camera tilted down from horizontal, deg
 
+detector:                     # ball detection on RGB-D frames (2019 field thresholds)
+  blue: {h_min: 100, h_max: 121, s_min: 126, s_max: 255, v_min: 60, v_max: 255}   # HSV, OpenCV units
+  red: {h_min: 169, h_max: 8, s_min: 134, s_max: 255, v_min: 106, v_max: 255}     # HSV; H wraps 169-180-8
+  green: {h_min: 43, h_max: 96, s_min: 97, s_max: 255, v_min: 66, v_max: 146}     # HSV, OpenCV units
+  ball_diameter_m: 0.072      # ball diameter, m
+  downscale: 2                # colour is segmented at 1/downscale resolution, factor
+  morph_kernel_px: 3          # opening kernel that removes speckle from the masks, px (0 = off)
+  min_radius_px: 5.0          # smallest blob radius kept, full-resolution px
+  min_range_m: 0.25           # drop detections whose depth is nearer, m
+  max_range_m: 5.0            # drop detections whose depth is farther, m
+  blue_min_range_m: 0.32      # drop blue nearer than this (ball under the roller or its reflection), m
+  depth_window: 0.6           # depth is read in a square inside this fraction of the blob radius
+  min_depth_pixels: 4         # fewer valid depth pixels than this: no depth, no detection, count
+  min_size_ratio: 0.6         # blob radius / radius its depth implies below this: false blob
+  max_size_ratio: 3.0         # ... above this: false blob
+  hidden_ratio: 1.3           # blue ratio above this: two balls in line, one hiding the other
+
+survey:                       # the multi-frame look before planning
+  frames: 5                   # consistent frames averaged into the survey, count
+  max_frames: 60              # frames looked at before planning with what was seen, count
+  match_radius_m: 0.15        # a ball moving more than this between frames is not the same, m
+
 planner:                      # the route cost model (2019 weights) and the plan rules
   mode: optimal               # optimal: exact best order; greedy: nearest ball first (baseline)
   expected_blue: 3            # blue balls in the arena, count

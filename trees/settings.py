@@ -18,7 +18,9 @@ from typing import Any, Literal
 import yaml
 
 from behaviours.planner import PlannerSettings
+from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
+from perception.survey import SurveySettings
 from transport.client import LinkSettings
 
 
@@ -31,6 +33,8 @@ class Settings:
     """Every tunable of corral, grouped as in ``config/default.yaml``."""
 
     camera: CameraSettings
+    detector: DetectorSettings
+    survey: SurveySettings
     planner: PlannerSettings
     myrio: LinkSettings
     source: str  # the file(s) the settings came from, for start-up reports

@@ -1,0 +1,229 @@
+"""Pinhole RGB-D renderer of the arena: floor, walls and shaded balls, with sensor noise.
+
+It is fast because it never ray-casts the whole image:
+- for a fixed mounting the floor's depth per pixel never changes, so noisy floor depth and
+  colour images are made once (a small bank, picked at random per frame);
+- walls are vertical planes: in each image column the floor edge and the wall top are
+  closed-form rows, and a wall's inverse depth is affine in the row, so only the band of
+  rows that shows walls is computed;
+- balls are small discs: each is ray-cast only inside its own bounding box, far to near,
+  which also makes occlusion between balls exact.
+Columns near a room corner use the wall whose floor edge they see first (a sub-pixel
+approximation at the corner itself).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from perception.frame import Intrinsics, Mounting
+from perception.geometry import camera_rotation
+
+# HSV (OpenCV: H 0-180) of the lit side of each ball; shading scales V down to 60 %, which
+# keeps every pixel inside the field thresholds (green's V must stay within 66-146).
+BALL_HSV = {"blue": (110, 210, 230), "red": (177, 210, 225), "green": (68, 190, 140)}
+FLOOR_BGR = (128, 138, 142)
+WALL_BGR = (205, 208, 210)
+SKY_BGR = (45, 45, 48)
+SHADE_MIN = 0.6
+LIGHT = np.array([0.3, 0.2, 0.93]) / np.linalg.norm([0.3, 0.2, 0.93])  # from above, robot frame
+
+
+@dataclass(frozen=True)
+class SceneBall:
+    """A ball in the world frame, as the renderer needs it."""
+
+    x: float
+    y: float
+    color: str
+
+
+@dataclass(frozen=True)
+class RenderNoise:
+    """Sensor noise: depth sigma = depth_coeff * z^2 (m), colour sigma in levels, rim width."""
+
+    depth_coeff_per_m: float
+    color_sigma: float
+    rim_cos: float
+    bank: int
+
+
+def _bgr(hsv: tuple[int, int, int]) -> np.ndarray:
+    pixel = np.uint8([[list(hsv)]])
+    return cv2.cvtColor(pixel, cv2.COLOR_HSV2BGR)[0, 0].astype(np.float32)
+
+
+class Renderer:
+    """Renders colour (BGR uint8) and depth (uint16 in depth units) for one camera."""
+
+    def __init__(self, intr: Intrinsics, mount: Mounting, arena: tuple[float, float],
+                 wall_height_m: float, ball_radius_m: float, depth_scale_m: float,
+                 noise: RenderNoise, seed: int = 0) -> None:
+        self.intr, self.mount = intr, mount
+        self.length, self.width = arena
+        self.wall_h, self.radius, self.scale = wall_height_m, ball_radius_m, depth_scale_m
+        self.noise = noise
+        h, w = intr.height, intr.width
+        self.rot = camera_rotation(mount.pitch_rad)
+        self.xn = ((np.arange(w) - intr.cx) / intr.fx).astype(np.float64)
+        self.yn = ((np.arange(h) - intr.cy) / intr.fy).astype(np.float64)
+        # robot-frame ray per pixel for optical depth 1: d = a[u] + yn[v] * b
+        self.a = np.stack([self.xn, np.zeros(w), np.ones(w)], axis=1) @ self.rot.T  # (w, 3)
+        self.b = self.rot @ np.array([0.0, 1.0, 0.0])
+        self.cam = np.array([mount.forward_m, mount.left_m, mount.height_m])
+        dz = self.a[None, :, 2] + self.yn[:, None] * self.b[2]
+        with np.errstate(divide="ignore"):
+            floor_z = np.where(dz < 0, -mount.height_m / dz, np.inf)
+        self.floor_z = floor_z.astype(np.float32)
+        rng = np.random.default_rng(seed)
+        self._floor_depth = [self._noisy_depth(self.floor_z, rng) for _ in range(noise.bank)]
+        base = np.empty((h, w, 3), np.float32)
+        base[:] = FLOOR_BGR
+        self._floor_color = [self._noisy_color(base, rng) for _ in range(noise.bank)]
+        self._color_noise = [rng.normal(0, noise.color_sigma, (h, w, 3)).astype(np.float32)
+                             for _ in range(noise.bank)]
+        self._unit_noise = [rng.standard_normal((h, w)).astype(np.float32)
+                            for _ in range(noise.bank)]
+        self._wall_color = [self._flat(WALL_BGR, n) for n in self._color_noise]
+        self._sky_color = [self._flat(SKY_BGR, n) for n in self._color_noise]
+        self.ball_bgr = {c: _bgr(hsv) for c, hsv in BALL_HSV.items()}
+
+    def _noisy_depth(self, z: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        sigma = self.noise.depth_coeff_per_m * np.square(np.where(np.isfinite(z), z, 0))
+        noisy = z + sigma * rng.standard_normal(z.shape)
+        units = np.where(np.isfinite(noisy), noisy / self.scale, 0)
+        return np.clip(units, 0, 65535).astype(np.uint16)
+
+    @staticmethod
+    def _flat(bgr: tuple[int, int, int], noise: np.ndarray) -> np.ndarray:
+        return np.clip(np.float32(bgr) + noise, 0, 255).astype(np.uint8)
+
+    def _noisy_color(self, base: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        noisy = base + rng.normal(0, self.noise.color_sigma, base.shape)
+        return np.clip(noisy, 0, 255).astype(np.uint8)
+
+    def render(self, pose: tuple[float, float, float], balls: Sequence[SceneBall],
+               rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Colour and depth seen from the robot at world pose (x, y, yaw)."""
+        k = int(rng.integers(self.noise.bank))
+        depth = self._floor_depth[k].copy()
+        color = self._floor_color[k].copy()
+        self._draw_walls(pose, depth, color, k)
+        self._draw_balls(pose, balls, depth, color, rng, k)
+        return color, depth
+
+    def _walls_robot_frame(self, pose: tuple[float, float, float]) -> list[tuple[np.ndarray,
+                                                                                float]]:
+        """Each wall as (inward normal n, offset c) in the robot frame: inside iff n·p ≥ c."""
+        x, y, yaw = pose
+        walls = [((1.0, 0.0), 0.0), ((-1.0, 0.0), -self.length),
+                 ((0.0, 1.0), -self.width / 2), ((0.0, -1.0), -self.width / 2)]
+        c, s = math.cos(yaw), math.sin(yaw)
+        out = []
+        for (nx, ny), off in walls:
+            n = np.array([c * nx + s * ny, -s * nx + c * ny, 0.0])
+            out.append((n, off - (nx * x + ny * y)))
+        return out
+
+    def _edge_yn(self, n: np.ndarray, s: float, height: float) -> np.ndarray:
+        """Per column, the normalised row where rays meet the wall plane at ``height``."""
+        na, nb = self.a @ n, float(self.b @ n)
+        dh = height - self.cam[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return (dh * na + s * self.a[:, 2]) / (-s * self.b[2] - dh * nb)
+
+    def _draw_walls(self, pose: tuple[float, float, float], depth: np.ndarray,
+                    color: np.ndarray, k: int) -> None:
+        h, w = depth.shape
+        fy, cy = self.intr.fy, self.intr.cy
+        walls = self._walls_robot_frame(pose)
+        lows = np.full((len(walls), w), -np.inf)
+        for j, (n, c) in enumerate(walls):
+            s = float(n @ self.cam) - c  # camera's distance inside this wall
+            slope = float(self.b @ n) - s / self.cam[2] * self.b[2]
+            if slope > 0:  # rays in this column leave the floor through this wall
+                lows[j] = self._edge_yn(n, s, 0.0)
+        j_star = np.argmax(lows, axis=0)
+        floor_top = np.ceil(cy + fy * lows[j_star, np.arange(w)])  # first floor row
+        floor_top = np.clip(np.nan_to_num(floor_top, nan=0, neginf=0, posinf=h), 0, h)
+        band = int(floor_top.max())
+        if band <= 0:
+            return
+        top = np.full(w, np.nan)
+        na, nb = np.zeros(w), np.zeros(w)  # per column: 1/z = na + yn * nb on the seen wall
+        for j, (n, c) in enumerate(walls):
+            cols = j_star == j
+            if cols.any():
+                s = float(n @ self.cam) - c
+                top[cols] = cy + fy * self._edge_yn(n, s, self.wall_h)[cols]
+                na[cols] = -(self.a[cols] @ n) / s
+                nb[cols] = -float(self.b @ n) / s
+        rows = self.yn[:band, None].astype(np.float32)
+        inv_z = na.astype(np.float32)[None, :] + rows * nb.astype(np.float32)[None, :]
+        v = np.arange(band, dtype=np.float32)[:, None]
+        beyond = v < floor_top.astype(np.float32)[None, :]
+        is_wall = beyond & (v >= np.nan_to_num(top, nan=h).astype(np.float32)[None, :])
+        is_wall &= inv_z > 0
+        with np.errstate(divide="ignore"):
+            z = 1.0 / inv_z
+        z *= 1 + self.noise.depth_coeff_per_m * z * self._unit_noise[k][:band]
+        np.clip(z * (1 / self.scale), 0, 65535, out=z)
+        units = z.astype(np.uint16)
+        units[~is_wall] = 0
+        beyond8, wall8 = beyond.view(np.uint8), is_wall.view(np.uint8)
+        cv2.copyTo(units, beyond8, depth[:band])
+        cv2.copyTo(self._sky_color[k][:band], beyond8, color[:band])
+        cv2.copyTo(self._wall_color[k][:band], wall8, color[:band])
+
+    def _draw_balls(self, pose: tuple[float, float, float], balls: Sequence[SceneBall],
+                    depth: np.ndarray, color: np.ndarray, rng: np.random.Generator,
+                    k: int) -> None:
+        """Ray-sphere hits in the optical frame, where a ray is (xn, yn, 1): every term is an
+        outer sum of a column part and a row part, so each ball costs a few passes of its box."""
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        r = self.radius
+        light = self.rot.T @ LIGHT  # optical frame
+        visible = []
+        for ball in balls:
+            dx, dy = ball.x - x, ball.y - y
+            centre = np.array([c * dx + s * dy, -s * dx + c * dy, r]) - self.cam
+            o = self.rot.T @ centre  # optical frame
+            if o[2] > 2 * r:
+                visible.append((float(o @ o), o, ball.color))
+        h, w = depth.shape
+        intr = self.intr
+        for dist2, o, name in sorted(visible, key=lambda t: -t[0]):
+            u0, v0 = intr.fx * o[0] / o[2] + intr.cx, intr.fy * o[1] / o[2] + intr.cy
+            half = 1.3 * intr.fx * r / math.sqrt(max(o[2] ** 2 - r * r, 1e-9)) + 2
+            half *= 1 + 1.2 * (abs(u0 - intr.cx) + abs(v0 - intr.cy)) / intr.fx
+            u_lo, u_hi = max(0, int(u0 - half)), min(w, int(u0 + half) + 2)
+            v_lo, v_hi = max(0, int(v0 - half)), min(h, int(v0 + half) + 2)
+            if u_lo >= u_hi or v_lo >= v_hi:
+                continue
+            xn = self.xn[None, u_lo:u_hi].astype(np.float32)
+            yn = self.yn[v_lo:v_hi, None].astype(np.float32)
+            aa = xn * xn + yn * yn + 1
+            bb = xn * o[0] + yn * o[1] + o[2]
+            disc = bb * bb - aa * (dist2 - r * r)
+            hit = disc > 0
+            if not hit.any():
+                continue
+            root = np.sqrt(np.maximum(disc, 0))
+            t = (bb - root) / aa  # optical depth of the front surface
+            lit = np.clip((t * (xn * light[0] + yn * light[1] + light[2]) - o @ light) / r, 0, 1)
+            shade = SHADE_MIN + (1 - SHADE_MIN) * lit
+            facing = root / (r * np.sqrt(aa))  # cosine between the ray and the surface normal
+            sub = (slice(v_lo, v_hi), slice(u_lo, u_hi))
+            base = self.ball_bgr[name][None, None, :] * shade[..., None]
+            shaded = np.clip(base + self._color_noise[k][sub], 0, 255).astype(np.uint8)
+            color[sub] = np.where(hit[..., None], shaded, color[sub])
+            z = t * (1 + self.noise.depth_coeff_per_m * t * self._unit_noise[k][sub])
+            units = (z * (1 / self.scale)).astype(np.uint16)
+            units[facing < self.noise.rim_cos] = 0
+            depth[sub] = np.where(hit, units, depth[sub])

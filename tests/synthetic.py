@@ -1,0 +1,89 @@
+"""Synthetic RGB-D scenes with known ball poses, rendered by the embedded world's renderer,
+for perception tests and benchmarks."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from perception.frame import Intrinsics, Mounting
+from perception.geometry import to_frame
+from perception.recording import StreamSpec
+from sim.render import Renderer, RenderNoise, SceneBall
+from trees.settings import Settings
+
+NOISE = RenderNoise(depth_coeff_per_m=0.001, color_sigma=3.0, rim_cos=0.2, bank=4)
+DEPTH_IMAGER = Intrinsics(848, 480, 430.0, 430.0, 424.0, 240.0)
+DEPTH_LEFT_OF_COLOR_M = 0.015
+
+
+@dataclass(frozen=True)
+class Scene:
+    """The robot's world pose (x, y, yaw) and the balls around it."""
+
+    pose: tuple[float, float, float]
+    balls: tuple[SceneBall, ...]
+    inline: bool = False  # two blue balls in line, the far one partly hidden
+
+    def truth(self) -> list[tuple[str, tuple[float, float]]]:
+        return [(b.color, to_frame((b.x, b.y), self.pose[:2], self.pose[2])) for b in self.balls]
+
+
+def B(color: str, x: float, y: float) -> SceneBall:  # noqa: N802
+    return SceneBall(x, y, color)
+
+
+SCENES = (
+    Scene((0.45, 0.0, 0.0), ()),  # the empty arena
+    Scene((0.45, 0.0, 0.0), (B("blue", 1.6, 0.3), B("red", 2.2, -0.4), B("blue", 3.2, 0.9),
+                             B("red", 3.6, -1.0), B("blue", 4.4, -0.2))),
+    Scene((0.45, 0.0, 0.0), (B("blue", 2.4, 0.2), B("blue", 2.9, 0.2 * 2.45 / 1.95),
+                             B("red", 3.5, -0.8)), inline=True),
+    Scene((2.6, 0.1, math.pi), (B("green", 0.05, 0.30), B("green", 0.05, -0.30),
+                                B("red", 1.4, 0.5))),
+    Scene((1.2, -0.5, 0.5), (B("blue", 2.0, 0.1), B("red", 2.6, 0.5), B("blue", 3.1, 1.0))),
+    Scene((3.0, 0.8, -1.2), (B("blue", 3.4, -0.3), B("red", 3.9, -1.0))),
+    Scene((0.9, 0.6, -0.3), (B("red", 1.8, 0.2), B("blue", 2.5, -0.2), B("blue", 4.6, -0.8))),
+    Scene((0.45, 0.0, 0.0), ()),
+)
+
+
+def renderers(settings: Settings, seed: int = 3) -> tuple[Renderer, Renderer]:
+    """The colour camera's renderer and one for a separate depth imager 15 mm to its left."""
+    cam, sim = settings.camera, (5.0, 3.0)
+    color = Renderer(cam.intrinsics, cam.mounting, sim, 0.25, 0.036, cam.depth_scale_m, NOISE,
+                     seed)
+    m = cam.mounting
+    depth_mount = Mounting(m.forward_m, m.left_m + DEPTH_LEFT_OF_COLOR_M, m.height_m,
+                           m.pitch_rad)
+    depth = Renderer(DEPTH_IMAGER, depth_mount, sim, 0.25, 0.036, cam.depth_scale_m, NOISE,
+                     seed + 1)
+    return color, depth
+
+
+def frames(settings: Settings, separate_depth: bool, seed: int = 3):
+    """(colour, depth) for each scene; depth aligned to colour, or from its own imager."""
+    color_r, depth_r = renderers(settings, seed)
+    rng = np.random.default_rng(seed)
+    for scene in SCENES:
+        bgr, depth = color_r.render(scene.pose, scene.balls, rng)
+        if separate_depth:
+            _, depth = depth_r.render(scene.pose, scene.balls, rng)
+        yield bgr, depth
+
+
+def spec(settings: Settings, separate_depth: bool, color_format: str) -> StreamSpec:
+    cam = settings.camera
+    if not separate_depth:
+        return StreamSpec(cam.intrinsics, cam.intrinsics, color_format, cam.depth_scale_m,
+                          cam.fps)
+    return StreamSpec(cam.intrinsics, DEPTH_IMAGER, color_format, cam.depth_scale_m, cam.fps,
+                      (-DEPTH_LEFT_OF_COLOR_M, 0.0, 0.0))
+
+
+def with_detector(settings: Settings, **changes: object) -> Settings:
+    return dataclasses.replace(settings, detector=dataclasses.replace(settings.detector,
+                                                                      **changes))
