@@ -27,7 +27,7 @@ detector:                     # ball detection on RGB-D frames (2019 field thres
   min_range_m: 0.25           # drop detections whose depth is nearer, m
   max_range_m: 5.0            # drop detections whose depth is farther, m
   blue_min_range_m: 0.32      # drop blue nearer than this (ball under the roller or its reflection), m
-  depth_window: 0.6           # depth is read in a square inside this fraction of the blob radius
+  depth_window: 0.9           # depth is read in a square inside this fraction of the blob radius
   min_depth_pixels: 4         # fewer valid depth pixels than this: no depth, no detection, count
   min_size_ratio: 0.6         # blob radius / radius its depth implies below this: false blob
   max_size_ratio: 3.0         # ... above this: false blob

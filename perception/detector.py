@@ -13,6 +13,7 @@ two balls in line, the near one hiding the far one.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -67,6 +68,13 @@ class DetectorSettings:
     hidden_ratio: float = field(metadata={"range": (1.0, 10.0)})
 
 
+@functools.lru_cache(maxsize=256)
+def _median_offset2(hw: int) -> float:
+    """Median squared pixel distance from the centre of a (2hw+1)² window."""
+    i = np.arange(-hw, hw + 1)
+    return float(np.median(i[:, None] ** 2 + i[None, :] ** 2))
+
+
 @dataclass(frozen=True)
 class Blob:
     """One colour blob in full-resolution colour pixels."""
@@ -101,32 +109,41 @@ class Detector:
             contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
             found = []
             for c in contours:
-                (u, v), r = cv2.minEnclosingCircle(c)
+                _, r = cv2.minEnclosingCircle(c)
                 radius = (r + 0.5) * f  # the circle passes through pixel centres
-                if radius >= self.s.min_radius_px:
+                m = cv2.moments(c)
+                if radius >= self.s.min_radius_px and m["m00"] > 0:
+                    # the area centroid is sub-pixel even on a coarse mask
+                    u, v = m["m10"] / m["m00"], m["m01"] / m["m00"]
                     bottom = (float(c[:, 0, 1].max()) + 1) * f - 0.5
                     found.append(Blob((u + 0.5) * f - 0.5, (v + 0.5) * f - 0.5, radius, bottom))
             out[name] = found
         return out
 
-    def _window_depth(self, frame: Frame, u: float, v: float, half: float,
+    def _window_depth(self, frame: Frame, u: float, v: float, radius: float,
                       intr: Intrinsics) -> float | None:
-        """Median of the valid depth pixels in a square window, in metres."""
-        ui, vi, hw = int(round(u)), int(round(v)), max(1, int(half))
+        """Depth in metres of the ball's nearest point, from the valid pixels of a square
+        inside its image (radius in this image's pixels).
+
+        The median of the window sees the sphere's surface a little behind its nearest point;
+        that offset follows from where the valid pixels lie, and is taken off."""
+        hw = max(1, int(self.s.depth_window * radius / math.sqrt(2)))
+        ui, vi = int(round(u)), int(round(v))
         if not (0 <= ui < intr.width and 0 <= vi < intr.height):
             return None
         win = frame.depth[max(0, vi - hw):vi + hw + 1, max(0, ui - hw):ui + hw + 1]
         valid = win[win > 0]
         if valid.size < self.s.min_depth_pixels:
             return None
-        return float(np.median(valid)) * frame.depth_scale_m
+        q = min(1.0, _median_offset2(hw) / (radius * radius))
+        behind = self.radius * (1 - math.sqrt(1 - q))
+        return float(np.median(valid)) * frame.depth_scale_m - behind
 
     def surface_depth(self, frame: Frame, u: float, v: float, radius: float) -> float | None:
         """Optical depth (colour camera) of the ball surface seen at colour pixel (u, v)."""
         c = frame.intrinsics
-        half = self.s.depth_window * radius / math.sqrt(2)
         if frame.depth_intrinsics is None:
-            return self._window_depth(frame, u, v, half, c)
+            return self._window_depth(frame, u, v, radius, c)
         d = frame.depth_intrinsics
         m = frame.depth_from_color
         assert m is not None
@@ -135,7 +152,7 @@ class Detector:
         for _ in range(2):
             p = m[:3, :3] @ (ray * z) + m[:3, 3]
             ud, vd = d.fx * p[0] / p[2] + d.cx, d.fy * p[1] / p[2] + d.cy
-            zd = self._window_depth(frame, ud, vd, half * d.fx / c.fx, d)
+            zd = self._window_depth(frame, ud, vd, radius * d.fx / c.fx, d)
             if zd is None:
                 return None
             z = (zd - m[2, 3]) / float((m[:3, :3] @ ray)[2])  # along the colour ray
