@@ -73,3 +73,23 @@ myrio:                        # TCP link to the NI myRIO
     turn_sign: -1             # -1: frame + is clockwise, ours is counter-clockwise
     roller_sign: 1            # +1: frame 1 reverses the roller
     lift_sign: 1              # +1: frame 1 lifts the module
+
+sim:                          # the embedded world: `corral sim` and every mission test
+  perception: render          # render: images through the real detector; model: geometric, no images
+  time_limit_s: 120.0         # a mission not done by then fails, simulated s
+  forward_full_mps: 0.5       # forward speed at command 1.0, m/s
+  lateral_full_mps: 0.5       # sideways speed at command 1.0, m/s
+  turn_full_deg_s: 90.0       # turn rate at command 1.0, deg/s
+  response_time_s: 0.15       # first-order time constant of the wheels, s
+  body_length_m: 0.40         # robot body along x, m
+  body_width_m: 0.30          # robot body along y, m
+  mouth_width_m: 0.20         # roller opening at the front, m
+  mouth_depth_m: 0.08         # how far into the body a ball is taken in, m
+  release_zone_m: 0.30        # the mouth must be this near the basket wall to deliver, m
+  wall_height_m: 0.25         # arena wall height (rendered), m
+  depth_noise_per_m: 0.001    # depth noise sigma = this × range², 1/m
+  color_noise: 3.0            # colour noise sigma, levels of 255
+  rim_cos: 0.2                # depth is invalid where the ball's surface is this oblique, cosine
+  noise_bank: 4               # pre-drawn noise images the renderer picks from, count
+  model_pixel_noise: 0.5      # perception model: image position noise of a ball, px
+  command_timeout_s: 2.0      # no myRIO frame for this long: the last command holds, s

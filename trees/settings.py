@@ -21,6 +21,7 @@ from behaviours.planner import PlannerSettings
 from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
 from perception.survey import SurveySettings
+from sim.config import SimSettings
 from transport.client import LinkSettings
 
 
@@ -37,6 +38,7 @@ class Settings:
     survey: SurveySettings
     planner: PlannerSettings
     myrio: LinkSettings
+    sim: SimSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 

@@ -1,0 +1,116 @@
+"""What the simulated robot's camera gives: rendered RGB-D Frames, or (``--perception model``)
+an Observation computed geometrically with the same field of view, occlusion and noise."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from perception.frame import CameraSettings, Frame
+from perception.geometry import camera_to_robot, robot_to_camera, to_frame
+from perception.observation import Ball, Observation
+from sim.config import SimSettings
+from sim.render import Renderer, RenderNoise, SceneBall
+from sim.scenario import BALL_RADIUS_M
+from sim.world import World
+
+
+@dataclass(frozen=True)
+class Gates:
+    """The detector's gates, which the perception model applies as the detector would."""
+
+    min_range_m: float
+    max_range_m: float
+    blue_min_range_m: float
+    hidden_ratio: float
+
+
+class SimCamera:
+    def __init__(self, world: World, camera: CameraSettings, s: SimSettings, gates: Gates,
+                 seed: int) -> None:
+        self.world, self.camera, self.gates = world, camera, gates
+        self.s = s
+        self.rng = np.random.default_rng(seed)
+        self.number = 0
+        self._renderer: Renderer | None = None
+        self.noise = RenderNoise(s.depth_noise_per_m, s.color_noise, s.rim_cos, s.noise_bank)
+
+    def scene(self) -> list[SceneBall]:
+        w = self.world
+        out = [SceneBall(b.x, b.y, b.color) for b in w.balls if b.state == "floor"]
+        return out + [SceneBall(x, y, "green") for x, y in w.scenario.green]
+
+    def frame(self) -> Frame:
+        """Render what the camera sees now."""
+        if self._renderer is None:  # built on first use: the model mode never needs it
+            sc = self.world.scenario
+            self._renderer = Renderer(self.camera.intrinsics, self.camera.mounting,
+                                      (sc.length, sc.width), self.s.wall_height_m,
+                                      BALL_RADIUS_M, self.camera.depth_scale_m, self.noise,
+                                      seed=sc.seed)
+        color, depth = self._renderer.render(tuple(self.world.pose), self.scene(), self.rng)
+        return Frame(color=color, depth=depth, intrinsics=self.camera.intrinsics,
+                     depth_scale_m=self.camera.depth_scale_m, stamp=self.world.time,
+                     number=self._next_number())
+
+    def _next_number(self) -> int:
+        self.number += 1
+        return self.number - 1
+
+    def observe(self) -> Observation:
+        """The perception model: who is in view, who hides whom, with sensor-like noise."""
+        cam, g = self.camera, self.gates
+        intr, mount = cam.intrinsics, cam.mounting
+        x, y, yaw = self.world.pose
+        seen = []
+        for ball in self.scene():
+            bx, by = to_frame((ball.x, ball.y), (x, y), yaw)
+            c = robot_to_camera(np.array([[bx, by, BALL_RADIUS_M]]), mount)[0]
+            if c[2] <= BALL_RADIUS_M:
+                continue
+            u, v = intr.fx * c[0] / c[2] + intr.cx, intr.fy * c[1] / c[2] + intr.cy
+            dist = float(np.linalg.norm(c))
+            cos_t = c[2] / dist
+            r = intr.fx * math.tan(math.asin(BALL_RADIUS_M / dist)) / (cos_t * cos_t)
+            if not (r <= u < intr.width - r and r <= v < intr.height - r):
+                continue  # a ball cut by the image border fails the detector's size check
+            seen.append([dist, ball.color, u, v, r, c, False])
+        seen.sort(key=lambda t: t[0])
+        kept: list[list] = []
+        for item in seen:
+            dist, color, u, v, r, c, _ = item
+            hidden = False
+            for near in kept:
+                d = math.hypot(u - near[2], v - near[3])
+                if d < near[4]:
+                    hidden = True  # its centre is behind a nearer ball
+                elif d < near[4] + r and near[1] == color:
+                    hidden = True  # merged into the nearer blob of the same colour
+                    ratio = (d + near[4] + r) / (2 * near[4])
+                    near[6] = near[6] or (color == "blue" and ratio > g.hidden_ratio)
+            if not hidden:
+                kept.append(item)
+        found: dict[str, list[Ball]] = {"blue": [], "red": [], "green": []}
+        hidden_index = None
+        for dist, color, u, v, r, c, two in kept:
+            z = c[2] - BALL_RADIUS_M * c[2] / dist  # optical depth of the nearest surface
+            if not g.min_range_m <= z <= g.max_range_m:
+                continue
+            if color == "blue" and z < g.blue_min_range_m:
+                continue
+            noise = self.rng.standard_normal(3)
+            un = u + self.s.model_pixel_noise * noise[0]
+            vn = v + self.s.model_pixel_noise * noise[1]
+            zn = z + self.s.depth_noise_per_m * z * z * noise[2] / max(1.0, r / 2)
+            ray = np.array([(un - intr.cx) / intr.fx, (vn - intr.cy) / intr.fy, 1.0])
+            centre = ray * zn + ray / np.linalg.norm(ray) * BALL_RADIUS_M
+            rx, ry, _ = camera_to_robot(centre[None, :], mount)[0]
+            if two:
+                hidden_index = len(found["blue"])
+            found[color].append(Ball(float(rx), float(ry), float(np.linalg.norm(centre)),
+                                     float(r)))
+        return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
+                           red=tuple(found["red"]), green=tuple(found["green"]),
+                           blue_hidden_behind=hidden_index, frame=self._next_number())

@@ -1,0 +1,70 @@
+"""The embedded world as the controller meets it: a camera that gives Frames (or, in model
+mode, Observations) and a simulated myRIO on a loopback TCP port. Nothing else connects the
+two sides."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from perception.frame import CameraSettings, Frame
+from perception.observation import Observation
+from sim.camera import Gates, SimCamera
+from sim.config import SimSettings
+from sim.endpoint import MyRioEndpoint
+from sim.scenario import Scenario
+from sim.world import World
+from transport.codec import FrameMap
+
+
+class SimulatedRobot:
+    def __init__(self, scenario: Scenario, s: SimSettings, camera: CameraSettings,
+                 fmap: FrameMap, gates: Gates) -> None:
+        self.scenario, self.s = scenario, s
+        self.world = World(scenario, s)
+        self.camera = SimCamera(self.world, camera, s, gates, seed=scenario.seed)
+        self.endpoint = MyRioEndpoint(fmap, s.command_timeout_s)
+        self.dt = 1.0 / camera.fps
+        self.steps = 0
+
+    @property
+    def port(self) -> int:
+        return self.endpoint.port
+
+    def advance(self) -> None:
+        """Wait for the controller's next myRIO frame, then step the world by one frame time."""
+        self.world.step(self.endpoint.next_command(), self.dt)
+        self.steps += 1
+
+    def frame(self) -> Frame:
+        return self.camera.frame()
+
+    def observation(self) -> Observation:
+        return self.camera.observe()
+
+    def finished(self) -> str | None:
+        """Why the world itself ends the run now, or None."""
+        w = self.world
+        if w.count("red", "carried") or w.count("red", "delivered"):
+            return "collected a red ball"
+        if w.count("blue", "delivered") == w.blue_total:
+            return f"released {w.blue_total} blue balls into the basket"
+        if w.time >= self.s.time_limit_s - 1e-9:
+            return f"time limit of {self.s.time_limit_s:g} s reached"
+        return None
+
+    def summary(self, planner: str, ticks: int, reason: str) -> dict[str, Any]:
+        """The fixed summary object of DESIGN.md."""
+        w = self.world
+        delivered = w.count("blue", "delivered")
+        red_collected = w.count("red", "carried") + w.count("red", "delivered")
+        success = (delivered == w.blue_total and red_collected == 0 and w.red_touched == 0
+                   and w.wall_hits == 0 and w.time <= self.s.time_limit_s + 1e-9)
+        return {"scenario": self.scenario.name, "success": success,
+                "time_s": round(w.time, 3),
+                "blue_collected": delivered + w.count("blue", "carried"),
+                "blue_delivered": delivered, "red_collected": red_collected,
+                "red_touched": w.red_touched, "wall_hits": w.wall_hits, "ticks": ticks,
+                "planner": planner, "reason": reason}
+
+    def close(self) -> None:
+        self.endpoint.close()

@@ -1,0 +1,93 @@
+"""The top-down picture of a run: arena, balls, the planned order, the driven path, and where
+pick-ups, touches, wall hits and the release happened."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from sim.scenario import BALL_RADIUS_M
+from sim.world import World
+
+PX_PER_M = 160
+MARGIN = 40
+BGR = {"blue": (200, 90, 20), "red": (40, 40, 220), "green": (40, 170, 40)}
+PATH_BGR = (60, 60, 60)
+PLAN_BGR = (150, 120, 210)
+
+
+def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
+          color: tuple[int, int, int] = (30, 30, 30), thick: int = 1) -> None:
+    cv2.putText(img, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, color, thick, cv2.LINE_AA)
+
+
+def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
+                    path: str | Path) -> None:
+    sc = world.scenario
+    w, h = int(sc.length * PX_PER_M) + 2 * MARGIN, int(sc.width * PX_PER_M) + 2 * MARGIN
+    legend = 70
+    img = np.full((h + legend, w, 3), 255, np.uint8)
+
+    def px(x: float, y: float) -> tuple[int, int]:
+        return (int(round(MARGIN + x * PX_PER_M)), int(round(MARGIN + (sc.width / 2 - y)
+                                                              * PX_PER_M)))
+
+    cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (236, 240, 242), -1)
+    cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (40, 40, 40), 3)
+    for m in range(1, int(sc.length) + 1):  # metre ticks
+        u, v = px(m, -sc.width / 2)
+        cv2.line(img, (u, v), (u, v + 6), (40, 40, 40), 1)
+        _text(img, f"{m} m", (u - 12, v + 20), 0.4)
+    (gx1, gy1), (gx2, gy2) = sc.green
+    cv2.line(img, px(0, gy1), px(0, gy2), (40, 170, 40), 6)  # the basket
+    r = max(3, int(BALL_RADIUS_M * PX_PER_M))
+    for b in sc.balls:  # where each ball started
+        cv2.circle(img, px(b.x, b.y), r, BGR[b.color], 1, cv2.LINE_AA)
+    for g in sc.green:
+        cv2.circle(img, px(*g), r, BGR["green"], -1, cv2.LINE_AA)
+    for b in world.balls:  # where each ball ended (on the floor)
+        if b.state == "floor":
+            cv2.circle(img, px(b.x, b.y), r, BGR[b.color], -1, cv2.LINE_AA)
+    start = sc.start[:2]
+    plan_pts = [start, *planned, start]
+    for a, b in zip(plan_pts, plan_pts[1:], strict=False):  # the planned order, dashed
+        pa, pb = np.array(px(*a), float), np.array(px(*b), float)
+        n = max(1, int(np.linalg.norm(pb - pa) / 12))
+        for k in range(0, n, 2):
+            p0 = pa + (pb - pa) * k / n
+            p1 = pa + (pb - pa) * min(k + 1, n) / n
+            cv2.line(img, tuple(p0.astype(int)), tuple(p1.astype(int)), PLAN_BGR, 2, cv2.LINE_AA)
+    for i, p in enumerate(planned):
+        u, v = px(*p)
+        _text(img, str(i + 1), (u + 8, v - 8), 0.6, PLAN_BGR, 2)
+    pts = np.array([px(x, y) for _, x, y, _ in world.path], np.int32)
+    if len(pts) > 1:
+        cv2.polylines(img, [pts], False, PATH_BGR, 2, cv2.LINE_AA)
+    x, y, yaw = world.pose
+    tip = px(x + 0.25 * np.cos(yaw), y + 0.25 * np.sin(yaw))
+    cv2.arrowedLine(img, px(x, y), tip, (0, 0, 0), 2, cv2.LINE_AA, tipLength=0.35)
+    for e in world.events:
+        p = px(e.x, e.y)
+        if e.kind == "pickup":
+            cv2.circle(img, p, r + 5, BGR.get(e.color, (0, 0, 0)), 2, cv2.LINE_AA)
+        elif e.kind == "touch":
+            cv2.drawMarker(img, p, (0, 0, 230), cv2.MARKER_TILTED_CROSS, 16, 2)
+        elif e.kind == "wall":
+            cv2.drawMarker(img, p, (0, 140, 255), cv2.MARKER_TRIANGLE_UP, 16, 2)
+        elif e.kind in ("release", "drop"):
+            cv2.drawMarker(img, p, (0, 160, 0) if e.kind == "release" else (0, 0, 230),
+                           cv2.MARKER_STAR, 20, 2)
+    # legend
+    y0 = h + 18
+    _text(img, title, (10, y0), 0.5, (0, 0, 0), 1)
+    items = [("start (hollow) / end (filled) of a ball", None), ("planned order", PLAN_BGR),
+             ("driven path", PATH_BGR), ("pick-up: ring", None), ("touch: x", (0, 0, 230)),
+             ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0))]
+    u = 10
+    for text, color in items:
+        _text(img, text, (u, y0 + 28), 0.4, color or (30, 30, 30))
+        u += 9 * len(text) // 1 + 14 if len(text) < 20 else 7 * len(text) + 14
+    cv2.imwrite(str(path), img)

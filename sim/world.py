@@ -1,0 +1,175 @@
+"""Arena physics: a holonomic robot with a first-order drive, a roller mouth that takes in
+balls, balls pushed by the body, walls that stop it, and release into the basket.
+
+Lock-step: :meth:`World.step` advances simulated time by exactly ``dt`` for one command,
+so the same scenario, seed and settings give the same run to the bit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from sim.config import SimSettings
+from sim.scenario import BALL_RADIUS_M, Scenario
+from transport.codec import STOP, MotionCommand
+
+
+@dataclass
+class SimBall:
+    color: str
+    x: float
+    y: float
+    state: str = "floor"  # floor, carried or delivered
+    touched: bool = False
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened: pickup, touch, wall, release or drop (world frame)."""
+
+    t: float
+    kind: str
+    x: float
+    y: float
+    color: str = ""
+    detail: str = ""
+
+
+@dataclass
+class World:
+    scenario: Scenario
+    s: SimSettings
+    time: float = 0.0
+    pose: list[float] = field(default_factory=list)
+    vel: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # forward, left, turn
+    balls: list[SimBall] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    path: list[tuple[float, float, float, float]] = field(default_factory=list)
+    wall_hits: int = 0
+    in_wall_contact: bool = False
+    command: MotionCommand = STOP
+
+    def __post_init__(self) -> None:
+        self.pose = list(self.scenario.start)
+        self.balls = [SimBall(b.color, b.x, b.y) for b in self.scenario.balls]
+        self.path = [(0.0, *self.pose)]
+
+    # -- what the summary counts ---------------------------------------------------------
+    def count(self, color: str, state: str) -> int:
+        return sum(1 for b in self.balls if b.color == color and b.state == state)
+
+    @property
+    def red_touched(self) -> int:
+        return sum(1 for b in self.balls if b.color == "red" and b.touched)
+
+    @property
+    def blue_total(self) -> int:
+        return sum(1 for b in self.balls if b.color == "blue")
+
+    def mouth(self) -> tuple[float, float]:
+        """World position of the middle of the roller mouth."""
+        x, y, yaw = self.pose
+        ahead = self.s.body_length_m / 2 - self.s.mouth_depth_m / 2
+        return (x + ahead * math.cos(yaw), y + ahead * math.sin(yaw))
+
+    # -- one step ------------------------------------------------------------------------
+    def step(self, cmd: MotionCommand, dt: float) -> None:
+        self.command = cmd
+        s = self.s
+        target = (cmd.forward * s.forward_full_mps, cmd.left * s.lateral_full_mps,
+                  math.radians(cmd.turn * s.turn_full_deg_s))
+        k = 1.0 if s.response_time_s == 0 else 1.0 - math.exp(-dt / s.response_time_s)
+        self.vel = [v + k * (t - v) for v, t in zip(self.vel, target, strict=True)]
+        x, y, yaw = self.pose
+        mid = yaw + self.vel[2] * dt / 2
+        nx = x + (self.vel[0] * math.cos(mid) - self.vel[1] * math.sin(mid)) * dt
+        ny = y + (self.vel[0] * math.sin(mid) + self.vel[1] * math.cos(mid)) * dt
+        nyaw = yaw + self.vel[2] * dt
+        self.time += dt
+        if self._inside((nx, ny, nyaw)):
+            self.pose = [nx, ny, nyaw]
+            self.in_wall_contact = False
+        else:  # the wall stops the body
+            if not self.in_wall_contact:
+                self.wall_hits += 1
+                self.events.append(Event(self.time, "wall", x, y))
+            self.in_wall_contact = True
+            self.vel = [0.0, 0.0, 0.0]
+        self._balls(cmd)
+        self._release(cmd)
+        self.path.append((self.time, *self.pose))
+
+    def _corners(self, pose: tuple[float, float, float]) -> list[tuple[float, float]]:
+        x, y, yaw = pose
+        hl, hw = self.s.body_length_m / 2, self.s.body_width_m / 2
+        c, s = math.cos(yaw), math.sin(yaw)
+        return [(x + c * a - s * b, y + s * a + c * b) for a in (-hl, hl) for b in (-hw, hw)]
+
+    def _inside(self, pose: tuple[float, float, float]) -> bool:
+        half = self.scenario.width / 2
+        return all(0.0 <= cx <= self.scenario.length and -half <= cy <= half
+                   for cx, cy in self._corners(pose))
+
+    def _balls(self, cmd: MotionCommand) -> None:
+        x, y, yaw = self.pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        hl, hw = self.s.body_length_m / 2, self.s.body_width_m / 2
+        mw, md, r = self.s.mouth_width_m / 2, self.s.mouth_depth_m, BALL_RADIUS_M
+        down = cmd.lift < 0.5
+        for ball in self.balls:
+            if ball.state != "floor":
+                continue
+            dx, dy = ball.x - x, ball.y - y
+            bx, by = c * dx + s * dy, -s * dx + c * dy  # body frame
+            in_channel = abs(by) <= mw and bx >= hl - md - r
+            if down and in_channel and bx <= hl:
+                ball.state = "carried"
+                self.events.append(Event(self.time, "pickup", ball.x, ball.y, ball.color))
+                continue
+            if down and in_channel:
+                continue  # in the opening, not yet taken in: the roller is open there
+            px, py = max(-hl, min(hl, bx)), max(-hw, min(hw, by))  # nearest body point
+            gap = math.hypot(bx - px, by - py)
+            if gap >= r:
+                continue
+            if gap > 1e-9:
+                nx, ny = (bx - px) / gap, (by - py) / gap
+                bx, by = px + nx * r, py + ny * r
+            else:  # centre inside the body: out along the shallowest side
+                depth = {"x+": hl - bx, "x-": bx + hl, "y+": hw - by, "y-": by + hw}
+                side = min(depth, key=depth.__getitem__)
+                bx = hl + r if side == "x+" else -hl - r if side == "x-" else bx
+                by = hw + r if side == "y+" else -hw - r if side == "y-" else by
+            ball.x = x + c * bx - s * by
+            ball.y = y + s * bx + c * by
+            ball.x = min(max(ball.x, r), self.scenario.length - r)
+            ball.y = min(max(ball.y, -self.scenario.width / 2 + r), self.scenario.width / 2 - r)
+            if not ball.touched:
+                ball.touched = True
+                self.events.append(Event(self.time, "touch", ball.x, ball.y, ball.color))
+
+    def _release(self, cmd: MotionCommand) -> None:
+        carried = [b for b in self.balls if b.state == "carried"]
+        if not carried or cmd.lift < 0.5 or cmd.roller < 0.5:
+            return
+        mx, my = self.mouth()
+        (_, ya), (_, yb) = self.scenario.green
+        at_basket = mx <= self.s.release_zone_m and min(ya, yb) <= my <= max(ya, yb)
+        yaw = self.pose[2]
+        ahead = self.s.body_length_m / 2 + BALL_RADIUS_M + 0.01
+        delivered = 0
+        for ball in carried:
+            if at_basket:
+                ball.state, ball.x, ball.y = "delivered", mx, my
+                delivered += 1
+            else:  # dropped on the floor in front of the mouth
+                ball.state = "floor"
+                ball.x = min(max(self.pose[0] + ahead * math.cos(yaw), BALL_RADIUS_M),
+                             self.scenario.length - BALL_RADIUS_M)
+                ball.y = min(max(self.pose[1] + ahead * math.sin(yaw),
+                                 -self.scenario.width / 2 + BALL_RADIUS_M),
+                             self.scenario.width / 2 - BALL_RADIUS_M)
+        kind = "release" if at_basket else "drop"
+        self.events.append(Event(self.time, kind, mx, my,
+                                 detail=f"{delivered} delivered of {len(carried)}"))
