@@ -55,6 +55,64 @@ planner:                      # the route cost model (2019 weights) and the plan
   hidden_gap_m: 0.50          # assumed distance of a hidden blue ball behind its front ball, m
   brute_force_max: 7          # up to this many balls, try every order; beyond, the DP, count
 
+behaviours:                   # the mission behaviours; speeds are fractions of full scale
+  drive:                      # calibration of the real drive, for open-loop moves
+    forward_full_mps: 0.5     # forward speed at command 1.0, m/s
+    lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
+    turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
+  safety:
+    max_observation_age_s: 0.2  # older observation: stop everything, s
+  rotate:
+    speed: 0.5                # turn command of the rough (open-loop) turns, fraction
+  track:                      # TrackBlue
+    far_m: 1.0                # beyond this the wide band applies, m
+    near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
+    band_far_m: 0.15          # lateral band left alone beyond far_m, m
+    band_near_m: 0.07         # lateral band left alone within far_m, m
+    far_speed: 0.6            # forward command beyond far_m, fraction
+    medium_speed: 0.35        # forward command within far_m, fraction
+    lateral_gain_per_m: 2.5   # sideways command per metre of offset, 1/m
+    max_lateral: 0.5          # largest sideways command, fraction
+    push_speed: 0.35          # forward command of the forced push, fraction
+    push_past_m: 0.05         # the push ends this far past taking the ball in, m
+    mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
+  avoid:                      # AvoidRed
+    band_m: 0.21              # a red ball within this lateral band ...
+    trigger_m: 0.70           # ... and nearer than this triggers a dodge, m
+    near_m: 0.5               # nearer than this: the more sideways profile, m
+    near_forward: 0.15        # forward command of the near profile, fraction
+    near_lateral: 0.6         # sideways command of the near profile, fraction
+    far_forward: 0.35         # forward command of the far profile, fraction
+    far_lateral: 0.4          # sideways command of the far profile, fraction
+    clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
+    max_dodge_s: 3.0          # longest dodge, s
+    turn_back_deg: 6.0        # turning back ends when the target is this near the centre, deg
+    turn_speed: 0.3           # turn command while turning back, fraction
+    max_turn_back_s: 3.0      # longest turn back, s
+  search:                     # SearchBlue and SearchGoal
+    turn_speed: 0.35          # turn command while searching, fraction
+    slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
+    slow_after_deg: 270.0     # SearchGoal slows down after turning this far, deg
+    give_up_deg: 720.0        # a search turning this far without a find fails, deg
+  align:                      # AlignToGoal
+    far_m: 1.2                # beyond this, head for the farther green ball, m
+    handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m
+    final_range_m: 0.30       # the final approach stops with the green balls this far ahead, m
+    square_tolerance_deg: 3.0 # squared when the green balls' line is this near square, deg
+    centre_tolerance_m: 0.03  # centred when their midpoint is this near the centreline, m
+    green_spacing_m: 0.60     # distance between the two green balls, m
+    far_speed: 0.5            # forward command in the far phase, fraction
+    approach_speed: 0.25      # forward command while squaring and in the final approach, fraction
+    turn_gain: 1.5            # turn command per radian of error
+    lateral_gain_per_m: 3.0   # sideways command per metre off centre, 1/m
+    max_turn: 0.4             # largest turn command, fraction
+    max_lateral: 0.4          # largest sideways command, fraction
+  release:                    # Release
+    lift_s: 0.8               # lifting the module, s
+    push_s: 0.4               # pushing in with the module up, s
+    push_speed: 0.15          # forward command of the push-in, fraction
+    reverse_s: 1.5            # roller reversed, s
+
 myrio:                        # TCP link to the NI myRIO
   host: 172.16.0.1            # myRIO address (the PC is the TCP client)
   port: 4000                  # myRIO TCP port

@@ -41,6 +41,7 @@ class MyRioClient:
         self._stopping = False
         self._sock: socket.socket | None = None
         self._healthy = False
+        self._connected = threading.Event()
         self.connects = 0
         self.frames_sent = 0
         self._thread = threading.Thread(target=self._run, name="myrio-sender", daemon=True)
@@ -52,6 +53,10 @@ class MyRioClient:
     @property
     def healthy(self) -> bool:
         return self._healthy
+
+    def wait_connected(self, timeout_s: float) -> bool:
+        """Wait (at start-up, not in the tick loop) until the first connection is made."""
+        return self._connected.wait(timeout_s)
 
     def send(self, cmd: MotionCommand) -> None:
         """Queue ``cmd`` as the newest frame; an older unsent frame is replaced, never waited on."""
@@ -120,6 +125,7 @@ class MyRioClient:
         self._sock = sock
         self.connects += 1
         self._healthy = True
+        self._connected.set()
         log.info("myRIO connected at %s:%d", link.host, link.port)
         return True
 

@@ -10,9 +10,12 @@ import sys
 from collections.abc import Callable, Sequence
 
 from perception.realsense import CameraError
+from sim.scenario import ScenarioError
+from trees.runner import MissionError
 from trees.settings import Settings, SettingsError, load_settings
 
-USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError)
+USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
+                                            MissionError)
 
 
 def _settings(args: argparse.Namespace) -> Settings:
@@ -72,6 +75,107 @@ def cmd_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
+    import dataclasses
+
+    if getattr(args, "planner", None):
+        st = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=args.planner))
+    if getattr(args, "perception", None):
+        st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, perception=args.perception))
+    return st
+
+
+def cmd_sim(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from sim.scenario import generate, load_scenario
+    from trees.simulate import simulate
+
+    st = _with_overrides(_settings(args), args)
+    scenario = load_scenario(args.scenario) if args.scenario else generate(args.seed)
+    out = Path(args.out) if args.out else Path("runs") / scenario.name
+    result = simulate(st, scenario, out)
+    s = result.summary
+    if args.json:
+        print(json.dumps(s))
+    else:
+        verdict = "SUCCESS" if s["success"] else "FAILED"
+        print(f"{s['scenario']}: {verdict} in {s['time_s']:.1f} s simulated ({s['ticks']} ticks, "
+              f"{s['planner']} planner, {st.sim.perception} perception)")
+        print(f"  blue collected {s['blue_collected']}, delivered {s['blue_delivered']}; "
+              f"red collected {s['red_collected']}, touched {s['red_touched']}; "
+              f"wall hits {s['wall_hits']}")
+        print(f"  {s['reason']}")
+        print(f"  picture: {out / 'trajectory.png'}   log: {out / 'ticks.jsonl'}")
+    return 0 if s["success"] else 1
+
+
+def cmd_tree(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    import py_trees
+
+    from trees.mission import create_mission_tree
+
+    root = create_mission_tree(_settings(args))
+    if args.status:
+        path = Path(args.status)
+        try:
+            statuses = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise SettingsError(f"{path}: expected a tree.json snapshot from 'corral sim "
+                                f"--out': {exc}") from None
+        for node in root.iterate():
+            if node.name in statuses:
+                node.status = py_trees.common.Status[statuses[node.name]]
+    if args.dot:
+        Path(args.dot).write_text(py_trees.display.dot_tree(root).to_string())
+        print(f"wrote {args.dot}")
+        return 0
+    show = bool(args.status)
+    text = py_trees.display.ascii_tree(root, show_status=show) if args.ascii else \
+        py_trees.display.unicode_tree(root, show_status=show)
+    print(text)
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    import time
+
+    from perception.detector import Detector
+    from perception.realsense import RealSenseCamera
+    from transport.client import MyRioClient
+    from transport.codec import STOP
+    from trees.mission import create_mission_tree
+    from trees.runner import Runner
+
+    st = _settings(args)
+    print(f"settings: {st.source}")
+    camera = RealSenseCamera(st.camera)
+    print(f"camera: {camera.describe()}")
+    client = MyRioClient(st.myrio).start()
+    up = client.wait_connected(st.myrio.connect_timeout_s * 4)
+    print(f"myRIO: {st.myrio.host}:{st.myrio.port} "
+          f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}")
+    detector = Detector(st.detector, st.camera)
+    frames = camera.frames()
+    runner = Runner(create_mission_tree(st), clock=time.time,
+                    perceive=lambda: detector.detect(next(frames)), send=client.send,
+                    link_healthy=lambda: client.healthy)
+    try:
+        status = runner.tick()
+        while status.name == "RUNNING":
+            status = runner.tick()
+        print(f"mission {status.name.lower()} after {runner.ticks} ticks")
+    finally:
+        client.send(STOP)
+        client.close()
+        camera.close()
+    return 0 if status.name == "SUCCESS" else 1
+
+
 def _add_config(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", metavar="FILE",
                    help="YAML overlaid on config/default.yaml (only the keys it changes)")
@@ -106,6 +210,39 @@ def build_parser() -> argparse.ArgumentParser:
                    help="align the whole depth image with rs.align first (the slow reference)")
     _add_config(p)
     p.set_defaults(func=cmd_perceive)
+
+    p = sub.add_parser("sim", help="run the whole mission in the embedded simulated world",
+                       description="Runs the mission tree against the embedded world: rendered "
+                                   "RGB-D frames through the real detector, commands over TCP "
+                                   "to a simulated myRIO. Exits 0 when the mission succeeds.")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scenario", metavar="FILE", help="arena to run (scenario YAML)")
+    where.add_argument("--seed", type=int, default=1,
+                       help="random legal arena from this seed (default 1)")
+    p.add_argument("--planner", choices=("optimal", "greedy"), help="override planner.mode")
+    p.add_argument("--perception", choices=("render", "model"),
+                   help="render: images + detector (default); model: geometric, much faster")
+    p.add_argument("--out", metavar="DIR",
+                   help="where summary.json, ticks.jsonl, tree.json and trajectory.png go "
+                        "(default runs/<scenario>)")
+    p.add_argument("--json", action="store_true", help="print only the summary, as JSON")
+    _add_config(p)
+    p.set_defaults(func=cmd_sim)
+
+    p = sub.add_parser("tree", help="print the mission tree",
+                       description="Prints the mission tree; with --status, the statuses of a "
+                                   "run's tree.json snapshot.")
+    p.add_argument("--ascii", action="store_true", help="ASCII instead of unicode")
+    p.add_argument("--status", metavar="FILE", help="tree.json written by 'corral sim --out'")
+    p.add_argument("--dot", metavar="FILE", help="write Graphviz dot text (no Graphviz needed)")
+    _add_config(p)
+    p.set_defaults(func=cmd_tree)
+
+    p = sub.add_parser("run", help="run the mission on the robot (RealSense + myRIO)",
+                       description="Runs the mission on the real robot: the RealSense camera "
+                                   "and the myRIO over TCP at myrio.host:myrio.port.")
+    _add_config(p)
+    p.set_defaults(func=cmd_run)
     return parser
 
 

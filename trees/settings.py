@@ -17,6 +17,7 @@ from typing import Any, Literal
 
 import yaml
 
+from behaviours.config import BehaviourSettings
 from behaviours.planner import PlannerSettings
 from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
@@ -37,6 +38,7 @@ class Settings:
     detector: DetectorSettings
     survey: SurveySettings
     planner: PlannerSettings
+    behaviours: BehaviourSettings
     myrio: LinkSettings
     sim: SimSettings
     source: str  # the file(s) the settings came from, for start-up reports

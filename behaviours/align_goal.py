@@ -1,0 +1,69 @@
+"""AlignToGoal: the 2019 robot's three phases — head for the farther green ball, square up
+and centre between the two, then the final approach to 0.30 m."""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from behaviours.base import MissionBehaviour, clamp
+from behaviours.config import AlignSettings, DriveCalibration
+
+
+class AlignToGoal(MissionBehaviour):
+    """RUNNING while approaching, SUCCESS when the final approach is done, FAILURE when no
+    green ball is seen (SearchGoal acts). The final approach is open loop: the green balls
+    leave the image before the mouth reaches the basket."""
+
+    def __init__(self, s: AlignSettings, drive: DriveCalibration,
+                 name: str = "AlignToGoal") -> None:
+        super().__init__(name)
+        self.s, self.cal = s, drive
+        self.final_until: float | None = None
+
+    def initialise(self) -> None:
+        self.final_until = None
+
+    def update(self) -> Status:
+        s = self.s
+        if self.final_until is not None:
+            if self.now >= self.final_until:
+                self.drive()
+                return Status.SUCCESS
+            self.drive(forward=s.approach_speed)
+            return Status.RUNNING
+        greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
+        if not greens:
+            return Status.FAILURE
+        if len(greens) == 1:  # aim beside it, where the middle of the basket must be
+            g = greens[0]
+            half = s.green_spacing_m / 2
+            mid = (g.x, g.y - half if g.y > 0 else g.y + half)
+            self.drive(forward=s.approach_speed,
+                       turn=clamp(s.turn_gain * math.atan2(mid[1], mid[0]), s.max_turn))
+            self.feedback_message = "one green ball"
+            return Status.RUNNING
+        left, right = greens[0], greens[-1]
+        mid = ((left.x + right.x) / 2, (left.y + right.y) / 2)
+        if mid[0] > s.far_m:
+            far = max(greens, key=lambda b: b.range)
+            self.drive(forward=s.far_speed,
+                       turn=clamp(s.turn_gain * math.atan2(far.y, far.x), s.max_turn))
+            self.feedback_message = "far: head for the farther green ball"
+            return Status.RUNNING
+        skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
+        square = abs(skew) <= math.radians(s.square_tolerance_deg)
+        centred = abs(mid[1]) <= s.centre_tolerance_m
+        if square and centred and mid[0] <= s.handoff_m:
+            distance = mid[0] - s.final_range_m
+            self.final_until = self.now + max(0.0, distance) / (
+                s.approach_speed * self.cal.forward_full_mps)
+            self.drive(forward=s.approach_speed)
+            self.feedback_message = f"final approach {distance:.2f} m"
+            return Status.RUNNING
+        forward = s.approach_speed if mid[0] > s.handoff_m else 0.0
+        self.drive(forward=forward, turn=clamp(-s.turn_gain * skew, s.max_turn),
+                   left=clamp(s.lateral_gain_per_m * mid[1], s.max_lateral))
+        self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
+        return Status.RUNNING

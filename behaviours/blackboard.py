@@ -1,0 +1,61 @@
+"""The blackboard contract: every key the mission uses, its type, and who writes it.
+
+Behaviours and tests take key names only from here. Values live with their producers:
+Observation in perception, MotionCommand in transport, Plan in behaviours.planner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from behaviours.planner import Plan
+from perception.observation import Observation
+from transport.codec import MotionCommand
+
+
+@dataclass(frozen=True)
+class Key:
+    name: str
+    type: type | str
+    writer: str
+    why: str
+
+
+CLOCK = "/clock/now"
+OBSERVATION = "/perception/observation"
+SURVEY_FRAMES = "/perception/survey_frames"
+SURVEY = "/perception/survey"
+PLAN = "/plan"
+COLLECTED = "/mission/collected"
+SKIPPED = "/mission/skipped"
+HEADING_CORRECTION = "/mission/heading_correction"
+TURN_DONE = "/mission/turn_done"
+PUSHING = "/mission/pushing"
+COMMAND = "/command"
+LINK_HEALTHY = "/link/healthy"
+
+KEYS: tuple[Key, ...] = (
+    Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
+    Key(OBSERVATION, Observation, "runner", "this tick's detections"),
+    Key(SURVEY_FRAMES, "list[Observation]", "Survey", "frames looked at before planning"),
+    Key(SURVEY, Observation, "Survey", "the multi-frame average that Plan uses"),
+    Key(PLAN, Plan, "Plan", "visiting order, rough angles, mode, predicted cost"),
+    Key(COLLECTED, int, "TrackBlue", "planned stages whose ball was taken in"),
+    Key(SKIPPED, int, "SearchBlue", "stages given up after a full search"),
+    Key(HEADING_CORRECTION, float, "AvoidRed, SearchBlue",
+        "turn (rad) made off-plan, to add to the next rough angle"),
+    Key(TURN_DONE, "dict[str, float]", "RotateRoughAngle",
+        "seconds of each rough turn already made, so a paused turn resumes"),
+    Key(PUSHING, bool, "TrackBlue", "true during the forced push: no dodging then"),
+    Key(COMMAND, "MotionCommand | None", "the running behaviour",
+        "what to send this tick; None means STOP"),
+    Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
+)
+
+INITIAL: dict[str, object] = {
+    SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
+    HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
+    LINK_HEALTHY: False,
+}
+
+__all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

@@ -1,0 +1,104 @@
+"""Thresholds and speeds of the mission behaviours (config key ``behaviours``); defaults are
+the 2019 robot's values. Speeds are fractions of full scale; ``drive`` holds the calibration
+that turns them into m/s and rad/s for the open-loop moves."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class DriveCalibration:
+    forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
+    lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
+    turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
+
+    def turn_rate(self, speed: float) -> float:
+        """rad/s at a turn command of ``speed``."""
+        return abs(speed) * math.radians(self.turn_full_deg_s)
+
+
+@dataclass(frozen=True)
+class SafetySettings:
+    max_observation_age_s: float = field(metadata={"range": (0.01, 10.0)})
+
+
+@dataclass(frozen=True)
+class RotateSettings:
+    speed: float = field(metadata={"range": (0.05, 1.0)})
+
+
+@dataclass(frozen=True)
+class TrackSettings:
+    far_m: float = field(metadata={"range": (0.1, 5.0)})
+    near_m: float = field(metadata={"range": (0.1, 2.0)})
+    band_far_m: float = field(metadata={"range": (0.0, 1.0)})
+    band_near_m: float = field(metadata={"range": (0.0, 1.0)})
+    far_speed: float = field(metadata={"range": (0.0, 1.0)})
+    medium_speed: float = field(metadata={"range": (0.0, 1.0)})
+    lateral_gain_per_m: float = field(metadata={"range": (0.0, 20.0)})
+    max_lateral: float = field(metadata={"range": (0.0, 1.0)})
+    push_speed: float = field(metadata={"range": (0.01, 1.0)})
+    push_past_m: float = field(metadata={"range": (0.0, 1.0)})
+    mouth_x_m: float = field(metadata={"range": (0.0, 1.0)})
+
+
+@dataclass(frozen=True)
+class AvoidSettings:
+    band_m: float = field(metadata={"range": (0.0, 1.0)})
+    trigger_m: float = field(metadata={"range": (0.1, 3.0)})
+    near_m: float = field(metadata={"range": (0.05, 2.0)})
+    near_forward: float = field(metadata={"range": (-1.0, 1.0)})
+    near_lateral: float = field(metadata={"range": (0.0, 1.0)})
+    far_forward: float = field(metadata={"range": (-1.0, 1.0)})
+    far_lateral: float = field(metadata={"range": (0.0, 1.0)})
+    clear_m: float = field(metadata={"range": (0.0, 1.0)})
+    max_dodge_s: float = field(metadata={"range": (0.1, 20.0)})
+    turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
+    turn_speed: float = field(metadata={"range": (0.05, 1.0)})
+    max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    turn_speed: float = field(metadata={"range": (0.05, 1.0)})
+    slow_speed: float = field(metadata={"range": (0.05, 1.0)})
+    slow_after_deg: float = field(metadata={"range": (0.0, 3600.0)})
+    give_up_deg: float = field(metadata={"range": (10.0, 7200.0)})
+
+
+@dataclass(frozen=True)
+class AlignSettings:
+    far_m: float = field(metadata={"range": (0.2, 5.0)})
+    handoff_m: float = field(metadata={"range": (0.3, 3.0)})
+    final_range_m: float = field(metadata={"range": (0.05, 2.0)})
+    square_tolerance_deg: float = field(metadata={"range": (0.1, 45.0)})
+    centre_tolerance_m: float = field(metadata={"range": (0.005, 0.5)})
+    green_spacing_m: float = field(metadata={"range": (0.05, 3.0)})
+    far_speed: float = field(metadata={"range": (0.0, 1.0)})
+    approach_speed: float = field(metadata={"range": (0.01, 1.0)})
+    turn_gain: float = field(metadata={"range": (0.0, 10.0)})
+    lateral_gain_per_m: float = field(metadata={"range": (0.0, 20.0)})
+    max_turn: float = field(metadata={"range": (0.0, 1.0)})
+    max_lateral: float = field(metadata={"range": (0.0, 1.0)})
+
+
+@dataclass(frozen=True)
+class ReleaseSettings:
+    lift_s: float = field(metadata={"range": (0.0, 10.0)})
+    push_s: float = field(metadata={"range": (0.0, 10.0)})
+    push_speed: float = field(metadata={"range": (0.0, 1.0)})
+    reverse_s: float = field(metadata={"range": (0.0, 20.0)})
+
+
+@dataclass(frozen=True)
+class BehaviourSettings:
+    drive: DriveCalibration
+    safety: SafetySettings
+    rotate: RotateSettings
+    track: TrackSettings
+    avoid: AvoidSettings
+    search: SearchSettings
+    align: AlignSettings
+    release: ReleaseSettings

@@ -1,0 +1,71 @@
+"""Survey, then Plan: look first, plan the whole route, and know which stages are left."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from behaviours.base import MissionBehaviour
+from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
+from behaviours.planner import PlannerSettings, make_plan
+from perception.survey import SurveySettings, survey
+
+
+class Survey(MissionBehaviour):
+    """Stands still collecting frames until enough agree (the 2019 cor_init); after
+    ``max_frames`` it plans with the latest frame rather than wait for ever."""
+
+    reads = (SURVEY_FRAMES,)
+    writes = (SURVEY_FRAMES, SURVEY)
+
+    def __init__(self, s: SurveySettings, name: str = "Survey") -> None:
+        super().__init__(name)
+        self.s = s
+
+    def update(self) -> Status:
+        if self.bb.get(SURVEY) is not None:
+            return Status.SUCCESS
+        frames = [*self.bb.get(SURVEY_FRAMES), self.obs]
+        self.bb.set(SURVEY_FRAMES, frames)
+        result = survey(frames, self.s)
+        if result is None and len(frames) >= self.s.max_frames:
+            result = frames[-1]
+        if result is None:
+            self.drive()
+            return Status.RUNNING
+        self.bb.set(SURVEY, result)
+        return Status.SUCCESS
+
+
+class Plan(MissionBehaviour):
+    """Plans once from the survey and writes ``/plan``."""
+
+    reads = (SURVEY, PLAN)
+    writes = (PLAN,)
+
+    def __init__(self, s: PlannerSettings, name: str = "Plan") -> None:
+        super().__init__(name)
+        self.s = s
+
+    def update(self) -> Status:
+        if self.bb.get(PLAN) is None:
+            self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.s))
+        self.feedback_message = self.bb.get(PLAN).mode
+        return Status.SUCCESS
+
+
+class BallDone(MissionBehaviour):
+    """SUCCESS when stage ``index`` needs no more work: its ball was taken in or given up,
+    or the plan has fewer stages (balls collected on the way)."""
+
+    reads = (PLAN, COLLECTED, SKIPPED)
+
+    def __init__(self, index: int) -> None:
+        super().__init__(f"Ball {index + 1} done?")
+        self.index = index
+
+    def update(self) -> Status:
+        plan = self.bb.get(PLAN)
+        finished = self.bb.get(COLLECTED) + self.bb.get(SKIPPED)
+        needed = len(plan.order) + plan.unseen if plan is not None else 0
+        return Status.SUCCESS if finished > self.index or self.index >= needed else \
+            Status.FAILURE

@@ -1,0 +1,61 @@
+"""The whole mission, on one screen.
+
+    Mission (Selector)
+    ├── Safety guard: fresh observation and link up, else Stop (halts everything below)
+    └── Run (Sequence, memory)
+        ├── Survey, then Plan
+        ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
+        │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
+        ├── RotateRoughAngle(home)
+        ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
+        └── Release
+
+Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
+safety guard halts the run and later lets it go, finished steps pass at once and the
+mission resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import py_trees
+from py_trees.composites import Selector, Sequence
+from py_trees.decorators import Inverter
+
+from behaviours.align_goal import AlignToGoal
+from behaviours.avoid_red import AvoidRed
+from behaviours.plan import BallDone, Plan, Survey
+from behaviours.release import Release
+from behaviours.rotate import HOME, RotateRoughAngle
+from behaviours.safety import SafeToMove, Stop
+from behaviours.search import SearchBlue, SearchGoal
+from behaviours.track_blue import TrackBlue
+from trees.settings import Settings
+
+
+def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
+    b = st.behaviours
+    approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
+        AvoidRed(b.avoid, b.drive, name=f"AvoidRed {i + 1}"),
+        TrackBlue(b.track, b.drive, name=f"TrackBlue {i + 1}"),
+        SearchBlue(i, b.search, b.drive)])
+    return Selector(f"Ball {i + 1}", memory=False, children=[
+        BallDone(i),
+        Sequence(f"Collect ball {i + 1}", memory=True, children=[
+            RotateRoughAngle(i, b.rotate, b.drive), approach])])
+
+
+def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
+    b = st.behaviours
+    guard = Sequence("Safety guard", memory=False, children=[
+        Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
+    home = Selector("Approach the basket", memory=False, children=[
+        AvoidRed(b.avoid, b.drive, goal=True, name="AvoidRed home"),
+        AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
+    run = Sequence("Run", memory=True, children=[
+        Sequence("Survey, then Plan", memory=True, children=[
+            Survey(st.survey), Plan(st.planner)]),
+        *(collect_ball(i, st) for i in range(st.planner.expected_blue)),
+        RotateRoughAngle(HOME, b.rotate, b.drive),
+        home,
+        Release(b.release)])
+    return Selector("Mission", memory=False, children=[guard, run])

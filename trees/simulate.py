@@ -1,0 +1,82 @@
+"""``corral sim``: the mission tree in the embedded world, through a frame source and the
+real myRIO client on loopback, exactly as on the robot."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+from behaviours.blackboard import PLAN
+from perception.detector import Detector
+from perception.geometry import from_frame
+from sim.camera import Gates
+from sim.robot import SimulatedRobot
+from sim.scenario import Scenario
+from sim.trajectory import draw_trajectory
+from transport.client import MyRioClient
+from trees.mission import create_mission_tree
+from trees.runner import Runner
+from trees.settings import Settings
+
+
+@dataclasses.dataclass
+class SimResult:
+    summary: dict[str, Any]
+    runner: Runner
+    robot: SimulatedRobot
+
+
+def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimResult:
+    """Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json and
+    trajectory.png there."""
+    d = st.detector
+    robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
+                           Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m,
+                                 d.hidden_ratio))
+    link = dataclasses.replace(st.myrio, host="127.0.0.1", port=robot.port)
+    client = MyRioClient(link).start()
+    if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
+        raise RuntimeError("the simulated myRIO did not accept the connection")
+    if st.sim.perception == "render":
+        detector = Detector(d, st.camera)
+        def perceive():  # noqa: ANN202
+            return detector.detect(robot.frame())
+    else:
+        perceive = robot.observation
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+    log = open(out / "ticks.jsonl", "w") if out is not None else None  # noqa: SIM115
+    runner = Runner(create_mission_tree(st), clock=lambda: robot.world.time, perceive=perceive,
+                    send=client.send, link_healthy=lambda: client.healthy, log=log)
+    try:
+        while True:
+            status = runner.tick()
+            reason = robot.finished()
+            if reason is None and status.name == "SUCCESS":
+                w = robot.world
+                reason = (f"released {w.count('blue', 'delivered')} of {w.blue_total} blue "
+                          "balls into the basket")
+            elif reason is None and status.name == "FAILURE":
+                reason = f"mission failed at {' > '.join(runner.running_path())}"
+            if reason is not None:
+                break
+            robot.advance()
+    finally:
+        client.close()
+        robot.close()
+        if log is not None:
+            log.close()
+    summary = robot.summary(st.planner.mode, runner.ticks, reason)
+    if out is not None:
+        (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+        (out / "tree.json").write_text(json.dumps(runner.snapshot(), indent=1) + "\n")
+        plan = runner.bb.get(PLAN)
+        sx, sy, syaw = scenario.start
+        planned = [from_frame(p, (sx, sy), syaw) for p in plan.targets] if plan else []
+        mode = plan.mode if plan else "no plan"
+        title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
+                 f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
+        draw_trajectory(robot.world, planned, title, out / "trajectory.png")
+    return SimResult(summary, runner, robot)
