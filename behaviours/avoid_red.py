@@ -8,9 +8,9 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PUSHING
+from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY
 from behaviours.config import AvoidSettings, DriveCalibration
-from perception.observation import Ball, Observation
+from perception.observation import Observation
 
 
 def target_bearing(obs: Observation, goal: bool) -> float | None:
@@ -29,7 +29,7 @@ class AvoidRed(MissionBehaviour):
     """FAILURE when no red ball blocks the path (the next branch acts); RUNNING while
     dodging and turning back."""
 
-    reads = (PUSHING, HEADING_CORRECTION)
+    reads = (PUSHING, HEADING_CORRECTION, RED_MEMORY)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, s: AvoidSettings, drive: DriveCalibration, goal: bool = False,
@@ -40,10 +40,33 @@ class AvoidRed(MissionBehaviour):
         self.side, self.profile = 1.0, (0.0, 0.0)
         self.since = self.until = self.last = self.turned = self.turn_dir = 0.0
 
-    def blocking(self) -> Ball | None:
+    def blocking(self) -> tuple[float, float] | None:
+        """The nearest red ball, seen or remembered, in the band ahead of the robot."""
         s = self.s
-        ahead = [b for b in self.obs.red if abs(b.y) < s.band_m and 0.0 < b.x < s.trigger_m]
-        return min(ahead, key=lambda b: b.range, default=None)
+        ahead = [p for p in self.bb.get(RED_MEMORY) if abs(p[1]) < s.band_m
+                 and -s.behind_m < p[0] < s.trigger_m]
+        return min(ahead, key=lambda p: p[0], default=None)
+
+    def choose_side(self, red: tuple[float, float]) -> float:
+        """Away from the ball, unless another red ball waits on that side and not on the
+        other; +1 is left."""
+        s = self.s
+
+        def room(side: float) -> float:
+            others = [p for p in self.bb.get(RED_MEMORY) if math.dist(p, red) > 0.05
+                      and -s.behind_m - 0.1 < p[0] < s.trigger_m and 0.0 <= side * p[1]]
+            return min((side * p[1] for p in others), default=math.inf)
+        away = -1.0 if red[1] > 0 else 1.0
+        if room(away) >= s.side_room_m:
+            return away
+        return -away if room(-away) > room(away) else away
+
+    def blocking_clear(self) -> tuple[float, float] | None:
+        """While dodging: the nearest red ball not yet ``clear_m`` aside or behind."""
+        s = self.s
+        close = [p for p in self.bb.get(RED_MEMORY) if abs(p[1]) < s.clear_m
+                 and -s.behind_m < p[0] < s.trigger_m]
+        return min(close, key=lambda p: p[0], default=None)
 
     def initialise(self) -> None:
         self.phase = "idle"
@@ -62,17 +85,14 @@ class AvoidRed(MissionBehaviour):
             red = self.blocking()
             if red is None or self.bb.get(PUSHING):
                 return Status.FAILURE
-            self.side = -1.0 if red.y > 0 else 1.0  # away from the ball
-            near = red.x < s.near_m
+            self.side = self.choose_side(red)
+            near = red[0] < s.near_m
             self.profile = (s.near_forward, s.near_lateral) if near else (
                 s.far_forward, s.far_lateral)
-            shift = s.clear_m - abs(red.y)  # open loop: the ball may leave the image
-            self.since = now
-            self.until = now + min(s.max_dodge_s, shift / (self.profile[1]
-                                                           * self.cal.lateral_full_mps))
-            self.phase = "dodge"
+            self.since, self.phase = now, "dodge"
         if self.phase == "dodge":
-            if now < self.until:
+            red = self.blocking_clear()
+            if red is not None and now - self.since < s.max_dodge_s:
                 self.drive(forward=self.profile[0], left=self.side * self.profile[1])
                 self.feedback_message = "dodge " + ("left" if self.side > 0 else "right")
                 return Status.RUNNING

@@ -32,7 +32,9 @@ HEADING_CORRECTION = "/mission/heading_correction"
 TURN_DONE = "/mission/turn_done"
 PUSHING = "/mission/pushing"
 COMMAND = "/command"
+SENT = "/link/sent"
 LINK_HEALTHY = "/link/healthy"
+RED_MEMORY = "/perception/red_memory"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
@@ -49,13 +51,16 @@ KEYS: tuple[Key, ...] = (
     Key(PUSHING, bool, "TrackBlue", "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None", "the running behaviour",
         "what to send this tick; None means STOP"),
+    Key(SENT, MotionCommand, "runner", "the command sent last tick, for dead reckoning"),
     Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
+    Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
+        "red balls (robot frame, m) seen and dead-reckoned into the camera's blind zone"),
 )
 
 INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
-    LINK_HEALTHY: False,
+    LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0,
 }
 
 __all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

@@ -42,6 +42,8 @@ class TrackSettings:
     push_speed: float = field(metadata={"range": (0.01, 1.0)})
     push_past_m: float = field(metadata={"range": (0.0, 1.0)})
     mouth_x_m: float = field(metadata={"range": (0.0, 1.0)})
+    lock_m: float = field(metadata={"range": (0.0, 2.0)})
+    corridor_m: float = field(metadata={"range": (0.0, 2.0)})
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,8 @@ class AvoidSettings:
     far_forward: float = field(metadata={"range": (-1.0, 1.0)})
     far_lateral: float = field(metadata={"range": (0.0, 1.0)})
     clear_m: float = field(metadata={"range": (0.0, 1.0)})
+    behind_m: float = field(metadata={"range": (0.0, 1.0)})
+    side_room_m: float = field(metadata={"range": (0.0, 2.0)})
     max_dodge_s: float = field(metadata={"range": (0.1, 20.0)})
     turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
@@ -93,8 +97,18 @@ class ReleaseSettings:
 
 
 @dataclass(frozen=True)
+class MemorySettings:
+    visible_from_m: float = field(metadata={"range": (0.0, 3.0)})
+    half_fov_deg: float = field(metadata={"range": (1.0, 90.0)})
+    visible_to_m: float = field(metadata={"range": (0.5, 10.0)})
+    match_m: float = field(metadata={"range": (0.01, 1.0)})
+    forget_m: float = field(metadata={"range": (0.1, 10.0)})
+
+
+@dataclass(frozen=True)
 class BehaviourSettings:
     drive: DriveCalibration
+    memory: MemorySettings
     safety: SafetySettings
     rotate: RotateSettings
     track: TrackSettings

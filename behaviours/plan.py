@@ -53,9 +53,15 @@ class Plan(MissionBehaviour):
         return Status.SUCCESS
 
 
+def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
+    """Stage ``stage`` needs no more work: the plan has fewer stages, or enough balls were
+    taken in (those on the way included) or given up."""
+    return plan is None or stage >= plan.stages or \
+        collected + skipped >= plan.balls_after(stage)
+
+
 class BallDone(MissionBehaviour):
-    """SUCCESS when stage ``index`` needs no more work: its ball was taken in or given up,
-    or the plan has fewer stages (balls collected on the way)."""
+    """SUCCESS when stage ``index`` needs no more work (see :func:`stage_done`)."""
 
     reads = (PLAN, COLLECTED, SKIPPED)
 
@@ -64,8 +70,6 @@ class BallDone(MissionBehaviour):
         self.index = index
 
     def update(self) -> Status:
-        plan = self.bb.get(PLAN)
-        finished = self.bb.get(COLLECTED) + self.bb.get(SKIPPED)
-        needed = len(plan.order) + plan.unseen if plan is not None else 0
-        return Status.SUCCESS if finished > self.index or self.index >= needed else \
-            Status.FAILURE
+        done = stage_done(self.bb.get(PLAN), self.index, self.bb.get(COLLECTED),
+                          self.bb.get(SKIPPED))
+        return Status.SUCCESS if done else Status.FAILURE

@@ -11,9 +11,10 @@ face the basket. Its cost in seconds (the 2019 model, made exact):
   replace), plus ``dodge_switches`` × ``dodge_switch_s`` and ``dodge_overhead_s``.
 
 Changes to the 2019 model, and why:
-- a blue ball within ``pickup_halfwidth_m`` of a leg is collected on the way (the roller
-  eats what it drives over), so that order costs no extra stop or turn, instead of being
-  thrown out;
+- a blue ball within ``pickup_halfwidth_m`` of a leg between stops is collected on the
+  way (the roller eats what it drives over), so that order costs no extra stop or turn,
+  instead of being thrown out. The leg home does not count: the robot homes on the basket
+  there, not on balls;
 - the dodge's extra distance is computed from how far the ball is from the leg, not a
   fixed penalty, so a ball that barely grazes a leg costs less than one on it.
 
@@ -71,6 +72,19 @@ class Plan:
     cost_s: float
     dodges: int
     unseen: int = 0
+    collected_by: tuple[int, ...] = ()
+
+    def balls_after(self, stage: int) -> int:
+        """Balls taken in once stage ``stage`` is done: balls on the way count too, and each
+        unseen ball, searched for after the plan, is one more."""
+        if stage < len(self.collected_by):
+            return self.collected_by[stage]
+        last = self.collected_by[-1] if self.collected_by else 0
+        return last + stage - len(self.collected_by) + 1
+
+    @property
+    def stages(self) -> int:
+        return len(self.order) + self.unseen
 
 
 class CostModel:
@@ -115,6 +129,15 @@ class CostModel:
     def turn(self, h_in: float, h_out: float) -> float:
         return abs(wrap(h_out - h_in)) / self.omega
 
+    def collected_by(self, stops: list[int]) -> tuple[int, ...]:
+        """Cumulative balls taken in at each stop, those on the way included."""
+        out, got, cur = [], 0, self.n
+        for k in stops:
+            got |= int(self.onway[cur, k]) | 1 << k
+            out.append(bin(got).count("1"))
+            cur = k
+        return tuple(out)
+
     def route(self, stops: list[int]) -> tuple[float, int, int]:
         """(cost, dodges, collected mask) of driving ``stops`` then home; the same sums, in the
         same order, as the dynamic program."""
@@ -123,7 +146,8 @@ class CostModel:
             cost = cost + self.turn(h, self.head[cur, k])
             cost = cost + self.leg[cur, k]
             dodges += int(self.dodges[cur, k])
-            got |= int(self.onway[cur, k]) | (1 << k if k < home else 0)
+            if k < home:
+                got |= int(self.onway[cur, k]) | 1 << k
             h, cur = self.head[cur, k], k
         return float(cost + self.turn(h, self.yaw_final)), dodges, got
 
@@ -134,21 +158,17 @@ class CostModel:
 
 def brute_force(model: CostModel) -> tuple[float, list[int]]:
     """Cheapest stop sequence by trying every order; a ball already collected on the way is
-    skipped, and going home early counts when the home leg collects the rest."""
+    skipped."""
     best: tuple[float, list[int]] = (math.inf, [])
     for perm in itertools.permutations(range(model.n)):
         stops: list[int] = []
         got = 0
-        for k in [*perm, None]:
+        for k in perm:
             cur = stops[-1] if stops else model.n
-            if got | int(model.onway[cur, model.n]) == model.full:
-                cost, _, _ = model.route(stops)
-                best = min(best, (cost, list(stops)))
-            if k is None:
-                break
             if not got >> k & 1:
                 got |= int(model.onway[cur, k]) | 1 << k
                 stops.append(k)
+        best = min(best, (model.route(stops)[0], stops))
     return best
 
 
@@ -185,15 +205,12 @@ def dynamic_program(model: CostModel) -> tuple[float, list[int]]:
             cand = np.min(here[free] + turn_t[jj[free], :, k], axis=1) + leg[jj[free], k]
             target = src[free] | bits[k] | onway[jj[free], k]
             np.minimum.at(value, (target, k, jj[free]), cand)
-    # close: go home from (mask, j, i) when the home leg collects what is left
-    close = (value + turn[:, :, home].T[None]) + model.leg[:n, home][None, :, None]
-    close = close + np.array([model.turn(heads[j, home], model.yaw_final) for j in range(n)])[
-        None, :, None]
-    done = (masks[:, None] | model.onway[:n, home][None, :]) == model.full  # [mask, j]
-    close = np.where(done[:, :, None], close, inf)
-    best = np.unravel_index(int(np.argmin(close)), close.shape)
-    return float(close[best]), _backtrack(model, value, turn, int(best[0]), int(best[1]),
-                                          int(best[2]))
+    # close: every ball collected, go home from (j, i)
+    final = value[model.full] + turn[:, :, home].T + model.leg[:n, home][:, None]
+    final = final + np.array([model.turn(heads[j, home], model.yaw_final) for j in range(n)])[
+        :, None]
+    j, i = np.unravel_index(int(np.argmin(final)), final.shape)
+    return float(final[j, i]), _backtrack(model, value, turn, model.full, int(j), int(i))
 
 
 def _backtrack(model: CostModel, value: np.ndarray, turn: np.ndarray, mask: int, j: int,
@@ -239,8 +256,8 @@ def greedy_order(model: CostModel) -> list[int]:
 
 def rough_angles(model: CostModel, stops: list[int], others: list[Point]) -> tuple[float, ...]:
     """The turn at the start, at each stop and toward home; small ones become 0, and the first
-    is nudged away from the ball nearest in bearing to the first target, so the tracker locks
-    onto the right one."""
+    is nudged away from the blue ball nearest in bearing to the first target, so the tracker
+    locks onto the right one."""
     s = model.s
     small = math.radians(s.small_angle_deg)
     angles, h, cur = [], model.yaw0, model.n
@@ -280,8 +297,9 @@ def make_plan(obs: Observation, s: PlannerSettings) -> Plan:
         model = CostModel(points, red, s)
         stops = best_order(model) if mode == "optimal" else greedy_order(model)
     cost, dodges, got = model.route(stops)
-    others = [p for p in [*points, *red]]
+    others = list(points)  # the tracker could mistake another blue ball for the target
     return Plan(mode=mode, order=tuple(index[k] for k in stops),
                 targets=tuple(points[k] for k in stops),
                 angles=rough_angles(model, stops, others), cost_s=cost, dodges=dodges,
-                unseen=max(0, s.expected_blue - bin(got).count("1")))
+                unseen=max(0, s.expected_blue - bin(got).count("1")),
+                collected_by=model.collected_by(stops))

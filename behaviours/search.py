@@ -25,11 +25,13 @@ class Search(MissionBehaviour):
         self.turned, self.last, self.direction = 0.0, 0.0, 1.0
 
     def initialise(self) -> None:
+        """Turning toward the planned side. ``turned`` is kept over interruptions (a dodge,
+        a glimpse of a ball that went away), so a search does give up in the end."""
         plan = self.bb.get(PLAN)
         i = len(plan.order) if self.index is None else self.index
         angle = plan.angles[i] if plan is not None and i < len(plan.angles) else 0.0
         self.direction = -1.0 if angle < 0 else 1.0
-        self.turned, self.last = 0.0, self.now
+        self.last = self.now
 
     def speed(self) -> float:
         return self.s.turn_speed

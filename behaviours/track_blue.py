@@ -8,26 +8,45 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import COLLECTED, PUSHING
+from behaviours.blackboard import COLLECTED, PLAN, PUSHING, SKIPPED
 from behaviours.config import DriveCalibration, TrackSettings
+from behaviours.plan import stage_done
+from perception.observation import Ball
 
 
 class TrackBlue(MissionBehaviour):
-    """RUNNING while approaching or pushing, SUCCESS once the push is done (the ball counts as
-    collected), FAILURE when this tick's Observation shows no blue ball. It never steers by a
-    position older than the current Observation: it keeps none."""
+    """RUNNING while approaching or pushing; each push counts one ball collected, and it is
+    SUCCESS once stage ``index`` has all its balls (a ball on the way is pushed in first).
+    FAILURE when this tick's Observation shows no blue ball. It never steers by a position
+    older than the current Observation: it keeps none."""
 
-    reads = (COLLECTED,)
+    reads = (COLLECTED, PLAN, SKIPPED)
     writes = (COLLECTED, PUSHING)
 
-    def __init__(self, s: TrackSettings, drive: DriveCalibration,
-                 name: str = "TrackBlue") -> None:
-        super().__init__(name)
-        self.s, self.cal = s, drive
+    def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration) -> None:
+        super().__init__(f"TrackBlue {index + 1}")
+        self.index, self.s, self.cal = index, s, drive
         self.push_until: float | None = None
+        self.locked: tuple[float, float] | None = None
 
     def initialise(self) -> None:
         self.push_until = None
+        self.locked: tuple[float, float] | None = None
+
+    def choose(self) -> Ball | None:
+        """The nearest blue ball in the corridor ahead: the roller will meet it first, so it
+        is the one to line up with (two balls nearly in line fooled "nearest the image
+        centre"). Else the ball tracked last tick if still seen near where it was, else the
+        one nearest the image centre. Only the current position is used to steer."""
+        blues = self.obs.blue
+        ahead = [b for b in blues if abs(b.y) <= self.s.corridor_m]
+        if ahead:
+            return min(ahead, key=lambda b: b.x)
+        if self.locked is not None:
+            near = min(blues, key=lambda b: math.dist(b.xy, self.locked), default=None)
+            if near is not None and math.dist(near.xy, self.locked) <= self.s.lock_m:
+                return near
+        return min(blues, key=lambda b: abs(math.atan2(b.y, b.x)), default=None)
 
     def terminate(self, new_status: Status) -> None:
         self.bb.set(PUSHING, False)
@@ -36,15 +55,21 @@ class TrackBlue(MissionBehaviour):
         s = self.s
         if self.push_until is not None:
             if self.now >= self.push_until:
-                self.bb.set(COLLECTED, self.bb.get(COLLECTED) + 1)
+                collected = self.bb.get(COLLECTED) + 1
+                self.bb.set(COLLECTED, collected)
+                self.bb.set(PUSHING, False)
+                self.push_until = None
                 self.drive()
-                return Status.SUCCESS
+                done = stage_done(self.bb.get(PLAN), self.index, collected,
+                                  self.bb.get(SKIPPED))
+                return Status.SUCCESS if done else Status.RUNNING
             self.drive(forward=s.push_speed)
             return Status.RUNNING
-        blues = self.obs.blue
-        if not blues:
+        ball = self.choose()
+        if ball is None:
+            self.locked = None
             return Status.FAILURE
-        ball = min(blues, key=lambda b: abs(math.atan2(b.y, b.x)))
+        self.locked = ball.xy
         band = s.band_far_m if ball.x > s.far_m else s.band_near_m
         left = 0.0 if abs(ball.y) <= band else clamp(s.lateral_gain_per_m * ball.y,
                                                      s.max_lateral)

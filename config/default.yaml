@@ -60,6 +60,12 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     forward_full_mps: 0.5     # forward speed at command 1.0, m/s
     lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
     turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
+  memory:                     # RememberRed: red balls kept after they leave the view
+    visible_from_m: 0.65      # the camera sees a ball whole from this far ahead of the centre, m
+    half_fov_deg: 30.0        # ... and within this bearing, deg
+    visible_to_m: 4.0         # ... and up to this far, m
+    match_m: 0.15             # a seen ball this near a remembered one replaces it, m
+    forget_m: 2.0             # remembered balls farther than this are forgotten, m
   safety:
     max_observation_age_s: 0.2  # older observation: stop everything, s
   rotate:
@@ -76,6 +82,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     push_speed: 0.35          # forward command of the forced push, fraction
     push_past_m: 0.05         # the push ends this far past taking the ball in, m
     mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
+    lock_m: 0.25              # the tracked ball is the one within this of last tick's target, m
+    corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
   avoid:                      # AvoidRed
     band_m: 0.21              # a red ball within this lateral band ...
     trigger_m: 0.70           # ... and nearer than this triggers a dodge, m
@@ -85,6 +93,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     far_forward: 0.35         # forward command of the far profile, fraction
     far_lateral: 0.4          # sideways command of the far profile, fraction
     clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
+    behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
+    side_room_m: 0.55         # dodge the other way when a red ball is nearer than this aside, m
     max_dodge_s: 3.0          # longest dodge, s
     turn_back_deg: 6.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
@@ -93,7 +103,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
     slow_after_deg: 270.0     # SearchGoal slows down after turning this far, deg
-    give_up_deg: 720.0        # a search turning this far without a find fails, deg
+    give_up_deg: 400.0        # a search turning this far without a find fails, deg
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball, m
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m

@@ -12,7 +12,14 @@ from hypothesis import given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
-from behaviours.planner import CostModel, brute_force, dynamic_program, greedy_order, make_plan
+from behaviours.planner import (
+    CostModel,
+    brute_force,
+    dynamic_program,
+    greedy_order,
+    make_plan,
+    rough_angles,
+)
 from perception.observation import Ball, Observation
 
 SCENARIOS = Path(__file__).parent / "scenarios"
@@ -90,13 +97,15 @@ def test_small_angles_become_zero(ps):
     assert abs(math.degrees(aside.angles[1])) == pytest.approx(180.0)
 
 
-def test_first_turn_is_nudged_away_from_the_neighbouring_ball(ps):
-    s = dataclasses.replace(ps, expected_blue=1)
-    target = (3.0, 3.0 * math.tan(math.radians(20)))
-    left_neighbour = make_plan(_obs([target], red=[(3.0, 1.6)]), s)
-    right_neighbour = make_plan(_obs([target], red=[(3.0, 0.0)]), s)
-    assert math.degrees(left_neighbour.angles[0]) == pytest.approx(20.0 - ps.first_nudge_deg)
-    assert math.degrees(right_neighbour.angles[0]) == pytest.approx(20.0 + ps.first_nudge_deg)
+def test_first_turn_is_nudged_away_from_the_neighbouring_blue_ball(ps):
+    target = (2.0, 2.0 * math.tan(math.radians(20)))
+
+    def first_turn(neighbour_deg):
+        other = (4.0, 4.0 * math.tan(math.radians(neighbour_deg)))
+        model = CostModel([target, other], [], ps)
+        return math.degrees(rough_angles(model, [0, 1], [target, other])[0])
+    assert first_turn(26) == pytest.approx(20.0 - ps.first_nudge_deg)  # neighbour on the left
+    assert first_turn(14) == pytest.approx(20.0 + ps.first_nudge_deg)  # neighbour on the right
 
 
 def test_occluded_takes_front_then_hidden_then_rest(ps):

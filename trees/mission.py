@@ -1,6 +1,7 @@
 """The whole mission, on one screen.
 
-    Mission (Selector)
+    Mission
+    ├── Remember red balls (seen ones, and those dead-reckoned into the camera's blind zone)
     ├── Safety guard: fresh observation and link up, else Stop (halts everything below)
     └── Run (Sequence, memory)
         ├── Survey, then Plan
@@ -23,6 +24,7 @@ from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal
 from behaviours.avoid_red import AvoidRed
+from behaviours.memory import RememberRed
 from behaviours.plan import BallDone, Plan, Survey
 from behaviours.release import Release
 from behaviours.rotate import HOME, RotateRoughAngle
@@ -36,7 +38,7 @@ def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     b = st.behaviours
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
         AvoidRed(b.avoid, b.drive, name=f"AvoidRed {i + 1}"),
-        TrackBlue(b.track, b.drive, name=f"TrackBlue {i + 1}"),
+        TrackBlue(i, b.track, b.drive),
         SearchBlue(i, b.search, b.drive)])
     return Selector(f"Ball {i + 1}", memory=False, children=[
         BallDone(i),
@@ -58,4 +60,6 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
         RotateRoughAngle(HOME, b.rotate, b.drive),
         home,
         Release(b.release)])
-    return Selector("Mission", memory=False, children=[guard, run])
+    return Sequence("Mission", memory=False, children=[
+        RememberRed(b.memory, b.drive),
+        Selector("Safely", memory=False, children=[guard, run])])

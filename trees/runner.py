@@ -14,7 +14,7 @@ from typing import TextIO
 import py_trees
 from py_trees.common import Access, Status
 
-from behaviours.blackboard import CLOCK, COMMAND, INITIAL, LINK_HEALTHY, OBSERVATION
+from behaviours.blackboard import CLOCK, COMMAND, INITIAL, LINK_HEALTHY, OBSERVATION, SENT
 from perception.observation import Observation
 from transport.codec import STOP, MotionCommand
 
@@ -44,9 +44,8 @@ class Runner:
             link_healthy
         self.log = log
         self.ticks = 0
-        self.last_command = STOP
         self.bb = py_trees.blackboard.Client(name="Runner")
-        for key in (CLOCK, OBSERVATION, LINK_HEALTHY, COMMAND, *INITIAL):
+        for key in (CLOCK, OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
             self.bb.register_key(key=key, access=Access.WRITE)
         for key, value in INITIAL.items():  # a fresh mission, whatever ran before
             self.bb.set(key, value.copy() if isinstance(value, dict | list) else value)
@@ -74,7 +73,7 @@ class Runner:
                                f"{_culprit(exc)}: {exc}; the robot was stopped") from exc
         cmd = self.bb.get(COMMAND) or STOP
         self.send(cmd)
-        self.last_command = cmd
+        self.bb.set(SENT, cmd)
         if self.log is not None:
             self.log.write(json.dumps({
                 "tick": self.ticks, "t": round(now, 4), "running": self.running_path(),

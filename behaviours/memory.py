@@ -1,0 +1,51 @@
+"""RememberRed: red balls stay known after they leave the camera's view.
+
+The camera sees the floor only from about 0.55 m ahead of the robot's centre, so a red ball
+next to the path vanishes just when it matters. Each tick this behaviour moves the
+remembered balls by the motion the last command asked for (the drive calibration), drops
+those where the camera would see them now but does not, and adds what it sees."""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from behaviours.base import MissionBehaviour
+from behaviours.blackboard import CLOCK, RED_MEMORY, SENT
+from behaviours.config import DriveCalibration, MemorySettings
+
+
+class RememberRed(MissionBehaviour):
+    """Always SUCCESS; writes ``/perception/red_memory``."""
+
+    reads = (SENT, RED_MEMORY)
+    writes = (RED_MEMORY,)
+
+    def __init__(self, s: MemorySettings, drive: DriveCalibration,
+                 name: str = "Remember red balls") -> None:
+        super().__init__(name)
+        self.s, self.cal = s, drive
+        self.last: float | None = None
+
+    def visible(self, x: float, y: float) -> bool:
+        s = self.s
+        return s.visible_from_m <= x <= s.visible_to_m and \
+            abs(math.atan2(y, x)) <= math.radians(s.half_fov_deg)
+
+    def update(self) -> Status:
+        now = self.bb.get(CLOCK)
+        dt = 0.0 if self.last is None else now - self.last
+        self.last = now
+        cmd = self.bb.get(SENT)
+        dx = cmd.forward * self.cal.forward_full_mps * dt
+        dy = cmd.left * self.cal.lateral_full_mps * dt
+        dyaw = math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt
+        c, sn = math.cos(dyaw), math.sin(dyaw)
+        moved = [(c * (x - dx) + sn * (y - dy), -sn * (x - dx) + c * (y - dy))
+                 for x, y in self.bb.get(RED_MEMORY)]
+        seen = [b.xy for b in self.obs.red] if self.obs is not None else []
+        kept = [p for p in moved if not self.visible(*p) and math.hypot(*p) <= self.s.forget_m
+                and all(math.dist(p, q) > self.s.match_m for q in seen)]
+        self.bb.set(RED_MEMORY, tuple(seen + kept))
+        return Status.SUCCESS
