@@ -10,19 +10,21 @@ from py_trees.common import Status
 from behaviours.base import MissionBehaviour
 from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY
 from behaviours.config import AvoidSettings, DriveCalibration
+from behaviours.track_blue import pick_target
 from perception.observation import Observation
 
 
-def target_bearing(obs: Observation, goal: bool) -> float | None:
-    """Bearing of what the robot is heading for: the blue ball nearest the centre, or the
-    middle of the green balls on the way home."""
+def target_bearing(obs: Observation, goal: bool, corridor_m: float) -> float | None:
+    """Bearing of what the robot is heading for: TrackBlue's target, or the middle of the
+    green balls on the way home."""
     if goal:
         if not obs.green:
             return None
         x = sum(b.x for b in obs.green) / len(obs.green)
         y = sum(b.y for b in obs.green) / len(obs.green)
         return math.atan2(y, x)
-    return min((math.atan2(b.y, b.x) for b in obs.blue), key=abs, default=None)
+    ball = pick_target(obs.blue, corridor_m)
+    return None if ball is None else math.atan2(ball.y, ball.x)
 
 
 class AvoidRed(MissionBehaviour):
@@ -32,10 +34,10 @@ class AvoidRed(MissionBehaviour):
     reads = (PUSHING, HEADING_CORRECTION, RED_MEMORY)
     writes = (HEADING_CORRECTION,)
 
-    def __init__(self, s: AvoidSettings, drive: DriveCalibration, goal: bool = False,
-                 name: str = "AvoidRed") -> None:
+    def __init__(self, s: AvoidSettings, drive: DriveCalibration, corridor_m: float,
+                 goal: bool = False, name: str = "AvoidRed") -> None:
         super().__init__(name)
-        self.s, self.cal, self.goal = s, drive, goal
+        self.s, self.cal, self.goal, self.corridor_m = s, drive, goal, corridor_m
         self.phase = "idle"
         self.side, self.profile = 1.0, (0.0, 0.0)
         self.since = self.until = self.last = self.turned = self.turn_dir = 0.0
@@ -100,7 +102,7 @@ class AvoidRed(MissionBehaviour):
                 "turn back", now, now, 0.0, 0.0)
         self.turned += self.turn_dir * self.cal.turn_rate(s.turn_speed) * (now - self.last)
         self.last = now
-        bearing = target_bearing(self.obs, self.goal)
+        bearing = target_bearing(self.obs, self.goal, self.corridor_m)
         if bearing is None or abs(bearing) <= math.radians(s.turn_back_deg) or \
                 now - self.since > s.max_turn_back_s:
             self._finish()

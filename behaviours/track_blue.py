@@ -14,6 +14,16 @@ from behaviours.plan import stage_done
 from perception.observation import Ball
 
 
+def pick_target(blues: tuple[Ball, ...], corridor_m: float) -> Ball | None:
+    """The nearest blue ball in the corridor ahead: the roller meets it first, so it is the
+    one to line up with (two balls nearly in line fooled "nearest the image centre");
+    without one, the ball nearest the image centre."""
+    ahead = [b for b in blues if abs(b.y) <= corridor_m]
+    if ahead:
+        return min(ahead, key=lambda b: b.x)
+    return min(blues, key=lambda b: abs(math.atan2(b.y, b.x)), default=None)
+
+
 class TrackBlue(MissionBehaviour):
     """RUNNING while approaching or pushing; each push counts one ball collected, and it is
     SUCCESS once stage ``index`` has all its balls (a ball on the way is pushed in first).
@@ -34,19 +44,15 @@ class TrackBlue(MissionBehaviour):
         self.locked: tuple[float, float] | None = None
 
     def choose(self) -> Ball | None:
-        """The nearest blue ball in the corridor ahead: the roller will meet it first, so it
-        is the one to line up with (two balls nearly in line fooled "nearest the image
-        centre"). Else the ball tracked last tick if still seen near where it was, else the
-        one nearest the image centre. Only the current position is used to steer."""
+        """The target (see :func:`pick_target`), or the ball tracked last tick if it is still
+        seen near where it was. Only the current position is used to steer."""
         blues = self.obs.blue
         ahead = [b for b in blues if abs(b.y) <= self.s.corridor_m]
-        if ahead:
-            return min(ahead, key=lambda b: b.x)
-        if self.locked is not None:
+        if not ahead and self.locked is not None:
             near = min(blues, key=lambda b: math.dist(b.xy, self.locked), default=None)
             if near is not None and math.dist(near.xy, self.locked) <= self.s.lock_m:
                 return near
-        return min(blues, key=lambda b: abs(math.atan2(b.y, b.x)), default=None)
+        return pick_target(blues, self.s.corridor_m)
 
     def terminate(self, new_status: Status) -> None:
         self.bb.set(PUSHING, False)

@@ -61,8 +61,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
     turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
   memory:                     # RememberRed: red balls kept after they leave the view
-    visible_from_m: 0.65      # the camera sees a ball whole from this far ahead of the centre, m
-    half_fov_deg: 30.0        # ... and within this bearing, deg
+    visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
+    half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg
     visible_to_m: 4.0         # ... and up to this far, m
     match_m: 0.15             # a seen ball this near a remembered one replaces it, m
     forget_m: 2.0             # remembered balls farther than this are forgotten, m
@@ -96,7 +96,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
     side_room_m: 0.55         # dodge the other way when a red ball is nearer than this aside, m
     max_dodge_s: 3.0          # longest dodge, s
-    turn_back_deg: 6.0        # turning back ends when the target is this near the centre, deg
+    turn_back_deg: 2.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s
   search:                     # SearchBlue and SearchGoal

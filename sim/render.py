@@ -90,8 +90,19 @@ class Renderer:
         self._unit_noise = [rng.standard_normal((h, w)).astype(np.float32)
                             for _ in range(noise.bank)]
         self._wall_color = [self._flat(WALL_BGR, n) for n in self._color_noise]
+        self._depth_noise = [(noise.depth_coeff_per_m / depth_scale_m) * n
+                             for n in self._unit_noise]
+        self._z, self._tmp = np.empty((h, w), np.float32), np.empty((h, w), np.float32)
+        self._beyond, self._wall = np.empty((h, w), bool), np.empty((h, w), bool)
+        self._rows = np.repeat(self.yn[:, None].astype(np.float32), 1, axis=1)
+        self._rows_v = np.arange(h, dtype=np.float32)[:, None]
+        self._xn32, self._yn32 = self.xn.astype(np.float32), self.yn.astype(np.float32)
+        self._aa = self._xn32[None, :] ** 2 + self._yn32[:, None] ** 2 + 1  # |ray|² per pixel
+        self._sqrt_aa = np.sqrt(self._aa)
+        self._shade_lut = {c: np.array([bgr * (SHADE_MIN + (1 - SHADE_MIN) * i / 63)
+                                        for i in range(64)], np.float32)
+                           for c, bgr in ((c, _bgr(hsv)) for c, hsv in BALL_HSV.items())}
         self._sky_color = [self._flat(SKY_BGR, n) for n in self._color_noise]
-        self.ball_bgr = {c: _bgr(hsv) for c, hsv in BALL_HSV.items()}
 
     def _noisy_depth(self, z: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         sigma = self.noise.depth_coeff_per_m * np.square(np.where(np.isfinite(z), z, 0))
@@ -163,19 +174,28 @@ class Renderer:
                 top[cols] = cy + fy * self._edge_yn(n, s, self.wall_h)[cols]
                 na[cols] = -(self.a[cols] @ n) / s
                 nb[cols] = -float(self.b @ n) / s
-        rows = self.yn[:band, None].astype(np.float32)
-        inv_z = na.astype(np.float32)[None, :] + rows * nb.astype(np.float32)[None, :]
-        v = np.arange(band, dtype=np.float32)[:, None]
-        beyond = v < floor_top.astype(np.float32)[None, :]
-        is_wall = beyond & (v >= np.nan_to_num(top, nan=h).astype(np.float32)[None, :])
-        is_wall &= inv_z > 0
-        with np.errstate(divide="ignore"):
-            z = 1.0 / inv_z
-        z *= 1 + self.noise.depth_coeff_per_m * z * self._unit_noise[k][:band]
-        np.clip(z * (1 / self.scale), 0, 65535, out=z)
-        units = z.astype(np.uint16)
-        units[~is_wall] = 0
-        beyond8, wall8 = beyond.view(np.uint8), is_wall.view(np.uint8)
+        # In preallocated buffers: a frame that faces a wall is mostly band. The wall's depth
+        # is smooth (1/z is affine), so it is computed on every other row and column and
+        # widened; the wall and sky masks stay at full resolution.
+        half = (band + 1) // 2
+        z, tmp = self._z[:half, : w // 2], self._tmp[:half, : w // 2]
+        np.multiply(self._rows[:band:2], nb[::2].astype(np.float32)[None, :], out=z)
+        np.add(z, na[::2].astype(np.float32)[None, :], out=z)  # 1/z, affine in the row
+        np.maximum(z, 1e-6, out=z)
+        np.divide(1.0, z, out=z)
+        np.multiply(z, self._depth_noise[k][:band:2, ::2], out=tmp)  # sigma = c z^2
+        tmp += 1.0 / self.scale
+        z *= tmp
+        np.minimum(z, 65535, out=z)
+        units = cv2.resize(z.astype(np.uint16), (w, 2 * half),
+                           interpolation=cv2.INTER_NEAREST)[:band]
+        beyond, wall = self._beyond[:band], self._wall[:band]
+        np.less(self._rows_v[:band], floor_top.astype(np.float32)[None, :], out=beyond)
+        np.greater_equal(self._rows_v[:band], np.nan_to_num(top, nan=h).astype(np.float32)[None, :],
+                         out=wall)
+        np.logical_and(wall, beyond, out=wall)
+        units *= wall
+        beyond8, wall8 = beyond.view(np.uint8), wall.view(np.uint8)
         cv2.copyTo(units, beyond8, depth[:band])
         cv2.copyTo(self._sky_color[k][:band], beyond8, color[:band])
         cv2.copyTo(self._wall_color[k][:band], wall8, color[:band])
@@ -200,30 +220,30 @@ class Renderer:
         intr = self.intr
         for dist2, o, name in sorted(visible, key=lambda t: -t[0]):
             u0, v0 = intr.fx * o[0] / o[2] + intr.cx, intr.fy * o[1] / o[2] + intr.cy
-            half = 1.3 * intr.fx * r / math.sqrt(max(o[2] ** 2 - r * r, 1e-9)) + 2
-            half *= 1 + 1.2 * (abs(u0 - intr.cx) + abs(v0 - intr.cy)) / intr.fx
+            dist = math.sqrt(dist2)
+            cos2 = (o[2] / dist) ** 2  # the disc stretches radially by 1/cos² off-axis
+            half = intr.fx * r / math.sqrt(max(dist2 - r * r, 1e-9)) / cos2 + 3
             u_lo, u_hi = max(0, int(u0 - half)), min(w, int(u0 + half) + 2)
             v_lo, v_hi = max(0, int(v0 - half)), min(h, int(v0 + half) + 2)
             if u_lo >= u_hi or v_lo >= v_hi:
                 continue
-            xn = self.xn[None, u_lo:u_hi].astype(np.float32)
-            yn = self.yn[v_lo:v_hi, None].astype(np.float32)
-            aa = xn * xn + yn * yn + 1
-            bb = xn * o[0] + yn * o[1] + o[2]
+            sub = (slice(v_lo, v_hi), slice(u_lo, u_hi))
+            xn, yn = self._xn32[None, u_lo:u_hi], self._yn32[v_lo:v_hi, None]
+            aa = self._aa[sub]
+            bb = (xn * o[0] + o[2]) + yn * o[1]
             disc = bb * bb - aa * (dist2 - r * r)
             hit = disc > 0
             if not hit.any():
                 continue
             root = np.sqrt(np.maximum(disc, 0))
             t = (bb - root) / aa  # optical depth of the front surface
-            lit = np.clip((t * (xn * light[0] + yn * light[1] + light[2]) - o @ light) / r, 0, 1)
-            shade = SHADE_MIN + (1 - SHADE_MIN) * lit
-            facing = root / (r * np.sqrt(aa))  # cosine between the ray and the surface normal
-            sub = (slice(v_lo, v_hi), slice(u_lo, u_hi))
-            base = self.ball_bgr[name][None, None, :] * shade[..., None]
-            shaded = np.clip(base + self._color_noise[k][sub], 0, 255).astype(np.uint8)
+            ray_l = (xn * light[0] + light[2]) + yn * light[1]
+            lit = np.clip((t * ray_l - float(o @ light)) / r, 0, 1)
+            shade = (lit * 63).astype(np.uint8)  # 64 shades from a table per colour
+            shaded = np.clip(self._shade_lut[name][shade] + self._color_noise[k][sub], 0, 255
+                             ).astype(np.uint8)
             color[sub] = np.where(hit[..., None], shaded, color[sub])
-            z = t * (1 + self.noise.depth_coeff_per_m * t * self._unit_noise[k][sub])
-            units = (z * (1 / self.scale)).astype(np.uint16)
+            facing = root / (r * self._sqrt_aa[sub])  # cos between the ray and the normal
+            units = (t * (1 / self.scale + t * self._depth_noise[k][sub])).astype(np.uint16)
             units[facing < self.noise.rim_cos] = 0
             depth[sub] = np.where(hit, units, depth[sub])

@@ -37,7 +37,7 @@ from trees.settings import Settings
 def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     b = st.behaviours
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
-        AvoidRed(b.avoid, b.drive, name=f"AvoidRed {i + 1}"),
+        AvoidRed(b.avoid, b.drive, b.track.corridor_m, name=f"AvoidRed {i + 1}"),
         TrackBlue(i, b.track, b.drive),
         SearchBlue(i, b.search, b.drive)])
     return Selector(f"Ball {i + 1}", memory=False, children=[
@@ -51,7 +51,7 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
-        AvoidRed(b.avoid, b.drive, goal=True, name="AvoidRed home"),
+        AvoidRed(b.avoid, b.drive, b.track.corridor_m, goal=True, name="AvoidRed home"),
         AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
