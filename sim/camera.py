@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.frame import CameraSettings, Frame
-from perception.geometry import camera_to_robot, robot_to_camera, to_frame
+from perception.geometry import camera_to_robot, robot_to_camera
 from perception.observation import Ball, Observation
 from sim.config import SimSettings
 from sim.render import Renderer, RenderNoise, SceneBall
@@ -64,23 +64,29 @@ class SimCamera:
         cam, g = self.camera, self.gates
         intr, mount = cam.intrinsics, cam.mounting
         x, y, yaw = self.world.pose
+        scene = self.scene()
+        world = np.array([(b.x, b.y) for b in scene])
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        rel = world - (x, y)
+        robot = np.column_stack([rel @ (cy, sy), rel @ (-sy, cy), np.full(len(scene),
+                                                                          BALL_RADIUS_M)])
+        cams = robot_to_camera(robot, mount)  # all balls at once: one matrix product
+        noise = self.rng.standard_normal((len(scene), 3))
         seen = []
-        for ball in self.scene():
-            bx, by = to_frame((ball.x, ball.y), (x, y), yaw)
-            c = robot_to_camera(np.array([[bx, by, BALL_RADIUS_M]]), mount)[0]
+        for ball, c, n in zip(scene, cams.tolist(), noise.tolist(), strict=True):
             if c[2] <= BALL_RADIUS_M:
                 continue
             u, v = intr.fx * c[0] / c[2] + intr.cx, intr.fy * c[1] / c[2] + intr.cy
-            dist = float(np.linalg.norm(c))
+            dist = math.sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2])
             cos_t = c[2] / dist
             r = intr.fx * math.tan(math.asin(BALL_RADIUS_M / dist)) / (cos_t * cos_t)
             if not (r <= u < intr.width - r and r <= v < intr.height - r):
                 continue  # a ball cut by the image border fails the detector's size check
-            seen.append([dist, ball.color, u, v, r, c, False])
+            seen.append([dist, ball.color, u, v, r, c, False, n])
         seen.sort(key=lambda t: t[0])
         kept: list[list] = []
         for item in seen:
-            dist, color, u, v, r, c, _ = item
+            dist, color, u, v, r = item[:5]
             hidden = False
             for near in kept:
                 d = math.hypot(u - near[2], v - near[3])
@@ -93,24 +99,30 @@ class SimCamera:
             if not hidden:
                 kept.append(item)
         found: dict[str, list[Ball]] = {"blue": [], "red": [], "green": []}
-        hidden_index = None
-        for dist, color, u, v, r, c, two in kept:
+        centres, names, twos, radii = [], [], [], []
+        for dist, color, u, v, r, c, two, n in kept:
             z = c[2] - BALL_RADIUS_M * c[2] / dist  # optical depth of the nearest surface
             if not g.min_range_m <= z <= g.max_range_m:
                 continue
             if color == "blue" and z < g.blue_min_range_m:
                 continue
-            noise = self.rng.standard_normal(3)
-            un = u + self.s.model_pixel_noise * noise[0]
-            vn = v + self.s.model_pixel_noise * noise[1]
-            zn = z + self.s.depth_noise_per_m * z * z * noise[2] / max(1.0, r / 2)
-            ray = np.array([(un - intr.cx) / intr.fx, (vn - intr.cy) / intr.fy, 1.0])
-            centre = ray * zn + ray / np.linalg.norm(ray) * BALL_RADIUS_M
-            rx, ry, _ = camera_to_robot(centre[None, :], mount)[0]
-            if two:
-                hidden_index = len(found["blue"])
-            found[color].append(Ball(float(rx), float(ry), float(np.linalg.norm(centre)),
-                                     float(r)))
+            un = u + self.s.model_pixel_noise * n[0]
+            vn = v + self.s.model_pixel_noise * n[1]
+            zn = z + self.s.depth_noise_per_m * z * z * n[2] / max(1.0, r / 2)
+            ray = ((un - intr.cx) / intr.fx, (vn - intr.cy) / intr.fy, 1.0)
+            norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + 1.0)
+            centres.append([ray[i] * (zn + BALL_RADIUS_M / norm) for i in range(3)])
+            names.append(color)
+            twos.append(two)
+            radii.append(r)
+        hidden_index = None
+        if centres:
+            robot_pts = camera_to_robot(np.array(centres), mount).tolist()
+            for (rx, ry, _), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
+                                                     strict=True):
+                if two:
+                    hidden_index = len(found["blue"])
+                found[color].append(Ball(rx, ry, math.sqrt(sum(v * v for v in c)), r))
         return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
                            red=tuple(found["red"]), green=tuple(found["green"]),
                            blue_hidden_behind=hidden_index, frame=self._next_number())

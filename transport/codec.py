@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import logging
 import math
+import struct
 from dataclasses import dataclass, field
-
-import numpy as np
 
 FRAME_VALUES = 24
 FRAME_BYTES = FRAME_VALUES * 4
-_WIRE = np.dtype("<f4")
+_STRUCT = struct.Struct(f"<{FRAME_VALUES}f")  # little-endian float32
 log = logging.getLogger(__name__)
 
 
@@ -60,8 +59,17 @@ class FrameMap:
         if len(set(indices)) != len(indices):
             raise ValueError(f"expected five different indices, got {indices}")
 
-    def slots(self) -> list[tuple[int, int]]:
-        return [(getattr(self, f"{c}_index"), getattr(self, f"{c}_sign")) for c in CHANNELS]
+    def slots(self) -> tuple[tuple[int, int], ...]:
+        return self._slots
+
+    @property
+    def _slots(self) -> tuple[tuple[int, int], ...]:
+        cached = self.__dict__.get("_cached_slots")
+        if cached is None:
+            cached = tuple((getattr(self, f"{c}_index"), getattr(self, f"{c}_sign"))
+                           for c in CHANNELS)
+            object.__setattr__(self, "_cached_slots", cached)
+        return cached
 
 
 def _clamp(v: float) -> float:
@@ -74,18 +82,18 @@ def encode(cmd: MotionCommand, fmap: FrameMap) -> bytes:
     if not all(math.isfinite(v) for v in values):
         log.error("refusing non-finite command %s; sending STOP", cmd)
         values = STOP.values()
-    frame = np.zeros(FRAME_VALUES, dtype=_WIRE)
+    frame = [0.0] * FRAME_VALUES
     for (index, sign), v in zip(fmap.slots(), values, strict=True):
         frame[index] = sign * _clamp(v)
-    return frame.tobytes()
+    return _STRUCT.pack(*frame)
 
 
 def decode(data: bytes, fmap: FrameMap) -> MotionCommand:
     """96 bytes → MotionCommand; a non-finite value decodes as STOP, out-of-range is clamped."""
     if len(data) != FRAME_BYTES:
         raise ValueError(f"a myRIO frame is {FRAME_BYTES} bytes, got {len(data)}")
-    frame = np.frombuffer(data, dtype=_WIRE)
-    values = [sign * float(frame[index]) for index, sign in fmap.slots()]
+    frame = _STRUCT.unpack(data)
+    values = [sign * frame[index] for index, sign in fmap.slots()]
     if not all(math.isfinite(v) for v in values):
         log.error("received a non-finite frame; treating it as STOP")
         return STOP
@@ -94,7 +102,7 @@ def decode(data: bytes, fmap: FrameMap) -> MotionCommand:
 
 def raw_values(data: bytes) -> list[float]:
     """All 24 values of a frame, for logs and the bench stub."""
-    return [float(v) for v in np.frombuffer(data, dtype=_WIRE)]
+    return list(_STRUCT.unpack(data))
 
 
 def recv_frame(sock: object) -> bytes | None:

@@ -8,6 +8,7 @@ log one JSON line. An exception in a behaviour sends STOP and ends the run.
 from __future__ import annotations
 
 import json
+import time
 from collections.abc import Callable
 from typing import TextIO
 
@@ -37,12 +38,13 @@ def _culprit(exc: BaseException) -> str:
 class Runner:
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
                  perceive: Callable[[], Observation], send: Callable[[MotionCommand], None],
-                 link_healthy: Callable[[], bool], log: TextIO | None = None) -> None:
-        self.tree = py_trees.trees.BehaviourTree(root)
+                 link_healthy: Callable[[], bool], log: TextIO | None = None,
+                 tick_times: list[float] | None = None) -> None:
         self.root = root
         self.clock, self.perceive, self.send, self.link_healthy = clock, perceive, send, \
             link_healthy
         self.log = log
+        self.tick_times = tick_times
         self.ticks = 0
         self.bb = py_trees.blackboard.Client(name="Runner")
         for key in (CLOCK, OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
@@ -65,12 +67,17 @@ class Runner:
         self.bb.set(OBSERVATION, obs)
         self.bb.set(LINK_HEALTHY, self.link_healthy())
         self.bb.set(COMMAND, None)
+        started = time.perf_counter()
         try:
-            self.tree.tick()
+            # the root's own tick: BehaviourTree.tick would walk every node again for
+            # visitors, which this loop does not use
+            self.root.tick_once()
         except Exception as exc:
             self.send(STOP)
             raise MissionError(f"tick {self.ticks}: {type(exc).__name__} in "
                                f"{_culprit(exc)}: {exc}; the robot was stopped") from exc
+        if self.tick_times is not None:  # measured for benchmarks only
+            self.tick_times.append(time.perf_counter() - started)
         cmd = self.bb.get(COMMAND) or STOP
         self.send(cmd)
         self.bb.set(SENT, cmd)

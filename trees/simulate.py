@@ -5,20 +5,34 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 from pathlib import Path
 from typing import Any
 
 from behaviours.blackboard import PLAN
 from perception.detector import Detector
 from perception.geometry import from_frame
+from perception.observation import Observation
 from sim.camera import Gates
 from sim.robot import SimulatedRobot
 from sim.scenario import Scenario
 from sim.trajectory import draw_trajectory
 from transport.client import MyRioClient
+from transport.codec import MotionCommand
 from trees.mission import create_mission_tree
 from trees.runner import Runner
 from trees.settings import Settings
+
+
+@dataclasses.dataclass
+class Timing:
+    """Wall-clock seconds per tick, for the benchmarks (never used to decide anything)."""
+
+    render: list[float] = dataclasses.field(default_factory=list)
+    detect: list[float] = dataclasses.field(default_factory=list)
+    tree: list[float] = dataclasses.field(default_factory=list)
+    frame_to_command: list[float] = dataclasses.field(default_factory=list)
+    wall_s: float = 0.0
 
 
 @dataclasses.dataclass
@@ -26,11 +40,14 @@ class SimResult:
     summary: dict[str, Any]
     runner: Runner
     robot: SimulatedRobot
+    timing: Timing
 
 
 def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimResult:
     """Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json and
     trajectory.png there."""
+    timing = Timing()
+    started = time.perf_counter()
     d = st.detector
     robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
                            Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m,
@@ -39,17 +56,33 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     client = MyRioClient(link).start()
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
         raise RuntimeError("the simulated myRIO did not accept the connection")
+    ready = [0.0]  # when this tick's frame (or model observation) became available
     if st.sim.perception == "render":
         detector = Detector(d, st.camera)
-        def perceive():  # noqa: ANN202
-            return detector.detect(robot.frame())
+
+        def perceive() -> Observation:
+            t0 = time.perf_counter()
+            frame = robot.frame()
+            ready[0] = time.perf_counter()
+            obs = detector.detect(frame)
+            timing.render.append(ready[0] - t0)
+            timing.detect.append(time.perf_counter() - ready[0])
+            return obs
     else:
-        perceive = robot.observation
+        def perceive() -> Observation:
+            obs = robot.observation()
+            ready[0] = time.perf_counter()
+            return obs
+
+    def send(cmd: MotionCommand) -> None:
+        client.send(cmd)
+        timing.frame_to_command.append(time.perf_counter() - ready[0])
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     log = open(out / "ticks.jsonl", "w") if out is not None else None  # noqa: SIM115
     runner = Runner(create_mission_tree(st), clock=lambda: robot.world.time, perceive=perceive,
-                    send=client.send, link_healthy=lambda: client.healthy, log=log)
+                    send=send, link_healthy=lambda: client.healthy, log=log,
+                    tick_times=timing.tree)
     try:
         while True:
             status = runner.tick()
@@ -68,6 +101,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
         robot.close()
         if log is not None:
             log.close()
+    timing.wall_s = time.perf_counter() - started
     summary = robot.summary(st.planner.mode, runner.ticks, reason)
     if out is not None:
         (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
@@ -79,4 +113,4 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
         title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
                  f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
         draw_trajectory(robot.world, planned, title, out / "trajectory.png")
-    return SimResult(summary, runner, robot)
+    return SimResult(summary, runner, robot, timing)
