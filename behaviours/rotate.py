@@ -50,7 +50,7 @@ class RotateRoughAngle(MissionBehaviour):
         done = dict(self.bb.get(TURN_DONE))
         done[self.name] = (self.angle, elapsed)
         self.bb.set(TURN_DONE, done)
-        if elapsed >= abs(self.angle) / self.rate:
+        if elapsed >= abs(self.angle) / self.rate - 1e-6:  # clock sums are not exact
             return Status.SUCCESS
         self.drive(turn=math.copysign(self.s.speed, self.angle))
         self.feedback_message = f"{math.degrees(self.angle):+.0f}°"

@@ -181,7 +181,7 @@ class Renderer:
         z, tmp = self._z[:half, : w // 2], self._tmp[:half, : w // 2]
         np.multiply(self._rows[:band:2], nb[::2].astype(np.float32)[None, :], out=z)
         np.add(z, na[::2].astype(np.float32)[None, :], out=z)  # 1/z, affine in the row
-        np.maximum(z, 1e-6, out=z)
+        np.fmax(z, 1e-6, out=z)  # fmax: a NaN column (no wall) becomes far, not garbage
         np.divide(1.0, z, out=z)
         np.multiply(z, self._depth_noise[k][:band:2, ::2], out=tmp)  # sigma = c z^2
         tmp += 1.0 / self.scale

@@ -176,6 +176,32 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if status.name == "SUCCESS" else 1
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
+
+    st = _with_overrides(_settings(args), args)
+    if args.count < 1 or args.jobs < 1:
+        raise SettingsError("bench: --count and --jobs take a whole number of at least 1")
+    scenarios = scenarios_from(args.count, args.seed, args.scenarios)
+    planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
+    out = Path(args.out) if args.out else None
+    by = run_bench(st, scenarios, planners, args.jobs, out)
+    if out is not None:
+        write_outputs(by, out)
+    if args.json:
+        print(json.dumps({p: stats(runs) for p, runs in by.items()}))
+    else:
+        print(f"{len(scenarios)} arenas, {st.sim.perception} perception")
+        print(table(by), end="")
+        if out is not None:
+            print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
+                  f"worst runs: {out / 'worst.png'}")
+    return 0
+
+
 def _add_config(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", metavar="FILE",
                    help="YAML overlaid on config/default.yaml (only the keys it changes)")
@@ -228,6 +254,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print only the summary, as JSON")
     _add_config(p)
     p.set_defaults(func=cmd_sim)
+
+    p = sub.add_parser("bench", help="many missions: success rate and times, with pictures",
+                       description="Runs many simulated missions in parallel and prints a "
+                                   "table: success rate with its 95 % interval, mean/median/"
+                                   "p90 time, red touches, wall hits, failure reasons, and "
+                                   "the mean of time ÷ the oracle lower bound.")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
+    where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
+    p.add_argument("--seed", type=int, default=1000, help="first arena seed (default 1000)")
+    p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
+    p.add_argument("--perception", choices=("render", "model"), default="model",
+                   help="default model: the fast geometric perception")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="worker processes (default: one per core)")
+    p.add_argument("--out", metavar="DIR",
+                   help="write runs.json, histogram.png, worst.png and each run's files")
+    p.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    _add_config(p)
+    p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("tree", help="print the mission tree",
                        description="Prints the mission tree; with --status, the statuses of a "

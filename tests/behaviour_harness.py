@@ -1,0 +1,69 @@
+"""The one seam behaviour tests isolate: a blackboard the test writes, and a clock it moves.
+
+Follows py_trees' own test idiom: build the behaviour, tick it with ``tick_once``, and
+assert its status and what it wrote.
+"""
+
+from __future__ import annotations
+
+import math
+
+import py_trees
+from py_trees.common import Access
+
+from behaviours import blackboard as K
+from behaviours.planner import Plan
+from perception.observation import Ball, Observation
+from transport.codec import STOP, MotionCommand
+
+
+def balls(points) -> tuple[Ball, ...]:
+    return tuple(Ball(x, y, math.hypot(x, y), 10.0) for x, y in points)
+
+
+class Board:
+    """Writes every contract key, like the runner does."""
+
+    def __init__(self, dt: float = 1 / 30) -> None:
+        py_trees.blackboard.Blackboard.clear()
+        self.client = py_trees.blackboard.Client(name="test")
+        for key in (k.name for k in K.KEYS):
+            self.client.register_key(key=key, access=Access.WRITE)
+        for key, value in K.INITIAL.items():
+            self.client.set(key, value.copy() if isinstance(value, dict | list) else value)
+        self.dt = dt
+        self.now = 0.0
+        self.set(K.CLOCK, 0.0)
+        self.see()
+        self.set(K.LINK_HEALTHY, True)
+
+    def set(self, key: str, value: object) -> None:
+        self.client.set(key, value)
+
+    def get(self, key: str) -> object:
+        return self.client.get(key)
+
+    def see(self, blue=(), red=(), green=(), hidden=None, stamp=None) -> None:
+        self.set(K.OBSERVATION, Observation(self.now if stamp is None else stamp, balls(blue),
+                                            balls(red), balls(green), hidden))
+
+    def plan(self, **fields) -> Plan:
+        base = dict(mode="optimal", order=(0, 1, 2), targets=((2, 0), (3, 1), (3, -1)),
+                    angles=(0.0, 0.5, -0.5, 1.0), cost_s=10.0, dodges=0, unseen=0,
+                    collected_by=(1, 2, 3))
+        base.update(fields)
+        plan = Plan(**base)
+        self.set(K.PLAN, plan)
+        return plan
+
+    def tick(self, behaviour: py_trees.behaviour.Behaviour) -> tuple[py_trees.common.Status,
+                                                                      MotionCommand]:
+        """One tick at the current time, then the clock moves on; returns what it commanded
+        (STOP when it wrote nothing, as the runner would send)."""
+        self.set(K.CLOCK, self.now)
+        self.set(K.COMMAND, None)
+        behaviour.tick_once()
+        cmd = self.get(K.COMMAND) or STOP
+        self.set(K.SENT, cmd)
+        self.now += self.dt
+        return behaviour.status, cmd

@@ -1,0 +1,384 @@
+"""Every behaviour alone, against a blackboard the test writes: statuses over ticks, the
+commands emitted, and the edge cases."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from py_trees.common import Status
+
+from behaviours import blackboard as K
+from behaviours.align_goal import AlignToGoal
+from behaviours.avoid_red import AvoidRed
+from behaviours.memory import RememberRed
+from behaviours.plan import BallDone, Plan, Survey
+from behaviours.release import Release
+from behaviours.rotate import HOME, RotateRoughAngle
+from behaviours.safety import SafeToMove, Stop
+from behaviours.search import SearchBlue, SearchGoal
+from behaviours.track_blue import TrackBlue
+from tests.behaviour_harness import Board
+from transport.codec import STOP, MotionCommand
+
+
+@pytest.fixture()
+def b(settings):
+    return settings.behaviours
+
+
+@pytest.fixture()
+def board():
+    return Board()
+
+
+# -- safety ---------------------------------------------------------------------------------
+
+def test_safe_to_move_needs_fresh_observation_and_link(b, board):
+    safe = SafeToMove(b.safety)
+    assert board.tick(safe)[0] == Status.SUCCESS
+    board.see(stamp=board.now - 0.5)  # half a second old
+    assert board.tick(safe)[0] == Status.FAILURE
+    board.see()
+    board.set(K.LINK_HEALTHY, False)
+    assert board.tick(safe)[0] == Status.FAILURE
+    board.set(K.LINK_HEALTHY, True)
+    board.set(K.OBSERVATION, None)
+    assert board.tick(safe)[0] == Status.FAILURE
+
+
+def test_stop_commands_stop_and_keeps_running(board):
+    stop = Stop("Stop")
+    for _ in range(3):
+        status, cmd = board.tick(stop)
+        assert status == Status.RUNNING and cmd == STOP
+
+
+# -- survey and plan ------------------------------------------------------------------------
+
+def test_survey_waits_for_consistent_frames_then_plan_writes_plan(settings, board):
+    survey, plan = Survey(settings.survey), Plan(settings.planner)
+    view = dict(blue=[(2.6, 0.2), (3.1, -0.6), (3.6, 0.8)], red=[(3.0, 0.1)])
+    for _ in range(settings.survey.frames - 1):
+        board.see(**view)
+        status, cmd = board.tick(survey)
+        assert status == Status.RUNNING and cmd == STOP  # standing still while looking
+    board.see(**view)
+    assert board.tick(survey)[0] == Status.SUCCESS
+    assert board.get(K.SURVEY).counts() == (3, 1, 0)
+    assert board.tick(plan)[0] == Status.SUCCESS
+    written = board.get(K.PLAN)
+    assert written.mode == "optimal" and sorted(written.order) == [0, 1, 2]
+
+
+def test_survey_gives_up_waiting_after_max_frames(settings, board):
+    survey = Survey(settings.survey)
+    for k in range(settings.survey.max_frames):
+        board.see(blue=[(2.0 + 0.4 * (k % 2), 0.0)])  # never the same twice
+        status, _ = board.tick(survey)
+    assert status == Status.SUCCESS and board.get(K.SURVEY).counts() == (1, 0, 0)
+
+
+def test_ball_done_counts_balls_on_the_way_and_skipped(board):
+    board.plan(order=(0, 2), collected_by=(1, 3))  # ball 1 is taken on the way to stop 2
+    first, second, third = BallDone(0), BallDone(1), BallDone(2)
+    assert board.tick(first)[0] == Status.FAILURE
+    board.set(K.COLLECTED, 1)
+    assert board.tick(first)[0] == Status.SUCCESS and board.tick(second)[0] == Status.FAILURE
+    board.set(K.COLLECTED, 2)
+    assert board.tick(second)[0] == Status.FAILURE  # its stop has two balls to take
+    board.set(K.SKIPPED, 1)
+    assert board.tick(second)[0] == Status.SUCCESS
+    assert board.tick(third)[0] == Status.SUCCESS  # the plan has only two stages
+
+
+# -- rotate ---------------------------------------------------------------------------------
+
+def test_rotate_turns_for_angle_over_calibrated_rate(b, board):
+    board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    rate = b.drive.turn_rate(b.rotate.speed)
+    ticks = []
+    while True:
+        status, cmd = board.tick(rot)
+        ticks.append(cmd)
+        if status == Status.SUCCESS:
+            break
+    turning = [c for c in ticks if c.turn != 0]
+    assert all(c.turn == b.rotate.speed for c in turning)  # counter-clockwise
+    assert len(turning) == round(math.radians(45) / rate / board.dt)
+
+
+def test_rotate_adds_and_clears_heading_correction(b, board):
+    board.plan(angles=(0.0, 0.0, 0.0, 0.0))
+    board.set(K.HEADING_CORRECTION, -0.3)
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    status, cmd = board.tick(rot)
+    assert status == Status.RUNNING and cmd.turn == -b.rotate.speed
+    assert board.get(K.HEADING_CORRECTION) == 0.0
+
+
+def test_a_halted_rotation_resumes_where_it_stopped(b, board):
+    board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    for _ in range(10):
+        board.tick(rot)
+    rot.stop(Status.INVALID)  # the safety guard halts it
+    board.now += 5.0  # paused for a while
+    remaining = 0
+    while board.tick(rot)[0] == Status.RUNNING:
+        remaining += 1
+    rate = b.drive.turn_rate(b.rotate.speed)
+    full = round(math.radians(90) / rate / board.dt)
+    assert abs(remaining - (full - 10)) <= 1  # resumed (one tick of slack), not restarted
+
+
+def test_rotate_home_without_an_exact_plan_does_not_turn(b, board):
+    board.plan(unseen=1)
+    assert board.tick(RotateRoughAngle(HOME, b.rotate, b.drive))[0] == Status.SUCCESS
+
+
+# -- track blue -----------------------------------------------------------------------------
+
+def test_track_blue_fails_without_a_blue_ball(b, board):
+    board.plan()
+    assert board.tick(TrackBlue(0, b.track, b.drive))[0] == Status.FAILURE
+
+
+def test_track_blue_bands_and_speeds(b, board):
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(2.5, 0.10)])  # far, inside the wide band: straight on, fast
+    assert board.tick(track)[1] == MotionCommand(forward=b.track.far_speed)
+    board.see(blue=[(2.5, 0.30)])  # far, outside it: sideways correction to the left
+    cmd = board.tick(track)[1]
+    assert cmd.forward == b.track.far_speed and cmd.left > 0 and cmd.turn == 0
+    board.see(blue=[(0.8, 0.10)])  # near: the narrow band applies, medium speed
+    cmd = board.tick(track)[1]
+    assert cmd.forward == b.track.medium_speed and cmd.left > 0
+
+
+def test_track_blue_forced_push_then_collected(b, board):
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(0.58, 0.02)])
+    status, cmd = board.tick(track)
+    assert status == Status.RUNNING and cmd == MotionCommand(forward=b.track.push_speed)
+    assert board.get(K.PUSHING)
+    board.see()  # the ball has gone under the camera: the push goes on regardless
+    pushes = 1
+    while (status := board.tick(track)[0]) == Status.RUNNING:
+        pushes += 1
+    assert status == Status.SUCCESS and board.get(K.COLLECTED) == 1
+    assert not board.get(K.PUSHING)
+    distance = 0.58 - b.track.mouth_x_m + b.track.push_past_m
+    speed = b.track.push_speed * b.drive.forward_full_mps
+    assert pushes == pytest.approx(distance / speed / board.dt, abs=1.01)
+
+
+def test_track_blue_ball_lost_mid_track_fails_at_once(b, board):
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(2.0, 0.0)])
+    assert board.tick(track)[0] == Status.RUNNING
+    board.see()  # lost at 2 m: no stale position is used
+    assert board.tick(track)[0] == Status.FAILURE
+
+
+def test_track_blue_takes_the_nearest_ball_in_the_corridor(b, board):
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(2.4, -0.12), (3.2, 0.01)])  # far one nearer the image centre
+    cmd = board.tick(track)[1]
+    assert cmd.forward == b.track.far_speed and cmd.left == 0.0  # the near one is in band
+    board.see(blue=[(0.58, -0.12), (1.4, 0.0)])
+    assert board.tick(track)[1].left < 0  # lines up with the near one, to the right
+
+
+def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
+    board.plan(order=(1,), collected_by=(2,))  # stop 1 has a ball on the way
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(0.58, 0.0)])
+    while board.get(K.COLLECTED) == 0:
+        status, _ = board.tick(track)
+    assert status == Status.RUNNING  # one more ball to go at this stop
+    board.see(blue=[(0.58, 0.0)])
+    while (status := board.tick(track)[0]) == Status.RUNNING:
+        pass
+    assert status == Status.SUCCESS and board.get(K.COLLECTED) == 2
+
+
+# -- avoid red ------------------------------------------------------------------------------
+
+def _remember(board, red):
+    board.set(K.RED_MEMORY, tuple(red))
+
+
+def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
+    assert board.tick(avoid)[0] == Status.FAILURE
+
+
+@pytest.mark.parametrize(("red", "profile"), [((0.45, 0.05), "near"), ((0.65, -0.05), "far")])
+def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [red])
+    status, cmd = board.tick(avoid)
+    side = -1.0 if red[1] > 0 else 1.0
+    forward = b.avoid.near_forward if profile == "near" else b.avoid.far_forward
+    lateral = b.avoid.near_lateral if profile == "near" else b.avoid.far_lateral
+    assert status == Status.RUNNING
+    assert cmd == MotionCommand(forward=forward, left=side * lateral)
+
+
+def test_avoid_red_turns_back_and_records_the_correction(b, board):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.6, 0.05)])
+    board.see(blue=[(2.0, 0.0)])
+    assert board.tick(avoid)[1].left < 0  # dodging right
+    _remember(board, [(0.5, 0.35)])  # now clear of it
+    board.see(blue=[(2.0, 0.25)])  # the target is off to the left
+    status, cmd = board.tick(avoid)
+    assert status == Status.RUNNING and cmd.turn == b.avoid.turn_speed
+    turns = 1
+    board.see(blue=[(2.0, 0.2)])
+    board.tick(avoid)
+    turns += 1
+    board.see(blue=[(2.0, 0.0)])  # facing it
+    assert board.tick(avoid)[0] == Status.FAILURE
+    turned = turns * b.drive.turn_rate(b.avoid.turn_speed) * board.dt
+    assert board.get(K.HEADING_CORRECTION) == pytest.approx(-turned)
+
+
+def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.6, 0.05)])
+    board.tick(avoid)
+    _remember(board, [(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
+    status, cmd = board.tick(avoid)
+    assert status == Status.RUNNING and cmd.left != 0
+
+
+def test_avoid_red_dodges_the_other_way_when_a_red_ball_waits_there(b, board):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
+    assert board.tick(avoid)[1].left > 0
+
+
+def test_no_dodge_during_the_forced_push(b, board):
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.6, 0.0)])
+    board.set(K.PUSHING, True)
+    assert board.tick(avoid)[0] == Status.FAILURE
+
+
+# -- red memory -----------------------------------------------------------------------------
+
+def test_red_memory_keeps_a_ball_that_left_the_view_and_moves_it(b, board):
+    memory = RememberRed(b.memory, b.drive)
+    board.see(red=[(0.72, 0.1)])  # last seen just before the blind zone
+    board.tick(memory)
+    board.see()  # it is now too near to be seen
+    for _ in range(10):
+        board.set(K.SENT, MotionCommand(forward=0.5))  # what the runner sent last tick
+        board.tick(memory)
+    (x, y), = board.get(K.RED_MEMORY)
+    travelled = 0.5 * b.drive.forward_full_mps * board.dt * 10
+    assert x == pytest.approx(0.72 - travelled) and y == pytest.approx(0.1)
+
+
+def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
+    memory = RememberRed(b.memory, b.drive)
+    board.set(K.RED_MEMORY, ((1.5, 0.0),))
+    board.see()
+    board.tick(memory)
+    assert board.get(K.RED_MEMORY) == ()
+
+
+# -- search ---------------------------------------------------------------------------------
+
+def test_search_blue_turns_to_the_planned_side_then_gives_up(b, board):
+    board.plan(angles=(0.0, -0.8, 0.0, 0.0))
+    search = SearchBlue(1, b.search, b.drive)
+    status, cmd = board.tick(search)
+    assert status == Status.RUNNING and cmd.turn == -b.search.turn_speed  # clockwise
+    while status == Status.RUNNING:
+        status, cmd = board.tick(search)
+    assert status == Status.SUCCESS and board.get(K.SKIPPED) == 1
+    assert board.get(K.HEADING_CORRECTION) == pytest.approx(math.radians(b.search.give_up_deg),
+                                                           abs=0.05)
+
+
+def test_search_goal_slows_down_after_270_degrees(b, board):
+    board.plan()
+    search = SearchGoal(b.search, b.drive)
+    speeds = []
+    status = Status.RUNNING
+    while status == Status.RUNNING:
+        status, cmd = board.tick(search)
+        speeds.append(abs(cmd.turn))
+    assert status == Status.FAILURE
+    slow_from = speeds.index(b.search.slow_speed)
+    turned = slow_from * b.drive.turn_rate(b.search.turn_speed) * board.dt
+    assert math.degrees(turned) == pytest.approx(b.search.slow_after_deg, abs=2.0)
+
+
+# -- align to goal --------------------------------------------------------------------------
+
+def test_align_fails_without_green(b, board):
+    assert board.tick(AlignToGoal(b.align, b.drive))[0] == Status.FAILURE
+
+
+def test_align_far_heads_for_the_farther_green_ball(b, board):
+    align = AlignToGoal(b.align, b.drive)
+    board.see(green=[(2.0, 0.5), (2.4, -0.2)])
+    cmd = board.tick(align)[1]
+    assert cmd.forward == b.align.far_speed and cmd.turn < 0  # toward the right-hand one
+
+
+def test_align_squares_up_and_centres(b, board):
+    align = AlignToGoal(b.align, b.drive)
+    board.see(green=[(1.0, 0.4), (0.9, -0.2)])  # left ball farther, middle to the left
+    cmd = board.tick(align)[1]
+    assert cmd.turn < 0 and cmd.left > 0
+
+
+def test_align_final_approach_to_the_basket(b, board):
+    align = AlignToGoal(b.align, b.drive)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])  # square, centred, close
+    status, cmd = board.tick(align)
+    assert status == Status.RUNNING and cmd == MotionCommand(forward=b.align.approach_speed)
+    board.see()  # the green balls have left the image: the approach is open loop
+    ticks = 1
+    while (status := board.tick(align)[0]) == Status.RUNNING:
+        ticks += 1
+    assert status == Status.SUCCESS
+    speed = b.align.approach_speed * b.drive.forward_full_mps
+    assert ticks == pytest.approx((0.7 - b.align.final_range_m) / speed / board.dt, abs=1.01)
+
+
+def test_align_with_one_green_ball_aims_beside_it(b, board):
+    align = AlignToGoal(b.align, b.drive)
+    board.see(green=[(1.0, 0.6)])  # the right-hand ball is out of view
+    cmd = board.tick(align)[1]
+    assert cmd.forward > 0 and cmd.turn > 0  # toward the basket's middle, 0.3 m right of it
+    board.see(green=[(1.0, 0.1)])
+    assert board.tick(align)[1].turn < 0
+
+
+# -- release --------------------------------------------------------------------------------
+
+def test_release_lifts_pushes_reverses(b, board):
+    release = Release(b.release)
+    phases = []
+    status = Status.RUNNING
+    while status == Status.RUNNING:
+        status, cmd = board.tick(release)
+        phases.append(cmd)
+    assert status == Status.SUCCESS
+    assert phases[0] == MotionCommand(lift=1.0)
+    assert MotionCommand(forward=b.release.push_speed, lift=1.0) in phases
+    assert MotionCommand(lift=1.0, roller=1.0) in phases
+    reversing = sum(1 for c in phases if c.roller == 1.0)
+    assert reversing == pytest.approx(b.release.reverse_s / board.dt, abs=1.01)

@@ -1,0 +1,240 @@
+"""The whole tree: its shape, scripted Observations through it, the runner's rules, and
+whole missions in the embedded world."""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import math
+import multiprocessing
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import py_trees
+import pytest
+from py_trees.common import Status
+
+from behaviours import blackboard as K
+from perception.observation import Observation
+from sim.scenario import generate, load_scenario
+from tests.behaviour_harness import balls
+from transport.codec import STOP
+from trees.mission import create_mission_tree
+from trees.runner import MissionError, Runner
+from trees.simulate import simulate
+
+SCENARIOS = Path(__file__).parent / "scenarios"
+SURVEY_VIEW = dict(blue=[(2.6, 0.2), (3.1, -0.6), (3.6, 0.8)], red=[(3.0, 0.1)],
+                   green=[])
+
+
+class Script:
+    """A runner fed by the test: a clock, scripted Observations and a recording link."""
+
+    def __init__(self, settings, **view) -> None:
+        self.now, self.sent, self.healthy = 0.0, [], True
+        self.view, self.stale = dict(view or SURVEY_VIEW), False
+        self.log = io.StringIO()
+        self.runner = Runner(create_mission_tree(settings), clock=lambda: self.now,
+                             perceive=self.perceive, send=self.sent.append,
+                             link_healthy=lambda: self.healthy, log=self.log)
+
+    def perceive(self) -> Observation:
+        stamp = self.now - 1.0 if self.stale else self.now
+        v = self.view
+        return Observation(stamp, balls(v["blue"]), balls(v["red"]), balls(v["green"]))
+
+    def tick(self, n: int = 1) -> Status:
+        for _ in range(n):
+            status = self.runner.tick()
+            self.now += 1 / 30
+        return status
+
+    def bb(self, key: str) -> object:
+        return self.runner.bb.get(key)
+
+
+def test_tree_has_the_mission_shape(settings):
+    root = create_mission_tree(settings)
+    text = py_trees.display.ascii_tree(root)
+    for name in ("Remember red balls", "Safety guard", "Stop", "Run", "Survey, then Plan",
+                 "Rotate to ball 1", "AvoidRed 1", "TrackBlue 1", "SearchBlue 1",
+                 "Ball 3", "Rotate home", "AvoidRed home", "AlignToGoal", "SearchGoal",
+                 "Release"):
+        assert name in text, name
+    names = [n.name for n in root.iterate()]
+    assert len(names) == len(set(names))  # unique: tree.json snapshots key on them
+
+
+def test_survey_then_plan_then_the_first_rough_turn(settings):
+    script = Script(settings)
+    script.tick(settings.survey.frames)
+    assert script.bb(K.PLAN) is not None and script.bb(K.PLAN).mode == "optimal"
+    script.tick(2)
+    path = json.loads(script.log.getvalue().splitlines()[-1])["running"]
+    assert path[-1] in ("Rotate to ball 1", "TrackBlue 1")
+    assert script.sent[-1] != STOP
+
+
+def test_stale_observation_stops_everything_then_the_mission_resumes(settings):
+    script = Script(settings)
+    script.tick(settings.survey.frames + 3)
+    plan = script.bb(K.PLAN)
+    script.stale = True
+    script.tick(5)
+    assert script.sent[-5:] == [STOP] * 5
+    line = json.loads(script.log.getvalue().splitlines()[-1])
+    assert line["running"][-1] == "Stop"
+    script.stale = False
+    script.tick(2)
+    assert script.bb(K.PLAN) is plan  # not planned again: resumed, not restarted
+    assert script.sent[-1] != STOP
+
+
+def test_link_down_stops_everything(settings):
+    script = Script(settings)
+    script.tick(settings.survey.frames + 3)
+    script.healthy = False
+    script.tick(3)
+    assert script.sent[-3:] == [STOP] * 3
+
+
+def test_no_command_written_means_stop(settings):
+    script = Script(settings, blue=[], red=[], green=[])
+    script.tick(3)  # surveying: standing still
+    assert set(script.sent) == {STOP}
+
+
+def test_a_behaviour_that_raises_stops_the_robot_with_the_tick(settings, monkeypatch):
+    script = Script(settings)
+    script.tick(settings.survey.frames + 2)
+    from behaviours import track_blue
+
+    def boom(*_args, **_kw):
+        raise ZeroDivisionError("bad target")
+    monkeypatch.setattr(track_blue.TrackBlue, "update", boom)
+    with pytest.raises(MissionError, match=r"tick \d+: ZeroDivisionError in TrackBlue 1: "
+                                           r"bad target; the robot was stopped"):
+        for _ in range(200):
+            script.tick()
+    assert script.sent[-1] == STOP
+
+
+def test_tick_log_lines(settings):
+    script = Script(settings)
+    script.tick(settings.survey.frames + 2)
+    lines = [json.loads(x) for x in script.log.getvalue().splitlines()]
+    assert [x["tick"] for x in lines] == list(range(len(lines)))
+    last = lines[-1]
+    assert set(last) == {"tick", "t", "running", "observation", "command"}
+    assert last["running"][0] == "Mission" and len(last["command"]) == 5
+    assert len(last["observation"]["blue"]) == 3
+
+
+# -- whole missions in the embedded world ---------------------------------------------------
+
+def _model(settings):
+    return dataclasses.replace(settings, sim=dataclasses.replace(settings.sim,
+                                                                 perception="model"))
+
+
+def test_same_seed_same_summary(settings):
+    st = _model(settings)
+    a, b = simulate(st, generate(4)).summary, simulate(st, generate(4)).summary
+    assert a == b
+
+
+def test_the_2019_report_layout_is_completed(settings, tmp_path):
+    result = simulate(settings, load_scenario(SCENARIOS / "report2019.yaml"), tmp_path)
+    s = result.summary
+    assert s["success"], s
+    assert s["blue_delivered"] == 3 and s["red_touched"] == 0
+    for name in ("summary.json", "ticks.jsonl", "trajectory.png", "tree.json"):
+        assert (tmp_path / name).is_file()
+    assert json.loads((tmp_path / "summary.json").read_text()) == s
+
+
+def _render_run(seed: int) -> dict:
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {seed % max(1, os.cpu_count() or 1)})
+    from trees.settings import load_settings
+    return simulate(load_settings(), generate(seed)).summary
+
+
+def test_18_of_20_random_arenas_with_full_rendering():
+    """Seeds 100-119 were not used while tuning (that was done on seeds 0-99)."""
+    with multiprocessing.get_context("spawn").Pool(min(2, os.cpu_count() or 1)) as pool:
+        summaries = pool.map(_render_run, range(100, 120))
+    done = [s for s in summaries if s["success"]]
+    mean = sum(s["time_s"] for s in summaries) / len(summaries)
+    print(f"\nrendered missions: {len(done)} of 20 succeeded, mean {mean:.1f} s simulated")
+    assert len(done) >= 18, [s for s in summaries if not s["success"]]
+
+
+# -- the command line -----------------------------------------------------------------------
+
+def _corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "trees.cli", *args], capture_output=True,
+                          text=True, timeout=300, cwd=cwd)
+
+
+def test_sim_json_is_exactly_the_fixed_summary(tmp_path):
+    proc = _corral("sim", "--seed", "3", "--perception", "model", "--json", "--out",
+                   str(tmp_path))
+    s = json.loads(proc.stdout)
+    assert list(s) == ["scenario", "success", "time_s", "blue_collected", "blue_delivered",
+                       "red_collected", "red_touched", "wall_hits", "ticks", "planner",
+                       "reason"]
+    assert proc.returncode == (0 if s["success"] else 1)
+    assert s["scenario"] == "seed-3" and s["planner"] == "optimal"
+    assert isinstance(s["time_s"], float) and isinstance(s["ticks"], int)
+
+
+def test_sim_without_flags_says_where_the_picture_is(tmp_path):
+    proc = _corral("sim", "--perception", "model", cwd=tmp_path)
+    assert "picture: runs/seed-1/trajectory.png" in proc.stdout
+    assert (tmp_path / "runs" / "seed-1" / "trajectory.png").is_file()
+
+
+def test_sim_greedy_planner_flag(tmp_path):
+    s = json.loads(_corral("sim", "--seed", "3", "--perception", "model", "--planner",
+                           "greedy", "--json", "--out", str(tmp_path)).stdout)
+    assert s["planner"] == "greedy"
+
+
+def test_sim_bad_scenario_is_one_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\n")
+    proc = _corral("sim", "--scenario", str(bad))
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "bad.yaml" in proc.stderr and "missing" in proc.stderr
+
+
+def test_tree_prints_dot_and_statuses(tmp_path):
+    proc = _corral("tree")
+    assert proc.returncode == 0 and "TrackBlue 1" in proc.stdout
+    assert _corral("tree", "--ascii").stdout.count("Ball") >= 3
+    dot = tmp_path / "tree.dot"
+    assert _corral("tree", "--dot", str(dot)).returncode == 0
+    assert dot.read_text().lstrip().startswith("digraph")
+    _corral("sim", "--seed", "3", "--perception", "model", "--out", str(tmp_path))
+    status = _corral("tree", "--status", str(tmp_path / "tree.json")).stdout
+    assert "SUCCESS" in status or "✓" in status
+
+
+def test_run_without_a_camera_is_one_line():
+    proc = _corral("run")
+    assert proc.returncode == 2
+    assert "no RealSense camera connected" in proc.stderr and "Traceback" not in proc.stderr
+    assert "settings:" in proc.stdout
+
+
+def test_trajectory_picture_is_drawn(settings, tmp_path):
+    simulate(_model(settings), generate(2), tmp_path)
+    import cv2
+    img = cv2.imread(str(tmp_path / "trajectory.png"))
+    assert img is not None and img.shape[1] > 800
+    assert math.isfinite(float(img.mean()))

@@ -1,0 +1,195 @@
+"""``corral bench``: many missions in parallel, their statistics against the greedy baseline
+and the oracle lower bound, and pictures of the distribution and of the worst runs."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import multiprocessing
+import os
+import statistics
+import sys
+import time
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, TextIO
+
+import cv2
+import numpy as np
+
+from sim.oracle import lower_bound
+from sim.scenario import Scenario, generate, load_scenario
+from trees.settings import Settings
+
+
+def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate; honest near 0 % and 100 %."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def percentile(values: Sequence[float], q: float) -> float:
+    """Linear-interpolation percentile (numpy's default), q in [0, 100]."""
+    if not values:
+        return math.nan
+    ordered = sorted(values)
+    pos = (len(ordered) - 1) * q / 100
+    lo, hi = math.floor(pos), math.ceil(pos)
+    return ordered[lo] + (ordered[hi] - ordered[lo]) * (pos - lo)
+
+
+def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    times = [r["time_s"] for r in runs]
+    ok = sum(r["success"] for r in runs)
+    lo, hi = wilson(ok, len(runs))
+    return {"runs": len(runs), "success": ok, "success_rate": ok / len(runs) if runs else 0.0,
+            "success_ci95": [lo, hi], "mean_s": statistics.fmean(times),
+            "median_s": percentile(times, 50), "p90_s": percentile(times, 90),
+            "red_touched": sum(r["red_touched"] for r in runs),
+            "red_collected": sum(r["red_collected"] for r in runs),
+            "wall_hits": sum(r["wall_hits"] for r in runs),
+            "mean_over_bound": statistics.fmean(r["time_s"] / r["lower_bound_s"] for r in runs),
+            "failures": dict(Counter(r["reason"] for r in runs if not r["success"]))}
+
+
+def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
+    """One mission in a worker process, pinned to one core (the tick loop's threads then
+    hand over without crossing cores)."""
+    st, sc, out, slot = args
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
+    from trees.simulate import simulate
+
+    result = simulate(st, sc, Path(out) if out else None)
+    r = st.behaviours.release
+    bound = lower_bound(sc, st.sim, r.lift_s + r.push_s + r.reverse_s)
+    return {**result.summary, "lower_bound_s": round(bound, 3), "picture": (
+        str(Path(out) / "trajectory.png") if out else None)}
+
+
+def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) -> None:
+    rate = done / max(1e-9, time.monotonic() - started)
+    eta = (total - done) / rate if rate > 0 else 0.0
+    if tty:
+        bar = "#" * int(30 * done / total)
+        stream.write(f"\r[{bar:<30}] {done}/{total}  {rate:.1f} runs/s  eta {eta:.0f} s")
+        if done == total:
+            stream.write("\n")
+    else:
+        stream.write(f"bench: {done}/{total} runs done\n")
+    stream.flush()
+
+
+def run_bench(st: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
+              out: Path | None, stream: TextIO = sys.stderr) -> dict[str, list[dict[str, Any]]]:
+    work = []
+    for planner in planners:
+        ps = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=planner))
+        for sc in scenarios:
+            run_dir = str(out / "runs" / f"{planner}-{sc.name}") if out else None
+            work.append((ps, sc, run_dir, len(work)))
+    results: list[dict[str, Any]] = []
+    started, tty = time.monotonic(), stream.isatty()
+    with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
+        for r in pool.imap(_job, work):
+            results.append(r)
+            _progress(len(results), len(work), started, stream, tty)
+    return {p: [r for r in results if r["planner"] == p] for p in planners}
+
+
+def table(by: dict[str, list[dict[str, Any]]]) -> str:
+    cols = list(by)
+    rows = [("runs", lambda s: f"{s['runs']}"),
+            ("success", lambda s: f"{100 * s['success_rate']:.1f} % "
+                                  f"[{100 * s['success_ci95'][0]:.1f}, "
+                                  f"{100 * s['success_ci95'][1]:.1f}]"),
+            ("mean time", lambda s: f"{s['mean_s']:.1f} s"),
+            ("median time", lambda s: f"{s['median_s']:.1f} s"),
+            ("p90 time", lambda s: f"{s['p90_s']:.1f} s"),
+            ("time / lower bound", lambda s: f"{s['mean_over_bound']:.2f}"),
+            ("red touched", lambda s: f"{s['red_touched']}"),
+            ("red collected", lambda s: f"{s['red_collected']}"),
+            ("wall hits", lambda s: f"{s['wall_hits']}")]
+    st = {c: stats(by[c]) for c in cols}
+    lines = ["| " + " | ".join(["", *cols]) + " |", "|" + "---|" * (len(cols) + 1)]
+    for name, fmt in rows:
+        lines.append("| " + " | ".join([name, *(fmt(st[c]) for c in cols)]) + " |")
+    if "optimal" in st and "greedy" in st:
+        lines.append(f"| mean time optimal ÷ greedy | "
+                     f"{st['optimal']['mean_s'] / st['greedy']['mean_s']:.2f} |" +
+                     " |" * (len(cols) - 1))
+    for c in cols:
+        for reason, n in sorted(st[c]["failures"].items(), key=lambda t: -t[1]):
+            lines.append(f"| failed ({c}): {reason} | {n} |" + " |" * (len(cols) - 1))
+    return "\n".join(lines) + "\n"
+
+
+def histogram(by: dict[str, list[dict[str, Any]]], path: Path) -> None:
+    """Simulated mission times per planner, as bars side by side."""
+    colours = {"optimal": (200, 120, 30), "greedy": (60, 160, 230)}
+    times = [r["time_s"] for runs in by.values() for r in runs]
+    lo, hi = 0.0, max(times) * 1.05
+    bins = 24
+    w, h, m = 900, 420, 60
+    img = np.full((h, w, 3), 255, np.uint8)
+    counts = {p: np.histogram([r["time_s"] for r in runs], bins=bins, range=(lo, hi))[0]
+              for p, runs in by.items()}
+    top = max(int(c.max()) for c in counts.values()) or 1
+    bw = (w - 2 * m) / bins
+    for k, (p, c) in enumerate(counts.items()):
+        for i, n in enumerate(c):
+            x0 = int(m + i * bw + k * bw / len(counts))
+            x1 = int(x0 + bw / len(counts) - 1)
+            y0 = int(h - m - (h - 2 * m) * n / top)
+            cv2.rectangle(img, (x0, y0), (x1, h - m), colours.get(p, (120, 120, 120)), -1)
+        cv2.putText(img, p, (w - m - 120, m + 20 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.55,
+                    colours.get(p, (120, 120, 120)), 2, cv2.LINE_AA)
+    cv2.line(img, (m, h - m), (w - m, h - m), (0, 0, 0), 1)
+    for i in range(0, bins + 1, 4):
+        x = int(m + i * bw)
+        cv2.putText(img, f"{lo + (hi - lo) * i / bins:.0f}", (x - 8, h - m + 20),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "simulated mission time, s (runs per bin)", (m, h - 15),
+                cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, f"max {top}", (5, m), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1,
+                cv2.LINE_AA)
+    cv2.imwrite(str(path), img)
+
+
+def worst_grid(runs: list[dict[str, Any]], path: Path, count: int = 6) -> None:
+    """The worst runs' trajectory pictures, failures first, then the slowest."""
+    ranked = sorted((r for r in runs if r.get("picture")),
+                    key=lambda r: (r["success"], -r["time_s"]))[:count]
+    tiles = [cv2.imread(r["picture"]) for r in ranked]
+    tiles = [cv2.resize(t, (600, int(600 * t.shape[0] / t.shape[1]))) for t in tiles
+             if t is not None]
+    if not tiles:
+        return
+    while len(tiles) % 2:
+        tiles.append(np.full_like(tiles[0], 255))
+    rows = [np.hstack(tiles[i:i + 2]) for i in range(0, len(tiles), 2)]
+    cv2.imwrite(str(path), np.vstack(rows))
+
+
+def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
+    if folder:
+        files = sorted(Path(folder).glob("*.yaml"))
+        if not files:
+            from sim.scenario import ScenarioError
+            raise ScenarioError(f"{folder}: no scenario files (*.yaml) in this folder")
+        return [load_scenario(f) for f in files]
+    return [generate(seed + k) for k in range(count)]
+
+
+def write_outputs(by: dict[str, list[dict[str, Any]]], out: Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "runs.json").write_text(json.dumps(by, indent=1) + "\n")
+    histogram(by, out / "histogram.png")
+    worst_grid([r for runs in by.values() for r in runs], out / "worst.png")
+    (out / "table.md").write_text(table(by))
