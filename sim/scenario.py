@@ -11,6 +11,8 @@ from typing import Any
 
 import yaml
 
+from config import read_yaml
+
 BALL_RADIUS_M = 0.036
 MIN_SPACING_M = 0.5       # field rule: between balls, and from the walls
 MIN_FROM_START_M = 2.5    # field rule: every ball this far from the start
@@ -136,17 +138,7 @@ def _check_geometry(sc: Scenario, origin: str) -> None:
 
 def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise ScenarioError(f"{path}: invalid YAML{where}") from None
-    return parse(data, str(path))
+    return parse(read_yaml(path, ScenarioError), str(path))
 
 
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:

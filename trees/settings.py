@@ -15,10 +15,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
-
 from behaviours.config import BehaviourSettings
 from behaviours.planner import PlannerSettings
+from config import read_yaml
 from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
 from perception.survey import SurveySettings
@@ -49,17 +48,7 @@ def default_path() -> Path:
 
 
 def _read(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise SettingsError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", exc)
-        raise SettingsError(f"{path}: invalid YAML{where}: {problem}") from None
+    data = read_yaml(path, SettingsError)
     if data is None:
         return {}
     if not isinstance(data, dict):
