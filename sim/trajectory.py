@@ -80,14 +80,18 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
         elif e.kind in ("release", "drop"):
             cv2.drawMarker(img, p, (0, 160, 0) if e.kind == "release" else (0, 0, 230),
                            cv2.MARKER_STAR, 20, 2)
-    # legend
+    # legend, wrapped to the picture's width
     y0 = h + 18
     _text(img, title, (10, y0), 0.5, (0, 0, 0), 1)
-    items = [("start (hollow) / end (filled) of a ball", None), ("planned order", PLAN_BGR),
-             ("driven path", PATH_BGR), ("pick-up: ring", None), ("touch: x", (0, 0, 230)),
+    items = [("ball: hollow where it started, filled where it ended", (30, 30, 30)),
+             ("planned order", PLAN_BGR), ("driven path", PATH_BGR),
+             ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0))]
-    u = 10
+    u, v = 10, y0 + 24
     for text, color in items:
-        _text(img, text, (u, y0 + 28), 0.4, color or (30, 30, 30))
-        u += 9 * len(text) // 1 + 14 if len(text) < 20 else 7 * len(text) + 14
+        width = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.4, 1)[0][0]
+        if u + width > w - 10:
+            u, v = 10, v + 18
+        _text(img, text, (u, v), 0.4, color)
+        u += width + 18
     cv2.imwrite(str(path), img)
