@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.frame import CameraSettings, Frame
-from perception.geometry import camera_to_robot, robot_to_camera
+from perception.geometry import camera_rotation, camera_to_robot
 from perception.observation import Ball, Observation
 from sim.config import SimSettings
 from sim.render import Renderer, RenderNoise, SceneBall
@@ -36,6 +36,7 @@ class SimCamera:
         self.number = 0
         self._renderer: Renderer | None = None
         self.noise = RenderNoise(s.depth_noise_per_m, s.color_noise, s.rim_cos, s.noise_bank)
+        self._rot = camera_rotation(camera.mounting.pitch_rad).tolist()
 
     def scene(self) -> list[SceneBall]:
         w = self.world
@@ -65,15 +66,16 @@ class SimCamera:
         intr, mount = cam.intrinsics, cam.mounting
         x, y, yaw = self.world.pose
         scene = self.scene()
-        world = np.array([(b.x, b.y) for b in scene])
         cy, sy = math.cos(yaw), math.sin(yaw)
-        rel = world - (x, y)
-        robot = np.column_stack([rel @ (cy, sy), rel @ (-sy, cy), np.full(len(scene),
-                                                                          BALL_RADIUS_M)])
-        cams = robot_to_camera(robot, mount)  # all balls at once: one matrix product
-        noise = self.rng.standard_normal((len(scene), 3))
+        rot = self._rot  # robot → optical, as plain floats: a handful of balls per tick
+        off = (mount.forward_m, mount.left_m, mount.height_m)
+        noise = self.rng.standard_normal((len(scene), 3)).tolist()
         seen = []
-        for ball, c, n in zip(scene, cams.tolist(), noise.tolist(), strict=True):
+        for ball, n in zip(scene, noise, strict=True):
+            dx, dy = ball.x - x, ball.y - y
+            p = (cy * dx + sy * dy - off[0], -sy * dx + cy * dy - off[1],
+                 BALL_RADIUS_M - off[2])
+            c = [rot[0][i] * p[0] + rot[1][i] * p[1] + rot[2][i] * p[2] for i in range(3)]
             if c[2] <= BALL_RADIUS_M:
                 continue
             u, v = intr.fx * c[0] / c[2] + intr.cx, intr.fy * c[1] / c[2] + intr.cy
