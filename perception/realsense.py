@@ -8,6 +8,7 @@ a timeout, because a corrupt record header can hang the SDK at 100 % CPU.
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -134,10 +135,11 @@ def probe(path: Path, timeout_s: float) -> dict[str, Any]:
     except subprocess.TimeoutExpired:
         raise CameraError(f"{path}: the RealSense SDK did not open it within {timeout_s:g} s "
                           "(corrupt file?)") from None
-    if proc.returncode != 0:
+    try:  # the child prints its finding only once the file opened
+        return json.loads(proc.stdout)
+    except ValueError:
         lines = (proc.stderr or proc.stdout).strip().splitlines() or ["unreadable"]
-        raise CameraError(f"{path}: not a readable RealSense recording: {lines[-1]}")
-    return json.loads(proc.stdout)
+        raise CameraError(f"{path}: not a readable RealSense recording: {lines[-1]}") from None
 
 
 class Recording:
@@ -217,4 +219,6 @@ def _probe_main(path: str) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(_probe_main(sys.argv[1]))
+    code = _probe_main(sys.argv[1])
+    sys.stdout.flush()
+    os._exit(code)  # skip the SDK's teardown at exit, which now and then aborts
