@@ -35,6 +35,7 @@ COMMAND = "/command"
 SENT = "/link/sent"
 LINK_HEALTHY = "/link/healthy"
 RED_MEMORY = "/perception/red_memory"
+POSE = "/mission/pose"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
@@ -55,12 +56,14 @@ KEYS: tuple[Key, ...] = (
     Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
         "red balls (robot frame, m) seen and dead-reckoned into the camera's blind zone"),
+    Key(POSE, "tuple[float, float, float]", "DeadReckon",
+        "world pose (x, y, yaw) dead-reckoned from the commands sent since the start"),
 )
 
 INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
-    LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0,
+    LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
 }
 
 __all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

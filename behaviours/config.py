@@ -106,8 +106,24 @@ class MemorySettings:
 
 
 @dataclass(frozen=True)
+class ArenaSettings:
+    """What is known of the arena before the start (DESIGN.md's field facts)."""
+
+    length_m: float = field(metadata={"range": (0.5, 50.0)})
+    width_m: float = field(metadata={"range": (0.5, 50.0)})
+    start_x_m: float = field(metadata={"range": (0.0, 50.0)})
+    start_y_m: float = field(metadata={"range": (-25.0, 25.0)})
+    start_yaw_deg: float = field(metadata={"range": (-360.0, 360.0)})
+    body_length_m: float = field(metadata={"range": (0.05, 2.0)})
+    body_width_m: float = field(metadata={"range": (0.05, 2.0)})
+    wall_margin_m: float = field(metadata={"range": (0.0, 1.0)})
+    push_off: float = field(metadata={"range": (0.0, 1.0)})
+
+
+@dataclass(frozen=True)
 class BehaviourSettings:
     drive: DriveCalibration
+    arena: ArenaSettings
     memory: MemorySettings
     safety: SafetySettings
     rotate: RotateSettings

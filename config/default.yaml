@@ -60,6 +60,16 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     forward_full_mps: 0.5     # forward speed at command 1.0, m/s
     lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
     turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
+  arena:                      # known before the start; KeepOffWalls uses the dead-reckoned pose
+    length_m: 5.0             # arena length along x (world frame), m
+    width_m: 3.0              # arena width along y, m
+    start_x_m: 0.45           # the robot starts here, just in front of the basket, m
+    start_y_m: 0.0            # ... and here, m
+    start_yaw_deg: 0.0        # ... facing into the arena, deg
+    body_length_m: 0.40       # the robot body along x, m
+    body_width_m: 0.30        # the robot body along y, m
+    wall_margin_m: 0.08       # the body keeps this far from the walls, m
+    push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg

@@ -382,3 +382,38 @@ def test_release_lifts_pushes_reverses(b, board):
     assert MotionCommand(lift=1.0, roller=1.0) in phases
     reversing = sum(1 for c in phases if c.roller == 1.0)
     assert reversing == pytest.approx(b.release.reverse_s / board.dt, abs=1.01)
+
+
+# -- walls ----------------------------------------------------------------------------------
+
+def test_dead_reckoning_from_the_known_start(b, board):
+    from behaviours.walls import DeadReckon
+    reckon = DeadReckon(b.arena, b.drive)
+    board.tick(reckon)
+    assert board.get(K.POSE) == pytest.approx((b.arena.start_x_m, b.arena.start_y_m, 0.0))
+    for _ in range(30):  # one second at half speed ahead
+        board.set(K.SENT, MotionCommand(forward=0.5))
+        board.tick(reckon)
+    x, y, yaw = board.get(K.POSE)
+    assert x == pytest.approx(b.arena.start_x_m + 0.5 * b.drive.forward_full_mps)
+    assert y == pytest.approx(0.0) and yaw == pytest.approx(0.0)
+
+
+def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b, board):
+    from behaviours.walls import KeepOffWalls
+    keep = KeepOffWalls(b.arena)
+    board.set(K.POSE, (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0))
+    board.set(K.COMMAND, MotionCommand(forward=0.4, left=0.5, turn=0.1))
+    keep.tick_once()
+    cmd = board.get(K.COMMAND)
+    assert cmd.forward == pytest.approx(0.4) and cmd.turn == 0.1
+    assert cmd.left == pytest.approx(-b.arena.push_off)  # no longer toward it: eased away
+
+
+def test_keep_off_walls_leaves_commands_alone_in_the_open(b, board):
+    from behaviours.walls import KeepOffWalls
+    keep = KeepOffWalls(b.arena)
+    board.set(K.POSE, (2.5, 0.0, 1.0))
+    board.set(K.COMMAND, MotionCommand(forward=0.6, left=-0.3))
+    keep.tick_once()
+    assert board.get(K.COMMAND) == MotionCommand(forward=0.6, left=-0.3)

@@ -1,15 +1,18 @@
 """The whole mission, on one screen.
 
-    Mission
+    Mission (Parallel: all four every tick)
+    ├── Dead reckoning: the pose from the commands sent since the known start
     ├── Remember red balls (seen ones, and those dead-reckoned into the camera's blind zone)
-    ├── Safety guard: fresh observation and link up, else Stop (halts everything below)
-    └── Run (Sequence, memory)
-        ├── Survey, then Plan
-        ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
-        │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
-        ├── RotateRoughAngle(home)
-        ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
-        └── Release
+    ├── Safely
+    │   ├── Safety guard: fresh observation and link up, else Stop (halts the run)
+    │   └── Run (Sequence, memory)
+    │       ├── Survey, then Plan
+    │       ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
+    │       │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
+    │       ├── RotateRoughAngle(home)
+    │       ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
+    │       └── Release
+    └── Keep off the walls: the motion toward a near wall is taken out of the command
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
 safety guard halts the run and later lets it go, finished steps pass at once and the
@@ -19,7 +22,8 @@ mission resumes where it stopped.
 from __future__ import annotations
 
 import py_trees
-from py_trees.composites import Selector, Sequence
+from py_trees.common import ParallelPolicy
+from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal
@@ -31,6 +35,7 @@ from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
+from behaviours.walls import DeadReckon, KeepOffWalls
 from trees.settings import Settings
 
 
@@ -60,6 +65,8 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
         RotateRoughAngle(HOME, b.rotate, b.drive),
         home,
         Release(b.release)])
-    return Sequence("Mission", memory=False, children=[
-        RememberRed(b.memory, b.drive),
-        Selector("Safely", memory=False, children=[guard, run])])
+    safely = Selector("Safely", memory=False, children=[guard, run])
+    return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
+                                                                        synchronise=False),
+                    children=[DeadReckon(b.arena, b.drive), RememberRed(b.memory, b.drive),
+                              safely, KeepOffWalls(b.arena)])

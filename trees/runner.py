@@ -53,12 +53,14 @@ class Runner:
             self.bb.set(key, value.copy() if isinstance(value, dict | list) else value)
 
     def running_path(self) -> list[str]:
-        """Names from the root down to the deepest behaviour ticked last."""
-        node, path = self.root.tip(), []
-        while node is not None:
+        """Names from the root down the RUNNING behaviours to the deepest one."""
+        node, path = self.root, [self.root.name]
+        while True:
+            running = [c for c in node.children if c.status == Status.RUNNING]
+            if not running:
+                return path
+            node = running[0]
             path.append(node.name)
-            node = node.parent
-        return path[::-1]
 
     def tick(self) -> Status:
         now = self.clock()

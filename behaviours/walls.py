@@ -1,0 +1,80 @@
+"""DeadReckon and KeepOffWalls: the camera cannot see the walls, so the robot keeps its pose
+from the commands it sent since the known start, and no command drives the body into a
+wall: the part of the motion toward a near wall is taken out."""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from behaviours.base import MissionBehaviour, clamp
+from behaviours.blackboard import CLOCK, COMMAND, POSE, SENT
+from behaviours.config import ArenaSettings, DriveCalibration
+from transport.codec import MotionCommand
+
+
+class DeadReckon(MissionBehaviour):
+    """Always SUCCESS; writes ``/mission/pose`` (world frame, as calibrated)."""
+
+    reads = (SENT, POSE)
+    writes = (POSE,)
+
+    def __init__(self, a: ArenaSettings, drive: DriveCalibration,
+                 name: str = "Dead reckoning") -> None:
+        super().__init__(name)
+        self.a, self.cal = a, drive
+        self.last: float | None = None
+
+    def update(self) -> Status:
+        now = self.bb.get(CLOCK)
+        pose = self.bb.get(POSE) or (self.a.start_x_m, self.a.start_y_m,
+                                     math.radians(self.a.start_yaw_deg))
+        dt = 0.0 if self.last is None else now - self.last
+        self.last = now
+        cmd = self.bb.get(SENT)
+        x, y, yaw = pose
+        f, left = cmd.forward * self.cal.forward_full_mps, cmd.left * self.cal.lateral_full_mps
+        mid = yaw + math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt / 2
+        self.bb.set(POSE, (x + (f * math.cos(mid) - left * math.sin(mid)) * dt,
+                           y + (f * math.sin(mid) + left * math.cos(mid)) * dt,
+                           yaw + math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt))
+        return Status.SUCCESS
+
+
+class KeepOffWalls(MissionBehaviour):
+    """Always SUCCESS; rewrites ``/command`` when the body is within the margin of a wall."""
+
+    reads = (POSE,)
+    writes = (COMMAND,)
+
+    def __init__(self, a: ArenaSettings, name: str = "Keep off the walls") -> None:
+        super().__init__(name)
+        self.a = a
+
+    def update(self) -> Status:
+        cmd, pose = self.bb.get(COMMAND), self.bb.get(POSE)
+        if cmd is None or pose is None:
+            return Status.SUCCESS
+        a = self.a
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        hl, hw = a.body_length_m / 2, a.body_width_m / 2
+        corners = [(x + c * u - s * v, y + s * u + c * v) for u in (-hl, hl) for v in (-hw, hw)]
+        walls = ((1.0, 0.0, 0.0), (-1.0, 0.0, -a.length_m), (0.0, 1.0, -a.width_m / 2),
+                 (0.0, -1.0, -a.width_m / 2))  # inside where nx·x + ny·y >= offset
+        f, left = cmd.forward, cmd.left
+        for nx, ny, off in walls:
+            gap = min(nx * px + ny * py - off for px, py in corners)
+            if gap >= a.wall_margin_m:
+                continue
+            bx, by = c * nx + s * ny, -s * nx + c * ny  # the wall's normal, body frame
+            toward = f * bx + left * by
+            if toward < 0:  # take out the motion toward the wall
+                f, left = f - toward * bx, left - toward * by
+            f, left = f + a.push_off * bx, left + a.push_off * by  # and ease away
+        if (f, left) != (cmd.forward, cmd.left):
+            self.bb.set(COMMAND, MotionCommand(clamp(f, 1.0), clamp(left, 1.0), cmd.turn,
+                                               cmd.roller, cmd.lift))
+            self.feedback_message = "near a wall"
+        return Status.SUCCESS
