@@ -18,6 +18,13 @@ class DriveCalibration:
         """rad/s at a turn command of ``speed``."""
         return abs(speed) * math.radians(self.turn_full_deg_s)
 
+    def motion(self, forward: float, left: float, turn: float, dt: float
+               ) -> tuple[float, float, float]:
+        """What a command held for ``dt`` moves the body, as calibrated: (forward m, left m,
+        turn rad), the translation along the body's axes."""
+        return (forward * self.forward_full_mps * dt, left * self.lateral_full_mps * dt,
+                turn * math.radians(self.turn_full_deg_s) * dt)
+
 
 @dataclass(frozen=True)
 class SafetySettings:

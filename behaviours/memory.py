@@ -38,9 +38,7 @@ class RememberRed(MissionBehaviour):
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
         cmd = self.bb.get(SENT)
-        dx = cmd.forward * self.cal.forward_full_mps * dt
-        dy = cmd.left * self.cal.lateral_full_mps * dt
-        dyaw = math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt
+        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
         c, sn = math.cos(dyaw), math.sin(dyaw)
         moved = [(c * (x - dx) + sn * (y - dy), -sn * (x - dx) + c * (y - dy))
                  for x, y in self.bb.get(RED_MEMORY)]

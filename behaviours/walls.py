@@ -34,11 +34,9 @@ class DeadReckon(MissionBehaviour):
         self.last = now
         cmd = self.bb.get(SENT)
         x, y, yaw = pose
-        f, left = cmd.forward * self.cal.forward_full_mps, cmd.left * self.cal.lateral_full_mps
-        mid = yaw + math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt / 2
-        self.bb.set(POSE, (x + (f * math.cos(mid) - left * math.sin(mid)) * dt,
-                           y + (f * math.sin(mid) + left * math.cos(mid)) * dt,
-                           yaw + math.radians(cmd.turn * self.cal.turn_full_deg_s) * dt))
+        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        c, s = math.cos(yaw + dyaw / 2), math.sin(yaw + dyaw / 2)  # at mid-turn
+        self.bb.set(POSE, (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw))
         return Status.SUCCESS
 
 
