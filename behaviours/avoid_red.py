@@ -40,12 +40,13 @@ class AvoidRed(MissionBehaviour):
         self.s, self.cal, self.goal, self.corridor_m = s, drive, goal, corridor_m
         self.phase = "idle"
         self.side, self.profile = 1.0, (0.0, 0.0)
-        self.since = self.until = self.last = self.turned = self.turn_dir = 0.0
+        self.since = self.last = self.turned = self.turn_dir = 0.0
 
-    def blocking(self) -> tuple[float, float] | None:
-        """The nearest red ball, seen or remembered, in the band ahead of the robot."""
+    def nearest_in(self, band_m: float) -> tuple[float, float] | None:
+        """The nearest red ball, seen or remembered, within ``band_m`` of the path ahead (or
+        not yet ``behind_m`` behind): ``band_m`` triggers a dodge, ``clear_m`` ends it."""
         s = self.s
-        ahead = [p for p in self.bb.get(RED_MEMORY) if abs(p[1]) < s.band_m
+        ahead = [p for p in self.bb.get(RED_MEMORY) if abs(p[1]) < band_m
                  and -s.behind_m < p[0] < s.trigger_m]
         return min(ahead, key=lambda p: p[0], default=None)
 
@@ -63,13 +64,6 @@ class AvoidRed(MissionBehaviour):
             return away
         return -away if room(-away) > room(away) else away
 
-    def blocking_clear(self) -> tuple[float, float] | None:
-        """While dodging: the nearest red ball not yet ``clear_m`` aside or behind."""
-        s = self.s
-        close = [p for p in self.bb.get(RED_MEMORY) if abs(p[1]) < s.clear_m
-                 and -s.behind_m < p[0] < s.trigger_m]
-        return min(close, key=lambda p: p[0], default=None)
-
     def initialise(self) -> None:
         self.phase = "idle"
 
@@ -84,7 +78,7 @@ class AvoidRed(MissionBehaviour):
     def update(self) -> Status:
         s, now = self.s, self.now
         if self.phase == "idle":
-            red = self.blocking()
+            red = self.nearest_in(s.band_m)
             if red is None or self.bb.get(PUSHING):
                 return Status.FAILURE
             self.side = self.choose_side(red)
@@ -93,7 +87,7 @@ class AvoidRed(MissionBehaviour):
                 s.far_forward, s.far_lateral)
             self.since, self.phase = now, "dodge"
         if self.phase == "dodge":
-            red = self.blocking_clear()
+            red = self.nearest_in(s.clear_m)
             if red is not None and now - self.since < s.max_dodge_s:
                 self.drive(forward=self.profile[0], left=self.side * self.profile[1])
                 self.feedback_message = "dodge " + ("left" if self.side > 0 else "right")
