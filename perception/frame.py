@@ -76,7 +76,3 @@ class Frame:
     number: int
     depth_intrinsics: Intrinsics | None = None
     depth_from_color: np.ndarray | None = None
-
-    @property
-    def aligned(self) -> bool:
-        return self.depth_intrinsics is None

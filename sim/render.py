@@ -79,9 +79,9 @@ class Renderer:
         dz = self.a[None, :, 2] + self.yn[:, None] * self.b[2]
         with np.errstate(divide="ignore"):
             floor_z = np.where(dz < 0, -mount.height_m / dz, np.inf)
-        self.floor_z = floor_z.astype(np.float32)
+        floor_z = floor_z.astype(np.float32)  # fixed for a fixed mounting
         rng = np.random.default_rng(seed)
-        self._floor_depth = [self._noisy_depth(self.floor_z, rng) for _ in range(noise.bank)]
+        self._floor_depth = [self._noisy_depth(floor_z, rng) for _ in range(noise.bank)]
         base = np.empty((h, w, 3), np.float32)
         base[:] = FLOOR_BGR
         self._floor_color = [self._noisy_color(base, rng) for _ in range(noise.bank)]
@@ -94,7 +94,6 @@ class Renderer:
                              for n in self._unit_noise]
         self._z, self._tmp = np.empty((h, w), np.float32), np.empty((h, w), np.float32)
         self._beyond, self._wall = np.empty((h, w), bool), np.empty((h, w), bool)
-        self._rows = np.repeat(self.yn[:, None].astype(np.float32), 1, axis=1)
         self._rows_v = np.arange(h, dtype=np.float32)[:, None]
         self._xn32, self._yn32 = self.xn.astype(np.float32), self.yn.astype(np.float32)
         self._aa = self._xn32[None, :] ** 2 + self._yn32[:, None] ** 2 + 1  # |ray|² per pixel
@@ -179,7 +178,7 @@ class Renderer:
         # widened; the wall and sky masks stay at full resolution.
         half = (band + 1) // 2
         z, tmp = self._z[:half, : w // 2], self._tmp[:half, : w // 2]
-        np.multiply(self._rows[:band:2], nb[::2].astype(np.float32)[None, :], out=z)
+        np.multiply(self._yn32[:band:2, None], nb[::2].astype(np.float32)[None, :], out=z)
         np.add(z, na[::2].astype(np.float32)[None, :], out=z)  # 1/z, affine in the row
         np.fmax(z, 1e-6, out=z)  # fmax: a NaN column (no wall) becomes far, not garbage
         np.divide(1.0, z, out=z)

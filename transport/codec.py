@@ -55,21 +55,16 @@ class FrameMap:
     lift_sign: int = field(metadata={"choices": (-1, 1)})
 
     def __post_init__(self) -> None:
-        indices = [getattr(self, f"{c}_index") for c in CHANNELS]
+        slots = tuple((getattr(self, f"{c}_index"), getattr(self, f"{c}_sign"))
+                      for c in CHANNELS)
+        indices = [index for index, _ in slots]
         if len(set(indices)) != len(indices):
             raise ValueError(f"expected five different indices, got {indices}")
+        object.__setattr__(self, "_slots", slots)  # derived once; not a field
 
     def slots(self) -> tuple[tuple[int, int], ...]:
+        """(index, sign) of forward, left, turn, roller and lift, in that order."""
         return self._slots
-
-    @property
-    def _slots(self) -> tuple[tuple[int, int], ...]:
-        cached = self.__dict__.get("_cached_slots")
-        if cached is None:
-            cached = tuple((getattr(self, f"{c}_index"), getattr(self, f"{c}_sign"))
-                           for c in CHANNELS)
-            object.__setattr__(self, "_cached_slots", cached)
-        return cached
 
 
 def _clamp(v: float) -> float:
