@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import subprocess
 import sys
+import threading
 from collections.abc import Iterator
 from datetime import timedelta
 from pathlib import Path
@@ -146,7 +148,7 @@ class Recording:
     """Playback of a recording, not in real time: every frame once, in order."""
 
     def __init__(self, path: str | Path, align: bool = False, open_timeout_s: float = 20.0,
-                 frame_timeout_ms: int = 2000) -> None:
+                 frame_timeout_ms: int = 2000, buffer_frames: int = 240) -> None:
         self.path = Path(path)
         self.info = probe(self.path, open_timeout_s)
         rs = import_rs()
@@ -167,7 +169,7 @@ class Recording:
         playback.resume()
         self.duration_s = playback.get_duration().total_seconds()
         self.fps = profile.get_stream(rs.stream.color).fps()
-        self._timeout = frame_timeout_ms
+        self._timeout, self._buffer = frame_timeout_ms, buffer_frames
         self._p = _Pipeline(rs, pipe, profile, align)
         self.count = 0
 
@@ -176,15 +178,41 @@ class Recording:
         return (f"{self.path}: colour {c.width}×{c.height} {self._p.color_format}, depth "
                 f"{d.width}×{d.height}, {self.duration_s:.2f} s")
 
+    def _read(self, out: queue.Queue, stop: threading.Event) -> None:
+        """Reader thread: takes each frameset from the SDK as soon as it comes. Playback
+        drops frames when the pipeline is not drained quickly, even off real time, so a slow
+        consumer (annotating, writing images) must not stand between it and the SDK."""
+        try:
+            while not stop.is_set():
+                ok, frames = self._p.pipe.try_wait_for_frames(self._timeout)
+                if not ok:
+                    break
+                frame = self._p.to_frame(frames)
+                if frame is not None:
+                    out.put(frame)
+        except Exception as exc:  # handed over to the consumer, raised there
+            out.put(exc)
+        out.put(None)
+
     def frames(self) -> Iterator[Frame]:
-        while True:
-            ok, frames = self._p.pipe.try_wait_for_frames(self._timeout)
-            if not ok:
-                break
-            frame = self._p.to_frame(frames)
-            if frame is not None:
+        out: queue.Queue = queue.Queue(maxsize=self._buffer)
+        stop = threading.Event()
+        reader = threading.Thread(target=self._read, args=(out, stop), daemon=True,
+                                  name="recording-reader")
+        reader.start()
+        try:
+            while (item := out.get()) is not None:
+                if isinstance(item, Exception):
+                    raise item
                 self.count += 1
-                yield frame
+                yield item
+        finally:
+            stop.set()
+            while reader.is_alive():  # let a reader blocked on a full queue finish
+                try:
+                    out.get_nowait()
+                except queue.Empty:
+                    reader.join(0.05)
         if self._errors:
             raise CameraError(f"{self.path}: playback stopped after {self.count} frames: "
                               f"{self._errors[0]}")
