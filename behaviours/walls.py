@@ -1,6 +1,6 @@
 """DeadReckon and KeepOffWalls: the camera cannot see the walls, so the robot keeps its pose
-from the commands it sent since the known start, and no command drives the body into a
-wall: the part of the motion toward a near wall is taken out."""
+from the commands it sent since the known start (a behaviour of the data-gathering branch),
+and no command drives the body into a wall (a filter the runner applies after the tree)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import CLOCK, COMMAND, POSE, SENT
+from behaviours.blackboard import CLOCK, POSE, SENT
 from behaviours.config import ArenaSettings, DriveCalibration
 from transport.codec import MotionCommand
 
@@ -40,22 +40,23 @@ class DeadReckon(MissionBehaviour):
         return Status.SUCCESS
 
 
-class KeepOffWalls(MissionBehaviour):
-    """Always SUCCESS; rewrites ``/command`` when the body is within the margin of a wall."""
+class KeepOffWalls:
+    """A command filter, applied by the runner after the tree: when the body is within the
+    margin of a wall, the part of the motion toward it is taken out and the body is eased
+    away. The runner never passes STOP through it, so a STOP always reaches the wheels."""
 
+    name = "Keep off the walls"
     reads = (POSE,)
-    writes = (COMMAND,)
 
-    def __init__(self, a: ArenaSettings, name: str = "Keep off the walls") -> None:
-        super().__init__(name)
+    def __init__(self, a: ArenaSettings) -> None:
         self.a = a
 
-    def update(self) -> Status:
-        cmd, pose = self.bb.get(COMMAND), self.bb.get(POSE)
-        if cmd is None or pose is None:
-            return Status.SUCCESS
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        pose = values[POSE]
+        if pose is None:
+            return cmd
         a = self.a
-        x, y, yaw = pose
+        x, y, yaw = pose  # type: ignore[misc]
         c, s = math.cos(yaw), math.sin(yaw)
         hl, hw = a.body_length_m / 2, a.body_width_m / 2
         corners = [(x + c * u - s * v, y + s * u + c * v) for u in (-hl, hl) for v in (-hw, hw)]
@@ -71,8 +72,6 @@ class KeepOffWalls(MissionBehaviour):
             if toward < 0:  # take out the motion toward the wall
                 f, left = f - toward * bx, left - toward * by
             f, left = f + a.push_off * bx, left + a.push_off * by  # and ease away
-        if (f, left) != (cmd.forward, cmd.left):
-            self.bb.set(COMMAND, MotionCommand(clamp(f, 1.0), clamp(left, 1.0), cmd.turn,
-                                               cmd.roller, cmd.lift))
-            self.feedback_message = "near a wall"
-        return Status.SUCCESS
+        if (f, left) == (cmd.forward, cmd.left):
+            return cmd
+        return MotionCommand(clamp(f, 1.0), clamp(left, 1.0), cmd.turn, cmd.roller, cmd.lift)

@@ -32,6 +32,7 @@ detector:                     # ball detection on RGB-D frames (2019 field thres
   min_size_ratio: 0.6         # blob radius / radius its depth implies below this: false blob
   max_size_ratio: 3.0         # ... above this: false blob
   hidden_ratio: 1.3           # blue ratio above this: two balls in line, one hiding the other
+  floor_tolerance_m: 0.08     # a ball's centre lies one radius above the floor, within this (else not a ball), m
 
 survey:                       # the multi-frame look before planning
   frames: 5                   # consistent frames averaged into the survey, count
@@ -77,7 +78,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     match_m: 0.15             # a seen ball this near a remembered one replaces it, m
     forget_m: 2.0             # remembered balls farther than this are forgotten, m
   safety:
-    max_observation_age_s: 0.2  # older observation: stop everything, s
+    max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
   rotate:
     speed: 0.5                # turn command of the rough (open-loop) turns, fraction
   track:                      # TrackBlue
@@ -139,7 +140,7 @@ myrio:                        # TCP link to the NI myRIO
   connect_timeout_s: 0.5      # give up one connection attempt after, s
   send_timeout_s: 0.2         # a send blocked this long drops the link, s
   backoff_initial_s: 0.05     # first wait before reconnecting, s
-  backoff_max_s: 1.0          # longest wait between reconnection attempts, s
+  backoff_max_s: 0.5          # longest wait between reconnection attempts (a returning peer is driven again within it), s
   frame:                      # where each command goes in the 24 float32 frame (2019 map)
     forward_index: 1          # forward velocity, index
     left_index: 0             # lateral velocity, index
@@ -151,6 +152,11 @@ myrio:                        # TCP link to the NI myRIO
     turn_sign: -1             # -1: frame + is clockwise, ours is counter-clockwise
     roller_sign: 1            # +1: frame 1 reverses the roller
     lift_sign: 1              # +1: frame 1 lifts the module
+
+run:                          # the robot's tick loop (corral run)
+  tick_hz: 40.0               # ticks per second, whether or not a frame came (myRIO takes 20-40), 1/s
+  camera_wait_s: 0.2          # longest single wait for a camera frame on its thread, s
+  camera_lost_s: 1.0          # silent this long: ask whether the camera is still connected, s
 
 sim:                          # the embedded world: `corral sim` and every mission test
   perception: render          # render: images through the real detector; model: geometric, no images

@@ -66,6 +66,36 @@ class DetectorSettings:
     min_size_ratio: float = field(metadata={"range": (0.0, 1.0)})
     max_size_ratio: float = field(metadata={"range": (1.0, 10.0)})
     hidden_ratio: float = field(metadata={"range": (1.0, 10.0)})
+    floor_tolerance_m: float = field(metadata={"range": (0.0, 10.0)})
+
+
+class BadFrame(ValueError):
+    """A frame that cannot be read (wrong shape or type): it is dropped, not detected."""
+
+
+def check_frame(frame: Frame) -> None:
+    """Raise BadFrame unless colour is H×W×3 uint8 and depth a non-empty 2-D uint16 image
+    of the size its intrinsics say."""
+    color, depth = frame.color, frame.depth
+    c, d = frame.intrinsics, frame.depth_intrinsics or frame.intrinsics
+    for intr in (c, d):
+        values = (intr.fx, intr.fy, intr.cx, intr.cy)
+        if intr.width < 2 or intr.height < 2 or not all(math.isfinite(v) for v in values) \
+                or intr.fx <= 0 or intr.fy <= 0:
+            raise BadFrame(f"intrinsics must be finite with a positive size and focal length, "
+                           f"got {intr}")
+    if not isinstance(color, np.ndarray) or color.dtype != np.uint8 or color.ndim != 3 or \
+            color.shape != (c.height, c.width, 3):
+        raise BadFrame(f"colour must be {c.height}×{c.width}×3 uint8, got "
+                       f"{getattr(color, 'shape', None)} {getattr(color, 'dtype', None)}")
+    if not isinstance(depth, np.ndarray) or depth.dtype != np.uint16 or \
+            depth.shape != (d.height, d.width):
+        raise BadFrame(f"depth must be {d.height}×{d.width} uint16, got "
+                       f"{getattr(depth, 'shape', None)} {getattr(depth, 'dtype', None)}")
+    if not (math.isfinite(frame.depth_scale_m) and frame.depth_scale_m > 0):
+        raise BadFrame(f"depth scale must be a positive number, got {frame.depth_scale_m}")
+    if frame.depth_from_color is not None and not np.all(np.isfinite(frame.depth_from_color)):
+        raise BadFrame("colour-to-depth extrinsics are not finite")
 
 
 @functools.lru_cache(maxsize=256)
@@ -174,7 +204,14 @@ class Detector:
         expected = c.fx * math.tan(alpha) / (cos_t * cos_t)  # radial half-axis of the image
         return centre, z, radius / expected
 
+    def on_floor(self, z: float) -> bool:
+        """A ball lies on the floor: its centre is one radius above it. Posters, clothes and
+        whatever is seen over the walls are not."""
+        return abs(z - self.radius) <= self.s.floor_tolerance_m
+
     def detect(self, frame: Frame) -> Observation:
+        """Raises BadFrame for a frame that cannot be read (see :func:`check_frame`)."""
+        check_frame(frame)
         s = self.s
         found: dict[str, list[Ball]] = {}
         hidden: int | None = None
@@ -198,7 +235,9 @@ class Detector:
                     continue
                 if name == "blue" and z < s.blue_min_range_m:
                     continue
-                x, y, _ = camera_to_robot(centre[None, :], self.mount)[0]
+                x, y, z = camera_to_robot(centre[None, :], self.mount)[0]
+                if not self.on_floor(float(z)):
+                    continue
                 balls.append((Ball(float(x), float(y), float(np.linalg.norm(centre)), b.radius),
                               two))
             balls.sort(key=lambda t: t[0].range)

@@ -53,46 +53,65 @@ def _extrinsics(src: Any, dst: Any) -> np.ndarray:
     return m
 
 
-class _Pipeline:
-    """Shared part of both sources: turns the SDK's framesets into Frames, once each."""
+# colour formats the sources convert to BGR, and how
+_TO_BGR: dict[str, int | None] = {"bgr8": None, "rgb8": cv2.COLOR_RGB2BGR,
+                                  "bgra8": cv2.COLOR_BGRA2BGR, "rgba8": cv2.COLOR_RGBA2BGR,
+                                  "yuyv": cv2.COLOR_YUV2BGR_YUY2}
 
-    def __init__(self, rs: Any, pipe: Any, profile: Any, align: bool) -> None:
+
+class _Pipeline:
+    """Shared part of both sources: turns the SDK's framesets into Frames, once each, and
+    counts what it had to leave out (a colour frame number skipped, or a frameset with no
+    depth) as dropped frames."""
+
+    def __init__(self, rs: Any, pipe: Any, profile: Any, align: bool, name: str) -> None:
         self.rs, self.pipe = rs, pipe
         color = profile.get_stream(rs.stream.color)
         depth = profile.get_stream(rs.stream.depth)
         self.color_format = str(color.format()).split(".")[-1]
+        if self.color_format not in _TO_BGR:
+            raise CameraError(f"{name}: colour format {self.color_format} is not supported "
+                              f"(expected one of {', '.join(_TO_BGR)})")
         self.color_intr, self.depth_intr = _intrinsics(color), _intrinsics(depth)
         self.depth_from_color = _extrinsics(color, depth)
         self.depth_scale = profile.get_device().first_depth_sensor().get_depth_scale()
         self.align = rs.align(rs.stream.color) if align else None
         self.last_number = -1
+        self.dropped = 0
 
     def to_frame(self, frames: Any) -> Frame | None:
         color = frames.get_color_frame()
         if not color or color.get_frame_number() <= self.last_number:
             return None  # the pipeline can hand out a previous frame again
-        self.last_number = color.get_frame_number()
+        number = color.get_frame_number()
+        if self.last_number >= 0:
+            self.dropped += max(0, number - self.last_number - 1)
+        self.last_number = number
+        depth = self.align.process(frames).get_depth_frame() if self.align is not None \
+            else frames.get_depth_frame()
+        if not depth:
+            self.dropped += 1
+            return None
         # copies: a Frame must not pin the SDK's small frame pool, or playback drops frames
         pixels = np.asanyarray(color.get_data())
-        bgr = cv2.cvtColor(pixels, cv2.COLOR_RGB2BGR) if self.color_format == "rgb8" \
-            else pixels.copy()
-        if self.align is not None:
-            depth = self.align.process(frames).get_depth_frame()
-            extra: dict[str, Any] = {}
-        else:
-            depth = frames.get_depth_frame()
-            extra = {"depth_intrinsics": self.depth_intr,
-                     "depth_from_color": self.depth_from_color}
+        if self.color_format == "yuyv":  # the SDK hands it out as one 16-bit value a pixel
+            pixels = pixels.view(np.uint8).reshape(color.get_height(), color.get_width(), 2)
+        code = _TO_BGR[self.color_format]
+        bgr = pixels.copy() if code is None else cv2.cvtColor(pixels, code)
+        extra: dict[str, Any] = {} if self.align is not None else {
+            "depth_intrinsics": self.depth_intr, "depth_from_color": self.depth_from_color}
         return Frame(color=bgr, depth=np.asanyarray(depth.get_data()).copy(),
                      intrinsics=self.color_intr, depth_scale_m=self.depth_scale,
-                     stamp=color.get_timestamp() / 1000.0, number=self.last_number, **extra)
+                     stamp=color.get_timestamp() / 1000.0, number=number, **extra)
 
 
 class RealSenseCamera:
     """The live camera: colour and depth at the configured size and rate."""
 
-    def __init__(self, camera: CameraSettings, align: bool = False) -> None:
+    def __init__(self, camera: CameraSettings, align: bool = False, wait_ms: int = 200,
+                 lost_s: float = 1.0) -> None:
         rs = import_rs()
+        self._rs, self.wait_ms, self.lost_s = rs, wait_ms, lost_s
         devices = rs.context().query_devices()
         if len(devices) == 0:
             raise CameraError("no RealSense camera connected: plug one in "
@@ -108,7 +127,7 @@ class RealSenseCamera:
             profile = pipe.start(cfg)
         except RuntimeError as exc:
             raise CameraError(f"RealSense camera '{self.name}' would not start: {exc}") from None
-        self._p = _Pipeline(rs, pipe, profile, align)
+        self._p = _Pipeline(rs, pipe, profile, align, f"camera '{self.name}'")
 
     def describe(self) -> str:
         i = self._p.color_intr
@@ -116,13 +135,29 @@ class RealSenseCamera:
                f"{self._p.depth_scale:g} m"
 
     def frames(self) -> Iterator[Frame]:
+        """Frames as they come. Each wait is bounded; a camera that stays silent is asked
+        whether it is still connected, and one that is gone ends in a CameraError."""
+        silent = 0.0
         while True:
-            frame = self._p.to_frame(self._p.pipe.wait_for_frames(5000))
+            ok, frames = self._p.pipe.try_wait_for_frames(self.wait_ms)
+            if not ok:
+                silent += self.wait_ms / 1000.0
+                if silent >= self.lost_s and not self.connected():
+                    raise CameraError(f"RealSense camera '{self.name}' was disconnected")
+                continue
+            silent = 0.0
+            frame = self._p.to_frame(frames)
             if frame is not None:
                 yield frame
 
+    def connected(self) -> bool:
+        return len(self._rs.context().query_devices()) > 0
+
     def close(self) -> None:
-        self._p.pipe.stop()
+        try:
+            self._p.pipe.stop()
+        except RuntimeError:  # already stopped by an unplugged device
+            pass
 
 
 def probe(path: Path, timeout_s: float) -> dict[str, Any]:
@@ -141,37 +176,67 @@ def probe(path: Path, timeout_s: float) -> dict[str, Any]:
         return json.loads(proc.stdout)
     except ValueError:
         lines = (proc.stderr or proc.stdout).strip().splitlines() or ["unreadable"]
-        raise CameraError(f"{path}: not a readable RealSense recording: {lines[-1]}") from None
+        hint = " (an unfinished recording: its recorder was never stopped)" \
+            if "unindexed" in lines[-1] else ""
+        raise CameraError(f"{path}: not a readable RealSense recording: {lines[-1]}{hint}"
+                          ) from None
+
+
+def _sdk_message(msg: Any) -> str:
+    """The text of an SDK log message (``rs.log_message`` has full() and raw())."""
+    text = msg.raw() if hasattr(msg, "raw") else str(msg)
+    return " ".join(str(text).split()) or "the RealSense SDK reported an error"
 
 
 class Recording:
-    """Playback of a recording, not in real time: every frame once, in order."""
+    """Playback of a recording: every frame once, in order; with ``real_time`` paced by the
+    recorded stamps, as the camera gave them (``corral run --camera``).
+
+    The end is the SDK's end of stream. Real recordings drop frames and carry wall-clock or
+    system-time durations, so a shortfall against duration × fps is no error: frames left
+    out are counted in ``dropped``. What is an error, as one line naming the file: anything
+    the SDK logs as an error during playback, and a file that gives no frame at all (a
+    declared stream with no frames in it)."""
 
     def __init__(self, path: str | Path, align: bool = False, open_timeout_s: float = 20.0,
-                 frame_timeout_ms: int = 2000, buffer_frames: int = 240) -> None:
+                 frame_timeout_ms: int = 2000, buffer_frames: int = 240,
+                 real_time: bool = False, probed: bool = False) -> None:
         self.path = Path(path)
-        self.info = probe(self.path, open_timeout_s)
+        # ``probed``: this file already opened cleanly in this process (a replay's next pass)
+        self.info = {} if probed else probe(self.path, open_timeout_s)
         rs = import_rs()
         self._errors: list[str] = []
-        rs.log_to_callback(rs.log_severity.error, lambda sev, msg: self._errors.append(
-            msg.get_message()))
+        rs.log_to_callback(rs.log_severity.error, self._on_sdk_log)
         cfg = rs.config()
         cfg.enable_device_from_file(str(self.path), repeat_playback=False)
         pipe = rs.pipeline()
         try:
             profile = pipe.start(cfg)
         except RuntimeError as exc:
-            raise CameraError(f"{self.path}: {exc}") from None
+            raise CameraError(f"{self.path}: {' '.join(str(exc).split())}") from None
         playback = profile.get_device().as_playback()
         playback.pause()
-        playback.set_real_time(False)
+        playback.set_real_time(real_time)
         playback.seek(timedelta(0))
         playback.resume()
         self.duration_s = playback.get_duration().total_seconds()
+        self._playback, self._stopped = playback, rs.playback_status.stopped
         self.fps = profile.get_stream(rs.stream.color).fps()
         self._timeout, self._buffer = frame_timeout_ms, buffer_frames
-        self._p = _Pipeline(rs, pipe, profile, align)
+        self._p = _Pipeline(rs, pipe, profile, align, str(self.path))
         self.count = 0
+
+    def _on_sdk_log(self, severity: Any, msg: Any) -> None:
+        """Called on an SDK thread: an exception raised here would abort the process."""
+        try:
+            self._errors.append(_sdk_message(msg))
+        except BaseException:  # noqa: BLE001 - nothing may escape into the SDK
+            self._errors.append("the RealSense SDK reported an error")
+
+    @property
+    def dropped(self) -> int:
+        """Frames the file (or the SDK) left out, from gaps in the colour frame numbers."""
+        return self._p.dropped
 
     def describe(self) -> str:
         c, d = self._p.color_intr, self._p.depth_intr
@@ -182,11 +247,17 @@ class Recording:
         """Reader thread: takes each frameset from the SDK as soon as it comes. Playback
         drops frames when the pipeline is not drained quickly, even off real time, so a slow
         consumer (annotating, writing images) must not stand between it and the SDK."""
+        waited_ms, step_ms = 0, min(100, self._timeout)
         try:
             while not stop.is_set():
-                ok, frames = self._p.pipe.try_wait_for_frames(self._timeout)
-                if not ok:
-                    break
+                ok, frames = self._p.pipe.try_wait_for_frames(step_ms)
+                if not ok:  # the end: the SDK says it stopped, or nothing came for long
+                    waited_ms += step_ms
+                    if self._playback.current_status() == self._stopped or \
+                            waited_ms >= self._timeout:
+                        break
+                    continue
+                waited_ms = 0
                 frame = self._p.to_frame(frames)
                 if frame is not None:
                     out.put(frame)
@@ -202,6 +273,11 @@ class Recording:
         reader.start()
         try:
             while (item := out.get()) is not None:
+                if isinstance(item, CameraError):
+                    raise item
+                if isinstance(item, RuntimeError):
+                    raise CameraError(f"{self.path}: playback failed after {self.count} "
+                                      f"frames: {' '.join(str(item).split())}") from None
                 if isinstance(item, Exception):
                     raise item
                 self.count += 1
@@ -216,13 +292,48 @@ class Recording:
         if self._errors:
             raise CameraError(f"{self.path}: playback stopped after {self.count} frames: "
                               f"{self._errors[0]}")
-        expected = int(round(self.duration_s * self.fps)) + 1
-        if self.count < expected:
-            raise CameraError(f"{self.path}: ended after {self.count} of {expected} frames "
-                              "(truncated or corrupt)")
+        if self.count == 0:
+            raise CameraError(f"{self.path}: no frame with both colour and depth in "
+                              f"{self._timeout / 1000:g} s (a declared stream holds no "
+                              "frames?)")
 
     def close(self) -> None:
-        self._p.pipe.stop()
+        try:
+            self._p.pipe.stop()
+        except RuntimeError:
+            pass
+
+
+class Replay:
+    """A recording played in real time as the robot's camera (``corral run --camera``);
+    with ``loop``, from the start again each time it ends."""
+
+    def __init__(self, path: str | Path, loop: bool = False) -> None:
+        self.path, self.loop = Path(path), loop
+        self._first = Recording(self.path, real_time=True)  # bad files fail here, at once
+        self.passes = self.count = self.dropped = 0
+
+    def describe(self) -> str:
+        return self._first.describe() + (", looped" if self.loop else "")
+
+    def frames(self) -> Iterator[Frame]:
+        rec: Recording | None = self._first
+        while True:
+            assert rec is not None
+            try:
+                for frame in rec.frames():
+                    self.count += 1
+                    yield frame
+            finally:
+                self.dropped += rec.dropped
+                rec.close()
+            self.passes += 1
+            if not self.loop:
+                return
+            rec = Recording(self.path, real_time=True, probed=True)
+
+    def close(self) -> None:
+        self._first.close()
 
 
 def _probe_main(path: str) -> int:

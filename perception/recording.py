@@ -29,7 +29,7 @@ class StreamSpec:
 
     color: Intrinsics
     depth: Intrinsics
-    color_format: Literal["bgr8", "rgb8"]
+    color_format: Literal["bgr8", "rgb8", "yuyv"]
     depth_scale_m: float
     fps: int
     depth_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -44,7 +44,24 @@ def _rs_intrinsics(rs: object, intr: Intrinsics) -> object:
     return i
 
 
+def bgr_to_yuyv(bgr: np.ndarray) -> np.ndarray:
+    """BGR → packed YUYV (Y0 U Y1 V per pixel pair, H × W × 2), the camera's raw colour."""
+    import cv2
+
+    yuv = cv2.cvtColor(bgr, cv2.COLOR_BGR2YUV).astype(np.uint16)
+    out = np.empty((bgr.shape[0], bgr.shape[1], 2), np.uint8)
+    out[:, :, 0] = yuv[:, :, 0]
+    out[:, 0::2, 1] = (yuv[:, 0::2, 1] + yuv[:, 1::2, 1] + 1) // 2
+    out[:, 1::2, 1] = (yuv[:, 0::2, 2] + yuv[:, 1::2, 2] + 1) // 2
+    return out
+
+
+BYTES_PER_PIXEL = {"bgr8": 3, "rgb8": 3, "yuyv": 2}
+
+
 def _color_bytes(bgr: np.ndarray, fmt: str) -> np.ndarray:
+    if fmt == "yuyv":
+        return bgr_to_yuyv(bgr)
     return np.ascontiguousarray(bgr[:, :, ::-1] if fmt == "rgb8" else bgr)
 
 
@@ -58,7 +75,7 @@ def write_db3(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
     for sensor, kind, intr, fmt, bpp, uid in (
             (depth_sensor, rs.stream.depth, spec.depth, rs.format.z16, 2, 1),
             (color_sensor, rs.stream.color, spec.color, getattr(rs.format, spec.color_format),
-             3, 2)):
+             BYTES_PER_PIXEL[spec.color_format], 2)):
         vs = rs.video_stream()
         vs.type, vs.index, vs.uid = kind, 0, uid
         vs.width, vs.height, vs.fps, vs.bpp, vs.fmt = intr.width, intr.height, spec.fps, bpp, fmt
@@ -80,13 +97,14 @@ def write_db3(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
         stamp_ms = i * 1000.0 / spec.fps
         for sensor, profile, pixels, bpp in (
                 (depth_sensor, profiles[0], np.ascontiguousarray(depth, dtype=np.uint16), 2),
-                (color_sensor, profiles[1], _color_bytes(bgr, spec.color_format), 3)):
+                (color_sensor, profiles[1], _color_bytes(bgr, spec.color_format),
+                 BYTES_PER_PIXEL[spec.color_format])):
             f = rs.software_video_frame()
             f.pixels, f.bpp = pixels, bpp
             f.stride = pixels.shape[1] * bpp
             f.timestamp, f.domain, f.frame_number = stamp_ms, rs.timestamp_domain.hardware_clock, i
             f.profile = profile.as_video_stream_profile()
-            if bpp == 2:
+            if sensor is depth_sensor:
                 f.depth_units = spec.depth_scale_m
             sensor.on_video_frame(f)
         count += 1
@@ -104,9 +122,37 @@ def write_db3(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
 _STREAM_INFO = "uint32 fps\nstring encoding\nbool is_recommended\n"
 
 
-def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int:
-    """Write a ROS 1 ``.bag`` (file version 3) that librealsense plays back; uncompressed,
-    because its reader fails on LZ4 and crashes on BZ2."""
+@dataclass(frozen=True)
+class BagStyle:
+    """How a ROS 1 bag differs from the plainest one, as genuine recordings do.
+
+    ``file_version`` 3 or 4; ``extras`` adds what RealSense Viewer writes beside the images
+    (dozens of option topics, names with spaces, post-processing topics, more device
+    info); ``time_base_s`` puts every message and stamp at system time (the header stays
+    at 0); ``color_frames`` False declares the colour stream but writes none of its
+    frames; ``drop`` lists frame indices whose colour image is missing (a dropped frame).
+    """
+
+    file_version: int = 3
+    extras: bool = False
+    time_base_s: float = 0.0
+    color_frames: bool = True
+    drop: frozenset[int] = frozenset()
+
+
+_EXTRA_OPTIONS = ("Exposure", "Gain", "Enable Auto Exposure", "Visual Preset", "Laser Power",
+                  "Emitter Enabled", "Frames Queue Size", "Error Polling Enabled",
+                  "Output Trigger Enabled", "Depth Units", "Stereo Baseline", "Global Time "
+                  "Enabled", "Inter Cam Sync Mode", "Emitter On Off", "Asic Temperature",
+                  "Projector Temperature", "Hdr Enabled", "Sequence Size")
+_POST_PROCESSING = ("Decimation Filter", "Spatial Filter", "Temporal Filter",
+                    "Hole Filling Filter", "Threshold Filter")
+
+
+def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
+              style: BagStyle = BagStyle()) -> int:
+    """Write a ROS 1 ``.bag`` that librealsense plays back; uncompressed, because its
+    reader fails on LZ4 chunks written by rosbags and crashes on BZ2."""
     from rosbags.rosbag1 import Writer
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
@@ -116,6 +162,7 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
     path = Path(path)
     path.unlink(missing_ok=True)
     conns: dict[str, object] = {}
+    base_ns = int(round(style.time_base_s * 1e9))
     with Writer(path) as writer:
         def put(topic: str, msgtype: str, msg: object, t_ns: int, extra: bytes = b"") -> None:
             if topic not in conns:
@@ -123,9 +170,17 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
             writer.write(conns[topic], t_ns, bytes(ts.serialize_ros1(msg, msgtype)) + extra)
 
         kv, string = "diagnostic_msgs/msg/KeyValue", "std_msgs/msg/String"
-        put("/file_version", "std_msgs/msg/UInt32", T["std_msgs/msg/UInt32"](data=3), 1)
-        for key, value in (("Name", "Intel RealSense D435 (corral synthetic)"),
-                           ("Serial Number", "000000000000"), ("Product Id", "0B07")):
+        f32 = "std_msgs/msg/Float32"
+        put("/file_version", "std_msgs/msg/UInt32",
+            T["std_msgs/msg/UInt32"](data=style.file_version), 1)
+        info = [("Name", "Intel RealSense D435 (corral synthetic)"),
+                ("Serial Number", "000000000000"), ("Product Id", "0B07")]
+        if style.extras:
+            info += [("Firmware Version", "05.13.00.50"), ("Physical Port", "/sys/usb/2-1"),
+                     ("Debug Op Code", "15"), ("Advanced Mode", "YES"),
+                     ("Product Line", "D400"), ("Usb Type Descriptor", "3.2"),
+                     ("Recommended Firmware Version", "05.13.00.50")]
+        for key, value in info:
             put("/device_0/info", kv, T[kv](key=key, value=value), 1)
         streams = ((0, "Stereo Module", "Depth", spec.depth, "mono16", (0.0, 0.0, 0.0)),
                    (1, "RGB Camera", "Color", spec.color, spec.color_format,
@@ -140,13 +195,13 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
                 T["realsense_msgs/msg/StreamInfo"](fps=spec.fps, encoding=enc,
                                                    is_recommended=True), 1)
             k = np.array([intr.fx, 0, intr.cx, 0, intr.fy, intr.cy, 0, 0, 1], dtype=np.float64)
-            info = T["sensor_msgs/msg/CameraInfo"](
+            cinfo = T["sensor_msgs/msg/CameraInfo"](
                 header=header(seq=0, stamp=time(sec=0, nanosec=0), frame_id="0"),
                 height=intr.height, width=intr.width, distortion_model="None",
                 D=np.zeros(5), K=k, R=np.eye(3).ravel(), P=np.zeros(12), binning_x=0,
                 binning_y=0, roi=T["sensor_msgs/msg/RegionOfInterest"](
                     x_offset=0, y_offset=0, height=0, width=0, do_rectify=False))
-            put(f"{prefix}/info/camera_info", "sensor_msgs/msg/CameraInfo", info, 1)
+            put(f"{prefix}/info/camera_info", "sensor_msgs/msg/CameraInfo", cinfo, 1)
             # extrinsics to the reference (the depth stream); identity rotation, whose
             # librealsense quaternion (column-major, w negated) is (0, 0, 0, -1)
             vec, quat = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Quaternion"]
@@ -155,21 +210,31 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
                                                                  z=offset[2]),
                                                  rotation=quat(x=0.0, y=0.0, z=0.0, w=-1.0)),
                 1)
+            if style.extras:
+                for option in _EXTRA_OPTIONS:
+                    opt = f"{base}/option/{option}"
+                    put(f"{opt}/value", f32, T[f32](data=1.0), 1)
+                    put(f"{opt}/description", string, T[string](data=f"{option} of {name}"), 1)
+                for k_pp, block in enumerate(_POST_PROCESSING):
+                    put(f"{base}/post_processing", string, T[string](data=block), 1)
+                    put(f"{base}/post_processing/{k_pp}/option/Filter Magnitude/value", f32,
+                        T[f32](data=2.0), 1)
         opt = "/device_0/sensor_0/option/Depth_Units"
-        put(f"{opt}/value", "std_msgs/msg/Float32",
-            T["std_msgs/msg/Float32"](data=spec.depth_scale_m), 1)
+        put(f"{opt}/value", f32, T[f32](data=spec.depth_scale_m), 1)
         put(f"{opt}/description", string, T[string](data="Number of meters represented by a "
                                                          "single depth unit"), 1)
         count = 0
         image = T["sensor_msgs/msg/Image"]
         for i, (bgr, depth) in enumerate(frames):
-            stamp_ns = int(round(i * 1e9 / spec.fps))
+            stamp_ns = base_ns + int(round(i * 1e9 / spec.fps))
             t_ns = stamp_ns + 2  # frames come after the static info at time 1 ns
             sec, nsec = divmod(stamp_ns, 1_000_000_000)
-            for sensor, stream, enc, pixels, units in (
-                    (0, "Depth", "mono16", np.ascontiguousarray(depth, dtype="<u2"),
-                     spec.depth_scale_m),
-                    (1, "Color", spec.color_format, _color_bytes(bgr, spec.color_format), 0.0)):
+            images = [(0, "Depth", "mono16", np.ascontiguousarray(depth, dtype="<u2"),
+                       spec.depth_scale_m)]
+            if style.color_frames and i not in style.drop:
+                images.append((1, "Color", spec.color_format,
+                               _color_bytes(bgr, spec.color_format), 0.0))
+            for sensor, stream, enc, pixels, units in images:
                 prefix = f"/device_0/sensor_{sensor}/{stream}_0"
                 msg = image(header=header(seq=i, stamp=time(sec=sec, nanosec=nsec),
                                           frame_id="0"),
@@ -181,7 +246,8 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec) -> int
                 put(f"{prefix}/image/data", "sensor_msgs/msg/Image", msg, t_ns,
                     struct.pack("<f", units))
                 md = f"{prefix}/image/metadata"
-                for key, value in (("timestamp_domain", "Hardware Clock"),
+                for key, value in (("timestamp_domain", "System Time" if base_ns else
+                                    "Hardware Clock"),
                                    ("system_time", str(stamp_ns // 1_000_000))):
                     put(md, kv, T[kv](key=key, value=value), t_ns)
             count += 1

@@ -25,6 +25,7 @@ class Gates:
     max_range_m: float
     blue_min_range_m: float
     hidden_ratio: float
+    floor_tolerance_m: float
 
 
 class SimCamera:
@@ -120,8 +121,10 @@ class SimCamera:
         hidden_index = None
         if centres:
             robot_pts = camera_to_robot(np.array(centres), mount).tolist()
-            for (rx, ry, _), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
-                                                     strict=True):
+            for (rx, ry, rz), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
+                                                      strict=True):
+                if abs(rz - BALL_RADIUS_M) > g.floor_tolerance_m:
+                    continue  # the detector's floor-plane check
                 if two:
                     hidden_index = len(found["blue"])
                 found[color].append(Ball(rx, ry, math.sqrt(sum(v * v for v in c)), r))

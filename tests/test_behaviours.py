@@ -399,21 +399,17 @@ def test_dead_reckoning_from_the_known_start(b, board):
     assert y == pytest.approx(0.0) and yaw == pytest.approx(0.0)
 
 
-def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b, board):
+def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
     from behaviours.walls import KeepOffWalls
     keep = KeepOffWalls(b.arena)
-    board.set(K.POSE, (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0))
-    board.set(K.COMMAND, MotionCommand(forward=0.4, left=0.5, turn=0.1))
-    keep.tick_once()
-    cmd = board.get(K.COMMAND)
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
+    cmd = keep(MotionCommand(forward=0.4, left=0.5, turn=0.1), {K.POSE: pose})
     assert cmd.forward == pytest.approx(0.4) and cmd.turn == 0.1
     assert cmd.left == pytest.approx(-b.arena.push_off)  # no longer toward it: eased away
 
 
-def test_keep_off_walls_leaves_commands_alone_in_the_open(b, board):
+def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
     from behaviours.walls import KeepOffWalls
     keep = KeepOffWalls(b.arena)
-    board.set(K.POSE, (2.5, 0.0, 1.0))
-    board.set(K.COMMAND, MotionCommand(forward=0.6, left=-0.3))
-    keep.tick_once()
-    assert board.get(K.COMMAND) == MotionCommand(forward=0.6, left=-0.3)
+    cmd = MotionCommand(forward=0.6, left=-0.3)
+    assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd

@@ -6,7 +6,7 @@ import socket
 
 from tests.conftest import link_to
 from transport.client import MyRioClient
-from transport.codec import FRAME_BYTES, MotionCommand, decode, recv_frame
+from transport.codec import FRAME_BYTES, STOP, MotionCommand, decode, recv_frame
 
 
 def _accept(server: socket.socket) -> socket.socket:
@@ -26,6 +26,7 @@ def test_connects_with_nodelay_and_delivers_frames(settings, listener):
     with MyRioClient(link_to(settings, port)) as client:
         client.send(MotionCommand(forward=0.5))
         conn = _accept(listener)
+        assert _next_command(conn, settings) == STOP  # every connection starts stopped
         assert _next_command(conn, settings) == MotionCommand(forward=0.5)
         client.send(MotionCommand(turn=-0.25))
         assert _next_command(conn, settings) == MotionCommand(turn=-0.25)
@@ -42,6 +43,7 @@ def test_reconnects_after_listener_restarts(settings, listener):
     with MyRioClient(link) as client:
         client.send(MotionCommand(forward=0.125))
         conn = _accept(listener)
+        assert _next_command(conn, settings) == STOP
         assert _next_command(conn, settings) == MotionCommand(forward=0.125)
         conn.close()
         listener.close()  # the myRIO reboots
@@ -49,7 +51,9 @@ def test_reconnects_after_listener_restarts(settings, listener):
         server2 = socket.create_server(("127.0.0.1", port))
         server2.settimeout(10)
         # the client notices the dead peer by itself, reconnects with backoff
+        client.send(MotionCommand(left=0.375))  # pending while the link is down
         conn2 = _accept(server2)
+        assert _next_command(conn2, settings) == STOP  # STOP is the first frame after it
         client.send(MotionCommand(left=0.375))
         while _next_command(conn2, settings) != MotionCommand(left=0.375):
             pass
@@ -84,3 +88,34 @@ def test_send_never_blocks_when_peer_stops_reading(settings, listener):
     client.close()
     conn.close()
     assert FRAME_BYTES == 96
+
+
+def test_a_peer_that_sends_garbage_back_is_ignored(settings, listener):
+    """Whatever the peer sends (here: random bytes, continuously) is read and dropped; the
+    frames still go out and close() still ends."""
+    import random
+    import threading
+
+    port = listener.getsockname()[1]
+    client = MyRioClient(link_to(settings, port)).start()
+    conn = _accept(listener)
+    done = threading.Event()
+
+    def babble() -> None:
+        rng = random.Random(3)
+        while not done.is_set():
+            try:
+                conn.sendall(bytes(rng.randrange(256) for _ in range(rng.randrange(1, 300))))
+            except OSError:
+                return
+    threading.Thread(target=babble, daemon=True).start()
+    assert _next_command(conn, settings) == STOP
+    for i in range(1, 200):
+        client.send(MotionCommand(forward=i / 256))  # exact in float32
+        got = _next_command(conn, settings)
+        while got != MotionCommand(forward=i / 256):  # coalesced frames may be skipped
+            got = _next_command(conn, settings)
+    assert client.healthy
+    client.close()
+    done.set()
+    conn.close()

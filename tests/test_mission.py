@@ -22,7 +22,7 @@ from perception.observation import Observation
 from sim.scenario import generate, load_scenario
 from tests.behaviour_harness import balls
 from transport.codec import STOP
-from trees.mission import create_mission_tree
+from trees.mission import command_filters, create_mission_tree
 from trees.runner import MissionError, Runner
 from trees.simulate import simulate
 
@@ -40,7 +40,8 @@ class Script:
         self.log = io.StringIO()
         self.runner = Runner(create_mission_tree(settings), clock=lambda: self.now,
                              perceive=self.perceive, send=self.sent.append,
-                             link_healthy=lambda: self.healthy, log=self.log)
+                             link_healthy=lambda: self.healthy, log=self.log,
+                             filters=command_filters(settings))
 
     def perceive(self) -> Observation:
         stamp = self.now - 1.0 if self.stale else self.now

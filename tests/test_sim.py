@@ -189,7 +189,7 @@ def _robot(settings, scenario=None):
     sc = scenario or Scenario("t", 5.0, 3.0, (1.0, 0.0, 0.0), ((0.05, 0.3), (0.05, -0.3)),
                               (ScenarioBall("blue", 3.0, 1.0),), 3)
     return SimulatedRobot(sc, settings.sim, settings.camera, settings.myrio.frame,
-                          Gates(0.25, 5.0, 0.32, 1.3))
+                          Gates(0.25, 5.0, 0.32, 1.3, 0.08))
 
 
 def test_scripted_drive_over_tcp_moves_the_robot_as_commanded(settings):
@@ -225,7 +225,7 @@ def test_the_last_command_holds_until_the_next_frame(settings):
     quick = dataclasses.replace(settings.sim, command_timeout_s=0.05)
     sc = generate(1)
     robot = SimulatedRobot(sc, quick, settings.camera, settings.myrio.frame,
-                           Gates(0.25, 5.0, 0.32, 1.3))
+                           Gates(0.25, 5.0, 0.32, 1.3, 0.08))
     with MyRioClient(link_to(settings, robot.port)) as client:
         client.send(MotionCommand(forward=0.5))
         robot.advance()

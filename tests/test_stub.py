@@ -12,13 +12,15 @@ from transport.codec import MotionCommand
 
 def test_stub_prints_frames_from_client(settings):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "3"],
+        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "4"],
         stdout=subprocess.PIPE, text=True)
     try:
         first = proc.stdout.readline()
         assert first.startswith("myrio-stub listening on 127.0.0.1:")
         port = int(first.rsplit(":", 1)[1])
         with MyRioClient(link_to(settings, port)) as client:
+            lines = [proc.stdout.readline(), proc.stdout.readline()]  # connected, STOP
+            assert lines[1].startswith("frame 1: forward=+0.000 left=+0.000 turn=+0.000")
             lines = []
             for cmd in (MotionCommand(forward=0.5), MotionCommand(left=-0.25),
                         MotionCommand(turn=0.125, lift=1.0)):
@@ -30,7 +32,7 @@ def test_stub_prints_frames_from_client(settings):
         assert proc.wait(timeout=30) == 0
     finally:
         proc.kill()
-    assert lines[0] == ("frame 1: forward=+0.500 left=+0.000 turn=+0.000 roller=+0.000 "
+    assert lines[0] == ("frame 2: forward=+0.500 left=+0.000 turn=+0.000 roller=+0.000 "
                         "lift=+0.000")
     assert "left=-0.250" in lines[1]
     assert "turn=+0.125" in lines[2] and "lift=+1.000" in lines[2]

@@ -1,8 +1,9 @@
 """TCP client to the myRIO: a background sender so the tick loop never blocks on the network.
 
 The tick loop calls :meth:`MyRioClient.send`, which only drops the newest frame into a
-one-slot mailbox. A sender thread connects (with a timeout), sets TCP_NODELAY, sends the
-newest frame, and on any error closes and reconnects with capped exponential backoff.
+one-slot mailbox. A sender thread connects (with a timeout), sets TCP_NODELAY, sends STOP
+as the first frame of every connection, then the newest frame, and on any error closes and
+reconnects with capped exponential backoff.
 """
 
 from __future__ import annotations
@@ -122,6 +123,12 @@ class MyRioClient:
             return False
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         sock.settimeout(link.send_timeout_s)
+        try:  # whatever was pending, a fresh link starts from standstill
+            sock.sendall(encode(STOP, link.frame))
+        except OSError as exc:
+            log.warning("myRIO %s:%d: first STOP not sent: %s", link.host, link.port, exc)
+            sock.close()
+            return False
         self._sock = sock
         self.connects += 1
         self._healthy = True

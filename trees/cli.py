@@ -8,6 +8,7 @@ import logging
 import os
 import sys
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
@@ -111,6 +112,24 @@ def cmd_sim(args: argparse.Namespace) -> int:
     return 0 if s["success"] else 1
 
 
+def apply_statuses(root: Any, statuses: object, path: object) -> None:
+    """Set each named behaviour's status from a tree.json snapshot; a file that is not one
+    is a one-line SettingsError naming it."""
+    from py_trees.common import Status
+
+    names = [s.name for s in Status]
+    if not isinstance(statuses, dict):
+        raise SettingsError(f"{path}: expected a mapping of behaviour names to statuses, got "
+                            f"{type(statuses).__name__}")
+    for name, status in statuses.items():
+        if status not in names:
+            raise SettingsError(f"{path}: {name}: expected one of {', '.join(names)}, "
+                                f"got {status!r}")
+    for node in root.iterate():
+        if node.name in statuses:
+            node.status = Status[statuses[node.name]]
+
+
 def cmd_tree(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
@@ -127,9 +146,7 @@ def cmd_tree(args: argparse.Namespace) -> int:
         except (OSError, ValueError) as exc:
             raise SettingsError(f"{path}: expected a tree.json snapshot from 'corral sim "
                                 f"--out': {exc}") from None
-        for node in root.iterate():
-            if node.name in statuses:
-                node.status = py_trees.common.Status[statuses[node.name]]
+        apply_statuses(root, statuses, path)
     if args.dot:
         Path(args.dot).write_text(py_trees.display.dot_tree(root).to_string())
         print(f"wrote {args.dot}")
@@ -141,39 +158,57 @@ def cmd_tree(args: argparse.Namespace) -> int:
     return 0
 
 
+def parse_address(text: str) -> tuple[str, int]:
+    """``HOST:PORT`` → (host, port), or a one-line SettingsError naming the value."""
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) <= 65535:
+        raise SettingsError(f"--myrio: expected HOST:PORT with a port in 1-65535, got {text!r}")
+    return host.strip("[]"), int(port)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
+    import dataclasses
     import time
 
-    from perception.detector import Detector
-    from perception.realsense import RealSenseCamera
+    from perception.feed import FrameFeed
+    from perception.realsense import RealSenseCamera, Replay
     from transport.client import MyRioClient
-    from transport.codec import STOP
-    from trees.mission import create_mission_tree
-    from trees.runner import Runner
+    from trees.robot import RobotLoop
 
     st = _settings(args)
-    print(f"settings: {st.source}")
-    camera = RealSenseCamera(st.camera)
-    print(f"camera: {camera.describe()}")
-    client = MyRioClient(st.myrio).start()
-    up = client.wait_connected(st.myrio.connect_timeout_s * 4)
-    print(f"myRIO: {st.myrio.host}:{st.myrio.port} "
-          f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}")
-    detector = Detector(st.detector, st.camera)
-    frames = camera.frames()
-    runner = Runner(create_mission_tree(st), clock=time.time,
-                    perceive=lambda: detector.detect(next(frames)), send=client.send,
-                    link_healthy=lambda: client.healthy)
+    link = st.myrio
+    if args.myrio:
+        host, port = parse_address(args.myrio)
+        link = dataclasses.replace(link, host=host, port=port)
+    print(f"settings: {st.source}", flush=True)
+    source: RealSenseCamera | Replay
+    if args.camera:
+        source = Replay(args.camera, loop=args.loop)
+    else:
+        source = RealSenseCamera(st.camera, wait_ms=int(st.run.camera_wait_s * 1000),
+                                 lost_s=st.run.camera_lost_s)
+    print(f"camera: {source.describe()}", flush=True)
+    client = MyRioClient(link).start()
+    up = client.wait_connected(link.connect_timeout_s * 2)
+    print(f"myRIO: {link.host}:{link.port} "
+          f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}",
+          flush=True)
+    feed = FrameFeed(source.frames(), time.monotonic).start()
+    log = open(args.log, "w") if args.log else None  # noqa: SIM115
+    loop = RobotLoop(st, feed, client, log_file=log)
     try:
-        status = runner.tick()
-        while status.name == "RUNNING":
-            status = runner.tick()
-        print(f"mission {status.name.lower()} after {runner.ticks} ticks")
+        outcome = loop.run()
     finally:
-        client.send(STOP)
-        client.close()
-        camera.close()
-    return 0 if status.name == "SUCCESS" else 1
+        feed.close()
+        client.close()  # sends a last STOP
+        source.close()
+        if log is not None:
+            log.close()
+    extra = f", {source.dropped} dropped in the file" if isinstance(source, Replay) else ""
+    print(f"{outcome.reason} after {outcome.ticks} ticks ({outcome.frames} frames"
+          f"{extra}, {outcome.bad_frames} unreadable; STOP in {outcome.stop_ticks} ticks); "
+          "the robot was stopped")
+    return 1 if outcome.status == "FAILURE" else 0
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -286,7 +321,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="run the mission on the robot (RealSense + myRIO)",
                        description="Runs the mission on the real robot: the RealSense camera "
-                                   "and the myRIO over TCP at myrio.host:myrio.port.")
+                                   "and the myRIO over TCP at myrio.host:myrio.port, at "
+                                   "run.tick_hz whether or not frames come. With --camera "
+                                   "and --myrio 127.0.0.1:PORT (corral myrio-stub, or any TCP "
+                                   "peer) it bench-tests the whole robot stack with no robot.")
+    p.add_argument("--camera", metavar="FILE",
+                   help="play this .bag/.db3 recording in real time as the camera")
+    p.add_argument("--loop", action="store_true",
+                   help="with --camera: start the recording again each time it ends")
+    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
+                   "myrio.host and myrio.port)")
+    p.add_argument("--log", metavar="FILE", help="write one JSON line per tick here")
     _add_config(p)
     p.set_defaults(func=cmd_run)
     return parser

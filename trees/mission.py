@@ -1,18 +1,20 @@
 """The whole mission, on one screen.
 
-    Mission (Parallel: all four every tick)
+    Mission (Parallel: all three every tick)
     ├── Dead reckoning: the pose from the commands sent since the known start
     ├── Remember red balls (seen ones, and those dead-reckoned into the camera's blind zone)
-    ├── Safely
-    │   ├── Safety guard: fresh observation and link up, else Stop (halts the run)
-    │   └── Run (Sequence, memory)
-    │       ├── Survey, then Plan
-    │       ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
-    │       │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
-    │       ├── RotateRoughAngle(home)
-    │       ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
-    │       └── Release
-    └── Keep off the walls: the motion toward a near wall is taken out of the command
+    └── Safely
+        ├── Safety guard: fresh observation and link up, else Stop (halts the run)
+        └── Run (Sequence, memory)
+            ├── Survey, then Plan
+            ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
+            │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
+            ├── RotateRoughAngle(home)
+            ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
+            └── Release
+
+    After the tree, in the runner's path to the wheels (never applied to STOP):
+    Keep off the walls: the motion toward a near wall is taken out of the command
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
 safety guard halts the run and later lets it go, finished steps pass at once and the
@@ -36,6 +38,7 @@ from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
 from behaviours.walls import DeadReckon, KeepOffWalls
+from trees.runner import CommandFilter
 from trees.settings import Settings
 
 
@@ -69,4 +72,9 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
                                                                         synchronise=False),
                     children=[DeadReckon(b.arena, b.drive), RememberRed(b.memory, b.drive),
-                              safely, KeepOffWalls(b.arena)])
+                              safely])
+
+
+def command_filters(st: Settings) -> list[CommandFilter]:
+    """What adjusts the tree's command on its way to the wheels, in order."""
+    return [KeepOffWalls(st.behaviours.arena)]

@@ -1,16 +1,19 @@
-"""The tick loop: one tick per frame. It owns the clock and the only way out to the wheels.
+"""One tick of the mission. The runner owns the clock and the only way out to the wheels.
 
 Each tick: set ``/clock/now``, perceive, write the Observation and the link state, clear
-``/command``, tick the tree, send ``/command`` (or STOP when no behaviour wrote one), and
-log one JSON line. An exception in a behaviour sends STOP and ends the run.
+``/command``, tick the tree, pass ``/command`` through the command filters in their order
+(never STOP: a STOP reaches the wheels unchanged), send it (or STOP when no behaviour wrote
+one), and log one JSON line. An exception in a behaviour sends STOP and ends the run.
+How often ticks come is the caller's: lock-step with the simulated world, or at a fixed
+rate on the robot (``trees.robot``).
 """
 
 from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
-from typing import TextIO
+from collections.abc import Callable, Sequence
+from typing import Protocol, TextIO
 
 import py_trees
 from py_trees.common import Access, Status
@@ -35,12 +38,24 @@ def _culprit(exc: BaseException) -> str:
     return name
 
 
+class CommandFilter(Protocol):
+    """Adjusts what the tree commanded (wall keep-out, speed limits), after the tree."""
+
+    name: str
+    reads: tuple[str, ...]  # blackboard keys it needs
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand: ...
+
+
 class Runner:
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
-                 perceive: Callable[[], Observation], send: Callable[[MotionCommand], None],
+                 perceive: Callable[[], Observation | None],
+                 send: Callable[[MotionCommand], None],
                  link_healthy: Callable[[], bool], log: TextIO | None = None,
-                 tick_times: list[float] | None = None) -> None:
+                 tick_times: list[float] | None = None,
+                 filters: Sequence[CommandFilter] = ()) -> None:
         self.root = root
+        self.filters = tuple(filters)
         self.clock, self.perceive, self.send, self.link_healthy = clock, perceive, send, \
             link_healthy
         self.log = log
@@ -51,6 +66,9 @@ class Runner:
             self.bb.register_key(key=key, access=Access.WRITE)
         for key, value in INITIAL.items():  # a fresh mission, whatever ran before
             self.bb.set(key, value.copy() if isinstance(value, dict | list) else value)
+        self.reader = py_trees.blackboard.Client(name="Command filters")
+        for key in {k for f in self.filters for k in f.reads}:
+            self.reader.register_key(key=key, access=Access.READ)
 
     def running_path(self) -> list[str]:
         """Names from the root down the RUNNING behaviours to the deepest one."""
@@ -80,16 +98,35 @@ class Runner:
                                f"{_culprit(exc)}: {exc}; the robot was stopped") from exc
         if self.tick_times is not None:  # measured for benchmarks only
             self.tick_times.append(time.perf_counter() - started)
-        cmd = self.bb.get(COMMAND) or STOP
+        cmd, changed_by = self.filtered(self.bb.get(COMMAND) or STOP)
         self.send(cmd)
         self.bb.set(SENT, cmd)
         if self.log is not None:
             self.log.write(json.dumps({
                 "tick": self.ticks, "t": round(now, 4), "running": self.running_path(),
                 "observation": obs.summary() if obs is not None else None,
-                "command": [round(v, 4) for v in cmd.values()]}) + "\n")
+                "command": [round(v, 4) for v in cmd.values()],
+                "filtered": changed_by}) + "\n")
         self.ticks += 1
         return self.root.status
+
+    def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:
+        """``cmd`` through every filter in order, and the names of those that changed it;
+        STOP passes through untouched."""
+        changed_by: list[str] = []
+        if cmd == STOP:
+            return cmd, changed_by
+        for f in self.filters:
+            out = f(cmd, {key: self.reader.get(key) for key in f.reads})
+            if out != cmd:
+                changed_by.append(f.name)
+            cmd = out
+        return cmd, changed_by
+
+    def stop(self) -> None:
+        """Send STOP now, outside a tick (a camera or link problem, the end of a run)."""
+        self.send(STOP)
+        self.bb.set(SENT, STOP)
 
     def snapshot(self) -> dict[str, str]:
         """Each behaviour's last status, for ``corral tree --status``."""

@@ -30,6 +30,16 @@ class SettingsError(ValueError):
 
 
 @dataclass(frozen=True)
+class RunSettings:
+    """The robot's tick loop and camera watch (config key ``run``; used by trees.robot,
+    kept here because that module needs Settings itself)."""
+
+    tick_hz: float = dataclasses.field(metadata={"range": (20.0, 200.0)})
+    camera_wait_s: float = dataclasses.field(metadata={"range": (0.01, 5.0)})
+    camera_lost_s: float = dataclasses.field(metadata={"range": (0.05, 60.0)})
+
+
+@dataclass(frozen=True)
 class Settings:
     """Every tunable of corral, grouped as in ``config/default.yaml``."""
 
@@ -40,6 +50,7 @@ class Settings:
     behaviours: BehaviourSettings
     myrio: LinkSettings
     sim: SimSettings
+    run: RunSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 

@@ -19,7 +19,7 @@ from sim.scenario import Scenario
 from sim.trajectory import draw_trajectory
 from transport.client import MyRioClient
 from transport.codec import MotionCommand
-from trees.mission import create_mission_tree
+from trees.mission import command_filters, create_mission_tree
 from trees.runner import Runner
 from trees.settings import Settings
 
@@ -51,7 +51,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     d = st.detector
     robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
                            Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m,
-                                 d.hidden_ratio))
+                                 d.hidden_ratio, d.floor_tolerance_m))
     link = dataclasses.replace(st.myrio, host="127.0.0.1", port=robot.port)
     client = MyRioClient(link).start()
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
@@ -82,7 +82,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     log = open(out / "ticks.jsonl", "w") if out is not None else None  # noqa: SIM115
     runner = Runner(create_mission_tree(st), clock=lambda: robot.world.time, perceive=perceive,
                     send=send, link_healthy=lambda: client.healthy, log=log,
-                    tick_times=timing.tree)
+                    tick_times=timing.tree, filters=command_filters(st))
     try:
         while True:
             status = runner.tick()

@@ -1,0 +1,117 @@
+"""The robot-side tick loop (``corral run``): a fixed rate that no camera or link can stall.
+
+Every tick, on the wall clock:
+- take the newest frame from the camera's own thread, if one came, and detect balls in it;
+  the Observation is stamped with the frame's arrival, so the safety guard sees its age;
+- tick the mission (trees.runner), which sends a command or STOP;
+- sleep until the next tick.
+
+A stalled camera means no fresh Observation, so the guard's Stop holds the robot; frames
+coming back let the mission resume where it stopped. A lost link reads as unhealthy, with
+the same effect; the client reconnects by itself and sends STOP first. A camera that fails,
+a recording that ends, a mission that ends, Ctrl-C or any error: STOP is sent first.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TextIO
+
+from perception.detector import BadFrame, Detector
+from perception.feed import FrameFeed
+from perception.observation import Observation
+from perception.realsense import CameraError
+from transport.client import MyRioClient
+from transport.codec import STOP, MotionCommand
+from trees.mission import command_filters, create_mission_tree
+from trees.runner import Runner
+from trees.settings import Settings
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Outcome:
+    """How a run on the robot ended."""
+
+    status: str  # SUCCESS, FAILURE, or RUNNING when the camera's recording ended first
+    reason: str
+    ticks: int
+    frames: int
+    bad_frames: int
+    stop_ticks: int  # ticks that sent STOP
+
+
+class RobotLoop:
+    def __init__(self, st: Settings, feed: FrameFeed, client: MyRioClient,
+                 clock: Callable[[], float] = time.monotonic,
+                 sleep: Callable[[float], None] = time.sleep,
+                 log_file: TextIO | None = None) -> None:
+        self.feed, self.client, self.clock, self.sleep = feed, client, clock, sleep
+        self.period = 1.0 / st.run.tick_hz
+        self.detector = Detector(st.detector, st.camera)
+        self.observation: Observation | None = None
+        self.frames = self.bad_frames = self.stop_ticks = 0
+
+        def send(cmd: MotionCommand) -> None:
+            client.send(cmd)
+            self.stop_ticks += cmd == STOP
+        self.runner = Runner(create_mission_tree(st), clock=clock, perceive=self.perceive,
+                             send=send, link_healthy=lambda: client.healthy, log=log_file,
+                             filters=command_filters(st))
+
+    def perceive(self) -> Observation | None:
+        """The newest Observation; a new one only when a new frame came."""
+        got = self.feed.poll()
+        if got is not None:
+            frame, arrived = got
+            try:
+                obs = self.detector.detect(frame)
+            except BadFrame as exc:
+                self.bad_frames += 1
+                log.warning("camera frame %d dropped: %s", frame.number, exc)
+            else:
+                self.frames += 1
+                self.observation = dataclasses.replace(obs, stamp=arrived)
+        return self.observation
+
+    def run(self, max_ticks: int | None = None) -> Outcome:
+        """Tick until the mission ends, the camera ends or fails, or ``max_ticks``."""
+        status = "RUNNING"
+        reason = ""
+        next_tick = self.clock()
+        try:
+            while max_ticks is None or self.runner.ticks < max_ticks:
+                if self.feed.error is not None:
+                    self.runner.stop()
+                    err = self.feed.error
+                    if isinstance(err, CameraError):
+                        raise CameraError(f"{err}; the robot was stopped") from None
+                    raise err
+                if self.feed.ended:
+                    self.runner.stop()
+                    reason = "the camera's recording ended"
+                    break
+                status = self.runner.tick().name
+                if status != "RUNNING":
+                    self.runner.stop()
+                    reason = f"mission {status.lower()}"
+                    break
+                next_tick += self.period
+                delay = next_tick - self.clock()
+                if delay > 0:
+                    self.sleep(delay)
+                else:  # late: start afresh rather than burst to catch up
+                    next_tick = self.clock()
+            else:
+                self.runner.stop()
+                reason = f"stopped after {max_ticks} ticks"
+        except BaseException:
+            self.runner.stop()
+            raise
+        return Outcome(status, reason, self.runner.ticks, self.frames, self.bad_frames,
+                       self.stop_ticks)
