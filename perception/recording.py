@@ -142,7 +142,7 @@ class BagStyle:
 
 _EXTRA_OPTIONS = ("Exposure", "Gain", "Enable Auto Exposure", "Visual Preset", "Laser Power",
                   "Emitter Enabled", "Frames Queue Size", "Error Polling Enabled",
-                  "Output Trigger Enabled", "Depth Units", "Stereo Baseline", "Global Time "
+                  "Output Trigger Enabled", "Stereo Baseline", "Global Time "
                   "Enabled", "Inter Cam Sync Mode", "Emitter On Off", "Asic Temperature",
                   "Projector Temperature", "Hdr Enabled", "Sequence Size")
 _POST_PROCESSING = ("Decimation Filter", "Spatial Filter", "Temporal Filter",

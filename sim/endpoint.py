@@ -32,6 +32,15 @@ class MyRioEndpoint:
     def port(self) -> int:
         return int(self.server.getsockname()[1])
 
+    def accept(self) -> None:
+        """Take the controller's connection and its opening STOP (every connection starts
+        with one), so the lock-step that follows pairs each step with the tick's frame."""
+        self.conn, _ = self.server.accept()
+        self.conn.settimeout(self.timeout_s)
+        first = recv_frame(self.conn)
+        if first is not None:
+            self.last = decode(first, self.fmap)
+
     def next_command(self) -> MotionCommand:
         """The next frame's command; the last one holds when none comes within the timeout."""
         try:

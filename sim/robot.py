@@ -30,6 +30,11 @@ class SimulatedRobot:
     def port(self) -> int:
         return self.endpoint.port
 
+    def connected(self) -> None:
+        """The controller's client has connected: take its connection (see
+        :meth:`MyRioEndpoint.accept`)."""
+        self.endpoint.accept()
+
     def advance(self) -> None:
         """Wait for the controller's next myRIO frame, then step the world by one frame time."""
         self.world.step(self.endpoint.next_command(), self.dt)

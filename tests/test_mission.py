@@ -130,7 +130,7 @@ def test_tick_log_lines(settings):
     lines = [json.loads(x) for x in script.log.getvalue().splitlines()]
     assert [x["tick"] for x in lines] == list(range(len(lines)))
     last = lines[-1]
-    assert set(last) == {"tick", "t", "running", "observation", "command"}
+    assert set(last) == {"tick", "t", "running", "observation", "command", "filtered"}
     assert last["running"][0] == "Mission" and len(last["command"]) == 5
     assert len(last["observation"]["blue"]) == 3
 

@@ -196,6 +196,7 @@ def test_scripted_drive_over_tcp_moves_the_robot_as_commanded(settings):
     robot = _robot(settings)
     s = settings.sim
     with MyRioClient(link_to(settings, robot.port)) as client:
+        robot.connected()
         for _ in range(60):  # 2 s forward at half scale
             client.send(MotionCommand(forward=0.5))
             robot.advance()
@@ -214,6 +215,7 @@ def test_scripted_drive_over_tcp_moves_the_robot_as_commanded(settings):
 def test_lateral_command_moves_left(settings):
     robot = _robot(settings)
     with MyRioClient(link_to(settings, robot.port)) as client:
+        robot.connected()
         for _ in range(30):
             client.send(MotionCommand(left=0.5))
             robot.advance()
@@ -227,6 +229,7 @@ def test_the_last_command_holds_until_the_next_frame(settings):
     robot = SimulatedRobot(sc, quick, settings.camera, settings.myrio.frame,
                            Gates(0.25, 5.0, 0.32, 1.3, 0.08))
     with MyRioClient(link_to(settings, robot.port)) as client:
+        robot.connected()
         client.send(MotionCommand(forward=0.5))
         robot.advance()
         moved = robot.world.pose[0]
@@ -243,6 +246,7 @@ def _scripted_run(settings, seed):
         MotionCommand(forward=0.5, left=0.2)] * 100
     obs = []
     with MyRioClient(link_to(settings, robot.port)) as client:
+        robot.connected()
         for cmd in script:
             client.send(cmd)
             robot.advance()

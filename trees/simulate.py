@@ -56,6 +56,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     client = MyRioClient(link).start()
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
         raise RuntimeError("the simulated myRIO did not accept the connection")
+    robot.connected()
     ready = [0.0]  # when this tick's frame (or model observation) became available
     if st.sim.perception == "render":
         detector = Detector(d, st.camera)
