@@ -8,6 +8,9 @@ from typing import Any
 
 import yaml
 
+# libyaml's safe loader when PyYAML was built with it (many times faster), else the pure one
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def read_yaml(path: Path, error: type[Exception]) -> Any:
     """The parsed file, or ``error`` with one line naming the file and the problem."""
@@ -16,10 +19,17 @@ def read_yaml(path: Path, error: type[Exception]) -> Any:
     except OSError as exc:
         raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None)
         raise error(f"{path}: invalid YAML{where}" + (f": {problem}" if problem else "")
                     ) from None
+
+
+def key_name(key: object) -> str:
+    """A key as it can stand in a one-line message: plain text as is, anything else quoted."""
+    if isinstance(key, str) and key and key.isprintable() and key.strip() == key:
+        return key
+    return repr(key)

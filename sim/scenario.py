@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from config import read_yaml
+from config import key_name, read_yaml
 
 BALL_RADIUS_M = 0.036
 MIN_SPACING_M = 0.5       # field rule: between balls, and from the walls
@@ -66,7 +66,8 @@ def _mapping(where: str, value: Any, keys: set[str]) -> dict[str, Any]:
         raise ScenarioError(f"{where}: expected a mapping, got {value!r}")
     unknown = set(value) - keys
     if unknown:
-        raise ScenarioError(f"{where}.{sorted(unknown)[0]}: unknown key (expected one of: "
+        raise ScenarioError(f"{where}.{sorted(map(key_name, unknown))[0]}: unknown key "
+                            f"(expected one of: "
                             f"{', '.join(sorted(keys))})")
     missing = keys - set(value)
     if missing:

@@ -233,3 +233,25 @@ def test_survey_averages_consistent_frames_only(settings):
 def test_survey_refuses_balls_that_jump(settings):
     jumpy = [_obs([(2.0 + 0.5 * (k % 2), 0.5)], stamp=k) for k in range(5)]
     assert survey(jumpy, settings.survey) is None
+
+
+def test_a_blob_that_is_not_on_the_floor_is_not_a_ball(settings):
+    """A blue disc of exactly a ball's size for its depth, but 0.2 m above the floor (a
+    poster, a sleeve, something over the wall): only the floor-plane check drops it."""
+    import cv2
+
+    from perception.frame import Frame
+    cam = settings.camera
+    color_r, _ = synthetic.renderers(settings)
+    bgr, depth = color_r.render((0.45, 0.0, 0.0), (), np.random.default_rng(0))
+    bgr, depth = bgr.copy(), depth.copy()
+    centre = robot_to_camera(np.array([[2.5, 0.1, 0.036 + 0.2]]), cam.mounting)[0]
+    (u, v), = project(cam.intrinsics, centre[None, :])
+    r = cam.fx * 0.036 / centre[2]
+    cv2.circle(bgr, (int(round(u)), int(round(v))), int(round(r)), (230, 80, 20), -1)
+    cv2.circle(depth, (int(round(u)), int(round(v))), int(round(r)),
+               int((centre[2] - 0.036) / cam.depth_scale_m), -1)
+    frame = Frame(bgr, depth, cam.intrinsics, cam.depth_scale_m, 0.0, 0)
+    loose = synthetic.with_detector(settings, floor_tolerance_m=10.0)
+    assert len(Detector(loose.detector, cam).detect(frame).blue) == 1  # a ball by size
+    assert Detector(settings.detector, cam).detect(frame).blue == ()

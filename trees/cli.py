@@ -8,8 +8,10 @@ import logging
 import os
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
+from config import key_name
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
 from trees.runner import MissionError
@@ -123,16 +125,26 @@ def apply_statuses(root: Any, statuses: object, path: object) -> None:
                             f"{type(statuses).__name__}")
     for name, status in statuses.items():
         if status not in names:
-            raise SettingsError(f"{path}: {name}: expected one of {', '.join(names)}, "
+            raise SettingsError(f"{path}: {key_name(name)}: expected one of {', '.join(names)}, "
                                 f"got {status!r}")
     for node in root.iterate():
         if node.name in statuses:
             node.status = Status[statuses[node.name]]
 
 
-def cmd_tree(args: argparse.Namespace) -> int:
+def load_statuses(root: Any, path: Path) -> None:
+    """Read a tree.json snapshot into the tree's statuses; one line if it is not one."""
     import json
-    from pathlib import Path
+
+    try:
+        statuses = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise SettingsError(f"{path}: expected a tree.json snapshot from 'corral sim --out': "
+                            f"{' '.join(str(exc).split())}") from None
+    apply_statuses(root, statuses, path)
+
+
+def cmd_tree(args: argparse.Namespace) -> int:
 
     import py_trees
 
@@ -140,13 +152,7 @@ def cmd_tree(args: argparse.Namespace) -> int:
 
     root = create_mission_tree(_settings(args))
     if args.status:
-        path = Path(args.status)
-        try:
-            statuses = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
-            raise SettingsError(f"{path}: expected a tree.json snapshot from 'corral sim "
-                                f"--out': {exc}") from None
-        apply_statuses(root, statuses, path)
+        load_statuses(root, Path(args.status))
     if args.dot:
         Path(args.dot).write_text(py_trees.display.dot_tree(root).to_string())
         print(f"wrote {args.dot}")

@@ -7,7 +7,9 @@ bad file stops start-up with one line naming the file, the key path and what was
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 import types
 import typing
 from dataclasses import dataclass
@@ -17,7 +19,7 @@ from typing import Any, Literal
 
 from behaviours.config import BehaviourSettings
 from behaviours.planner import PlannerSettings
-from config import read_yaml
+from config import key_name, read_yaml
 from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
 from perception.survey import SurveySettings
@@ -70,7 +72,7 @@ def _read(path: Path) -> dict[str, Any]:
 def _overlay(base: dict[str, Any], user: dict[str, Any], path: Path, prefix: str = "") -> None:
     """Merge ``user`` into ``base`` in place; a key the defaults do not have is an error."""
     for key, value in user.items():
-        where = f"{prefix}{key}"
+        where = f"{prefix}{key_name(key)}"
         if key not in base:
             known = ", ".join(sorted(map(str, base)))
             raise SettingsError(f"{path}: {where}: unknown key (expected one of: {known})")
@@ -155,17 +157,23 @@ def build(cls: type, data: Any, path: Path, prefix: str = "") -> Any:
             ) from None
     extra = set(data) - {f.name for f in dataclasses.fields(cls)}
     if extra:
-        raise SettingsError(f"{path}: {prefix}{sorted(extra)[0]}: unknown key")
+        raise SettingsError(f"{path}: {prefix}{sorted(map(key_name, extra))[0]}: unknown key")
     try:
         return cls(**kwargs)
     except ValueError as exc:
         raise SettingsError(f"{path}: {prefix.rstrip('.') or cls.__name__}: {exc}") from None
 
 
+@functools.lru_cache(maxsize=4)
+def _defaults(path: Path, mtime_ns: int) -> dict[str, Any]:
+    """default.yaml, parsed once per version of the file."""
+    return _read(path)
+
+
 def load_settings(user_file: str | Path | None = None) -> Settings:
     """Defaults, overlaid with ``user_file`` when given; raises SettingsError on any mistake."""
     base_path = default_path()
-    merged = _read(base_path)
+    merged = copy.deepcopy(_defaults(base_path, base_path.stat().st_mtime_ns))
     source = str(base_path)
     blame = base_path
     if user_file is not None:
