@@ -114,7 +114,7 @@ class MemorySettings:
 
 @dataclass(frozen=True)
 class ArenaSettings:
-    """What is known of the arena before the start (DESIGN.md's field facts)."""
+    """What is known of the arena before the start (docs/contracts.md's field facts)."""
 
     length_m: float = field(metadata={"range": (0.5, 50.0)})
     width_m: float = field(metadata={"range": (0.5, 50.0)})

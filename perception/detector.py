@@ -2,7 +2,7 @@
 
 Finding balls in colour (optionally at reduced resolution) and then reading depth in a
 small window around each blob costs a fraction of aligning the whole depth image first
-(REALSENSE.md: 12-16 ms for ``rs.align`` alone at 1280×720). When depth has its own imager,
+(docs/realsense.md: 12-16 ms for ``rs.align`` alone at 1280×720). When depth has its own imager,
 the blob's pixel is carried into the depth image with the colour→depth extrinsics, at the
 range its pixel size suggests, then once more at the measured range.
 

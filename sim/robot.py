@@ -58,7 +58,7 @@ class SimulatedRobot:
         return None
 
     def summary(self, planner: str, ticks: int, reason: str) -> dict[str, Any]:
-        """The fixed summary object of DESIGN.md."""
+        """The fixed summary object (docs/contracts.md)."""
         w = self.world
         delivered = w.count("blue", "delivered")
         red_collected = w.count("red", "carried") + w.count("red", "delivered")

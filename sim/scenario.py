@@ -1,4 +1,4 @@
-"""Scenario files (the fixed YAML format of DESIGN.md), their validation, and a generator of
+"""Scenario files (the fixed YAML format of docs/contracts.md), their validation, and a generator of
 random legal arenas that follows the field rules."""
 
 from __future__ import annotations
@@ -143,7 +143,7 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
-    """A random legal arena (DESIGN.md field rules) that depends only on ``seed``."""
+    """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
     rng = random.Random(seed)
     length, width = 5.0, 3.0
     start = DEFAULT_START

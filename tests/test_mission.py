@@ -239,3 +239,12 @@ def test_trajectory_picture_is_drawn(settings, tmp_path):
     img = cv2.imread(str(tmp_path / "trajectory.png"))
     assert img is not None and img.shape[1] > 800
     assert math.isfinite(float(img.mean()))
+
+
+def test_tree_status_file_that_is_not_one_is_one_line(tmp_path):
+    bad = tmp_path / "tree.json"
+    bad.write_text('{"Mission": "MAYBE"}')
+    proc = _corral("tree", "--status", str(bad))
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "Mission: expected one of SUCCESS, FAILURE, RUNNING, INVALID, got 'MAYBE'" in \
+        proc.stderr and "Traceback" not in proc.stderr

@@ -174,6 +174,7 @@ def parse_address(text: str) -> tuple[str, int]:
 
 def cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
+    import signal
     import time
 
     from perception.feed import FrameFeed
@@ -202,6 +203,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     feed = FrameFeed(source.frames(), time.monotonic).start()
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
     loop = RobotLoop(st, feed, client, log_file=log)
+    signal.signal(signal.SIGTERM, lambda *_: loop.request_stop())  # stop the robot first
     try:
         outcome = loop.run()
     finally:

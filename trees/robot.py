@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -56,6 +57,7 @@ class RobotLoop:
         self.detector = Detector(st.detector, st.camera)
         self.observation: Observation | None = None
         self.frames = self.bad_frames = self.stop_ticks = 0
+        self._stop_requested = threading.Event()
 
         def send(cmd: MotionCommand) -> None:
             client.send(cmd)
@@ -79,6 +81,10 @@ class RobotLoop:
                 self.observation = dataclasses.replace(obs, stamp=arrived)
         return self.observation
 
+    def request_stop(self) -> None:
+        """Ask the loop, from another thread, to stop the robot and return."""
+        self._stop_requested.set()
+
     def run(self, max_ticks: int | None = None) -> Outcome:
         """Tick until the mission ends, the camera ends or fails, or ``max_ticks``."""
         status = "RUNNING"
@@ -95,6 +101,10 @@ class RobotLoop:
                 if self.feed.ended:
                     self.runner.stop()
                     reason = "the camera's recording ended"
+                    break
+                if self._stop_requested.is_set():
+                    self.runner.stop()
+                    reason = "stopped on request"
                     break
                 status = self.runner.tick().name
                 if status != "RUNNING":
