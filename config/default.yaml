@@ -160,6 +160,7 @@ run:                          # the robot's tick loop (corral run)
 
 sim:                          # the embedded world: `corral sim` and every mission test
   perception: render          # render: images through the real detector; model: geometric, no images
+  world: realistic            # how the robot and camera err: ideal, realistic or harsh (sim.worlds)
   time_limit_s: 120.0         # a mission not done by then fails, simulated s
   forward_full_mps: 0.5       # forward speed at command 1.0, m/s
   lateral_full_mps: 0.5       # sideways speed at command 1.0, m/s
@@ -177,3 +178,46 @@ sim:                          # the embedded world: `corral sim` and every missi
   noise_bank: 4               # pre-drawn noise images the renderer picks from, count
   model_pixel_noise: 0.5      # perception model: image position noise of a ball, px
   command_timeout_s: 2.0      # no myRIO frame for this long: the last command holds, s
+  worlds:                     # the world profiles; each run draws its own faults from its seed
+    ideal:                    # the perfect robot: it does exactly what its calibration says
+      gain_spread: 0.0        # drive gains forward/lateral/turn drawn in 1 ± this, independently per run, fraction
+      slip: 0.0               # per-tick slip: each velocity scaled by 1 + N(0, this), fraction
+      yaw_drift_deg_s: 0.0    # a slow yaw drift while moving, drawn in ± this per run, deg/s
+      latency_max_s: 0.0      # command latency on top of the wheels' response, drawn in [0, this] per run, s
+      dead_band: 0.0          # commands smaller than this do not move the wheels, fraction
+      range_noise_per_m: 0.0  # extra position noise sigma = this × range, per axis, m/m
+      miss: 0.0               # probability that a ball in view is not detected in a frame, fraction
+      false_blobs: 0.0        # false blobs per frame on the floor (mean of a Poisson draw), count
+      distractors: 0          # coloured things outside the arena, seen over the walls, count
+      frame_drop: 0.0         # probability that a frame does not come, fraction
+      stalls_per_min: 0.0     # camera stalls (no frame at all) per minute, 1/min
+      stall_max_s: 0.0        # a stall lasts up to this, s
+      roll: 0.0               # a ball the body brushes rolls on this many times the push, factor
+    realistic:                # a real omni-wheel robot on a real floor (the default)
+      gain_spread: 0.15       # fraction
+      slip: 0.05              # fraction
+      yaw_drift_deg_s: 1.5    # deg/s
+      latency_max_s: 0.06     # s
+      dead_band: 0.03         # fraction
+      range_noise_per_m: 0.004  # m/m
+      miss: 0.05              # fraction
+      false_blobs: 0.3        # count
+      distractors: 2          # count
+      frame_drop: 0.03        # fraction
+      stalls_per_min: 2.0     # 1/min
+      stall_max_s: 0.5        # s
+      roll: 2.0               # factor
+    harsh:                    # a tired battery, a dusty floor, a busy room
+      gain_spread: 0.25       # fraction
+      slip: 0.10              # fraction
+      yaw_drift_deg_s: 3.0    # deg/s
+      latency_max_s: 0.12     # s
+      dead_band: 0.05         # fraction
+      range_noise_per_m: 0.008  # m/m
+      miss: 0.12              # fraction
+      false_blobs: 0.8        # count
+      distractors: 4          # count
+      frame_drop: 0.08        # fraction
+      stalls_per_min: 4.0     # 1/min
+      stall_max_s: 0.5        # s
+      roll: 4.0               # factor

@@ -6,13 +6,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
-from perception.frame import CameraSettings, Frame
+from perception.frame import CameraSettings, Frame, Intrinsics
 from perception.geometry import camera_rotation, camera_to_robot
 from perception.observation import Ball, Observation
 from sim.config import SimSettings
-from sim.render import Renderer, RenderNoise, SceneBall
+from sim.faults import Faults
+from sim.render import BALL_HSV, Renderer, RenderNoise, SceneBall
 from sim.scenario import BALL_RADIUS_M
 from sim.world import World
 
@@ -30,9 +32,9 @@ class Gates:
 
 class SimCamera:
     def __init__(self, world: World, camera: CameraSettings, s: SimSettings, gates: Gates,
-                 seed: int) -> None:
+                 seed: int, faults: Faults | None = None) -> None:
         self.world, self.camera, self.gates = world, camera, gates
-        self.s = s
+        self.s, self.faults = s, faults
         self.rng = np.random.default_rng(seed)
         self.number = 0
         self._renderer: Renderer | None = None
@@ -40,12 +42,25 @@ class SimCamera:
         self._rot = camera_rotation(camera.mounting.pitch_rad).tolist()
 
     def scene(self) -> list[SceneBall]:
-        w = self.world
+        """What is there to be seen this frame: the balls on the floor and the green ones
+        (less those the detector misses this frame), and the things over the walls."""
+        w, f = self.world, self.faults
         out = [SceneBall(b.x, b.y, b.color) for b in w.balls if b.state == "floor"]
-        return out + [SceneBall(x, y, "green") for x, y in w.scenario.green]
+        out += [SceneBall(x, y, "green") for x, y in w.scenario.green]
+        if f is None or f.ideal:
+            return out
+        out = [b for b in out if not f.missed()]
+        return out + [SceneBall(d.x, d.y, d.color, d.z, d.radius) for d in f.distractors]
 
-    def frame(self) -> Frame:
-        """Render what the camera sees now."""
+    def comes(self) -> bool:
+        """Whether this tick's frame comes at all (drops and stalls)."""
+        return self.faults is None or self.faults.frame_comes(self.world.time,
+                                                               1.0 / self.camera.fps)
+
+    def frame(self) -> Frame | None:
+        """Render what the camera sees now; None when the frame does not come."""
+        if not self.comes():
+            return None
         if self._renderer is None:  # built on first use: the model mode never needs it
             sc = self.world.scenario
             self._renderer = Renderer(self.camera.intrinsics, self.camera.mounting,
@@ -53,16 +68,47 @@ class SimCamera:
                                       BALL_RADIUS_M, self.camera.depth_scale_m, self.noise,
                                       seed=sc.seed)
         color, depth = self._renderer.render(tuple(self.world.pose), self.scene(), self.rng)
+        self._paint_false_blobs(color)
         return Frame(color=color, depth=depth, intrinsics=self.camera.intrinsics,
                      depth_scale_m=self.camera.depth_scale_m, stamp=self.world.time,
                      number=self._next_number())
+
+    def _paint_false_blobs(self, color: np.ndarray) -> None:
+        """Coloured specks and reflections on the floor, of any size: through the real
+        detector, which drops most of them (their size does not match their depth)."""
+        if self.faults is None:
+            return
+        h, w = color.shape[:2]
+        rng = self.faults.rng
+        for _ in range(self.faults.false_blob_count()):
+            name = ("blue", "red", "green")[int(rng.integers(3))]
+            u, v = int(rng.uniform(0, w)), int(rng.uniform(h * 0.35, h))
+            radius = int(rng.uniform(4, 30))
+            bgr = cv2.cvtColor(np.uint8([[BALL_HSV[name]]]), cv2.COLOR_HSV2BGR)[0, 0]
+            cv2.circle(color, (u, v), radius, tuple(int(c) for c in bgr), -1)
+
+    def _false_balls(self, intr: Intrinsics) -> list[tuple[str, float, float]]:
+        """The perception model's false blobs: ones that passed the size check, somewhere on
+        the floor in view (robot frame, m)."""
+        if self.faults is None:
+            return []
+        rng = self.faults.rng
+        out = []
+        for _ in range(self.faults.false_blob_count()):
+            rx, bearing = float(rng.uniform(0.6, 4.0)), float(rng.uniform(-0.5, 0.5))
+            out.append((("blue", "red", "green")[int(rng.integers(3))], rx,
+                        rx * math.tan(bearing)))
+        return out
 
     def _next_number(self) -> int:
         self.number += 1
         return self.number - 1
 
-    def observe(self) -> Observation:
-        """The perception model: who is in view, who hides whom, with sensor-like noise."""
+    def observe(self) -> Observation | None:
+        """The perception model: who is in view, who hides whom, with sensor-like noise;
+        None when the frame does not come."""
+        if not self.comes():
+            return None
         cam, g = self.camera, self.gates
         intr, mount = cam.intrinsics, cam.mounting
         x, y, yaw = self.world.pose
@@ -74,15 +120,16 @@ class SimCamera:
         seen = []
         for ball, n in zip(scene, noise, strict=True):
             dx, dy = ball.x - x, ball.y - y
-            p = (cy * dx + sy * dy - off[0], -sy * dx + cy * dy - off[1],
-                 BALL_RADIUS_M - off[2])
+            radius = BALL_RADIUS_M if ball.radius is None else ball.radius
+            height = radius if ball.z is None else ball.z
+            p = (cy * dx + sy * dy - off[0], -sy * dx + cy * dy - off[1], height - off[2])
             c = [rot[0][i] * p[0] + rot[1][i] * p[1] + rot[2][i] * p[2] for i in range(3)]
-            if c[2] <= BALL_RADIUS_M:
+            if c[2] <= radius:
                 continue
             u, v = intr.fx * c[0] / c[2] + intr.cx, intr.fy * c[1] / c[2] + intr.cy
             dist = math.sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2])
             cos_t = c[2] / dist
-            r = intr.fx * math.tan(math.asin(BALL_RADIUS_M / dist)) / (cos_t * cos_t)
+            r = intr.fx * math.tan(math.asin(min(1.0, radius / dist))) / (cos_t * cos_t)
             if not (r <= u < intr.width - r and r <= v < intr.height - r):
                 continue  # a ball cut by the image border fails the detector's size check
             seen.append([dist, ball.color, u, v, r, c, False, n])
@@ -127,7 +174,14 @@ class SimCamera:
                     continue  # the detector's floor-plane check
                 if two:
                     hidden_index = len(found["blue"])
-                found[color].append(Ball(rx, ry, math.sqrt(sum(v * v for v in c)), r))
+                dist = math.sqrt(sum(v * v for v in c))
+                ex, ey = self.faults.range_noise(dist) if self.faults else (0.0, 0.0)
+                found[color].append(Ball(rx + ex, ry + ey, dist, r))
+        for color, fx_, fy_ in self._false_balls(intr):
+            found[color].append(Ball(fx_, fy_, math.hypot(fx_, fy_), 10.0))
+            found[color].sort(key=lambda b: b.range)
+            if color == "blue" and hidden_index is not None:  # keep pointing at its ball
+                hidden_index = None
         return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
                            red=tuple(found["red"]), green=tuple(found["green"]),
                            blue_hidden_behind=hidden_index, frame=self._next_number())

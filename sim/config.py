@@ -7,6 +7,33 @@ from typing import Literal
 
 
 @dataclass(frozen=True)
+class WorldProfile:
+    """How the simulated robot and its camera err (one of ``sim.worlds``). Every draw is
+    seeded by the run's seed, so a run repeats to the bit; all zeros is the ideal world."""
+
+    gain_spread: float = field(metadata={"range": (0.0, 0.9)})
+    slip: float = field(metadata={"range": (0.0, 1.0)})
+    yaw_drift_deg_s: float = field(metadata={"range": (0.0, 90.0)})
+    latency_max_s: float = field(metadata={"range": (0.0, 2.0)})
+    dead_band: float = field(metadata={"range": (0.0, 0.5)})
+    range_noise_per_m: float = field(metadata={"range": (0.0, 1.0)})
+    miss: float = field(metadata={"range": (0.0, 1.0)})
+    false_blobs: float = field(metadata={"range": (0.0, 10.0)})
+    distractors: int = field(metadata={"range": (0, 50)})
+    frame_drop: float = field(metadata={"range": (0.0, 1.0)})
+    stalls_per_min: float = field(metadata={"range": (0.0, 600.0)})
+    stall_max_s: float = field(metadata={"range": (0.0, 10.0)})
+    roll: float = field(metadata={"range": (0.0, 10.0)})
+
+
+@dataclass(frozen=True)
+class WorldProfiles:
+    ideal: WorldProfile
+    realistic: WorldProfile
+    harsh: WorldProfile
+
+
+@dataclass(frozen=True)
 class SimSettings:
     """The simulated robot, arena and sensors.
 
@@ -16,6 +43,7 @@ class SimSettings:
     """
 
     perception: Literal["render", "model"]
+    world: Literal["ideal", "realistic", "harsh"]
     time_limit_s: float = field(metadata={"range": (1.0, 3600.0)})
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
@@ -33,3 +61,8 @@ class SimSettings:
     noise_bank: int = field(metadata={"range": (1, 32)})
     model_pixel_noise: float = field(metadata={"range": (0.0, 10.0)})
     command_timeout_s: float = field(metadata={"range": (0.01, 60.0)})
+    worlds: WorldProfiles
+
+    @property
+    def profile(self) -> WorldProfile:
+        return getattr(self.worlds, self.world)

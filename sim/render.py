@@ -36,11 +36,14 @@ LIGHT = np.array([0.3, 0.2, 0.93]) / np.linalg.norm([0.3, 0.2, 0.93])  # from ab
 
 @dataclass(frozen=True)
 class SceneBall:
-    """A ball in the world frame, as the renderer needs it."""
+    """A ball in the world frame, as the renderer needs it; one on the floor unless ``z``
+    (its centre's height) and ``radius`` say otherwise (things seen over the walls)."""
 
     x: float
     y: float
     color: str
+    z: float | None = None
+    radius: float | None = None
 
 
 @dataclass(frozen=True)
@@ -206,18 +209,19 @@ class Renderer:
         outer sum of a column part and a row part, so each ball costs a few passes of its box."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-        r = self.radius
         light = self.rot.T @ LIGHT  # optical frame
         visible = []
         for ball in balls:
+            r = self.radius if ball.radius is None else ball.radius
             dx, dy = ball.x - x, ball.y - y
-            centre = np.array([c * dx + s * dy, -s * dx + c * dy, r]) - self.cam
+            height = r if ball.z is None else ball.z
+            centre = np.array([c * dx + s * dy, -s * dx + c * dy, height]) - self.cam
             o = self.rot.T @ centre  # optical frame
             if o[2] > 2 * r:
-                visible.append((float(o @ o), o, ball.color))
+                visible.append((float(o @ o), o, ball.color, r))
         h, w = depth.shape
         intr = self.intr
-        for dist2, o, name in sorted(visible, key=lambda t: -t[0]):
+        for dist2, o, name, r in sorted(visible, key=lambda t: -t[0]):
             u0, v0 = intr.fx * o[0] / o[2] + intr.cx, intr.fy * o[1] / o[2] + intr.cy
             dist = math.sqrt(dist2)
             cos2 = (o[2] / dist) ** 2  # the disc stretches radially by 1/cos² off-axis

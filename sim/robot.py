@@ -11,6 +11,7 @@ from perception.observation import Observation
 from sim.camera import Gates, SimCamera
 from sim.config import SimSettings
 from sim.endpoint import MyRioEndpoint
+from sim.faults import Faults
 from sim.scenario import Scenario
 from sim.world import World
 from transport.codec import FrameMap
@@ -20,8 +21,12 @@ class SimulatedRobot:
     def __init__(self, scenario: Scenario, s: SimSettings, camera: CameraSettings,
                  fmap: FrameMap, gates: Gates) -> None:
         self.scenario, self.s = scenario, s
-        self.world = World(scenario, s)
-        self.camera = SimCamera(self.world, camera, s, gates, seed=scenario.seed)
+        faults = None if s.world == "ideal" else Faults(
+            s.profile, scenario.seed, (scenario.length, scenario.width), s.wall_height_m)
+        self.faults = faults
+        self.world = World(scenario, s, faults=faults)
+        self.camera = SimCamera(self.world, camera, s, gates, seed=scenario.seed,
+                                faults=faults)
         self.endpoint = MyRioEndpoint(fmap, s.command_timeout_s)
         self.dt = 1.0 / camera.fps
         self.steps = 0
@@ -40,10 +45,12 @@ class SimulatedRobot:
         self.world.step(self.endpoint.next_command(), self.dt)
         self.steps += 1
 
-    def frame(self) -> Frame:
+    def frame(self) -> Frame | None:
+        """This tick's rendered frame, or None when it does not come (a drop or a stall)."""
         return self.camera.frame()
 
-    def observation(self) -> Observation:
+    def observation(self) -> Observation | None:
+        """This tick's modelled Observation, or None when its frame does not come."""
         return self.camera.observe()
 
     def finished(self) -> str | None:
@@ -69,7 +76,7 @@ class SimulatedRobot:
                 "blue_collected": delivered + w.count("blue", "carried"),
                 "blue_delivered": delivered, "red_collected": red_collected,
                 "red_touched": w.red_touched, "wall_hits": w.wall_hits, "ticks": ticks,
-                "planner": planner, "reason": reason}
+                "planner": planner, "world": self.s.world, "reason": reason}
 
     def close(self) -> None:
         self.endpoint.close()

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 
 from sim.config import SimSettings
+from sim.faults import Faults
 from sim.scenario import BALL_RADIUS_M, Scenario
 from transport.codec import STOP, MotionCommand
 
@@ -22,6 +23,8 @@ class SimBall:
     y: float
     state: str = "floor"  # floor, carried or delivered
     touched: bool = False
+    vx: float = 0.0  # rolling after a push, m/s (world frame)
+    vy: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,10 @@ class World:
     wall_hits: int = 0
     in_wall_contact: bool = False
     command: MotionCommand = STOP
+    faults: Faults | None = None  # None: the ideal robot
+
+    ROLL_TIME_S = 0.3  # a rolling ball's speed decays with this time constant, s
+    ROLL_MAX_MPS = 0.5  # a push sets a ball rolling at most this fast, m/s
 
     def __post_init__(self) -> None:
         self.pose = list(self.scenario.start)
@@ -77,8 +84,12 @@ class World:
     def step(self, cmd: MotionCommand, dt: float) -> None:
         self.command = cmd
         s = self.s
+        if self.faults is not None:  # what the wheels act on: late, less the dead band
+            cmd = self.faults.command(cmd, self.time)
         target = (cmd.forward * s.forward_full_mps, cmd.left * s.lateral_full_mps,
                   math.radians(cmd.turn * s.turn_full_deg_s))
+        if self.faults is not None:
+            target = self.faults.velocity(target)
         k = 1.0 if s.response_time_s == 0 else 1.0 - math.exp(-dt / s.response_time_s)
         self.vel = [v + k * (t - v) for v, t in zip(self.vel, target, strict=True)]
         x, y, yaw = self.pose
@@ -96,7 +107,8 @@ class World:
                 self.events.append(Event(self.time, "wall", x, y))
             self.in_wall_contact = True
             self.vel = [0.0, 0.0, 0.0]
-        self._balls(cmd)
+        self._roll(dt)
+        self._balls(cmd, dt)
         self._release(cmd)
         self.path.append((self.time, *self.pose))
 
@@ -111,7 +123,23 @@ class World:
         return all(0.0 <= cx <= self.scenario.length and -half <= cy <= half
                    for cx, cy in self._corners(pose))
 
-    def _balls(self, cmd: MotionCommand) -> None:
+    def _roll(self, dt: float) -> None:
+        """Balls set rolling by a push roll on, slowing down, and stop at the walls."""
+        r, decay = BALL_RADIUS_M, math.exp(-dt / self.ROLL_TIME_S)
+        for ball in self.balls:
+            if ball.state != "floor" or (ball.vx == 0.0 and ball.vy == 0.0):
+                continue
+            ball.x += ball.vx * dt
+            ball.y += ball.vy * dt
+            ball.vx, ball.vy = ball.vx * decay, ball.vy * decay
+            inside_x = r <= ball.x <= self.scenario.length - r
+            inside_y = abs(ball.y) <= self.scenario.width / 2 - r
+            ball.x = min(max(ball.x, r), self.scenario.length - r)
+            ball.y = min(max(ball.y, -self.scenario.width / 2 + r), self.scenario.width / 2 - r)
+            if not (inside_x and inside_y) or math.hypot(ball.vx, ball.vy) < 0.01:
+                ball.vx = ball.vy = 0.0
+
+    def _balls(self, cmd: MotionCommand, dt: float) -> None:
         x, y, yaw = self.pose
         c, s = math.cos(yaw), math.sin(yaw)
         hl, hw = self.s.body_length_m / 2, self.s.body_width_m / 2
@@ -141,8 +169,15 @@ class World:
                 side = min(depth, key=depth.__getitem__)
                 bx = hl + r if side == "x+" else -hl - r if side == "x-" else bx
                 by = hw + r if side == "y+" else -hw - r if side == "y-" else by
+            old = (ball.x, ball.y)
             ball.x = x + c * bx - s * by
             ball.y = y + s * bx + c * by
+            roll = self.faults.p.roll if self.faults is not None else 0.0
+            if roll > 0 and dt > 0:  # a brushed ball rolls on, a little
+                vx, vy = roll * (ball.x - old[0]) / dt, roll * (ball.y - old[1]) / dt
+                speed = math.hypot(vx, vy)
+                k = min(1.0, self.ROLL_MAX_MPS / speed) if speed > 0 else 0.0
+                ball.vx, ball.vy = vx * k, vy * k
             ball.x = min(max(ball.x, r), self.scenario.length - r)
             ball.y = min(max(ball.y, -self.scenario.width / 2 + r), self.scenario.width / 2 - r)
             if not ball.touched:

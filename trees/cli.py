@@ -85,6 +85,8 @@ def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
         st = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=args.planner))
     if getattr(args, "perception", None):
         st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, perception=args.perception))
+    if getattr(args, "world", None):
+        st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, world=args.world))
     return st
 
 
@@ -105,7 +107,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
     else:
         verdict = "SUCCESS" if s["success"] else "FAILED"
         print(f"{s['scenario']}: {verdict} in {s['time_s']:.1f} s simulated ({s['ticks']} ticks, "
-              f"{s['planner']} planner, {st.sim.perception} perception)")
+              f"{s['planner']} planner, {st.sim.perception} perception, {s['world']} world)")
         print(f"  blue collected {s['blue_collected']}, delivered {s['blue_delivered']}; "
               f"red collected {s['red_collected']}, touched {s['red_touched']}; "
               f"wall hits {s['wall_hits']}")
@@ -237,7 +239,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({p: stats(runs) for p, runs in by.items()}))
     else:
-        print(f"{len(scenarios)} arenas, {st.sim.perception} perception")
+        print(f"{len(scenarios)} arenas, {st.sim.perception} perception, {st.sim.world} world")
         print(table(by), end="")
         if out is not None:
             print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
@@ -291,6 +293,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy"), help="override planner.mode")
     p.add_argument("--perception", choices=("render", "model"),
                    help="render: images + detector (default); model: geometric, much faster")
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+                   help="how the simulated robot and camera err (default sim.world: "
+                        "realistic); ideal is the perfect robot")
     p.add_argument("--out", metavar="DIR",
                    help="where summary.json, ticks.jsonl, tree.json and trajectory.png go "
                         "(default runs/<scenario>)")
@@ -310,6 +315,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
                    help="default model: the fast geometric perception")
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+                   help="how the simulated robot and camera err (default sim.world: "
+                        "realistic)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="worker processes (default: one per core)")
     p.add_argument("--out", metavar="DIR",

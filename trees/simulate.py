@@ -58,22 +58,26 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
         raise RuntimeError("the simulated myRIO did not accept the connection")
     robot.connected()
     ready = [0.0]  # when this tick's frame (or model observation) became available
+    last: list[Observation | None] = [None]  # a frame that does not come leaves the last one
     if st.sim.perception == "render":
         detector = Detector(d, st.camera)
 
-        def perceive() -> Observation:
+        def perceive() -> Observation | None:
             t0 = time.perf_counter()
             frame = robot.frame()
             ready[0] = time.perf_counter()
-            obs = detector.detect(frame)
-            timing.render.append(ready[0] - t0)
-            timing.detect.append(time.perf_counter() - ready[0])
-            return obs
+            if frame is not None:
+                last[0] = detector.detect(frame)
+                timing.render.append(ready[0] - t0)
+                timing.detect.append(time.perf_counter() - ready[0])
+            return last[0]
     else:
-        def perceive() -> Observation:
+        def perceive() -> Observation | None:
             obs = robot.observation()
             ready[0] = time.perf_counter()
-            return obs
+            if obs is not None:
+                last[0] = obs
+            return last[0]
 
     def send(cmd: MotionCommand) -> None:
         client.send(cmd)

@@ -1,0 +1,119 @@
+"""How the simulated robot errs, drawn once per run from its seed (sim.worlds).
+
+Drive: gains per axis around 1, slip noise per step, a slow yaw drift while moving, a
+command latency on top of the wheels' response and a dead band of small commands.
+Camera: frames that do not come (drops and stalls), balls not detected, extra position
+noise growing with range, false blobs on the floor and coloured things outside the arena
+seen over the walls. Contact: a brushed ball rolls on. The ideal profile draws nothing and
+changes nothing, so today's world stays reproducible to the bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.config import WorldProfile
+from transport.codec import STOP, MotionCommand
+
+DISTRACTOR_COLORS = ("red", "blue", "green")
+
+
+@dataclass(frozen=True)
+class Distractor:
+    """A coloured ball-like thing outside the arena (world frame, m), above the wall."""
+
+    x: float
+    y: float
+    z: float
+    radius: float
+    color: str
+
+
+class Faults:
+    def __init__(self, p: WorldProfile, seed: int, arena: tuple[float, float],
+                 wall_height_m: float) -> None:
+        self.p = p
+        self.ideal = p == WorldProfile(*(0 for _ in range(len(p.__dataclass_fields__))))
+        rng = np.random.default_rng([seed, 7])  # apart from the camera's own noise
+        self.rng = rng
+        self.gains = tuple(float(g) for g in 1.0 + rng.uniform(-p.gain_spread, p.gain_spread, 3))
+        self.drift = math.radians(float(rng.uniform(-p.yaw_drift_deg_s, p.yaw_drift_deg_s)))
+        self.latency_s = float(rng.uniform(0.0, p.latency_max_s))
+        self._pending: deque[tuple[float, MotionCommand]] = deque()
+        self._held = STOP
+        self._stall_until = -1.0
+        length, width = arena
+        self.distractors = tuple(self._distractor(length, width, wall_height_m)
+                                 for _ in range(p.distractors))
+
+    def _distractor(self, length: float, width: float, wall_h: float) -> Distractor:
+        rng = self.rng
+        side = int(rng.integers(3))  # beyond the far wall or either side wall
+        out = float(rng.uniform(0.3, 2.0))
+        if side == 0:
+            x, y = length + out, float(rng.uniform(-width / 2 - 1, width / 2 + 1))
+        else:
+            x, y = float(rng.uniform(0.5, length)), (1 if side == 1 else -1) * (width / 2 + out)
+        radius = float(rng.uniform(0.03, 0.12))
+        z = wall_h + radius + float(rng.uniform(0.05, 0.8))
+        return Distractor(x, y, z, radius, DISTRACTOR_COLORS[int(rng.integers(3))])
+
+    # -- drive -------------------------------------------------------------------------
+    def command(self, cmd: MotionCommand, now: float) -> MotionCommand:
+        """The command the wheels act on now: the one sent ``latency_s`` ago, less the dead
+        band."""
+        if self.ideal:
+            return cmd
+        self._pending.append((now, cmd))
+        while self._pending and self._pending[0][0] <= now - self.latency_s + 1e-9:
+            self._held = self._pending.popleft()[1]
+        db = self.p.dead_band
+
+        def band(v: float) -> float:
+            return 0.0 if abs(v) < db else v
+        held = self._held
+        return MotionCommand(band(held.forward), band(held.left), band(held.turn), held.roller,
+                             held.lift)
+
+    def velocity(self, target: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Commanded body velocities as the wheels really give them."""
+        if self.ideal:
+            return target
+        slip = self.rng.normal(0.0, self.p.slip, 3) if self.p.slip > 0 else np.zeros(3)
+        moving = any(abs(v) > 1e-9 for v in target)
+        out = [t * g * (1.0 + float(e)) for t, g, e in zip(target, self.gains, slip,
+                                                           strict=True)]
+        if moving:
+            out[2] += self.drift
+        return (out[0], out[1], out[2])
+
+    # -- camera ------------------------------------------------------------------------
+    def frame_comes(self, now: float, dt: float) -> bool:
+        """False when this frame (``dt`` after the last) is dropped or the camera stalls."""
+        if self.ideal:
+            return True
+        p, rng = self.p, self.rng
+        if now < self._stall_until:
+            return False
+        if p.stalls_per_min > 0 and rng.random() < p.stalls_per_min / 60.0 * dt:
+            self._stall_until = now + float(rng.uniform(0.05, p.stall_max_s))
+            return False
+        return not (p.frame_drop > 0 and rng.random() < p.frame_drop)
+
+    def missed(self) -> bool:
+        return not self.ideal and self.p.miss > 0 and self.rng.random() < self.p.miss
+
+    def false_blob_count(self) -> int:
+        if self.ideal or self.p.false_blobs <= 0:
+            return 0
+        return int(self.rng.poisson(self.p.false_blobs))
+
+    def range_noise(self, rng_m: float) -> tuple[float, float]:
+        if self.ideal or self.p.range_noise_per_m <= 0:
+            return (0.0, 0.0)
+        sigma = self.p.range_noise_per_m * rng_m
+        return (float(self.rng.normal(0, sigma)), float(self.rng.normal(0, sigma)))
