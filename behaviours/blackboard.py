@@ -22,6 +22,7 @@ class Key:
 
 
 CLOCK = "/clock/now"
+RAW_OBSERVATION = "/perception/raw"
 OBSERVATION = "/perception/observation"
 SURVEY_FRAMES = "/perception/survey_frames"
 SURVEY = "/perception/survey"
@@ -36,10 +37,14 @@ SENT = "/link/sent"
 LINK_HEALTHY = "/link/healthy"
 RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
+LANDMARKS = "/mission/landmarks"
+POSE_FIX = "/mission/pose_fix"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
-    Key(OBSERVATION, Observation, "runner", "this tick's detections"),
+    Key(RAW_OBSERVATION, Observation, "runner", "the newest frame's detections, as they are"),
+    Key(OBSERVATION, Observation, "ConfirmBalls",
+        "the balls confirmed over frames: what every decision reads"),
     Key(SURVEY_FRAMES, "list[Observation]", "Survey", "frames looked at before planning"),
     Key(SURVEY, Observation, "Survey", "the multi-frame average that Plan uses"),
     Key(PLAN, Plan, "Plan", "visiting order, rough angles, mode, predicted cost"),
@@ -56,14 +61,19 @@ KEYS: tuple[Key, ...] = (
     Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
         "red balls (robot frame, m) seen and dead-reckoned into the camera's blind zone"),
-    Key(POSE, "tuple[float, float, float]", "DeadReckon",
-        "world pose (x, y, yaw) dead-reckoned from the commands sent since the start"),
+    Key(POSE, "tuple[float, float, float]", "Localise",
+        "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
+    Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", "Localise",
+        "balls that stand still at known world places: the survey's and the green ones"),
+    Key(POSE_FIX, "tuple[float, int] | None", "Localise",
+        "when the pose was last corrected from landmarks (s), and from how many"),
 )
 
 INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
+    OBSERVATION: None, LANDMARKS: (), POSE_FIX: None,
 }
 
 __all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

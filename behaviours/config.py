@@ -27,6 +27,19 @@ class DriveCalibration:
 
 
 @dataclass(frozen=True)
+class LocaliseSettings:
+    gain: float = field(metadata={"range": (0.0, 1.0)})
+    gate_m: float = field(metadata={"range": (0.01, 3.0)})
+    gate_per_m: float = field(metadata={"range": (0.0, 2.0)})
+    max_range_m: float = field(metadata={"range": (0.3, 10.0)})
+    min_spread_m: float = field(metadata={"range": (0.0, 5.0)})
+    sigma_m: float = field(metadata={"range": (0.001, 1.0)})
+    sigma_per_m2: float = field(metadata={"range": (0.0, 1.0)})
+    agree_m: float = field(metadata={"range": (0.0, 2.0)})
+    min_matches: int = field(metadata={"range": (1, 10)})
+
+
+@dataclass(frozen=True)
 class SafetySettings:
     max_observation_age_s: float = field(metadata={"range": (0.01, 10.0)})
 
@@ -125,12 +138,15 @@ class ArenaSettings:
     body_width_m: float = field(metadata={"range": (0.05, 2.0)})
     wall_margin_m: float = field(metadata={"range": (0.0, 1.0)})
     push_off: float = field(metadata={"range": (0.0, 1.0)})
+    green_x_m: float = field(metadata={"range": (-1.0, 50.0)})
+    green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
 
 
 @dataclass(frozen=True)
 class BehaviourSettings:
     drive: DriveCalibration
     arena: ArenaSettings
+    localise: LocaliseSettings
     memory: MemorySettings
     safety: SafetySettings
     rotate: RotateSettings

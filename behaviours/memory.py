@@ -12,8 +12,9 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import CLOCK, RED_MEMORY, SENT
+from behaviours.blackboard import CLOCK, OBSERVATION, RAW_OBSERVATION, RED_MEMORY, SENT
 from behaviours.config import DriveCalibration, MemorySettings
+from perception.confirm import Confirmer, ConfirmSettings
 
 
 class RememberRed(MissionBehaviour):
@@ -27,6 +28,7 @@ class RememberRed(MissionBehaviour):
         super().__init__(name)
         self.s, self.cal = s, drive
         self.last: float | None = None
+        self.last_frame: int | None = None
 
     def visible(self, x: float, y: float) -> bool:
         s = self.s
@@ -42,8 +44,46 @@ class RememberRed(MissionBehaviour):
         c, sn = math.cos(dyaw), math.sin(dyaw)
         moved = [(c * (x - dx) + sn * (y - dy), -sn * (x - dx) + c * (y - dy))
                  for x, y in self.bb.get(RED_MEMORY)]
-        seen = [b.xy for b in self.obs.red] if self.obs is not None else []
+        obs = self.obs
+        if obs is None or obs.frame == self.last_frame:  # no new frame: only move them
+            self.bb.set(RED_MEMORY, tuple(p for p in moved if math.hypot(*p) <= self.s.forget_m))
+            return Status.SUCCESS
+        self.last_frame = obs.frame
+        seen = [b.xy for b in obs.red]
         kept = [p for p in moved if not self.visible(*p) and math.hypot(*p) <= self.s.forget_m
                 and all(math.dist(p, q) > self.s.match_m for q in seen)]
         self.bb.set(RED_MEMORY, tuple(seen + kept))
+        return Status.SUCCESS
+
+
+class ConfirmBalls(MissionBehaviour):
+    """Always SUCCESS; on each new frame writes ``/perception/observation``: the balls seen
+    in enough frames running (perception.confirm). Without a new frame the last one stays,
+    with its stamp, so the safety guard sees its age."""
+
+    reads = (RAW_OBSERVATION, SENT)
+    writes = (OBSERVATION,)
+
+    def __init__(self, s: ConfirmSettings, drive: DriveCalibration,
+                 name: str = "Confirm balls") -> None:
+        super().__init__(name)
+        self.confirmer, self.cal = Confirmer(s), drive
+        self.last: float | None = None
+        self.last_frame: int | None = None
+        self.moved = (0.0, 0.0, 0.0)
+
+    def update(self) -> Status:
+        now = self.bb.get(CLOCK)
+        dt = 0.0 if self.last is None else now - self.last
+        self.last = now
+        cmd = self.bb.get(SENT)
+        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        mx, my, myaw = self.moved  # summed since the last frame, in the last frame's axes
+        c, s = math.cos(myaw), math.sin(myaw)
+        self.moved = (mx + c * dx - s * dy, my + s * dx + c * dy, myaw + dyaw)
+        raw = self.bb.get(RAW_OBSERVATION)
+        if raw is not None and raw.frame != self.last_frame:
+            self.last_frame = raw.frame
+            self.bb.set(OBSERVATION, self.confirmer.update(raw, self.moved))
+            self.moved = (0.0, 0.0, 0.0)
         return Status.SUCCESS

@@ -1,43 +1,14 @@
-"""DeadReckon and KeepOffWalls: the camera cannot see the walls, so the robot keeps its pose
-from the commands it sent since the known start (a behaviour of the data-gathering branch),
-and no command drives the body into a wall (a filter the runner applies after the tree)."""
+"""KeepOffWalls: no command drives the body into a wall. The camera cannot see the walls, so
+this filter, which the runner applies after the tree, works from Localise's pose."""
 
 from __future__ import annotations
 
 import math
 
-from py_trees.common import Status
-
-from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import CLOCK, POSE, SENT
-from behaviours.config import ArenaSettings, DriveCalibration
+from behaviours.base import clamp
+from behaviours.blackboard import POSE
+from behaviours.config import ArenaSettings
 from transport.codec import MotionCommand
-
-
-class DeadReckon(MissionBehaviour):
-    """Always SUCCESS; writes ``/mission/pose`` (world frame, as calibrated)."""
-
-    reads = (SENT, POSE)
-    writes = (POSE,)
-
-    def __init__(self, a: ArenaSettings, drive: DriveCalibration,
-                 name: str = "Dead reckoning") -> None:
-        super().__init__(name)
-        self.a, self.cal = a, drive
-        self.last: float | None = None
-
-    def update(self) -> Status:
-        now = self.bb.get(CLOCK)
-        pose = self.bb.get(POSE) or (self.a.start_x_m, self.a.start_y_m,
-                                     math.radians(self.a.start_yaw_deg))
-        dt = 0.0 if self.last is None else now - self.last
-        self.last = now
-        cmd = self.bb.get(SENT)
-        x, y, yaw = pose
-        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
-        c, s = math.cos(yaw + dyaw / 2), math.sin(yaw + dyaw / 2)  # at mid-turn
-        self.bb.set(POSE, (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw))
-        return Status.SUCCESS
 
 
 class KeepOffWalls:

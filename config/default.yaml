@@ -39,6 +39,12 @@ survey:                       # the multi-frame look before planning
   max_frames: 60              # frames looked at before planning with what was seen, count
   match_radius_m: 0.15        # a ball moving more than this between frames is not the same, m
 
+confirm:                      # ConfirmBalls: what the decisions see (one-frame blobs are not balls)
+  frames: 2                   # a ball is reported once seen in this many frames running, count
+  keep_missed: 1              # ... and stays through this many missed frames, count
+  match_m: 0.12               # a ball seen this near where the motion puts a known one is that ball, m
+  match_per_m: 0.06           # ... plus this per metre of range, m/m
+
 planner:                      # the route cost model (2019 weights) and the plan rules
   mode: optimal               # optimal: exact best order; greedy: nearest ball first (baseline)
   expected_blue: 3            # blue balls in the arena, count
@@ -71,6 +77,18 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_width_m: 0.30        # the robot body along y, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
+    green_x_m: 0.05           # the basket's green balls stand this far from its wall (world x), m
+    green_half_spacing_m: 0.30  # ... and this far either side of its middle (world y), m
+  localise:                   # Localise: the pose corrected by landmarks (green balls, the survey's balls)
+    gain: 0.3                 # share of the landmark fix applied per frame, fraction
+    gate_m: 0.30              # a ball seen this near a landmark of its colour is that landmark, m
+    gate_per_m: 0.15          # ... plus this per metre of range (heading drift), m/m
+    max_range_m: 4.0          # balls seen farther than this are not used, m
+    min_spread_m: 0.4         # landmarks this far apart also fix the heading, m
+    sigma_m: 0.02             # position noise of a seen ball at the camera, m
+    sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
+    agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
+    min_matches: 2            # fewer agreeing matches than this: no correction, count
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg

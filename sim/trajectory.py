@@ -16,6 +16,7 @@ PX_PER_M = 160
 MARGIN = 40
 BGR = {"blue": (200, 90, 20), "red": (40, 40, 220), "green": (40, 170, 40)}
 PATH_BGR = (60, 60, 60)
+BELIEVED_BGR = (200, 60, 200)  # magenta, dashed
 PLAN_BGR = (150, 120, 210)
 
 
@@ -25,7 +26,8 @@ def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
 
 
 def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
-                    path: str | Path) -> None:
+                    path: str | Path,
+                    believed: Sequence[tuple[float, float]] = ()) -> None:
     sc = world.scenario
     w, h = int(sc.length * PX_PER_M) + 2 * MARGIN, int(sc.width * PX_PER_M) + 2 * MARGIN
     legend = 70
@@ -66,6 +68,12 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
     pts = np.array([px(x, y) for _, x, y, _ in world.path], np.int32)
     if len(pts) > 1:
         cv2.polylines(img, [pts], False, PATH_BGR, 2, cv2.LINE_AA)
+    guess = np.array([px(x, y) for x, y in believed], np.int32)
+    if len(guess) > 1:  # where the robot thought it was, dashed: the drift shows
+        for k in range(0, len(guess) - 1, 6):
+            seg = guess[k:k + 4]
+            if len(seg) > 1:
+                cv2.polylines(img, [seg], False, BELIEVED_BGR, 2, cv2.LINE_AA)
     x, y, yaw = world.pose
     tip = px(x + 0.25 * np.cos(yaw), y + 0.25 * np.sin(yaw))
     cv2.arrowedLine(img, px(x, y), tip, (0, 0, 0), 2, cv2.LINE_AA, tipLength=0.35)
@@ -84,7 +92,9 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
     y0 = h + 18
     _text(img, title, (10, y0), 0.5, (0, 0, 0), 1)
     items = [("ball: hollow where it started, filled where it ended", (30, 30, 30)),
-             ("planned order", PLAN_BGR), ("driven path", PATH_BGR),
+             ("planned order", PLAN_BGR), ("driven path (true)", PATH_BGR),
+             *([("believed path (the robot's own pose)", BELIEVED_BGR)] if len(believed) > 1
+               else []),
              ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0))]
     u, v = 10, y0 + 24

@@ -1,7 +1,8 @@
 """The whole mission, on one screen.
 
-    Mission (Parallel: all three every tick)
-    ├── Dead reckoning: the pose from the commands sent since the known start
+    Mission (Parallel: all four every tick)
+    ├── Confirm balls: only balls seen in two frames running reach the decisions
+    ├── Localise: dead reckoning from the known start, corrected by the landmarks seen
     ├── Remember red balls (seen ones, and those dead-reckoned into the camera's blind zone)
     └── Safely
         ├── Safety guard: fresh observation and link up, else Stop (halts the run)
@@ -30,14 +31,15 @@ from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal
 from behaviours.avoid_red import AvoidRed
-from behaviours.memory import RememberRed
+from behaviours.localise import Localise
+from behaviours.memory import ConfirmBalls, RememberRed
 from behaviours.plan import BallDone, Plan, Survey
 from behaviours.release import Release
 from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
-from behaviours.walls import DeadReckon, KeepOffWalls
+from behaviours.walls import KeepOffWalls
 from trees.runner import CommandFilter
 from trees.settings import Settings
 
@@ -71,8 +73,9 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     safely = Selector("Safely", memory=False, children=[guard, run])
     return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
                                                                         synchronise=False),
-                    children=[DeadReckon(b.arena, b.drive), RememberRed(b.memory, b.drive),
-                              safely])
+                    children=[ConfirmBalls(st.confirm, b.drive),
+                              Localise(b.localise, b.arena, b.drive),
+                              RememberRed(b.memory, b.drive), safely])
 
 
 def command_filters(st: Settings) -> list[CommandFilter]:

@@ -18,7 +18,7 @@ from typing import Protocol, TextIO
 import py_trees
 from py_trees.common import Access, Status
 
-from behaviours.blackboard import CLOCK, COMMAND, INITIAL, LINK_HEALTHY, OBSERVATION, SENT
+from behaviours.blackboard import CLOCK, COMMAND, INITIAL, LINK_HEALTHY, RAW_OBSERVATION, SENT
 from perception.observation import Observation
 from transport.codec import STOP, MotionCommand
 
@@ -62,7 +62,7 @@ class Runner:
         self.tick_times = tick_times
         self.ticks = 0
         self.bb = py_trees.blackboard.Client(name="Runner")
-        for key in (CLOCK, OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
+        for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
             self.bb.register_key(key=key, access=Access.WRITE)
         for key, value in INITIAL.items():  # a fresh mission, whatever ran before
             self.bb.set(key, value.copy() if isinstance(value, dict | list) else value)
@@ -84,7 +84,7 @@ class Runner:
         now = self.clock()
         self.bb.set(CLOCK, now)
         obs = self.perceive()
-        self.bb.set(OBSERVATION, obs)
+        self.bb.set(RAW_OBSERVATION, obs)
         self.bb.set(LINK_HEALTHY, self.link_healthy())
         self.bb.set(COMMAND, None)
         started = time.perf_counter()

@@ -20,6 +20,7 @@ from typing import Any, Literal
 from behaviours.config import BehaviourSettings
 from behaviours.planner import PlannerSettings
 from config import key_name, read_yaml
+from perception.confirm import ConfirmSettings
 from perception.detector import DetectorSettings
 from perception.frame import CameraSettings
 from perception.survey import SurveySettings
@@ -48,6 +49,7 @@ class Settings:
     camera: CameraSettings
     detector: DetectorSettings
     survey: SurveySettings
+    confirm: ConfirmSettings
     planner: PlannerSettings
     behaviours: BehaviourSettings
     myrio: LinkSettings

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from behaviours.blackboard import PLAN
+from behaviours.blackboard import PLAN, POSE
 from perception.detector import Detector
 from perception.geometry import from_frame
 from perception.observation import Observation
@@ -88,9 +88,13 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     runner = Runner(create_mission_tree(st), clock=lambda: robot.world.time, perceive=perceive,
                     send=send, link_healthy=lambda: client.healthy, log=log,
                     tick_times=timing.tree, filters=command_filters(st))
+    believed: list[tuple[float, float]] = []  # the controller's own pose, for the picture
     try:
         while True:
             status = runner.tick()
+            pose = runner.bb.get(POSE)
+            if pose is not None:
+                believed.append((pose[0], pose[1]))
             reason = robot.finished()
             if reason is None and status.name == "SUCCESS":
                 w = robot.world
@@ -117,5 +121,5 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
         mode = plan.mode if plan else "no plan"
         title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
                  f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
-        draw_trajectory(robot.world, planned, title, out / "trajectory.png")
+        draw_trajectory(robot.world, planned, title, out / "trajectory.png", believed)
     return SimResult(summary, runner, robot, timing)

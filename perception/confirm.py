@@ -1,0 +1,72 @@
+"""Confirm: a ball is reported once it has been seen in two frames running, near where the
+robot's own motion says it should be; it then stays through one missed frame.
+
+Real detectors flicker: a reflection, a speck or a sleeve makes a blob for one frame, and a
+ball in glare is missed for one. A single-frame blob of the wrong colour in the path would
+start a dodge, or steer the approach to the basket; this filter is what stands between one
+frame's detections and the mission's decisions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+from perception.observation import Ball, Observation
+
+COLOURS = ("blue", "red", "green")
+
+
+@dataclass(frozen=True)
+class ConfirmSettings:
+    """Config key ``confirm``."""
+
+    frames: int = field(metadata={"range": (1, 10)})
+    keep_missed: int = field(metadata={"range": (0, 10)})
+    match_m: float = field(metadata={"range": (0.01, 2.0)})
+    match_per_m: float = field(metadata={"range": (0.0, 1.0)})
+
+
+@dataclass
+class Track:
+    ball: Ball
+    hits: int = 1
+    misses: int = 0
+
+
+class Confirmer:
+    def __init__(self, s: ConfirmSettings) -> None:
+        self.s = s
+        self.tracks: dict[str, list[Track]] = {c: [] for c in COLOURS}
+
+    def update(self, obs: Observation, moved: tuple[float, float, float]) -> Observation:
+        """The confirmed balls after a new frame ``obs``; ``moved`` is the robot's motion
+        since the last frame (forward m, left m, turn rad)."""
+        dx, dy, dyaw = moved
+        c, s = math.cos(dyaw), math.sin(dyaw)
+        out: dict[str, list[Ball]] = {}
+        hidden_ball = obs.blue[obs.blue_hidden_behind] if obs.blue_hidden_behind is not None \
+            else None
+        for colour in COLOURS:
+            tracks = []
+            for t in self.tracks[colour]:  # where the motion puts what was seen
+                x, y = t.ball.x - dx, t.ball.y - dy
+                ball = dataclasses.replace(t.ball, x=c * x + s * y, y=-s * x + c * y)
+                tracks.append(Track(ball, t.hits, t.misses + 1))
+            free = list(tracks)
+            for b in getattr(obs, colour):
+                gate = self.s.match_m + self.s.match_per_m * b.range
+                near = min(free, key=lambda t: math.dist(t.ball.xy, b.xy), default=None)
+                if near is not None and math.dist(near.ball.xy, b.xy) <= gate:
+                    free.remove(near)
+                    near.ball, near.hits, near.misses = b, near.hits + 1, 0
+                else:
+                    tracks.append(Track(b, 1, 0))
+            self.tracks[colour] = [t for t in tracks if t.misses <= self.s.keep_missed]
+            out[colour] = sorted((t.ball for t in self.tracks[colour]
+                                  if t.hits >= self.s.frames), key=lambda b: b.range)
+        hidden = next((i for i, b in enumerate(out["blue"]) if b is hidden_ball), None)
+        return Observation(stamp=obs.stamp, blue=tuple(out["blue"]), red=tuple(out["red"]),
+                           green=tuple(out["green"]), blue_hidden_behind=hidden,
+                           frame=obs.frame)
