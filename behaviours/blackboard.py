@@ -39,6 +39,7 @@ RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
 LANDMARKS = "/mission/landmarks"
 POSE_FIX = "/mission/pose_fix"
+DRIVE_GAINS = "/mission/drive_gains"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
@@ -67,13 +68,16 @@ KEYS: tuple[Key, ...] = (
         "balls that stand still at known world places: the survey's and the green ones"),
     Key(POSE_FIX, "tuple[float, int] | None", "Localise",
         "when the pose was last corrected from landmarks (s), and from how many"),
+    Key(DRIVE_GAINS, "tuple[float, float, float]", "Localise",
+        "how the drive really moves against its calibration (forward, lateral, turn), learned"
+        " from landmark fixes; every dead reckoning and open-loop move uses it"),
 )
 
 INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
-    OBSERVATION: None, LANDMARKS: (), POSE_FIX: None,
+    OBSERVATION: None, LANDMARKS: (), POSE_FIX: None, DRIVE_GAINS: (1.0, 1.0, 1.0),
 }
 
 __all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

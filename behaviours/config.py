@@ -18,12 +18,15 @@ class DriveCalibration:
         """rad/s at a turn command of ``speed``."""
         return abs(speed) * math.radians(self.turn_full_deg_s)
 
-    def motion(self, forward: float, left: float, turn: float, dt: float
+    def motion(self, forward: float, left: float, turn: float, dt: float,
+               gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
                ) -> tuple[float, float, float]:
-        """What a command held for ``dt`` moves the body, as calibrated: (forward m, left m,
-        turn rad), the translation along the body's axes."""
-        return (forward * self.forward_full_mps * dt, left * self.lateral_full_mps * dt,
-                turn * math.radians(self.turn_full_deg_s) * dt)
+        """What a command held for ``dt`` moves the body, as calibrated and corrected by the
+        learned ``gains`` (forward, lateral, turn): (forward m, left m, turn rad), the
+        translation along the body's axes."""
+        return (forward * self.forward_full_mps * dt * gains[0],
+                left * self.lateral_full_mps * dt * gains[1],
+                turn * math.radians(self.turn_full_deg_s) * dt * gains[2])
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,12 @@ class LocaliseSettings:
     sigma_per_m2: float = field(metadata={"range": (0.0, 1.0)})
     agree_m: float = field(metadata={"range": (0.0, 2.0)})
     min_matches: int = field(metadata={"range": (1, 10)})
+    pair_gain: float = field(metadata={"range": (0.0, 1.0)})
+    pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
+    learn_min_turn_deg: float = field(metadata={"range": (1.0, 360.0)})
+    learn_min_travel_m: float = field(metadata={"range": (0.05, 5.0)})
+    learn_memory: float = field(metadata={"range": (0.0, 1.0)})
+    gain_limits: tuple[float, ...] = field(metadata={"range": (0.2, 5.0)})
 
 
 @dataclass(frozen=True)

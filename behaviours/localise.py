@@ -16,9 +16,10 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import CLOCK, LANDMARKS, POSE, POSE_FIX, SENT, SURVEY
+from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, POSE, POSE_FIX, SENT, SURVEY
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
 from perception.geometry import from_frame, wrap
+from perception.observation import Observation
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)
 Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), landmark, weight
@@ -44,11 +45,68 @@ def fit_pose(pairs: list[tuple[tuple[float, float], tuple[float, float], float]]
     return (qbar[0] - (c * pbar[0] - s * pbar[1]), qbar[1] - (s * pbar[0] + c * pbar[1]), yaw)
 
 
+class GainLearner:
+    """How the drive really moves against its calibration, from pairs of good fixes: the
+    turn the fixes show over the turn the commands imply, and the displacement they show
+    against the forward and sideways displacements the commands imply (least squares over
+    all such windows, older ones weighing less)."""
+
+    def __init__(self, s: LocaliseSettings) -> None:
+        self.s = s
+        self.gains = (1.0, 1.0, 1.0)
+        self.odo_turn = 0.0  # since the last good fix, at calibration (gain 1)
+        self.odo_fwd = [0.0, 0.0]  # world displacement from forward commands, gain 1
+        self.odo_lat = [0.0, 0.0]  # ... from sideways commands
+        self.fix: tuple[float, float, float] | None = None
+        self.turn_sums = [0.0, 0.0]  # Σ odo², Σ odo·seen
+        self.move_sums = [0.0, 0.0, 0.0, 0.0, 0.0]  # Σff, Σfl, Σll, Σf·D, Σl·D
+
+    def step(self, dx: float, dy: float, dyaw: float, yaw: float) -> None:
+        """Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        self.odo_turn += dyaw
+        self.odo_fwd[0] += c * dx
+        self.odo_fwd[1] += s * dx
+        self.odo_lat[0] -= s * dy
+        self.odo_lat[1] += c * dy
+
+    def good_fix(self, pose: tuple[float, float, float]) -> None:
+        """A fix that also fixed the heading: learn from the window since the last one."""
+        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
+        gf, gl, gt = self.gains
+        if self.fix is not None:
+            keep = s.learn_memory
+            if abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg):
+                seen = gt * self.odo_turn + wrap(pose[2] - self.fix[2] - gt * self.odo_turn)
+                self.turn_sums = [keep * self.turn_sums[0] + self.odo_turn ** 2,
+                                  keep * self.turn_sums[1] + self.odo_turn * seen]
+                gt = min(hi, max(lo, self.turn_sums[1] / self.turn_sums[0]))
+            f, lat = self.odo_fwd, self.odo_lat
+            if math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
+                d = (pose[0] - self.fix[0], pose[1] - self.fix[1])
+                new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
+                       lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
+                       lat[0] * d[0] + lat[1] * d[1])
+                m = [keep * a + b for a, b in zip(self.move_sums, new, strict=True)]
+                self.move_sums = m
+                det = m[0] * m[2] - m[1] * m[1]
+                if m[0] > 0.25 and m[2] > 0.25 and abs(det) > 1e-6:
+                    gf = (m[3] * m[2] - m[4] * m[1]) / det
+                    gl = (m[4] * m[0] - m[3] * m[1]) / det
+                elif m[0] > 0.25:  # too little sideways motion yet: forward alone
+                    gf = (m[3] - gl * m[1]) / m[0]
+                gf, gl = min(hi, max(lo, gf)), min(hi, max(lo, gl))
+        self.gains = (gf, gl, gt)
+        self.fix = pose
+        self.odo_turn, self.odo_fwd, self.odo_lat = 0.0, [0.0, 0.0], [0.0, 0.0]
+
+
 class Localise(MissionBehaviour):
-    """Always SUCCESS; writes ``/mission/pose`` and, once the survey is in, the landmarks."""
+    """Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
+    is in, the landmarks."""
 
     reads = (SENT, POSE, SURVEY, LANDMARKS, POSE_FIX)
-    writes = (POSE, LANDMARKS, POSE_FIX)
+    writes = (POSE, LANDMARKS, POSE_FIX, DRIVE_GAINS)
 
     def __init__(self, s: LocaliseSettings, a: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
@@ -56,24 +114,27 @@ class Localise(MissionBehaviour):
         self.s, self.a, self.cal = s, a, drive
         self.last: float | None = None
         self.last_frame: int | None = None
+        self.learner = GainLearner(s)
 
     def start(self) -> tuple[float, float, float]:
         a = self.a
         return (a.start_x_m, a.start_y_m, math.radians(a.start_yaw_deg))
+
+    def greens(self) -> tuple[Landmark, Landmark]:
+        a = self.a
+        return (("green", a.green_x_m, a.green_half_spacing_m),
+                ("green", a.green_x_m, -a.green_half_spacing_m))
 
     def landmarks(self) -> tuple[Landmark, ...]:
         marks = self.bb.get(LANDMARKS)
         survey = self.bb.get(SURVEY)
         if not marks and survey is not None:
             start = self.start()
-            a = self.a
             marks = tuple((colour, *from_frame(b.xy, start[:2], start[2]))
-                          for colour in ("blue", "red") for b in getattr(survey, colour)) + (
-                ("green", a.green_x_m, a.green_half_spacing_m),
-                ("green", a.green_x_m, -a.green_half_spacing_m))
+                          for colour in ("blue", "red") for b in getattr(survey, colour))
+            marks += self.greens()
             self.bb.set(LANDMARKS, marks)
-        return marks or (("green", self.a.green_x_m, self.a.green_half_spacing_m),
-                         ("green", self.a.green_x_m, -self.a.green_half_spacing_m))
+        return marks or self.greens()
 
     def update(self) -> Status:
         now = self.bb.get(CLOCK)
@@ -81,7 +142,10 @@ class Localise(MissionBehaviour):
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
         cmd = self.bb.get(SENT)
-        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        odo = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        self.learner.step(*odo, yaw)
+        gains = self.learner.gains
+        dx, dy, dyaw = odo[0] * gains[0], odo[1] * gains[1], odo[2] * gains[2]
         c, s = math.cos(yaw + dyaw / 2), math.sin(yaw + dyaw / 2)  # at mid-turn
         pose = (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw)
         obs = self.obs
@@ -89,14 +153,50 @@ class Localise(MissionBehaviour):
             self.last_frame = obs.frame
             pose = self.correct(pose, obs, now)
         self.bb.set(POSE, pose)
+        self.bb.set(DRIVE_GAINS, self.learner.gains)
         return Status.SUCCESS
 
-    def correct(self, pose: tuple[float, float, float], obs: object,
+    def green_pair(self, obs: Observation, pose: tuple[float, float, float]) -> list[Pair]:
+        """Both green balls in view at their known spacing: they are the basket's, whatever
+        the drift, the one on the robot's left being the one on the left of its heading."""
+        greens = [b for b in obs.green if b.range <= self.s.max_range_m + 1.0]
+        if len(greens) != 2:
+            return []
+        a, b = greens
+        spacing = 2 * self.a.green_half_spacing_m
+        if abs(math.dist(a.xy, b.xy) - spacing) > self.s.pair_spacing_tolerance_m:
+            return []
+        left, right = (a, b) if a.y > b.y else (b, a)
+        g_pos, g_neg = self.greens()
+        facing_basket = math.cos(pose[2]) < 0  # world -x: its left is world -y
+        wl, wr = (g_neg, g_pos) if facing_basket else (g_pos, g_neg)
+        return [(left.xy, (wl[1], wl[2]), 1.0), (right.xy, (wr[1], wr[2]), 1.0)]
+
+    def correct(self, pose: tuple[float, float, float], obs: Observation,
                 now: float) -> tuple[float, float, float]:
         """Match, then keep the largest set of matches that agree on one shift of the pose
-        (a false blob, a pushed ball or a wrong match does not), and fit to those."""
+        (a false blob, a pushed ball or a wrong match does not), and fit to those. Both green
+        balls of the basket fix the pose alone."""
         s, marks = self.s, self.landmarks()
-        pairs: list[Pair] = []
+        pair = self.green_pair(obs, pose)
+        if pair:
+            inliers, k = pair, s.pair_gain
+        else:
+            inliers, k = self.agreeing(self.matches(obs, pose, marks), pose), s.gain
+        if len(inliers) < s.min_matches:
+            return pose
+        fix = fit_pose(inliers, pose[2], s.min_spread_m)
+        spread = max(math.dist(p[1], q[1]) for p in inliers for q in inliers)
+        if spread >= s.min_spread_m:
+            self.learner.good_fix(fix)
+        self.bb.set(POSE_FIX, (now, len(inliers)))
+        return (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
+                pose[2] + k * wrap(fix[2] - pose[2]))
+
+    def matches(self, obs: Observation, pose: tuple[float, float, float],
+                marks: tuple[Landmark, ...]) -> list[Pair]:
+        """Each ball seen with the nearest landmark of its colour, if near enough."""
+        s, pairs = self.s, []
         for colour in ("blue", "red", "green"):
             for b in getattr(obs, colour):
                 if b.range > s.max_range_m:
@@ -106,18 +206,10 @@ class Localise(MissionBehaviour):
                            key=lambda m: math.hypot(m[1] - wx, m[2] - wy), default=None)
                 if near is None:
                     continue
-                gate = s.gate_m + s.gate_per_m * b.range
-                if math.hypot(near[1] - wx, near[2] - wy) <= gate:
+                if math.hypot(near[1] - wx, near[2] - wy) <= s.gate_m + s.gate_per_m * b.range:
                     sigma = s.sigma_m + s.sigma_per_m2 * b.range * b.range
                     pairs.append((b.xy, (near[1], near[2]), 1.0 / (sigma * sigma)))
-        inliers = self.agreeing(pairs, pose)
-        if len(inliers) < s.min_matches:
-            return pose
-        fx, fy, fyaw = fit_pose(inliers, pose[2], s.min_spread_m)
-        k = s.gain
-        self.bb.set(POSE_FIX, (now, len(inliers)))
-        return (pose[0] + k * (fx - pose[0]), pose[1] + k * (fy - pose[1]),
-                pose[2] + k * wrap(fyaw - pose[2]))
+        return pairs
 
     def agreeing(self, pairs: list[Pair], pose: tuple[float, float, float]) -> list[Pair]:
         """The largest subset of ``pairs`` whose shifts (landmark minus where the pose puts

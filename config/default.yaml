@@ -89,6 +89,12 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
     agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
     min_matches: 2            # fewer agreeing matches than this: no correction, count
+    pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
+    pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
+    learn_min_turn_deg: 45.0  # the turn gain is learned between fixes this much turning apart, deg
+    learn_min_travel_m: 0.5   # the forward and lateral gains between fixes this far apart, m
+    learn_memory: 0.8         # weight left to older evidence at each learning step, fraction
+    gain_limits: [0.6, 1.5]   # learned drive gains stay within these, factor
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg
