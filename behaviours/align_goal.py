@@ -8,13 +8,19 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, clamp
+from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT
 from behaviours.config import AlignSettings, DriveCalibration
 
 
 class AlignToGoal(MissionBehaviour):
     """RUNNING while approaching, SUCCESS when the final approach is done, FAILURE when no
-    green ball is seen (SearchGoal acts). The final approach is open loop: the green balls
-    leave the image before the mouth reaches the basket."""
+    green ball is seen (SearchGoal acts). The final approach is open loop (the green balls
+    leave the image before the mouth reaches the basket), timed with the learned forward
+    gain; the time it has left is kept in ``/mission/final_left``, so a halted approach
+    resumes."""
+
+    reads = (FINAL_LEFT, DRIVE_GAINS)
+    writes = (FINAL_LEFT,)
 
     def __init__(self, s: AlignSettings, drive: DriveCalibration,
                  name: str = "AlignToGoal") -> None:
@@ -23,12 +29,15 @@ class AlignToGoal(MissionBehaviour):
         self.final_until: float | None = None
 
     def initialise(self) -> None:
-        self.final_until = None
+        left = self.bb.get(FINAL_LEFT)
+        self.final_until = None if left is None else self.now + left
 
     def update(self) -> Status:
         s = self.s
         if self.final_until is not None:
-            if self.now >= self.final_until:
+            left = max(0.0, self.final_until - self.now)
+            self.bb.set(FINAL_LEFT, left)
+            if left <= 0.0:
                 self.drive()
                 return Status.SUCCESS
             self.drive(forward=s.approach_speed)
@@ -57,8 +66,10 @@ class AlignToGoal(MissionBehaviour):
         centred = abs(mid[1]) <= s.centre_tolerance_m
         if square and centred and mid[0] <= s.handoff_m:
             distance = mid[0] - s.final_range_m
+            gain = self.bb.get(DRIVE_GAINS)[0]
             self.final_until = self.now + max(0.0, distance) / (
-                s.approach_speed * self.cal.forward_full_mps)
+                s.approach_speed * self.cal.forward_full_mps * gain)
+            self.bb.set(FINAL_LEFT, self.final_until - self.now)
             self.drive(forward=s.approach_speed)
             self.feedback_message = f"final approach {distance:.2f} m"
             return Status.RUNNING
@@ -67,3 +78,15 @@ class AlignToGoal(MissionBehaviour):
                    left=clamp(s.lateral_gain_per_m * mid[1], s.max_lateral))
         self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
         return Status.RUNNING
+
+
+class AtBasket(MissionBehaviour):
+    """SUCCESS once the final approach to the basket has been driven to its end."""
+
+    reads = (FINAL_LEFT,)
+
+    def __init__(self, name: str = "At the basket?") -> None:
+        super().__init__(name)
+
+    def update(self) -> Status:
+        return Status.SUCCESS if self.bb.get(FINAL_LEFT) == 0.0 else Status.FAILURE

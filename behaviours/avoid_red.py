@@ -8,7 +8,7 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY
+from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
 from behaviours.config import AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
 from perception.observation import Observation
@@ -31,7 +31,7 @@ class AvoidRed(MissionBehaviour):
     """FAILURE when no red ball blocks the path (the next branch acts); RUNNING while
     dodging and turning back."""
 
-    reads = (PUSHING, HEADING_CORRECTION, RED_MEMORY)
+    reads = (PUSHING, HEADING_CORRECTION, RED_MEMORY, SENT)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, s: AvoidSettings, drive: DriveCalibration, corridor_m: float,
@@ -79,8 +79,8 @@ class AvoidRed(MissionBehaviour):
         s, now = self.s, self.now
         if self.phase == "idle":
             red = self.nearest_in(s.band_m)
-            if red is None or self.bb.get(PUSHING):
-                return Status.FAILURE
+            if red is None or self.bb.get(PUSHING) or self.bb.get(SENT).forward <= 0.0:
+                return Status.FAILURE  # nothing ahead, or not driving toward it
             self.side = self.choose_side(red)
             near = red[0] < s.near_m
             self.profile = (s.near_forward, s.near_lateral) if near else (

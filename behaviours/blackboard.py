@@ -40,6 +40,8 @@ POSE = "/mission/pose"
 LANDMARKS = "/mission/landmarks"
 POSE_FIX = "/mission/pose_fix"
 DRIVE_GAINS = "/mission/drive_gains"
+FINAL_LEFT = "/mission/final_left"
+PUSH_LEFT = "/mission/push_left"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
@@ -68,6 +70,10 @@ KEYS: tuple[Key, ...] = (
         "balls that stand still at known world places: the survey's and the green ones"),
     Key(POSE_FIX, "tuple[float, int] | None", "Localise",
         "when the pose was last corrected from landmarks (s), and from how many"),
+    Key(PUSH_LEFT, "float | None", "TrackBlue",
+        "seconds of the forced push still to drive (None: not pushing)"),
+    Key(FINAL_LEFT, "float | None", "AlignToGoal",
+        "seconds of the final approach to the basket still to drive (None: not begun)"),
     Key(DRIVE_GAINS, "tuple[float, float, float]", "Localise",
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
@@ -78,6 +84,7 @@ INITIAL: dict[str, object] = {
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), POSE_FIX: None, DRIVE_GAINS: (1.0, 1.0, 1.0),
+    FINAL_LEFT: None, PUSH_LEFT: None,
 }
 
 __all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

@@ -56,6 +56,8 @@ class SafetySettings:
 @dataclass(frozen=True)
 class RotateSettings:
     speed: float = field(metadata={"range": (0.05, 1.0)})
+    tolerance_deg: float = field(metadata={"range": (0.1, 30.0)})
+    patience: float = field(metadata={"range": (1.0, 10.0)})
 
 
 @dataclass(frozen=True)

@@ -7,27 +7,41 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import COLLECTED, HEADING_CORRECTION, PLAN, SKIPPED, TURN_DONE
+from behaviours.blackboard import (
+    COLLECTED,
+    DRIVE_GAINS,
+    HEADING_CORRECTION,
+    PLAN,
+    POSE,
+    SKIPPED,
+    TURN_DONE,
+)
 from behaviours.config import DriveCalibration, RotateSettings
+from perception.geometry import wrap
 
 HOME = -1
 
 
 class RotateRoughAngle(MissionBehaviour):
-    """Turns at the calibrated rate for |angle| / rate seconds of ``/clock/now``.
+    """Turns until Localise's heading reaches the rough angle's end.
 
-    The angle is fixed when the turn first starts (the plan's angle for this stop, plus
-    ``/mission/heading_correction``, which it then clears). Progress is kept in
-    ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts."""
+    The end heading is fixed when the turn first starts: the heading then plus the plan's
+    angle for this stop and ``/mission/heading_correction`` (which it then clears); toward
+    home, the bearing of the basket from the pose, when every ball went as planned. The
+    turn is closed on the landmark-corrected heading, so a drive that turns more or less
+    than its calibration says still ends where it should. The end is kept in
+    ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
+    turn that takes far longer than it should (a heading that never settles) ends anyway."""
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, COLLECTED, SKIPPED)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, COLLECTED, SKIPPED, POSE, DRIVE_GAINS)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
-    def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration) -> None:
+    def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration,
+                 basket: tuple[float, float] = (0.0, 0.0)) -> None:
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
-        self.index, self.s = index, s
+        self.index, self.s, self.basket = index, s, basket
         self.rate = drive.turn_rate(s.speed)
-        self.angle, self.started = 0.0, 0.0
+        self.end, self.deadline = 0.0, 0.0
 
     def _planned(self) -> float:
         plan = self.bb.get(PLAN)
@@ -38,20 +52,34 @@ class RotateRoughAngle(MissionBehaviour):
 
     def initialise(self) -> None:
         done = dict(self.bb.get(TURN_DONE))
+        yaw = self.bb.get(POSE)[2]
         if self.name in done:
-            self.angle, elapsed = done[self.name]
+            self.end, left_s = done[self.name]
         else:
-            self.angle, elapsed = self._planned() + self.bb.get(HEADING_CORRECTION), 0.0
+            angle = self._planned() + self.bb.get(HEADING_CORRECTION)
+            if self.index == HOME and angle != 0.0:  # from where the robot is, not the plan
+                x, y, _ = self.bb.get(POSE)
+                angle = wrap(math.atan2(self.basket[1] - y, self.basket[0] - x) - yaw)
+            self.end = yaw + angle
             self.bb.set(HEADING_CORRECTION, 0.0)
-        self.started = self.now - elapsed
+            gain = self.bb.get(DRIVE_GAINS)[2]
+            left_s = self.s.patience * abs(angle) / (self.rate * gain) + 1.0
+            if abs(angle) < math.radians(self.s.tolerance_deg):
+                left_s = 0.0
+        self.deadline = self.now + left_s
 
     def update(self) -> Status:
-        elapsed = min(self.now - self.started, abs(self.angle) / self.rate)
-        done = dict(self.bb.get(TURN_DONE))
-        done[self.name] = (self.angle, elapsed)
+        remaining = wrap(self.end - self.bb.get(POSE)[2])
+        finished = abs(remaining) <= math.radians(self.s.tolerance_deg) or \
+            self.now >= self.deadline
+        done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
+        done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)
         self.bb.set(TURN_DONE, done)
-        if elapsed >= abs(self.angle) / self.rate - 1e-6:  # clock sums are not exact
+        if finished:
             return Status.SUCCESS
-        self.drive(turn=math.copysign(self.s.speed, self.angle))
-        self.feedback_message = f"{math.degrees(self.angle):+.0f}°"
+        gain = self.bb.get(DRIVE_GAINS)[2]
+        step = self.rate * gain / 30.0  # slow down over the last frame's worth of turn
+        speed = self.s.speed * min(1.0, max(0.3, abs(remaining) / max(step * 3, 1e-6)))
+        self.drive(turn=math.copysign(speed, remaining))
+        self.feedback_message = f"{math.degrees(remaining):+.0f}° to go"
         return Status.RUNNING

@@ -8,7 +8,7 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import COLLECTED, PLAN, PUSHING, SKIPPED
+from behaviours.blackboard import COLLECTED, DRIVE_GAINS, PLAN, PUSH_LEFT, PUSHING, SKIPPED
 from behaviours.config import DriveCalibration, TrackSettings
 from behaviours.plan import stage_done
 from perception.observation import Ball
@@ -30,8 +30,8 @@ class TrackBlue(MissionBehaviour):
     FAILURE when this tick's Observation shows no blue ball. It never steers by a position
     older than the current Observation: it keeps none."""
 
-    reads = (COLLECTED, PLAN, SKIPPED)
-    writes = (COLLECTED, PUSHING)
+    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT)
+    writes = (COLLECTED, PUSHING, PUSH_LEFT)
 
     def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration) -> None:
         super().__init__(f"TrackBlue {index + 1}")
@@ -40,7 +40,8 @@ class TrackBlue(MissionBehaviour):
         self.locked: tuple[float, float] | None = None
 
     def initialise(self) -> None:
-        self.push_until = None
+        left = self.bb.get(PUSH_LEFT)  # a push halted by the guard goes on where it stopped
+        self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
 
     def choose(self) -> Ball | None:
@@ -64,12 +65,18 @@ class TrackBlue(MissionBehaviour):
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
                 self.bb.set(PUSHING, False)
+                self.bb.set(PUSH_LEFT, None)
                 self.push_until = None
                 self.drive()
                 done = stage_done(self.bb.get(PLAN), self.index, collected,
                                   self.bb.get(SKIPPED))
                 return Status.SUCCESS if done else Status.RUNNING
-            self.drive(forward=s.push_speed)
+            self.bb.set(PUSHING, True)
+            self.bb.set(PUSH_LEFT, self.push_until - self.now)
+            ahead = [b for b in self.obs.blue if abs(b.y) <= s.band_far_m]
+            ball = min(ahead, key=lambda b: b.x, default=None)  # still in view: keep it centred
+            left = 0.0 if ball is None else clamp(s.lateral_gain_per_m * ball.y, s.max_lateral)
+            self.drive(forward=s.push_speed, left=left)
             return Status.RUNNING
         ball = self.choose()
         if ball is None:
@@ -81,8 +88,11 @@ class TrackBlue(MissionBehaviour):
                                                      s.max_lateral)
         if ball.x <= s.near_m and abs(ball.y) <= s.band_near_m:
             distance = ball.x - s.mouth_x_m + s.push_past_m
-            self.push_until = self.now + distance / (s.push_speed * self.cal.forward_full_mps)
+            gain = self.bb.get(DRIVE_GAINS)[0]
+            self.push_until = self.now + distance / (s.push_speed * self.cal.forward_full_mps
+                                                     * gain)
             self.bb.set(PUSHING, True)
+            self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.drive(forward=s.push_speed)
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING

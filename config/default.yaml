@@ -104,7 +104,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
   safety:
     max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
   rotate:
-    speed: 0.5                # turn command of the rough (open-loop) turns, fraction
+    speed: 0.5                # turn command of the rough turns, fraction
+    tolerance_deg: 2.0        # a rough turn ends this near its end heading, deg
+    patience: 2.0             # ... or after this many times the time it should take (+1 s), factor
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)

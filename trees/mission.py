@@ -11,7 +11,7 @@
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
             │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
             ├── RotateRoughAngle(home)
-            ├── AvoidRed when blocked, else AlignToGoal, else SearchGoal
+            ├── at the basket? else AvoidRed when blocked, else AlignToGoal, else SearchGoal
             └── Release
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
@@ -29,7 +29,7 @@ from py_trees.common import ParallelPolicy
 from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
-from behaviours.align_goal import AlignToGoal
+from behaviours.align_goal import AlignToGoal, AtBasket
 from behaviours.avoid_red import AvoidRed
 from behaviours.localise import Localise
 from behaviours.memory import ConfirmBalls, RememberRed
@@ -61,13 +61,14 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
-        AvoidRed(b.avoid, b.drive, b.track.corridor_m, goal=True, name="AvoidRed home"),
+        AtBasket(), AvoidRed(b.avoid, b.drive, b.track.corridor_m, goal=True, name="AvoidRed home"),
         AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
+    basket = (b.arena.green_x_m + b.align.handoff_m, 0.0)  # where the approach is aimed
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
             Survey(st.survey), Plan(st.planner)]),
         *(collect_ball(i, st) for i in range(st.planner.expected_blue)),
-        RotateRoughAngle(HOME, b.rotate, b.drive),
+        RotateRoughAngle(HOME, b.rotate, b.drive, basket=basket),
         home,
         Release(b.release)])
     safely = Selector("Safely", memory=False, children=[guard, run])
