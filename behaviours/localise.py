@@ -57,7 +57,8 @@ class GainLearner:
         self.odo_turn = 0.0  # since the last good fix, at calibration (gain 1)
         self.odo_fwd = [0.0, 0.0]  # world displacement from forward commands, gain 1
         self.odo_lat = [0.0, 0.0]  # ... from sideways commands
-        self.fix: tuple[float, float, float] | None = None
+        self.turn_fix: float | None = None  # the heading the turn window started from
+        self.move_fix: tuple[float, float] | None = None  # ... the place the travel window
         self.turn_sums = [0.0, 0.0]  # Σ odo², Σ odo·seen
         self.move_sums = [0.0, 0.0, 0.0, 0.0, 0.0]  # Σff, Σfl, Σll, Σf·D, Σl·D
 
@@ -71,19 +72,22 @@ class GainLearner:
         self.odo_lat[1] += c * dy
 
     def good_fix(self, pose: tuple[float, float, float]) -> None:
-        """A fix that also fixed the heading: learn from the window since the last one."""
+        """A fix that also fixed the heading. Once the turn (or the travel) since the fix the
+        window started from is large enough, learn from that window and start the next."""
         s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
         gf, gl, gt = self.gains
-        if self.fix is not None:
-            keep = s.learn_memory
-            if abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg):
-                seen = gt * self.odo_turn + wrap(pose[2] - self.fix[2] - gt * self.odo_turn)
+        keep = s.learn_memory
+        if self.turn_fix is None or abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg):
+            if self.turn_fix is not None:
+                seen = gt * self.odo_turn + wrap(pose[2] - self.turn_fix - gt * self.odo_turn)
                 self.turn_sums = [keep * self.turn_sums[0] + self.odo_turn ** 2,
                                   keep * self.turn_sums[1] + self.odo_turn * seen]
                 gt = min(hi, max(lo, self.turn_sums[1] / self.turn_sums[0]))
-            f, lat = self.odo_fwd, self.odo_lat
-            if math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
-                d = (pose[0] - self.fix[0], pose[1] - self.fix[1])
+            self.turn_fix, self.odo_turn = pose[2], 0.0
+        f, lat = self.odo_fwd, self.odo_lat
+        if self.move_fix is None or math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
+            if self.move_fix is not None:
+                d = (pose[0] - self.move_fix[0], pose[1] - self.move_fix[1])
                 new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
                        lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
                        lat[0] * d[0] + lat[1] * d[1])
@@ -96,9 +100,8 @@ class GainLearner:
                 elif m[0] > 0.25:  # too little sideways motion yet: forward alone
                     gf = (m[3] - gl * m[1]) / m[0]
                 gf, gl = min(hi, max(lo, gf)), min(hi, max(lo, gl))
+            self.move_fix, self.odo_fwd, self.odo_lat = pose[:2], [0.0, 0.0], [0.0, 0.0]
         self.gains = (gf, gl, gt)
-        self.fix = pose
-        self.odo_turn, self.odo_fwd, self.odo_lat = 0.0, [0.0, 0.0], [0.0, 0.0]
 
 
 class Localise(MissionBehaviour):

@@ -22,9 +22,12 @@ def balls(points) -> tuple[Ball, ...]:
 
 
 class Board:
-    """Writes every contract key, like the runner does."""
+    """Writes every contract key, like the runner does. ``/mission/pose`` follows what the
+    behaviour commands, as Localise's would on a drive whose true gains are ``gains``
+    against ``drive`` (when given): a stand-in for the world and a perfect localiser."""
 
-    def __init__(self, dt: float = 1 / 30) -> None:
+    def __init__(self, dt: float = 1 / 30, drive=None,
+                 gains: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> None:
         py_trees.blackboard.Blackboard.clear()
         self.client = py_trees.blackboard.Client(name="test")
         for key in (k.name for k in K.KEYS):
@@ -36,6 +39,8 @@ class Board:
         self.set(K.CLOCK, 0.0)
         self.see()
         self.set(K.LINK_HEALTHY, True)
+        self.set(K.POSE, (0.45, 0.0, 0.0))
+        self.drive, self.gains = drive, gains
 
     def set(self, key: str, value: object) -> None:
         self.client.set(key, value)
@@ -65,5 +70,11 @@ class Board:
         behaviour.tick_once()
         cmd = self.get(K.COMMAND) or STOP
         self.set(K.SENT, cmd)
+        if self.drive is not None:
+            dx, dy, dyaw = self.drive.motion(cmd.forward, cmd.left, cmd.turn, self.dt,
+                                             self.gains)
+            x, y, yaw = self.get(K.POSE)
+            c, s = math.cos(yaw), math.sin(yaw)
+            self.set(K.POSE, (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw))
         self.now += self.dt
         return behaviour.status, cmd

@@ -18,6 +18,7 @@ from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
+from perception.geometry import wrap
 from tests.behaviour_harness import Board
 from transport.codec import STOP, MotionCommand
 
@@ -94,43 +95,59 @@ def test_ball_done_counts_balls_on_the_way_and_skipped(board):
 
 # -- rotate ---------------------------------------------------------------------------------
 
-def test_rotate_turns_for_angle_over_calibrated_rate(b, board):
-    board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
-    rot = RotateRoughAngle(0, b.rotate, b.drive)
-    rate = b.drive.turn_rate(b.rotate.speed)
+def _turn(board, rot):
     ticks = []
     while True:
         status, cmd = board.tick(rot)
         ticks.append(cmd)
         if status == Status.SUCCESS:
-            break
-    turning = [c for c in ticks if c.turn != 0]
-    assert all(c.turn == b.rotate.speed for c in turning)  # counter-clockwise
-    assert len(turning) == round(math.radians(45) / rate / board.dt)
+            return ticks
 
 
-def test_rotate_adds_and_clears_heading_correction(b, board):
+@pytest.mark.parametrize("gain", [1.0, 0.8, 1.2])
+def test_rotate_ends_on_the_heading_whatever_the_drive_really_turns(b, gain):
+    """Closed on Localise's heading: a drive turning 20 % less or more than calibrated
+    still ends within the tolerance of the planned 45°."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive, gains=(1.0, 1.0, gain))
+    board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
+    ticks = _turn(board, RotateRoughAngle(0, b.rotate, b.drive))
+    assert all(c.turn > 0 for c in ticks if c.turn != 0)  # counter-clockwise
+    assert board.get(K.POSE)[2] == pytest.approx(math.radians(45),
+                                                 abs=math.radians(b.rotate.tolerance_deg))
+    full = math.radians(45) / (b.drive.turn_rate(b.rotate.speed) * gain) / board.dt
+    assert len(ticks) <= 1.5 * full + 10  # and without dawdling
+
+
+def test_rotate_adds_and_clears_heading_correction(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
     board.plan(angles=(0.0, 0.0, 0.0, 0.0))
     board.set(K.HEADING_CORRECTION, -0.3)
     rot = RotateRoughAngle(0, b.rotate, b.drive)
     status, cmd = board.tick(rot)
     assert status == Status.RUNNING and cmd.turn == -b.rotate.speed
     assert board.get(K.HEADING_CORRECTION) == 0.0
+    _turn(board, rot)
+    assert board.get(K.POSE)[2] == pytest.approx(-0.3, abs=math.radians(b.rotate.tolerance_deg))
 
 
-def test_a_halted_rotation_resumes_where_it_stopped(b, board):
+def test_a_halted_rotation_resumes_where_it_stopped(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
     board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
     rot = RotateRoughAngle(0, b.rotate, b.drive)
     for _ in range(10):
         board.tick(rot)
     rot.stop(Status.INVALID)  # the safety guard halts it
     board.now += 5.0  # paused for a while
-    remaining = 0
-    while board.tick(rot)[0] == Status.RUNNING:
-        remaining += 1
-    rate = b.drive.turn_rate(b.rotate.speed)
-    full = round(math.radians(90) / rate / board.dt)
-    assert abs(remaining - (full - 10)) <= 1  # resumed (one tick of slack), not restarted
+    _turn(board, rot)
+    # resumed toward the same end, not restarted with another 90°
+    assert board.get(K.POSE)[2] == pytest.approx(math.radians(90),
+                                                 abs=math.radians(b.rotate.tolerance_deg))
+    rot.stop(Status.INVALID)
+    status, cmd = board.tick(rot)  # a finished turn resumes as finished
+    assert status == Status.SUCCESS and cmd.turn == 0.0
 
 
 def test_rotate_home_without_an_exact_plan_does_not_turn(b, board):
@@ -210,8 +227,18 @@ def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
 
 # -- avoid red ------------------------------------------------------------------------------
 
-def _remember(board, red):
+def _remember(board, red, driving=True):
     board.set(K.RED_MEMORY, tuple(red))
+    board.set(K.SENT, MotionCommand(forward=0.35 if driving else 0.0))  # what it drives now
+
+
+def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
+    """Turning on the spot (a search) sweeps red balls through the band: nothing to dodge."""
+    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    _remember(board, [(0.5, 0.0)], driving=False)
+    assert board.tick(avoid)[0] == Status.FAILURE
+    _remember(board, [(0.5, 0.0)])
+    assert board.tick(avoid)[0] == Status.RUNNING
 
 
 def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
@@ -386,17 +413,94 @@ def test_release_lifts_pushes_reverses(b, board):
 
 # -- walls ----------------------------------------------------------------------------------
 
-def test_dead_reckoning_from_the_known_start(b, board):
-    from behaviours.walls import DeadReckon
-    reckon = DeadReckon(b.arena, b.drive)
-    board.tick(reckon)
+def _localise(b):
+    from behaviours.localise import Localise
+    return Localise(b.localise, b.arena, b.drive)
+
+
+def _seen_from(pose, world_balls, frame):
+    """What a perfect camera at the true ``pose`` reports of ``world_balls`` (colour, x, y)."""
+    from perception.geometry import to_frame
+    from perception.observation import Ball, Observation
+    out = {"blue": [], "red": [], "green": []}
+    for colour, x, y in world_balls:
+        rx, ry = to_frame((x, y), pose[:2], pose[2])
+        if rx > 0.6:
+            out[colour].append(Ball(rx, ry, math.hypot(rx, ry), 10.0))
+    return Observation(0.0, tuple(out["blue"]), tuple(out["red"]), tuple(out["green"]),
+                       frame=frame)
+
+
+def _error(pose, truth):
+    return math.dist(pose[:2], truth[:2]), abs(wrap(pose[2] - truth[2]))
+
+
+def test_localise_dead_reckons_from_the_known_start(b, board):
+    loc = _localise(b)
+    board.set(K.POSE, None)
+    board.tick(loc)
     assert board.get(K.POSE) == pytest.approx((b.arena.start_x_m, b.arena.start_y_m, 0.0))
-    for _ in range(30):  # one second at half speed ahead
+    for _ in range(30):  # one second at half speed ahead, nothing in view
         board.set(K.SENT, MotionCommand(forward=0.5))
-        board.tick(reckon)
+        board.tick(loc)
     x, y, yaw = board.get(K.POSE)
     assert x == pytest.approx(b.arena.start_x_m + 0.5 * b.drive.forward_full_mps)
     assert y == pytest.approx(0.0) and yaw == pytest.approx(0.0)
+
+
+def test_pose_error_falls_once_the_green_balls_come_into_view(b, board):
+    """Drifted 0.4 m and 12° on the way home; both green balls in view pull it back."""
+    loc = _localise(b)
+    truth = (1.6, 0.2, math.pi + 0.1)
+    board.set(K.POSE, (1.9, -0.1, math.pi + 0.1 + math.radians(12)))
+    greens = [("green", b.arena.green_x_m, y) for y in (0.30, -0.30)]
+    errors = []
+    for k in range(12):
+        board.set(K.OBSERVATION, _seen_from(truth, greens, k))
+        board.tick(loc)
+        errors.append(_error(board.get(K.POSE), truth))
+    assert errors[0][0] < 0.45
+    assert errors[-1][0] < 0.02 and errors[-1][1] < math.radians(1)
+    assert all(a[0] >= c[0] - 1e-9 for a, c in zip(errors, errors[1:], strict=False))
+
+
+def test_a_false_blob_does_not_move_the_pose(b, board):
+    """Three landmarks agree; a fourth 'red ball' that is not one is left out of the fit."""
+    loc = _localise(b)
+    reds = [("red", 2.5, 0.6), ("red", 3.0, -0.5), ("red", 3.5, 0.2)]
+    survey = _seen_from((0.45, 0.0, 0.0), reds, 0)
+    board.set(K.SURVEY, survey)
+    truth = (1.2, 0.1, 0.05)
+    board.set(K.POSE, truth)
+    seen = _seen_from(truth, [*reds, ("red", 2.3, -0.2)], 1)  # the last is a false blob
+    board.set(K.OBSERVATION, seen)
+    board.tick(loc)
+    err = _error(board.get(K.POSE), truth)
+    assert err[0] < 0.01 and err[1] < math.radians(0.5)
+
+
+def test_the_turn_gain_is_learned_from_fixes(b):
+    """The drive turns 20 % less than calibrated: after turns with landmarks in view before
+    and after, the learned turn gain is near 0.8."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive, gains=(1.0, 1.0, 0.8))
+    loc = _localise(b)
+    marks = [("red", 2.0, 1.2), ("red", 2.0, -1.2), ("red", 2.4, 0.0), ("red", 0.9, 1.3),
+             ("red", 0.9, -1.3), ("blue", 1.8, 0.5)]
+    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
+    truth = [1.2, 0.0, 0.0]
+    board.set(K.POSE, tuple(truth))
+    frame = 1
+    for turn in (0.5, -0.5, 0.5, -0.5):
+        for _ in range(40):  # about 72° of calibrated turn, 58° of true turn
+            board.set(K.SENT, MotionCommand(turn=turn))
+            truth[2] += b.drive.motion(0, 0, turn, board.dt, (1.0, 1.0, 0.8))[2]
+            board.set(K.OBSERVATION, _seen_from(tuple(truth), marks, frame))
+            frame += 1
+            loc.tick_once()
+            board.now += board.dt
+            board.set(K.CLOCK, board.now)
+    assert board.get(K.DRIVE_GAINS)[2] == pytest.approx(0.8, abs=0.05)
 
 
 def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
