@@ -79,8 +79,9 @@ class AvoidRed(MissionBehaviour):
         s, now = self.s, self.now
         if self.phase == "idle":
             red = self.nearest_in(s.band_m)
-            if red is None or self.bb.get(PUSHING) or self.bb.get(SENT).forward <= 0.0:
-                return Status.FAILURE  # nothing ahead, or not driving toward it
+            sent = self.bb.get(SENT)
+            if red is None or self.bb.get(PUSHING) or (sent.forward <= 0.0 and sent.left == 0.0):
+                return Status.FAILURE  # nothing ahead, or turning on the spot
             self.side = self.choose_side(red)
             near = red[0] < s.near_m
             self.profile = (s.near_forward, s.near_lateral) if near else (

@@ -206,6 +206,7 @@ sim:                          # the embedded world: `corral sim` and every missi
   command_timeout_s: 2.0      # no myRIO frame for this long: the last command holds, s
   worlds:                     # the world profiles; each run draws its own faults from its seed
     ideal:                    # the perfect robot: it does exactly what its calibration says
+      gain_bias: 1.0          # every drive gain is this times its draw (a calibration corner: 0.85, 1.15), factor
       gain_spread: 0.0        # drive gains forward/lateral/turn drawn in 1 ± this, independently per run, fraction
       slip: 0.0               # per-tick slip: each velocity scaled by 1 + N(0, this), fraction
       yaw_drift_deg_s: 0.0    # a slow yaw drift while moving, drawn in ± this per run, deg/s
@@ -220,6 +221,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       stall_max_s: 0.0        # a stall lasts up to this, s
       roll: 0.0               # a ball the body brushes rolls on this many times the push, factor
     realistic:                # a real omni-wheel robot on a real floor (the default)
+      gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
       slip: 0.05              # fraction
       yaw_drift_deg_s: 1.5    # deg/s
@@ -234,6 +236,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       stall_max_s: 0.5        # s
       roll: 2.0               # factor
     harsh:                    # a tired battery, a dusty floor, a busy room
+      gain_bias: 1.0          # factor
       gain_spread: 0.25       # fraction
       slip: 0.10              # fraction
       yaw_drift_deg_s: 3.0    # deg/s

@@ -11,6 +11,7 @@ class WorldProfile:
     """How the simulated robot and its camera err (one of ``sim.worlds``). Every draw is
     seeded by the run's seed, so a run repeats to the bit; all zeros is the ideal world."""
 
+    gain_bias: float = field(metadata={"range": (0.1, 3.0)})
     gain_spread: float = field(metadata={"range": (0.0, 0.9)})
     slip: float = field(metadata={"range": (0.0, 1.0)})
     yaw_drift_deg_s: float = field(metadata={"range": (0.0, 90.0)})

@@ -10,6 +10,7 @@ changes nothing, so today's world stays reproducible to the bit.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -37,10 +38,12 @@ class Faults:
     def __init__(self, p: WorldProfile, seed: int, arena: tuple[float, float],
                  wall_height_m: float) -> None:
         self.p = p
-        self.ideal = p == WorldProfile(*(0 for _ in range(len(p.__dataclass_fields__))))
+        self.ideal = p == dataclasses.replace(
+            WorldProfile(*(0 for _ in range(len(p.__dataclass_fields__)))), gain_bias=1.0)
         rng = np.random.default_rng([seed, 7])  # apart from the camera's own noise
         self.rng = rng
-        self.gains = tuple(float(g) for g in 1.0 + rng.uniform(-p.gain_spread, p.gain_spread, 3))
+        self.gains = tuple(float(g) * p.gain_bias
+                           for g in 1.0 + rng.uniform(-p.gain_spread, p.gain_spread, 3))
         self.drift = math.radians(float(rng.uniform(-p.yaw_drift_deg_s, p.yaw_drift_deg_s)))
         self.latency_s = float(rng.uniform(0.0, p.latency_max_s))
         self._pending: deque[tuple[float, MotionCommand]] = deque()

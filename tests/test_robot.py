@@ -158,7 +158,7 @@ def test_a_recording_that_ends_stops_the_robot(settings, start_frame, listener):
 def test_guard_stop_reaches_the_wheels_unchanged_next_to_a_wall(settings):
     """The guard's Stop must not be rewritten by the wall filter into a push-off."""
     script = Script(settings)
-    script.tick(settings.survey.frames + 3)
+    script.tick(settings.survey.frames + settings.confirm.frames + 3)
     a = settings.behaviours.arena
     script.runner.bb.register_key(key=K.POSE, access=__import__("py_trees").common.Access.WRITE)
     near = (2.5, a.width_m / 2 - a.body_width_m / 2 - 0.02, 0.0)  # inside the wall margin

@@ -185,10 +185,12 @@ def test_renderer_draws_a_ball_where_the_pinhole_model_says(settings):
         assert depth[int(round(v)), int(round(u))] * 0.001 == pytest.approx(surface_z, abs=0.01)
 
 
-def _robot(settings, scenario=None):
+def _robot(settings, scenario=None, world="ideal"):
+    """The simulated robot; the ideal one unless the test is about how a robot errs."""
     sc = scenario or Scenario("t", 5.0, 3.0, (1.0, 0.0, 0.0), ((0.05, 0.3), (0.05, -0.3)),
                               (ScenarioBall("blue", 3.0, 1.0),), 3)
-    return SimulatedRobot(sc, settings.sim, settings.camera, settings.myrio.frame,
+    sim = dataclasses.replace(settings.sim, world=world)
+    return SimulatedRobot(sc, sim, settings.camera, settings.myrio.frame,
                           Gates(0.25, 5.0, 0.32, 1.3, 0.08))
 
 
@@ -224,7 +226,7 @@ def test_lateral_command_moves_left(settings):
 
 
 def test_the_last_command_holds_until_the_next_frame(settings):
-    quick = dataclasses.replace(settings.sim, command_timeout_s=0.05)
+    quick = dataclasses.replace(settings.sim, command_timeout_s=0.05, world="ideal")
     sc = generate(1)
     robot = SimulatedRobot(sc, quick, settings.camera, settings.myrio.frame,
                            Gates(0.25, 5.0, 0.32, 1.3, 0.08))

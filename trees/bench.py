@@ -50,10 +50,14 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
     lo, hi = wilson(ok, len(runs))
     return {"runs": len(runs), "success": ok, "success_rate": ok / len(runs) if runs else 0.0,
             "success_ci95": [lo, hi], "mean_s": statistics.fmean(times),
+            "mean_success_s": statistics.fmean([r["time_s"] for r in runs if r["success"]])
+            if ok else math.nan,
             "median_s": percentile(times, 50), "p90_s": percentile(times, 90),
             "red_touched": sum(r["red_touched"] for r in runs),
             "red_collected": sum(r["red_collected"] for r in runs),
             "wall_hits": sum(r["wall_hits"] for r in runs),
+            "stuck_at_limit": sum(1 for r in runs if r["reason"].startswith("time limit")
+                                  and r.get("still_at_end_s", 0.0) > 5.0),
             "mean_over_bound": statistics.fmean(r["time_s"] / r["lower_bound_s"] for r in runs),
             "failures": dict(Counter(r["reason"] for r in runs if not r["success"]))}
 
@@ -68,8 +72,14 @@ def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
 
     result = simulate(st, sc, Path(out) if out else None)
     r = st.behaviours.release
+    path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
+    end_t, *end_pose = path[-1]
+    moved_t = next((t for t, *pose in reversed(path)
+                    if max(abs(a - b) for a, b in zip(pose, end_pose, strict=True)) > 0.01),
+                   0.0)
     bound = lower_bound(sc, st.sim, r.lift_s + r.push_s + r.reverse_s)
-    return {**result.summary, "lower_bound_s": round(bound, 3), "picture": (
+    return {**result.summary, "lower_bound_s": round(bound, 3),
+            "still_at_end_s": round(end_t - moved_t, 3), "picture": (
         str(Path(out) / "trajectory.png") if out else None)}
 
 
@@ -109,13 +119,15 @@ def table(by: dict[str, list[dict[str, Any]]]) -> str:
             ("success", lambda s: f"{100 * s['success_rate']:.1f} % "
                                   f"[{100 * s['success_ci95'][0]:.1f}, "
                                   f"{100 * s['success_ci95'][1]:.1f}]"),
-            ("mean time", lambda s: f"{s['mean_s']:.1f} s"),
+            ("mean time, successes", lambda s: f"{s['mean_success_s']:.1f} s"),
+            ("mean time, all runs", lambda s: f"{s['mean_s']:.1f} s"),
             ("median time", lambda s: f"{s['median_s']:.1f} s"),
             ("p90 time", lambda s: f"{s['p90_s']:.1f} s"),
             ("time / lower bound", lambda s: f"{s['mean_over_bound']:.2f}"),
             ("red touched", lambda s: f"{s['red_touched']}"),
             ("red collected", lambda s: f"{s['red_collected']}"),
-            ("wall hits", lambda s: f"{s['wall_hits']}")]
+            ("wall hits", lambda s: f"{s['wall_hits']}"),
+            ("time limit, standing still > 5 s", lambda s: f"{s['stuck_at_limit']}")]
     st = {c: stats(by[c]) for c in cols}
     lines = ["| " + " | ".join(["", *cols]) + " |", "|" + "---|" * (len(cols) + 1)]
     for name, fmt in rows:

@@ -1,0 +1,101 @@
+"""The world as a real robot errs, one fault at a time, through the whole tree; the
+believed and the true path in the picture; and what the fault model does alone."""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+import os
+
+import cv2
+import numpy as np
+import pytest
+
+from sim.faults import Faults
+from sim.scenario import generate
+from sim.trajectory import BELIEVED_BGR
+from transport.codec import MotionCommand
+from trees.simulate import simulate
+
+# each fault alone, at its realistic size (the stall and drop rates a little larger)
+FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_bias=1.15),
+          "slip and yaw drift": dict(slip=0.05, yaw_drift_deg_s=1.5),
+          "latency and dead band": dict(latency_max_s=0.06, dead_band=0.03),
+          "missed detections": dict(miss=0.05),
+          "false blobs and distractors": dict(false_blobs=0.3, distractors=2),
+          "frame drops": dict(frame_drop=0.05),
+          "camera stalls": dict(stalls_per_min=6.0, stall_max_s=0.5)}
+NOT_YET = {"slip and yaw drift", "latency and dead band"}  # 8 of 10 when last measured
+ARENAS = range(0, 10)  # tuning arenas
+
+
+def with_fault(settings, **fault):
+    """The ideal world with one fault, as the realistic profile."""
+    profile = dataclasses.replace(settings.sim.worlds.ideal, **fault)
+    sim = dataclasses.replace(settings.sim, perception="model", world="realistic",
+                              worlds=dataclasses.replace(settings.sim.worlds,
+                                                         realistic=profile))
+    return dataclasses.replace(settings, sim=sim)
+
+
+def _run(job: tuple[str, int]) -> bool:
+    name, seed = job
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {seed % max(1, os.cpu_count() or 1)})
+    from trees.settings import load_settings
+    return simulate(with_fault(load_settings(), **FAULTS[name]), generate(seed)).summary[
+        "success"]
+
+
+@pytest.fixture(scope="module")
+def outcomes() -> dict[str, list[bool]]:
+    jobs = [(name, seed) for name in FAULTS for seed in ARENAS]
+    with multiprocessing.get_context("spawn").Pool(min(2, os.cpu_count() or 1)) as pool:
+        results = pool.map(_run, jobs)
+    return {name: [ok for (n, _), ok in zip(jobs, results, strict=True) if n == name]
+            for name in FAULTS}
+
+
+@pytest.mark.parametrize("fault", [
+    pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="goal not met yet"))
+    if name in NOT_YET else name for name in FAULTS])
+def test_the_mission_succeeds_with_each_fault_alone(outcomes, fault):
+    """The calibration corners' goal is 95 %: on 10 arenas, at most one failure."""
+    assert sum(outcomes[fault]) >= 9, outcomes[fault]
+
+
+def test_harsh_picture_shows_the_true_and_the_believed_path(settings, tmp_path):
+    st = dataclasses.replace(settings, sim=dataclasses.replace(settings.sim,
+                                                               perception="model",
+                                                               world="harsh"))
+    simulate(st, generate(5), tmp_path)
+    img = cv2.imread(str(tmp_path / "trajectory.png"))
+    believed = np.all(img == np.array(BELIEVED_BGR, np.uint8), axis=2).sum()
+    assert believed > 200, "the believed path is drawn"
+
+
+def test_the_ideal_profile_changes_nothing(settings):
+    f = Faults(settings.sim.worlds.ideal, 3, (5.0, 3.0), 0.25)
+    assert f.ideal and f.distractors == () and f.gains == (1.0, 1.0, 1.0)
+    cmd = MotionCommand(forward=0.01, turn=0.3)
+    assert f.command(cmd, 0.0) is cmd and f.velocity((0.1, 0.0, 0.2)) == (0.1, 0.0, 0.2)
+    assert all(f.frame_comes(k / 30, 1 / 30) for k in range(300))
+
+
+def test_the_realistic_profile_draws_its_faults_from_the_seed(settings):
+    p = settings.sim.worlds.realistic
+    a, b = Faults(p, 3, (5.0, 3.0), 0.25), Faults(p, 3, (5.0, 3.0), 0.25)
+    assert a.gains == b.gains and a.latency_s == b.latency_s  # repeats to the bit
+    assert all(abs(g - 1) <= p.gain_spread for g in a.gains)
+    assert 0 <= a.latency_s <= p.latency_max_s and len(a.distractors) == p.distractors
+    assert all(d.z - d.radius > 0.25 for d in a.distractors)  # above the wall
+    # latency: the wheels act on a command only once it is latency_s old
+    late = Faults(dataclasses.replace(p, latency_max_s=0.1, dead_band=0.0), 4, (5, 3), 0.25)
+    go = MotionCommand(forward=0.5)
+    assert late.command(go, 0.0).forward == 0.0
+    assert late.command(go, late.latency_s + 1e-6).forward == 0.5
+    # dead band: small commands do not move the wheels
+    assert late.command(MotionCommand(forward=0.5 * p.dead_band), 1.0).forward == 0.0 or \
+        p.dead_band == 0.0
+    frames = [a.frame_comes(k / 30, 1 / 30) for k in range(3000)]
+    assert 0.9 < sum(frames) / len(frames) < 1.0  # drops and stalls, not too many
