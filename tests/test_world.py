@@ -95,7 +95,9 @@ def test_the_realistic_profile_draws_its_faults_from_the_seed(settings):
     assert late.command(go, 0.0).forward == 0.0
     assert late.command(go, late.latency_s + 1e-6).forward == 0.5
     # dead band: small commands do not move the wheels
-    assert late.command(MotionCommand(forward=0.5 * p.dead_band), 1.0).forward == 0.0 or \
-        p.dead_band == 0.0
+    small = MotionCommand(forward=0.5 * p.dead_band)
+    a.command(small, 10.0)
+    assert a.command(small, 11.0).forward == 0.0 and a.command(go, 12.0).forward == 0.0
+    assert a.command(go, 13.0).forward == 0.5
     frames = [a.frame_comes(k / 30, 1 / 30) for k in range(3000)]
     assert 0.9 < sum(frames) / len(frames) < 1.0  # drops and stalls, not too many
