@@ -4,6 +4,7 @@ random legal arenas that follows the field rules."""
 from __future__ import annotations
 
 import math
+import os
 import random
 from dataclasses import dataclass
 from pathlib import Path
@@ -142,8 +143,16 @@ def load_scenario(path: str | Path) -> Scenario:
     return parse(read_yaml(path, ScenarioError), str(path))
 
 
+EVALUATION_SEEDS = range(1000, 1200)  # run once per piece of work, for reported figures only
+TUNING_ONLY = "CORRAL_TUNING_ONLY"  # set (the test suite sets it): evaluation arenas refused
+
+
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
-    """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
+    """A random legal arena (the field rules of docs/contracts.md) that depends only on
+    ``seed``."""
+    if seed in EVALUATION_SEEDS and os.environ.get(TUNING_ONLY):
+        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1199), and "
+                            f"{TUNING_ONLY} is set: tests and tuning use seeds below 1000")
     rng = random.Random(seed)
     length, width = 5.0, 3.0
     start = DEFAULT_START

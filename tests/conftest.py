@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import socket
 
 import pytest
+
+from sim.scenario import TUNING_ONLY
+
+# The evaluation protocol: tests never run evaluation arenas (seeds 1000-1199); subprocesses
+# and worker processes inherit this, and generate() refuses them.
+os.environ[TUNING_ONLY] = "1"
 
 from trees.settings import Settings, load_settings
 

@@ -77,7 +77,8 @@ def test_lower_bound_takes_the_best_order(settings):
 
 def test_bench_three_arenas_end_to_end(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "trees.cli", "bench", "--count", "3",
-                           "--planner", "both", "--jobs", "2", "--out", str(tmp_path)],
+                           "--seed", "0", "--planner", "both", "--jobs", "2", "--out",
+                           str(tmp_path)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "| success |" in proc.stdout and "mean time optimal ÷ greedy" in proc.stdout
@@ -88,3 +89,16 @@ def test_bench_three_arenas_end_to_end(tmp_path):
     assert all(r["lower_bound_s"] < r["time_s"] for r in runs["optimal"])
     for name in ("histogram.png", "worst.png"):
         assert (tmp_path / name).stat().st_size > 1000
+
+
+def test_the_suite_never_runs_evaluation_arenas():
+    """The protocol: evaluation seeds 1000-1199 are refused while tests run, in this process
+    and in every process it starts."""
+    from sim.scenario import ScenarioError, generate
+    with pytest.raises(ScenarioError, match="evaluation arena"):
+        generate(1000)
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "sim", "--seed", "1199",
+                           "--perception", "model"], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2 and "evaluation arena" in proc.stderr
+    generate(999)  # tuning arenas are fine
