@@ -7,12 +7,29 @@ import py_trees
 from py_trees.common import Access
 
 from behaviours.blackboard import CLOCK, COMMAND, OBSERVATION
+from behaviours.config import DriveCalibration
 from perception.observation import Observation
 from transport.codec import MotionCommand
 
 
 def clamp(v: float, limit: float) -> float:
     return max(-limit, min(limit, v))
+
+
+class Odometry:
+    """What the commands sent moved the body since the previous call, as calibrated: the
+    one dead-reckoning step of every behaviour that keeps things in the robot's frame."""
+
+    def __init__(self, drive: DriveCalibration) -> None:
+        self.cal = drive
+        self.last: float | None = None
+
+    def __call__(self, now: float, cmd: MotionCommand,
+                 gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
+                 ) -> tuple[float, float, float]:
+        dt = 0.0 if self.last is None else now - self.last
+        self.last = now
+        return self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt, gains)
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

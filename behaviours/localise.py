@@ -15,7 +15,7 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
+from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, POSE, POSE_FIX, SENT, SURVEY
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
 from perception.geometry import from_frame, wrap
@@ -114,8 +114,7 @@ class Localise(MissionBehaviour):
     def __init__(self, s: LocaliseSettings, a: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
         super().__init__(name)
-        self.s, self.a, self.cal = s, a, drive
-        self.last: float | None = None
+        self.s, self.a, self.odometry = s, a, Odometry(drive)
         self.last_frame: int | None = None
         self.learner = GainLearner(s)
 
@@ -142,10 +141,7 @@ class Localise(MissionBehaviour):
     def update(self) -> Status:
         now = self.bb.get(CLOCK)
         x, y, yaw = self.bb.get(POSE) or self.start()
-        dt = 0.0 if self.last is None else now - self.last
-        self.last = now
-        cmd = self.bb.get(SENT)
-        odo = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        odo = self.odometry(now, self.bb.get(SENT))  # at calibration: gains are learned
         self.learner.step(*odo, yaw)
         gains = self.learner.gains
         dx, dy, dyaw = odo[0] * gains[0], odo[1] * gains[1], odo[2] * gains[2]

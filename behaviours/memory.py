@@ -11,7 +11,7 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
+from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import CLOCK, OBSERVATION, RAW_OBSERVATION, RED_MEMORY, SENT
 from behaviours.config import DriveCalibration, MemorySettings
 from perception.confirm import Confirmer, ConfirmSettings
@@ -26,8 +26,7 @@ class RememberRed(MissionBehaviour):
     def __init__(self, s: MemorySettings, drive: DriveCalibration,
                  name: str = "Remember red balls") -> None:
         super().__init__(name)
-        self.s, self.cal = s, drive
-        self.last: float | None = None
+        self.s, self.odometry = s, Odometry(drive)
         self.last_frame: int | None = None
 
     def visible(self, x: float, y: float) -> bool:
@@ -36,11 +35,7 @@ class RememberRed(MissionBehaviour):
             abs(math.atan2(y, x)) <= math.radians(s.half_fov_deg)
 
     def update(self) -> Status:
-        now = self.bb.get(CLOCK)
-        dt = 0.0 if self.last is None else now - self.last
-        self.last = now
-        cmd = self.bb.get(SENT)
-        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        dx, dy, dyaw = self.odometry(self.bb.get(CLOCK), self.bb.get(SENT))
         c, sn = math.cos(dyaw), math.sin(dyaw)
         moved = [(c * (x - dx) + sn * (y - dy), -sn * (x - dx) + c * (y - dy))
                  for x, y in self.bb.get(RED_MEMORY)]
@@ -67,17 +62,12 @@ class ConfirmBalls(MissionBehaviour):
     def __init__(self, s: ConfirmSettings, drive: DriveCalibration,
                  name: str = "Confirm balls") -> None:
         super().__init__(name)
-        self.confirmer, self.cal = Confirmer(s), drive
-        self.last: float | None = None
+        self.confirmer, self.odometry = Confirmer(s), Odometry(drive)
         self.last_frame: int | None = None
         self.moved = (0.0, 0.0, 0.0)
 
     def update(self) -> Status:
-        now = self.bb.get(CLOCK)
-        dt = 0.0 if self.last is None else now - self.last
-        self.last = now
-        cmd = self.bb.get(SENT)
-        dx, dy, dyaw = self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt)
+        dx, dy, dyaw = self.odometry(self.bb.get(CLOCK), self.bb.get(SENT))
         mx, my, myaw = self.moved  # summed since the last frame, in the last frame's axes
         c, s = math.cos(myaw), math.sin(myaw)
         self.moved = (mx + c * dx - s * dy, my + s * dx + c * dy, myaw + dyaw)
