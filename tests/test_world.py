@@ -101,3 +101,27 @@ def test_the_realistic_profile_draws_its_faults_from_the_seed(settings):
     assert a.command(go, 13.0).forward == 0.5
     frames = [a.frame_comes(k / 30, 1 / 30) for k in range(3000)]
     assert 0.9 < sum(frames) / len(frames) < 1.0  # drops and stalls, not too many
+
+
+def test_the_perception_model_drops_what_is_not_on_the_floor(settings):
+    """A red thing over the far wall, in view: the floor-plane check drops it in the model
+    as the detector would in an image; without the check it would be a red ball."""
+    from sim.camera import Gates, SimCamera
+    from sim.faults import Distractor
+    from sim.world import World
+    sim = dataclasses.replace(settings.sim, world="realistic")
+    sc = dataclasses.replace(generate(3), balls=())
+    world = World(sc, sim)
+    world.pose = [3.0, 0.0, 0.0]
+    faults = Faults(dataclasses.replace(sim.worlds.ideal, miss=0.0, distractors=0,
+                                        false_blobs=0.0, roll=0.1), 3, (5.0, 3.0), 0.25)
+    faults.ideal = False
+    faults.distractors = (Distractor(5.5, 0.0, 0.32, 0.036, "red"),)
+    d = settings.detector
+
+    def seen(tolerance: float) -> int:
+        gates = Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m, d.hidden_ratio,
+                      tolerance)
+        cam = SimCamera(world, settings.camera, sim, gates, seed=3, faults=faults)
+        return len(cam.observe().red)
+    assert seen(10.0) == 1 and seen(d.floor_tolerance_m) == 0
