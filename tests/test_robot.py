@@ -226,3 +226,10 @@ def test_run_with_a_bad_recording_is_one_line(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "trees.cli", "run", "--camera", str(bad)],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and str(bad) in proc.stderr
+
+
+def test_run_loop_without_a_recording_is_one_line():
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "run", "--loop"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "--loop: goes with --camera" in proc.stderr

@@ -185,6 +185,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from trees.robot import RobotLoop
 
     st = _settings(args)
+    if args.loop and not args.camera:
+        raise SettingsError("--loop: goes with --camera FILE (a recording to play again)")
     link = st.myrio
     if args.myrio:
         host, port = parse_address(args.myrio)
