@@ -313,7 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=1000, help="first arena seed (default 1000)")
+    p.add_argument("--seed", type=int, default=1000,
+                   help="first arena seed (default 1000: the evaluation arenas 1000-1199, "
+                        "for reported figures; tune on seeds below 1000)")
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
                    help="default model: the fast geometric perception")
