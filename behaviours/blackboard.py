@@ -38,7 +38,6 @@ LINK_HEALTHY = "/link/healthy"
 RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
 LANDMARKS = "/mission/landmarks"
-POSE_FIX = "/mission/pose_fix"
 DRIVE_GAINS = "/mission/drive_gains"
 FINAL_LEFT = "/mission/final_left"
 PUSH_LEFT = "/mission/push_left"
@@ -68,8 +67,6 @@ KEYS: tuple[Key, ...] = (
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
     Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", "Localise",
         "balls that stand still at known world places: the survey's and the green ones"),
-    Key(POSE_FIX, "tuple[float, int] | None", "Localise",
-        "when the pose was last corrected from landmarks (s), and from how many"),
     Key(PUSH_LEFT, "float | None", "TrackBlue",
         "seconds of the forced push still to drive (None: not pushing)"),
     Key(FINAL_LEFT, "float | None", "AlignToGoal",
@@ -83,7 +80,7 @@ INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
-    OBSERVATION: None, LANDMARKS: (), POSE_FIX: None, DRIVE_GAINS: (1.0, 1.0, 1.0),
+    OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
     FINAL_LEFT: None, PUSH_LEFT: None,
 }
 

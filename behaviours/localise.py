@@ -16,17 +16,17 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, Odometry
-from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, POSE, POSE_FIX, SENT, SURVEY
+from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, POSE, SENT, SURVEY
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
 from perception.geometry import from_frame, wrap
-from perception.observation import Observation
+from perception.observation import COLORS, Observation
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)
 Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), landmark, weight
 
 
-def fit_pose(pairs: list[tuple[tuple[float, float], tuple[float, float], float]],
-             yaw: float, min_spread_m: float) -> tuple[float, float, float]:
+def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float
+             ) -> tuple[float, float, float]:
     """The world pose (x, y, yaw) that carries robot-frame points onto their world
     landmarks, weighted: ``pairs`` of (robot point, world point, weight). With landmarks
     closer together than ``min_spread_m`` the heading stays ``yaw``."""
@@ -108,8 +108,8 @@ class Localise(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
     is in, the landmarks."""
 
-    reads = (SENT, POSE, SURVEY, LANDMARKS, POSE_FIX)
-    writes = (POSE, LANDMARKS, POSE_FIX, DRIVE_GAINS)
+    reads = (SENT, POSE, SURVEY, LANDMARKS)
+    writes = (POSE, LANDMARKS, DRIVE_GAINS)
 
     def __init__(self, s: LocaliseSettings, a: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
@@ -150,7 +150,7 @@ class Localise(MissionBehaviour):
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
-            pose = self.correct(pose, obs, now)
+            pose = self.correct(pose, obs)
         self.bb.set(POSE, pose)
         self.bb.set(DRIVE_GAINS, self.learner.gains)
         return Status.SUCCESS
@@ -171,8 +171,8 @@ class Localise(MissionBehaviour):
         wl, wr = (g_neg, g_pos) if facing_basket else (g_pos, g_neg)
         return [(left.xy, (wl[1], wl[2]), 1.0), (right.xy, (wr[1], wr[2]), 1.0)]
 
-    def correct(self, pose: tuple[float, float, float], obs: Observation,
-                now: float) -> tuple[float, float, float]:
+    def correct(self, pose: tuple[float, float, float],
+                obs: Observation) -> tuple[float, float, float]:
         """Match, then keep the largest set of matches that agree on one shift of the pose
         (a false blob, a pushed ball or a wrong match does not), and fit to those. Both green
         balls of the basket fix the pose alone."""
@@ -188,7 +188,6 @@ class Localise(MissionBehaviour):
         spread = max(math.dist(p[1], q[1]) for p in inliers for q in inliers)
         if spread >= s.min_spread_m:
             self.learner.good_fix(fix)
-        self.bb.set(POSE_FIX, (now, len(inliers)))
         return (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
                 pose[2] + k * wrap(fix[2] - pose[2]))
 
@@ -196,7 +195,7 @@ class Localise(MissionBehaviour):
                 marks: tuple[Landmark, ...]) -> list[Pair]:
         """Each ball seen with the nearest landmark of its colour, if near enough."""
         s, pairs = self.s, []
-        for colour in ("blue", "red", "green"):
+        for colour in COLORS:
             for b in getattr(obs, colour):
                 if b.range > s.max_range_m:
                     continue

@@ -13,9 +13,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from perception.observation import Ball, Observation
-
-COLOURS = ("blue", "red", "green")
+from perception.observation import COLORS, Ball, Observation
 
 
 @dataclass(frozen=True)
@@ -38,7 +36,7 @@ class Track:
 class Confirmer:
     def __init__(self, s: ConfirmSettings) -> None:
         self.s = s
-        self.tracks: dict[str, list[Track]] = {c: [] for c in COLOURS}
+        self.tracks: dict[str, list[Track]] = {c: [] for c in COLORS}
 
     def update(self, obs: Observation, moved: tuple[float, float, float]) -> Observation:
         """The confirmed balls after a new frame ``obs``; ``moved`` is the robot's motion
@@ -48,7 +46,7 @@ class Confirmer:
         out: dict[str, list[Ball]] = {}
         hidden_ball = obs.blue[obs.blue_hidden_behind] if obs.blue_hidden_behind is not None \
             else None
-        for colour in COLOURS:
+        for colour in COLORS:
             tracks = []
             for t in self.tracks[colour]:  # where the motion puts what was seen
                 x, y = t.ball.x - dx, t.ball.y - dy

@@ -22,9 +22,7 @@ import numpy as np
 
 from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
 from perception.geometry import camera_to_robot
-from perception.observation import Ball, Observation
-
-COLORS = ("blue", "red", "green")
+from perception.observation import COLORS, Ball, Observation
 
 
 @dataclass(frozen=True)

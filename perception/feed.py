@@ -25,7 +25,6 @@ class FrameFeed:
         self._done = threading.Event()
         self.error: BaseException | None = None
         self.received = 0
-        self.skipped = 0  # frames replaced by a newer one before the tick loop took them
         self._thread = threading.Thread(target=self._run, name=f"{name}-feed", daemon=True)
 
     def start(self) -> FrameFeed:
@@ -38,8 +37,6 @@ class FrameFeed:
             for frame in it:
                 arrived = self._clock()
                 with self._lock:
-                    if self._newest is not None:
-                        self.skipped += 1
                     self._newest = (frame, arrived)
                     self.received += 1
                 if self._stop.is_set():

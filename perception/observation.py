@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+COLORS = ("blue", "red", "green")  # the ball colours, in the order of Observation's fields
+
 
 @dataclass(frozen=True)
 class Ball:

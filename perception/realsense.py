@@ -221,7 +221,6 @@ class Recording:
         playback.resume()
         self.duration_s = playback.get_duration().total_seconds()
         self._playback, self._stopped = playback, rs.playback_status.stopped
-        self.fps = profile.get_stream(rs.stream.color).fps()
         self._timeout, self._buffer = frame_timeout_ms, buffer_frames
         self._p = _Pipeline(rs, pipe, profile, align, str(self.path))
         self.count = 0
@@ -311,7 +310,7 @@ class Replay:
     def __init__(self, path: str | Path, loop: bool = False) -> None:
         self.path, self.loop = Path(path), loop
         self._first = Recording(self.path, real_time=True)  # bad files fail here, at once
-        self.passes = self.count = self.dropped = 0
+        self.dropped = 0  # frames the file left out, over every pass
 
     def describe(self) -> str:
         return self._first.describe() + (", looped" if self.loop else "")
@@ -321,13 +320,10 @@ class Replay:
         while True:
             assert rec is not None
             try:
-                for frame in rec.frames():
-                    self.count += 1
-                    yield frame
+                yield from rec.frames()
             finally:
                 self.dropped += rec.dropped
                 rec.close()
-            self.passes += 1
             if not self.loop:
                 return
             rec = Recording(self.path, real_time=True, probed=True)

@@ -11,10 +11,10 @@ import numpy as np
 
 from perception.frame import CameraSettings, Frame, Intrinsics
 from perception.geometry import camera_rotation, camera_to_robot
-from perception.observation import Ball, Observation
+from perception.observation import COLORS, Ball, Observation
 from sim.config import SimSettings
 from sim.faults import Faults
-from sim.render import BALL_HSV, Renderer, RenderNoise, SceneBall
+from sim.render import BALL_HSV, Renderer, RenderNoise, SceneBall, hsv_to_bgr
 from sim.scenario import BALL_RADIUS_M
 from sim.world import World
 
@@ -81,10 +81,10 @@ class SimCamera:
         h, w = color.shape[:2]
         rng = self.faults.rng
         for _ in range(self.faults.false_blob_count()):
-            name = ("blue", "red", "green")[int(rng.integers(3))]
+            name = COLORS[int(rng.integers(3))]
             u, v = int(rng.uniform(0, w)), int(rng.uniform(h * 0.35, h))
             radius = int(rng.uniform(4, 30))
-            bgr = cv2.cvtColor(np.uint8([[BALL_HSV[name]]]), cv2.COLOR_HSV2BGR)[0, 0]
+            bgr = hsv_to_bgr(BALL_HSV[name])
             cv2.circle(color, (u, v), radius, tuple(int(c) for c in bgr), -1)
 
     def _false_balls(self, intr: Intrinsics) -> list[tuple[str, float, float]]:
@@ -96,7 +96,7 @@ class SimCamera:
         out = []
         for _ in range(self.faults.false_blob_count()):
             rx, bearing = float(rng.uniform(0.6, 4.0)), float(rng.uniform(-0.5, 0.5))
-            out.append((("blue", "red", "green")[int(rng.integers(3))], rx,
+            out.append((COLORS[int(rng.integers(3))], rx,
                         rx * math.tan(bearing)))
         return out
 

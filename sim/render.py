@@ -56,7 +56,7 @@ class RenderNoise:
     bank: int
 
 
-def _bgr(hsv: tuple[int, int, int]) -> np.ndarray:
+def hsv_to_bgr(hsv: tuple[int, int, int]) -> np.ndarray:
     pixel = np.uint8([[list(hsv)]])
     return cv2.cvtColor(pixel, cv2.COLOR_HSV2BGR)[0, 0].astype(np.float32)
 
@@ -103,7 +103,7 @@ class Renderer:
         self._sqrt_aa = np.sqrt(self._aa)
         self._shade_lut = {c: np.array([bgr * (SHADE_MIN + (1 - SHADE_MIN) * i / 63)
                                         for i in range(64)], np.float32)
-                           for c, bgr in ((c, _bgr(hsv)) for c, hsv in BALL_HSV.items())}
+                           for c, bgr in ((c, hsv_to_bgr(hsv)) for c, hsv in BALL_HSV.items())}
         self._sky_color = [self._flat(SKY_BGR, n) for n in self._color_noise]
 
     def _noisy_depth(self, z: np.ndarray, rng: np.random.Generator) -> np.ndarray:

@@ -123,6 +123,11 @@ class World:
         return all(0.0 <= cx <= self.scenario.length and -half <= cy <= half
                    for cx, cy in self._corners(pose))
 
+    def _on_floor(self, x: float, y: float) -> tuple[float, float]:
+        """(x, y) kept where a ball's centre can be: one radius inside every wall."""
+        r, half = BALL_RADIUS_M, self.scenario.width / 2
+        return min(max(x, r), self.scenario.length - r), min(max(y, -half + r), half - r)
+
     def _roll(self, dt: float) -> None:
         """Balls set rolling by a push roll on, slowing down, and stop at the walls."""
         r, decay = BALL_RADIUS_M, math.exp(-dt / self.ROLL_TIME_S)
@@ -134,8 +139,7 @@ class World:
             ball.vx, ball.vy = ball.vx * decay, ball.vy * decay
             inside_x = r <= ball.x <= self.scenario.length - r
             inside_y = abs(ball.y) <= self.scenario.width / 2 - r
-            ball.x = min(max(ball.x, r), self.scenario.length - r)
-            ball.y = min(max(ball.y, -self.scenario.width / 2 + r), self.scenario.width / 2 - r)
+            ball.x, ball.y = self._on_floor(ball.x, ball.y)
             if not (inside_x and inside_y) or math.hypot(ball.vx, ball.vy) < 0.01:
                 ball.vx = ball.vy = 0.0
 
@@ -178,8 +182,7 @@ class World:
                 speed = math.hypot(vx, vy)
                 k = min(1.0, self.ROLL_MAX_MPS / speed) if speed > 0 else 0.0
                 ball.vx, ball.vy = vx * k, vy * k
-            ball.x = min(max(ball.x, r), self.scenario.length - r)
-            ball.y = min(max(ball.y, -self.scenario.width / 2 + r), self.scenario.width / 2 - r)
+            ball.x, ball.y = self._on_floor(ball.x, ball.y)
             if not ball.touched:
                 ball.touched = True
                 self.events.append(Event(self.time, "touch", ball.x, ball.y, ball.color))
@@ -200,11 +203,8 @@ class World:
                 delivered += 1
             else:  # dropped on the floor in front of the mouth
                 ball.state = "floor"
-                ball.x = min(max(self.pose[0] + ahead * math.cos(yaw), BALL_RADIUS_M),
-                             self.scenario.length - BALL_RADIUS_M)
-                ball.y = min(max(self.pose[1] + ahead * math.sin(yaw),
-                                 -self.scenario.width / 2 + BALL_RADIUS_M),
-                             self.scenario.width / 2 - BALL_RADIUS_M)
+                ball.x, ball.y = self._on_floor(self.pose[0] + ahead * math.cos(yaw),
+                                                self.pose[1] + ahead * math.sin(yaw))
         kind = "release" if at_basket else "drop"
         self.events.append(Event(self.time, kind, mx, my,
                                  detail=f"{delivered} delivered of {len(carried)}"))

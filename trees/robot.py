@@ -52,7 +52,7 @@ class RobotLoop:
                  clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep,
                  log_file: TextIO | None = None) -> None:
-        self.feed, self.client, self.clock, self.sleep = feed, client, clock, sleep
+        self.feed, self.clock, self.sleep = feed, clock, sleep
         self.period = 1.0 / st.run.tick_hz
         self.detector = Detector(st.detector, st.camera)
         self.observation: Observation | None = None
