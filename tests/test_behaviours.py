@@ -10,7 +10,7 @@ from py_trees.common import Status
 
 from behaviours import blackboard as K
 from behaviours.align_goal import AlignToGoal
-from behaviours.avoid_red import AvoidRed
+from behaviours.avoid_red import RedInPath, avoid_red
 from behaviours.memory import RememberRed
 from behaviours.plan import BallDone, Plan, Survey
 from behaviours.release import Release
@@ -234,7 +234,7 @@ def _remember(board, red, driving=True):
 
 def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
     """Turning on the spot (a search) sweeps red balls through the band: nothing to dodge."""
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.5, 0.0)], driving=False)
     assert board.tick(avoid)[0] == Status.FAILURE
     _remember(board, [(0.5, 0.0)])
@@ -242,14 +242,14 @@ def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
 
 
 def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
     assert board.tick(avoid)[0] == Status.FAILURE
 
 
 @pytest.mark.parametrize(("red", "profile"), [((0.45, 0.05), "near"), ((0.65, -0.05), "far")])
 def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [red])
     status, cmd = board.tick(avoid)
     side = -1.0 if red[1] > 0 else 1.0
@@ -260,7 +260,7 @@ def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
 
 
 def test_avoid_red_turns_back_and_records_the_correction(b, board):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right
@@ -279,7 +279,7 @@ def test_avoid_red_turns_back_and_records_the_correction(b, board):
 
 
 def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
     board.tick(avoid)
     _remember(board, [(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
@@ -288,13 +288,41 @@ def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
 
 
 def test_avoid_red_dodges_the_other_way_when_a_red_ball_waits_there(b, board):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
     assert board.tick(avoid)[1].left > 0
 
 
+def test_red_in_path_is_a_condition(b, board):
+    """SUCCESS or FAILURE on every tick, never RUNNING: the dodge is the action's."""
+    red_in_path = RedInPath(b.avoid, "Red in path?")
+    for red, driving, expected in [([(0.5, 0.0)], True, Status.SUCCESS),
+                                   ([(0.5, 0.0)], False, Status.FAILURE),
+                                   ([(0.5, 0.4)], True, Status.FAILURE)]:
+        _remember(board, red, driving)
+        assert board.tick(red_in_path)[0] == expected
+
+
+def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    _remember(board, [(0.6, 0.05)])
+    board.see(blue=[(2.0, 0.0)])
+    board.tick(avoid)  # dodging
+    _remember(board, [(0.5, 0.35)])
+    board.see(blue=[(2.0, 0.25)])
+    board.tick(avoid)  # turning back
+    board.tick(avoid)
+    avoid.stop(Status.INVALID)  # the safety guard halts the run
+    recorded = board.get(K.HEADING_CORRECTION)
+    assert recorded == pytest.approx(-b.drive.turn_rate(b.avoid.turn_speed) * board.dt)
+    _remember(board, [(1.5, 0.0)])  # resumed with nothing in the path
+    assert board.tick(avoid)[0] == Status.FAILURE
+    avoid.stop(Status.INVALID)
+    assert board.get(K.HEADING_CORRECTION) == recorded
+
+
 def test_no_dodge_during_the_forced_push(b, board):
-    avoid = AvoidRed(b.avoid, b.drive, b.track.corridor_m)
+    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.0)])
     board.set(K.PUSHING, True)
     assert board.tick(avoid)[0] == Status.FAILURE

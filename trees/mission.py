@@ -9,7 +9,8 @@
         └── Run (Sequence, memory)
             ├── Survey, then Plan
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
-            │       AvoidRed when a red ball blocks the path, else TrackBlue, else SearchBlue
+            │       AvoidRed (red ball in the path? dodge, turn back), else TrackBlue,
+            │       else SearchBlue
             ├── RotateRoughAngle(home)
             ├── at the basket? else AvoidRed when blocked, else AlignToGoal, else SearchGoal
             └── Release
@@ -30,7 +31,7 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal, AtBasket
-from behaviours.avoid_red import AvoidRed
+from behaviours.avoid_red import avoid_red
 from behaviours.localise import Localise
 from behaviours.memory import ConfirmBalls, RememberRed
 from behaviours.plan import BallDone, Plan, Survey
@@ -47,7 +48,7 @@ from trees.settings import Settings
 def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     b = st.behaviours
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
-        AvoidRed(b.avoid, b.drive, b.track.corridor_m, name=f"AvoidRed {i + 1}"),
+        avoid_red(b.avoid, b.drive, b.track.corridor_m, f"{i + 1}"),
         TrackBlue(i, b.track, b.drive),
         SearchBlue(i, b.search, b.drive)])
     return Selector(f"Ball {i + 1}", memory=False, children=[
@@ -61,7 +62,7 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
-        AtBasket(), AvoidRed(b.avoid, b.drive, b.track.corridor_m, goal=True, name="AvoidRed home"),
+        AtBasket(), avoid_red(b.avoid, b.drive, b.track.corridor_m, "home", goal=True),
         AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
     basket = (b.arena.green_x_m + b.align.handoff_m, 0.0)  # where the approach is aimed
     run = Sequence("Run", memory=True, children=[
