@@ -149,6 +149,7 @@ class ArenaSettings:
     body_width_m: float = field(metadata={"range": (0.05, 2.0)})
     wall_margin_m: float = field(metadata={"range": (0.0, 1.0)})
     push_off: float = field(metadata={"range": (0.0, 1.0)})
+    seen_beyond_m: float = field(metadata={"range": (0.0, 5.0)})
     green_x_m: float = field(metadata={"range": (-1.0, 50.0)})
     green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
 

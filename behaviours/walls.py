@@ -1,13 +1,17 @@
 """KeepOffWalls: no command drives the body into a wall. The camera cannot see the walls, so
-this filter, which the runner applies after the tree, works from Localise's pose."""
+this filter, which the runner applies after the tree, works from Localise's pose; but a
+ball the camera sees beyond a believed wall proves the pose wrong there, and that wall is
+then not kept off (a drifted pose once held the robot still beside a wall that was not
+there, 0.75 m from the basket)."""
 
 from __future__ import annotations
 
 import math
 
 from behaviours.base import clamp
-from behaviours.blackboard import POSE
+from behaviours.blackboard import OBSERVATION, POSE
 from behaviours.config import ArenaSettings
+from perception.observation import Observation
 from transport.codec import MotionCommand
 
 
@@ -17,7 +21,7 @@ class KeepOffWalls:
     away. The runner never passes STOP through it, so a STOP always reaches the wheels."""
 
     name = "Keep off the walls"
-    reads = (POSE,)
+    reads = (POSE, OBSERVATION)
 
     def __init__(self, a: ArenaSettings) -> None:
         self.a = a
@@ -33,12 +37,18 @@ class KeepOffWalls:
         corners = [(x + c * u - s * v, y + s * u + c * v) for u in (-hl, hl) for v in (-hw, hw)]
         walls = ((1.0, 0.0, 0.0), (-1.0, 0.0, -a.length_m), (0.0, 1.0, -a.width_m / 2),
                  (0.0, -1.0, -a.width_m / 2))  # inside where nx·x + ny·y >= offset
+        obs = values.get(OBSERVATION)
+        seen = [] if not isinstance(obs, Observation) else [
+            ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
         f, left = cmd.forward, cmd.left
         for nx, ny, off in walls:
             gap = min(nx * px + ny * py - off for px, py in corners)
             if gap >= a.wall_margin_m:
                 continue
             bx, by = c * nx + s * ny, -s * nx + c * ny  # the wall's normal, body frame
+            centre_gap = nx * x + ny * y - off
+            if any(centre_gap + u * bx + v * by < -a.seen_beyond_m for u, v in seen):
+                continue  # a ball stands where the wall would be: the pose is wrong
             toward = f * bx + left * by
             if toward < 0:  # take out the motion toward the wall
                 f, left = f - toward * bx, left - toward * by

@@ -77,6 +77,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_width_m: 0.30        # the robot body along y, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
+    seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
     green_x_m: 0.05           # the basket's green balls stand this far from its wall (world x), m
     green_half_spacing_m: 0.30  # ... and this far either side of its middle (world y), m
   localise:                   # Localise: the pose corrected by landmarks (green balls, the survey's balls)

@@ -540,6 +540,19 @@ def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
     assert cmd.left == pytest.approx(-b.arena.push_off)  # no longer toward it: eased away
 
 
+def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
+    """The pose says a wall is just to the left, but a green ball stands 1 m to the left:
+    the pose is wrong, and the motion toward the goal the camera shows is left in."""
+    from behaviours.walls import KeepOffWalls
+    keep = KeepOffWalls(b.arena)
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
+    cmd = MotionCommand(forward=0.1, left=0.5)
+    board.see(green=[(0.3, 1.0)])
+    assert keep(cmd, {K.POSE: pose, K.OBSERVATION: board.get(K.OBSERVATION)}) is cmd
+    board.see(green=[(0.3, -1.0)])  # on the other side: the wall may well be there
+    assert keep(cmd, {K.POSE: pose, K.OBSERVATION: board.get(K.OBSERVATION)}).left < 0
+
+
 def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
     from behaviours.walls import KeepOffWalls
     keep = KeepOffWalls(b.arena)
