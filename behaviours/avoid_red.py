@@ -14,12 +14,13 @@ from py_trees.common import Status
 from py_trees.composites import Sequence
 from py_trees.decorators import SuccessIsFailure
 
-from behaviours.base import MissionBehaviour
+from behaviours.base import MissionBehaviour, clamp
 from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
 from behaviours.config import AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
 from perception.geometry import Point
 from perception.observation import Observation
+from transport.codec import MotionCommand
 
 
 def target_bearing(obs: Observation, goal: bool, corridor_m: float) -> float | None:
@@ -77,7 +78,9 @@ class RedInPath(MissionBehaviour):
 class Dodge(MissionBehaviour):
     """RUNNING while driving diagonally away from the red ball in the path; SUCCESS once it
     is ``clear_m`` aside or behind, or after ``max_dodge_s``. The side and the profile are
-    chosen once, when the dodge begins."""
+    chosen once, when the dodge begins; a dodge that ran out of time without clearing
+    the ball (a wall, or the wall filter, in the way) makes the next one go the other way,
+    so two dodges never repeat the same blocked move."""
 
     reads = (RED_MEMORY,)
 
@@ -85,11 +88,15 @@ class Dodge(MissionBehaviour):
         super().__init__(name)
         self.s = s
         self.side, self.profile, self.since = 1.0, (0.0, 0.0), 0.0
+        self.blocked: float | None = None  # the side of the last dodge that did not clear
 
     def initialise(self) -> None:
         s, reds = self.s, self.bb.get(RED_MEMORY)
         red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
         self.side = choose_side(reds, red, s)
+        if self.blocked == self.side:
+            self.side = -self.side
+        self.blocked = None
         near = red[0] < s.near_m
         self.profile = (s.near_forward, s.near_lateral) if near else (
             s.far_forward, s.far_lateral)
@@ -97,8 +104,10 @@ class Dodge(MissionBehaviour):
 
     def update(self) -> Status:
         s = self.s
-        if nearest_in(self.bb.get(RED_MEMORY), s, s.clear_m) is None or \
-                self.now - self.since >= s.max_dodge_s:
+        if nearest_in(self.bb.get(RED_MEMORY), s, s.clear_m) is None:
+            return Status.SUCCESS
+        if self.now - self.since >= s.max_dodge_s:
+            self.blocked = self.side
             return Status.SUCCESS
         self.drive(forward=self.profile[0], left=self.side * self.profile[1])
         self.feedback_message = "dodge " + ("left" if self.side > 0 else "right")
@@ -149,3 +158,24 @@ def avoid_red(s: AvoidSettings, drive: DriveCalibration, corridor_m: float, tag:
         RedInPath(s, f"Red in path {tag}?"), Dodge(s, f"Dodge {tag}"),
         TurnBack(s, drive, corridor_m, goal, f"Turn back {tag}")])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)
+
+
+class SlowNearRed:
+    """A command filter, after the tree: near a red ball ahead of the path the forward
+    speed is capped, so a dodge that begins there has room to clear it whatever the drive's
+    true speed (a fast approach left a slow-calibrated robot no room)."""
+
+    name = "Slow near red balls"
+    reads = (RED_MEMORY,)
+
+    def __init__(self, s: AvoidSettings) -> None:
+        self.s = s
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        s = self.s
+        reds = values[RED_MEMORY] or ()
+        near = any(-s.behind_m < p[0] < s.slow_within_m and abs(p[1]) < s.slow_band_m
+                   for p in reds)  # type: ignore[union-attr]
+        if not near or cmd.forward <= s.slow_forward:
+            return cmd
+        return MotionCommand(clamp(s.slow_forward, 1.0), cmd.left, cmd.turn, cmd.roller, cmd.lift)

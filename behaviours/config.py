@@ -93,6 +93,9 @@ class AvoidSettings:
     turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})
+    slow_within_m: float = field(metadata={"range": (0.0, 5.0)})
+    slow_band_m: float = field(metadata={"range": (0.0, 2.0)})
+    slow_forward: float = field(metadata={"range": (0.0, 1.0)})
 
 
 @dataclass(frozen=True)

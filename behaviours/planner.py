@@ -1,7 +1,8 @@
 """The planner: a time-cost model of a route, the exact best visiting order, rough angles.
 
 A route starts at the start pose, stops at blue balls, returns to the start and turns to
-face the basket. Its cost in seconds (the 2019 model, made exact):
+face the basket. Its cost in seconds (the 2019 model, made exact; its weights in config
+follow this robot as the behaviours drive it now):
 
 - every straight leg at ``straight_speed_mps``;
 - every turn at ``turn_rate_deg_s``: at the start, at each stop, at home to face the basket;

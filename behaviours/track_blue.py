@@ -73,8 +73,9 @@ class TrackBlue(MissionBehaviour):
                 return Status.SUCCESS if done else Status.RUNNING
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
-            ahead = [b for b in self.obs.blue if abs(b.y) <= s.band_far_m]
+            ahead = [b for b in self.obs.blue if abs(b.y) <= s.band_far_m and b.x <= s.near_m]
             ball = min(ahead, key=lambda b: b.x, default=None)  # still in view: keep it centred
+            # (only the ball being pushed: one farther on would pull the mouth off it)
             left = 0.0 if ball is None else clamp(s.lateral_gain_per_m * ball.y, s.max_lateral)
             self.drive(forward=s.push_speed, left=left)
             return Status.RUNNING
@@ -97,6 +98,8 @@ class TrackBlue(MissionBehaviour):
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING
         speed = s.far_speed if ball.x > s.far_m else s.medium_speed
+        if abs(ball.y) > band:  # slow enough that the sideways correction ends by near_m
+            speed = min(speed, s.max_lateral * max(0.0, ball.x - s.near_m) / abs(ball.y))
         if ball.x <= s.near_m:
             speed = 0.0  # close but off to the side: line up first
         self.drive(forward=speed, left=left)

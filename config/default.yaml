@@ -45,16 +45,16 @@ confirm:                      # ConfirmBalls: what the decisions see (one-frame 
   match_m: 0.12               # a ball seen this near where the motion puts a known one is that ball, m
   match_per_m: 0.06           # ... plus this per metre of range, m/m
 
-planner:                      # the route cost model (2019 weights) and the plan rules
+planner:                      # the route cost model (this robot as the behaviours drive it) and the plan rules
   mode: optimal               # optimal: exact best order; greedy: nearest ball first (baseline)
   expected_blue: 3            # blue balls in the arena, count
-  straight_speed_mps: 0.20    # straight driving speed assumed by the cost model, m/s
-  turn_rate_deg_s: 10.0       # turn rate assumed by the cost model, deg/s
-  dodge_speed_mps: 0.10       # speed on a dodge's diagonals, m/s
+  straight_speed_mps: 0.35    # mean speed of a leg as TrackBlue drives it (full speed far, slower near, the push), m/s
+  turn_rate_deg_s: 60.0       # rough-turn rate (0.8 of 90 deg/s, less the slow-down at the end), deg/s
+  dodge_speed_mps: 0.25       # speed on a dodge's diagonals (the far profile), m/s
   dodge_half_length_m: 0.35   # along-path length of each of a dodge's two diagonals, m
   dodge_switches: 2           # motion switches per dodge, count
-  dodge_switch_s: 1.0         # time lost per motion switch, s
-  dodge_overhead_s: 3.0       # fixed overhead per dodge, s
+  dodge_switch_s: 0.3         # time lost per motion switch (the wheels' response and latency), s
+  dodge_overhead_s: 1.0       # fixed overhead per dodge (the turn back), s
   red_safe_range_m: 0.30      # a red ball nearer than this to a leg forces a dodge, m
   pickup_halfwidth_m: 0.10    # a blue ball this near a leg is collected on the way, m
   small_angle_deg: 5.0        # rough turns smaller than this become 0, deg
@@ -105,7 +105,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
   safety:
     max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
   rotate:
-    speed: 0.5                # turn command of the rough turns, fraction
+    speed: 0.8                # turn command of the rough turns, fraction
     tolerance_deg: 2.0        # a rough turn ends this near its end heading, deg
     patience: 2.0             # ... or after this many times the time it should take (+1 s), factor
   track:                      # TrackBlue
@@ -113,18 +113,18 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
     band_far_m: 0.15          # lateral band left alone beyond far_m, m
     band_near_m: 0.07         # lateral band left alone within far_m, m
-    far_speed: 0.6            # forward command beyond far_m, fraction
-    medium_speed: 0.35        # forward command within far_m, fraction
+    far_speed: 1.0            # forward command beyond far_m, fraction
+    medium_speed: 0.6         # forward command within far_m, fraction
     lateral_gain_per_m: 2.5   # sideways command per metre of offset, 1/m
     max_lateral: 0.5          # largest sideways command, fraction
-    push_speed: 0.35          # forward command of the forced push, fraction
+    push_speed: 0.6           # forward command of the forced push, fraction
     push_past_m: 0.05         # the push ends this far past taking the ball in, m
     mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
     lock_m: 0.25              # the tracked ball is the one within this of last tick's target, m
     corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
   avoid:                      # AvoidRed
     band_m: 0.21              # a red ball within this lateral band ...
-    trigger_m: 0.70           # ... and nearer than this triggers a dodge, m
+    trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
     near_m: 0.5               # nearer than this: the more sideways profile, m
     near_forward: 0.15        # forward command of the near profile, fraction
     near_lateral: 0.6         # sideways command of the near profile, fraction
@@ -137,6 +137,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     turn_back_deg: 2.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s
+    slow_within_m: 1.3        # a red ball this near ahead ... (filter "Slow near red balls"), m
+    slow_band_m: 0.35         # ... and this near the path caps the forward command, m
+    slow_forward: 0.5         # ... at this, fraction
   search:                     # SearchBlue and SearchGoal
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
@@ -149,8 +152,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     square_tolerance_deg: 3.0 # squared when the green balls' line is this near square, deg
     centre_tolerance_m: 0.03  # centred when their midpoint is this near the centreline, m
     green_spacing_m: 0.60     # distance between the two green balls, m
-    far_speed: 0.5            # forward command in the far phase, fraction
-    approach_speed: 0.25      # forward command while squaring and in the final approach, fraction
+    far_speed: 1.0            # forward command in the far phase, fraction
+    approach_speed: 0.5       # forward command while squaring and in the final approach, fraction
     turn_gain: 1.5            # turn command per radian of error
     lateral_gain_per_m: 3.0   # sideways command per metre off centre, 1/m
     max_turn: 0.4             # largest turn command, fraction

@@ -1,18 +1,52 @@
-"""The oracle lower bound of an arena: the time of a robot that knows everything and needs no
-perception. It drives the shortest legal route at full speed: the start, every blue ball
-(reached facing it, since the roller is at the front), then the basket, with each turn at
-the full turn rate and the release itself. Red balls are passed on the shortest path
-around a disc the body cannot enter. Ignoring acceleration makes it a true lower bound."""
+"""The honest bound of an arena: a time no run in the simulated world can beat.
+
+It is the time of a robot that knows everything, needs no perception and has no inertia,
+driving at its fastest ground speed (forward and sideways at full scale at once, with this
+run's drive gains) while it turns, which it does concurrently and so never costs time:
+- a blue ball is taken in once the ball is inside the mouth, so the centre need come only
+  within ``reach`` of it (the mouth's far corner), not onto it;
+- the run ends on the first tick with the lift up and the roller reversed while the mouth
+  is in the release zone, so the release costs nothing and the centre need come only
+  within the mouth's offset of that zone;
+- red balls are passed on the shortest path around a disc that the body cannot enter,
+  counted only where the disc is clear of a leg's ends (so that freedom at the ends can
+  never make the detour too long), and the largest detour of a leg, not their sum.
+Every relaxation makes the bound smaller, never larger: its legs are lengths that any
+legal path must have. Zero-mean slip is the one thing it does not bound."""
 
 from __future__ import annotations
 
 import itertools
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from perception.geometry import Point, wrap
 from sim.config import SimSettings
 from sim.scenario import BALL_RADIUS_M, Scenario
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """What bounds a run: speed and the distances that a pick-up and a release leave."""
+
+    speed_mps: float  # fastest ground speed, m/s
+    reach_m: float  # the centre takes a ball in from this far, m
+    mouth_ahead_m: float  # the mouth's middle ahead of the centre, m
+    clearance_m: float  # nearer than this, the centre's body touches a red ball, m
+    zone: tuple[float, float, float]  # release zone: mouth x at most, mouth y between, m
+
+
+def envelope(sc: Scenario, s: SimSettings,
+             gains: Sequence[float] = (1.0, 1.0, 1.0)) -> Envelope:
+    hl, hw = s.body_length_m / 2, s.body_width_m / 2
+    (_, ya), (_, yb) = sc.green
+    return Envelope(speed_mps=math.hypot(s.forward_full_mps * gains[0],
+                                         s.lateral_full_mps * gains[1]),
+                    reach_m=math.hypot(hl, s.mouth_width_m / 2),
+                    mouth_ahead_m=hl - s.mouth_depth_m / 2,
+                    clearance_m=min(hl, hw) + BALL_RADIUS_M,
+                    zone=(s.release_zone_m, min(ya, yb), max(ya, yb)))
 
 
 def around(a: Point, b: Point, centre: Point, radius: float) -> float:
@@ -33,30 +67,57 @@ def around(a: Point, b: Point, centre: Point, radius: float) -> float:
         radius * max(0.0, arc)
 
 
-def leg_length(a: Point, b: Point, reds: Sequence[Point], clearance: float) -> float:
-    extra = sum(around(a, b, r, clearance) - math.dist(a, b) for r in reds)
-    return math.dist(a, b) + extra
+def leg_m(a: Point, slack_a: float, b: Point, slack_b: float, reds: Sequence[Point],
+          clearance: float) -> float:
+    """The shortest legal path between a point within ``slack_a`` of a and one within
+    ``slack_b`` of b is at least this long."""
+    straight = math.dist(a, b)
+    detour = max((around(a, b, r, clearance) - straight for r in reds
+                  if math.dist(r, a) > slack_a + clearance
+                  and math.dist(r, b) > slack_b + clearance), default=0.0)
+    return max(0.0, straight + detour - slack_a - slack_b)
 
 
-def lower_bound(sc: Scenario, s: SimSettings, release_s: float) -> float:
-    """Seconds: the best order of the blue balls, then home to the basket and release."""
-    v, omega = s.forward_full_mps, math.radians(s.turn_full_deg_s)
+def to_zone_m(p: Point, slack: float, env: Envelope) -> float:
+    """From within ``slack`` of p to where the centre can put the mouth in the zone (the
+    zone grown by the mouth's offset, a box around every such place)."""
+    x_max, y_lo, y_hi = env.zone
+    grow = env.mouth_ahead_m
+    dx = max(0.0, p[0] - (x_max + grow))
+    dy = max(0.0, y_lo - grow - p[1], p[1] - (y_hi + grow))
+    return max(0.0, math.hypot(dx, dy) - slack)
+
+
+def order_time(sc: Scenario, env: Envelope, order: Sequence[int]) -> float:
+    """Seconds to take the blue balls in this order (indices into the blue balls), then
+    release."""
     blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
     reds = [(b.x, b.y) for b in sc.balls if b.color == "red"]
-    clearance = s.body_width_m / 2 + BALL_RADIUS_M
-    (gx1, gy1), (gx2, gy2) = sc.green
-    # where the centre stands when the mouth is in the basket, facing it
-    home = ((gx1 + gx2) / 2 + s.release_zone_m / 2 + s.body_length_m / 2 - s.mouth_depth_m / 2,
-            (gy1 + gy2) / 2)
-    basket_heading = math.atan2(((gy1 + gy2) / 2) - home[1], ((gx1 + gx2) / 2) - home[0])
-    best = math.inf
-    for order in itertools.permutations(blue):
-        pts = [sc.start[:2], *order, home]
-        heading, total = sc.start[2], 0.0
-        for a, b in itertools.pairwise(pts):
-            leg = math.atan2(b[1] - a[1], b[0] - a[0])
-            total += abs(wrap(leg - heading)) / omega + leg_length(a, b, reds, clearance) / v
-            heading = leg
-        total += abs(wrap(basket_heading - heading)) / omega
-        best = min(best, total)
-    return best + release_s
+    pts, slack = [sc.start[:2]], [0.0]
+    metres = 0.0
+    for i in order:
+        metres += leg_m(pts[-1], slack[-1], blue[i], env.reach_m, reds, env.clearance_m)
+        pts.append(blue[i])
+        slack.append(env.reach_m)
+    metres += to_zone_m(pts[-1], slack[-1], env)
+    return metres / env.speed_mps
+
+
+def honest_bound(sc: Scenario, s: SimSettings,
+                 gains: Sequence[float] = (1.0, 1.0, 1.0)) -> float:
+    """Seconds: the best order of the blue balls, then the release."""
+    env = envelope(sc, s, gains)
+    n = sum(b.color == "blue" for b in sc.balls)
+    return min(order_time(sc, env, order) for order in itertools.permutations(range(n)))
+
+
+def nearest_first(sc: Scenario) -> tuple[int, ...]:
+    """The greedy order: always the nearest blue ball not yet taken."""
+    blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
+    at, left, order = sc.start[:2], set(range(len(blue))), []
+    while left:
+        i = min(left, key=lambda k: (math.dist(at, blue[k]), k))
+        order.append(i)
+        left.remove(i)
+        at = blue[i]
+    return tuple(order)

@@ -1,18 +1,23 @@
-"""corral bench: its statistics, the oracle lower bound, and a small run end to end."""
+"""corral bench: its statistics, the honest bound, and a small run end to end."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from sim.oracle import around, lower_bound
-from sim.scenario import Scenario, ScenarioBall
+from sim.oracle import around, envelope, honest_bound, nearest_first, order_time
+from sim.scenario import Scenario, ScenarioBall, generate, load_scenario
 from trees.bench import percentile, stats, wilson
+from trees.simulate import simulate
+
+SCENARIOS = Path(__file__).parent / "scenarios"
 
 
 @pytest.mark.parametrize(("k", "n", "lo", "hi"), [
@@ -31,9 +36,9 @@ def test_percentiles_match_numpy():
 
 def test_stats_counts_and_failure_reasons():
     runs = [{"success": True, "time_s": 30.0, "red_touched": 0, "red_collected": 0,
-             "wall_hits": 0, "reason": "ok", "lower_bound_s": 20.0},
+             "wall_hits": 0, "reason": "ok", "bound_s": 20.0},
             {"success": False, "time_s": 60.0, "red_touched": 1, "red_collected": 0,
-             "wall_hits": 2, "reason": "touched", "lower_bound_s": 30.0}]
+             "wall_hits": 2, "reason": "touched", "bound_s": 30.0}]
     s = stats(runs)
     assert s["success"] == 1 and s["mean_s"] == 45.0 and s["median_s"] == 45.0
     assert s["mean_over_bound"] == pytest.approx((1.5 + 2.0) / 2)
@@ -51,28 +56,58 @@ def _arena(balls):
                     tuple(ScenarioBall(c, x, y) for c, x, y in balls), 1)
 
 
-def test_lower_bound_one_ball_straight_ahead(settings):
+# Worked by hand with the default body (0.40 x 0.30 m, mouth 0.20 m wide, 0.08 m deep),
+# 0.5 m/s forward and sideways, release zone 0.30 m, green balls at y = +-0.30 m:
+# fastest ground speed hypot(0.5, 0.5) = 0.70711 m/s; the centre takes a ball in from
+# hypot(0.20, 0.10) = 0.22361 m; the mouth is 0.16 m ahead of the centre, so the release
+# needs the centre in x <= 0.46, |y| <= 0.46.
+
+def test_bound_one_ball_off_axis(settings):
+    """Ball at (3, 1): to it 2.73908 - 0.22361 = 2.51547 m; from it to the zone
+    hypot(3 - 0.46, 1 - 0.46) - 0.22361 = 2.37316 m; 4.88863 m / 0.70711 m/s."""
+    assert honest_bound(_arena([("blue", 3.0, 1.0)]), settings.sim) == pytest.approx(
+        6.9136, abs=1e-3)
+
+
+def test_bound_two_balls_where_the_order_matters(settings):
+    """A (1.5, 1) is nearer the start, B (4, -1) farther. A then B: 1.22637 + 2.75440 +
+    3.35733 = 7.33810 m (10.378 s); B then A: 3.46458 + 2.75440 + 0.94817 = 7.16715 m
+    (10.136 s). Nearest first takes A first; the bound takes the better order."""
+    sc = _arena([("blue", 1.5, 1.0), ("blue", 4.0, -1.0)])
+    env = envelope(sc, settings.sim)
+    assert nearest_first(sc) == (0, 1)
+    assert order_time(sc, env, (0, 1)) == pytest.approx(10.378, abs=1e-3)
+    assert honest_bound(sc, settings.sim) == pytest.approx(10.136, abs=1e-3)
+
+
+def test_bound_scales_with_the_runs_drive(settings):
+    sc = _arena([("blue", 3.0, 1.0)])
+    slow = honest_bound(sc, settings.sim, gains=(0.85, 0.85, 0.85))
+    assert slow == pytest.approx(honest_bound(sc, settings.sim) / 0.85)
+
+
+def test_bound_pays_for_going_round_a_red_ball_only_away_from_the_ends(settings):
     s = settings.sim
-    sc = _arena([("blue", 3.0, 0.0)])
-    home_x = 0.05 + s.release_zone_m / 2 + s.body_length_m / 2 - s.mouth_depth_m / 2
-    v, omega = s.forward_full_mps, math.radians(s.turn_full_deg_s)
-    expected = (3.0 - 0.45) / v + math.pi / omega + (3.0 - home_x) / v + 2.7
-    assert lower_bound(sc, s, 2.7) == pytest.approx(expected)
+    clear = honest_bound(_arena([("blue", 3.0, 0.0)]), s)
+    assert honest_bound(_arena([("blue", 3.0, 0.0), ("red", 2.0, 0.0)]), s) > clear
+    # a red ball right beside the blue one may be passed by where the pick-up happens
+    assert honest_bound(_arena([("blue", 3.0, 0.0), ("red", 3.0, 0.3)]), s) == clear
 
 
-def test_lower_bound_pays_for_going_round_a_red_ball(settings):
-    s = settings.sim
-    clear = lower_bound(_arena([("blue", 3.0, 0.0)]), s, 0.0)
-    blocked = lower_bound(_arena([("blue", 3.0, 0.0), ("red", 2.0, 0.0)]), s, 0.0)
-    assert blocked > clear
-
-
-def test_lower_bound_takes_the_best_order(settings):
-    s = settings.sim
-    sc = _arena([("blue", 3.0, 1.0), ("blue", 3.0, -1.0)])
-    one_way = lower_bound(sc, s, 0.0)
-    swapped = lower_bound(_arena([("blue", 3.0, -1.0), ("blue", 3.0, 1.0)]), s, 0.0)
-    assert one_way == pytest.approx(swapped)
+@pytest.mark.parametrize("world", ["ideal", "realistic"])
+def test_no_simulated_run_beats_its_bound(settings, world):
+    """The property that makes it a bound: every mission of the suite's tuning arenas and
+    scenario files takes longer than its bound, drawn drive gains included."""
+    arenas = [generate(seed) for seed in range(6)] + [
+        load_scenario(f) for f in sorted(SCENARIOS.glob("*.yaml"))]
+    st = dataclasses.replace(settings, sim=dataclasses.replace(settings.sim, world=world,
+                                                               perception="model"))
+    for sc in arenas:
+        result = simulate(st, sc, None)
+        faults = result.robot.world.faults
+        gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
+        bound = honest_bound(sc, st.sim, gains)
+        assert result.summary["time_s"] > bound, sc.name
 
 
 def test_bench_three_arenas_end_to_end(tmp_path):
@@ -86,7 +121,8 @@ def test_bench_three_arenas_end_to_end(tmp_path):
     runs = json.loads((tmp_path / "runs.json").read_text())
     assert len(runs["optimal"]) == len(runs["greedy"]) == 3
     assert [r["scenario"] for r in runs["optimal"]] == [r["scenario"] for r in runs["greedy"]]
-    assert all(r["lower_bound_s"] < r["time_s"] for r in runs["optimal"])
+    assert all(r["bound_s"] < r["time_s"] for r in runs["optimal"])
+    assert "honest bound, best order ÷ nearest first" in proc.stdout
     for name in ("histogram.png", "worst.png"):
         assert (tmp_path / name).stat().st_size > 1000
 

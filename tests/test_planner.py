@@ -64,8 +64,10 @@ def test_dodge_penalty_is_added_per_red_ball_near_a_leg(ps):
 
 def test_plan_pays_distance_to_avoid_a_dodge(ps):
     # with cheap turns, the shortest tour S→A→C→B→S passes the red ball by leg A–C; the plan
-    # drives the longer tour without a dodge, because the dodge costs more than the detour
-    quick = dataclasses.replace(ps, turn_rate_deg_s=360.0)
+    # drives the longer tour without a dodge, because the dodge (the 2019 robot's slow one)
+    # costs more than the detour
+    quick = dataclasses.replace(ps, turn_rate_deg_s=360.0, dodge_speed_mps=0.10,
+                                dodge_switch_s=1.0, dodge_overhead_s=3.0)
     blue = [(2.0, 0.8), (2.0, -0.8), (3.5, 0.0)]
     red = [(2.75, 0.42)]
     model = CostModel(blue, red, quick)

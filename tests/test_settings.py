@@ -23,7 +23,9 @@ def _write(tmp_path: Path, text: str) -> Path:
 def test_defaults_hold_field_facts(settings):
     assert settings.camera.fx == 927.0 and settings.camera.pitch_deg == 18.0
     assert (settings.myrio.host, settings.myrio.port) == ("172.16.0.1", 4000)
-    assert settings.planner.turn_rate_deg_s == 10.0 and settings.planner.dodge_overhead_s == 3.0
+    b, planner = settings.behaviours, settings.planner  # the cost model follows the robot
+    assert planner.turn_rate_deg_s <= b.drive.turn_full_deg_s * b.rotate.speed
+    assert planner.straight_speed_mps <= b.drive.forward_full_mps * b.track.far_speed
 
 
 def test_settings_are_immutable(settings):

@@ -1,5 +1,5 @@
 """``corral bench``: many missions in parallel, their statistics against the greedy baseline
-and the oracle lower bound, and pictures of the distribution and of the worst runs."""
+and the honest bound (sim/oracle.py), and pictures of the distribution and of the worst runs."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ from typing import Any, TextIO
 import cv2
 import numpy as np
 
-from sim.oracle import lower_bound
+from sim.oracle import envelope, honest_bound, nearest_first, order_time
 from sim.scenario import Scenario, generate, load_scenario
 from trees.settings import Settings
 
@@ -58,7 +58,7 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "wall_hits": sum(r["wall_hits"] for r in runs),
             "stuck_at_limit": sum(1 for r in runs if r["reason"].startswith("time limit")
                                   and r.get("still_at_end_s", 0.0) > 5.0),
-            "mean_over_bound": statistics.fmean(r["time_s"] / r["lower_bound_s"] for r in runs),
+            "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
             "failures": dict(Counter(r["reason"] for r in runs if not r["success"]))}
 
 
@@ -71,14 +71,16 @@ def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
     from trees.simulate import simulate
 
     result = simulate(st, sc, Path(out) if out else None)
-    r = st.behaviours.release
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
     end_t, *end_pose = path[-1]
     moved_t = next((t for t, *pose in reversed(path)
                     if max(abs(a - b) for a, b in zip(pose, end_pose, strict=True)) > 0.01),
                    0.0)
-    bound = lower_bound(sc, st.sim, r.lift_s + r.push_s + r.reverse_s)
-    return {**result.summary, "lower_bound_s": round(bound, 3),
+    faults = result.robot.world.faults
+    gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)  # this run's drive
+    greedy = order_time(sc, envelope(sc, st.sim, gains), nearest_first(sc))
+    return {**result.summary, "bound_s": round(honest_bound(sc, st.sim, gains), 3),
+            "bound_nearest_first_s": round(greedy, 3),
             "still_at_end_s": round(end_t - moved_t, 3), "picture": (
         str(Path(out) / "trajectory.png") if out else None)}
 
@@ -123,7 +125,7 @@ def table(by: dict[str, list[dict[str, Any]]]) -> str:
             ("mean time, all runs", lambda s: f"{s['mean_s']:.1f} s"),
             ("median time", lambda s: f"{s['median_s']:.1f} s"),
             ("p90 time", lambda s: f"{s['p90_s']:.1f} s"),
-            ("time / lower bound", lambda s: f"{s['mean_over_bound']:.2f}"),
+            ("time / honest bound", lambda s: f"{s['mean_over_bound']:.2f}"),
             ("red touched", lambda s: f"{s['red_touched']}"),
             ("red collected", lambda s: f"{s['red_collected']}"),
             ("wall hits", lambda s: f"{s['wall_hits']}"),
@@ -134,7 +136,12 @@ def table(by: dict[str, list[dict[str, Any]]]) -> str:
         lines.append("| " + " | ".join([name, *(fmt(st[c]) for c in cols)]) + " |")
     if "optimal" in st and "greedy" in st:
         lines.append(f"| mean time optimal ÷ greedy | "
-                     f"{st['optimal']['mean_s'] / st['greedy']['mean_s']:.2f} |" +
+                     f"{st['optimal']['mean_s'] / st['greedy']['mean_s']:.3f} |" +
+                     " |" * (len(cols) - 1))
+        runs = by["optimal"]
+        best = statistics.fmean(r["bound_s"] for r in runs)
+        nearest = statistics.fmean(r["bound_nearest_first_s"] for r in runs)
+        lines.append(f"| honest bound, best order ÷ nearest first | {best / nearest:.3f} |" +
                      " |" * (len(cols) - 1))
     for c in cols:
         for reason, n in sorted(st[c]["failures"].items(), key=lambda t: -t[1]):

@@ -309,7 +309,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Runs many simulated missions in parallel and prints a "
                                    "table: success rate with its 95 % interval, mean/median/"
                                    "p90 time, red touches, wall hits, failure reasons, and "
-                                   "the mean of time ÷ the oracle lower bound.")
+                                   "the mean of time ÷ the honest bound (sim/oracle.py: a time "
+                                   "no run can beat) and, with --planner both, the planner's "
+                                   "gain against the bound's own best ÷ nearest-first.")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")

@@ -16,6 +16,7 @@
             └── Release
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
+    Slow near red balls: a red ball near the path ahead caps the forward command
     Keep off the walls: the motion toward a near wall is taken out of the command
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
@@ -31,7 +32,7 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal, AtBasket
-from behaviours.avoid_red import avoid_red
+from behaviours.avoid_red import SlowNearRed, avoid_red
 from behaviours.localise import Localise
 from behaviours.memory import ConfirmBalls, RememberRed
 from behaviours.plan import BallDone, Plan, Survey
@@ -82,4 +83,4 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
 
 def command_filters(st: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
-    return [KeepOffWalls(st.behaviours.arena)]
+    return [SlowNearRed(st.behaviours.avoid), KeepOffWalls(st.behaviours.arena)]

@@ -70,15 +70,19 @@ class Runner:
         for key in {k for f in self.filters for k in f.reads}:
             self.reader.register_key(key=key, access=Access.READ)
 
-    def running_path(self) -> list[str]:
-        """Names from the root down the RUNNING behaviours to the deepest one."""
-        node, path = self.root, [self.root.name]
+    def running_nodes(self) -> list[py_trees.behaviour.Behaviour]:
+        """From the root down the RUNNING behaviours to the deepest one."""
+        node, path = self.root, [self.root]
         while True:
             running = [c for c in node.children if c.status == Status.RUNNING]
             if not running:
                 return path
             node = running[0]
-            path.append(node.name)
+            path.append(node)
+
+    def running_path(self) -> list[str]:
+        """Names from the root down the RUNNING behaviours to the deepest one."""
+        return [node.name for node in self.running_nodes()]
 
     def tick(self) -> Status:
         now = self.clock()
@@ -104,6 +108,7 @@ class Runner:
         if self.log is not None:
             self.log.write(json.dumps({
                 "tick": self.ticks, "t": round(now, 4), "running": self.running_path(),
+                "doing": self.running_nodes()[-1].feedback_message,
                 "observation": obs.summary() if obs is not None else None,
                 "command": [round(v, 4) for v in cmd.values()],
                 "filtered": changed_by}) + "\n")
