@@ -188,6 +188,14 @@ run:                          # the robot's tick loop (corral run)
   camera_wait_s: 0.2          # longest single wait for a camera frame on its thread, s
   camera_lost_s: 1.0          # silent this long: ask whether the camera is still connected, s
 
+log:                          # run.mcap (corral sim/bench --out/run) and the live view (--live), for Foxglove
+  mcap: true                  # write run.mcap beside the other files of a run, bool
+  image_every: 1              # colour image every this many frames into the log, count (0 = none)
+  image_scale: 0.5            # the logged image is scaled by this (the detector sees full size), factor
+  jpeg_quality: 70            # JPEG quality of the logged image, percent
+  depth: false                # also log the depth image (16-bit, uncompressed: large), bool
+  live_port: 8765             # --live serves Foxglove's WebSocket protocol on 127.0.0.1 at this port (0: any free one, printed), port
+
 sim:                          # the embedded world: `corral sim` and every mission test
   perception: render          # render: images through the real detector; model: geometric, no images
   world: realistic            # how the robot and camera err: ideal, realistic or harsh (sim.worlds)

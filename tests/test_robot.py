@@ -7,13 +7,16 @@ import dataclasses
 import io
 import json
 import queue
+import re
 import socket
 import struct
 import subprocess
 import sys
 import threading
+from collections import Counter
 
 import pytest
+from mcap.reader import make_reader
 
 from behaviours import blackboard as K
 from perception.feed import FrameFeed
@@ -190,10 +193,11 @@ def _frames_from(conn: socket.socket) -> list[tuple[float, ...]]:
 
 
 def test_corral_run_replays_a_recording_as_the_camera_to_a_tcp_peer(
-        settings, start_recording, listener):
+        settings, start_recording, listener, tmp_path):
     port = listener.getsockname()[1]
     proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "run", "--camera",
-                             str(start_recording), "--myrio", f"127.0.0.1:{port}"],
+                             str(start_recording), "--myrio", f"127.0.0.1:{port}",
+                             "--log", str(tmp_path / "ticks.jsonl")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     conn, _ = listener.accept()
     conn.settimeout(60)
@@ -210,6 +214,15 @@ def test_corral_run_replays_a_recording_as_the_camera_to_a_tcp_peer(
     assert frames[0] == (0.0,) * FRAME_VALUES and frames[-1] == (0.0,) * FRAME_VALUES
     moving = [v for v in frames if any(v)]
     assert moving, "the mission commanded motion from the recording's view"
+    # run.mcap beside the log: a tick per JSON line, an image per frame the loop took
+    ticks = len((tmp_path / "ticks.jsonl").read_text().splitlines())
+    taken = int(re.search(r"after \d+ ticks \((\d+) frames", out).group(1))
+    counts: Counter = Counter()
+    with (tmp_path / "run.mcap").open("rb") as f:
+        for _, channel, _ in make_reader(f).iter_messages():
+            counts[channel.topic] += 1
+    assert counts["/tree"] == counts["/command"] == ticks > 0
+    assert counts["/camera/image"] >= taken > 0  # frames that failed detection are logged too
 
 
 @pytest.mark.parametrize("value", ["nohost", "host:", ":4000", "h:99999", "h:port"])

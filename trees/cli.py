@@ -12,13 +12,14 @@ from pathlib import Path
 from typing import Any
 
 from config import key_name
+from perception.calibrate import CalibrationError
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
 from trees.runner import MissionError
 from trees.settings import Settings, SettingsError, load_settings
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
-                                            MissionError)
+                                            CalibrationError, MissionError)
 
 
 def _settings(args: argparse.Namespace) -> Settings:
@@ -90,6 +91,36 @@ def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
     return st
 
 
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    import cv2
+
+    from perception.calibrate import calibrate, masks_picture, overlay_yaml, per_frame
+    from perception.realsense import Recording
+
+    settings = _settings(args)
+    out = Path(args.out)
+    rec = Recording(args.bag)
+    try:
+        cal, frames = calibrate(rec.frames(), settings.detector, settings.camera)
+    finally:
+        rec.close()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(overlay_yaml(cal, args.bag))
+    before = per_frame(frames, cal.old, settings.camera)
+    after = per_frame(frames, cal.new, settings.camera)
+    found = max(frames, key=lambda f: sum(per_frame([f], cal.new, settings.camera).values()))
+    picture = out.with_name(out.stem + "-masks.png")
+    cv2.imwrite(str(picture), masks_picture(found, cal.old, cal.new))
+    print(f"{cal.frames} frames; balls found without thresholds: " +
+          ", ".join(f"{c} {n}" for c, n in cal.balls.items()))
+    print(f"{'colour':>6} {'before':>7} {'after':>7}  balls detected per frame")
+    for c in before:
+        kept = "" if c in cal.fitted else "  (not seen: thresholds unchanged)"
+        print(f"{c:>6} {before[c]:>7.2f} {after[c]:>7.2f}{kept}")
+    print(f"overlay: {out} (use: --config {out})   masks before/after: {picture}")
+    return 0
+
+
 def cmd_sim(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
@@ -100,7 +131,9 @@ def cmd_sim(args: argparse.Namespace) -> int:
     st = _with_overrides(_settings(args), args)
     scenario = load_scenario(args.scenario) if args.scenario else generate(args.seed)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
-    result = simulate(st, scenario, out)
+    if args.real_time and not args.live:
+        raise SettingsError("--real-time: goes with --live (paces the run for a viewer)")
+    result = simulate(st, scenario, out, live=args.live, real_time=args.real_time)
     s = result.summary
     if args.json:
         print(json.dumps(s))
@@ -113,6 +146,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
               f"wall hits {s['wall_hits']}")
         print(f"  {s['reason']}")
         print(f"  picture: {out / 'trajectory.png'}   log: {out / 'ticks.jsonl'}")
+        if st.log.mcap:
+            print(f"  Foxglove: {out / 'run.mcap'} (layout: docs/foxglove-layout.json)")
     return 0 if s["success"] else 1
 
 
@@ -178,11 +213,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
     import signal
     import time
+    from pathlib import Path
 
     from perception.feed import FrameFeed
     from perception.realsense import RealSenseCamera, Replay
     from transport.client import MyRioClient
     from trees.robot import RobotLoop
+    from trees.runlog import RunLog
 
     st = _settings(args)
     if args.loop and not args.camera:
@@ -206,7 +243,13 @@ def cmd_run(args: argparse.Namespace) -> int:
           flush=True)
     feed = FrameFeed(source.frames(), time.monotonic).start()
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
-    loop = RobotLoop(st, feed, client, log_file=log)
+    mcap = Path(args.log).parent / "run.mcap" if args.log and st.log.mcap else None
+    runlog = None if mcap is None and not args.live else RunLog(
+        st.log, st.camera, (st.behaviours.arena.length_m, st.behaviours.arena.width_m), mcap,
+        live=args.live, ball_diameter_m=st.detector.ball_diameter_m)
+    if runlog is not None and runlog.port is not None:
+        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
+    loop = RobotLoop(st, feed, client, log_file=log, runlog=runlog)
     signal.signal(signal.SIGTERM, lambda *_: loop.request_stop())  # stop the robot first
     try:
         outcome = loop.run()
@@ -216,6 +259,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         source.close()
         if log is not None:
             log.close()
+        if runlog is not None:
+            runlog.close()
     extra = f", {source.dropped} dropped in the file" if isinstance(source, Replay) else ""
     print(f"{outcome.reason} after {outcome.ticks} ticks ({outcome.frames} frames"
           f"{extra}, {outcome.bad_frames} unreadable; STOP in {outcome.stop_ticks} ticks); "
@@ -284,6 +329,20 @@ def build_parser() -> argparse.ArgumentParser:
     _add_config(p)
     p.set_defaults(func=cmd_perceive)
 
+    p = sub.add_parser("calibrate", help="fit the colour thresholds to the balls in a recording",
+                       description="Finds the balls in a RealSense recording without colour "
+                                   "thresholds (round, saturated blobs whose size matches "
+                                   "their depth, on the floor), names them by hue, and "
+                                   "writes a --config overlay of the detector's colour "
+                                   "ranges, a picture of the masks before and after, and "
+                                   "the balls detected per frame before and after.")
+    p.add_argument("--bag", required=True, metavar="FILE", help="a .bag or .db3 recording")
+    p.add_argument("--out", default="calibration.yaml", metavar="FILE",
+                   help="the overlay to write (default calibration.yaml); the masks picture "
+                        "goes beside it")
+    _add_config(p)
+    p.set_defaults(func=cmd_calibrate)
+
     p = sub.add_parser("sim", help="run the whole mission in the embedded simulated world",
                        description="Runs the mission tree against the embedded world: rendered "
                                    "RGB-D frames through the real detector, commands over TCP "
@@ -299,9 +358,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="how the simulated robot and camera err (default sim.world: "
                         "realistic); ideal is the perfect robot")
     p.add_argument("--out", metavar="DIR",
-                   help="where summary.json, ticks.jsonl, tree.json and trajectory.png go "
-                        "(default runs/<scenario>)")
+                   help="where summary.json, ticks.jsonl, tree.json, trajectory.png and "
+                        "run.mcap (open it in Foxglove) go (default runs/<scenario>)")
     p.add_argument("--json", action="store_true", help="print only the summary, as JSON")
+    p.add_argument("--live", action="store_true",
+                   help="serve the run.mcap channels live on 127.0.0.1:<log.live_port> for "
+                        "Foxglove (Open connection, Foxglove WebSocket)")
+    p.add_argument("--real-time", action="store_true",
+                   help="with --live: simulated seconds take wall seconds, so you can watch")
     _add_config(p)
     p.set_defaults(func=cmd_sim)
 
@@ -353,7 +417,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="with --camera: start the recording again each time it ends")
     p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
                    "myrio.host and myrio.port)")
-    p.add_argument("--log", metavar="FILE", help="write one JSON line per tick here")
+    p.add_argument("--log", metavar="FILE", help="write one JSON line per tick here, and "
+                   "run.mcap (for Foxglove) beside it")
+    p.add_argument("--live", action="store_true",
+                   help="serve the run live on 127.0.0.1:<log.live_port> for Foxglove")
     _add_config(p)
     p.set_defaults(func=cmd_run)
     return parser

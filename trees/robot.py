@@ -29,6 +29,7 @@ from perception.realsense import CameraError
 from transport.client import MyRioClient
 from transport.codec import STOP, MotionCommand
 from trees.mission import command_filters, create_mission_tree
+from trees.runlog import ArenaBall, RunLog, tick_view
 from trees.runner import Runner
 from trees.settings import Settings
 
@@ -51,8 +52,12 @@ class RobotLoop:
     def __init__(self, st: Settings, feed: FrameFeed, client: MyRioClient,
                  clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep,
-                 log_file: TextIO | None = None) -> None:
+                 log_file: TextIO | None = None, runlog: RunLog | None = None) -> None:
         self.feed, self.clock, self.sleep = feed, clock, sleep
+        self.runlog = runlog  # run.mcap and the live view, when asked for
+        a = st.behaviours.arena  # what the robot knows of the arena: where the greens stand
+        self.known = [ArenaBall("green", a.green_x_m, side * a.green_half_spacing_m)
+                      for side in (1.0, -1.0)]
         self.period = 1.0 / st.run.tick_hz
         self.detector = Detector(st.detector, st.camera)
         self.observation: Observation | None = None
@@ -71,6 +76,8 @@ class RobotLoop:
         got = self.feed.poll()
         if got is not None:
             frame, arrived = got
+            if self.runlog is not None:
+                self.runlog.frame(arrived, frame)
             try:
                 obs = self.detector.detect(frame)
             except BadFrame as exc:
@@ -107,6 +114,8 @@ class RobotLoop:
                     reason = "stopped on request"
                     break
                 status = self.runner.tick().name
+                if self.runlog is not None:
+                    self.runlog.tick(tick_view(self.runner, self.known))
                 if status != "RUNNING":
                     self.runner.stop()
                     reason = f"mission {status.lower()}"

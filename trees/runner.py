@@ -61,6 +61,8 @@ class Runner:
         self.log = log
         self.tick_times = tick_times
         self.ticks = 0
+        self.nodes = list(root.iterate())  # the tree's shape never changes during a run
+        self.last_filtered: list[str] = []  # the filters that changed the last command
         self.bb = py_trees.blackboard.Client(name="Runner")
         for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
             self.bb.register_key(key=key, access=Access.WRITE)
@@ -103,6 +105,7 @@ class Runner:
         if self.tick_times is not None:  # measured for benchmarks only
             self.tick_times.append(time.perf_counter() - started)
         cmd, changed_by = self.filtered(self.bb.get(COMMAND) or STOP)
+        self.last_filtered = changed_by
         self.send(cmd)
         self.bb.set(SENT, cmd)
         if self.log is not None:
@@ -135,4 +138,4 @@ class Runner:
 
     def snapshot(self) -> dict[str, str]:
         """Each behaviour's last status, for ``corral tree --status``."""
-        return {node.name: node.status.name for node in self.root.iterate()}
+        return {node.name: node.status.name for node in self.nodes}

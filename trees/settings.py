@@ -26,6 +26,7 @@ from perception.frame import CameraSettings
 from perception.survey import SurveySettings
 from sim.config import SimSettings
 from transport.client import LinkSettings
+from trees.runlog import LogSettings
 
 
 class SettingsError(ValueError):
@@ -55,6 +56,7 @@ class Settings:
     myrio: LinkSettings
     sim: SimSettings
     run: RunSettings
+    log: LogSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 

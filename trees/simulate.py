@@ -20,6 +20,7 @@ from sim.trajectory import draw_trajectory
 from transport.client import MyRioClient
 from transport.codec import MotionCommand
 from trees.mission import command_filters, create_mission_tree
+from trees.runlog import ArenaBall, RunLog, tick_view
 from trees.runner import Runner
 from trees.settings import Settings
 
@@ -43,9 +44,17 @@ class SimResult:
     timing: Timing
 
 
-def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimResult:
-    """Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json and
-    trajectory.png there."""
+def _fresh(path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bool = False,
+             real_time: bool = False) -> SimResult:
+    """Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json,
+    trajectory.png and run.mcap there; with ``live``, serve the run.mcap channels on
+    127.0.0.1 (``log.live_port``) for Foxglove; ``real_time`` paces simulated time to the
+    wall clock, so a person can watch."""
     timing = Timing()
     started = time.perf_counter()
     d = st.detector
@@ -57,6 +66,13 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
         raise RuntimeError("the simulated myRIO did not accept the connection")
     robot.connected()
+    mcap = None if out is None or not st.log.mcap else _fresh(out / "run.mcap")
+    runlog = None if mcap is None and not live else RunLog(
+        st.log, st.camera, (scenario.length, scenario.width), mcap, live=live,
+        ball_diameter_m=st.detector.ball_diameter_m)
+    if runlog is not None and runlog.port is not None:
+        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection, "
+              "Foxglove WebSocket)", flush=True)
     ready = [0.0]  # when this tick's frame (or model observation) became available
     last: list[Observation | None] = [None]  # a frame that does not come leaves the last one
     if st.sim.perception == "render":
@@ -67,6 +83,8 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
             frame = robot.frame()
             ready[0] = time.perf_counter()
             if frame is not None:
+                if runlog is not None:
+                    runlog.frame(frame.stamp, frame)
                 last[0] = detector.detect(frame)
                 timing.render.append(ready[0] - t0)
                 timing.detect.append(time.perf_counter() - ready[0])
@@ -89,12 +107,20 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
                     send=send, link_healthy=lambda: client.healthy, log=log,
                     tick_times=timing.tree, filters=command_filters(st))
     believed: list[tuple[float, float]] = []  # the controller's own pose, for the picture
+    pace = time.perf_counter()
+    greens = [ArenaBall("green", x, y) for x, y in scenario.green]
     try:
         while True:
             status = runner.tick()
             pose = runner.bb.get(POSE)
             if pose is not None:
                 believed.append((pose[0], pose[1]))
+            if runlog is not None:
+                w = robot.world
+                runlog.tick(tick_view(runner, [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)
+                                                          for b in w.balls)], w.pose))
+            if real_time:  # a person is watching: simulated seconds take wall seconds
+                time.sleep(max(0.0, pace + robot.world.time - time.perf_counter()))
             reason = robot.finished()
             if reason is None and status.name == "SUCCESS":
                 w = robot.world
@@ -110,6 +136,8 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None) -> SimRe
         robot.close()
         if log is not None:
             log.close()
+        if runlog is not None:
+            runlog.close()
     timing.wall_s = time.perf_counter() - started
     summary = robot.summary(st.planner.mode, runner.ticks, reason)
     if out is not None:
