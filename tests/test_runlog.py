@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import socket
 from collections import Counter
 from pathlib import Path
 
@@ -165,3 +166,36 @@ def test_corral_sim_live_serves_the_run_to_a_websocket_client(tmp_path):
     finally:
         proc.terminate()
         proc.communicate(timeout=30)
+
+
+def test_a_live_port_in_use_is_one_line(tmp_path):
+    import subprocess
+    import sys
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen(1)
+        port = taken.getsockname()[1]
+        overlay = tmp_path / "port.yaml"
+        overlay.write_text(f"log:\n  live_port: {port}\n")
+        proc = subprocess.run([sys.executable, "-m", "trees.cli", "sim", "--perception",
+                               "model", "--live", "--config", str(overlay), "--out",
+                               str(tmp_path / "run")], capture_output=True, text=True,
+                              timeout=120)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert f"127.0.0.1:{port}" in proc.stderr and "log.live_port" in proc.stderr
+
+
+def test_on_the_robot_an_image_without_room_is_dropped_not_waited_for(settings):
+    """never_wait: the tick loop never blocks on the encoder; what did not fit is counted."""
+    log = RunLog(settings.log, settings.camera, (5.0, 3.0), never_wait=True)
+    c = settings.camera
+    frame = Frame(np.zeros((c.height, c.width, 3), np.uint8), np.zeros((c.height, c.width),
+                  np.uint16), c.intrinsics, c.depth_scale_m, 0.0, 0)
+    log.jobs.put(None)  # the encoder stops taking images: the queue fills and stays full
+    log.encoder.join()
+    for k in range(log.jobs.maxsize + 5):
+        log.frame(k / 30, frame)
+    assert log.images_dropped == 5
+    while not log.jobs.empty():
+        log.jobs.get_nowait()
+    log.close()

@@ -15,11 +15,12 @@ from config import key_name
 from perception.calibrate import CalibrationError
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
+from trees.runlog import LiveViewError
 from trees.runner import MissionError
 from trees.settings import Settings, SettingsError, load_settings
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
-                                            CalibrationError, MissionError)
+                                            CalibrationError, LiveViewError, MissionError)
 
 
 def _settings(args: argparse.Namespace) -> Settings:
@@ -229,12 +230,26 @@ def cmd_run(args: argparse.Namespace) -> int:
         host, port = parse_address(args.myrio)
         link = dataclasses.replace(link, host=host, port=port)
     print(f"settings: {st.source}", flush=True)
+    # the logs first: a bad path or a live-view port in use is one line before anything starts
+    log = open(args.log, "w") if args.log else None  # noqa: SIM115
+    mcap = Path(args.log).parent / "run.mcap" if args.log and st.log.mcap else None
+    runlog = None if mcap is None and not args.live else RunLog(
+        st.log, st.camera, (st.behaviours.arena.length_m, st.behaviours.arena.width_m), mcap,
+        live=args.live, ball_diameter_m=st.detector.ball_diameter_m, never_wait=True)
+    if runlog is not None and runlog.port is not None:
+        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
     source: RealSenseCamera | Replay
-    if args.camera:
-        source = Replay(args.camera, loop=args.loop)
-    else:
-        source = RealSenseCamera(st.camera, wait_ms=int(st.run.camera_wait_s * 1000),
-                                 lost_s=st.run.camera_lost_s)
+    try:
+        if args.camera:
+            source = Replay(args.camera, loop=args.loop)
+        else:
+            source = RealSenseCamera(st.camera, wait_ms=int(st.run.camera_wait_s * 1000),
+                                     lost_s=st.run.camera_lost_s)
+    except BaseException:
+        for opened in (log, runlog):
+            if opened is not None:
+                opened.close()
+        raise
     print(f"camera: {source.describe()}", flush=True)
     client = MyRioClient(link).start()
     up = client.wait_connected(link.connect_timeout_s * 2)
@@ -242,13 +257,6 @@ def cmd_run(args: argparse.Namespace) -> int:
           f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}",
           flush=True)
     feed = FrameFeed(source.frames(), time.monotonic).start()
-    log = open(args.log, "w") if args.log else None  # noqa: SIM115
-    mcap = Path(args.log).parent / "run.mcap" if args.log and st.log.mcap else None
-    runlog = None if mcap is None and not args.live else RunLog(
-        st.log, st.camera, (st.behaviours.arena.length_m, st.behaviours.arena.width_m), mcap,
-        live=args.live, ball_diameter_m=st.detector.ball_diameter_m)
-    if runlog is not None and runlog.port is not None:
-        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
     loop = RobotLoop(st, feed, client, log_file=log, runlog=runlog)
     signal.signal(signal.SIGTERM, lambda *_: loop.request_stop())  # stop the robot first
     try:

@@ -15,7 +15,8 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
 - ``/health`` (JSON): link, observation age, frames.
-Images are encoded on a worker thread so the tick loop does not wait for JPEG.
+Images are encoded on a worker thread so the tick loop does not wait for JPEG; on the
+robot (``never_wait``) an image the worker has no room for is dropped and counted.
 """
 
 from __future__ import annotations
@@ -150,21 +151,33 @@ def _json_channel(topic: str, name: str, properties: dict[str, Any],
     return Channel(topic, schema=schema, message_encoding="json", context=context)
 
 
+class LiveViewError(RuntimeError):
+    """The live view cannot start (its port is taken); the message is one line."""
+
+
 class RunLog:
     """The channels of one run, written to ``mcap_path`` and/or served live on
     127.0.0.1:``live_port``. ``close()`` finishes the file and stops the server."""
 
     def __init__(self, s: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
-                 ball_diameter_m: float = 0.072) -> None:
+                 ball_diameter_m: float = 0.072, never_wait: bool = False) -> None:
         self.s, self.camera, self.arena = s, camera, arena
         self.ball_d = ball_diameter_m
         self.context = Context()
         ctx = self.context
         self.writer = None if mcap_path is None else foxglove.open_mcap(
             mcap_path, allow_overwrite=True, context=ctx)
-        self.server = None if not live else foxglove.start_server(
-            name="corral", host="127.0.0.1", port=s.live_port, context=ctx)
+        self.server = None
+        if live:
+            try:
+                self.server = foxglove.start_server(name="corral", host="127.0.0.1",
+                                                    port=s.live_port, context=ctx)
+            except RuntimeError as exc:  # the SDK's one error type: a port in use, mostly
+                if self.writer is not None:
+                    self.writer.close()
+                raise LiveViewError(f"--live: cannot serve on 127.0.0.1:{s.live_port} "
+                                    f"(log.live_port): {exc}") from None
         self.image = CompressedImageChannel("/camera/image", context=ctx)
         self.calibration = CameraCalibrationChannel("/camera/calibration", context=ctx)
         self.depth = RawImageChannel("/camera/depth", context=ctx) if s.depth else None
@@ -182,8 +195,10 @@ class RunLog:
             "filtered_by": {"type": "array"}}, ctx)
         self.health = _json_channel("/health", "corral.Health", {
             "link_healthy": {"type": "boolean"}, "observation_age_s": {"type": "number"},
-            "frames": {"type": "integer"}}, ctx)
+            "frames": {"type": "integer"}, "images_dropped": {"type": "integer"}}, ctx)
         self.frames = 0
+        self.never_wait = never_wait  # on the robot: an image the encoder has no room for
+        self.images_dropped = 0       # is dropped, rather than hold up the tick loop
         q = quaternion_from_matrix(camera_rotation(camera.mounting.pitch_rad))
         self.mount_rotation = Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])
         length, width = arena
@@ -210,7 +225,10 @@ class RunLog:
         self.frames += 1
         every = self.s.image_every
         if every and (self.frames - 1) % every == 0:
-            self.jobs.put((now, frame.color))
+            try:
+                self.jobs.put((now, frame.color), block=not self.never_wait)
+            except queue.Full:
+                self.images_dropped += 1
             if self.s.depth and self.depth is not None:
                 d = np.ascontiguousarray(frame.depth, dtype=np.uint16)
                 self.depth.log(RawImage(timestamp=_stamp(now), frame_id="camera",
@@ -267,7 +285,8 @@ class RunLog:
                       log_time=ns)
         age = None if obs is None else round(v.now - obs.stamp, 4)
         self.health.log({"link_healthy": v.link_healthy, "observation_age_s": age,
-                         "frames": self.frames}, log_time=ns)
+                         "frames": self.frames, "images_dropped": self.images_dropped},
+                        log_time=ns)
 
     def _transforms(self, v: TickView, ns: int, ts: Timestamp) -> None:
         m = self.camera.mounting

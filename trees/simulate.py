@@ -57,6 +57,14 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
     wall clock, so a person can watch."""
     timing = Timing()
     started = time.perf_counter()
+    # the log first: a live-view port in use is one line before the world starts
+    mcap = None if out is None or not st.log.mcap else _fresh(out / "run.mcap")
+    runlog = None if mcap is None and not live else RunLog(
+        st.log, st.camera, (scenario.length, scenario.width), mcap, live=live,
+        ball_diameter_m=st.detector.ball_diameter_m)
+    if runlog is not None and runlog.port is not None:
+        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection, "
+              "Foxglove WebSocket)", flush=True)
     d = st.detector
     robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
                            Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m,
@@ -66,13 +74,6 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
         raise RuntimeError("the simulated myRIO did not accept the connection")
     robot.connected()
-    mcap = None if out is None or not st.log.mcap else _fresh(out / "run.mcap")
-    runlog = None if mcap is None and not live else RunLog(
-        st.log, st.camera, (scenario.length, scenario.width), mcap, live=live,
-        ball_diameter_m=st.detector.ball_diameter_m)
-    if runlog is not None and runlog.port is not None:
-        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection, "
-              "Foxglove WebSocket)", flush=True)
     ready = [0.0]  # when this tick's frame (or model observation) became available
     last: list[Observation | None] = [None]  # a frame that does not come leaves the last one
     if st.sim.perception == "render":
