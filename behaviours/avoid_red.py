@@ -7,6 +7,7 @@ turn back is done the next branch (tracking, or the approach to the basket) acts
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import py_trees
@@ -14,7 +15,7 @@ from py_trees.common import Status
 from py_trees.composites import Sequence
 from py_trees.decorators import SuccessIsFailure
 
-from behaviours.base import MissionBehaviour, clamp
+from behaviours.base import MissionBehaviour
 from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
 from behaviours.config import AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
@@ -36,10 +37,13 @@ def target_bearing(obs: Observation, goal: bool, corridor_m: float) -> float | N
     return None if ball is None else math.atan2(ball.y, ball.x)
 
 
-def nearest_in(reds: tuple[Point, ...], s: AvoidSettings, band_m: float) -> Point | None:
-    """The nearest red ball, seen or remembered, within ``band_m`` of the path ahead (or
-    not yet ``behind_m`` behind): ``band_m`` triggers a dodge, ``clear_m`` ends it."""
-    ahead = [p for p in reds if abs(p[1]) < band_m and -s.behind_m < p[0] < s.trigger_m]
+def nearest_in(reds: tuple[Point, ...], s: AvoidSettings, band_m: float,
+               ahead_m: float | None = None) -> Point | None:
+    """The nearest red ball, seen or remembered, within ``band_m`` of the path ahead, nearer
+    than ``ahead_m`` (default ``trigger_m``) or not yet ``behind_m`` behind: ``band_m``
+    triggers a dodge, ``clear_m`` ends it, ``slow_band_m`` slows the approach."""
+    reach = s.trigger_m if ahead_m is None else ahead_m
+    ahead = [p for p in reds if abs(p[1]) < band_m and -s.behind_m < p[0] < reach]
     return min(ahead, key=lambda p: p[0], default=None)
 
 
@@ -173,9 +177,8 @@ class SlowNearRed:
 
     def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
         s = self.s
-        reds = values[RED_MEMORY] or ()
-        near = any(-s.behind_m < p[0] < s.slow_within_m and abs(p[1]) < s.slow_band_m
-                   for p in reds)  # type: ignore[union-attr]
-        if not near or cmd.forward <= s.slow_forward:
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        if cmd.forward <= s.slow_forward or \
+                nearest_in(reds, s, s.slow_band_m, s.slow_within_m) is None:
             return cmd
-        return MotionCommand(clamp(s.slow_forward, 1.0), cmd.left, cmd.turn, cmd.roller, cmd.lift)
+        return dataclasses.replace(cmd, forward=s.slow_forward)

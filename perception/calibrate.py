@@ -72,29 +72,19 @@ def _grey_world(bgr: np.ndarray) -> np.ndarray:
 def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
     """The balls of one frame, by shape, size, depth and the floor plane alone."""
     s = detector.s
-    f = s.downscale
-    color = frame.color
-    small = color if f == 1 else cv2.resize(
-        color, (color.shape[1] // f, color.shape[0] // f), interpolation=cv2.INTER_NEAREST)
+    small = detector.downscaled(frame.color)
     hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
     balanced = cv2.cvtColor(_grey_world(small), cv2.COLOR_BGR2HSV)  # the room's cast taken out
     sat = balanced[:, :, 1]
     otsu, _ = cv2.threshold(sat, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     cut = max(fit.min_sat, int(otsu))
-    mask = ((sat >= cut) & (hsv[:, :, 2] >= fit.min_val)).astype(np.uint8) * 255
-    if detector.kernel is not None:
-        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, detector.kernel)
-    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    mask = detector.opened(((sat >= cut) & (hsv[:, :, 2] >= fit.min_val)).astype(np.uint8)
+                           * 255)
     found = []
-    for c in contours:
-        (_, _), r = cv2.minEnclosingCircle(c)
-        area = cv2.contourArea(c)
-        radius = (r + 0.5) * f
-        m = cv2.moments(c)
-        if radius < s.min_radius_px or m["m00"] <= 0 or area < fit.roundness * math.pi * r * r:
+    for b, c, r in detector.mask_blobs(mask):
+        if cv2.contourArea(c) < fit.roundness * math.pi * r * r:
             continue
-        u, v = (m["m10"] / m["m00"] + 0.5) * f - 0.5, (m["m01"] / m["m00"] + 0.5) * f - 0.5
-        located = detector.locate(frame, u, v, radius)
+        located = detector.locate(frame, b.u, b.v, b.radius)
         if located is None:
             continue
         centre, z, ratio = located
@@ -165,16 +155,17 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
     return Calibration(s, new, counts, len(kept), fitted), kept
 
 
-def per_frame(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
-              ) -> dict[str, float]:
-    """Mean balls detected per frame, per colour, with settings ``s``."""
+def counts(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
+           ) -> list[dict[str, int]]:
+    """Balls detected in each frame, per colour, with settings ``s``."""
     detector = Detector(s, camera)
-    totals = dict.fromkeys(COLORS, 0)
-    for frame in frames:
-        obs = detector.detect(frame)
-        for c in COLORS:
-            totals[c] += len(getattr(obs, c))
-    return {c: totals[c] / max(1, len(frames)) for c in COLORS}
+    return [{c: len(getattr(obs, c)) for c in COLORS}
+            for obs in (detector.detect(frame) for frame in frames)]
+
+
+def per_frame(found: list[dict[str, int]]) -> dict[str, float]:
+    """Mean balls per frame, per colour, of :func:`counts`."""
+    return {c: sum(n[c] for n in found) / max(1, len(found)) for c in COLORS}
 
 
 def overlay_yaml(cal: Calibration, source: str) -> str:

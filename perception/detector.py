@@ -123,30 +123,40 @@ class Detector:
         k = s.morph_kernel_px
         self.kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
 
+    def downscaled(self, color: np.ndarray) -> np.ndarray:
+        """The colour image at the 1/downscale resolution masks are made at."""
+        f = self.s.downscale
+        return color if f == 1 else cv2.resize(
+            color, (color.shape[1] // f, color.shape[0] // f), interpolation=cv2.INTER_NEAREST)
+
+    def opened(self, mask: np.ndarray) -> np.ndarray:
+        """The mask without speckle (the opening), as blobs are found in it."""
+        return mask if self.kernel is None else cv2.morphologyEx(mask, cv2.MORPH_OPEN,
+                                                                 self.kernel)
+
+    def mask_blobs(self, mask: np.ndarray) -> list[tuple[Blob, np.ndarray, float]]:
+        """The blobs of a downscaled, opened mask: each in full-resolution pixels, with its
+        contour and its enclosing radius in mask pixels."""
+        f = self.s.downscale
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        found = []
+        for c in contours:
+            _, r = cv2.minEnclosingCircle(c)
+            radius = (r + 0.5) * f  # the circle passes through pixel centres
+            m = cv2.moments(c)
+            if radius >= self.s.min_radius_px and m["m00"] > 0:
+                # the area centroid is sub-pixel even on a coarse mask
+                u, v = m["m10"] / m["m00"], m["m01"] / m["m00"]
+                bottom = (float(c[:, 0, 1].max()) + 1) * f - 0.5
+                found.append((Blob((u + 0.5) * f - 0.5, (v + 0.5) * f - 0.5, radius, bottom),
+                              c, r))
+        return found
+
     def blobs(self, color: np.ndarray) -> dict[str, list[Blob]]:
         """Colour blobs per ball colour, found at 1/downscale resolution."""
-        f = self.s.downscale
-        small = color if f == 1 else cv2.resize(
-            color, (color.shape[1] // f, color.shape[0] // f), interpolation=cv2.INTER_NEAREST)
-        hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
-        out: dict[str, list[Blob]] = {}
-        for name in COLORS:
-            mask = getattr(self.s, name).mask(hsv)
-            if self.kernel is not None:
-                mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, self.kernel)
-            contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-            found = []
-            for c in contours:
-                _, r = cv2.minEnclosingCircle(c)
-                radius = (r + 0.5) * f  # the circle passes through pixel centres
-                m = cv2.moments(c)
-                if radius >= self.s.min_radius_px and m["m00"] > 0:
-                    # the area centroid is sub-pixel even on a coarse mask
-                    u, v = m["m10"] / m["m00"], m["m01"] / m["m00"]
-                    bottom = (float(c[:, 0, 1].max()) + 1) * f - 0.5
-                    found.append(Blob((u + 0.5) * f - 0.5, (v + 0.5) * f - 0.5, radius, bottom))
-            out[name] = found
-        return out
+        hsv = cv2.cvtColor(self.downscaled(color), cv2.COLOR_BGR2HSV)
+        return {name: [b for b, _, _ in self.mask_blobs(self.opened(
+            getattr(self.s, name).mask(hsv)))] for name in COLORS}
 
     def _window_depth(self, frame: Frame, u: float, v: float, radius: float,
                       intr: Intrinsics) -> float | None:

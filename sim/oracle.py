@@ -93,13 +93,11 @@ def order_time(sc: Scenario, env: Envelope, order: Sequence[int]) -> float:
     release."""
     blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
     reds = [(b.x, b.y) for b in sc.balls if b.color == "red"]
-    pts, slack = [sc.start[:2]], [0.0]
-    metres = 0.0
+    at, slack, metres = sc.start[:2], 0.0, 0.0
     for i in order:
-        metres += leg_m(pts[-1], slack[-1], blue[i], env.reach_m, reds, env.clearance_m)
-        pts.append(blue[i])
-        slack.append(env.reach_m)
-    metres += to_zone_m(pts[-1], slack[-1], env)
+        metres += leg_m(at, slack, blue[i], env.reach_m, reds, env.clearance_m)
+        at, slack = blue[i], env.reach_m
+    metres += to_zone_m(at, slack, env)
     return metres / env.speed_mps
 
 

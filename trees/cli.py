@@ -37,7 +37,6 @@ def cmd_myrio_stub(args: argparse.Namespace) -> int:
 
 def cmd_perceive(args: argparse.Namespace) -> int:
     import json
-    from pathlib import Path
 
     import cv2
 
@@ -95,7 +94,7 @@ def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
 def cmd_calibrate(args: argparse.Namespace) -> int:
     import cv2
 
-    from perception.calibrate import calibrate, masks_picture, overlay_yaml, per_frame
+    from perception.calibrate import calibrate, counts, masks_picture, overlay_yaml, per_frame
     from perception.realsense import Recording
 
     settings = _settings(args)
@@ -107,9 +106,11 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         rec.close()
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(overlay_yaml(cal, args.bag))
-    before = per_frame(frames, cal.old, settings.camera)
-    after = per_frame(frames, cal.new, settings.camera)
-    found = max(frames, key=lambda f: sum(per_frame([f], cal.new, settings.camera).values()))
+    before_each = counts(frames, cal.old, settings.camera)
+    after_each = counts(frames, cal.new, settings.camera)
+    before, after = per_frame(before_each), per_frame(after_each)
+    most = max(range(len(frames)), key=lambda i: sum(after_each[i].values()))
+    found = frames[most]  # the frame the new thresholds find most in, for the picture
     picture = out.with_name(out.stem + "-masks.png")
     cv2.imwrite(str(picture), masks_picture(found, cal.old, cal.new))
     print(f"{cal.frames} frames; balls found without thresholds: " +
@@ -124,7 +125,6 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 def cmd_sim(args: argparse.Namespace) -> int:
     import json
-    from pathlib import Path
 
     from sim.scenario import generate, load_scenario
     from trees.simulate import simulate
@@ -214,7 +214,6 @@ def cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
     import signal
     import time
-    from pathlib import Path
 
     from perception.feed import FrameFeed
     from perception.realsense import RealSenseCamera, Replay
@@ -278,7 +277,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_bench(args: argparse.Namespace) -> int:
     import json
-    from pathlib import Path
 
     from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
 

@@ -162,7 +162,7 @@ class RunLog:
     def __init__(self, s: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
                  ball_diameter_m: float = 0.072, never_wait: bool = False) -> None:
-        self.s, self.camera, self.arena = s, camera, arena
+        self.s, self.camera = s, camera
         self.ball_d = ball_diameter_m
         self.context = Context()
         ctx = self.context
@@ -229,7 +229,7 @@ class RunLog:
                 self.jobs.put((now, frame.color), block=not self.never_wait)
             except queue.Full:
                 self.images_dropped += 1
-            if self.s.depth and self.depth is not None:
+            if self.depth is not None:  # the channel exists when log.depth is on
                 d = np.ascontiguousarray(frame.depth, dtype=np.uint16)
                 self.depth.log(RawImage(timestamp=_stamp(now), frame_id="camera",
                                         width=d.shape[1], height=d.shape[0], encoding="16UC1",
@@ -344,6 +344,7 @@ class RunLog:
             self.writer.close()
         if self.server is not None:
             self.server.stop()
+
 
 def foxglove_layout() -> str:
     """The layout in docs/: the 3-D arena with what was detected, the image with its

@@ -109,9 +109,10 @@ class Runner:
         self.send(cmd)
         self.bb.set(SENT, cmd)
         if self.log is not None:
+            nodes = self.running_nodes()
             self.log.write(json.dumps({
-                "tick": self.ticks, "t": round(now, 4), "running": self.running_path(),
-                "doing": self.running_nodes()[-1].feedback_message,
+                "tick": self.ticks, "t": round(now, 4), "running": [n.name for n in nodes],
+                "doing": nodes[-1].feedback_message,
                 "observation": obs.summary() if obs is not None else None,
                 "command": [round(v, 4) for v in cmd.values()],
                 "filtered": changed_by}) + "\n")
