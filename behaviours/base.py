@@ -3,6 +3,8 @@ Observation, and writing the one command of the tick."""
 
 from __future__ import annotations
 
+import math
+
 import py_trees
 from py_trees.common import Access
 
@@ -18,18 +20,29 @@ def clamp(v: float, limit: float) -> float:
 
 class Odometry:
     """What the commands sent moved the body since the previous call, as calibrated: the
-    one dead-reckoning step of every behaviour that keeps things in the robot's frame."""
+    one dead-reckoning step of every behaviour that keeps things in the robot's frame.
+    The wheels follow a command with a first-order lag (``response_time_s``), so the body
+    is taken to move at the lagging speed, not the one asked for: a turn is still going on
+    for a while after its command stopped, and a sighting during it must not be read
+    against a heading the body has not reached yet."""
 
-    def __init__(self, drive: DriveCalibration) -> None:
+    def __init__(self, drive: DriveCalibration, now: float | None = None,
+                 cmd: MotionCommand | None = None) -> None:
+        """Started at ``now`` with the wheels at ``cmd``'s speed, or unstarted, at rest."""
         self.cal = drive
-        self.last: float | None = None
+        self.last = now
+        self.speed = (0.0, 0.0, 0.0) if cmd is None else (cmd.forward, cmd.left, cmd.turn)
 
     def __call__(self, now: float, cmd: MotionCommand,
                  gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
                  ) -> tuple[float, float, float]:
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
-        return self.cal.motion(cmd.forward, cmd.left, cmd.turn, dt, gains)
+        tau = self.cal.response_time_s
+        k = 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
+        self.speed = tuple(v + k * (c - v) for v, c in  # type: ignore[assignment]
+                           zip(self.speed, (cmd.forward, cmd.left, cmd.turn), strict=True))
+        return self.cal.motion(*self.speed, dt, gains)
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

@@ -13,6 +13,7 @@ class DriveCalibration:
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
+    response_time_s: float = field(metadata={"range": (0.0, 2.0)})
 
     def turn_rate(self, speed: float) -> float:
         """rad/s at a turn command of ``speed``."""
@@ -40,6 +41,7 @@ class LocaliseSettings:
     sigma_per_m2: float = field(metadata={"range": (0.0, 1.0)})
     agree_m: float = field(metadata={"range": (0.0, 2.0)})
     min_matches: int = field(metadata={"range": (1, 10)})
+    full_gain_range_m: float = field(metadata={"range": (0.1, 10.0)})
     pair_gain: float = field(metadata={"range": (0.0, 1.0)})
     pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
     learn_min_turn_deg: float = field(metadata={"range": (1.0, 360.0)})
@@ -104,6 +106,9 @@ class SearchSettings:
     slow_speed: float = field(metadata={"range": (0.05, 1.0)})
     slow_after_deg: float = field(metadata={"range": (0.0, 3600.0)})
     give_up_deg: float = field(metadata={"range": (10.0, 7200.0)})
+    back_within_m: float = field(metadata={"range": (0.0, 3.0)})
+    back_speed: float = field(metadata={"range": (0.05, 1.0)})
+    back_max_s: float = field(metadata={"range": (0.0, 30.0)})
 
 
 @dataclass(frozen=True)
@@ -155,6 +160,11 @@ class ArenaSettings:
     seen_beyond_m: float = field(metadata={"range": (0.0, 5.0)})
     green_x_m: float = field(metadata={"range": (-1.0, 50.0)})
     green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
+
+    @property
+    def start(self) -> tuple[float, float, float]:
+        """The start pose (world x, y in m, yaw in rad)."""
+        return (self.start_x_m, self.start_y_m, math.radians(self.start_yaw_deg))
 
 
 @dataclass(frozen=True)

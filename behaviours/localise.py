@@ -119,8 +119,7 @@ class Localise(MissionBehaviour):
         self.learner = GainLearner(s)
 
     def start(self) -> tuple[float, float, float]:
-        a = self.a
-        return (a.start_x_m, a.start_y_m, math.radians(a.start_yaw_deg))
+        return self.a.start
 
     def greens(self) -> tuple[Landmark, Landmark]:
         a = self.a
@@ -188,6 +187,9 @@ class Localise(MissionBehaviour):
         spread = max(math.dist(p[1], q[1]) for p in inliers for q in inliers)
         if spread >= s.min_spread_m:
             self.learner.good_fix(fix)
+        # far landmarks fix the heading poorly, and the position inherits range × that error
+        far = min(math.hypot(*p[0]) for p in inliers)
+        k *= min(1.0, (s.full_gain_range_m / far) ** 2)
         return (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
                 pose[2] + k * wrap(fix[2] - pose[2]))
 

@@ -7,6 +7,7 @@ from py_trees.common import Status
 from behaviours.base import MissionBehaviour
 from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
 from behaviours.planner import PlannerSettings, make_plan
+from perception.geometry import Point, from_frame
 from perception.survey import SurveySettings, survey
 
 
@@ -73,3 +74,12 @@ class BallDone(MissionBehaviour):
         done = stage_done(self.bb.get(PLAN), self.index, self.bb.get(COLLECTED),
                           self.bb.get(SKIPPED))
         return Status.SUCCESS if done else Status.FAILURE
+
+
+def planned_target(plan: object, stage: int, start: tuple[float, float, float]
+                   ) -> Point | None:
+    """Where stage ``stage``'s ball was seen in the survey, in the world frame (the survey is
+    taken at the known ``start`` pose); None for a stage searched for after the plan."""
+    if plan is None or stage >= len(plan.targets):
+        return None
+    return from_frame(plan.targets[stage], start[:2], start[2])

@@ -17,7 +17,8 @@ from behaviours.blackboard import (
     TURN_DONE,
 )
 from behaviours.config import DriveCalibration, RotateSettings
-from perception.geometry import wrap
+from behaviours.plan import planned_target
+from perception.geometry import bearing, wrap
 
 HOME = -1
 
@@ -25,9 +26,11 @@ HOME = -1
 class RotateRoughAngle(MissionBehaviour):
     """Turns until Localise's heading reaches the rough angle's end.
 
-    The end heading is fixed when the turn first starts: the heading then plus the plan's
-    angle for this stop and ``/mission/heading_correction`` (which it then clears); toward
-    home, the bearing of the basket from the pose, when every ball went as planned. The
+    The end heading is fixed when the turn first starts: the first turn is the plan's (from
+    the known start, with its nudge); later ones face the bearing, from the landmark-
+    corrected pose, of where the survey saw the stop's ball (toward home, of the basket),
+    so what dodges and searches turned needs no bookkeeping; a stage with no surveyed ball
+    turns the plan's angle and ``/mission/heading_correction`` (which it then clears). The
     turn is closed on the landmark-corrected heading, so a drive that turns more or less
     than its calibration says still ends where it should. The end is kept in
     ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
@@ -37,9 +40,10 @@ class RotateRoughAngle(MissionBehaviour):
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration,
-                 basket: tuple[float, float] = (0.0, 0.0)) -> None:
+                 basket: tuple[float, float] = (0.0, 0.0),
+                 start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
-        self.index, self.s, self.basket = index, s, basket
+        self.index, self.s, self.basket, self.start = index, s, basket, start
         self.rate = drive.turn_rate(s.speed)
         self.end, self.deadline = 0.0, 0.0
 
@@ -57,9 +61,10 @@ class RotateRoughAngle(MissionBehaviour):
             self.end, left_s = done[self.name]
         else:
             angle = self._planned() + self.bb.get(HEADING_CORRECTION)
-            if self.index == HOME and angle != 0.0:  # from where the robot is, not the plan
-                x, y, _ = self.bb.get(POSE)
-                angle = wrap(math.atan2(self.basket[1] - y, self.basket[0] - x) - yaw)
+            aim = self.basket if self.index == HOME else planned_target(
+                self.bb.get(PLAN), self.index, self.start) if self.index > 0 else None
+            if aim is not None:  # from where the robot is, not the plan
+                angle = wrap(bearing(self.bb.get(POSE)[:2], aim) - yaw)
             self.end = yaw + angle
             self.bb.set(HEADING_CORRECTION, 0.0)
             gain = self.bb.get(DRIVE_GAINS)[2]

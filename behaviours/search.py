@@ -1,4 +1,5 @@
-"""SearchBlue and SearchGoal: turn toward the planned side until the target shows up."""
+"""SearchBlue and SearchGoal: turn toward the target's side until it shows up; BackOff
+first steps away from a ball believed too near for the camera to see."""
 
 from __future__ import annotations
 
@@ -7,29 +8,43 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PLAN, SKIPPED
+from behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED
 from behaviours.config import DriveCalibration, SearchSettings
+from behaviours.plan import planned_target
+from perception.geometry import Point, to_frame
+
+Pose = tuple[float, float, float]
+
+
+def believed(plan: object, stage: int, start: Pose, pose: Pose) -> Point | None:
+    """Where the pose puts stage ``stage``'s surveyed ball, in the robot frame."""
+    target = planned_target(plan, stage, start)
+    return None if target is None else to_frame(target, pose[:2], pose[2])
 
 
 class Search(MissionBehaviour):
     """Turns on the spot; what it turns is recorded as heading correction. The branch
     before it (tracking) takes over as soon as the target is seen."""
 
-    reads = (PLAN, HEADING_CORRECTION)
+    reads = (PLAN, HEADING_CORRECTION, POSE)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, name: str, s: SearchSettings, drive: DriveCalibration,
-                 index: int | None) -> None:
+                 index: int | None, start: Pose = (0.0, 0.0, 0.0)) -> None:
         super().__init__(name)
-        self.s, self.cal, self.index = s, drive, index
+        self.s, self.cal, self.index, self.start = s, drive, index, start
         self.turned, self.last, self.direction = 0.0, 0.0, 1.0
 
     def initialise(self) -> None:
-        """Turning toward the planned side. ``turned`` is kept over interruptions (a dodge,
-        a glimpse of a ball that went away), so a search does give up in the end."""
+        """Turning toward the side where the pose puts the surveyed ball, else the planned
+        side. ``turned`` is kept over interruptions (a dodge, a glimpse of a ball that went
+        away), so a search does give up in the end."""
         plan = self.bb.get(PLAN)
         i = len(plan.order) if self.index is None else self.index
         angle = plan.angles[i] if plan is not None and i < len(plan.angles) else 0.0
+        if self.index is not None and self.bb.get(POSE) is not None:
+            ball = believed(plan, i, self.start, self.bb.get(POSE))
+            angle = angle if ball is None else math.atan2(ball[1], ball[0])
         self.direction = -1.0 if angle < 0 else 1.0
         self.last = self.now
 
@@ -59,14 +74,47 @@ class SearchBlue(Search):
     reads = (*Search.reads, SKIPPED)
     writes = (*Search.writes, SKIPPED)
 
-    def __init__(self, index: int, s: SearchSettings, drive: DriveCalibration) -> None:
-        super().__init__(f"SearchBlue {index + 1}", s, drive, index)
+    def __init__(self, index: int, s: SearchSettings, drive: DriveCalibration,
+                 start: Pose = (0.0, 0.0, 0.0)) -> None:
+        super().__init__(f"SearchBlue {index + 1}", s, drive, index, start)
 
     def update(self) -> Status:
         if self.step():
             return Status.RUNNING
         self.bb.set(SKIPPED, self.bb.get(SKIPPED) + 1)
         return Status.SUCCESS
+
+
+class BackOff(MissionBehaviour):
+    """RUNNING while stepping straight away from stage ``index``'s ball, which the pose puts
+    nearer than ``back_within_m`` (the camera sees the floor only from about half a metre
+    ahead, so a turn on the spot there never finds it); FAILURE when it is farther, or not
+    known, or ``back_max_s`` of backing off is spent on this ball (a wall in the way): the
+    search then turns. Only acts when no blue ball is in view (tracking comes first)."""
+
+    reads = (PLAN, POSE)
+
+    def __init__(self, index: int, s: SearchSettings, start: Pose) -> None:
+        super().__init__(f"Back off ball {index + 1}")
+        self.index, self.s, self.start = index, s, start
+        self.spent, self.last = 0.0, 0.0
+
+    def initialise(self) -> None:
+        self.last = self.now  # ``spent`` is kept: the backing off per ball is bounded
+
+    def update(self) -> Status:
+        s, now = self.s, self.now
+        self.spent += now - self.last
+        self.last = now
+        pose = self.bb.get(POSE)
+        ball = None if pose is None else believed(self.bb.get(PLAN), self.index, self.start,
+                                                  pose)
+        reach = math.inf if ball is None else math.hypot(*ball)
+        if reach >= s.back_within_m or reach == 0.0 or self.spent > s.back_max_s:
+            return Status.FAILURE
+        self.drive(forward=-s.back_speed * ball[0] / reach, left=-s.back_speed * ball[1] / reach)
+        self.feedback_message = f"ball believed {reach:.2f} m away"
+        return Status.RUNNING
 
 
 class SearchGoal(Search):

@@ -7,10 +7,19 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import COLLECTED, DRIVE_GAINS, PLAN, PUSH_LEFT, PUSHING, SKIPPED
+from behaviours.base import MissionBehaviour, Odometry, clamp
+from behaviours.blackboard import (
+    COLLECTED,
+    DRIVE_GAINS,
+    PLAN,
+    PUSH_LEFT,
+    PUSHING,
+    SENT,
+    SKIPPED,
+)
 from behaviours.config import DriveCalibration, TrackSettings
 from behaviours.plan import stage_done
+from perception.geometry import Point, to_frame
 from perception.observation import Ball
 
 
@@ -30,7 +39,7 @@ class TrackBlue(MissionBehaviour):
     FAILURE when this tick's Observation shows no blue ball. It never steers by a position
     older than the current Observation: it keeps none."""
 
-    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT)
+    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT)
     writes = (COLLECTED, PUSHING, PUSH_LEFT)
 
     def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration) -> None:
@@ -38,11 +47,29 @@ class TrackBlue(MissionBehaviour):
         self.index, self.s, self.cal = index, s, drive
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
+        self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
+        self.odometry = Odometry(drive)
 
     def initialise(self) -> None:
         left = self.bb.get(PUSH_LEFT)  # a push halted by the guard goes on where it stopped
         self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
+        self.pushed = None
+
+    def follow(self) -> float:
+        """The sideways command that keeps the pushed ball on the mouth's centre: where it
+        is seen while in view, then where the motion since puts it (a turn still dying out,
+        or a sideways drift, moves it off the mouth after the camera lost it)."""
+        s = self.s
+        if self.pushed is None:
+            return 0.0
+        dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS))
+        self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
+        seen = [b for b in self.obs.blue if b.x <= s.near_m
+                and math.dist(b.xy, self.pushed) <= s.lock_m]
+        if seen:  # only the ball being pushed: one farther on would pull the mouth off it
+            self.pushed = min(seen, key=lambda b: math.dist(b.xy, self.pushed)).xy
+        return clamp(s.lateral_gain_per_m * self.pushed[1], s.max_lateral)
 
     def choose(self) -> Ball | None:
         """The target (see :func:`pick_target`), or the ball tracked last tick if it is still
@@ -73,11 +100,7 @@ class TrackBlue(MissionBehaviour):
                 return Status.SUCCESS if done else Status.RUNNING
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
-            ahead = [b for b in self.obs.blue if abs(b.y) <= s.band_far_m and b.x <= s.near_m]
-            ball = min(ahead, key=lambda b: b.x, default=None)  # still in view: keep it centred
-            # (only the ball being pushed: one farther on would pull the mouth off it)
-            left = 0.0 if ball is None else clamp(s.lateral_gain_per_m * ball.y, s.max_lateral)
-            self.drive(forward=s.push_speed, left=left)
+            self.drive(forward=s.push_speed, left=self.follow())
             return Status.RUNNING
         ball = self.choose()
         if ball is None:
@@ -94,6 +117,7 @@ class TrackBlue(MissionBehaviour):
                                                      * gain)
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
+            self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
             self.drive(forward=s.push_speed)
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING

@@ -67,6 +67,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     forward_full_mps: 0.5     # forward speed at command 1.0, m/s
     lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
     turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
+    response_time_s: 0.15     # the wheels reach a new command's speed with this first-order time constant, s (0: at once)
   arena:                      # known before the start; KeepOffWalls uses the dead-reckoned pose
     length_m: 5.0             # arena length along x (world frame), m
     width_m: 3.0              # arena width along y, m
@@ -90,6 +91,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
     agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
     min_matches: 2            # fewer agreeing matches than this: no correction, count
+    full_gain_range_m: 1.5    # landmarks this near fix at the full gain; farther, the gain falls with the square of the nearest one's range (heading noise), m
     pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
     learn_min_turn_deg: 45.0  # the turn gain is learned between fixes this much turning apart, deg
@@ -145,6 +147,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
     slow_after_deg: 270.0     # SearchGoal slows down after turning this far, deg
     give_up_deg: 400.0        # a search turning this far without a find fails, deg
+    back_within_m: 0.75       # a ball believed nearer than this is under the camera's view: back away first, m
+    back_speed: 0.4           # ... at this command, fraction
+    back_max_s: 2.0           # ... for at most this long per ball, s
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball, m
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m

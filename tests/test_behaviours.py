@@ -150,9 +150,31 @@ def test_a_halted_rotation_resumes_where_it_stopped(b):
     assert status == Status.SUCCESS and cmd.turn == 0.0
 
 
-def test_rotate_home_without_an_exact_plan_does_not_turn(b, board):
+def test_rotate_home_faces_the_basket_from_the_pose_whatever_the_plan(b):
+    """A ball given up or an unseen one leaves the plan's last angle wrong; the turn home
+    faces the basket from where Localise puts the robot."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
     board.plan(unseen=1)
-    assert board.tick(RotateRoughAngle(HOME, b.rotate, b.drive))[0] == Status.SUCCESS
+    board.set(K.POSE, (2.0, 1.0, 0.0))
+    _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    facing = math.atan2(0.0 - 1.0, 0.8 - 2.0)
+    assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
+
+
+def test_rotate_to_a_later_ball_faces_where_the_survey_saw_it(b):
+    """After the first ball the robot is rarely where the plan put it: the turn faces the
+    surveyed ball from the pose, and a heading correction left by a dodge is not added."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)), angles=(0.0, 1.2, 0.0, 0.0))
+    board.set(K.HEADING_CORRECTION, 0.4)
+    board.set(K.POSE, (2.2, 0.3, 0.5))
+    start = (0.45, 0.0, 0.0)
+    _turn(board, RotateRoughAngle(1, b.rotate, b.drive, start=start))
+    facing = math.atan2(1.0 - 0.3, 3.45 - 2.2)  # the ball at (3, 1) from the start, in world
+    assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
+    assert board.get(K.HEADING_CORRECTION) == 0.0
 
 
 # -- track blue -----------------------------------------------------------------------------
@@ -210,6 +232,21 @@ def test_track_blue_takes_the_nearest_ball_in_the_corridor(b, board):
     assert cmd.forward == b.track.far_speed and cmd.left == 0.0  # the near one is in band
     board.see(blue=[(0.58, -0.12), (1.4, 0.0)])
     assert board.tick(track)[1].left < 0  # lines up with the near one, to the right
+
+
+def test_the_push_keeps_a_ball_it_no_longer_sees_on_the_mouth(b, board):
+    """The rough turn is still dying out when the push begins: the body turns on, left,
+    after the ball has gone under the camera. The push steers by where that motion puts
+    the ball, sideways to the right, instead of driving straight on past it."""
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.set(K.SENT, MotionCommand(turn=0.6))  # the last tick of the turn
+    board.see(blue=[(0.58, 0.0)])
+    status, cmd = board.tick(track)
+    assert status == Status.RUNNING and cmd == MotionCommand(forward=b.track.push_speed)
+    board.see()
+    lefts = [board.tick(track)[1].left for _ in range(6)]
+    assert all(left < 0.0 for left in lefts)
 
 
 def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
@@ -335,12 +372,15 @@ def test_red_memory_keeps_a_ball_that_left_the_view_and_moves_it(b, board):
     board.see(red=[(0.72, 0.1)])  # last seen just before the blind zone
     board.tick(memory)
     board.see()  # it is now too near to be seen
-    for _ in range(10):
-        board.set(K.SENT, MotionCommand(forward=0.5))  # what the runner sent last tick
+    for k in range(40):  # ten ticks ahead at half speed, then stopped: the wheels run down
+        board.set(K.SENT, MotionCommand(forward=0.5 if k < 10 else 0.0))
         board.tick(memory)
+        if k == 9:
+            early = board.get(K.RED_MEMORY)[0][0]
     (x, y), = board.get(K.RED_MEMORY)
     travelled = 0.5 * b.drive.forward_full_mps * board.dt * 10
-    assert x == pytest.approx(0.72 - travelled) and y == pytest.approx(0.1)
+    assert x == pytest.approx(0.72 - travelled, abs=1e-4) and y == pytest.approx(0.1)
+    assert early > x + 0.01  # while the command held, the body lagged behind it
 
 
 def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
@@ -353,9 +393,10 @@ def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
 
 # -- search ---------------------------------------------------------------------------------
 
-def test_search_blue_turns_to_the_planned_side_then_gives_up(b, board):
-    board.plan(angles=(0.0, -0.8, 0.0, 0.0))
-    search = SearchBlue(1, b.search, b.drive)
+def test_search_blue_turns_toward_the_believed_ball_then_gives_up(b, board):
+    """The plan's angle says left, but the pose puts the surveyed ball on the right."""
+    board.plan(targets=((2.0, 0.0), (3.0, -1.0), (3.0, 1.0)), angles=(0.0, 0.8, 0.0, 0.0))
+    search = SearchBlue(1, b.search, b.drive, start=(0.45, 0.0, 0.0))
     status, cmd = board.tick(search)
     assert status == Status.RUNNING and cmd.turn == -b.search.turn_speed  # clockwise
     while status == Status.RUNNING:
@@ -363,6 +404,36 @@ def test_search_blue_turns_to_the_planned_side_then_gives_up(b, board):
     assert status == Status.SUCCESS and board.get(K.SKIPPED) == 1
     assert board.get(K.HEADING_CORRECTION) == pytest.approx(math.radians(b.search.give_up_deg),
                                                            abs=0.05)
+
+
+def test_back_off_steps_away_from_a_ball_too_near_to_be_seen(b):
+    """Stage 2's ball is believed half a metre ahead, under the camera's view: BackOff
+    reverses straight away from it until it is back_within_m away, then hands over."""
+    from behaviours.search import BackOff
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
+    board.set(K.POSE, (2.95, 1.0, 0.0))  # the ball at (3.45, 1.0): 0.5 m straight ahead
+    back = BackOff(1, b.search, (0.45, 0.0, 0.0))
+    status, cmd = board.tick(back)
+    assert status == Status.RUNNING and cmd.forward == pytest.approx(-b.search.back_speed)
+    assert cmd.left == pytest.approx(0.0)
+    while status == Status.RUNNING:
+        status, cmd = board.tick(back)
+    assert status == Status.FAILURE and cmd == STOP
+    assert 3.45 - board.get(K.POSE)[0] == pytest.approx(b.search.back_within_m, abs=0.02)
+
+
+def test_back_off_gives_up_when_the_robot_does_not_get_away(b, board):
+    """A wall behind (the pose does not move): after back_max_s the search takes over."""
+    from behaviours.search import BackOff
+    board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
+    board.set(K.POSE, (2.95, 1.0, 0.0))
+    back = BackOff(1, b.search, (0.45, 0.0, 0.0))
+    ticks = 0
+    while board.tick(back)[0] == Status.RUNNING:
+        ticks += 1
+    assert ticks * board.dt == pytest.approx(b.search.back_max_s, abs=2 * board.dt)
 
 
 def test_search_goal_slows_down_after_270_degrees(b, board):
@@ -468,11 +539,14 @@ def test_localise_dead_reckons_from_the_known_start(b, board):
     board.set(K.POSE, None)
     board.tick(loc)
     assert board.get(K.POSE) == pytest.approx((b.arena.start_x_m, b.arena.start_y_m, 0.0))
-    for _ in range(30):  # one second at half speed ahead, nothing in view
-        board.set(K.SENT, MotionCommand(forward=0.5))
+    for k in range(90):  # one second at half speed ahead, nothing in view, then stopped
+        board.set(K.SENT, MotionCommand(forward=0.5 if k < 30 else 0.0))
         board.tick(loc)
-    x, y, yaw = board.get(K.POSE)
-    assert x == pytest.approx(b.arena.start_x_m + 0.5 * b.drive.forward_full_mps)
+        if k == 29:  # the wheels lag the command (first order), so the body is behind it
+            assert board.get(K.POSE)[0] < b.arena.start_x_m + 0.5 * b.drive.forward_full_mps \
+                - 0.5 * b.drive.forward_full_mps * b.drive.response_time_s * 0.5
+    x, y, yaw = board.get(K.POSE)  # ... and catches up once it stops
+    assert x == pytest.approx(b.arena.start_x_m + 0.5 * b.drive.forward_full_mps, abs=1e-4)
     assert y == pytest.approx(0.0) and yaw == pytest.approx(0.0)
 
 
@@ -490,6 +564,24 @@ def test_pose_error_falls_once_the_green_balls_come_into_view(b, board):
     assert errors[0][0] < 0.45
     assert errors[-1][0] < 0.02 and errors[-1][1] < math.radians(1)
     assert all(a[0] >= c[0] - 1e-9 for a, c in zip(errors, errors[1:], strict=False))
+
+
+def test_far_green_balls_correct_the_pose_less_than_near_ones(b, board):
+    """Two balls 0.6 m apart fix the heading poorly from 4 m, and the position inherits
+    range × that error: the same offset is corrected in smaller steps from afar."""
+    greens = [("green", b.arena.green_x_m, y) for y in (0.30, -0.30)]
+    steps = {}
+    for x in (1.2, 4.0):
+        loc = _localise(b)
+        truth = (x, 0.0, math.pi)
+        board.set(K.POSE, (x + 0.1, 0.0, math.pi))
+        board.set(K.OBSERVATION, _seen_from(truth, greens, 1))
+        board.tick(loc)
+        steps[x] = 0.1 - _error(board.get(K.POSE), truth)[0]
+    far = min(math.hypot(x, 0.3) for x in (4.0 - b.arena.green_x_m,))
+    ratio = (b.localise.full_gain_range_m / far) ** 2
+    assert steps[1.2] == pytest.approx(0.1 * b.localise.pair_gain, rel=0.05)
+    assert steps[4.0] == pytest.approx(steps[1.2] * ratio, rel=0.05)
 
 
 def test_a_false_blob_does_not_move_the_pose(b, board):
@@ -518,11 +610,13 @@ def test_the_turn_gain_is_learned_from_fixes(b):
     board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
     truth = [1.2, 0.0, 0.0]
     board.set(K.POSE, tuple(truth))
-    frame = 1
+    frame, rate = 1, 0.0  # the true drive lags its command like the calibrated one
+    lag = 1.0 - math.exp(-board.dt / b.drive.response_time_s)
     for turn in (0.5, -0.5, 0.5, -0.5):
         for _ in range(40):  # about 72° of calibrated turn, 58° of true turn
             board.set(K.SENT, MotionCommand(turn=turn))
-            truth[2] += b.drive.motion(0, 0, turn, board.dt, (1.0, 1.0, 0.8))[2]
+            rate += lag * (turn - rate)
+            truth[2] += b.drive.motion(0, 0, rate, board.dt, (1.0, 1.0, 0.8))[2]
             board.set(K.OBSERVATION, _seen_from(tuple(truth), marks, frame))
             frame += 1
             loc.tick_once()

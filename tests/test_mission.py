@@ -155,8 +155,6 @@ def _ideal(settings):
     return dataclasses.replace(settings, sim=dataclasses.replace(settings.sim, world="ideal"))
 
 
-@pytest.mark.xfail(strict=True, reason="known hard since the missions got a third faster: "
-                                       "a red ball is touched on the way (last measured)")
 def test_the_2019_report_layout_is_completed(settings):
     """In the ideal world: the layout of the 2019 report, rendered."""
     s = simulate(_ideal(settings), load_scenario(SCENARIOS / "report2019.yaml")).summary
@@ -176,8 +174,6 @@ def test_a_run_writes_its_files(settings, tmp_path):
     assert json.loads((tmp_path / "summary.json").read_text()) == s
 
 
-@pytest.mark.xfail(strict=True, reason="known hard: a red ball is touched on the way "
-                                       "(last measured)")
 def test_the_tight_reds_layout_rendered_in_the_realistic_world(settings):
     """The known hard layout (red balls crowd every blue one), in the default world, fully
     rendered: every blue ball in without touching a red one."""
@@ -185,8 +181,6 @@ def test_the_tight_reds_layout_rendered_in_the_realistic_world(settings):
     assert s["success"] and s["blue_delivered"] == 3 and s["red_touched"] == 0, s
 
 
-@pytest.mark.xfail(strict=True, reason="known hard: in the ideal world, rendered, a red ball "
-                                       "is touched on the way (last measured)")
 def test_the_tight_reds_layout_rendered_in_the_ideal_world(settings):
     s = _tight_reds(settings, "ideal")
     assert s["success"] and s["red_touched"] == 0, s

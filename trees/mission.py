@@ -10,7 +10,7 @@
             ├── Survey, then Plan
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
             │       AvoidRed (red ball in the path? dodge, turn back), else TrackBlue,
-            │       else SearchBlue
+            │       else BackOff (too near to be seen), else SearchBlue
             ├── RotateRoughAngle(home)
             ├── at the basket? else AvoidRed when blocked, else AlignToGoal, else SearchGoal
             └── Release
@@ -39,7 +39,7 @@ from behaviours.plan import BallDone, Plan, Survey
 from behaviours.release import Release
 from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
-from behaviours.search import SearchBlue, SearchGoal
+from behaviours.search import BackOff, SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
 from behaviours.walls import KeepOffWalls
 from trees.runner import CommandFilter
@@ -51,11 +51,12 @@ def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
         avoid_red(b.avoid, b.drive, b.track.corridor_m, f"{i + 1}"),
         TrackBlue(i, b.track, b.drive),
-        SearchBlue(i, b.search, b.drive)])
+        BackOff(i, b.search, b.arena.start),
+        SearchBlue(i, b.search, b.drive, b.arena.start)])
     return Selector(f"Ball {i + 1}", memory=False, children=[
         BallDone(i),
         Sequence(f"Collect ball {i + 1}", memory=True, children=[
-            RotateRoughAngle(i, b.rotate, b.drive), approach])])
+            RotateRoughAngle(i, b.rotate, b.drive, start=b.arena.start), approach])])
 
 
 def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
