@@ -15,9 +15,10 @@ from py_trees.common import Status
 from py_trees.composites import Sequence
 from py_trees.decorators import SuccessIsFailure
 
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
-from behaviours.config import AvoidSettings, DriveCalibration
+from behaviours import walls
+from behaviours.base import MissionBehaviour, clamp
+from behaviours.blackboard import HEADING_CORRECTION, POSE, PUSHING, RED_MEMORY, SENT
+from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
 from perception.geometry import Point
 from perception.observation import Observation
@@ -47,17 +48,55 @@ def nearest_in(reds: tuple[Point, ...], s: AvoidSettings, band_m: float,
     return min(ahead, key=lambda p: p[0], default=None)
 
 
-def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings) -> float:
-    """Away from the ball, unless another red ball waits on that side and not on the other;
-    +1 is left."""
-    def room(side: float) -> float:
-        others = [p for p in reds if math.dist(p, red) > 0.05
-                  and -s.behind_m - 0.1 < p[0] < s.trigger_m and 0.0 <= side * p[1]]
-        return min((side * p[1] for p in others), default=math.inf)
+def half_width(p: Point, s: AvoidSettings) -> float:
+    """How far aside a red ball must be to leave the lane free: ``clear_m`` ahead of the
+    body, ``band_m`` (the body's half width, a ball's radius and a margin) beside it, where
+    driving on cannot bring the body any nearer."""
+    return s.band_m if p[0] < s.alongside_m else s.clear_m
+
+
+def lane_free(reds: tuple[Point, ...], s: AvoidSettings) -> bool:
+    """No red ball ahead or beside lies within its :func:`half_width` of the lane."""
+    return all(abs(p[1]) >= half_width(p, s) for p in reds
+               if -s.behind_m < p[0] < s.trigger_m)
+
+
+def lane_shift(reds: tuple[Point, ...], side: float, s: AvoidSettings) -> tuple[float, bool]:
+    """How far toward ``side`` (+1 left) the body must move for its lane to pass every red
+    ball ahead by ``clear_m``, m; and whether that move sweeps across the front of a red
+    ball nearer than ``near_m`` (the body would meet it unless it moves sideways only)."""
+    ahead = [(side * p[1], half_width(p, s)) for p in reds if -s.behind_m < p[0] < s.trigger_m]
+    shift, moved = 0.0, True
+    while moved:  # each ball in the way pushes the lane past it; the shift only grows
+        moved = False
+        for q, half in ahead:
+            if abs(q - shift) < half and q + half > shift:
+                shift, moved = q + half, True
+    crosses = any(0.0 < p[0] < s.near_m and -s.band_m < side * p[1] < shift
+                  for p in reds)
+    return shift, crosses
+
+
+def beside(reds: tuple[Point, ...], side: float, shift: float, s: AvoidSettings) -> bool:
+    """A red ball alongside the body (not yet ``alongside_m`` ahead of the centre) lies in
+    the sideways sweep toward ``side``: that move would meet it with the body's flank."""
+    return any(-s.behind_m < p[0] < s.alongside_m and -s.band_m < side * p[1] < shift
+               for p in reds)
+
+
+def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings,
+                room: dict[float, float], blocked: float | None) -> float:
+    """The side with the shorter way to a free lane, counting a sweep across a near red
+    ball's front as ``cross_cost_m`` more, and a side the walls (``room``: how far the body
+    can move each way), a red ball beside the body in the way, or the last blocked dodge
+    shut; +1 is left, 0 when both are shut. On a tie, away from the ball."""
+    def cost(side: float) -> float:
+        shift, crosses = lane_shift(reds, side, s)
+        shut = side == blocked or shift > room[side] or beside(reds, side, shift, s)
+        return shift + (s.cross_cost_m if crosses else 0.0) + (math.inf if shut else 0.0)
     away = -1.0 if red[1] > 0 else 1.0
-    if room(away) >= s.side_room_m:
-        return away
-    return -away if room(-away) > room(away) else away
+    side = -away if cost(-away) < cost(away) else away
+    return 0.0 if math.isinf(cost(side)) else side
 
 
 class RedInPath(MissionBehaviour):
@@ -80,26 +119,28 @@ class RedInPath(MissionBehaviour):
 
 
 class Dodge(MissionBehaviour):
-    """RUNNING while driving diagonally away from the red ball in the path; SUCCESS once it
-    is ``clear_m`` aside or behind, or after ``max_dodge_s``. The side and the profile are
-    chosen once, when the dodge begins; a dodge that ran out of time without clearing
-    the ball (a wall, or the wall filter, in the way) makes the next one go the other way,
-    so two dodges never repeat the same blocked move."""
+    """RUNNING while driving diagonally toward the nearer free lane (see
+    :func:`choose_side`); SUCCESS once the lane is free (:func:`lane_free`), or after
+    ``max_dodge_s``. The side and the profile are chosen once, when the dodge begins; while
+    a red ball nearer than ``near_m`` is ahead on that side or in the lane the move is
+    sideways only; with both sides shut it backs out for ``max_reverse_s``. A dodge that
+    ran out of time without clearing the ball (a wall or the wall filter in the way) makes
+    the next one go the other way."""
 
-    reads = (RED_MEMORY,)
+    reads = (RED_MEMORY, POSE)
 
-    def __init__(self, s: AvoidSettings, name: str) -> None:
+    def __init__(self, s: AvoidSettings, arena: ArenaSettings, name: str) -> None:
         super().__init__(name)
-        self.s = s
+        self.s, self.arena = s, arena
         self.side, self.profile, self.since = 1.0, (0.0, 0.0), 0.0
         self.blocked: float | None = None  # the side of the last dodge that did not clear
 
     def initialise(self) -> None:
-        s, reds = self.s, self.bb.get(RED_MEMORY)
+        s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
         red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
-        self.side = choose_side(reds, red, s)
-        if self.blocked == self.side:
-            self.side = -self.side
+        room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, self.arena)
+                for side in (1.0, -1.0)}
+        self.side = choose_side(reds, red, s, room, self.blocked)
         self.blocked = None
         near = red[0] < s.near_m
         self.profile = (s.near_forward, s.near_lateral) if near else (
@@ -107,23 +148,30 @@ class Dodge(MissionBehaviour):
         self.since = self.now
 
     def update(self) -> Status:
-        s = self.s
-        if nearest_in(self.bb.get(RED_MEMORY), s, s.clear_m) is None:
+        s, reds = self.s, self.bb.get(RED_MEMORY)
+        if lane_free(reds, s):
             return Status.SUCCESS
-        if self.now - self.since >= s.max_dodge_s:
-            self.blocked = self.side
+        if self.now - self.since >= (s.max_dodge_s if self.side else s.max_reverse_s):
+            self.blocked = self.side or None
             return Status.SUCCESS
-        self.drive(forward=self.profile[0], left=self.side * self.profile[1])
+        if self.side == 0.0:  # both ways shut: back straight out, then choose again
+            self.drive(forward=-s.reverse)
+            self.feedback_message = "dodge: back out"
+            return Status.RUNNING
+        sweeping = any(0.0 < p[0] < s.near_m and self.side * p[1] > -s.band_m for p in reds)
+        self.drive(forward=0.0 if sweeping else self.profile[0],
+                   left=self.side * self.profile[1])
         self.feedback_message = "dodge " + ("left" if self.side > 0 else "right")
         return Status.RUNNING
 
 
 class TurnBack(MissionBehaviour):
     """RUNNING while turning on the spot back to the target; SUCCESS when facing it, when it
-    is not in view, or after ``max_turn_back_s``. What it turned, also when halted, goes
+    is not in view, when a red ball is within reach of the turning corners
+    (``sweep_clear_m``), or after ``max_turn_back_s``. What it turned, also when halted, goes
     into ``/mission/heading_correction``."""
 
-    reads = (HEADING_CORRECTION,)
+    reads = (HEADING_CORRECTION, RED_MEMORY)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, s: AvoidSettings, drive: DriveCalibration, corridor_m: float,
@@ -145,7 +193,8 @@ class TurnBack(MissionBehaviour):
         self.turned += self.turn_dir * self.cal.turn_rate(s.turn_speed) * (now - self.last)
         self.last = now
         bearing = target_bearing(self.obs, self.goal, self.corridor_m)
-        if bearing is None or abs(bearing) <= math.radians(s.turn_back_deg) or \
+        swept = any(math.hypot(*p) < s.sweep_clear_m for p in self.bb.get(RED_MEMORY))
+        if bearing is None or abs(bearing) <= math.radians(s.turn_back_deg) or swept or \
                 now - self.since > s.max_turn_back_s:
             return Status.SUCCESS
         self.turn_dir = math.copysign(1.0, bearing)
@@ -154,12 +203,12 @@ class TurnBack(MissionBehaviour):
         return Status.RUNNING
 
 
-def avoid_red(s: AvoidSettings, drive: DriveCalibration, corridor_m: float, tag: str,
-              goal: bool = False) -> py_trees.behaviour.Behaviour:
+def avoid_red(s: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
+              corridor_m: float, tag: str, goal: bool = False) -> py_trees.behaviour.Behaviour:
     """FAILURE when no red ball blocks the path, or once dodged and turned back (the next
     branch acts); RUNNING while dodging and turning back."""
     steps = Sequence(f"Dodge red {tag}", memory=True, children=[
-        RedInPath(s, f"Red in path {tag}?"), Dodge(s, f"Dodge {tag}"),
+        RedInPath(s, f"Red in path {tag}?"), Dodge(s, arena, f"Dodge {tag}"),
         TurnBack(s, drive, corridor_m, goal, f"Turn back {tag}")])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)
 
@@ -182,3 +231,34 @@ class SlowNearRed:
                 nearest_in(reds, s, s.slow_band_m, s.slow_within_m) is None:
             return cmd
         return dataclasses.replace(cmd, forward=s.slow_forward)
+
+
+class KeepOffRed:
+    """A command filter, after the tree and before the wall filter: the motion that brings
+    the body nearer a red ball (seen or remembered) already within ``keep_off_m`` of its
+    outline is taken out (turns are left alone: the turning behaviours keep their own
+    clearance, and a turn held back would leave a search turning for ever). Whatever a behaviour
+    wants (a sideways correction toward a ball beside a red one, a dodge, backing off),
+    the body does not go on into a red ball; the rest of the motion stays."""
+
+    name = "Keep off red balls"
+    reads = (RED_MEMORY,)
+
+    def __init__(self, s: AvoidSettings, a: ArenaSettings) -> None:
+        self.s, self.hl, self.hw = s, a.body_length_m / 2, a.body_width_m / 2
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        f, left = cmd.forward, cmd.left
+        for px, py in reds:
+            qx, qy = clamp(px, self.hl), clamp(py, self.hw)  # nearest point of the body
+            gap = math.hypot(px - qx, py - qy)
+            if gap >= self.s.keep_off_m or gap == 0.0:
+                continue
+            nx, ny = (px - qx) / gap, (py - qy) / gap  # from the body toward the ball
+            toward = f * nx + left * ny
+            if toward > 0.0:
+                f, left = f - toward * nx, left - toward * ny
+        if (f, left) == (cmd.forward, cmd.left):
+            return cmd
+        return dataclasses.replace(cmd, forward=f, left=left)

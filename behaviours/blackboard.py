@@ -34,6 +34,7 @@ TURN_DONE = "/mission/turn_done"
 PUSHING = "/mission/pushing"
 COMMAND = "/command"
 SENT = "/link/sent"
+WANTED = "/command/wanted"
 LINK_HEALTHY = "/link/healthy"
 RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
@@ -51,7 +52,8 @@ KEYS: tuple[Key, ...] = (
     Key(SURVEY, Observation, "Survey", "the multi-frame average that Plan uses"),
     Key(PLAN, Plan, "Plan", "visiting order, rough angles, mode, predicted cost"),
     Key(COLLECTED, int, "TrackBlue", "planned stages whose ball was taken in"),
-    Key(SKIPPED, int, "SearchBlue", "stages given up after a full search"),
+    Key(SKIPPED, int, "SearchBlue, Unstick",
+        "stages given up after a full search or after being stuck too often"),
     Key(HEADING_CORRECTION, float, "AvoidRed, SearchBlue",
         "turn (rad) made off-plan, to add to the next rough angle"),
     Key(TURN_DONE, "dict[str, float]", "RotateRoughAngle",
@@ -60,6 +62,8 @@ KEYS: tuple[Key, ...] = (
     Key(COMMAND, "MotionCommand | None", "the running behaviour",
         "what to send this tick; None means STOP"),
     Key(SENT, MotionCommand, "runner", "the command sent last tick, for dead reckoning"),
+    Key(WANTED, MotionCommand, "runner",
+        "what the tree commanded last tick, before the command filters changed it"),
     Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
         "red balls (robot frame, m) seen and dead-reckoned into the camera's blind zone"),
@@ -79,7 +83,8 @@ KEYS: tuple[Key, ...] = (
 INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
-    LINK_HEALTHY: False, SENT: MotionCommand(), RED_MEMORY: (), CLOCK: 0.0, POSE: None,
+    LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
+    CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
     FINAL_LEFT: None, PUSH_LEFT: None,
 }

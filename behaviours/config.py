@@ -77,6 +77,8 @@ class TrackSettings:
     mouth_x_m: float = field(metadata={"range": (0.0, 1.0)})
     lock_m: float = field(metadata={"range": (0.0, 2.0)})
     corridor_m: float = field(metadata={"range": (0.0, 2.0)})
+    line_up_s: float = field(metadata={"range": (0.0, 10.0)})
+    line_up_band_m: float = field(metadata={"range": (0.0, 0.5)})
 
 
 @dataclass(frozen=True)
@@ -90,14 +92,19 @@ class AvoidSettings:
     far_lateral: float = field(metadata={"range": (0.0, 1.0)})
     clear_m: float = field(metadata={"range": (0.0, 1.0)})
     behind_m: float = field(metadata={"range": (0.0, 1.0)})
-    side_room_m: float = field(metadata={"range": (0.0, 2.0)})
+    cross_cost_m: float = field(metadata={"range": (0.0, 10.0)})
+    alongside_m: float = field(metadata={"range": (0.0, 2.0)})
+    reverse: float = field(metadata={"range": (0.0, 1.0)})
+    max_reverse_s: float = field(metadata={"range": (0.0, 10.0)})
     max_dodge_s: float = field(metadata={"range": (0.1, 20.0)})
     turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})
+    sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_within_m: float = field(metadata={"range": (0.0, 5.0)})
     slow_band_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_forward: float = field(metadata={"range": (0.0, 1.0)})
+    keep_off_m: float = field(metadata={"range": (0.0, 1.0)})
 
 
 @dataclass(frozen=True)
@@ -109,6 +116,17 @@ class SearchSettings:
     back_within_m: float = field(metadata={"range": (0.0, 3.0)})
     back_speed: float = field(metadata={"range": (0.05, 1.0)})
     back_max_s: float = field(metadata={"range": (0.0, 30.0)})
+
+
+@dataclass(frozen=True)
+class ProgressSettings:
+    window_s: float = field(metadata={"range": (0.1, 60.0)})
+    progress_m: float = field(metadata={"range": (0.0, 2.0)})
+    progress_deg: float = field(metadata={"range": (0.0, 180.0)})
+    min_command: float = field(metadata={"range": (0.0, 1.0)})
+    reverse: float = field(metadata={"range": (0.0, 1.0)})
+    recover_s: float = field(metadata={"range": (0.0, 10.0)})
+    max_recoveries: int = field(metadata={"range": (0, 100)})
 
 
 @dataclass(frozen=True)
@@ -142,6 +160,7 @@ class MemorySettings:
     visible_to_m: float = field(metadata={"range": (0.5, 10.0)})
     match_m: float = field(metadata={"range": (0.01, 1.0)})
     forget_m: float = field(metadata={"range": (0.1, 10.0)})
+    landmark_match_m: float = field(metadata={"range": (0.0, 2.0)})
 
 
 @dataclass(frozen=True)
@@ -177,6 +196,7 @@ class BehaviourSettings:
     rotate: RotateSettings
     track: TrackSettings
     avoid: AvoidSettings
+    progress: ProgressSettings
     search: SearchSettings
     align: AlignSettings
     release: ReleaseSettings

@@ -36,6 +36,9 @@ def pick_target(blues: tuple[Ball, ...], corridor_m: float) -> Ball | None:
 class TrackBlue(MissionBehaviour):
     """RUNNING while approaching or pushing; each push counts one ball collected, and it is
     SUCCESS once stage ``index`` has all its balls (a ball on the way is pushed in first).
+    Lining up near the ball that has not centred it within ``band_near_m`` after
+    ``line_up_s`` (a red ball beside it that the filters keep the body off) pushes once it
+    is within ``line_up_band_m``, still inside the mouth.
     FAILURE when this tick's Observation shows no blue ball. It never steers by a position
     older than the current Observation: it keeps none."""
 
@@ -48,6 +51,7 @@ class TrackBlue(MissionBehaviour):
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
+        self.lining_since: float | None = None
         self.odometry = Odometry(drive)
 
     def initialise(self) -> None:
@@ -55,6 +59,7 @@ class TrackBlue(MissionBehaviour):
         self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
         self.pushed = None
+        self.lining_since: float | None = None  # when lining up before the push began
 
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre: where it
@@ -110,7 +115,13 @@ class TrackBlue(MissionBehaviour):
         band = s.band_far_m if ball.x > s.far_m else s.band_near_m
         left = 0.0 if abs(ball.y) <= band else clamp(s.lateral_gain_per_m * ball.y,
                                                      s.max_lateral)
-        if ball.x <= s.near_m and abs(ball.y) <= s.band_near_m:
+        if ball.x > s.near_m:
+            self.lining_since = None
+        elif self.lining_since is None:
+            self.lining_since = self.now
+        lined_up = s.band_near_m if self.lining_since is None or \
+            self.now - self.lining_since < s.line_up_s else s.line_up_band_m
+        if ball.x <= s.near_m and abs(ball.y) <= lined_up:
             distance = ball.x - s.mouth_x_m + s.push_past_m
             gain = self.bb.get(DRIVE_GAINS)[0]
             self.push_until = self.now + distance / (s.push_speed * self.cal.forward_full_mps

@@ -15,6 +15,35 @@ from perception.observation import Observation
 from transport.codec import MotionCommand
 
 
+def corners(pose: tuple[float, float, float], a: ArenaSettings) -> list[tuple[float, float]]:
+    """The body's four corners in the world frame."""
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    hl, hw = a.body_length_m / 2, a.body_width_m / 2
+    return [(x + c * u - s * v, y + s * u + c * v) for u in (-hl, hl) for v in (-hw, hw)]
+
+
+def walls(a: ArenaSettings) -> tuple[tuple[float, float, float], ...]:
+    """Each wall as (nx, ny, offset): the arena is where nx·x + ny·y >= offset."""
+    return ((1.0, 0.0, 0.0), (-1.0, 0.0, -a.length_m), (0.0, 1.0, -a.width_m / 2),
+            (0.0, -1.0, -a.width_m / 2))
+
+
+def room(pose: tuple[float, float, float], forward: float, left: float,
+         a: ArenaSettings) -> float:
+    """How far the body can move along the body-frame unit direction (forward, left)
+    before a corner comes within the wall margin, by the believed pose, m."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    dx, dy = c * forward - s * left, s * forward + c * left
+    out = math.inf
+    for nx, ny, off in walls(a):
+        closing = -(nx * dx + ny * dy)
+        if closing > 1e-9:
+            gap = min(nx * px + ny * py - off for px, py in corners(pose, a))
+            out = min(out, max(0.0, gap - a.wall_margin_m) / closing)
+    return out
+
+
 class KeepOffWalls:
     """A command filter, applied by the runner after the tree: when the body is within the
     margin of a wall, the part of the motion toward it is taken out and the body is eased
@@ -33,16 +62,13 @@ class KeepOffWalls:
         a = self.a
         x, y, yaw = pose  # type: ignore[misc]
         c, s = math.cos(yaw), math.sin(yaw)
-        hl, hw = a.body_length_m / 2, a.body_width_m / 2
-        corners = [(x + c * u - s * v, y + s * u + c * v) for u in (-hl, hl) for v in (-hw, hw)]
-        walls = ((1.0, 0.0, 0.0), (-1.0, 0.0, -a.length_m), (0.0, 1.0, -a.width_m / 2),
-                 (0.0, -1.0, -a.width_m / 2))  # inside where nx·x + ny·y >= offset
+        body = corners(pose, a)  # type: ignore[arg-type]
         obs = values.get(OBSERVATION)
         seen = [] if not isinstance(obs, Observation) else [
             ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
         f, left = cmd.forward, cmd.left
-        for nx, ny, off in walls:
-            gap = min(nx * px + ny * py - off for px, py in corners)
+        for nx, ny, off in walls(a):
+            gap = min(nx * px + ny * py - off for px, py in body)
             if gap >= a.wall_margin_m:
                 continue
             bx, by = c * nx + s * ny, -s * nx + c * ny  # the wall's normal, body frame

@@ -104,6 +104,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     visible_to_m: 4.0         # ... and up to this far, m
     match_m: 0.15             # a seen ball this near a remembered one replaces it, m
     forget_m: 2.0             # remembered balls farther than this are forgotten, m
+    landmark_match_m: 0.30    # a surveyed red ball, placed by the pose, is added unless one seen or remembered is this near, m
   safety:
     max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
   rotate:
@@ -124,6 +125,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
     lock_m: 0.25              # the tracked ball is the one within this of last tick's target, m
     corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
+    line_up_s: 1.0            # lining up for longer than this near the ball ..., s
+    line_up_band_m: 0.085     # ... pushes with the ball this near the centreline (the mouth takes 0.10), m
   avoid:                      # AvoidRed
     band_m: 0.21              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
@@ -134,14 +137,19 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     far_lateral: 0.4          # sideways command of the far profile, fraction
     clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
     behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
-    side_room_m: 0.55         # dodge the other way when a red ball is nearer than this aside, m
+    cross_cost_m: 0.5         # a dodge that sweeps across a near red ball's front counts this much longer, m
+    alongside_m: 0.30         # a red ball less far ahead of the centre than this is beside the body: no sideways move into it, m
+    reverse: 0.3              # with both sides shut the dodge backs straight out at this command, fraction
+    max_reverse_s: 1.0        # ... for this long, s
     max_dodge_s: 3.0          # longest dodge, s
     turn_back_deg: 2.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s
+    sweep_clear_m: 0.32       # no turning back on the spot with a red ball this near the centre (the corners reach 0.25), m
     slow_within_m: 1.3        # a red ball this near ahead ... (filter "Slow near red balls"), m
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
+    keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
   search:                     # SearchBlue and SearchGoal
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
@@ -150,6 +158,14 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     back_within_m: 0.75       # a ball believed nearer than this is under the camera's view: back away first, m
     back_speed: 0.4           # ... at this command, fraction
     back_max_s: 2.0           # ... for at most this long per ball, s
+  progress:                   # Unstick: wanted motion that moves the body nowhere ends in a recovery
+    window_s: 3.0             # stuck after this long of wanted motion ..., s
+    progress_m: 0.05          # ... in which the pose moved less than this, m
+    progress_deg: 5.0         # ... and turned less than this, deg
+    min_command: 0.05         # commands smaller than this are not wanted motion, fraction
+    reverse: 0.3              # the recovery backs straight out at this command, fraction
+    recover_s: 1.0            # ... for this long, s
+    max_recoveries: 2         # after this many for one ball, it is given up, count
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball, m
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m

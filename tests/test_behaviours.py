@@ -249,6 +249,23 @@ def test_the_push_keeps_a_ball_it_no_longer_sees_on_the_mouth(b, board):
     assert all(left < 0.0 for left in lefts)
 
 
+def test_lining_up_that_cannot_finish_pushes_with_the_ball_inside_the_mouth(b, board):
+    """The ball sits 8 cm off the centreline and the sideways correction never arrives (the
+    red-ball filter holds it back): after line_up_s the push goes, the ball being inside
+    the mouth all the same."""
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(0.58, -0.08)])
+    status, cmd = board.tick(track)
+    assert cmd.forward == 0.0 and cmd.left < 0  # lining up first
+    ticks = 1
+    while cmd.forward == 0.0:
+        status, cmd = board.tick(track)
+        ticks += 1
+    assert cmd == MotionCommand(forward=b.track.push_speed)
+    assert ticks * board.dt == pytest.approx(b.track.line_up_s, abs=2 * board.dt)
+
+
 def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
     board.plan(order=(1,), collected_by=(2,))  # stop 1 has a ball on the way
     track = TrackBlue(0, b.track, b.drive)
@@ -271,7 +288,7 @@ def _remember(board, red, driving=True):
 
 def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
     """Turning on the spot (a search) sweeps red balls through the band: nothing to dodge."""
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.5, 0.0)], driving=False)
     assert board.tick(avoid)[0] == Status.FAILURE
     _remember(board, [(0.5, 0.0)])
@@ -279,25 +296,61 @@ def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
 
 
 def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
     assert board.tick(avoid)[0] == Status.FAILURE
 
 
 @pytest.mark.parametrize(("red", "profile"), [((0.45, 0.05), "near"), ((0.65, -0.05), "far")])
 def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [red])
     status, cmd = board.tick(avoid)
     side = -1.0 if red[1] > 0 else 1.0
-    forward = b.avoid.near_forward if profile == "near" else b.avoid.far_forward
+    # a red ball nearer than near_m in the lane: sideways only, the body never closes on it
+    forward = 0.0 if profile == "near" else b.avoid.far_forward
     lateral = b.avoid.near_lateral if profile == "near" else b.avoid.far_lateral
     assert status == Status.RUNNING
     assert cmd == MotionCommand(forward=forward, left=side * lateral)
 
 
+def test_a_dodge_takes_the_side_with_the_nearer_free_lane(b, board):
+    """Away from the ball in the lane is left, but two more red balls wait there; the lane
+    on the right is free after a short move, so the dodge goes right."""
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    _remember(board, [(0.7, -0.05), (0.8, 0.3), (0.75, 0.55)])
+    assert board.tick(avoid)[1].left < 0
+
+
+def test_a_dodge_never_moves_sideways_into_a_red_ball_beside_the_body(b, board):
+    """The lane red ball is ahead on the right, so away is left, but a red ball stands
+    beside the body's left flank: the dodge goes right, crossing ahead of nothing."""
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    _remember(board, [(0.7, -0.05), (0.05, 0.3)])
+    assert board.tick(avoid)[1].left < 0
+
+
+def test_boxed_in_the_dodge_backs_out(b, board):
+    """Red balls beside both flanks and one in the lane: no sideways move is safe, so the
+    dodge backs straight out."""
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    _remember(board, [(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
+    assert board.tick(avoid)[1] == MotionCommand(forward=-b.avoid.reverse)
+
+
+def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
+    from behaviours.avoid_red import KeepOffRed
+    keep = KeepOffRed(b.avoid, b.arena)
+    beside = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + 0.05),)}  # at the left flank
+    out = keep(MotionCommand(forward=0.6, left=0.4, turn=0.2), beside)
+    assert out == MotionCommand(forward=0.6, left=0.0, turn=0.2)  # forward and turn stay
+    assert keep(MotionCommand(left=-0.4), beside) == MotionCommand(left=-0.4)  # away: kept
+    far = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + b.avoid.keep_off_m + 0.01),)}
+    assert keep(MotionCommand(left=0.4), far) == MotionCommand(left=0.4)
+
+
 def test_avoid_red_turns_back_and_records_the_correction(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right
@@ -316,7 +369,7 @@ def test_avoid_red_turns_back_and_records_the_correction(b, board):
 
 
 def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
     board.tick(avoid)
     _remember(board, [(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
@@ -325,7 +378,7 @@ def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
 
 
 def test_avoid_red_dodges_the_other_way_when_a_red_ball_waits_there(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
     assert board.tick(avoid)[1].left > 0
 
@@ -341,7 +394,7 @@ def test_red_in_path_is_a_condition(b, board):
 
 
 def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     board.tick(avoid)  # dodging
@@ -359,7 +412,7 @@ def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
 
 
 def test_no_dodge_during_the_forced_push(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.0)])
     board.set(K.PUSHING, True)
     assert board.tick(avoid)[0] == Status.FAILURE
@@ -652,3 +705,44 @@ def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
     keep = KeepOffWalls(b.arena)
     cmd = MotionCommand(forward=0.6, left=-0.3)
     assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd
+
+
+# -- unstick --------------------------------------------------------------------------------
+
+def _unstick(b, index):
+    from behaviours.progress import Unstick
+    return Unstick(b.progress, "1", index)
+
+
+def test_unstick_waits_while_the_pose_follows_the_wanted_motion(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    unstick = _unstick(b, 0)
+    for _ in range(int(2 * b.progress.window_s / board.dt)):
+        board.set(K.WANTED, MotionCommand(forward=0.5))
+        board.set(K.POSE, (board.get(K.POSE)[0] + 0.01, 0.0, 0.0))  # it moves
+        assert board.tick(unstick)[0] == Status.FAILURE
+
+
+def test_stuck_it_backs_out_then_gives_the_ball_up(b, board):
+    """Wanted motion, a pose that does not move: after window_s, back out for recover_s;
+    after max_recoveries the stage is given up."""
+    unstick = _unstick(b, 0)
+    board.set(K.WANTED, MotionCommand(left=-0.5))
+    recoveries, status = 0, Status.FAILURE
+    for _ in range(int(20 * b.progress.window_s / board.dt)):
+        status, cmd = board.tick(unstick)
+        if cmd == MotionCommand(forward=-b.progress.reverse) and status == Status.RUNNING:
+            if unstick.feedback_message.endswith(f"({recoveries + 1})"):
+                recoveries += 1
+        if status == Status.SUCCESS:
+            break
+    assert status == Status.SUCCESS and recoveries == b.progress.max_recoveries
+    assert board.get(K.SKIPPED) == 1
+
+
+def test_toward_the_basket_unstick_never_gives_up(b, board):
+    unstick = _unstick(b, None)
+    board.set(K.WANTED, MotionCommand(forward=0.5))
+    statuses = {board.tick(unstick)[0] for _ in range(int(20 * b.progress.window_s / board.dt))}
+    assert Status.SUCCESS not in statuses and Status.RUNNING in statuses

@@ -9,14 +9,17 @@
         └── Run (Sequence, memory)
             ├── Survey, then Plan
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
+            │       Unstick (wanted motion, no progress: back out; given up after two),
             │       AvoidRed (red ball in the path? dodge, turn back), else TrackBlue,
             │       else BackOff (too near to be seen), else SearchBlue
             ├── RotateRoughAngle(home)
-            ├── at the basket? else AvoidRed when blocked, else AlignToGoal, else SearchGoal
+            ├── at the basket? else Unstick, else AvoidRed when blocked, else AlignToGoal,
+            │       else SearchGoal
             └── Release
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
     Slow near red balls: a red ball near the path ahead caps the forward command
+    Keep off red balls: the motion toward a red ball beside the body is taken out
     Keep off the walls: the motion toward a near wall is taken out of the command
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
@@ -32,10 +35,11 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal, AtBasket
-from behaviours.avoid_red import SlowNearRed, avoid_red
+from behaviours.avoid_red import KeepOffRed, SlowNearRed, avoid_red
 from behaviours.localise import Localise
 from behaviours.memory import ConfirmBalls, RememberRed
 from behaviours.plan import BallDone, Plan, Survey
+from behaviours.progress import Unstick
 from behaviours.release import Release
 from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
@@ -49,7 +53,8 @@ from trees.settings import Settings
 def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     b = st.behaviours
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
-        avoid_red(b.avoid, b.drive, b.track.corridor_m, f"{i + 1}"),
+        Unstick(b.progress, f"{i + 1}", i),
+        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, f"{i + 1}"),
         TrackBlue(i, b.track, b.drive),
         BackOff(i, b.search, b.arena.start),
         SearchBlue(i, b.search, b.drive, b.arena.start)])
@@ -64,7 +69,8 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
-        AtBasket(), avoid_red(b.avoid, b.drive, b.track.corridor_m, "home", goal=True),
+        AtBasket(), Unstick(b.progress, "home", None),
+        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", goal=True),
         AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
     basket = (b.arena.green_x_m + b.align.handoff_m, 0.0)  # where the approach is aimed
     run = Sequence("Run", memory=True, children=[
@@ -84,4 +90,5 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
 
 def command_filters(st: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
-    return [SlowNearRed(st.behaviours.avoid), KeepOffWalls(st.behaviours.arena)]
+    b = st.behaviours
+    return [SlowNearRed(b.avoid), KeepOffRed(b.avoid, b.arena), KeepOffWalls(b.arena)]

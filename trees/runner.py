@@ -18,7 +18,15 @@ from typing import Protocol, TextIO
 import py_trees
 from py_trees.common import Access, Status
 
-from behaviours.blackboard import CLOCK, COMMAND, INITIAL, LINK_HEALTHY, RAW_OBSERVATION, SENT
+from behaviours.blackboard import (
+    CLOCK,
+    COMMAND,
+    INITIAL,
+    LINK_HEALTHY,
+    RAW_OBSERVATION,
+    SENT,
+    WANTED,
+)
 from perception.observation import Observation
 from transport.codec import STOP, MotionCommand
 
@@ -104,10 +112,12 @@ class Runner:
                                f"{_culprit(exc)}: {exc}; the robot was stopped") from exc
         if self.tick_times is not None:  # measured for benchmarks only
             self.tick_times.append(time.perf_counter() - started)
-        cmd, changed_by = self.filtered(self.bb.get(COMMAND) or STOP)
+        wanted = self.bb.get(COMMAND) or STOP
+        cmd, changed_by = self.filtered(wanted)
         self.last_filtered = changed_by
         self.send(cmd)
         self.bb.set(SENT, cmd)
+        self.bb.set(WANTED, wanted)
         if self.log is not None:
             nodes = self.running_nodes()
             self.log.write(json.dumps({
