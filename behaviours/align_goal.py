@@ -8,29 +8,45 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, clamp
-from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT
-from behaviours.config import AlignSettings, DriveCalibration
+from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, POSE
+from behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
+from perception.geometry import to_frame
 
 
 class AlignToGoal(MissionBehaviour):
     """RUNNING while approaching, SUCCESS when the final approach is done, FAILURE when no
-    green ball is seen (SearchGoal acts). The final approach is open loop (the green balls
-    leave the image before the mouth reaches the basket), timed with the learned forward
-    gain; the time it has left is kept in ``/mission/final_left``, so a halted approach
-    resumes."""
+    green ball is seen (BackOff or SearchGoal acts). With one green ball in view it turns
+    to where the middle must be (:meth:`middle_beside`), closing in from beyond the
+    hand-off and backing up from nearer (the other one may be under the camera's view).
+    The final approach is open loop (the green balls leave the image before the mouth
+    reaches the basket), timed with the learned forward gain; the time it has left is kept
+    in ``/mission/final_left``, so a halted approach resumes."""
 
-    reads = (FINAL_LEFT, DRIVE_GAINS)
+    reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
     writes = (FINAL_LEFT,)
 
-    def __init__(self, s: AlignSettings, drive: DriveCalibration,
+    def __init__(self, s: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
                  name: str = "AlignToGoal") -> None:
         super().__init__(name)
-        self.s, self.cal = s, drive
+        self.s, self.cal, self.arena = s, drive, arena
         self.final_until: float | None = None
 
     def initialise(self) -> None:
         left = self.bb.get(FINAL_LEFT)
         self.final_until = None if left is None else self.now + left
+
+    def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
+        """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame):
+        which of the two it is, the pose tells (the one it puts nearer there); without a
+        pose, the one on the left is taken for the left one."""
+        a, pose = self.arena, self.bb.get(POSE)
+        half = a.green_half_spacing_m
+        if pose is None:
+            return (seen[0], seen[1] - half if seen[1] > 0 else seen[1] + half)
+        at = [to_frame((a.green_x_m, y), pose[:2], pose[2]) for y in (half, -half)]
+        this = min(at, key=lambda p: math.dist(p, seen))
+        other = at[1] if this is at[0] else at[0]
+        return (seen[0] + (other[0] - this[0]) / 2, seen[1] + (other[1] - this[1]) / 2)
 
     def update(self) -> Status:
         s = self.s
@@ -47,9 +63,11 @@ class AlignToGoal(MissionBehaviour):
             return Status.FAILURE
         if len(greens) == 1:  # aim beside it, where the middle of the basket must be
             g = greens[0]
-            half = s.green_spacing_m / 2
-            mid = (g.x, g.y - half if g.y > 0 else g.y + half)
-            self.drive(forward=s.approach_speed,
+            mid = self.middle_beside(g.xy)
+            # nearer than the hand-off the other one may be under the view: back up a little
+            forward = s.approach_speed if g.x > s.handoff_m else \
+                -s.approach_speed if g.x < s.handoff_m - s.back_band_m else 0.0
+            self.drive(forward=forward,
                        turn=clamp(s.turn_gain * math.atan2(mid[1], mid[0]), s.max_turn))
             self.feedback_message = "one green ball"
             return Status.RUNNING

@@ -29,6 +29,7 @@ SURVEY = "/perception/survey"
 PLAN = "/plan"
 COLLECTED = "/mission/collected"
 SKIPPED = "/mission/skipped"
+TAKEN = "/mission/taken"
 HEADING_CORRECTION = "/mission/heading_correction"
 TURN_DONE = "/mission/turn_done"
 PUSHING = "/mission/pushing"
@@ -54,6 +55,8 @@ KEYS: tuple[Key, ...] = (
     Key(COLLECTED, int, "TrackBlue", "planned stages whose ball was taken in"),
     Key(SKIPPED, int, "SearchBlue, Unstick",
         "stages given up after a full search or after being stuck too often"),
+    Key(TAKEN, "tuple[int, ...]", "TrackBlue",
+        "the plan's targets taken in so far (by where the mouth was), whatever the stage"),
     Key(HEADING_CORRECTION, float, "AvoidRed, SearchBlue",
         "turn (rad) made off-plan, to add to the next rough angle"),
     Key(TURN_DONE, "dict[str, float]", "RotateRoughAngle",
@@ -81,7 +84,7 @@ KEYS: tuple[Key, ...] = (
 )
 
 INITIAL: dict[str, object] = {
-    SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0,
+    SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0, TAKEN: (),
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,

@@ -79,6 +79,7 @@ class TrackSettings:
     corridor_m: float = field(metadata={"range": (0.0, 2.0)})
     line_up_s: float = field(metadata={"range": (0.0, 10.0)})
     line_up_band_m: float = field(metadata={"range": (0.0, 0.5)})
+    taken_m: float = field(metadata={"range": (0.0, 2.0)})
 
 
 @dataclass(frozen=True)
@@ -133,6 +134,7 @@ class ProgressSettings:
 class AlignSettings:
     far_m: float = field(metadata={"range": (0.2, 5.0)})
     handoff_m: float = field(metadata={"range": (0.3, 3.0)})
+    back_band_m: float = field(metadata={"range": (0.0, 2.0)})
     final_range_m: float = field(metadata={"range": (0.05, 2.0)})
     square_tolerance_deg: float = field(metadata={"range": (0.1, 45.0)})
     centre_tolerance_m: float = field(metadata={"range": (0.005, 0.5)})

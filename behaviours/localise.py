@@ -16,7 +16,7 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, Odometry
-from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, POSE, SENT, SURVEY
+from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, PLAN, POSE, SENT, SURVEY, TAKEN
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
 from perception.geometry import from_frame, wrap
 from perception.observation import COLORS, Observation
@@ -108,7 +108,7 @@ class Localise(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
     is in, the landmarks."""
 
-    reads = (SENT, POSE, SURVEY, LANDMARKS)
+    reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
     writes = (POSE, LANDMARKS, DRIVE_GAINS)
 
     def __init__(self, s: LocaliseSettings, a: ArenaSettings, drive: DriveCalibration,
@@ -135,6 +135,12 @@ class Localise(MissionBehaviour):
                           for colour in ("blue", "red") for b in getattr(survey, colour))
             marks += self.greens()
             self.bb.set(LANDMARKS, marks)
+        plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
+        if marks and plan is not None and taken:  # a ball taken in is a landmark no more
+            start = self.start()
+            gone = [from_frame(plan.targets[k], start[:2], start[2]) for k in taken]
+            marks = tuple(m for m in marks if m[0] != "blue" or
+                          min(math.hypot(m[1] - g[0], m[2] - g[1]) for g in gone) > 0.05)
         return marks or self.greens()
 
     def update(self) -> Status:
@@ -156,7 +162,9 @@ class Localise(MissionBehaviour):
 
     def green_pair(self, obs: Observation, pose: tuple[float, float, float]) -> list[Pair]:
         """Both green balls in view at their known spacing: they are the basket's, whatever
-        the drift, the one on the robot's left being the one on the left of its heading."""
+        the drift. They stand against the basket wall, so a camera that sees them faces that
+        wall: the one on the robot's left is the one at world -y, whatever the pose says
+        (a pose turned half round once read them the other way and stayed lost)."""
         greens = [b for b in obs.green if b.range <= self.s.max_range_m + 1.0]
         if len(greens) != 2:
             return []
@@ -166,8 +174,7 @@ class Localise(MissionBehaviour):
             return []
         left, right = (a, b) if a.y > b.y else (b, a)
         g_pos, g_neg = self.greens()
-        facing_basket = math.cos(pose[2]) < 0  # world -x: its left is world -y
-        wl, wr = (g_neg, g_pos) if facing_basket else (g_pos, g_neg)
+        wl, wr = g_neg, g_pos  # facing world -x, the robot's left is world -y
         return [(left.xy, (wl[1], wl[2]), 1.0), (right.xy, (wr[1], wr[2]), 1.0)]
 
     def correct(self, pose: tuple[float, float, float],

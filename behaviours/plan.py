@@ -76,10 +76,13 @@ class BallDone(MissionBehaviour):
         return Status.SUCCESS if done else Status.FAILURE
 
 
-def planned_target(plan: object, stage: int, start: tuple[float, float, float]
-                   ) -> Point | None:
+def planned_target(plan: object, stage: int, start: tuple[float, float, float],
+                   taken: tuple[int, ...] = ()) -> Point | None:
     """Where stage ``stage``'s ball was seen in the survey, in the world frame (the survey is
-    taken at the known ``start`` pose); None for a stage searched for after the plan."""
-    if plan is None or stage >= len(plan.targets):
+    taken at the known ``start`` pose); if that ball was already taken in (the tracker met
+    another first), the next planned one not taken; None for a stage searched for after
+    the plan, or when every planned ball is in."""
+    if plan is None:
         return None
-    return from_frame(plan.targets[stage], start[:2], start[2])
+    left = [k for k in range(stage, len(plan.targets)) if k not in taken]
+    return from_frame(plan.targets[left[0]], start[:2], start[2]) if left else None

@@ -14,6 +14,7 @@ from behaviours.blackboard import (
     PLAN,
     POSE,
     SKIPPED,
+    TAKEN,
     TURN_DONE,
 )
 from behaviours.config import DriveCalibration, RotateSettings
@@ -36,7 +37,8 @@ class RotateRoughAngle(MissionBehaviour):
     ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
     turn that takes far longer than it should (a heading that never settles) ends anyway."""
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, COLLECTED, SKIPPED, POSE, DRIVE_GAINS)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, COLLECTED, SKIPPED, POSE, DRIVE_GAINS,
+             TAKEN)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration,
@@ -62,7 +64,8 @@ class RotateRoughAngle(MissionBehaviour):
         else:
             angle = self._planned() + self.bb.get(HEADING_CORRECTION)
             aim = self.basket if self.index == HOME else planned_target(
-                self.bb.get(PLAN), self.index, self.start) if self.index > 0 else None
+                self.bb.get(PLAN), self.index, self.start, self.bb.get(TAKEN)) \
+                if self.index > 0 else None
             if aim is not None:  # from where the robot is, not the plan
                 angle = wrap(bearing(self.bb.get(POSE)[:2], aim) - yaw)
             self.end = yaw + angle

@@ -8,7 +8,7 @@ import math
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED
+from behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED, TAKEN
 from behaviours.config import DriveCalibration, SearchSettings
 from behaviours.plan import planned_target
 from perception.geometry import Point, to_frame
@@ -16,9 +16,11 @@ from perception.geometry import Point, to_frame
 Pose = tuple[float, float, float]
 
 
-def believed(plan: object, stage: int, start: Pose, pose: Pose) -> Point | None:
-    """Where the pose puts stage ``stage``'s surveyed ball, in the robot frame."""
-    target = planned_target(plan, stage, start)
+def believed(plan: object, stage: int, start: Pose, pose: Pose,
+             taken: tuple[int, ...]) -> Point | None:
+    """Where the pose puts stage ``stage``'s surveyed ball (see :func:`planned_target`), in
+    the robot frame."""
+    target = planned_target(plan, stage, start, taken)
     return None if target is None else to_frame(target, pose[:2], pose[2])
 
 
@@ -26,7 +28,7 @@ class Search(MissionBehaviour):
     """Turns on the spot; what it turns is recorded as heading correction. The branch
     before it (tracking) takes over as soon as the target is seen."""
 
-    reads = (PLAN, HEADING_CORRECTION, POSE)
+    reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, name: str, s: SearchSettings, drive: DriveCalibration,
@@ -43,7 +45,7 @@ class Search(MissionBehaviour):
         i = len(plan.order) if self.index is None else self.index
         angle = plan.angles[i] if plan is not None and i < len(plan.angles) else 0.0
         if self.index is not None and self.bb.get(POSE) is not None:
-            ball = believed(plan, i, self.start, self.bb.get(POSE))
+            ball = believed(plan, i, self.start, self.bb.get(POSE), self.bb.get(TAKEN))
             angle = angle if ball is None else math.atan2(ball[1], ball[0])
         self.direction = -1.0 if angle < 0 else 1.0
         self.last = self.now
@@ -86,18 +88,25 @@ class SearchBlue(Search):
 
 
 class BackOff(MissionBehaviour):
-    """RUNNING while stepping straight away from stage ``index``'s ball, which the pose puts
-    nearer than ``back_within_m`` (the camera sees the floor only from about half a metre
-    ahead, so a turn on the spot there never finds it); FAILURE when it is farther, or not
-    known, or ``back_max_s`` of backing off is spent on this ball (a wall in the way): the
-    search then turns. Only acts when no blue ball is in view (tracking comes first)."""
+    """RUNNING while stepping straight away from stage ``index``'s ball (``index`` None: the
+    middle of the basket's green balls), which the pose puts nearer than ``back_within_m``
+    (the camera sees the floor only from about half a metre ahead, so a turn on the spot
+    there never finds it); FAILURE when it is farther, or not known, or ``back_max_s`` of
+    backing off is spent on it (a wall in the way): the search then turns. Only acts when
+    its target is not in view (tracking or aligning comes first)."""
 
-    reads = (PLAN, POSE)
+    reads = (PLAN, POSE, TAKEN)
 
-    def __init__(self, index: int, s: SearchSettings, start: Pose) -> None:
-        super().__init__(f"Back off ball {index + 1}")
-        self.index, self.s, self.start = index, s, start
+    def __init__(self, index: int | None, s: SearchSettings, start: Pose,
+                 basket: Point = (0.0, 0.0)) -> None:
+        super().__init__("Back off the basket" if index is None else f"Back off ball {index + 1}")
+        self.index, self.s, self.start, self.basket = index, s, start, basket
         self.spent, self.last = 0.0, 0.0
+
+    def target(self, pose: Pose) -> Point | None:
+        if self.index is None:
+            return to_frame(self.basket, pose[:2], pose[2])
+        return believed(self.bb.get(PLAN), self.index, self.start, pose, self.bb.get(TAKEN))
 
     def initialise(self) -> None:
         self.last = self.now  # ``spent`` is kept: the backing off per ball is bounded
@@ -107,8 +116,7 @@ class BackOff(MissionBehaviour):
         self.spent += now - self.last
         self.last = now
         pose = self.bb.get(POSE)
-        ball = None if pose is None else believed(self.bb.get(PLAN), self.index, self.start,
-                                                  pose)
+        ball = None if pose is None else self.target(pose)
         reach = math.inf if ball is None else math.hypot(*ball)
         if reach >= s.back_within_m or reach == 0.0 or self.spent > s.back_max_s:
             return Status.FAILURE

@@ -12,14 +12,16 @@ from behaviours.blackboard import (
     COLLECTED,
     DRIVE_GAINS,
     PLAN,
+    POSE,
     PUSH_LEFT,
     PUSHING,
     SENT,
     SKIPPED,
+    TAKEN,
 )
 from behaviours.config import DriveCalibration, TrackSettings
 from behaviours.plan import stage_done
-from perception.geometry import Point, to_frame
+from perception.geometry import Point, from_frame, to_frame
 from perception.observation import Ball
 
 
@@ -42,12 +44,13 @@ class TrackBlue(MissionBehaviour):
     FAILURE when this tick's Observation shows no blue ball. It never steers by a position
     older than the current Observation: it keeps none."""
 
-    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT)
-    writes = (COLLECTED, PUSHING, PUSH_LEFT)
+    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
+    writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
 
-    def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration) -> None:
+    def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration,
+                 start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         super().__init__(f"TrackBlue {index + 1}")
-        self.index, self.s, self.cal = index, s, drive
+        self.index, self.s, self.cal, self.start = index, s, drive, start
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
@@ -60,6 +63,19 @@ class TrackBlue(MissionBehaviour):
         self.locked: tuple[float, float] | None = None
         self.pushed = None
         self.lining_since: float | None = None  # when lining up before the push began
+
+    def mark_taken(self) -> None:
+        """The planned ball nearest the mouth, if near enough, is in: later stages and the
+        landmarks leave it out, whichever stage it was planned for."""
+        plan, pose = self.bb.get(PLAN), self.bb.get(POSE)
+        if plan is None or pose is None:
+            return
+        mouth = from_frame((self.s.mouth_x_m, 0.0), pose[:2], pose[2])
+        taken = self.bb.get(TAKEN)
+        near = [(math.dist(mouth, from_frame(t, self.start[:2], self.start[2])), k)
+                for k, t in enumerate(plan.targets) if k not in taken]
+        if near and min(near)[0] <= self.s.taken_m:
+            self.bb.set(TAKEN, (*taken, min(near)[1]))
 
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre: where it
@@ -96,6 +112,7 @@ class TrackBlue(MissionBehaviour):
             if self.now >= self.push_until:
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
+                self.mark_taken()
                 self.bb.set(PUSHING, False)
                 self.bb.set(PUSH_LEFT, None)
                 self.push_until = None

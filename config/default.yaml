@@ -127,6 +127,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
     line_up_s: 1.0            # lining up for longer than this near the ball ..., s
     line_up_band_m: 0.085     # ... pushes with the ball this near the centreline (the mouth takes 0.10), m
+    taken_m: 0.40             # a surveyed ball this near the mouth when a push ends is the one taken in, m
   avoid:                      # AvoidRed
     band_m: 0.21              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
@@ -169,6 +170,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball, m
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m
+    back_band_m: 0.15         # one green ball seen between handoff_m less this and handoff_m: turn only (nearer: back up), m
     final_range_m: 0.30       # the final approach stops with the green balls this far ahead, m
     square_tolerance_deg: 3.0 # squared when the green balls' line is this near square, deg
     centre_tolerance_m: 0.03  # centred when their midpoint is this near the centreline, m

@@ -266,6 +266,24 @@ def test_lining_up_that_cannot_finish_pushes_with_the_ball_inside_the_mouth(b, b
     assert ticks * board.dt == pytest.approx(b.track.line_up_s, abs=2 * board.dt)
 
 
+def test_a_ball_taken_for_another_stage_is_not_looked_for_again(b, board):
+    """The tracker met stage 2's ball first: at the end of that push the ball nearest the
+    mouth is marked taken, so stage 2 then aims at the next planned ball not taken."""
+    from behaviours.plan import planned_target
+    start = (0.45, 0.0, 0.0)
+    plan = board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
+    board.set(K.POSE, (3.45 - b.track.mouth_x_m - 0.02, 1.0, 0.0))  # mouth at stage 2's ball
+    track = TrackBlue(0, b.track, b.drive, start)
+    board.see(blue=[(0.55, 0.0)])
+    status = board.tick(track)[0]
+    board.see()
+    while status == Status.RUNNING and board.get(K.COLLECTED) == 0:
+        status = board.tick(track)[0]
+    assert board.get(K.TAKEN) == (1,)
+    assert planned_target(plan, 1, start, board.get(K.TAKEN)) == pytest.approx((3.45, -1.0))
+    assert planned_target(plan, 0, start, board.get(K.TAKEN)) == pytest.approx((2.45, 0.0))
+
+
 def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
     board.plan(order=(1,), collected_by=(2,))  # stop 1 has a ball on the way
     track = TrackBlue(0, b.track, b.drive)
@@ -506,25 +524,25 @@ def test_search_goal_slows_down_after_270_degrees(b, board):
 # -- align to goal --------------------------------------------------------------------------
 
 def test_align_fails_without_green(b, board):
-    assert board.tick(AlignToGoal(b.align, b.drive))[0] == Status.FAILURE
+    assert board.tick(AlignToGoal(b.align, b.drive, b.arena))[0] == Status.FAILURE
 
 
 def test_align_far_heads_for_the_farther_green_ball(b, board):
-    align = AlignToGoal(b.align, b.drive)
+    align = AlignToGoal(b.align, b.drive, b.arena)
     board.see(green=[(2.0, 0.5), (2.4, -0.2)])
     cmd = board.tick(align)[1]
     assert cmd.forward == b.align.far_speed and cmd.turn < 0  # toward the right-hand one
 
 
 def test_align_squares_up_and_centres(b, board):
-    align = AlignToGoal(b.align, b.drive)
+    align = AlignToGoal(b.align, b.drive, b.arena)
     board.see(green=[(1.0, 0.4), (0.9, -0.2)])  # left ball farther, middle to the left
     cmd = board.tick(align)[1]
     assert cmd.turn < 0 and cmd.left > 0
 
 
 def test_align_final_approach_to_the_basket(b, board):
-    align = AlignToGoal(b.align, b.drive)
+    align = AlignToGoal(b.align, b.drive, b.arena)
     board.see(green=[(0.7, 0.3), (0.7, -0.3)])  # square, centred, close
     status, cmd = board.tick(align)
     assert status == Status.RUNNING and cmd == MotionCommand(forward=b.align.approach_speed)
@@ -538,7 +556,7 @@ def test_align_final_approach_to_the_basket(b, board):
 
 
 def test_align_with_one_green_ball_aims_beside_it(b, board):
-    align = AlignToGoal(b.align, b.drive)
+    align = AlignToGoal(b.align, b.drive, b.arena)
     board.see(green=[(1.0, 0.6)])  # the right-hand ball is out of view
     cmd = board.tick(align)[1]
     assert cmd.forward > 0 and cmd.turn > 0  # toward the basket's middle, 0.3 m right of it

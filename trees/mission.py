@@ -14,7 +14,7 @@
             │       else BackOff (too near to be seen), else SearchBlue
             ├── RotateRoughAngle(home)
             ├── at the basket? else Unstick, else AvoidRed when blocked, else AlignToGoal,
-            │       else SearchGoal
+            │       else BackOff (too near to see the green balls), else SearchGoal
             └── Release
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
@@ -55,7 +55,7 @@ def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
         Unstick(b.progress, f"{i + 1}", i),
         avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, f"{i + 1}"),
-        TrackBlue(i, b.track, b.drive),
+        TrackBlue(i, b.track, b.drive, b.arena.start),
         BackOff(i, b.search, b.arena.start),
         SearchBlue(i, b.search, b.drive, b.arena.start)])
     return Selector(f"Ball {i + 1}", memory=False, children=[
@@ -71,7 +71,9 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     home = Selector("Approach the basket", memory=False, children=[
         AtBasket(), Unstick(b.progress, "home", None),
         avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", goal=True),
-        AlignToGoal(b.align, b.drive), SearchGoal(b.search, b.drive)])
+        AlignToGoal(b.align, b.drive, b.arena),
+        BackOff(None, b.search, b.arena.start, (b.arena.green_x_m, 0.0)),
+        SearchGoal(b.search, b.drive)])
     basket = (b.arena.green_x_m + b.align.handoff_m, 0.0)  # where the approach is aimed
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
