@@ -50,9 +50,9 @@ def nearest_in(reds: tuple[Point, ...], s: AvoidSettings, band_m: float,
 
 def half_width(p: Point, s: AvoidSettings) -> float:
     """How far aside a red ball must be to leave the lane free: ``clear_m`` ahead of the
-    body, ``band_m`` (the body's half width, a ball's radius and a margin) beside it, where
+    body, ``flank_m`` (the body's half width, a ball's radius and a margin) beside it, where
     driving on cannot bring the body any nearer."""
-    return s.band_m if p[0] < s.alongside_m else s.clear_m
+    return s.flank_m if p[0] < s.alongside_m else s.clear_m
 
 
 def lane_free(reds: tuple[Point, ...], s: AvoidSettings) -> bool:
@@ -102,19 +102,25 @@ def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings,
 class RedInPath(MissionBehaviour):
     """SUCCESS when a red ball blocks the path while the robot drives; FAILURE otherwise,
     and always during the forced push or a turn on the spot (which sweeps red balls through
-    the band without driving at them)."""
+    the band without driving at them). A red ball more than ``past_target_m`` beyond the
+    blue ball being tracked is not in the path: the push stops short of it (dodging it
+    only turned the robot away from its ball and back, again and again)."""
 
     reads = (PUSHING, RED_MEMORY, SENT)
 
-    def __init__(self, s: AvoidSettings, name: str) -> None:
+    def __init__(self, s: AvoidSettings, name: str, corridor_m: float | None = None) -> None:
         super().__init__(name)
-        self.s = s
+        self.s, self.corridor_m = s, corridor_m
 
     def update(self) -> Status:
-        sent = self.bb.get(SENT)
+        s, sent = self.s, self.bb.get(SENT)
         if self.bb.get(PUSHING) or (sent.forward <= 0.0 and sent.left == 0.0):
             return Status.FAILURE
-        red = nearest_in(self.bb.get(RED_MEMORY), self.s, self.s.band_m)
+        target = None if self.corridor_m is None or self.obs is None else pick_target(
+            self.obs.blue, self.corridor_m)
+        reach = s.trigger_m if target is None else min(s.trigger_m,
+                                                       target.x + s.past_target_m)
+        red = nearest_in(self.bb.get(RED_MEMORY), s, s.band_m, reach)
         return Status.FAILURE if red is None else Status.SUCCESS
 
 
@@ -208,7 +214,8 @@ def avoid_red(s: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
     """FAILURE when no red ball blocks the path, or once dodged and turned back (the next
     branch acts); RUNNING while dodging and turning back."""
     steps = Sequence(f"Dodge red {tag}", memory=True, children=[
-        RedInPath(s, f"Red in path {tag}?"), Dodge(s, arena, f"Dodge {tag}"),
+        RedInPath(s, f"Red in path {tag}?", None if goal else corridor_m),
+        Dodge(s, arena, f"Dodge {tag}"),
         TurnBack(s, drive, corridor_m, goal, f"Turn back {tag}")])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)
 

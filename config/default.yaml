@@ -129,7 +129,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     line_up_band_m: 0.085     # ... pushes with the ball this near the centreline (the mouth takes 0.10), m
     taken_m: 0.40             # a surveyed ball this near the mouth when a push ends is the one taken in, m
   avoid:                      # AvoidRed
-    band_m: 0.21              # a red ball within this lateral band ...
+    band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
     near_m: 0.5               # nearer than this: the more sideways profile, m
     near_forward: 0.15        # forward command of the near profile, fraction
@@ -139,7 +139,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
     behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
     cross_cost_m: 0.5         # a dodge that sweeps across a near red ball's front counts this much longer, m
+    past_target_m: 0.20       # a red ball farther than this beyond the tracked blue ball is not in the path (the push stops 0.1 past it), m
     alongside_m: 0.30         # a red ball less far ahead of the centre than this is beside the body: no sideways move into it, m
+    flank_m: 0.25             # ... and leaves the lane free this far aside (half the body, a ball's radius, a margin for the memory), m
     reverse: 0.3              # with both sides shut the dodge backs straight out at this command, fraction
     max_reverse_s: 1.0        # ... for this long, s
     max_dodge_s: 3.0          # longest dodge, s
@@ -161,7 +163,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     back_max_s: 2.0           # ... for at most this long per ball, s
   progress:                   # Unstick: wanted motion that moves the body nowhere ends in a recovery
     window_s: 3.0             # stuck after this long of wanted motion ..., s
-    progress_m: 0.05          # ... in which the pose moved less than this, m
+    progress_m: 0.15          # ... in which the pose moved less than this (a back-and-forth too), m
     progress_deg: 5.0         # ... and turned less than this, deg
     min_command: 0.05         # commands smaller than this are not wanted motion, fraction
     reverse: 0.3              # the recovery backs straight out at this command, fraction

@@ -411,6 +411,18 @@ def test_red_in_path_is_a_condition(b, board):
         assert board.tick(red_in_path)[0] == expected
 
 
+def test_a_red_ball_beyond_the_tracked_blue_one_is_not_in_the_path(b, board):
+    """The push stops just past the blue ball: a red ball 0.3 m beyond it does not start a
+    dodge that would only turn the robot away from its ball; one in front of it does."""
+    red_in_path = RedInPath(b.avoid, "Red in path?", b.track.corridor_m)
+    board.see(blue=[(0.45, 0.0)])
+    _remember(board, [(0.45 + b.avoid.past_target_m + 0.1, 0.05)], True)
+    assert board.tick(red_in_path)[0] == Status.FAILURE
+    board.see(blue=[(0.8, 0.0)])
+    _remember(board, [(0.6, 0.05)], True)
+    assert board.tick(red_in_path)[0] == Status.SUCCESS
+
+
 def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
