@@ -84,5 +84,6 @@ def planned_target(plan: object, stage: int, start: tuple[float, float, float],
     the plan, or when every planned ball is in."""
     if plan is None:
         return None
-    left = [k for k in range(stage, len(plan.targets)) if k not in taken]
+    n = len(plan.targets)  # an earlier stage that took another ball left its own one out
+    left = [k for k in (*range(stage, n), *range(min(stage, n))) if k not in taken]
     return from_frame(plan.targets[left[0]], start[:2], start[2]) if left else None

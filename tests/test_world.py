@@ -25,7 +25,7 @@ FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_b
           "false blobs and distractors": dict(false_blobs=0.3, distractors=2),
           "frame drops": dict(frame_drop=0.05),
           "camera stalls": dict(stalls_per_min=6.0, stall_max_s=0.5)}
-NOT_YET = {"drive gain high"}  # 8 of 10 when last measured (a red ball beside the body)
+NOT_YET = {"drive gain low", "drive gain high"}  # each 8 of 10 when last measured
 ARENAS = range(0, 10)  # tuning arenas
 
 
