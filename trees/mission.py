@@ -3,7 +3,7 @@
     Mission (Parallel: all four every tick)
     ├── Confirm balls: only balls seen in two frames running reach the decisions
     ├── Localise: dead reckoning from the known start, corrected by the landmarks seen
-    ├── Remember red balls (seen ones, and those dead-reckoned into the camera's blind zone)
+    ├── Remember red balls (seen, dead-reckoned into the blind zone, the survey's by pose)
     └── Safely
         ├── Safety guard: fresh observation and link up, else Stop (halts the run)
         └── Run (Sequence, memory)
