@@ -140,7 +140,6 @@ class AlignSettings:
     final_range_m: float = field(metadata={"range": (0.05, 2.0)})
     square_tolerance_deg: float = field(metadata={"range": (0.1, 45.0)})
     centre_tolerance_m: float = field(metadata={"range": (0.005, 0.5)})
-    green_spacing_m: float = field(metadata={"range": (0.05, 3.0)})
     far_speed: float = field(metadata={"range": (0.0, 1.0)})
     approach_speed: float = field(metadata={"range": (0.01, 1.0)})
     turn_gain: float = field(metadata={"range": (0.0, 10.0)})

@@ -1,4 +1,4 @@
-"""RotateRoughAngle: the open-loop turn by the planned angle plus any off-plan correction."""
+"""RotateRoughAngle: the rough turn toward the next stop, closed on the corrected heading."""
 
 from __future__ import annotations
 
@@ -8,12 +8,10 @@ from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour
 from behaviours.blackboard import (
-    COLLECTED,
     DRIVE_GAINS,
     HEADING_CORRECTION,
     PLAN,
     POSE,
-    SKIPPED,
     TAKEN,
     TURN_DONE,
 )
@@ -37,8 +35,7 @@ class RotateRoughAngle(MissionBehaviour):
     ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
     turn that takes far longer than it should (a heading that never settles) ends anyway."""
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, COLLECTED, SKIPPED, POSE, DRIVE_GAINS,
-             TAKEN)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration,
@@ -49,25 +46,20 @@ class RotateRoughAngle(MissionBehaviour):
         self.rate = drive.turn_rate(s.speed)
         self.end, self.deadline = 0.0, 0.0
 
-    def _planned(self) -> float:
-        plan = self.bb.get(PLAN)
-        if self.index != HOME:
-            return plan.angles[self.index] if self.index < len(plan.order) else 0.0
-        exact = plan.unseen == 0 and self.bb.get(SKIPPED) == 0
-        return plan.angles[len(plan.order)] if exact else 0.0
-
     def initialise(self) -> None:
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         if self.name in done:
             self.end, left_s = done[self.name]
         else:
-            angle = self._planned() + self.bb.get(HEADING_CORRECTION)
+            plan = self.bb.get(PLAN)
             aim = self.basket if self.index == HOME else planned_target(
-                self.bb.get(PLAN), self.index, self.start, self.bb.get(TAKEN)) \
-                if self.index > 0 else None
+                plan, self.index, self.start, self.bb.get(TAKEN)) if self.index > 0 else None
             if aim is not None:  # from where the robot is, not the plan
                 angle = wrap(bearing(self.bb.get(POSE)[:2], aim) - yaw)
+            else:
+                planned = plan.angles[self.index] if self.index < len(plan.order) else 0.0
+                angle = planned + self.bb.get(HEADING_CORRECTION)
             self.end = yaw + angle
             self.bb.set(HEADING_CORRECTION, 0.0)
             gain = self.bb.get(DRIVE_GAINS)[2]

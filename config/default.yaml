@@ -176,7 +176,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     final_range_m: 0.30       # the final approach stops with the green balls this far ahead, m
     square_tolerance_deg: 3.0 # squared when the green balls' line is this near square, deg
     centre_tolerance_m: 0.03  # centred when their midpoint is this near the centreline, m
-    green_spacing_m: 0.60     # distance between the two green balls, m
     far_speed: 1.0            # forward command in the far phase, fraction
     approach_speed: 0.5       # forward command while squaring and in the final approach, fraction
     turn_gain: 1.5            # turn command per radian of error
