@@ -1,6 +1,9 @@
 """Unstick: no approach waits for ever. Commanded motion that moves the body nowhere (a red
 ball or a wall that the command filters keep it off, a wheel against an obstacle) ends in
-a recovery: back straight out, then try again; too many for one ball, and it is given up."""
+a recovery: step out the way that is free (straight back first, else back and aside, else
+sideways, by the walls from the pose and the red balls remembered), then try again; too
+many for one ball, and it is given up. A recovery held back by a red ball behind once left
+the robot standing still at the time limit."""
 
 from __future__ import annotations
 
@@ -8,10 +11,39 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import POSE, SKIPPED, WANTED
-from behaviours.config import ProgressSettings
-from perception.geometry import wrap
+from behaviours.base import MissionBehaviour, clamp
+from behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
+from behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
+from behaviours.walls import room
+from perception.geometry import Point, wrap
+
+# Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.
+WAYS_OUT = ((-1.0, 0.0), (-math.sqrt(0.5), math.sqrt(0.5)), (-math.sqrt(0.5), -math.sqrt(0.5)),
+            (0.0, 1.0), (0.0, -1.0))
+
+
+def way_out(pose: tuple[float, float, float] | None, reds: tuple[Point, ...], step_m: float,
+            clear_m: float, a: ArenaSettings) -> tuple[float, float]:
+    """The first of WAYS_OUT along which a step of ``step_m`` stays inside the walls' margin
+    (by the pose) and brings no red ball nearer the body's outline than ``clear_m`` (one
+    already nearer, no nearer still): the way the command filters let through. When none
+    does, the one that keeps most clear."""
+    hl, hw = a.body_length_m / 2, a.body_width_m / 2
+
+    def gap(p: Point) -> float:
+        return math.hypot(p[0] - clamp(p[0], hl), p[1] - clamp(p[1], hw))
+
+    def clearance(d: tuple[float, float]) -> float:
+        out = math.inf if pose is None else room(pose, d[0], d[1], a) - step_m
+        for p in reds:
+            floor = min(clear_m, gap(p))
+            for k in (0.5, 1.0):  # half way and at the end of the step
+                out = min(out, gap((p[0] - k * step_m * d[0], p[1] - k * step_m * d[1])) - floor)
+        return out
+
+    scores = [clearance(d) for d in WAYS_OUT]
+    free = [d for d, c in zip(WAYS_OUT, scores, strict=True) if c >= -1e-9]
+    return free[0] if free else WAYS_OUT[scores.index(max(scores))]
 
 
 class Unstick(MissionBehaviour):
@@ -22,21 +54,24 @@ class Unstick(MissionBehaviour):
     stage given up (``/mission/skipped``). Toward the basket (``index`` None) it never gives
     up. The first child of its approach, so it watches every tick."""
 
-    reads = (POSE, WANTED, SKIPPED)
+    reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
     writes = (SKIPPED,)
 
-    def __init__(self, s: ProgressSettings, tag: str, index: int | None) -> None:
+    def __init__(self, s: ProgressSettings, tag: str, index: int | None, drive: DriveCalibration,
+                 arena: ArenaSettings, clear_m: float) -> None:
         super().__init__(f"Unstick {tag}")
-        self.s, self.index = s, index
+        self.s, self.index, self.arena, self.clear_m = s, index, arena, clear_m
+        self.step_m = s.reverse * min(drive.forward_full_mps, drive.lateral_full_mps) * s.recover_s
         self.anchor: tuple[float, tuple[float, float, float]] | None = None
         self.until: float | None = None
+        self.way = WAYS_OUT[0]
         self.recoveries = 0
 
     def update(self) -> Status:
         s, now, pose = self.s, self.now, self.bb.get(POSE)
         if self.until is not None:
             if now < self.until:
-                self.drive(forward=-s.reverse)
+                self.drive(forward=s.reverse * self.way[0], left=s.reverse * self.way[1])
                 return Status.RUNNING
             self.until, self.anchor = None, None
             if self.index is not None and self.recoveries >= s.max_recoveries:
@@ -55,6 +90,8 @@ class Unstick(MissionBehaviour):
             return Status.FAILURE
         self.recoveries += 1
         self.until = now + s.recover_s
-        self.drive(forward=-s.reverse)
-        self.feedback_message = f"stuck: backing out ({self.recoveries})"
+        self.way = way_out(pose, self.bb.get(RED_MEMORY) or (), self.step_m, self.clear_m,
+                           self.arena)
+        self.drive(forward=s.reverse * self.way[0], left=s.reverse * self.way[1])
+        self.feedback_message = f"stuck: stepping out ({self.recoveries})"
         return Status.RUNNING

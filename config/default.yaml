@@ -166,7 +166,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     progress_m: 0.15          # ... in which the pose moved less than this (a back-and-forth too), m
     progress_deg: 5.0         # ... and turned less than this, deg
     min_command: 0.05         # commands smaller than this are not wanted motion, fraction
-    reverse: 0.3              # the recovery backs straight out at this command, fraction
+    reverse: 0.3              # the recovery steps out (back, else back and aside, else aside) at this command, fraction
     recover_s: 1.0            # ... for this long, s
     max_recoveries: 2         # after this many for one ball, it is given up, count
   align:                      # AlignToGoal

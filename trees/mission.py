@@ -9,7 +9,7 @@
         └── Run (Sequence, memory)
             ├── Survey, then Plan
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
-            │       Unstick (wanted motion, no progress: back out; given up after two),
+            │       Unstick (wanted motion, no progress: step out a free way; given up after two),
             │       AvoidRed (red ball in the path? dodge, turn back), else TrackBlue,
             │       else BackOff (too near to be seen), else SearchBlue
             ├── RotateRoughAngle(home)
@@ -53,7 +53,7 @@ from trees.settings import Settings
 def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
     b = st.behaviours
     approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
-        Unstick(b.progress, f"{i + 1}", i),
+        Unstick(b.progress, f"{i + 1}", i, b.drive, b.arena, b.avoid.keep_off_m),
         avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, f"{i + 1}"),
         TrackBlue(i, b.track, b.drive, b.arena.start),
         BackOff(i, b.search, b.arena.start),
@@ -69,7 +69,7 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
-        AtBasket(), Unstick(b.progress, "home", None),
+        AtBasket(), Unstick(b.progress, "home", None, b.drive, b.arena, b.avoid.keep_off_m),
         avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", goal=True),
         AlignToGoal(b.align, b.drive, b.arena),
         BackOff(None, b.search, b.arena.start, (b.arena.green_x_m, 0.0)),
