@@ -18,9 +18,10 @@ class AlignToGoal(MissionBehaviour):
     green ball is seen (BackOff or SearchGoal acts). With one green ball in view it turns
     to where the middle must be (:meth:`middle_beside`), closing in from beyond the
     hand-off and backing up from nearer (the other one may be under the camera's view).
-    The final approach is open loop (the green balls leave the image before the mouth
-    reaches the basket), timed with the learned forward gain; the time it has left is kept
-    in ``/mission/final_left``, so a halted approach resumes."""
+    The final approach is timed from the green balls while both are in view, then open
+    loop (they leave the image before the mouth reaches the basket) at the learned forward
+    gain; the time it has left is kept in ``/mission/final_left``, so a halted approach
+    resumes."""
 
     reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
     writes = (FINAL_LEFT,)
@@ -34,6 +35,13 @@ class AlignToGoal(MissionBehaviour):
     def initialise(self) -> None:
         left = self.bb.get(FINAL_LEFT)
         self.final_until = None if left is None else self.now + left
+
+    def final_time(self, ahead_m: float) -> float:
+        """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
+        now: at the learned forward gain, less the wheels' run-on after the stop."""
+        s, cal = self.s, self.cal
+        speed = s.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return self.now + max(0.0, ahead_m - s.final_range_m) / speed - cal.response_time_s
 
     def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
         """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame):
@@ -50,7 +58,10 @@ class AlignToGoal(MissionBehaviour):
 
     def update(self) -> Status:
         s = self.s
+        greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
         if self.final_until is not None:
+            if len(greens) == 2:  # still in view: the rest of the approach from what is seen
+                self.final_until = self.final_time((greens[0].x + greens[1].x) / 2)
             left = max(0.0, self.final_until - self.now)
             self.bb.set(FINAL_LEFT, left)
             if left <= 0.0:
@@ -58,7 +69,6 @@ class AlignToGoal(MissionBehaviour):
                 return Status.SUCCESS
             self.drive(forward=s.approach_speed)
             return Status.RUNNING
-        greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
         if not greens:
             return Status.FAILURE
         if len(greens) == 1:  # aim beside it, where the middle of the basket must be
@@ -83,13 +93,10 @@ class AlignToGoal(MissionBehaviour):
         square = abs(skew) <= math.radians(s.square_tolerance_deg)
         centred = abs(mid[1]) <= s.centre_tolerance_m
         if square and centred and mid[0] <= s.handoff_m:
-            distance = mid[0] - s.final_range_m
-            gain = self.bb.get(DRIVE_GAINS)[0]
-            self.final_until = self.now + max(0.0, distance) / (
-                s.approach_speed * self.cal.forward_full_mps * gain)
-            self.bb.set(FINAL_LEFT, self.final_until - self.now)
+            self.final_until = self.final_time(mid[0])
+            self.bb.set(FINAL_LEFT, max(0.0, self.final_until - self.now))
             self.drive(forward=s.approach_speed)
-            self.feedback_message = f"final approach {distance:.2f} m"
+            self.feedback_message = f"final approach {mid[0] - s.final_range_m:.2f} m"
             return Status.RUNNING
         forward = s.approach_speed if mid[0] > s.handoff_m else 0.0
         self.drive(forward=forward, turn=clamp(-s.turn_gain * skew, s.max_turn),

@@ -564,7 +564,26 @@ def test_align_final_approach_to_the_basket(b, board):
         ticks += 1
     assert status == Status.SUCCESS
     speed = b.align.approach_speed * b.drive.forward_full_mps
-    assert ticks == pytest.approx((0.7 - b.align.final_range_m) / speed / board.dt, abs=1.01)
+    run_on = b.drive.response_time_s  # the wheels run on after the stop
+    assert ticks == pytest.approx(((0.7 - b.align.final_range_m) / speed - run_on) / board.dt,
+                                  abs=1.01)
+
+
+def test_align_final_approach_is_timed_from_the_green_balls_while_they_are_seen(b, board):
+    """A drive faster than its calibration: the green balls come nearer than the timer
+    expects; the approach stops by what is seen, not by the time set at the hand-off."""
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])
+    board.tick(align)
+    board.see(green=[(0.5, 0.3), (0.5, -0.3)])  # 0.2 m nearer, one tick later
+    status, ticks = board.tick(align)[0], 1
+    board.see()
+    while (status := board.tick(align)[0]) == Status.RUNNING:
+        ticks += 1
+    assert status == Status.SUCCESS
+    speed = b.align.approach_speed * b.drive.forward_full_mps
+    assert ticks == pytest.approx(((0.5 - b.align.final_range_m) / speed
+                                   - b.drive.response_time_s) / board.dt, abs=1.01)
 
 
 def test_align_with_one_green_ball_aims_beside_it(b, board):
