@@ -45,6 +45,8 @@ class LocaliseSettings:
     pair_gain: float = field(metadata={"range": (0.0, 1.0)})
     pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
     learn_min_turn_deg: float = field(metadata={"range": (1.0, 360.0)})
+    learn_drift_s: float = field(metadata={"range": (0.1, 60.0)})
+    drift_limit_deg_s: float = field(metadata={"range": (0.0, 45.0)})
     learn_min_travel_m: float = field(metadata={"range": (0.05, 5.0)})
     learn_memory: float = field(metadata={"range": (0.0, 1.0)})
     gain_limits: tuple[float, ...] = field(metadata={"range": (0.2, 5.0)})

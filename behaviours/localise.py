@@ -47,43 +47,70 @@ def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float
 
 class GainLearner:
     """How the drive really moves against its calibration, from pairs of good fixes: the
-    turn the fixes show over the turn the commands imply, and the displacement they show
-    against the forward and sideways displacements the commands imply (least squares over
-    all such windows, older ones weighing less)."""
+    turn the fixes show against the turn the commands imply and the time spent moving (a
+    turn gain and a yaw drift while moving: least squares over all such windows), and the
+    displacement they show against the forward and sideways displacements the commands
+    imply; older windows weigh less."""
 
     def __init__(self, s: LocaliseSettings) -> None:
         self.s = s
         self.gains = (1.0, 1.0, 1.0)
+        self.drift = 0.0  # rad/s of turn while moving, on top of the turn commanded
         self.odo_turn = 0.0  # since the last good fix, at calibration (gain 1)
+        self.odo_time = 0.0  # ... seconds of motion commanded
         self.odo_fwd = [0.0, 0.0]  # world displacement from forward commands, gain 1
         self.odo_lat = [0.0, 0.0]  # ... from sideways commands
         self.turn_fix: float | None = None  # the heading the turn window started from
         self.move_fix: tuple[float, float] | None = None  # ... the place the travel window
-        self.turn_sums = [0.0, 0.0]  # Σ odo², Σ odo·seen
+        self.turn_sums = [0.0, 0.0, 0.0, 0.0, 0.0]  # Σoo, Σot, Σtt, Σo·seen, Σt·seen
         self.move_sums = [0.0, 0.0, 0.0, 0.0, 0.0]  # Σff, Σfl, Σll, Σf·D, Σl·D
 
-    def step(self, dx: float, dy: float, dyaw: float, yaw: float) -> None:
-        """Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``."""
+    def step(self, dx: float, dy: float, dyaw: float, yaw: float, moving_s: float) -> None:
+        """Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``,
+        over ``moving_s`` seconds of commanded motion."""
         c, s = math.cos(yaw), math.sin(yaw)
         self.odo_turn += dyaw
+        self.odo_time += moving_s
         self.odo_fwd[0] += c * dx
         self.odo_fwd[1] += s * dx
         self.odo_lat[0] -= s * dy
         self.odo_lat[1] += c * dy
 
-    def good_fix(self, pose: tuple[float, float, float]) -> None:
-        """A fix that also fixed the heading. Once the turn (or the travel) since the fix the
-        window started from is large enough, learn from that window and start the next."""
+    def learn_turn(self, heading: float) -> None:
+        """Close the turn window at a good fix's ``heading``: fit the turn gain and the
+        drift to every window so far (either alone while the other is not yet seen)."""
         s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
-        gf, gl, gt = self.gains
+        o, t, gt = self.odo_turn, self.odo_time, self.gains[2]
+        told = gt * o + self.drift * t
+        seen = told + wrap(heading - self.turn_fix - told)  # type: ignore[operator]
+        m = [s.learn_memory * a + b for a, b in zip(
+            self.turn_sums, (o * o, o * t, t * t, o * seen, t * seen), strict=True)]
+        self.turn_sums = m
+        turned = m[0] >= math.radians(s.learn_min_turn_deg) ** 2
+        moved = m[2] >= s.learn_drift_s ** 2
+        det = m[0] * m[2] - m[1] * m[1]
+        if turned and moved and det > 0.2 * m[0] * m[2]:  # both, told apart
+            gt, self.drift = (m[3] * m[2] - m[4] * m[1]) / det, (m[4] * m[0] - m[3] * m[1]) / det
+        elif turned:
+            gt = (m[3] - self.drift * m[1]) / m[0]
+        elif moved:
+            self.drift = (m[4] - gt * m[1]) / m[2]
+        limit = math.radians(s.drift_limit_deg_s)
+        self.drift = max(-limit, min(limit, self.drift))
+        self.gains = (self.gains[0], self.gains[1], min(hi, max(lo, gt)))
+
+    def good_fix(self, pose: tuple[float, float, float]) -> None:
+        """A fix that also fixed the heading. Once the turn, the time moving or the travel
+        since the fix the window started from is large enough, learn from that window and
+        start the next."""
+        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
         keep = s.learn_memory
-        if self.turn_fix is None or abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg):
+        if self.turn_fix is None or abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg) \
+                or self.odo_time >= s.learn_drift_s:
             if self.turn_fix is not None:
-                seen = gt * self.odo_turn + wrap(pose[2] - self.turn_fix - gt * self.odo_turn)
-                self.turn_sums = [keep * self.turn_sums[0] + self.odo_turn ** 2,
-                                  keep * self.turn_sums[1] + self.odo_turn * seen]
-                gt = min(hi, max(lo, self.turn_sums[1] / self.turn_sums[0]))
-            self.turn_fix, self.odo_turn = pose[2], 0.0
+                self.learn_turn(pose[2])
+            self.turn_fix, self.odo_turn, self.odo_time = pose[2], 0.0, 0.0
+        gf, gl, gt = self.gains
         f, lat = self.odo_fwd, self.odo_lat
         if self.move_fix is None or math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
             if self.move_fix is not None:
@@ -116,6 +143,7 @@ class Localise(MissionBehaviour):
         super().__init__(name)
         self.s, self.a, self.odometry = s, a, Odometry(drive)
         self.last_frame: int | None = None
+        self.last_now: float | None = None
         self.learner = GainLearner(s)
 
     def start(self) -> tuple[float, float, float]:
@@ -146,10 +174,15 @@ class Localise(MissionBehaviour):
     def update(self) -> Status:
         now = self.bb.get(CLOCK)
         x, y, yaw = self.bb.get(POSE) or self.start()
-        odo = self.odometry(now, self.bb.get(SENT))  # at calibration: gains are learned
-        self.learner.step(*odo, yaw)
+        sent = self.bb.get(SENT)
+        dt = 0.0 if self.last_now is None else now - self.last_now
+        self.last_now = now
+        moving_s = dt if sent.forward or sent.left or sent.turn else 0.0
+        odo = self.odometry(now, sent)  # at calibration: gains are learned
+        self.learner.step(*odo, yaw, moving_s)
         gains = self.learner.gains
-        dx, dy, dyaw = odo[0] * gains[0], odo[1] * gains[1], odo[2] * gains[2]
+        dx, dy = odo[0] * gains[0], odo[1] * gains[1]
+        dyaw = odo[2] * gains[2] + self.learner.drift * moving_s
         c, s = math.cos(yaw + dyaw / 2), math.sin(yaw + dyaw / 2)  # at mid-turn
         pose = (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw)
         obs = self.obs

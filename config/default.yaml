@@ -95,6 +95,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
     learn_min_turn_deg: 45.0  # the turn gain is learned between fixes this much turning apart, deg
+    learn_drift_s: 4.0        # ... and the yaw drift while moving between fixes this long moving apart, s
+    drift_limit_deg_s: 5.0    # the learned yaw drift stays within this either way, deg/s
     learn_min_travel_m: 0.5   # the forward and lateral gains between fixes this far apart, m
     learn_memory: 0.8         # weight left to older evidence at each learning step, fraction
     gain_limits: [0.6, 1.5]   # learned drive gains stay within these, factor

@@ -727,6 +727,41 @@ def test_the_turn_gain_is_learned_from_fixes(b):
     assert board.get(K.DRIVE_GAINS)[2] == pytest.approx(0.8, abs=0.05)
 
 
+def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b):
+    """The drive turns 3°/s on its own while it moves (a worn wheel): after driving about
+    with landmarks in view, a further 4 s with nothing in view leaves the heading within
+    a degree (unlearned, it would be 12° off)."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    loc = _localise(b)
+    marks = [("red", 3.0, 1.2), ("red", 3.0, -1.2), ("red", 3.4, 0.0), ("red", 4.0, 0.8),
+             ("red", 4.0, -0.8), ("blue", 3.8, 0.3)]
+    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
+    truth = [1.0, 0.0, 0.0]
+    board.set(K.POSE, tuple(truth))
+    drift, frame = math.radians(3.0), 1
+    lag = 1.0 - math.exp(-board.dt / b.drive.response_time_s)
+    speed = [0.0, 0.0]
+    commands = [MotionCommand(forward=0.3, left=0.2 * (-1) ** k) for k in range(8)]
+    blind_from = len(commands) - 2  # the last two legs (4 s) see nothing
+    for leg, cmd in enumerate(commands):
+        for _ in range(60):  # 2 s a leg
+            board.set(K.SENT, cmd)
+            speed = [v + lag * (c - v) for v, c in zip(speed, (cmd.forward, cmd.left),
+                                                       strict=True)]
+            dx, dy, _ = b.drive.motion(speed[0], speed[1], 0.0, board.dt)
+            c, s = math.cos(truth[2]), math.sin(truth[2])
+            truth = [truth[0] + c * dx - s * dy, truth[1] + s * dx + c * dy,
+                     truth[2] + drift * board.dt]
+            board.set(K.OBSERVATION, _seen_from(tuple(truth), marks if leg < blind_from
+                                                else [], frame))
+            frame += 1
+            loc.tick_once()
+            board.now += board.dt
+            board.set(K.CLOCK, board.now)
+    assert math.degrees(_error(board.get(K.POSE), truth)[1]) < 1.0
+
+
 def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
     from behaviours.walls import KeepOffWalls
     keep = KeepOffWalls(b.arena)
