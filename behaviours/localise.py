@@ -221,6 +221,8 @@ class Localise(MissionBehaviour):
             inliers, k = pair, s.pair_gain
         else:
             inliers, k = self.agreeing(self.matches(obs, pose, marks), pose), s.gain
+            if len(inliers) < s.min_matches:
+                inliers = self.search_heading(obs, pose, marks)
         if len(inliers) < s.min_matches:
             return pose
         fix = fit_pose(inliers, pose[2], s.min_spread_m)
@@ -232,6 +234,22 @@ class Localise(MissionBehaviour):
         k *= min(1.0, (s.full_gain_range_m / far) ** 2)
         return (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
                 pose[2] + k * wrap(fix[2] - pose[2]))
+
+    def search_heading(self, obs: Observation, pose: tuple[float, float, float],
+                       marks: tuple[Landmark, ...]) -> list[Pair]:
+        """Nothing agrees where the pose puts the balls seen: is the heading off? Turned by
+        up to ``search_deg`` either way, the turn under which most matches agree, if at
+        least ``search_min_matches`` spread ones do (a pose turned 25° by a wrong turn gain
+        once saw three landmarks and matched none, and stayed lost)."""
+        s, best = self.s, []
+        steps = int(s.search_deg / s.search_step_deg)
+        for k in sorted(range(-steps, steps + 1), key=abs)[1:]:
+            turned = (pose[0], pose[1], pose[2] + math.radians(k * s.search_step_deg))
+            agree = self.agreeing(self.matches(obs, turned, marks), turned)
+            if len(agree) > len(best) and len(agree) >= s.search_min_matches and \
+                    max(math.dist(p[1], q[1]) for p in agree for q in agree) >= s.min_spread_m:
+                best = agree
+        return best
 
     def matches(self, obs: Observation, pose: tuple[float, float, float],
                 marks: tuple[Landmark, ...]) -> list[Pair]:

@@ -91,6 +91,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
     agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
     min_matches: 2            # fewer agreeing matches than this: no correction, count
+    search_deg: 45.0          # none agreeing: the heading is searched this far either way ..., deg
+    search_step_deg: 2.5      # ... in these steps, deg
+    search_min_matches: 2     # ... for a turn under which this many spread matches agree, count
     full_gain_range_m: 1.5    # landmarks this near fix at the full gain; farther, the gain falls with the square of the nearest one's range (heading noise), m
     pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m

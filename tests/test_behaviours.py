@@ -727,6 +727,23 @@ def test_the_turn_gain_is_learned_from_fixes(b):
     assert board.get(K.DRIVE_GAINS)[2] == pytest.approx(0.8, abs=0.05)
 
 
+def test_a_heading_too_far_off_to_match_is_found_again(b, board):
+    """The pose is turned 25° off (a wrong turn gain) and 0.2 m out: no ball seen falls
+    within the gate of its landmark, yet the two spread landmarks in view agree under a
+    searched turn, and over a second of frames the pose comes back to the truth."""
+    loc = _localise(b)
+    marks = [("blue", 4.1, -0.6), ("red", 3.1, -0.75), ("red", 3.6, 0.5)]
+    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
+    truth = (4.1, 0.2, math.radians(-115.0))
+    board.set(K.POSE, (4.3, 0.3, truth[2] + math.radians(25.0)))
+    start = _error(board.get(K.POSE), truth)
+    for frame in range(1, 31):
+        board.set(K.OBSERVATION, _seen_from(truth, marks, frame))
+        board.tick(loc)
+    err = _error(board.get(K.POSE), truth)
+    assert math.degrees(start[1]) > 24 and err[0] < 0.05 and math.degrees(err[1]) < 2.0
+
+
 def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b):
     """The drive turns 3°/s on its own while it moves (a worn wheel): after driving about
     with landmarks in view, a further 4 s with nothing in view leaves the heading within
