@@ -45,6 +45,7 @@ class LocaliseSettings:
     search_step_deg: float = field(metadata={"range": (0.1, 45.0)})
     search_min_matches: int = field(metadata={"range": (2, 20)})
     full_gain_range_m: float = field(metadata={"range": (0.1, 10.0)})
+    refine_pose_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
     pair_gain: float = field(metadata={"range": (0.0, 1.0)})
     pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
     learn_min_turn_deg: float = field(metadata={"range": (1.0, 360.0)})

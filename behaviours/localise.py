@@ -145,6 +145,7 @@ class Localise(MissionBehaviour):
         self.last_frame: int | None = None
         self.last_now: float | None = None
         self.learner = GainLearner(s)
+        self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
 
     def start(self) -> tuple[float, float, float]:
         return self.a.start
@@ -232,8 +233,36 @@ class Localise(MissionBehaviour):
         # far landmarks fix the heading poorly, and the position inherits range × that error
         far = min(math.hypot(*p[0]) for p in inliers)
         k *= min(1.0, (s.full_gain_range_m / far) ** 2)
-        return (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
-                pose[2] + k * wrap(fix[2] - pose[2]))
+        new = (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
+               pose[2] + k * wrap(fix[2] - pose[2]))
+        if not pair and all(math.dist(from_frame(q, pose[:2], pose[2]),
+                                          from_frame(q, fix[:2], fix[2])) <= s.agree_m
+                            for q, _, _ in inliers):
+            self.refine(inliers, fix)  # only while the pose was right already
+        return new
+
+    def refine(self, inliers: list[Pair], pose: tuple[float, float, float]) -> None:
+        """Red balls that agreed with a fix (one the pose agreed with too) move their
+        landmark toward where that fix puts them, weighed by how exactly each was seen
+        (the survey saw them from afar; a red ball 0.2 m off its survey place was once
+        driven into, unseen in the blind zone, where the memory put it by the pose)."""
+        s, marks = self.s, list(self.bb.get(LANDMARKS))
+        start = self.start()
+        for seen, mark, _ in inliers:
+            i = next((j for j, m in enumerate(marks) if m[0] == "red" and (m[1], m[2]) == mark),
+                     None)
+            if i is None:
+                continue
+            if i not in self.mark_var:
+                far = math.dist(mark, start[:2])
+                self.mark_var[i] = (s.sigma_m + s.sigma_per_m2 * far * far) ** 2
+            r = math.hypot(*seen)
+            var = (s.sigma_m + s.sigma_per_m2 * r * r) ** 2 + s.refine_pose_sigma_m ** 2
+            k = self.mark_var[i] / (self.mark_var[i] + var)
+            wx, wy = from_frame(seen, pose[:2], pose[2])
+            marks[i] = ("red", mark[0] + k * (wx - mark[0]), mark[1] + k * (wy - mark[1]))
+            self.mark_var[i] *= 1.0 - k
+        self.bb.set(LANDMARKS, tuple(marks))
 
     def search_heading(self, obs: Observation, pose: tuple[float, float, float],
                        marks: tuple[Landmark, ...]) -> list[Pair]:

@@ -95,6 +95,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     search_step_deg: 2.5      # ... in these steps, deg
     search_min_matches: 2     # ... for a turn under which this many spread matches agree, count
     full_gain_range_m: 1.5    # landmarks this near fix at the full gain; farther, the gain falls with the square of the nearest one's range (heading noise), m
+    refine_pose_sigma_m: 0.05 # a red landmark that agreed with a fix moves toward where the pose puts it, as if seen this much less exactly, m
     pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
     learn_min_turn_deg: 45.0  # the turn gain is learned between fixes this much turning apart, deg
