@@ -78,11 +78,19 @@ class GainLearner:
 
     def learn_turn(self, heading: float) -> None:
         """Close the turn window at a good fix's ``heading``: fit the turn gain and the
-        drift to every window so far (either alone while the other is not yet seen)."""
+        drift to every window so far (either alone while the other is not yet seen). A
+        window outside the limits is left out (pushing against a wall once taught the
+        forward gain 0.6 on a drive at 1.0)."""
         s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
         o, t, gt = self.odo_turn, self.odo_time, self.gains[2]
         told = gt * o + self.drift * t
         seen = told + wrap(heading - self.turn_fix - told)  # type: ignore[operator]
+        limit = math.radians(s.drift_limit_deg_s)
+        if abs(o) >= math.radians(s.learn_min_turn_deg) and \
+                not lo <= (seen - self.drift * t) / o <= hi or \
+                abs(o) < math.radians(s.learn_min_turn_deg) and t > 0 and \
+                abs(seen - gt * o) / t > limit:
+            return  # a window no drive within the limits explains: a wrong fix, a stall
         m = [s.learn_memory * a + b for a, b in zip(
             self.turn_sums, (o * o, o * t, t * t, o * seen, t * seen), strict=True)]
         self.turn_sums = m
@@ -95,7 +103,6 @@ class GainLearner:
             gt = (m[3] - self.drift * m[1]) / m[0]
         elif moved:
             self.drift = (m[4] - gt * m[1]) / m[2]
-        limit = math.radians(s.drift_limit_deg_s)
         self.drift = max(-limit, min(limit, self.drift))
         self.gains = (self.gains[0], self.gains[1], min(hi, max(lo, gt)))
 
@@ -113,8 +120,10 @@ class GainLearner:
         gf, gl, gt = self.gains
         f, lat = self.odo_fwd, self.odo_lat
         if self.move_fix is None or math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
-            if self.move_fix is not None:
-                d = (pose[0] - self.move_fix[0], pose[1] - self.move_fix[1])
+            d = (0.0, 0.0) if self.move_fix is None else (pose[0] - self.move_fix[0],
+                                                           pose[1] - self.move_fix[1])
+            told = math.hypot(f[0] + lat[0], f[1] + lat[1])  # at gain 1
+            if self.move_fix is not None and told > 0 and lo <= math.hypot(*d) / told <= hi:
                 new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
                        lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
                        lat[0] * d[0] + lat[1] * d[1])
