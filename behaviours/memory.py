@@ -1,10 +1,12 @@
 """RememberRed: red balls stay known after they leave the camera's view.
 
 The camera sees the floor only from about 0.55 m ahead of the robot's centre, so a red ball
-next to the path vanishes just when it matters. Each tick this behaviour moves the
-remembered balls by the motion the last command asked for (the drive calibration and the
-learned gains), drops those where the camera would see them now but does not, and adds what
-it sees. Red balls of the survey never move, so where the landmark-corrected pose puts them
+next to the path vanishes just when it matters. The balls are remembered in the world
+frame, placed by Localise's pose when seen, and handed out where the pose puts them now:
+red balls do not move, and the pose is corrected by landmarks where the commands alone
+drift (a memory moved by the commands once put a red ball in the blind zone 0.2 m off,
+and the robot drove into it). Each frame drops those the camera would see but does not,
+and adds what it sees. Red balls of the survey never move, so where the pose puts them
 fills what neither the view nor the memory holds (one never seen since the start, or one
 the memory lost)."""
 
@@ -17,7 +19,6 @@ from py_trees.common import Status
 from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import (
     CLOCK,
-    DRIVE_GAINS,
     LANDMARKS,
     OBSERVATION,
     POSE,
@@ -27,20 +28,20 @@ from behaviours.blackboard import (
 )
 from behaviours.config import DriveCalibration, MemorySettings
 from perception.confirm import Confirmer, ConfirmSettings
-from perception.geometry import Point, to_frame
+from perception.geometry import Point, from_frame, to_frame
 
 
 class RememberRed(MissionBehaviour):
     """Always SUCCESS; writes ``/perception/red_memory``."""
 
-    reads = (SENT, RED_MEMORY, DRIVE_GAINS, POSE, LANDMARKS)
+    reads = (POSE, LANDMARKS)
     writes = (RED_MEMORY,)
 
-    def __init__(self, s: MemorySettings, drive: DriveCalibration,
-                 name: str = "Remember red balls") -> None:
+    def __init__(self, s: MemorySettings, name: str = "Remember red balls") -> None:
         super().__init__(name)
-        self.s, self.odometry = s, Odometry(drive)
+        self.s = s
         self.last_frame: int | None = None
+        self.world: list[Point] = []  # remembered red balls, world frame
 
     def visible(self, x: float, y: float) -> bool:
         s = self.s
@@ -57,22 +58,22 @@ class RememberRed(MissionBehaviour):
         return [p for p in at if math.hypot(*p) <= self.s.forget_m]
 
     def update(self) -> Status:
-        s = self.s
-        dx, dy, dyaw = self.odometry(self.bb.get(CLOCK), self.bb.get(SENT),
-                                     self.bb.get(DRIVE_GAINS))
-        moved = [to_frame(p, (dx, dy), dyaw) for p in self.bb.get(RED_MEMORY)]
-        obs = self.obs
-        if obs is None or obs.frame == self.last_frame:  # no new frame: only move them
-            self.bb.set(RED_MEMORY, tuple(p for p in moved if math.hypot(*p) <= s.forget_m))
+        s, pose = self.s, self.bb.get(POSE)
+        if pose is None:
             return Status.SUCCESS
-        self.last_frame = obs.frame
-        seen = [b.xy for b in obs.red]
-        kept = [p for p in moved if not self.visible(*p) and math.hypot(*p) <= s.forget_m
-                and all(math.dist(p, q) > s.match_m for q in seen)]
-        known = seen + kept
-        filled = [p for p in self.surveyed() if not self.visible(*p)
-                  and all(math.dist(p, q) > s.landmark_match_m for q in known)]
-        self.bb.set(RED_MEMORY, tuple(known + filled))
+        obs = self.obs
+        if obs is not None and obs.frame != self.last_frame:
+            self.last_frame = obs.frame
+            seen = [b.xy for b in obs.red]
+            here = [to_frame(p, pose[:2], pose[2]) for p in self.world]
+            kept = [p for p in here if not self.visible(*p) and math.hypot(*p) <= s.forget_m
+                    and all(math.dist(p, q) > s.match_m for q in seen)]
+            known = seen + kept
+            filled = [p for p in self.surveyed() if not self.visible(*p)
+                      and all(math.dist(p, q) > s.landmark_match_m for q in known)]
+            self.world = [from_frame(p, pose[:2], pose[2]) for p in known + filled]
+        here = [to_frame(p, pose[:2], pose[2]) for p in self.world]
+        self.bb.set(RED_MEMORY, tuple(p for p in here if math.hypot(*p) <= s.forget_m))
         return Status.SUCCESS
 
 

@@ -48,9 +48,9 @@ class Board:
     def get(self, key: str) -> object:
         return self.client.get(key)
 
-    def see(self, blue=(), red=(), green=(), hidden=None, stamp=None) -> None:
+    def see(self, blue=(), red=(), green=(), hidden=None, stamp=None, frame=-1) -> None:
         self.set(K.OBSERVATION, Observation(self.now if stamp is None else stamp, balls(blue),
-                                            balls(red), balls(green), hidden))
+                                            balls(red), balls(green), hidden, frame=frame))
 
     def plan(self, **fields) -> Plan:
         base = dict(mode="optimal", order=(0, 1, 2), targets=((2, 0), (3, 1), (3, -1)),

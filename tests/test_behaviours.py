@@ -18,7 +18,7 @@ from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
-from perception.geometry import wrap
+from perception.geometry import to_frame, wrap
 from tests.behaviour_harness import Board
 from transport.codec import STOP, MotionCommand
 
@@ -450,26 +450,28 @@ def test_no_dodge_during_the_forced_push(b, board):
 
 # -- red memory -----------------------------------------------------------------------------
 
-def test_red_memory_keeps_a_ball_that_left_the_view_and_moves_it(b, board):
-    memory = RememberRed(b.memory, b.drive)
-    board.see(red=[(0.72, 0.1)])  # last seen just before the blind zone
+def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(b, board):
+    """Kept in the world frame: as the corrected pose moves and turns, the ball stays put
+    in the arena (a memory moved by the commands alone once drifted 0.2 m off a red ball
+    in the blind zone while the pose, corrected by landmarks, stayed right)."""
+    memory = RememberRed(b.memory)
+    board.set(K.POSE, (1.0, 0.0, 0.0))
+    board.see(red=[(0.72, 0.1)], frame=1)  # last seen just before the blind zone
     board.tick(memory)
-    board.see()  # it is now too near to be seen
-    for k in range(40):  # ten ticks ahead at half speed, then stopped: the wheels run down
-        board.set(K.SENT, MotionCommand(forward=0.5 if k < 10 else 0.0))
-        board.tick(memory)
-        if k == 9:
-            early = board.get(K.RED_MEMORY)[0][0]
+    board.see(frame=2)  # it is now too near to be seen
+    board.set(K.POSE, (1.3, 0.05, math.radians(30.0)))
+    board.tick(memory)
     (x, y), = board.get(K.RED_MEMORY)
-    travelled = 0.5 * b.drive.forward_full_mps * board.dt * 10
-    assert x == pytest.approx(0.72 - travelled, abs=1e-4) and y == pytest.approx(0.1)
-    assert early > x + 0.01  # while the command held, the body lagged behind it
+    ex, ey = to_frame((1.72, 0.1), (1.3, 0.05), math.radians(30.0))
+    assert x == pytest.approx(ex) and y == pytest.approx(ey)
 
 
 def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
-    memory = RememberRed(b.memory, b.drive)
-    board.set(K.RED_MEMORY, ((1.5, 0.0),))
-    board.see()
+    memory = RememberRed(b.memory)
+    board.see(red=[(1.5, 0.0)], frame=1)
+    board.tick(memory)
+    assert board.get(K.RED_MEMORY) == ((1.5, 0.0),)
+    board.see(frame=2)  # in full view, and not there: a false blob, or a ball that rolled away
     board.tick(memory)
     assert board.get(K.RED_MEMORY) == ()
 

@@ -3,7 +3,7 @@
     Mission (Parallel: all four every tick)
     ├── Confirm balls: only balls seen in two frames running reach the decisions
     ├── Localise: dead reckoning from the known start, corrected by the landmarks seen
-    ├── Remember red balls (seen, dead-reckoned into the blind zone, the survey's by pose)
+    ├── Remember red balls (seen, kept by the pose in the blind zone, the survey's by pose)
     └── Safely
         ├── Safety guard: fresh observation and link up, else Stop (halts the run)
         └── Run (Sequence, memory)
@@ -87,7 +87,7 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
                                                                         synchronise=False),
                     children=[ConfirmBalls(st.confirm, b.drive),
                               Localise(b.localise, b.arena, b.drive),
-                              RememberRed(b.memory, b.drive), safely])
+                              RememberRed(b.memory), safely])
 
 
 def command_filters(st: Settings) -> list[CommandFilter]:
