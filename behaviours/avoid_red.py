@@ -85,15 +85,21 @@ def beside(reds: tuple[Point, ...], side: float, shift: float, s: AvoidSettings)
 
 
 def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings,
-                room: dict[float, float], blocked: float | None) -> float:
+                room: dict[float, float], blocked: float | None,
+                keep: float | None = None) -> float:
     """The side with the shorter way to a free lane, counting a sweep across a near red
     ball's front as ``cross_cost_m`` more, and a side the walls (``room``: how far the body
     can move each way), a red ball beside the body in the way, or the last blocked dodge
-    shut; +1 is left, 0 when both are shut. On a tie, away from the ball."""
+    shut; +1 is left, 0 when both are shut. On a tie, away from the ball. ``keep``, the side
+    of a dodge just done, is kept while it is open (each turn back to the target puts a
+    red ball on the line to it back in the lane: dodging it the other way each time went
+    left, right, left for a minute)."""
     def cost(side: float) -> float:
         shift, crosses = lane_shift(reds, side, s)
         shut = side == blocked or shift > room[side] or beside(reds, side, shift, s)
         return shift + (s.cross_cost_m if crosses else 0.0) + (math.inf if shut else 0.0)
+    if keep and not math.isinf(cost(keep)):
+        return keep
     away = -1.0 if red[1] > 0 else 1.0
     side = -away if cost(-away) < cost(away) else away
     return 0.0 if math.isinf(cost(side)) else side
@@ -140,13 +146,16 @@ class Dodge(MissionBehaviour):
         self.s, self.arena = s, arena
         self.side, self.profile, self.since = 1.0, (0.0, 0.0), 0.0
         self.blocked: float | None = None  # the side of the last dodge that did not clear
+        self.cleared: tuple[float, float] | None = None  # the last dodge that did: side, when
 
     def initialise(self) -> None:
         s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
         red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
         room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, self.arena)
                 for side in (1.0, -1.0)}
-        self.side = choose_side(reds, red, s, room, self.blocked)
+        keep = None if self.cleared is None or self.now - self.cleared[1] > s.keep_side_s \
+            else self.cleared[0]
+        self.side = choose_side(reds, red, s, room, self.blocked, keep)
         self.blocked = None
         near = red[0] < s.near_m
         self.profile = (s.near_forward, s.near_lateral) if near else (
@@ -156,6 +165,7 @@ class Dodge(MissionBehaviour):
     def update(self) -> Status:
         s, reds = self.s, self.bb.get(RED_MEMORY)
         if lane_free(reds, s):
+            self.cleared = (self.side, self.now) if self.side else None
             return Status.SUCCESS
         if self.now - self.since >= (s.max_dodge_s if self.side else s.max_reverse_s):
             self.blocked = self.side or None

@@ -106,6 +106,7 @@ class AvoidSettings:
     reverse: float = field(metadata={"range": (0.0, 1.0)})
     max_reverse_s: float = field(metadata={"range": (0.0, 10.0)})
     max_dodge_s: float = field(metadata={"range": (0.1, 20.0)})
+    keep_side_s: float = field(metadata={"range": (0.0, 120.0)})
     turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})

@@ -151,6 +151,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     reverse: 0.3              # with both sides shut the dodge backs straight out at this command, fraction
     max_reverse_s: 1.0        # ... for this long, s
     max_dodge_s: 3.0          # longest dodge, s
+    keep_side_s: 6.0          # a dodge begun this soon after one that cleared goes the same way while it can, s
     turn_back_deg: 2.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s

@@ -386,6 +386,24 @@ def test_avoid_red_turns_back_and_records_the_correction(b, board):
     assert board.get(K.HEADING_CORRECTION) == pytest.approx(-turned)
 
 
+def test_a_dodge_soon_after_one_that_cleared_goes_the_same_way(b, board):
+    """Dodged right and turned back to the target, the red ball is in the lane again, now a
+    little to the right: the next dodge goes right again (left would be nearer, and undo
+    the first)."""
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    _remember(board, [(0.6, 0.05)])
+    board.see(blue=[(2.0, 0.0)])
+    assert board.tick(avoid)[1].left < 0  # dodging right: away from the ball
+    _remember(board, [(0.5, 0.35)])  # clear of it
+    board.see(blue=[(2.0, 0.0)])  # facing the target: no turn back
+    assert board.tick(avoid)[0] == Status.FAILURE
+    _remember(board, [(0.6, -0.05)])  # in the lane again, a little right
+    assert board.tick(avoid)[1].left < 0  # right again
+    later = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "2")
+    _remember(board, [(0.6, -0.05)])
+    assert board.tick(later)[1].left > 0  # without the first dodge: away, to the left
+
+
 def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
     _remember(board, [(0.6, 0.05)])
