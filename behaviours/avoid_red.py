@@ -16,11 +16,11 @@ from py_trees.composites import Sequence
 from py_trees.decorators import SuccessIsFailure
 
 from behaviours import walls
-from behaviours.base import MissionBehaviour, clamp
+from behaviours.base import MissionBehaviour
 from behaviours.blackboard import HEADING_CORRECTION, POSE, PUSHING, RED_MEMORY, SENT
 from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
-from perception.geometry import Point
+from perception.geometry import Point, nearest_on_box
 from perception.observation import Observation
 from transport.codec import MotionCommand
 
@@ -268,7 +268,7 @@ class KeepOffRed:
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         f, left = cmd.forward, cmd.left
         for px, py in reds:
-            qx, qy = clamp(px, self.hl), clamp(py, self.hw)  # nearest point of the body
+            qx, qy = nearest_on_box((px, py), self.hl, self.hw)  # nearest point of the body
             gap = math.hypot(px - qx, py - qy)
             if gap >= self.s.keep_off_m or gap == 0.0:
                 continue

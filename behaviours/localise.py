@@ -6,7 +6,9 @@ basket (arena settings) and every ball of the survey, taken from the known start
 balls are never touched; blue ones until taken in). Each new frame, the balls seen are
 matched to landmarks of their colour near where the pose puts them; the pose that best
 explains the matches (a weighted 2-D fit: heading and position from two or more spread
-landmarks, position alone from one) pulls the estimate part of the way toward it.
+landmarks, position alone from one) pulls the estimate part of the way toward it. When
+nothing matches, the heading is searched; red landmarks are refined by what good fixes see;
+the drive's gains and its yaw drift while moving are learned between fixes.
 """
 
 from __future__ import annotations

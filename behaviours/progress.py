@@ -11,11 +11,11 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour, clamp
+from behaviours.base import MissionBehaviour
 from behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
 from behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
 from behaviours.walls import room
-from perception.geometry import Point, wrap
+from perception.geometry import Point, nearest_on_box, wrap
 
 # Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.
 WAYS_OUT = ((-1.0, 0.0), (-math.sqrt(0.5), math.sqrt(0.5)), (-math.sqrt(0.5), -math.sqrt(0.5)),
@@ -31,7 +31,7 @@ def way_out(pose: tuple[float, float, float] | None, reds: tuple[Point, ...], st
     hl, hw = a.body_length_m / 2, a.body_width_m / 2
 
     def gap(p: Point) -> float:
-        return math.hypot(p[0] - clamp(p[0], hl), p[1] - clamp(p[1], hw))
+        return math.dist(p, nearest_on_box(p, hl, hw))
 
     def clearance(d: tuple[float, float]) -> float:
         out = math.inf if pose is None else room(pose, d[0], d[1], a) - step_m
@@ -48,7 +48,7 @@ def way_out(pose: tuple[float, float, float] | None, reds: tuple[Point, ...], st
 
 class Unstick(MissionBehaviour):
     """FAILURE while the approach makes progress (the next branch acts); RUNNING while
-    backing out after ``window_s`` of wanted motion in which the pose moved less than
+    stepping out (:func:`way_out`) after ``window_s`` of wanted motion in which the pose moved less than
     ``progress_m`` and turned less than ``progress_deg``; at the end of a recovery FAILURE
     again, or, after ``max_recoveries`` for the ball of stage ``index``, SUCCESS with the
     stage given up (``/mission/skipped``). Toward the basket (``index`` None) it never gives

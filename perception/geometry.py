@@ -29,6 +29,12 @@ def distance(a: Point, b: Point) -> float:
     return math.hypot(b[0] - a[0], b[1] - a[1])
 
 
+def nearest_on_box(p: Point, half_length: float, half_width: float) -> Point:
+    """The point of a box centred on the origin (the robot body, robot frame) nearest p;
+    p itself when inside."""
+    return (max(-half_length, min(half_length, p[0])), max(-half_width, min(half_width, p[1])))
+
+
 def segment_offset(p: Point, a: Point, b: Point) -> tuple[float, float]:
     """Where p lies relative to segment a→b: (fraction t along it, clamped to [0, 1],
     and the signed lateral offset, + to the left of the direction of travel)."""
