@@ -48,11 +48,11 @@ def way_out(pose: tuple[float, float, float] | None, reds: tuple[Point, ...], st
 
 class Unstick(MissionBehaviour):
     """FAILURE while the approach makes progress (the next branch acts); RUNNING while
-    stepping out (:func:`way_out`) after ``window_s`` of wanted motion in which the pose moved less than
-    ``progress_m`` and turned less than ``progress_deg``; at the end of a recovery FAILURE
-    again, or, after ``max_recoveries`` for the ball of stage ``index``, SUCCESS with the
-    stage given up (``/mission/skipped``). Toward the basket (``index`` None) it never gives
-    up. The first child of its approach, so it watches every tick."""
+    stepping out (:func:`way_out`) after ``window_s`` of wanted motion in which the pose
+    moved less than ``progress_m`` and turned less than ``progress_deg``; at the end of a
+    recovery FAILURE again, or, after ``max_recoveries`` for the ball of stage ``index``,
+    SUCCESS with the stage given up (``/mission/skipped``). Toward the basket (``index``
+    None) it never gives up. The first child of its approach, so it watches every tick."""
 
     reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
     writes = (SKIPPED,)

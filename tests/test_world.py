@@ -25,7 +25,6 @@ FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_b
           "false blobs and distractors": dict(false_blobs=0.3, distractors=2),
           "frame drops": dict(frame_drop=0.05),
           "camera stalls": dict(stalls_per_min=6.0, stall_max_s=0.5)}
-NOT_YET = {"drive gain low", "drive gain high"}  # each 8 of 10 when last measured
 ARENAS = range(0, 10)  # tuning arenas
 
 
@@ -56,9 +55,7 @@ def outcomes() -> dict[str, list[bool]]:
             for name in FAULTS}
 
 
-@pytest.mark.parametrize("fault", [
-    pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="goal not met yet"))
-    if name in NOT_YET else name for name in FAULTS])
+@pytest.mark.parametrize("fault", list(FAULTS))
 def test_the_mission_succeeds_with_each_fault_alone(outcomes, fault):
     """The calibration corners' goal is 95 %: on 10 arenas, at most one failure."""
     assert sum(outcomes[fault]) >= 9, outcomes[fault]
