@@ -721,29 +721,39 @@ def test_a_false_blob_does_not_move_the_pose(b, board):
     assert err[0] < 0.01 and err[1] < math.radians(0.5)
 
 
+def _localise_on_a_drive(b, marks, start):
+    """A Localise with ``marks`` surveyed, at ``start``, and the factor by which the true
+    drive's speed follows its command each tick (it lags like the calibrated one)."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
+    board.set(K.POSE, tuple(start))
+    return board, _localise(b), 1.0 - math.exp(-board.dt / b.drive.response_time_s)
+
+
+def _localise_tick(board, loc, truth, marks, frame):
+    """One frame of ``marks`` seen from ``truth``, one Localise tick, the clock on."""
+    board.set(K.OBSERVATION, _seen_from(tuple(truth), marks, frame))
+    loc.tick_once()
+    board.now += board.dt
+    board.set(K.CLOCK, board.now)
+
+
 def test_the_turn_gain_is_learned_from_fixes(b):
     """The drive turns 20 % less than calibrated: after turns with landmarks in view before
     and after, the learned turn gain is near 0.8."""
-    from tests.behaviour_harness import Board
-    board = Board(drive=b.drive, gains=(1.0, 1.0, 0.8))
-    loc = _localise(b)
     marks = [("red", 2.0, 1.2), ("red", 2.0, -1.2), ("red", 2.4, 0.0), ("red", 0.9, 1.3),
              ("red", 0.9, -1.3), ("blue", 1.8, 0.5)]
-    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
     truth = [1.2, 0.0, 0.0]
-    board.set(K.POSE, tuple(truth))
-    frame, rate = 1, 0.0  # the true drive lags its command like the calibrated one
-    lag = 1.0 - math.exp(-board.dt / b.drive.response_time_s)
+    board, loc, lag = _localise_on_a_drive(b, marks, truth)
+    frame, rate = 1, 0.0
     for turn in (0.5, -0.5, 0.5, -0.5):
         for _ in range(40):  # about 72° of calibrated turn, 58° of true turn
             board.set(K.SENT, MotionCommand(turn=turn))
             rate += lag * (turn - rate)
             truth[2] += b.drive.motion(0, 0, rate, board.dt, (1.0, 1.0, 0.8))[2]
-            board.set(K.OBSERVATION, _seen_from(tuple(truth), marks, frame))
+            _localise_tick(board, loc, truth, marks, frame)
             frame += 1
-            loc.tick_once()
-            board.now += board.dt
-            board.set(K.CLOCK, board.now)
     assert board.get(K.DRIVE_GAINS)[2] == pytest.approx(0.8, abs=0.05)
 
 
@@ -768,17 +778,11 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
     """The drive turns 3°/s on its own while it moves (a worn wheel): after driving about
     with landmarks in view, a further 4 s with nothing in view leaves the heading within
     a degree (unlearned, it would be 12° off)."""
-    from tests.behaviour_harness import Board
-    board = Board(drive=b.drive)
-    loc = _localise(b)
     marks = [("red", 3.0, 1.2), ("red", 3.0, -1.2), ("red", 3.4, 0.0), ("red", 4.0, 0.8),
              ("red", 4.0, -0.8), ("blue", 3.8, 0.3)]
-    board.set(K.SURVEY, _seen_from((0.45, 0.0, 0.0), marks, 0))
     truth = [1.0, 0.0, 0.0]
-    board.set(K.POSE, tuple(truth))
-    drift, frame = math.radians(3.0), 1
-    lag = 1.0 - math.exp(-board.dt / b.drive.response_time_s)
-    speed = [0.0, 0.0]
+    board, loc, lag = _localise_on_a_drive(b, marks, truth)
+    drift, frame, speed = math.radians(3.0), 1, [0.0, 0.0]
     commands = [MotionCommand(forward=0.3, left=0.2 * (-1) ** k) for k in range(8)]
     blind_from = len(commands) - 2  # the last two legs (4 s) see nothing
     for leg, cmd in enumerate(commands):
@@ -790,12 +794,8 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
             c, s = math.cos(truth[2]), math.sin(truth[2])
             truth = [truth[0] + c * dx - s * dy, truth[1] + s * dx + c * dy,
                      truth[2] + drift * board.dt]
-            board.set(K.OBSERVATION, _seen_from(tuple(truth), marks if leg < blind_from
-                                                else [], frame))
+            _localise_tick(board, loc, truth, marks if leg < blind_from else [], frame)
             frame += 1
-            loc.tick_once()
-            board.now += board.dt
-            board.set(K.CLOCK, board.now)
     assert math.degrees(_error(board.get(K.POSE), truth)[1]) < 1.0
 
 
