@@ -110,23 +110,33 @@ class RedInPath(MissionBehaviour):
     and always during the forced push or a turn on the spot (which sweeps red balls through
     the band without driving at them). A red ball more than ``past_target_m`` beyond the
     blue ball being tracked is not in the path: the push stops short of it (dodging it
-    only turned the robot away from its ball and back, again and again)."""
+    only turned the robot away from its ball and back, again and again). On the way home
+    (``goal``) a red ball beyond the green balls in view is not in the path either: the
+    basket wall stands just behind them, so it is a blob over the wall (one such started a
+    dodge in the final approach, which then released the balls 0.3 m beside the basket)."""
 
     reads = (PUSHING, RED_MEMORY, SENT)
 
-    def __init__(self, s: AvoidSettings, name: str, corridor_m: float | None = None) -> None:
+    def __init__(self, s: AvoidSettings, name: str, corridor_m: float | None = None,
+                 goal: bool = False) -> None:
         super().__init__(name)
-        self.s, self.corridor_m = s, corridor_m
+        self.s, self.corridor_m, self.goal = s, corridor_m, goal
+
+    def reach(self) -> float:
+        """How far ahead a red ball can be in the path, m."""
+        s, obs = self.s, self.obs
+        if obs is None:
+            return s.trigger_m
+        if self.goal:
+            return min([s.trigger_m, *(b.x for b in obs.green)])
+        target = None if self.corridor_m is None else pick_target(obs.blue, self.corridor_m)
+        return s.trigger_m if target is None else min(s.trigger_m, target.x + s.past_target_m)
 
     def update(self) -> Status:
         s, sent = self.s, self.bb.get(SENT)
         if self.bb.get(PUSHING) or (sent.forward <= 0.0 and sent.left == 0.0):
             return Status.FAILURE
-        target = None if self.corridor_m is None or self.obs is None else pick_target(
-            self.obs.blue, self.corridor_m)
-        reach = s.trigger_m if target is None else min(s.trigger_m,
-                                                       target.x + s.past_target_m)
-        red = nearest_in(self.bb.get(RED_MEMORY), s, s.band_m, reach)
+        red = nearest_in(self.bb.get(RED_MEMORY), s, s.band_m, self.reach())
         return Status.FAILURE if red is None else Status.SUCCESS
 
 
@@ -224,7 +234,7 @@ def avoid_red(s: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
     """FAILURE when no red ball blocks the path, or once dodged and turned back (the next
     branch acts); RUNNING while dodging and turning back."""
     steps = Sequence(f"Dodge red {tag}", memory=True, children=[
-        RedInPath(s, f"Red in path {tag}?", None if goal else corridor_m),
+        RedInPath(s, f"Red in path {tag}?", None if goal else corridor_m, goal),
         Dodge(s, arena, f"Dodge {tag}"),
         TurnBack(s, drive, corridor_m, goal, f"Turn back {tag}")])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)

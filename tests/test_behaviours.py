@@ -429,6 +429,18 @@ def test_red_in_path_is_a_condition(b, board):
         assert board.tick(red_in_path)[0] == expected
 
 
+def test_on_the_way_home_a_red_ball_beyond_the_green_balls_is_not_in_the_path(b, board):
+    """The basket wall stands just behind the green balls: a red blob beyond them is over
+    the wall, and no dodge starts; a red ball in front of them does start one."""
+    red_in_path = RedInPath(b.avoid, "Red in path home?", None, goal=True)
+    board.see(green=[(0.65, 0.3), (0.65, -0.3)])
+    _remember(board, [(0.72, 0.0)], True)
+    assert board.tick(red_in_path)[0] == Status.FAILURE
+    board.see(green=[(0.65, 0.3), (0.65, -0.3)])
+    _remember(board, [(0.55, 0.0)], True)
+    assert board.tick(red_in_path)[0] == Status.SUCCESS
+
+
 def test_a_red_ball_beyond_the_tracked_blue_one_is_not_in_the_path(b, board):
     """The push stops just past the blue ball: a red ball 0.3 m beyond it does not start a
     dodge that would only turn the robot away from its ball; one in front of it does."""
