@@ -47,6 +47,11 @@ def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float
     return (qbar[0] - (c * pbar[0] - s * pbar[1]), qbar[1] - (s * pbar[0] + c * pbar[1]), yaw)
 
 
+def spread(pairs: list[Pair]) -> float:
+    """How far apart the farthest two landmarks of ``pairs`` are, m."""
+    return max(math.dist(p[1], q[1]) for p in pairs for q in pairs)
+
+
 class GainLearner:
     """How the drive really moves against its calibration, from pairs of good fixes: the
     turn the fixes show against the turn the commands imply and the time spent moving (a
@@ -81,8 +86,8 @@ class GainLearner:
     def learn_turn(self, heading: float) -> None:
         """Close the turn window at a good fix's ``heading``: fit the turn gain and the
         drift to every window so far (either alone while the other is not yet seen). A
-        window outside the limits is left out (pushing against a wall once taught the
-        forward gain 0.6 on a drive at 1.0)."""
+        window that no turn gain within the limits, or drift within its limit, explains is
+        left out: a wrong fix, or a turn held by a wall."""
         s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
         o, t, gt = self.odo_turn, self.odo_time, self.gains[2]
         told = gt * o + self.drift * t
@@ -108,38 +113,46 @@ class GainLearner:
         self.drift = max(-limit, min(limit, self.drift))
         self.gains = (self.gains[0], self.gains[1], min(hi, max(lo, gt)))
 
+    def learn_travel(self, d: tuple[float, float]) -> None:
+        """Close the travel window with the displacement ``d`` the fixes show: fit the
+        forward and lateral gains to every window so far (forward alone while there has been
+        too little sideways motion). A window whose displacement no gain within the limits
+        explains is left out (pushing against a wall once taught a forward gain of 0.6 on a
+        drive at 1.02)."""
+        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
+        f, lat = self.odo_fwd, self.odo_lat
+        told = math.hypot(f[0] + lat[0], f[1] + lat[1])  # at gain 1
+        if told == 0 or not lo <= math.hypot(*d) / told <= hi:
+            return
+        new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
+               lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
+               lat[0] * d[0] + lat[1] * d[1])
+        m = [s.learn_memory * a + b for a, b in zip(self.move_sums, new, strict=True)]
+        self.move_sums = m
+        gf, gl, gt = self.gains
+        det = m[0] * m[2] - m[1] * m[1]
+        if m[0] > 0.25 and m[2] > 0.25 and abs(det) > 1e-6:
+            gf = (m[3] * m[2] - m[4] * m[1]) / det
+            gl = (m[4] * m[0] - m[3] * m[1]) / det
+        elif m[0] > 0.25:  # too little sideways motion yet: forward alone
+            gf = (m[3] - gl * m[1]) / m[0]
+        self.gains = (min(hi, max(lo, gf)), min(hi, max(lo, gl)), gt)
+
     def good_fix(self, pose: tuple[float, float, float]) -> None:
         """A fix that also fixed the heading. Once the turn, the time moving or the travel
         since the fix the window started from is large enough, learn from that window and
         start the next."""
-        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
-        keep = s.learn_memory
+        s = self.s
         if self.turn_fix is None or abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg) \
                 or self.odo_time >= s.learn_drift_s:
             if self.turn_fix is not None:
                 self.learn_turn(pose[2])
             self.turn_fix, self.odo_turn, self.odo_time = pose[2], 0.0, 0.0
-        gf, gl, gt = self.gains
         f, lat = self.odo_fwd, self.odo_lat
         if self.move_fix is None or math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
-            d = (0.0, 0.0) if self.move_fix is None else (pose[0] - self.move_fix[0],
-                                                           pose[1] - self.move_fix[1])
-            told = math.hypot(f[0] + lat[0], f[1] + lat[1])  # at gain 1
-            if self.move_fix is not None and told > 0 and lo <= math.hypot(*d) / told <= hi:
-                new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
-                       lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
-                       lat[0] * d[0] + lat[1] * d[1])
-                m = [keep * a + b for a, b in zip(self.move_sums, new, strict=True)]
-                self.move_sums = m
-                det = m[0] * m[2] - m[1] * m[1]
-                if m[0] > 0.25 and m[2] > 0.25 and abs(det) > 1e-6:
-                    gf = (m[3] * m[2] - m[4] * m[1]) / det
-                    gl = (m[4] * m[0] - m[3] * m[1]) / det
-                elif m[0] > 0.25:  # too little sideways motion yet: forward alone
-                    gf = (m[3] - gl * m[1]) / m[0]
-                gf, gl = min(hi, max(lo, gf)), min(hi, max(lo, gl))
+            if self.move_fix is not None:
+                self.learn_travel((pose[0] - self.move_fix[0], pose[1] - self.move_fix[1]))
             self.move_fix, self.odo_fwd, self.odo_lat = pose[:2], [0.0, 0.0], [0.0, 0.0]
-        self.gains = (gf, gl, gt)
 
 
 class Localise(MissionBehaviour):
@@ -154,7 +167,6 @@ class Localise(MissionBehaviour):
         super().__init__(name)
         self.s, self.a, self.odometry = s, a, Odometry(drive)
         self.last_frame: int | None = None
-        self.last_now: float | None = None
         self.learner = GainLearner(s)
         self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
 
@@ -187,9 +199,9 @@ class Localise(MissionBehaviour):
         now = self.bb.get(CLOCK)
         x, y, yaw = self.bb.get(POSE) or self.start()
         sent = self.bb.get(SENT)
-        dt = 0.0 if self.last_now is None else now - self.last_now
-        self.last_now = now
-        moving_s = dt if sent.forward or sent.left or sent.turn else 0.0
+        last = self.odometry.last
+        moving_s = 0.0 if last is None or not (sent.forward or sent.left or sent.turn) \
+            else now - last
         odo = self.odometry(now, sent)  # at calibration: gains are learned
         self.learner.step(*odo, yaw, moving_s)
         gains = self.learner.gains
@@ -238,8 +250,7 @@ class Localise(MissionBehaviour):
         if len(inliers) < s.min_matches:
             return pose
         fix = fit_pose(inliers, pose[2], s.min_spread_m)
-        spread = max(math.dist(p[1], q[1]) for p in inliers for q in inliers)
-        if spread >= s.min_spread_m:
+        if spread(inliers) >= s.min_spread_m:
             self.learner.good_fix(fix)
         # far landmarks fix the heading poorly, and the position inherits range × that error
         far = min(math.hypot(*p[0]) for p in inliers)
@@ -287,7 +298,7 @@ class Localise(MissionBehaviour):
             turned = (pose[0], pose[1], pose[2] + math.radians(k * s.search_step_deg))
             agree = self.agreeing(self.matches(obs, turned, marks), turned)
             if len(agree) > len(best) and len(agree) >= s.search_min_matches and \
-                    max(math.dist(p[1], q[1]) for p in agree for q in agree) >= s.min_spread_m:
+                    spread(agree) >= s.min_spread_m:
                 best = agree
         return best
 

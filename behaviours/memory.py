@@ -48,11 +48,8 @@ class RememberRed(MissionBehaviour):
         return s.visible_from_m <= x <= s.visible_to_m and \
             abs(math.atan2(y, x)) <= math.radians(s.half_fov_deg)
 
-    def surveyed(self) -> list[Point]:
-        """The survey's red balls where the pose puts them, near enough to matter."""
-        pose = self.bb.get(POSE)
-        if pose is None:
-            return []
+    def surveyed(self, pose: tuple[float, float, float]) -> list[Point]:
+        """The survey's red balls where ``pose`` puts them, near enough to matter."""
         at = [to_frame((x, y), pose[:2], pose[2])
               for colour, x, y in self.bb.get(LANDMARKS) if colour == "red"]
         return [p for p in at if math.hypot(*p) <= self.s.forget_m]
@@ -69,7 +66,7 @@ class RememberRed(MissionBehaviour):
             kept = [p for p in here if not self.visible(*p) and math.hypot(*p) <= s.forget_m
                     and all(math.dist(p, q) > s.match_m for q in seen)]
             known = seen + kept
-            filled = [p for p in self.surveyed() if not self.visible(*p)
+            filled = [p for p in self.surveyed(pose) if not self.visible(*p)
                       and all(math.dist(p, q) > s.landmark_match_m for q in known)]
             self.world = [from_frame(p, pose[:2], pose[2]) for p in known + filled]
         here = [to_frame(p, pose[:2], pose[2]) for p in self.world]
