@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
 import py_trees
 from py_trees.common import Status
 from py_trees.composites import Sequence
@@ -20,22 +21,29 @@ from behaviours.base import MissionBehaviour
 from behaviours.blackboard import HEADING_CORRECTION, POSE, PUSHING, RED_MEMORY, SENT
 from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
 from behaviours.track_blue import pick_target
-from perception.geometry import Point, nearest_on_box
+from perception.geometry import Point, from_frame, grid_path, line_free, nearest_on_box, to_frame
 from perception.observation import Observation
 from transport.codec import MotionCommand
 
 
-def target_bearing(obs: Observation, goal: bool, corridor_m: float) -> float | None:
-    """Bearing of what the robot is heading for: TrackBlue's target, or the middle of the
-    green balls on the way home."""
+def target_point(obs: Observation | None, goal: bool, corridor_m: float) -> Point | None:
+    """Where what the robot is heading for is seen: TrackBlue's target, or the middle of
+    the green balls on the way home."""
+    if obs is None:
+        return None
     if goal:
         if not obs.green:
             return None
-        x = sum(b.x for b in obs.green) / len(obs.green)
-        y = sum(b.y for b in obs.green) / len(obs.green)
-        return math.atan2(y, x)
+        return (sum(b.x for b in obs.green) / len(obs.green),
+                sum(b.y for b in obs.green) / len(obs.green))
     ball = pick_target(obs.blue, corridor_m)
-    return None if ball is None else math.atan2(ball.y, ball.x)
+    return None if ball is None else ball.xy
+
+
+def target_bearing(obs: Observation | None, goal: bool, corridor_m: float) -> float | None:
+    """Bearing of what the robot is heading for (:func:`target_point`)."""
+    p = target_point(obs, goal, corridor_m)
+    return None if p is None else math.atan2(p[1], p[0])
 
 
 def nearest_in(reds: tuple[Point, ...], s: AvoidSettings, band_m: float,
@@ -105,6 +113,37 @@ def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings,
     return 0.0 if math.isinf(cost(side)) else side
 
 
+def detour(reds: tuple[Point, ...], target: Point, reach_m: float, s: AvoidSettings,
+           a: ArenaSettings, pose: tuple[float, float, float]) -> Point | None:
+    """Where to dodge to, robot frame: the farthest point, in a straight line from here, of
+    the shortest way to within ``reach_m`` of ``target`` on which the body (at this heading)
+    keeps each red ball's centre ``detour_ahead_m`` ahead or behind or ``detour_lateral_m``
+    aside, and the walls the margin by the pose; None when there is no such way. A side
+    choice by lanes alone boxed itself in among three red balls: backing out, driving
+    back in, for a minute."""
+    g, ext = s.detour_grid_m, s.detour_extent_m
+    i0, i1 = math.floor((min(0.0, target[0]) - ext) / g), math.ceil((max(0.0, target[0]) + ext) / g)
+    j0, j1 = math.floor((min(0.0, target[1]) - ext) / g), math.ceil((max(0.0, target[1]) + ext) / g)
+    us, vs = np.meshgrid(np.arange(i0, i1 + 1) * g, np.arange(j0, j1 + 1) * g, indexing="ij")
+    gaps = walls.wall_gaps(pose, a, us, vs)
+    free = gaps >= min(a.wall_margin_m, float(gaps[-i0, -j0]) - 1e-3)
+    for px, py in reds:
+        ax, ay = s.detour_ahead_m, s.detour_lateral_m
+        if abs(px) < ax and abs(py) < ay:  # already nearer: the way only goes no nearer
+            if abs(px) / ax > abs(py) / ay:
+                ax = abs(px) - 1e-3
+            else:
+                ay = abs(py) - 1e-3
+        free &= ~((np.abs(us - px) < ax) & (np.abs(vs - py) < ay))
+    start = (-i0, -j0)
+    free[start] = True
+    path = grid_path(free, start, (target[0] / g - i0, target[1] / g - j0), reach_m / g)
+    if path is None or len(path) < 2:
+        return None
+    corner = next((c for c in reversed(path[1:]) if line_free(free, start, c)), path[1])
+    return ((corner[0] + i0) * g, (corner[1] + j0) * g)
+
+
 class RedInPath(MissionBehaviour):
     """SUCCESS when a red ball blocks the path while the robot drives; FAILURE otherwise,
     and always during the forced push or a turn on the spot (which sweeps red balls through
@@ -145,21 +184,45 @@ class Dodge(MissionBehaviour):
     :func:`choose_side`); SUCCESS once the lane is free (:func:`lane_free`), or after
     ``max_dodge_s``. The side and the profile are chosen once, when the dodge begins; while
     a red ball nearer than ``near_m`` is ahead on that side or in the lane the move is
-    sideways only; with both sides shut it backs out for ``max_reverse_s``. A dodge that
-    ran out of time without clearing the ball (a wall or the wall filter in the way) makes
-    the next one go the other way."""
+    sideways only. With both sides shut, on the way home with the green balls in view it
+    moves, at its heading, to the :func:`detour` corner (SUCCESS there, or once the lane is
+    free); else it backs out for ``max_reverse_s``. A dodge that ran out of time without
+    clearing the ball (a wall or the wall filter in the way) makes the next one go the
+    other way. (Detours on the way to a blue ball near a red one drove at the ball with
+    the red still in the lane: there the back-out, then the approach again, does better.)"""
 
     reads = (RED_MEMORY, POSE)
 
-    def __init__(self, s: AvoidSettings, arena: ArenaSettings, name: str) -> None:
+    def __init__(self, s: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
+                 corridor_m: float, goal_reach_m: float | None, name: str) -> None:
         super().__init__(name)
-        self.s, self.arena = s, arena
-        self.side, self.profile, self.since = 1.0, (0.0, 0.0), 0.0
+        self.s, self.cal, self.arena = s, drive, arena
+        self.corridor_m, self.goal_reach_m = corridor_m, goal_reach_m
+        self.side, self.profile, self.since, self.limit = 1.0, (0.0, 0.0), 0.0, 0.0
+        self.corner: Point | None = None  # the detour's corner, world frame
+        self.move: Point = (0.0, 0.0)  # ... and as it was seen from where the move began
         self.blocked: float | None = None  # the side of the last dodge that did not clear
         self.cleared: tuple[float, float] | None = None  # the last dodge that did: side, when
 
+    def plan(self, reds: tuple[Point, ...], pose: tuple[float, float, float] | None) -> bool:
+        """Aims the move at the detour's corner on the way home; False when there is none."""
+        s, reach = self.s, self.goal_reach_m
+        target = target_point(self.obs, True, self.corridor_m)
+        corner = None if target is None or pose is None or reach is None else \
+            detour(reds, target, reach, s, self.arena, pose)
+        if corner is None:
+            return False
+        f, left = corner[0] / self.cal.forward_full_mps, corner[1] / self.cal.lateral_full_mps
+        scale = s.detour_speed / max(abs(f), abs(left))
+        self.profile, self.side = (f * scale, left * scale), math.copysign(1.0, left)
+        self.corner, self.move = from_frame(corner, pose[:2], pose[2]), corner
+        speed = math.hypot(*self.cal.motion(*self.profile, 0.0, 1.0)[:2])
+        self.limit = max(s.max_dodge_s, 2.0 * math.hypot(*corner) / speed)
+        return True
+
     def initialise(self) -> None:
         s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
+        self.since, self.corner = self.now, None
         red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
         room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, self.arena)
                 for side in (1.0, -1.0)}
@@ -170,16 +233,25 @@ class Dodge(MissionBehaviour):
         near = red[0] < s.near_m
         self.profile = (s.near_forward, s.near_lateral) if near else (
             s.far_forward, s.far_lateral)
-        self.since = self.now
+        self.limit = s.max_dodge_s if self.side else s.max_reverse_s
+        if not self.side:
+            self.plan(reds, pose)
 
     def update(self) -> Status:
-        s, reds = self.s, self.bb.get(RED_MEMORY)
-        if lane_free(reds, s):
+        s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
+        ahead = None if self.corner is None or pose is None else \
+            to_frame(self.corner, pose[:2], pose[2])
+        if lane_free(reds, s) or (ahead is not None and
+                                  ahead[0] * self.move[0] + ahead[1] * self.move[1] <= 0.0):
             self.cleared = (self.side, self.now) if self.side else None
             return Status.SUCCESS
-        if self.now - self.since >= (s.max_dodge_s if self.side else s.max_reverse_s):
+        if self.now - self.since >= self.limit:
             self.blocked = self.side or None
             return Status.SUCCESS
+        if self.corner is not None:
+            self.drive(forward=self.profile[0], left=self.profile[1])
+            self.feedback_message = f"detour to ({ahead[0]:+.2f}, {ahead[1]:+.2f})"
+            return Status.RUNNING
         if self.side == 0.0:  # both ways shut: back straight out, then choose again
             self.drive(forward=-s.reverse)
             self.feedback_message = "dodge: back out"
@@ -230,12 +302,15 @@ class TurnBack(MissionBehaviour):
 
 
 def avoid_red(s: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
-              corridor_m: float, tag: str, goal: bool = False) -> py_trees.behaviour.Behaviour:
+              corridor_m: float, tag: str, goal_reach_m: float | None = None
+              ) -> py_trees.behaviour.Behaviour:
     """FAILURE when no red ball blocks the path, or once dodged and turned back (the next
-    branch acts); RUNNING while dodging and turning back."""
+    branch acts); RUNNING while dodging and turning back. ``goal_reach_m``: on the way
+    home, how near the middle of the green balls the detour may end."""
+    goal = goal_reach_m is not None
     steps = Sequence(f"Dodge red {tag}", memory=True, children=[
         RedInPath(s, f"Red in path {tag}?", None if goal else corridor_m, goal),
-        Dodge(s, arena, f"Dodge {tag}"),
+        Dodge(s, drive, arena, corridor_m, goal_reach_m, f"Dodge {tag}"),
         TurnBack(s, drive, corridor_m, goal, f"Turn back {tag}")])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)
 

@@ -115,6 +115,11 @@ class AvoidSettings:
     slow_band_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_forward: float = field(metadata={"range": (0.0, 1.0)})
     keep_off_m: float = field(metadata={"range": (0.0, 1.0)})
+    detour_grid_m: float = field(metadata={"range": (0.01, 0.5)})
+    detour_extent_m: float = field(metadata={"range": (0.2, 5.0)})
+    detour_ahead_m: float = field(metadata={"range": (0.0, 2.0)})
+    detour_lateral_m: float = field(metadata={"range": (0.0, 2.0)})
+    detour_speed: float = field(metadata={"range": (0.05, 1.0)})
 
 
 @dataclass(frozen=True)
@@ -171,6 +176,8 @@ class MemorySettings:
     match_m: float = field(metadata={"range": (0.01, 1.0)})
     forget_m: float = field(metadata={"range": (0.1, 10.0)})
     landmark_match_m: float = field(metadata={"range": (0.0, 2.0)})
+    trust_frames: int = field(metadata={"range": (1, 100)})
+    doubt_s: float = field(metadata={"range": (0.0, 60.0)})
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,10 @@ frame, placed by Localise's pose when seen, and handed out where the pose puts t
 red balls do not move, and the pose is corrected by landmarks where the commands alone
 drift (a memory moved by the commands once put a red ball in the blind zone 0.2 m off,
 and the robot drove into it). Each frame drops those the camera would see but does not,
-and adds what it sees. Red balls of the survey never move, so where the pose puts them
+and adds what it sees. One seen in fewer than ``trust_frames`` frames is forgotten
+``doubt_s`` after it was last seen: a false blob confirmed just before the blind zone
+once stayed there, never seen again and never dropped, and held the robot off the basket
+for a minute and a half. Red balls of the survey never move, so where the pose puts them
 fills what neither the view nor the memory holds (one never seen since the start, or one
 the memory lost)."""
 
@@ -41,7 +44,8 @@ class RememberRed(MissionBehaviour):
         super().__init__(name)
         self.s = s
         self.last_frame: int | None = None
-        self.world: list[Point] = []  # remembered red balls, world frame
+        # remembered red balls: where (world frame), in how many frames seen, when last seen
+        self.world: list[tuple[Point, int, float]] = []
 
     def visible(self, x: float, y: float) -> bool:
         s = self.s
@@ -55,22 +59,28 @@ class RememberRed(MissionBehaviour):
         return [p for p in at if math.hypot(*p) <= self.s.forget_m]
 
     def update(self) -> Status:
-        s, pose = self.s, self.bb.get(POSE)
+        s, pose, now = self.s, self.bb.get(POSE), self.now
         if pose is None:
             return Status.SUCCESS
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
-            seen = [b.xy for b in obs.red]
-            here = [to_frame(p, pose[:2], pose[2]) for p in self.world]
-            kept = [p for p in here if not self.visible(*p) and math.hypot(*p) <= s.forget_m
-                    and all(math.dist(p, q) > s.match_m for q in seen)]
+            here = [(to_frame(p, pose[:2], pose[2]), n, t) for p, n, t in self.world]
+            seen = []
+            for b in obs.red:  # a ball seen again keeps its count of frames
+                near = [n for p, n, _ in here if math.dist(p, b.xy) <= s.match_m]
+                seen.append((b.xy, max(near, default=0) + 1, now))
+            kept = [(p, n, t) for p, n, t in here
+                    if not self.visible(*p) and math.hypot(*p) <= s.forget_m
+                    and (n >= s.trust_frames or now - t <= s.doubt_s)
+                    and all(math.dist(p, q) > s.match_m for q, _, _ in seen)]
             known = seen + kept
-            filled = [p for p in self.surveyed(pose) if not self.visible(*p)
-                      and all(math.dist(p, q) > s.landmark_match_m for q in known)]
-            self.world = [from_frame(p, pose[:2], pose[2]) for p in known + filled]
-        here = [to_frame(p, pose[:2], pose[2]) for p in self.world]
-        self.bb.set(RED_MEMORY, tuple(p for p in here if math.hypot(*p) <= s.forget_m))
+            filled = [(p, s.trust_frames, now) for p in self.surveyed(pose)
+                      if not self.visible(*p)
+                      and all(math.dist(p, q) > s.landmark_match_m for q, _, _ in known)]
+            self.world = [(from_frame(p, pose[:2], pose[2]), n, t) for p, n, t in known + filled]
+        here_now = [to_frame(p, pose[:2], pose[2]) for p, _, _ in self.world]
+        self.bb.set(RED_MEMORY, tuple(p for p in here_now if math.hypot(*p) <= s.forget_m))
         return Status.SUCCESS
 
 

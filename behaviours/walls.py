@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from behaviours.base import clamp
 from behaviours.blackboard import OBSERVATION, POSE
 from behaviours.config import ArenaSettings
@@ -41,6 +43,19 @@ def room(pose: tuple[float, float, float], forward: float, left: float,
         if closing > 1e-9:
             gap = min(nx * px + ny * py - off for px, py in corners(pose, a))
             out = min(out, max(0.0, gap - a.wall_margin_m) / closing)
+    return out
+
+
+def wall_gaps(pose: tuple[float, float, float], a: ArenaSettings, us: np.ndarray,
+              vs: np.ndarray) -> np.ndarray:
+    """How far the body's nearest corner stands off the walls, by the believed pose, once
+    moved to the body-frame offsets (``us`` forward, ``vs`` left) at the same heading, m."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    body = corners(pose, a)
+    out = np.full(np.shape(us), np.inf)
+    for nx, ny, off in walls(a):
+        gap = min(nx * px + ny * py - off for px, py in body)
+        out = np.minimum(out, gap + nx * (c * us - s * vs) + ny * (s * us + c * vs))
     return out
 
 

@@ -111,6 +111,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     match_m: 0.15             # a seen ball this near a remembered one replaces it, m
     forget_m: 2.0             # remembered balls farther than this are forgotten, m
     landmark_match_m: 0.30    # a surveyed red ball, placed by the pose, is added unless one seen or remembered is this near, m
+    trust_frames: 5           # a red ball seen in fewer frames than this ..., count
+    doubt_s: 1.0              # ... is forgotten this long after it was last seen (a false blob that reached the blind zone), s
   safety:
     max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
   rotate:
@@ -160,6 +162,11 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
     keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
+    detour_grid_m: 0.05       # boxed in on the way home, a dodge plans its detour (to align.handoff_m from the green balls' middle) on a grid of this cell, m
+    detour_extent_m: 1.2      # ... which reaches this far behind, beside and past the target, m
+    detour_ahead_m: 0.32      # the detour keeps a red ball's centre this far ahead or behind the body's centre (half the body, a ball's radius, a margin) ..., m
+    detour_lateral_m: 0.28    # ... or this far aside (more than band_m: passing it starts no dodge), m
+    detour_speed: 0.5         # largest wheel command on the detour, fraction
   search:                     # SearchBlue and SearchGoal
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction

@@ -6,6 +6,7 @@ and the simulator (which may import this module and the Frame types, nothing els
 
 from __future__ import annotations
 
+import heapq
 import math
 
 import numpy as np
@@ -64,6 +65,47 @@ def from_frame(p: Point, origin: Point, yaw: float) -> Point:
     """Point p given in the frame of a pose (origin, yaw), back in the outer frame."""
     c, s = math.cos(yaw), math.sin(yaw)
     return (origin[0] + c * p[0] - s * p[1], origin[1] + s * p[0] + c * p[1])
+
+
+def grid_path(free: np.ndarray, start: tuple[int, int], goal: Point,
+              reach: float) -> list[tuple[int, int]] | None:
+    """The shortest 8-connected way through the ``free`` cells of a grid from ``start`` to
+    any cell within ``reach`` of ``goal`` (all in cells), by A*; None when there is none."""
+    rows, cols = free.shape
+    gx, gy = goal
+
+    def rest(c: tuple[int, int]) -> float:
+        return max(0.0, math.hypot(c[0] - gx, c[1] - gy) - reach)
+
+    steps = [(di, dj, math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1)
+             if di or dj]
+    cost = {start: 0.0}
+    came: dict[tuple[int, int], tuple[int, int]] = {}
+    frontier = [(rest(start), start)]
+    while frontier:
+        _, cell = heapq.heappop(frontier)
+        if math.hypot(cell[0] - gx, cell[1] - gy) <= reach:
+            path = [cell]
+            while path[-1] in came:
+                path.append(came[path[-1]])
+            return path[::-1]
+        for di, dj, length in steps:
+            nxt = (cell[0] + di, cell[1] + dj)
+            if not (0 <= nxt[0] < rows and 0 <= nxt[1] < cols) or not free[nxt]:
+                continue
+            new = cost[cell] + length
+            if new < cost.get(nxt, math.inf):
+                cost[nxt], came[nxt] = new, cell
+                heapq.heappush(frontier, (new + rest(nxt), nxt))
+    return None
+
+
+def line_free(free: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Every grid cell on the straight line from cell a to cell b is free."""
+    n = 2 * max(abs(b[0] - a[0]), abs(b[1] - a[1])) + 1
+    i = np.floor(np.linspace(a[0], b[0], n) + 0.5).astype(int)
+    j = np.floor(np.linspace(a[1], b[1], n) + 0.5).astype(int)
+    return bool(free[i, j].all())
 
 
 def camera_rotation(pitch_rad: float) -> np.ndarray:

@@ -356,6 +356,44 @@ def test_boxed_in_the_dodge_backs_out(b, board):
     assert board.tick(avoid)[1] == MotionCommand(forward=-b.avoid.reverse)
 
 
+def test_boxed_in_on_the_way_home_the_dodge_takes_a_way_round(b, settings):
+    """The red balls of a run that backed out and drove back in for a minute on its way
+    home: one in the lane ahead, one beside each flank. With the green balls in view the
+    dodge plans a way to the basket instead, and moves along it with the body clear of
+    every red ball, until the lane is free."""
+    from behaviours.avoid_red import lane_free
+    from perception.geometry import nearest_on_box
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (4.16, 0.67, math.radians(192.0)))
+    reds = [(3.377, 0.302), (3.868, 0.907), (4.07, -0.011)]
+    greens = [(b.arena.green_x_m, 0.3), (b.arena.green_x_m, -0.3)]
+    hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
+
+    def look() -> tuple[tuple[float, float], ...]:
+        x, y, yaw = board.get(K.POSE)
+        here = tuple(to_frame(p, (x, y), yaw) for p in reds)
+        board.set(K.RED_MEMORY, here)
+        board.see(green=[to_frame(p, (x, y), yaw) for p in greens])
+        return here
+
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home",
+                      b.align.handoff_m)
+    look()
+    board.set(K.SENT, MotionCommand(forward=0.5))  # driving home
+    status, cmd = board.tick(avoid)
+    assert status == Status.RUNNING and cmd != MotionCommand(forward=-b.avoid.reverse)
+    assert "detour" in avoid.tip().feedback_message  # no side was open: a planned way
+    closest = math.inf
+    for _ in range(300):
+        here = look()
+        closest = min([closest, *(math.dist(p, nearest_on_box(p, hl, hw)) for p in here)])
+        if lane_free(here, b.avoid):
+            break
+        board.tick(avoid)
+    assert lane_free(look(), b.avoid)
+    assert closest >= b.avoid.keep_off_m
+
+
 def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
     from behaviours.avoid_red import KeepOffRed
     keep = KeepOffRed(b.avoid, b.arena)
@@ -494,6 +532,25 @@ def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(b, bo
     (x, y), = board.get(K.RED_MEMORY)
     ex, ey = to_frame((1.72, 0.1), (1.3, 0.05), math.radians(30.0))
     assert x == pytest.approx(ex) and y == pytest.approx(ey)
+
+
+@pytest.mark.parametrize("frames", [2, 5])
+def test_red_memory_forgets_a_ball_seen_in_too_few_frames(b, board, frames):
+    """Seen in two frames just before the blind zone, then never again: a false blob (one
+    such held the robot off the basket for 90 s), forgotten ``doubt_s`` later. Seen in
+    ``trust_frames`` frames, it is a ball, and stays."""
+    memory = RememberRed(b.memory)
+    board.set(K.POSE, (1.0, 0.0, 0.0))
+    for frame in range(frames):
+        board.see(red=[(0.80, 0.1)], frame=frame)
+        board.tick(memory)
+    board.set(K.POSE, (1.2, 0.0, 0.0))  # now too near to be seen
+    frame, until = frames, board.now + b.memory.doubt_s + 0.1
+    while board.now < until:
+        board.see(frame=frame)
+        board.tick(memory)
+        frame += 1
+    assert len(board.get(K.RED_MEMORY)) == (frames >= b.memory.trust_frames)
 
 
 def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):

@@ -70,7 +70,7 @@ def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
         Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
     home = Selector("Approach the basket", memory=False, children=[
         AtBasket(), Unstick(b.progress, "home", None, b.drive, b.arena, b.avoid.keep_off_m),
-        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", goal=True),
+        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", b.align.handoff_m),
         AlignToGoal(b.align, b.drive, b.arena),
         BackOff(None, b.search, b.arena.start, (b.arena.green_x_m, 0.0)),
         SearchGoal(b.search, b.drive)])
