@@ -184,12 +184,13 @@ class Dodge(MissionBehaviour):
     :func:`choose_side`); SUCCESS once the lane is free (:func:`lane_free`), or after
     ``max_dodge_s``. The side and the profile are chosen once, when the dodge begins; while
     a red ball nearer than ``near_m`` is ahead on that side or in the lane the move is
-    sideways only. With both sides shut, on the way home with the green balls in view it
-    moves, at its heading, to the :func:`detour` corner (SUCCESS there, or once the lane is
-    free); else it backs out for ``max_reverse_s``. A dodge that ran out of time without
-    clearing the ball (a wall or the wall filter in the way) makes the next one go the
-    other way. (Detours on the way to a blue ball near a red one drove at the ball with
-    the red still in the lane: there the back-out, then the approach again, does better.)"""
+    sideways only. With both sides shut it moves, at its heading, to the :func:`detour`
+    corner, planned again from each corner reached, up to ``detour_corners`` (SUCCESS when
+    the lane is free or no way is left); else it backs out for ``max_reverse_s``. On the
+    way to a blue ball the first time boxed in backs out (detours there drove at the ball
+    with the red one still in the lane), the next one takes the detour. A dodge that ran
+    out of time without clearing the ball (a wall or the wall filter in the way) makes the
+    next one go the other way."""
 
     reads = (RED_MEMORY, POSE)
 
@@ -203,12 +204,15 @@ class Dodge(MissionBehaviour):
         self.move: Point = (0.0, 0.0)  # ... and as it was seen from where the move began
         self.blocked: float | None = None  # the side of the last dodge that did not clear
         self.cleared: tuple[float, float] | None = None  # the last dodge that did: side, when
+        self.backed_out = False  # the last dodge backed out
+        self.turns = 0  # corners of the detour passed
 
     def plan(self, reds: tuple[Point, ...], pose: tuple[float, float, float] | None) -> bool:
-        """Aims the move at the detour's corner on the way home; False when there is none."""
-        s, reach = self.s, self.goal_reach_m
-        target = target_point(self.obs, True, self.corridor_m)
-        corner = None if target is None or pose is None or reach is None else \
+        """Aims the move at the detour's corner; False when there is none."""
+        s, goal = self.s, self.goal_reach_m is not None
+        target = target_point(self.obs, goal, self.corridor_m)
+        reach = s.detour_reach_m if self.goal_reach_m is None else self.goal_reach_m
+        corner = None if target is None or pose is None else \
             detour(reds, target, reach, s, self.arena, pose)
         if corner is None:
             return False
@@ -217,12 +221,12 @@ class Dodge(MissionBehaviour):
         self.profile, self.side = (f * scale, left * scale), math.copysign(1.0, left)
         self.corner, self.move = from_frame(corner, pose[:2], pose[2]), corner
         speed = math.hypot(*self.cal.motion(*self.profile, 0.0, 1.0)[:2])
-        self.limit = max(s.max_dodge_s, 2.0 * math.hypot(*corner) / speed)
+        self.limit = self.now - self.since + max(s.max_dodge_s, 2.0 * math.hypot(*corner) / speed)
         return True
 
     def initialise(self) -> None:
         s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
-        self.since, self.corner = self.now, None
+        self.since, self.corner, self.turns = self.now, None, 0
         red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
         room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, self.arena)
                 for side in (1.0, -1.0)}
@@ -234,15 +238,20 @@ class Dodge(MissionBehaviour):
         self.profile = (s.near_forward, s.near_lateral) if near else (
             s.far_forward, s.far_lateral)
         self.limit = s.max_dodge_s if self.side else s.max_reverse_s
-        if not self.side:
+        if not self.side and (self.goal_reach_m is not None or self.backed_out):
             self.plan(reds, pose)
+        self.backed_out = not self.side
 
     def update(self) -> Status:
         s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
         ahead = None if self.corner is None or pose is None else \
             to_frame(self.corner, pose[:2], pose[2])
-        if lane_free(reds, s) or (ahead is not None and
-                                  ahead[0] * self.move[0] + ahead[1] * self.move[1] <= 0.0):
+        if ahead is not None and ahead[0] * self.move[0] + ahead[1] * self.move[1] <= 0.0:
+            # at the corner: on to the next one of the way, from here
+            self.turns += 1
+            ahead = to_frame(self.corner, pose[:2], pose[2]) if self.turns < s.detour_corners \
+                and self.plan(reds, pose) else None
+        if lane_free(reds, s) or (self.corner is not None and ahead is None):
             self.cleared = (self.side, self.now) if self.side else None
             return Status.SUCCESS
         if self.now - self.since >= self.limit:

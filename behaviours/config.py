@@ -119,7 +119,9 @@ class AvoidSettings:
     detour_extent_m: float = field(metadata={"range": (0.2, 5.0)})
     detour_ahead_m: float = field(metadata={"range": (0.0, 2.0)})
     detour_lateral_m: float = field(metadata={"range": (0.0, 2.0)})
+    detour_reach_m: float = field(metadata={"range": (0.0, 3.0)})
     detour_speed: float = field(metadata={"range": (0.05, 1.0)})
+    detour_corners: int = field(metadata={"range": (1, 20)})
 
 
 @dataclass(frozen=True)

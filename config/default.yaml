@@ -162,11 +162,13 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
     keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
-    detour_grid_m: 0.05       # boxed in on the way home, a dodge plans its detour (to align.handoff_m from the green balls' middle) on a grid of this cell, m
+    detour_grid_m: 0.05       # boxed in, a dodge plans its detour on a grid of this cell, m
+    detour_reach_m: 0.45      # ... to this near the blue ball (home: align.handoff_m from the green balls' middle), m
     detour_extent_m: 1.2      # ... which reaches this far behind, beside and past the target, m
     detour_ahead_m: 0.32      # the detour keeps a red ball's centre this far ahead or behind the body's centre (half the body, a ball's radius, a margin) ..., m
     detour_lateral_m: 0.28    # ... or this far aside (more than band_m: passing it starts no dodge), m
     detour_speed: 0.5         # largest wheel command on the detour, fraction
+    detour_corners: 3         # a detour goes on, planned again from each corner, through at most this many, count
   search:                     # SearchBlue and SearchGoal
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction

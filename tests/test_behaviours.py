@@ -356,33 +356,37 @@ def test_boxed_in_the_dodge_backs_out(b, board):
     assert board.tick(avoid)[1] == MotionCommand(forward=-b.avoid.reverse)
 
 
-def test_boxed_in_on_the_way_home_the_dodge_takes_a_way_round(b, settings):
-    """The red balls of a run that backed out and drove back in for a minute on its way
-    home: one in the lane ahead, one beside each flank. With the green balls in view the
-    dodge plans a way to the basket instead, and moves along it with the body clear of
-    every red ball, until the lane is free."""
-    from behaviours.avoid_red import lane_free
-    from perception.geometry import nearest_on_box
+def _boxed_in(b, pose, reds, blue=None):
+    """A board with the robot at ``pose`` among ``reds`` (world frame), driving; ``look``
+    puts the red balls where the pose now puts them, and the target in view: the blue
+    ball, else the green balls."""
     board = Board(drive=b.drive)
-    board.set(K.POSE, (4.16, 0.67, math.radians(192.0)))
-    reds = [(3.377, 0.302), (3.868, 0.907), (4.07, -0.011)]
+    board.set(K.POSE, pose)
     greens = [(b.arena.green_x_m, 0.3), (b.arena.green_x_m, -0.3)]
-    hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
 
     def look() -> tuple[tuple[float, float], ...]:
         x, y, yaw = board.get(K.POSE)
         here = tuple(to_frame(p, (x, y), yaw) for p in reds)
         board.set(K.RED_MEMORY, here)
-        board.see(green=[to_frame(p, (x, y), yaw) for p in greens])
+        if blue is None:
+            board.see(green=[to_frame(p, (x, y), yaw) for p in greens])
+        else:
+            board.see(blue=[to_frame(blue, (x, y), yaw)])
         return here
 
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home",
-                      b.align.handoff_m)
     look()
-    board.set(K.SENT, MotionCommand(forward=0.5))  # driving home
+    board.set(K.SENT, MotionCommand(forward=0.5))
+    return board, look
+
+
+def _detour_clears(b, board, look, avoid) -> None:
+    """The dodge is on a planned way; it leaves the lane free, the body clear of every
+    red ball all along."""
+    from behaviours.avoid_red import lane_free
+    from perception.geometry import nearest_on_box
+    hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
     status, cmd = board.tick(avoid)
-    assert status == Status.RUNNING and cmd != MotionCommand(forward=-b.avoid.reverse)
-    assert "detour" in avoid.tip().feedback_message  # no side was open: a planned way
+    assert status == Status.RUNNING and "detour" in avoid.tip().feedback_message
     closest = math.inf
     for _ in range(300):
         here = look()
@@ -392,6 +396,36 @@ def test_boxed_in_on_the_way_home_the_dodge_takes_a_way_round(b, settings):
         board.tick(avoid)
     assert lane_free(look(), b.avoid)
     assert closest >= b.avoid.keep_off_m
+
+
+def test_boxed_in_on_the_way_home_the_dodge_takes_a_way_round(b):
+    """The red balls of a run that backed out and drove back in for a minute on its way
+    home: one in the lane ahead, one beside each flank. With the green balls in view the
+    dodge plans a way to the basket instead."""
+    board, look = _boxed_in(b, (4.16, 0.67, math.radians(192.0)),
+                            [(3.377, 0.302), (3.868, 0.907), (4.07, -0.011)])
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home",
+                      b.align.handoff_m)
+    _detour_clears(b, board, look, avoid)
+
+
+def test_boxed_in_again_on_the_way_to_a_ball_the_dodge_takes_a_way_round(b):
+    """A red ball in the lane just before the blue one, one beside each flank: the first
+    dodge backs out (that usually does, and detours there drove at the ball with the red
+    still in the lane); boxed in again right after, it plans a way round."""
+    start = (2.5, 0.0, 0.0)
+    board, look = _boxed_in(b, start, [(3.3, -0.04), (2.57, 0.33), (2.63, -0.57)],
+                            blue=(4.03, -0.02))
+    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    status, cmd = board.tick(avoid)
+    assert status == Status.RUNNING and cmd == MotionCommand(forward=-b.avoid.reverse)
+    while status == Status.RUNNING:  # backs out, then turns back
+        look()
+        status, cmd = board.tick(avoid)
+    board.set(K.POSE, start)  # driven back in
+    look()
+    board.set(K.SENT, MotionCommand(forward=0.5))
+    _detour_clears(b, board, look, avoid)
 
 
 def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
