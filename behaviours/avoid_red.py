@@ -113,6 +113,19 @@ def choose_side(reds: tuple[Point, ...], red: Point, s: AvoidSettings,
     return 0.0 if math.isinf(cost(side)) else side
 
 
+def lane_dodge(reds: tuple[Point, ...], s: AvoidSettings, a: ArenaSettings,
+               pose: tuple[float, float, float] | None, blocked: float | None,
+               keep: float | None) -> tuple[float, tuple[float, float]]:
+    """The side of :func:`choose_side` (walls from the pose) and the profile for the red
+    ball in the lane: near (mostly sideways) or far."""
+    red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
+    room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, a)
+            for side in (1.0, -1.0)}
+    near = red[0] < s.near_m
+    return choose_side(reds, red, s, room, blocked, keep), (
+        (s.near_forward, s.near_lateral) if near else (s.far_forward, s.far_lateral))
+
+
 def detour(reds: tuple[Point, ...], target: Point, reach_m: float, s: AvoidSettings,
            a: ArenaSettings, pose: tuple[float, float, float]) -> Point | None:
     """Where to dodge to, robot frame: the farthest point, in a straight line from here, of
@@ -216,9 +229,8 @@ class Dodge(MissionBehaviour):
             detour(reds, target, reach, s, self.arena, pose)
         if corner is None:
             return False
-        f, left = corner[0] / self.cal.forward_full_mps, corner[1] / self.cal.lateral_full_mps
-        scale = s.detour_speed / max(abs(f), abs(left))
-        self.profile, self.side = (f * scale, left * scale), math.copysign(1.0, left)
+        self.profile = self.cal.toward(*corner, s.detour_speed)
+        self.side = math.copysign(1.0, self.profile[1])
         self.corner, self.move = from_frame(corner, pose[:2], pose[2]), corner
         speed = math.hypot(*self.cal.motion(*self.profile, 0.0, 1.0)[:2])
         self.limit = self.now - self.since + max(s.max_dodge_s, 2.0 * math.hypot(*corner) / speed)
@@ -227,16 +239,10 @@ class Dodge(MissionBehaviour):
     def initialise(self) -> None:
         s, reds, pose = self.s, self.bb.get(RED_MEMORY), self.bb.get(POSE)
         self.since, self.corner, self.turns = self.now, None, 0
-        red = nearest_in(reds, s, s.band_m) or (0.0, 0.0)
-        room = {side: math.inf if pose is None else walls.room(pose, 0.0, side, self.arena)
-                for side in (1.0, -1.0)}
         keep = None if self.cleared is None or self.now - self.cleared[1] > s.keep_side_s \
             else self.cleared[0]
-        self.side = choose_side(reds, red, s, room, self.blocked, keep)
+        self.side, self.profile = lane_dodge(reds, s, self.arena, pose, self.blocked, keep)
         self.blocked = None
-        near = red[0] < s.near_m
-        self.profile = (s.near_forward, s.near_lateral) if near else (
-            s.far_forward, s.far_lateral)
         self.limit = s.max_dodge_s if self.side else s.max_reverse_s
         if not self.side and (self.goal_reach_m is not None or self.backed_out):
             self.plan(reds, pose)

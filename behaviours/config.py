@@ -29,6 +29,13 @@ class DriveCalibration:
                 left * self.lateral_full_mps * dt * gains[1],
                 turn * math.radians(self.turn_full_deg_s) * dt * gains[2])
 
+    def toward(self, dx: float, dy: float, largest: float) -> tuple[float, float]:
+        """The (forward, left) command that moves the body along (dx, dy), as calibrated,
+        with its larger part ``largest``."""
+        f, left = dx / self.forward_full_mps, dy / self.lateral_full_mps
+        scale = largest / max(abs(f), abs(left))
+        return f * scale, left * scale
+
 
 @dataclass(frozen=True)
 class LocaliseSettings:
