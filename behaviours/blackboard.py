@@ -69,7 +69,8 @@ KEYS: tuple[Key, ...] = (
         "what the tree commanded last tick, before the command filters changed it"),
     Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
-        "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone"),
+        "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone "
+        "(one seen in few frames only for a second)"),
     Key(POSE, "tuple[float, float, float]", "Localise",
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
     Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", "Localise",
