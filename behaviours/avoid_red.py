@@ -255,8 +255,8 @@ class Dodge(MissionBehaviour):
         if ahead is not None and ahead[0] * self.move[0] + ahead[1] * self.move[1] <= 0.0:
             # at the corner: on to the next one of the way, from here
             self.turns += 1
-            ahead = to_frame(self.corner, pose[:2], pose[2]) if self.turns < s.detour_corners \
-                and self.plan(reds, pose) else None
+            ahead = self.move if self.turns < s.detour_corners and self.plan(reds, pose) \
+                else None  # the new corner, as plan() saw it from here
         if lane_free(reds, s) or (self.corner is not None and ahead is None):
             self.cleared = (self.side, self.now) if self.side else None
             return Status.SUCCESS
