@@ -14,7 +14,6 @@ import subprocess
 import sys
 import threading
 from collections.abc import Iterator
-from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
@@ -211,14 +210,17 @@ class Recording:
         cfg.enable_device_from_file(str(self.path), repeat_playback=False)
         pipe = rs.pipeline()
         try:
+            # the pace is set on the resolved device before it starts: started in real time
+            # and slowed after, a short file played on while this process was busy (frames
+            # were lost, or all of a 3-frame file, on a loaded CI machine)
+            cfg.resolve(rs.pipeline_wrapper(pipe)).get_device().as_playback() \
+                .set_real_time(real_time)
             profile = pipe.start(cfg)
         except RuntimeError as exc:
             raise CameraError(f"{self.path}: {' '.join(str(exc).split())}") from None
         playback = profile.get_device().as_playback()
-        playback.pause()
-        playback.set_real_time(real_time)
-        playback.seek(timedelta(0))
-        playback.resume()
+        if playback.is_real_time() != real_time:  # the started device is not the resolved one
+            playback.set_real_time(real_time)
         self.duration_s = playback.get_duration().total_seconds()
         self._playback, self._stopped = playback, rs.playback_status.stopped
         self._timeout, self._buffer = frame_timeout_ms, buffer_frames
