@@ -195,7 +195,8 @@ class Recording:
     system-time durations, so a shortfall against duration × fps is no error: frames left
     out are counted in ``dropped``. What is an error, as one line naming the file: anything
     the SDK logs as an error during playback, and a file that gives no frame at all (a
-    declared stream with no frames in it)."""
+    declared stream with no frames in it). The file plays from when ``frames`` is first
+    read, so a consumer that starts late loses nothing."""
 
     def __init__(self, path: str | Path, align: bool = False, open_timeout_s: float = 20.0,
                  frame_timeout_ms: int = 2000, buffer_frames: int = 240,
@@ -210,17 +211,20 @@ class Recording:
         cfg.enable_device_from_file(str(self.path), repeat_playback=False)
         pipe = rs.pipeline()
         try:
-            # the pace is set on the resolved device before it starts: started in real time
-            # and slowed after, a short file played on while this process was busy (frames
-            # were lost, or all of a 3-frame file, on a loaded CI machine)
-            cfg.resolve(rs.pipeline_wrapper(pipe)).get_device().as_playback() \
-                .set_real_time(real_time)
+            # The pace is set, and the playback paused, on the resolved device before it
+            # starts; the reader resumes it. Started in real time and slowed after, a short
+            # file played on while this process was busy (a loaded CI machine lost every
+            # frame of a 3-frame file), and a replay lost its start before the loop read it.
+            resolved = cfg.resolve(rs.pipeline_wrapper(pipe)).get_device().as_playback()
+            resolved.set_real_time(real_time)
+            resolved.pause()
             profile = pipe.start(cfg)
         except RuntimeError as exc:
             raise CameraError(f"{self.path}: {' '.join(str(exc).split())}") from None
         playback = profile.get_device().as_playback()
         if playback.is_real_time() != real_time:  # the started device is not the resolved one
-            playback.set_real_time(real_time)
+            raise CameraError(f"{self.path}: the RealSense SDK did not keep the playback's "
+                              "pace (a pyrealsense2 version this was not tried with?)")
         self.duration_s = playback.get_duration().total_seconds()
         self._playback, self._stopped = playback, rs.playback_status.stopped
         self._timeout, self._buffer = frame_timeout_ms, buffer_frames
@@ -250,6 +254,7 @@ class Recording:
         consumer (annotating, writing images) must not stand between it and the SDK."""
         waited_ms, step_ms = 0, min(100, self._timeout)
         try:
+            self._playback.resume()  # from here on a stopped playback is the end of the file
             while not stop.is_set():
                 ok, frames = self._p.pipe.try_wait_for_frames(step_ms)
                 if not ok:  # the end: the SDK says it stopped, or nothing came for long

@@ -12,7 +12,7 @@ import pytest
 
 from perception.detector import Detector
 from perception.frame import Intrinsics, Mounting
-from perception.realsense import CameraError, Recording, import_rs
+from perception.realsense import CameraError, Recording, Replay, import_rs
 from perception.recording import BagStyle, StreamSpec, write_bag, write_db3
 from sim.render import Renderer
 from tests import synthetic
@@ -154,4 +154,16 @@ def test_real_time_replay_keeps_the_recorded_pace(settings, tmp_path):
         numbers = [f.number for f in rec.frames()]
     finally:
         rec.close()
+    assert numbers == list(range(6))
+
+
+def test_a_replay_opened_before_the_loop_reads_it_loses_none_of_its_start(settings, tmp_path):
+    """``corral run --camera`` opens the recording (so a bad file fails at once) well before
+    the robot loop reads it: in real time it must not play on unread meanwhile. Here the
+    wait is another recording opened in between, whose check in a child process takes far
+    longer than the 6 frames' 0.2 s."""
+    path = _write(settings, tmp_path, "db3", 640, 848, "bgr8", None, n=6)
+    replay = Replay(path)
+    Recording(path).close()
+    numbers = [f.number for f in replay.frames()]
     assert numbers == list(range(6))
