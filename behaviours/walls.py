@@ -31,6 +31,13 @@ def walls(a: ArenaSettings) -> tuple[tuple[float, float, float], ...]:
             (0.0, -1.0, -a.width_m / 2))
 
 
+def gap(wall: tuple[float, float, float], body: list[tuple[float, float]]) -> float:
+    """How far the body's nearest corner (``body``: :func:`corners`) stands inside the
+    ``wall`` of :func:`walls`, m."""
+    nx, ny, off = wall
+    return min(nx * px + ny * py - off for px, py in body)
+
+
 def room(pose: tuple[float, float, float], forward: float, left: float,
          a: ArenaSettings) -> float:
     """How far the body can move along the body-frame unit direction (forward, left)
@@ -38,11 +45,11 @@ def room(pose: tuple[float, float, float], forward: float, left: float,
     c, s = math.cos(pose[2]), math.sin(pose[2])
     dx, dy = c * forward - s * left, s * forward + c * left
     out = math.inf
-    for nx, ny, off in walls(a):
-        closing = -(nx * dx + ny * dy)
+    body = corners(pose, a)
+    for wall in walls(a):
+        closing = -(wall[0] * dx + wall[1] * dy)
         if closing > 1e-9:
-            gap = min(nx * px + ny * py - off for px, py in corners(pose, a))
-            out = min(out, max(0.0, gap - a.wall_margin_m) / closing)
+            out = min(out, max(0.0, gap(wall, body) - a.wall_margin_m) / closing)
     return out
 
 
@@ -53,9 +60,9 @@ def wall_gaps(pose: tuple[float, float, float], a: ArenaSettings, us: np.ndarray
     c, s = math.cos(pose[2]), math.sin(pose[2])
     body = corners(pose, a)
     out = np.full(np.shape(us), np.inf)
-    for nx, ny, off in walls(a):
-        gap = min(nx * px + ny * py - off for px, py in body)
-        out = np.minimum(out, gap + nx * (c * us - s * vs) + ny * (s * us + c * vs))
+    for wall in walls(a):
+        nx, ny = wall[:2]
+        out = np.minimum(out, gap(wall, body) + nx * (c * us - s * vs) + ny * (s * us + c * vs))
     return out
 
 
@@ -82,10 +89,10 @@ class KeepOffWalls:
         seen = [] if not isinstance(obs, Observation) else [
             ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
         f, left = cmd.forward, cmd.left
-        for nx, ny, off in walls(a):
-            gap = min(nx * px + ny * py - off for px, py in body)
-            if gap >= a.wall_margin_m:
+        for wall in walls(a):
+            if gap(wall, body) >= a.wall_margin_m:
                 continue
+            nx, ny, off = wall
             bx, by = c * nx + s * ny, -s * nx + c * ny  # the wall's normal, body frame
             centre_gap = nx * x + ny * y - off
             if any(centre_gap + u * bx + v * by < -a.seen_beyond_m for u, v in seen):
