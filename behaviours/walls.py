@@ -32,8 +32,8 @@ def walls(a: ArenaSettings) -> tuple[tuple[float, float, float], ...]:
 
 
 def gap(wall: tuple[float, float, float], body: list[tuple[float, float]]) -> float:
-    """How far the body's nearest corner (``body``: :func:`corners`) stands inside the
-    ``wall`` of :func:`walls`, m."""
+    """How far the body's nearest corner (``body``: :func:`corners`) stands off ``wall``
+    (one of :func:`walls`) on the arena's side; negative beyond it, m."""
     nx, ny, off = wall
     return min(nx * px + ny * py - off for px, py in body)
 
