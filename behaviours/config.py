@@ -66,6 +66,7 @@ class LocaliseSettings:
 @dataclass(frozen=True)
 class SafetySettings:
     max_observation_age_s: float = field(metadata={"range": (0.01, 10.0)})
+    max_latency_s: float = field(metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)

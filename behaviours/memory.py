@@ -15,13 +15,14 @@ the memory lost)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections import deque
 
 from py_trees.common import Status
 
 from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import (
-    CLOCK,
     LANDMARKS,
     OBSERVATION,
     POSE,
@@ -32,6 +33,29 @@ from behaviours.blackboard import (
 from behaviours.config import DriveCalibration, MemorySettings
 from perception.confirm import Confirmer, ConfirmSettings
 from perception.geometry import Point, from_frame, to_frame
+from perception.observation import Ball, Observation
+
+Motion = tuple[float, float, float]  # dx, dy (m) and dyaw (rad), in the axes it started in
+
+
+def compose(motion: Motion, step: Motion) -> Motion:
+    """``motion`` followed by ``step`` (given in the axes ``motion`` ends in)."""
+    mx, my, myaw = motion
+    c, s = math.cos(myaw), math.sin(myaw)
+    return (mx + c * step[0] - s * step[1], my + s * step[0] + c * step[1], myaw + step[2])
+
+
+def since_capture(obs: Observation, motion: Motion) -> Observation:
+    """``obs`` seen where its balls stand now, after the body made ``motion`` since the
+    frame was captured: a late frame steers by where the balls are, not where they were."""
+    if motion == (0.0, 0.0, 0.0):
+        return obs
+
+    def moved(balls: tuple[Ball, ...]) -> tuple[Ball, ...]:
+        return tuple(dataclasses.replace(b, x=p[0], y=p[1]) for b in balls
+                     for p in (to_frame(b.xy, motion[:2], motion[2]),))
+    return dataclasses.replace(obs, blue=moved(obs.blue), red=moved(obs.red),
+                               green=moved(obs.green))
 
 
 class RememberRed(MissionBehaviour):
@@ -86,8 +110,11 @@ class RememberRed(MissionBehaviour):
 
 class ConfirmBalls(MissionBehaviour):
     """Always SUCCESS; on each new frame writes ``/perception/observation``: the balls seen
-    in enough frames running (perception.confirm). Without a new frame the last one stays,
-    with its stamp, so the safety guard sees its age."""
+    in enough frames running (perception.confirm), moved by the body's own motion since the
+    frame's capture (a camera delivers late). Without a new frame the last one stays, with
+    its stamps, so the safety guard sees its age."""
+
+    HISTORY_S = 0.6  # the motion of this long is kept, for frames this late
 
     reads = (RAW_OBSERVATION, SENT)
     writes = (OBSERVATION,)
@@ -97,16 +124,25 @@ class ConfirmBalls(MissionBehaviour):
         super().__init__(name)
         self.confirmer, self.odometry = Confirmer(s), Odometry(drive)
         self.last_frame: int | None = None
-        self.moved = (0.0, 0.0, 0.0)
+        self.moved: Motion = (0.0, 0.0, 0.0)
+        self.steps: deque[tuple[float, Motion]] = deque()  # (tick time, the motion up to it)
 
     def update(self) -> Status:
-        dx, dy, dyaw = self.odometry(self.bb.get(CLOCK), self.bb.get(SENT))
-        mx, my, myaw = self.moved  # summed since the last frame, in the last frame's axes
-        c, s = math.cos(myaw), math.sin(myaw)
-        self.moved = (mx + c * dx - s * dy, my + s * dx + c * dy, myaw + dyaw)
+        now = self.now
+        step = self.odometry(now, self.bb.get(SENT))
+        self.moved = compose(self.moved, step)  # since the last frame, in its axes
+        self.steps.append((now, step))
+        while self.steps and self.steps[0][0] < now - self.HISTORY_S:
+            self.steps.popleft()
         raw = self.bb.get(RAW_OBSERVATION)
         if raw is not None and raw.frame != self.last_frame:
             self.last_frame = raw.frame
-            self.bb.set(OBSERVATION, self.confirmer.update(raw, self.moved))
+            since: Motion = (0.0, 0.0, 0.0)
+            for t, m in self.steps:
+                if t > raw.stamp + 1e-9:
+                    since = compose(since, m)
+            self.feedback_message = f"frame {raw.frame}, {now - raw.stamp:.2f} s after capture"
+            self.bb.set(OBSERVATION, self.confirmer.update(since_capture(raw, since),
+                                                           self.moved))
             self.moved = (0.0, 0.0, 0.0)
         return Status.SUCCESS

@@ -20,10 +20,21 @@ class SafeToMove(MissionBehaviour):
 
     def update(self) -> Status:
         obs = self.obs
-        if obs is None or not self.bb.get(LINK_HEALTHY):
+        if obs is None:
+            self.feedback_message = "no observation yet"
             return Status.FAILURE
-        age = self.now - obs.stamp
-        return Status.SUCCESS if 0.0 <= age <= self.s.max_observation_age_s else Status.FAILURE
+        if not self.bb.get(LINK_HEALTHY):
+            self.feedback_message = "myRIO link down"
+            return Status.FAILURE
+        age, late = self.now - obs.arrival, obs.arrival - obs.stamp
+        if not 0.0 <= age <= self.s.max_observation_age_s:
+            self.feedback_message = f"observation {age:.2f} s old"
+            return Status.FAILURE
+        if late > self.s.max_latency_s:
+            self.feedback_message = f"frame arrived {late:.2f} s after its capture"
+            return Status.FAILURE
+        self.feedback_message = f"observation {age:.2f} s old, {late:.2f} s late"
+        return Status.SUCCESS
 
 
 class Stop(MissionBehaviour):
@@ -31,4 +42,5 @@ class Stop(MissionBehaviour):
 
     def update(self) -> Status:
         self.drive()
+        self.feedback_message = "holding the robot still"
         return Status.RUNNING

@@ -15,6 +15,7 @@ camera:                       # Intel RealSense colour stream and its mounting o
   mount_left_m: 0.0           # camera left of the centreline, m
   mount_height_m: 0.30        # camera above the floor, m
   pitch_deg: 18.0             # camera tilted down from horizontal, deg
+  roll_deg: 0.0               # camera rolled about the robot's forward axis, + lifts its left side, deg
 
 detector:                     # ball detection on RGB-D frames (2019 field thresholds)
   blue: {h_min: 100, h_max: 121, s_min: 126, s_max: 255, v_min: 60, v_max: 255}   # HSV, OpenCV units
@@ -33,6 +34,23 @@ detector:                     # ball detection on RGB-D frames (2019 field thres
   max_size_ratio: 3.0         # ... above this: false blob
   hidden_ratio: 1.3           # blue ratio above this: two balls in line, one hiding the other
   floor_tolerance_m: 0.08     # a ball's centre lies one radius above the floor, within this (else not a ball), m
+  min_fill: 0.6               # a blob filling less of the ellipse a sphere would project to is flat (paper, tape) or partial, fraction
+  bulge_max_range_m: 2.5      # within this range depth resolves a sphere's bulge: a blob must show it ..., m
+  bulge_at: 0.65              # ... read this far from the blob's centre (4 sides), fraction of its radius
+  bulge_min: 0.4              # ... at least this share of a sphere's (a flat thing shows about 0), fraction
+  floor:                      # the floor plane fitted in depth: the camera's real pitch, roll and height
+    enabled: true             # false: balls are placed through the configured mounting alone, bool
+    grid_cols: 16             # depth pixels sampled per row of the grid, count
+    grid_rows: 10             # rows of the grid, count
+    top_row: 0.5              # the grid spans the image from this fraction of its height down, fraction
+    min_range_m: 0.3          # grid points nearer than this are not used, m
+    max_range_m: 3.5          # ... nor farther than this (depth noise grows with range²), m
+    inlier_m: 0.015           # a point this near a candidate plane supports it, m
+    iterations: 40            # RANSAC candidate planes per fit, count
+    min_inliers: 40           # fewer floor points than this: the last estimate holds, count
+    max_tilt_deg: 8.0         # a plane tilted more than this from the configured floor is not the floor, deg
+    max_height_error_m: 0.08  # ... nor one this much nearer or farther than the configured height, m
+    smoothing: 0.5            # share of each frame's fit applied to the estimate, fraction
 
 survey:                       # the multi-frame look before planning
   frames: 5                   # consistent frames averaged into the survey, count
@@ -114,7 +132,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     trust_frames: 5           # a red ball seen in fewer frames than this ..., count
     doubt_s: 1.0              # ... is forgotten this long after it was last seen (a false blob that reached the blind zone), s
   safety:
-    max_observation_age_s: 0.1  # older observation: stop everything (3 frames at 30 fps), s
+    max_observation_age_s: 0.1  # no frame arrived for this long: stop everything (3 frames at 30 fps), s
+    max_latency_s: 0.3        # a frame that arrived this long after its capture is too old to steer by: stop, s
   rotate:
     speed: 0.8                # turn command of the rough turns, fraction
     tolerance_deg: 2.0        # a rough turn ends this near its end heading, deg
@@ -272,6 +291,13 @@ sim:                          # the embedded world: `corral sim` and every missi
       stalls_per_min: 0.0     # camera stalls (no frame at all) per minute, 1/min
       stall_max_s: 0.0        # a stall lasts up to this, s
       roll: 0.0               # a ball the body brushes rolls on this many times the push, factor
+      mount_pitch_deg: 0.0    # the camera's real pitch is off its configured one by up to this either way, drawn per run, deg
+      mount_roll_deg: 0.0     # ... its roll, deg
+      mount_height_m: 0.0     # ... its height, m
+      chassis_pitch_deg_per_mps2: 0.0  # the chassis pitches the camera down this much per m/s² of braking (up when accelerating), deg/(m/s²)
+      camera_latency_min_s: 0.0  # frames reach the controller this long after capture or more (stamped at capture), s
+      camera_latency_max_s: 0.0  # ... and at most this long, drawn per frame, s
+      exposure_s: 0.0         # render mode: the colour image integrates the motion over this exposure (motion blur), s
     realistic:                # a real omni-wheel robot on a real floor (the default)
       gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
@@ -287,6 +313,13 @@ sim:                          # the embedded world: `corral sim` and every missi
       stalls_per_min: 2.0     # 1/min
       stall_max_s: 0.5        # s
       roll: 2.0               # factor
+      mount_pitch_deg: 1.5    # deg
+      mount_roll_deg: 1.0     # deg
+      mount_height_m: 0.01    # m
+      chassis_pitch_deg_per_mps2: 0.3  # deg/(m/s²)
+      camera_latency_min_s: 0.04  # s
+      camera_latency_max_s: 0.08  # s
+      exposure_s: 0.010       # s
     harsh:                    # a tired battery, a dusty floor, a busy room
       gain_bias: 1.0          # factor
       gain_spread: 0.25       # fraction
@@ -302,3 +335,10 @@ sim:                          # the embedded world: `corral sim` and every missi
       stalls_per_min: 4.0     # 1/min
       stall_max_s: 0.5        # s
       roll: 4.0               # factor
+      mount_pitch_deg: 3.0    # deg
+      mount_roll_deg: 2.0     # deg
+      mount_height_m: 0.02    # m
+      chassis_pitch_deg_per_mps2: 0.5  # deg/(m/s²)
+      camera_latency_min_s: 0.04  # s
+      camera_latency_max_s: 0.12  # s
+      exposure_s: 0.025       # s

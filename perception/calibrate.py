@@ -5,7 +5,14 @@ cast is taken out (grey world: the floor and the walls are grey again; the satur
 is Otsu's, so it follows the room's light) that are round,
 whose size matches their depth, and whose centre lies one radius above the floor plane.
 Each is named by its hue, the nearest of blue, red and green; each colour's HSV range is
-the spread of its balls' pixels with a margin. A colour not seen keeps its thresholds."""
+the spread of its balls' pixels with a margin. A colour not seen keeps its thresholds.
+
+First the camera's mounting is fitted from the floor seen in depth (perception.floor, over
+every frame), so that "on the floor" means the real floor. Then the fit checks itself: no
+hue range may overlap another colour's, and on the recording itself the balls detected
+with the new thresholds must be, frame by frame, the balls the calibration found. Where
+they are not, the range is fitted again with tighter margins, and a colour that no margin
+makes right is refused in one line."""
 
 from __future__ import annotations
 
@@ -18,8 +25,9 @@ import cv2
 import numpy as np
 
 from perception.detector import Detector, DetectorSettings, HsvRange
+from perception.floor import FloorSettings, configured, fit_plane, frame_points
 from perception.frame import CameraSettings, Frame
-from perception.geometry import camera_to_robot
+from perception.geometry import camera_to_robot, mounting_from_floor
 from perception.observation import COLORS
 
 CANONICAL_HUE = {"blue": 110.0, "red": 0.0, "green": 60.0}  # OpenCV hue units (0-180)
@@ -35,8 +43,12 @@ class Fit:
     val_margin: int = 25
     min_sat: int = 40  # below this nothing is a colour, whatever Otsu says
     min_val: int = 25  # darker pixels have no stable hue
-    roundness: float = 0.6  # blob area ÷ area of its enclosing circle
     quantile: float = 1.0  # per cent of pixels left out at each end of a range
+    max_hue_width: int = 40  # a ball's hue spans less than this (wider: other things in it)
+    min_floor_frames: int = 3  # frames with the floor fitted, to fit the mounting
+
+
+TIGHTER = ((5, 1.0), (3, 2.5), (1, 5.0), (0, 10.0))  # (hue margin, quantile) tried in turn
 
 
 class CalibrationError(ValueError):
@@ -69,8 +81,38 @@ def _grey_world(bgr: np.ndarray) -> np.ndarray:
     return np.clip(bgr.astype(np.float32) * gain, 0, 255).astype(np.uint8)
 
 
+@dataclass(frozen=True)
+class MountFit:
+    """The camera's mounting as the floor in a recording shows it (median over frames)."""
+
+    pitch_deg: float
+    roll_deg: float
+    height_m: float
+    frames: int  # frames whose floor was fitted
+    of: int  # frames looked at
+
+
+def fit_mounting(frames: list[Frame], camera: CameraSettings, s: FloorSettings
+                 ) -> MountFit:
+    """The pitch, roll and height of the camera from the floor fitted in each frame."""
+    prior = configured(camera.mounting)
+    rng = np.random.default_rng(0)
+    fits = []
+    for frame in frames:
+        fit = fit_plane(frame_points(frame, s), prior, s, rng)
+        if fit is not None:
+            pitch, roll = mounting_from_floor(fit[0])
+            fits.append((math.degrees(pitch), math.degrees(roll), fit[1]))
+    if not fits:
+        return MountFit(camera.pitch_deg, camera.roll_deg, camera.mount_height_m, 0,
+                        len(frames))
+    pitch, roll, height = (float(np.median([f[i] for f in fits])) for i in range(3))
+    return MountFit(pitch, roll, height, len(fits), len(frames))
+
+
 def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
-    """The balls of one frame, by shape, size, depth and the floor plane alone."""
+    """The balls of one frame, by shape, size, depth and the floor plane alone, with the
+    detector's own gates (so that what it should detect is exactly these)."""
     s = detector.s
     small = detector.downscaled(frame.color)
     hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
@@ -81,9 +123,7 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
     mask = detector.opened(((sat >= cut) & (hsv[:, :, 2] >= fit.min_val)).astype(np.uint8)
                            * 255)
     found = []
-    for b, c, r in detector.mask_blobs(mask):
-        if cv2.contourArea(c) < fit.roundness * math.pi * r * r:
-            continue
+    for b, c, _ in detector.mask_blobs(mask):
         located = detector.locate(frame, b.u, b.v, b.radius)
         if located is None:
             continue
@@ -99,8 +139,41 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
         pixels = hsv[inside]  # the thresholds are fitted to the pixels as the camera sees them
         hue = _circular_mean_hue(balanced[inside][:, 0])  # named by the cast-free hue
         name = min(CANONICAL_HUE, key=lambda k: _hue_distance(hue, CANONICAL_HUE[k]))
+        two = name == "blue" and ratio > s.hidden_ratio  # two balls in line: one detection
+        if not two and not detector.round_enough(frame, b, centre):
+            continue
+        if name == "blue" and z < s.blue_min_range_m:
+            continue
         found.append(Found(name, pixels))
     return found
+
+
+def hue_span(r: HsvRange) -> tuple[int, int]:
+    """(start, width) of a hue range on the circle of 180."""
+    return r.h_min, (r.h_max - r.h_min) % 180 + 1
+
+
+def hues_overlap(a: HsvRange, b: HsvRange) -> bool:
+    """Whether two hue ranges share a hue (either may wrap through 180)."""
+    (sa, wa), (sb, wb) = hue_span(a), hue_span(b)
+    return (sb - sa) % 180 < wa or (sa - sb) % 180 < wb
+
+
+def clear_of(r: HsvRange, others: list[HsvRange], centre: float) -> HsvRange | None:
+    """``r`` narrowed, from its ends toward ``centre``, until it shares no hue with
+    ``others``; None when nothing around the centre is left."""
+    lo, width = hue_span(r)
+    c = int(round((centre - lo) % 180))
+    if c >= width:
+        return None
+    taken = [h for h in range(width)
+             if any(hues_overlap(HsvRange((lo + h) % 180, (lo + h) % 180, 0, 255, 0, 255), o)
+                    for o in others)]
+    if c in taken:
+        return None
+    below = max((h for h in taken if h < c), default=-1)
+    above = min((h for h in taken if h > c), default=width)
+    return dataclasses.replace(r, h_min=(lo + below + 1) % 180, h_max=(lo + above - 1) % 180)
 
 
 def fit_range(pixels: np.ndarray, fit: Fit) -> HsvRange:
@@ -129,30 +202,87 @@ class Calibration:
     balls: dict[str, int]  # balls found without thresholds, per colour, over all frames
     frames: int
     fitted: tuple[str, ...]  # colours whose range was fitted (the others kept theirs)
+    mount: MountFit | None = None  # the floor fit over the frames
+    camera: CameraSettings | None = None  # with the fitted mounting; None: floor not seen enough
+    margins: dict[str, int] = dataclasses.field(default_factory=dict)  # hue margin used
+
+
+def _fitted_camera(camera: CameraSettings, mount: MountFit) -> CameraSettings:
+    return dataclasses.replace(camera, pitch_deg=round(mount.pitch_deg, 2),
+                               roll_deg=round(mount.roll_deg, 2),
+                               mount_height_m=round(mount.height_m, 4))
+
+
+def _ranges(pixels: dict[str, list[np.ndarray]], s: DetectorSettings, fit: Fit
+            ) -> dict[str, HsvRange | str]:
+    """Each seen colour's range at these margins, clear of the other colours' (or why
+    none is)."""
+    out: dict[str, HsvRange | str] = {}
+    raw = {c: fit_range(np.concatenate(p), fit) for c, p in pixels.items() if p}
+    for c, r in raw.items():
+        others = [raw.get(o, getattr(s, o)) for o in COLORS if o != c]
+        if hue_span(r)[1] > fit.max_hue_width:
+            out[c] = f"its balls' hues spread over {hue_span(r)[1]} of 180"
+            continue
+        clear = clear_of(r, others, _circular_mean_hue(np.concatenate(pixels[c])[:, 0]))
+        out[c] = clear if clear is not None else "its hues are another colour's"
+    return out
 
 
 def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettings,
               fit: Fit = Fit()) -> tuple[Calibration, list[Frame]]:
-    """Fit ``s``'s colour ranges to the balls in ``frames``; also returns the frames, kept
-    for the comparison and the picture."""
-    detector = Detector(s, camera)
-    kept: list[Frame] = []
-    pixels: dict[str, list[np.ndarray]] = {c: [] for c in COLORS}
-    for frame in frames:
-        kept.append(frame)
-        for ball in find_balls(frame, detector, fit):
-            pixels[ball.color].append(ball.hsv)
+    """Fit the camera's mounting and ``s``'s colour ranges to ``frames``, and check the
+    ranges on them; also returns the frames, kept for the comparison and the picture."""
+    kept = list(frames)
     if not kept:
         raise CalibrationError("no frame in the recording")
-    counts = {c: len(p) for c, p in pixels.items()}
-    if not any(counts.values()):
+    mount = fit_mounting(kept, camera, s.floor)
+    if mount.frames >= fit.min_floor_frames:
+        camera = _fitted_camera(camera, mount)
+    detector = Detector(s, camera)
+    pixels: dict[str, list[np.ndarray]] = {c: [] for c in COLORS}
+    found_each: list[dict[str, int]] = []
+    for frame in kept:
+        found = find_balls(frame, detector, fit)
+        found_each.append({c: sum(1 for b in found if b.color == c) for c in COLORS})
+        for ball in found:
+            pixels[ball.color].append(ball.hsv)
+    counted = {c: len(p) for c, p in pixels.items()}
+    if not any(counted.values()):
         raise CalibrationError(f"no ball found in {len(kept)} frames (round, saturated, of "
                                "a size that matches its depth, on the floor)")
-    ranges = {c: fit_range(np.concatenate(p), fit) if p else getattr(s, c)
-              for c, p in pixels.items()}
-    new = dataclasses.replace(s, **ranges)
+    chosen: dict[str, HsvRange] = {}
+    why: dict[str, str] = {}
+    margins: dict[str, int] = {}
+    for margin, quantile in TIGHTER:  # the loosest margins that detect just what was found
+        todo = [c for c in COLORS if pixels[c] and c not in chosen]
+        if not todo:
+            break
+        trial = dataclasses.replace(fit, hue_margin=margin, quantile=quantile)
+        ranges = _ranges({c: pixels[c] for c in todo}, dataclasses.replace(s, **chosen), trial)
+        usable = {c: r for c, r in ranges.items() if isinstance(r, HsvRange)}
+        why.update({c: r for c, r in ranges.items() if isinstance(r, str)})
+        if not usable:
+            continue
+        seen = counts(kept, dataclasses.replace(s, **chosen, **usable), camera)
+        for c, r in usable.items():
+            wrong = [i for i, n in enumerate(seen) if n[c] != found_each[i][c]]
+            if not wrong:
+                chosen[c], margins[c] = r, margin
+                why.pop(c, None)
+                continue
+            more = sum(seen[i][c] > found_each[i][c] for i in wrong)
+            why[c] = (f"with hue {r.h_min}-{r.h_max} {len(wrong)} of {len(kept)} frames detect "
+                      f"{'more' if more else 'fewer'} {c} balls than calibration found")
+    refused = [c for c in COLORS if pixels[c] and c not in chosen]
+    if refused:
+        c = refused[0]
+        raise CalibrationError(f"{c}: no range fits: {why.get(c, 'no margin fits')}; "
+                               "nothing was written")
+    new = dataclasses.replace(s, **chosen)
     fitted = tuple(c for c in COLORS if pixels[c])
-    return Calibration(s, new, counts, len(kept), fitted), kept
+    fitted_camera = camera if mount.frames >= fit.min_floor_frames else None
+    return Calibration(s, new, counted, len(kept), fitted, mount, fitted_camera, margins), kept
 
 
 def counts(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
@@ -170,10 +300,16 @@ def per_frame(found: list[dict[str, int]]) -> dict[str, float]:
 
 def overlay_yaml(cal: Calibration, source: str) -> str:
     """A ``--config`` overlay of the fitted ``detector`` colour keys."""
-    lines = [f"# corral calibrate: colour thresholds fitted to the balls in {source}",
+    lines = [f"# corral calibrate: the mounting and the colour thresholds fitted to {source}",
              f"# ({cal.frames} frames; balls found: " + ", ".join(
-                 f"{c} {cal.balls[c]}" for c in COLORS) + "). Use: --config this file",
-             "detector:"]
+                 f"{c} {cal.balls[c]}" for c in COLORS) + "). Use: --config this file"]
+    if cal.mount is not None and cal.camera is not None:
+        m, cam = cal.mount, cal.camera
+        lines += [f"camera:   # from the floor fitted in {m.frames} of {m.of} frames",
+                  f"  pitch_deg: {cam.pitch_deg}",
+                  f"  roll_deg: {cam.roll_deg}",
+                  f"  mount_height_m: {cam.mount_height_m}"]
+    lines.append("detector:")
     for c in COLORS:
         r = getattr(cal.new, c)
         note = "" if c in cal.fitted else "   # not seen: unchanged"

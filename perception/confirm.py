@@ -65,6 +65,5 @@ class Confirmer:
             out[colour] = sorted((t.ball for t in self.tracks[colour]
                                   if t.hits >= self.s.frames), key=lambda b: b.range)
         hidden = next((i for i, b in enumerate(out["blue"]) if b is hidden_ball), None)
-        return Observation(stamp=obs.stamp, blue=tuple(out["blue"]), red=tuple(out["red"]),
-                           green=tuple(out["green"]), blue_hidden_behind=hidden,
-                           frame=obs.frame)
+        return dataclasses.replace(obs, blue=tuple(out["blue"]), red=tuple(out["red"]),
+                                   green=tuple(out["green"]), blue_hidden_behind=hidden)

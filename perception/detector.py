@@ -13,6 +13,7 @@ two balls in line, the near one hiding the far one.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -20,6 +21,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from perception.floor import FloorSettings, FloorTracker, frame_points
 from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
 from perception.geometry import camera_to_robot
 from perception.observation import COLORS, Ball, Observation
@@ -65,6 +67,11 @@ class DetectorSettings:
     max_size_ratio: float = field(metadata={"range": (1.0, 10.0)})
     hidden_ratio: float = field(metadata={"range": (1.0, 10.0)})
     floor_tolerance_m: float = field(metadata={"range": (0.0, 10.0)})
+    min_fill: float = field(metadata={"range": (0.0, 1.0)})
+    bulge_max_range_m: float = field(metadata={"range": (0.0, 20.0)})
+    bulge_at: float = field(metadata={"range": (0.2, 0.9)})
+    bulge_min: float = field(metadata={"range": (0.0, 1.0)})
+    floor: FloorSettings
 
 
 class BadFrame(ValueError):
@@ -111,6 +118,7 @@ class Blob:
     v: float
     radius: float
     bottom: float
+    fill: float = 1.0  # the blob's area over its enclosing circle's
 
 
 class Detector:
@@ -119,6 +127,7 @@ class Detector:
     def __init__(self, s: DetectorSettings, camera: CameraSettings) -> None:
         self.s = s
         self.mount: Mounting = camera.mounting
+        self.floor = FloorTracker(s.floor, self.mount)
         self.radius = s.ball_diameter_m / 2
         k = s.morph_kernel_px
         self.kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
@@ -148,15 +157,32 @@ class Detector:
                 # the area centroid is sub-pixel even on a coarse mask
                 u, v = m["m10"] / m["m00"], m["m01"] / m["m00"]
                 bottom = (float(c[:, 0, 1].max()) + 1) * f - 0.5
-                found.append((Blob((u + 0.5) * f - 0.5, (v + 0.5) * f - 0.5, radius, bottom),
-                              c, r))
+                fill = (m["m00"] + 0.5 * cv2.arcLength(c, True)) / (math.pi * (r + 0.5) ** 2)
+                found.append((Blob((u + 0.5) * f - 0.5, (v + 0.5) * f - 0.5, radius, bottom,
+                                   min(1.0, fill)), c, r))
         return found
+
+    def masks(self, color: np.ndarray) -> dict[str, np.ndarray]:
+        """The opened mask of each ball colour, at 1/downscale resolution."""
+        hsv = cv2.cvtColor(self.downscaled(color), cv2.COLOR_BGR2HSV)
+        return {name: self.opened(getattr(self.s, name).mask(hsv)) for name in COLORS}
 
     def blobs(self, color: np.ndarray) -> dict[str, list[Blob]]:
         """Colour blobs per ball colour, found at 1/downscale resolution."""
-        hsv = cv2.cvtColor(self.downscaled(color), cv2.COLOR_BGR2HSV)
-        return {name: [b for b, _, _ in self.mask_blobs(self.opened(
-            getattr(self.s, name).mask(hsv)))] for name in COLORS}
+        return {name: [b for b, _, _ in self.mask_blobs(mask)]
+                for name, mask in self.masks(color).items()}
+
+    def disc_fill(self, mask: np.ndarray, u: float, v: float, radius: float) -> float:
+        """The share of the disc at full-resolution (u, v, radius) that ``mask`` covers."""
+        f = self.s.downscale
+        cu, cv_, r = (u + 0.5) / f - 0.5, (v + 0.5) / f - 0.5, radius / f
+        lo_u, hi_u = max(0, int(cu - r)), min(mask.shape[1], int(cu + r) + 1)
+        lo_v, hi_v = max(0, int(cv_ - r)), min(mask.shape[0], int(cv_ + r) + 1)
+        if lo_u >= hi_u or lo_v >= hi_v:
+            return 0.0
+        jj, ii = np.meshgrid(np.arange(lo_u, hi_u), np.arange(lo_v, hi_v))
+        inside = (jj - cu) ** 2 + (ii - cv_) ** 2 <= r * r
+        return float((mask[lo_v:hi_v, lo_u:hi_u][inside] > 0).mean()) if inside.any() else 0.0
 
     def _window_depth(self, frame: Frame, u: float, v: float, radius: float,
                       intr: Intrinsics) -> float | None:
@@ -166,6 +192,15 @@ class Detector:
         The median of the window sees the sphere's surface a little behind its nearest point;
         that offset follows from where the valid pixels lie, and is taken off."""
         hw = max(1, int(self.s.depth_window * radius / math.sqrt(2)))
+        median = self._window_median(frame, u, v, hw, intr)
+        if median is None:
+            return None
+        q = min(1.0, _median_offset2(hw) / (radius * radius))
+        return median - self.radius * (1 - math.sqrt(1 - q))
+
+    def _window_median(self, frame: Frame, u: float, v: float, hw: int,
+                       intr: Intrinsics) -> float | None:
+        """Median depth in metres of the valid pixels of the (2hw+1)² window at (u, v)."""
         ui, vi = int(round(u)), int(round(v))
         if not (0 <= ui < intr.width and 0 <= vi < intr.height):
             return None
@@ -173,9 +208,7 @@ class Detector:
         valid = win[win > 0]
         if valid.size < self.s.min_depth_pixels:
             return None
-        q = min(1.0, _median_offset2(hw) / (radius * radius))
-        behind = self.radius * (1 - math.sqrt(1 - q))
-        return float(np.median(valid)) * frame.depth_scale_m - behind
+        return float(np.median(valid)) * frame.depth_scale_m
 
     def surface_depth(self, frame: Frame, u: float, v: float, radius: float) -> float | None:
         """Optical depth (colour camera) of the ball surface seen at colour pixel (u, v)."""
@@ -212,6 +245,57 @@ class Detector:
         expected = c.fx * math.tan(alpha) / (cos_t * cos_t)  # radial half-axis of the image
         return centre, z, radius / expected
 
+    def depth_along(self, frame: Frame, u: float, v: float, z_guess: float,
+                    hw: int) -> float | None:
+        """Optical depth along the colour ray through (u, v), read in a small window of the
+        depth image (carried there at ``z_guess`` when depth has its own imager)."""
+        c = frame.intrinsics
+        if frame.depth_intrinsics is None:
+            return self._window_median(frame, u, v, hw, c)
+        d, m = frame.depth_intrinsics, frame.depth_from_color
+        assert m is not None
+        ray = np.array([(u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0])
+        p = m[:3, :3] @ (ray * z_guess) + m[:3, 3]
+        zd = self._window_median(frame, d.fx * p[0] / p[2] + d.cx, d.fy * p[1] / p[2] + d.cy,
+                                 max(1, round(hw * d.fx / c.fx)), d)
+        return None if zd is None else (zd - m[2, 3]) / float((m[:3, :3] @ ray)[2])
+
+    def bulge(self, frame: Frame, u: float, v: float, radius: float,
+              centre: np.ndarray) -> float | None:
+        """How much of a sphere's bulge the depth shows: the depth ``bulge_at`` of the radius
+        to each side of the blob's centre, less the depth at it, over the same for the
+        sphere at ``centre`` (optical frame). About 1 for a ball, about 0 for a flat thing
+        (paper or tape on the floor, a patch on a wall); None where depth is missing."""
+        c, k = frame.intrinsics, self.s.bulge_at * radius
+        hw = max(1, int(0.2 * radius))
+        pixels = ((u, v), (u - k, v), (u + k, v), (u, v - k), (u, v + k))
+        rays = np.array([((pu - c.cx) / c.fx, (pv - c.cy) / c.fy, 1.0) for pu, pv in pixels])
+        aa = np.einsum("ij,ij->i", rays, rays)
+        bb = rays @ centre
+        disc = bb * bb - aa * (float(centre @ centre) - self.radius ** 2)
+        if (disc <= 0).any():
+            return None
+        sphere = (bb - np.sqrt(disc)) / aa
+        # a plane's inverse depth is affine in the pixel: its centre's equals the sides' mean
+        expected = float(1 / sphere[0] - (1 / sphere[1:]).mean())
+        seen = [self.depth_along(frame, pu, pv, float(z), hw)
+                for (pu, pv), z in zip(pixels, sphere, strict=True)]
+        if any(z is None or z <= 0 for z in seen) or expected <= 0:
+            return None
+        inverse = [1 / z for z in seen]  # type: ignore[operator]
+        return (inverse[0] - sum(inverse[1:]) / 4) / expected
+
+    def round_enough(self, frame: Frame, blob: Blob, centre: np.ndarray) -> bool:
+        """A ball's blob fills the ellipse a sphere projects to, and near enough for depth to
+        resolve it, its depth bulges like a sphere's; a flat thing's does neither."""
+        dist = float(np.linalg.norm(centre))
+        if blob.fill < self.s.min_fill * float(centre[2]) / dist:  # the ellipse's share
+            return False
+        if dist > self.s.bulge_max_range_m:
+            return True
+        seen = self.bulge(frame, blob.u, blob.v, blob.radius, centre)
+        return seen is None or seen >= self.s.bulge_min
+
     def on_floor(self, z: float) -> bool:
         """A ball lies on the floor: its centre is one radius above it. Posters, clothes and
         whatever is seen over the walls are not."""
@@ -221,29 +305,36 @@ class Detector:
         """Raises BadFrame for a frame that cannot be read (see :func:`check_frame`)."""
         check_frame(frame)
         s = self.s
+        floor = self.floor.update(frame_points(frame, s.floor))
+        mount = floor.mounting(self.mount)
         found: dict[str, list[Ball]] = {}
         hidden: int | None = None
-        for name, blobs in self.blobs(frame.color).items():
+        for name, mask in self.masks(frame.color).items():
             balls: list[tuple[Ball, bool]] = []
-            for b in blobs:
+            for b, _, _ in self.mask_blobs(mask):
                 located = self.locate(frame, b.u, b.v, b.radius)
                 if located is None:
                     continue
                 centre, z, ratio = located
                 two = name == "blue" and s.hidden_ratio < ratio <= s.max_size_ratio
-                if two:  # the near ball is the blob's lower end
-                    near_r = b.radius / ratio
-                    located = self.locate(frame, b.u, b.bottom - near_r, near_r)
+                if two:  # the near ball is the blob's lower end, a whole ball
+                    near = Blob(b.u, b.bottom - b.radius / ratio, b.radius / ratio, b.bottom)
+                    located = self.locate(frame, near.u, near.v, near.radius)
                     if located is None:
                         continue
                     centre, z, _ = located
-                elif not s.min_size_ratio <= ratio <= s.max_size_ratio:
+                    near = dataclasses.replace(near, fill=self.disc_fill(mask, near.u, near.v,
+                                                                         near.radius))
+                    if not self.round_enough(frame, near, centre):
+                        continue
+                elif not s.min_size_ratio <= ratio <= s.max_size_ratio or \
+                        not self.round_enough(frame, b, centre):
                     continue
                 if not s.min_range_m <= z <= s.max_range_m:
                     continue
                 if name == "blue" and z < s.blue_min_range_m:
                     continue
-                x, y, z = camera_to_robot(centre[None, :], self.mount)[0]
+                x, y, z = camera_to_robot(centre[None, :], mount)[0]
                 if not self.on_floor(float(z)):
                     continue
                 balls.append((Ball(float(x), float(y), float(np.linalg.norm(centre)), b.radius),
@@ -254,4 +345,4 @@ class Detector:
                 hidden = next((i for i, (_, two) in enumerate(balls) if two), None)
         return Observation(stamp=frame.stamp, blue=tuple(found["blue"]), red=tuple(found["red"]),
                            green=tuple(found["green"]), blue_hidden_behind=hidden,
-                           frame=frame.number)
+                           frame=frame.number, floor=floor)

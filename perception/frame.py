@@ -24,6 +24,7 @@ class CameraSettings:
     mount_left_m: float = field(metadata={"range": (-1.0, 1.0)})
     mount_height_m: float = field(metadata={"range": (0.02, 2.0)})
     pitch_deg: float = field(metadata={"range": (-10.0, 80.0)})
+    roll_deg: float = field(metadata={"range": (-30.0, 30.0)})
 
     @property
     def intrinsics(self) -> Intrinsics:
@@ -33,7 +34,7 @@ class CameraSettings:
     def mounting(self) -> Mounting:
         return Mounting(
             self.mount_forward_m, self.mount_left_m, self.mount_height_m,
-            math.radians(self.pitch_deg),
+            math.radians(self.pitch_deg), math.radians(self.roll_deg),
         )
 
 
@@ -51,12 +52,14 @@ class Intrinsics:
 
 @dataclass(frozen=True)
 class Mounting:
-    """Where the camera sits on the robot: offsets in metres, pitch down in radians."""
+    """Where the camera sits on the robot: offsets in metres; pitch (down) and roll (about
+    the robot's forward axis, + lifts the camera's left side, REP 103) in radians."""
 
     forward_m: float
     left_m: float
     height_m: float
     pitch_rad: float
+    roll_rad: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)

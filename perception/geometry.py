@@ -108,12 +108,33 @@ def line_free(free: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
     return bool(free[i, j].all())
 
 
-def camera_rotation(pitch_rad: float) -> np.ndarray:
+def camera_rotation(pitch_rad: float, roll_rad: float = 0.0) -> np.ndarray:
     """Rotation taking camera-optical vectors (x right, y down, z forward) to the robot frame
-    (x forward, y left, z up), for a camera pitched down by ``pitch_rad``."""
+    (x forward, y left, z up): pitched down by ``pitch_rad``, then rolled by ``roll_rad``
+    about the robot's x axis (+ lifts the left side).
+
+    The floor's up normal seen from the camera is then (-sin r, -cos p cos r, -sin p cos r),
+    which :func:`mounting_from_floor` inverts."""
     c, s = math.cos(pitch_rad), math.sin(pitch_rad)
     # optical axis z_c → (c, 0, -s); right x_c → (0, -1, 0); down y_c → (-s, 0, -c)
-    return np.array([[0.0, -s, c], [-1.0, 0.0, 0.0], [0.0, -c, -s]])
+    pitched = np.array([[0.0, -s, c], [-1.0, 0.0, 0.0], [0.0, -c, -s]])
+    if roll_rad == 0.0:
+        return pitched
+    cr, sr = math.cos(roll_rad), math.sin(roll_rad)
+    return np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]]) @ pitched
+
+
+def floor_normal(pitch_rad: float, roll_rad: float) -> np.ndarray:
+    """The floor's unit up normal in the optical frame of a camera so mounted."""
+    return camera_rotation(pitch_rad, roll_rad)[2].copy()
+
+
+def mounting_from_floor(normal_c: np.ndarray) -> tuple[float, float]:
+    """(pitch, roll) in radians of the camera that sees the floor's up normal ``normal_c``
+    (optical frame, unit); the inverse of :func:`floor_normal`."""
+    n = np.asarray(normal_c, dtype=float)
+    roll = math.asin(max(-1.0, min(1.0, -float(n[0]))))
+    return math.atan2(-float(n[2]), -float(n[1])), roll
 
 
 def quaternion_from_matrix(rot: np.ndarray) -> tuple[float, float, float, float]:
@@ -137,14 +158,14 @@ def quaternion_from_matrix(rot: np.ndarray) -> tuple[float, float, float, float]
 
 def camera_to_robot(points_c: np.ndarray, mount: Mounting) -> np.ndarray:
     """(N, 3) camera-optical points → (N, 3) robot-frame points."""
-    rot = camera_rotation(mount.pitch_rad)
+    rot = camera_rotation(mount.pitch_rad, mount.roll_rad)
     offset = np.array([mount.forward_m, mount.left_m, mount.height_m])
     return np.asarray(points_c, dtype=float) @ rot.T + offset
 
 
 def robot_to_camera(points_r: np.ndarray, mount: Mounting) -> np.ndarray:
     """(N, 3) robot-frame points → (N, 3) camera-optical points."""
-    rot = camera_rotation(mount.pitch_rad)
+    rot = camera_rotation(mount.pitch_rad, mount.roll_rad)
     offset = np.array([mount.forward_m, mount.left_m, mount.height_m])
     return (np.asarray(points_r, dtype=float) - offset) @ rot
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from perception.floor import FloorEstimate
+
 COLORS = ("blue", "red", "green")  # the ball colours, in the order of Observation's fields
 
 
@@ -33,6 +35,13 @@ class Observation:
     green: tuple[Ball, ...] = ()
     blue_hidden_behind: int | None = None
     frame: int = field(default=-1)
+    floor: FloorEstimate | None = None  # the floor the balls were placed on
+    received: float | None = None  # when it reached the controller (None: at ``stamp``), s
+
+    @property
+    def arrival(self) -> float:
+        """When the controller got it: its age for the safety guard counts from here."""
+        return self.stamp if self.received is None else self.received
 
     def counts(self) -> tuple[int, int, int]:
         return (len(self.blue), len(self.red), len(self.green))
@@ -42,4 +51,5 @@ class Observation:
         def pts(balls: tuple[Ball, ...]) -> list[list[float]]:
             return [[round(b.x, 3), round(b.y, 3)] for b in balls]
         return {"stamp": round(self.stamp, 4), "blue": pts(self.blue), "red": pts(self.red),
-                "green": pts(self.green), "hidden": self.blue_hidden_behind}
+                "green": pts(self.green), "hidden": self.blue_hidden_behind,
+                "floor": self.floor.summary() if self.floor is not None else None}

@@ -54,4 +54,5 @@ def survey(observations: Sequence[Observation], s: SurveySettings) -> Observatio
             return None
         colours[name] = avg
     return Observation(stamp=group[-1].stamp, blue_hidden_behind=ref.blue_hidden_behind,
-                       frame=group[-1].frame, **colours)
+                       frame=group[-1].frame, floor=group[-1].floor,
+                       received=group[-1].received, **colours)

@@ -3,14 +3,18 @@ an Observation computed geometrically with the same field of view, occlusion and
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
-from perception.frame import CameraSettings, Frame, Intrinsics
-from perception.geometry import camera_rotation, camera_to_robot
+from perception.detector import DetectorSettings
+from perception.floor import FloorSettings, FloorTracker, grid_points, sample_grid
+from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
+from perception.geometry import camera_rotation, camera_to_robot, project, robot_to_camera
 from perception.observation import COLORS, Ball, Observation
 from sim.config import SimSettings
 from sim.faults import Faults
@@ -28,9 +32,22 @@ class Gates:
     blue_min_range_m: float
     hidden_ratio: float
     floor_tolerance_m: float
+    floor: FloorSettings
+
+    @classmethod
+    def of(cls, d: DetectorSettings) -> Gates:
+        """The gates of these detector settings."""
+        return cls(d.min_range_m, d.max_range_m, d.blue_min_range_m, d.hidden_ratio,
+                   d.floor_tolerance_m, d.floor)
+
+
+PITCH_STEP_RAD = math.radians(0.1)  # rendered mountings are rounded to this (views are cached)
 
 
 class SimCamera:
+    """The simulated camera, mounted as the world's faults say (the controller is told only
+    the configured mounting); frames reach the controller after its latency."""
+
     def __init__(self, world: World, camera: CameraSettings, s: SimSettings, gates: Gates,
                  seed: int, faults: Faults | None = None) -> None:
         self.world, self.camera, self.gates = world, camera, gates
@@ -39,7 +56,34 @@ class SimCamera:
         self.number = 0
         self._renderer: Renderer | None = None
         self.noise = RenderNoise(s.depth_noise_per_m, s.color_noise, s.rim_cos, s.noise_bank)
-        self._rot = camera_rotation(camera.mounting.pitch_rad).tolist()
+        self.floor = FloorTracker(gates.floor, camera.mounting)  # the model's floor fit
+        self._grid = sample_grid(camera.width, camera.height, gates.floor)
+        self._in_flight: deque[tuple[float, Frame | Observation]] = deque()
+
+    def mounting(self, rounded: bool = False) -> Mounting:
+        """Where the camera really is now: the configured mounting, off by the run's mounting
+        error, pitched by the chassis (``rounded`` to PITCH_STEP_RAD for the renderer)."""
+        m, f = self.camera.mounting, self.faults
+        if f is None or f.ideal:
+            return m
+        pitch = m.pitch_rad + f.mount_error[0] + self.world.chassis_pitch
+        if rounded:
+            pitch = m.pitch_rad + round((pitch - m.pitch_rad) / PITCH_STEP_RAD) * PITCH_STEP_RAD
+        return dataclasses.replace(m, pitch_rad=pitch, roll_rad=m.roll_rad + f.mount_error[1],
+                                   height_m=m.height_m + f.mount_error[2])
+
+    def _deliver(self, item: Frame | Observation | None) -> Frame | Observation | None:
+        """What reaches the controller this tick: the newest item whose latency has passed
+        (older ones it overtook are dropped, as the robot's feed keeps only the newest)."""
+        if self.faults is None or self.faults.ideal or self.faults.p.camera_latency_max_s <= 0:
+            return item
+        now = self.world.time
+        if item is not None:
+            self._in_flight.append((self.faults.delivery(now), item))
+        out = None
+        while self._in_flight and self._in_flight[0][0] <= now + 1e-9:
+            out = self._in_flight.popleft()[1]
+        return out
 
     def scene(self) -> list[SceneBall]:
         """What is there to be seen this frame: the balls on the floor and the green ones
@@ -58,20 +102,77 @@ class SimCamera:
                                                                1.0 / self.camera.fps)
 
     def frame(self) -> Frame | None:
-        """Render what the camera sees now; None when the frame does not come."""
-        if not self.comes():
-            return None
+        """The frame that reaches the controller now (rendered at its capture); None when
+        none does (a drop, a stall, or still in flight)."""
+        frame = self._capture() if self.comes() else None
+        out = self._deliver(frame)
+        assert out is None or isinstance(out, Frame)
+        return out
+
+    def _capture(self) -> Frame:
+        """Render what the camera sees now, from where it really is."""
         if self._renderer is None:  # built on first use: the model mode never needs it
             sc = self.world.scenario
             self._renderer = Renderer(self.camera.intrinsics, self.camera.mounting,
                                       (sc.length, sc.width), self.s.wall_height_m,
                                       BALL_RADIUS_M, self.camera.depth_scale_m, self.noise,
                                       seed=sc.seed)
-        color, depth = self._renderer.render(tuple(self.world.pose), self.scene(), self.rng)
+        mount = self.mounting(rounded=True)
+        scene = self.scene()
+        color, depth = self._renderer.render(tuple(self.world.pose), scene, self.rng, mount)
+        self._blur(color, scene, mount)
         self._paint_false_blobs(color)
         return Frame(color=color, depth=depth, intrinsics=self.camera.intrinsics,
                      depth_scale_m=self.camera.depth_scale_m, stamp=self.world.time,
                      number=self._next_number())
+
+    def _pose_before(self, dt: float) -> tuple[float, float, float]:
+        """The true pose ``dt`` before now (within the last step), interpolated."""
+        path = self.world.path
+        if len(path) < 2:
+            x, y, yaw = self.world.pose
+            return (x, y, yaw)
+        (t0, *p0), (t1, *p1) = path[-2], path[-1]
+        a = 1.0 if t1 <= t0 else min(1.0, dt / (t1 - t0))
+        return (p1[0] + a * (p0[0] - p1[0]), p1[1] + a * (p0[1] - p1[1]),
+                p1[2] + a * (p0[2] - p1[2]))
+
+    def _blur(self, color: np.ndarray, scene: list[SceneBall], mount: Mounting) -> None:
+        """Motion blur: each ball's image smears along the way it moved in the image over the
+        exposure (the floor and walls are plain, so only the balls show it)."""
+        f = self.faults
+        if f is None or f.ideal or f.p.exposure_s <= 0:
+            return
+        intr, h, w = self.camera.intrinsics, color.shape[0], color.shape[1]
+        poses = (tuple(self.world.pose), self._pose_before(f.p.exposure_s))
+        for ball in scene:
+            radius = BALL_RADIUS_M if ball.radius is None else ball.radius
+            height = radius if ball.z is None else ball.z
+            pts = []
+            for x, y, yaw in poses:
+                dx, dy = ball.x - x, ball.y - y
+                robot = (math.cos(yaw) * dx + math.sin(yaw) * dy,
+                         -math.sin(yaw) * dx + math.cos(yaw) * dy, height)
+                pts.append(robot_to_camera(np.array([robot]), mount)[0])
+            if min(p[2] for p in pts) <= max(radius, 0.2):
+                continue
+            (u0, v0), (u1, v1) = project(intr, np.array(pts))
+            du, dv = u1 - u0, v1 - v0
+            length = math.hypot(du, dv)
+            half = intr.fx * radius / pts[0][2] * 1.6
+            if length < 1.0 or not (-half < u0 < w + half and -half < v0 < h + half):
+                continue
+            reach = int(math.ceil(length)) + 1
+            kernel = np.zeros((2 * reach + 1, 2 * reach + 1), np.float32)
+            cv2.line(kernel, (reach, reach), (int(round(reach - du)), int(round(reach - dv))),
+                     1.0, 1, cv2.LINE_AA)
+            kernel /= kernel.sum()
+            half += reach
+            u_lo, u_hi = max(0, int(u0 - half)), min(w, int(u0 + half) + 1)
+            v_lo, v_hi = max(0, int(v0 - half)), min(h, int(v0 + half) + 1)
+            if u_lo < u_hi and v_lo < v_hi:
+                roi = color[v_lo:v_hi, u_lo:u_hi]
+                roi[:] = cv2.filter2D(roi, -1, kernel, borderType=cv2.BORDER_REPLICATE)
 
     def _paint_false_blobs(self, color: np.ndarray) -> None:
         """Coloured specks and reflections on the floor, of any size: through the real
@@ -104,17 +205,46 @@ class SimCamera:
         self.number += 1
         return self.number - 1
 
+    def floor_points(self, mount: Mounting) -> np.ndarray:
+        """The floor fit's grid as the depth camera would see it from ``mount``: the floor
+        with depth noise; rays that leave the arena before the floor (walls) are left out."""
+        intr, (u, v) = self.camera.intrinsics, self._grid
+        rays = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones(len(u))], 1)
+        robot = rays @ camera_rotation(mount.pitch_rad, mount.roll_rad).T
+        with np.errstate(divide="ignore"):
+            z = np.where(robot[:, 2] < 0, -mount.height_m / robot[:, 2], np.inf)
+        x, y, yaw = self.world.pose
+        fx = mount.forward_m + z * robot[:, 0]
+        fy = mount.left_m + z * robot[:, 1]
+        wx = x + math.cos(yaw) * fx - math.sin(yaw) * fy
+        wy = y + math.sin(yaw) * fx + math.cos(yaw) * fy
+        sc = self.world.scenario
+        inside = (wx >= 0) & (wx <= sc.length) & (np.abs(wy) <= sc.width / 2)
+        z = np.where(inside, z, np.inf)
+        noisy = z + self.s.depth_noise_per_m * np.where(np.isfinite(z), z * z, 0) * \
+            self.rng.standard_normal(len(z))
+        return grid_points(intr, u, v, noisy, self.gates.floor)
+
     def observe(self) -> Observation | None:
-        """The perception model: who is in view, who hides whom, with sensor-like noise;
-        None when the frame does not come."""
-        if not self.comes():
-            return None
+        """The perception model's Observation that reaches the controller now; None when
+        none does (a drop, a stall, or still in flight)."""
+        obs = self._model() if self.comes() else None
+        out = self._deliver(obs)
+        assert out is None or isinstance(out, Observation)
+        return out
+
+    def _model(self) -> Observation:
+        """Who is in view, who hides whom, with sensor-like noise, seen from where the camera
+        really is and placed on the floor the detector would fit."""
         cam, g = self.camera, self.gates
-        intr, mount = cam.intrinsics, cam.mounting
+        intr, mount = cam.intrinsics, self.mounting()
+        floor = self.floor.update(self.floor_points(mount))
+        believed = floor.mounting(cam.mounting)
         x, y, yaw = self.world.pose
         scene = self.scene()
         cy, sy = math.cos(yaw), math.sin(yaw)
-        rot = self._rot  # robot → optical, as plain floats: a handful of balls per tick
+        # robot → optical, as plain floats: a handful of balls per tick
+        rot = camera_rotation(mount.pitch_rad, mount.roll_rad).tolist()
         off = (mount.forward_m, mount.left_m, mount.height_m)
         noise = self.rng.standard_normal((len(scene), 3)).tolist()
         seen = []
@@ -167,7 +297,7 @@ class SimCamera:
             radii.append(r)
         hidden_index = None
         if centres:
-            robot_pts = camera_to_robot(np.array(centres), mount).tolist()
+            robot_pts = camera_to_robot(np.array(centres), believed).tolist()
             for (rx, ry, rz), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
                                                       strict=True):
                 if abs(rz - BALL_RADIUS_M) > g.floor_tolerance_m:
@@ -184,4 +314,5 @@ class SimCamera:
                 hidden_index = None
         return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
                            red=tuple(found["red"]), green=tuple(found["green"]),
-                           blue_hidden_behind=hidden_index, frame=self._next_number())
+                           blue_hidden_behind=hidden_index, frame=self._next_number(),
+                           floor=floor)

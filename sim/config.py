@@ -25,6 +25,13 @@ class WorldProfile:
     stalls_per_min: float = field(metadata={"range": (0.0, 600.0)})
     stall_max_s: float = field(metadata={"range": (0.0, 10.0)})
     roll: float = field(metadata={"range": (0.0, 10.0)})
+    mount_pitch_deg: float = field(metadata={"range": (0.0, 20.0)})
+    mount_roll_deg: float = field(metadata={"range": (0.0, 20.0)})
+    mount_height_m: float = field(metadata={"range": (0.0, 0.2)})
+    chassis_pitch_deg_per_mps2: float = field(metadata={"range": (0.0, 5.0)})
+    camera_latency_min_s: float = field(metadata={"range": (0.0, 1.0)})
+    camera_latency_max_s: float = field(metadata={"range": (0.0, 1.0)})
+    exposure_s: float = field(metadata={"range": (0.0, 0.1)})
 
 
 @dataclass(frozen=True)

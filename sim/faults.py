@@ -4,8 +4,11 @@ Drive: gains per axis around 1, slip noise per step, a slow yaw drift while movi
 command latency on top of the wheels' response and a dead band of small commands.
 Camera: frames that do not come (drops and stalls), balls not detected, extra position
 noise growing with range, false blobs on the floor and coloured things outside the arena
-seen over the walls. Contact: a brushed ball rolls on. The ideal profile draws nothing and
-changes nothing, so today's world stays reproducible to the bit.
+seen over the walls. Contact: a brushed ball rolls on. The camera as mounted: its pitch,
+roll and height off the configured ones (the controller is told only the configured
+mounting), the chassis pitching with acceleration, frames that reach the controller late
+(stamped at capture) and, in render mode, motion blur over the exposure. The ideal profile
+draws nothing and changes nothing, so today's world stays reproducible to the bit.
 """
 
 from __future__ import annotations
@@ -52,6 +55,26 @@ class Faults:
         length, width = arena
         self.distractors = tuple(self._distractor(length, width, wall_height_m)
                                  for _ in range(p.distractors))
+        camera = np.random.default_rng([seed, 11])  # apart, so the faults above stay as drawn
+        self.camera_rng = camera
+        self.mount_error = (math.radians(float(camera.uniform(-1, 1)) * p.mount_pitch_deg),
+                            math.radians(float(camera.uniform(-1, 1)) * p.mount_roll_deg),
+                            float(camera.uniform(-1, 1)) * p.mount_height_m)
+        self._last_delivery = -math.inf
+
+    def delivery(self, captured: float) -> float:
+        """When a frame captured at ``captured`` reaches the controller (frames keep their
+        order)."""
+        p = self.p
+        if self.ideal or p.camera_latency_max_s <= 0:
+            return captured
+        late = float(self.camera_rng.uniform(p.camera_latency_min_s, p.camera_latency_max_s))
+        self._last_delivery = max(self._last_delivery, captured + late)
+        return self._last_delivery
+
+    def chassis_pitch(self, forward_accel: float) -> float:
+        """How far the chassis pitches the camera down (rad) at this forward acceleration."""
+        return -math.radians(self.p.chassis_pitch_deg_per_mps2) * forward_accel
 
     def _distractor(self, length: float, width: float, wall_h: float) -> Distractor:
         rng = self.rng

@@ -46,6 +46,33 @@ class SceneBall:
     radius: float | None = None
 
 
+@dataclass
+class View:
+    """The renderer's state for one camera mounting."""
+
+    rot: np.ndarray  # optical → robot
+    a: np.ndarray  # per column, the robot-frame ray at optical depth 1 ...
+    b: np.ndarray  # ... plus yn times this
+    cam: np.ndarray  # camera position, robot frame
+    floor_z: np.ndarray  # optical depth of the floor per pixel (inf: no floor)
+    floor_depth: dict[int, np.ndarray]  # noisy depth units, per noise bank entry
+
+
+@dataclass(frozen=True)
+class FlatPatch:
+    """A flat coloured thing (paper, tape, a patch on a wall) in the world frame: centre,
+    unit normal, unit in-plane axis, half sizes along that axis and across it (m), disc or
+    rectangle. It has no thickness: depth sees what is behind it."""
+
+    centre: tuple[float, float, float]
+    normal: tuple[float, float, float]
+    axis: tuple[float, float, float]
+    half_length: float
+    half_width: float
+    color: str
+    disc: bool = True
+
+
 @dataclass(frozen=True)
 class RenderNoise:
     """Sensor noise: depth sigma = depth_coeff * z^2 (m), colour sigma in levels, rim width."""
@@ -72,19 +99,13 @@ class Renderer:
         self.wall_h, self.radius, self.scale = wall_height_m, ball_radius_m, depth_scale_m
         self.noise = noise
         h, w = intr.height, intr.width
-        self.rot = camera_rotation(mount.pitch_rad)
         self.xn = ((np.arange(w) - intr.cx) / intr.fx).astype(np.float64)
         self.yn = ((np.arange(h) - intr.cy) / intr.fy).astype(np.float64)
-        # robot-frame ray per pixel for optical depth 1: d = a[u] + yn[v] * b
-        self.a = np.stack([self.xn, np.zeros(w), np.ones(w)], axis=1) @ self.rot.T  # (w, 3)
-        self.b = self.rot @ np.array([0.0, 1.0, 0.0])
-        self.cam = np.array([mount.forward_m, mount.left_m, mount.height_m])
-        dz = self.a[None, :, 2] + self.yn[:, None] * self.b[2]
-        with np.errstate(divide="ignore"):
-            floor_z = np.where(dz < 0, -mount.height_m / dz, np.inf)
-        floor_z = floor_z.astype(np.float32)  # fixed for a fixed mounting
+        self._views: dict[Mounting, View] = {}
+        nominal = self._view(mount)
         rng = np.random.default_rng(seed)
-        self._floor_depth = [self._noisy_depth(floor_z, rng) for _ in range(noise.bank)]
+        nominal.floor_depth = {k: self._noisy_depth(nominal.floor_z, rng)
+                               for k in range(noise.bank)}
         base = np.empty((h, w, 3), np.float32)
         base[:] = FLOOR_BGR
         self._floor_color = [self._noisy_color(base, rng) for _ in range(noise.bank)]
@@ -104,7 +125,40 @@ class Renderer:
         self._shade_lut = {c: np.array([bgr * (SHADE_MIN + (1 - SHADE_MIN) * i / 63)
                                         for i in range(64)], np.float32)
                            for c, bgr in ((c, hsv_to_bgr(hsv)) for c, hsv in BALL_HSV.items())}
+        self._flat_bgr = {c: hsv_to_bgr(hsv) for c, hsv in BALL_HSV.items()}
         self._sky_color = [self._flat(SKY_BGR, n) for n in self._color_noise]
+
+    MAX_VIEWS = 16  # mountings kept (the chassis pitches through a dozen or two a run)
+
+    def _view(self, mount: Mounting) -> View:
+        """What depends on the camera's mounting: its rays and its floor's depth."""
+        view = self._views.get(mount)
+        if view is not None:
+            return view
+        if len(self._views) >= self.MAX_VIEWS:  # keep the nominal one, drop the oldest other
+            del self._views[next(k for k in self._views if k != self.mount)]
+        w = self.intr.width
+        rot = camera_rotation(mount.pitch_rad, mount.roll_rad)
+        # robot-frame ray per pixel for optical depth 1: d = a[u] + yn[v] * b
+        a = np.stack([self.xn, np.zeros(w), np.ones(w)], axis=1) @ rot.T  # (w, 3)
+        b = rot @ np.array([0.0, 1.0, 0.0])
+        dz = a[None, :, 2] + self.yn[:, None] * b[2]
+        with np.errstate(divide="ignore"):
+            floor_z = np.where(dz < 0, -mount.height_m / dz, np.inf).astype(np.float32)
+        view = View(rot, a, b, np.array([mount.forward_m, mount.left_m, mount.height_m]),
+                    floor_z, {})
+        self._views[mount] = view
+        return view
+
+    def _floor_depth(self, view: View, k: int) -> np.ndarray:
+        """The noisy floor depth of bank entry ``k`` for this view."""
+        depth = view.floor_depth.get(k)
+        if depth is None:
+            z = np.where(np.isfinite(view.floor_z), view.floor_z, 0)
+            units = z / self.scale + z * z * self._depth_noise[k]
+            depth = np.clip(units, 0, 65535).astype(np.uint16)
+            view.floor_depth[k] = depth
+        return depth
 
     def _noisy_depth(self, z: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         sigma = self.noise.depth_coeff_per_m * np.square(np.where(np.isfinite(z), z, 0))
@@ -121,14 +175,64 @@ class Renderer:
         return np.clip(noisy, 0, 255).astype(np.uint8)
 
     def render(self, pose: tuple[float, float, float], balls: Sequence[SceneBall],
-               rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        """Colour and depth seen from the robot at world pose (x, y, yaw)."""
+               rng: np.random.Generator, mount: Mounting | None = None,
+               flats: Sequence[FlatPatch] = ()) -> tuple[np.ndarray, np.ndarray]:
+        """Colour and depth seen from the robot at world pose (x, y, yaw), by a camera with
+        ``mount`` (default: the renderer's own mounting)."""
+        view = self._view(self.mount if mount is None else mount)
         k = int(rng.integers(self.noise.bank))
-        depth = self._floor_depth[k].copy()
+        depth = self._floor_depth(view, k).copy()
         color = self._floor_color[k].copy()
-        self._draw_walls(pose, depth, color, k)
-        self._draw_balls(pose, balls, depth, color, rng, k)
+        self._draw_walls(view, pose, depth, color, k)
+        for patch in flats:
+            self._draw_flat(view, pose, patch, depth, color, k)
+        self._draw_balls(view, pose, balls, depth, color, rng, k)
         return color, depth
+
+    def _draw_flat(self, view: View, pose: tuple[float, float, float], patch: FlatPatch,
+                   depth: np.ndarray, color: np.ndarray, k: int) -> None:
+        """A flat patch: rays meet its plane; in front of what is drawn, it is painted (and its
+        depth is the plane's)."""
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+
+        def robot(v: tuple[float, float, float]) -> np.ndarray:
+            return np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]])
+        px, py, pz = patch.centre
+        centre = robot((px - x, py - y, pz)) - view.cam
+        n, ax = robot(patch.normal), robot(patch.axis)
+        across = np.cross(n, ax)
+        o, no, ao, xo = (view.rot.T @ v for v in (centre, n, ax, across))  # optical frame
+        corners = [o + i * patch.half_length * ao + j * patch.half_width * xo
+                   for i in (-1, 1) for j in (-1, 1)]
+        if min(q[2] for q in corners) <= 0.05:
+            return
+        intr = self.intr
+        us = [intr.fx * q[0] / q[2] + intr.cx for q in corners]
+        vs = [intr.fy * q[1] / q[2] + intr.cy for q in corners]
+        h, w = depth.shape
+        u_lo, u_hi = max(0, int(min(us)) - 1), min(w, int(max(us)) + 2)
+        v_lo, v_hi = max(0, int(min(vs)) - 1), min(h, int(max(vs)) + 2)
+        if u_lo >= u_hi or v_lo >= v_hi:
+            return
+        xn, yn = self.xn[None, u_lo:u_hi], self.yn[v_lo:v_hi, None]
+        facing = xn * no[0] + yn * no[1] + no[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = float(o @ no) / facing  # optical depth where the ray meets the plane
+        hit_x, hit_y = xn * t - o[0], yn * t - o[1]
+        along = hit_x * ao[0] + hit_y * ao[1] + (t - o[2]) * ao[2]
+        side = hit_x * xo[0] + hit_y * xo[1] + (t - o[2]) * xo[2]
+        if patch.disc:
+            inside = (along / patch.half_length) ** 2 + (side / patch.half_width) ** 2 <= 1
+        else:
+            inside = (np.abs(along) <= patch.half_length) & (np.abs(side) <= patch.half_width)
+        sub = (slice(v_lo, v_hi), slice(u_lo, u_hi))
+        drawn = depth[sub].astype(np.float64) * self.scale
+        inside &= (t > 0) & ((drawn == 0) | (t <= drawn + 0.005))
+        paint = np.clip(self._flat_bgr[patch.color] * 0.85 + self._color_noise[k][sub], 0, 255)
+        color[sub] = np.where(inside[..., None], paint.astype(np.uint8), color[sub])
+        units = np.clip(t * (1 / self.scale + t * self._depth_noise[k][sub]), 0, 65535)
+        depth[sub] = np.where(inside, units.astype(np.uint16), depth[sub])
 
     def _walls_robot_frame(self, pose: tuple[float, float, float]) -> list[tuple[np.ndarray,
                                                                                 float]]:
@@ -143,24 +247,25 @@ class Renderer:
             out.append((n, off - (nx * x + ny * y)))
         return out
 
-    def _edge_yn(self, n: np.ndarray, s: float, height: float) -> np.ndarray:
+    @staticmethod
+    def _edge_yn(view: View, n: np.ndarray, s: float, height: float) -> np.ndarray:
         """Per column, the normalised row where rays meet the wall plane at ``height``."""
-        na, nb = self.a @ n, float(self.b @ n)
-        dh = height - self.cam[2]
+        na, nb = view.a @ n, float(view.b @ n)
+        dh = height - view.cam[2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            return (dh * na + s * self.a[:, 2]) / (-s * self.b[2] - dh * nb)
+            return (dh * na + s * view.a[:, 2]) / (-s * view.b[2] - dh * nb)
 
-    def _draw_walls(self, pose: tuple[float, float, float], depth: np.ndarray,
+    def _draw_walls(self, view: View, pose: tuple[float, float, float], depth: np.ndarray,
                     color: np.ndarray, k: int) -> None:
         h, w = depth.shape
         fy, cy = self.intr.fy, self.intr.cy
         walls = self._walls_robot_frame(pose)
         lows = np.full((len(walls), w), -np.inf)
         for j, (n, c) in enumerate(walls):
-            s = float(n @ self.cam) - c  # camera's distance inside this wall
-            slope = float(self.b @ n) - s / self.cam[2] * self.b[2]
+            s = float(n @ view.cam) - c  # camera's distance inside this wall
+            slope = float(view.b @ n) - s / view.cam[2] * view.b[2]
             if slope > 0:  # rays in this column leave the floor through this wall
-                lows[j] = self._edge_yn(n, s, 0.0)
+                lows[j] = self._edge_yn(view, n, s, 0.0)
         j_star = np.argmax(lows, axis=0)
         floor_top = np.ceil(cy + fy * lows[j_star, np.arange(w)])  # first floor row
         floor_top = np.clip(np.nan_to_num(floor_top, nan=0, neginf=0, posinf=h), 0, h)
@@ -172,10 +277,10 @@ class Renderer:
         for j, (n, c) in enumerate(walls):
             cols = j_star == j
             if cols.any():
-                s = float(n @ self.cam) - c
-                top[cols] = cy + fy * self._edge_yn(n, s, self.wall_h)[cols]
-                na[cols] = -(self.a[cols] @ n) / s
-                nb[cols] = -float(self.b @ n) / s
+                s = float(n @ view.cam) - c
+                top[cols] = cy + fy * self._edge_yn(view, n, s, self.wall_h)[cols]
+                na[cols] = -(view.a[cols] @ n) / s
+                nb[cols] = -float(view.b @ n) / s
         # In preallocated buffers: a frame that faces a wall is mostly band. The wall's depth
         # is smooth (1/z is affine), so it is computed on every other row and column and
         # widened; the wall and sky masks stay at full resolution.
@@ -202,21 +307,22 @@ class Renderer:
         cv2.copyTo(self._sky_color[k][:band], beyond8, color[:band])
         cv2.copyTo(self._wall_color[k][:band], wall8, color[:band])
 
-    def _draw_balls(self, pose: tuple[float, float, float], balls: Sequence[SceneBall],
+    def _draw_balls(self, view: View, pose: tuple[float, float, float],
+                    balls: Sequence[SceneBall],
                     depth: np.ndarray, color: np.ndarray, rng: np.random.Generator,
                     k: int) -> None:
         """Ray-sphere hits in the optical frame, where a ray is (xn, yn, 1): every term is an
         outer sum of a column part and a row part, so each ball costs a few passes of its box."""
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-        light = self.rot.T @ LIGHT  # optical frame
+        light = view.rot.T @ LIGHT  # optical frame
         visible = []
         for ball in balls:
             r = self.radius if ball.radius is None else ball.radius
             dx, dy = ball.x - x, ball.y - y
             height = r if ball.z is None else ball.z
-            centre = np.array([c * dx + s * dy, -s * dx + c * dy, height]) - self.cam
-            o = self.rot.T @ centre  # optical frame
+            centre = np.array([c * dx + s * dy, -s * dx + c * dy, height]) - view.cam
+            o = view.rot.T @ centre  # optical frame
             if o[2] > 2 * r:
                 visible.append((float(o @ o), o, ball.color, r))
         h, w = depth.shape

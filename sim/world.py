@@ -53,6 +53,7 @@ class World:
     in_wall_contact: bool = False
     command: MotionCommand = STOP
     faults: Faults | None = None  # None: the ideal robot
+    chassis_pitch: float = 0.0  # the body pitched nose-down by braking, rad
 
     ROLL_TIME_S = 0.3  # a rolling ball's speed decays with this time constant, s
     ROLL_MAX_MPS = 0.5  # a push sets a ball rolling at most this fast, m/s
@@ -91,7 +92,10 @@ class World:
         if self.faults is not None:
             target = self.faults.velocity(target)
         k = 1.0 if s.response_time_s == 0 else 1.0 - math.exp(-dt / s.response_time_s)
+        before = self.vel[0]
         self.vel = [v + k * (t - v) for v, t in zip(self.vel, target, strict=True)]
+        if self.faults is not None and dt > 0:
+            self.chassis_pitch = self.faults.chassis_pitch((self.vel[0] - before) / dt)
         x, y, yaw = self.pose
         mid = yaw + self.vel[2] * dt / 2
         nx = x + (self.vel[0] * math.cos(mid) - self.vel[1] * math.sin(mid)) * dt

@@ -12,7 +12,7 @@ import numpy as np
 from perception.frame import Intrinsics, Mounting
 from perception.geometry import to_frame
 from perception.recording import StreamSpec
-from sim.render import Renderer, RenderNoise, SceneBall
+from sim.render import FlatPatch, Renderer, RenderNoise, SceneBall
 from trees.settings import Settings
 
 NOISE = RenderNoise(depth_coeff_per_m=0.001, color_sigma=3.0, rim_cos=0.2, bank=4)
@@ -27,6 +27,7 @@ class Scene:
     pose: tuple[float, float, float]
     balls: tuple[SceneBall, ...]
     inline: bool = False  # two blue balls in line, the far one partly hidden
+    flats: tuple[FlatPatch, ...] = ()  # flat coloured things: no ball among them
 
     def truth(self) -> list[tuple[str, tuple[float, float]]]:
         return [(b.color, to_frame((b.x, b.y), self.pose[:2], self.pose[2])) for b in self.balls]
@@ -64,14 +65,27 @@ def renderers(settings: Settings, seed: int = 3) -> tuple[Renderer, Renderer]:
     return color, depth
 
 
-def frames(settings: Settings, separate_depth: bool, seed: int = 3):
-    """(colour, depth) for each scene; depth aligned to colour, or from its own imager."""
+def off_mounting(settings: Settings, pitch_deg: float = 0.0, roll_deg: float = 0.0,
+                 height_m: float = 0.0) -> Mounting:
+    """The configured mounting, off by these."""
+    m = settings.camera.mounting
+    return dataclasses.replace(m, pitch_rad=m.pitch_rad + math.radians(pitch_deg),
+                               roll_rad=m.roll_rad + math.radians(roll_deg),
+                               height_m=m.height_m + height_m)
+
+
+def frames(settings: Settings, separate_depth: bool, seed: int = 3,
+           mount: Mounting | None = None, scenes: tuple[Scene, ...] = SCENES):
+    """(colour, depth) for each scene; depth aligned to colour, or from its own imager;
+    seen from ``mount`` (default: the configured mounting)."""
     color_r, depth_r = renderers(settings, seed)
     rng = np.random.default_rng(seed)
-    for scene in SCENES:
-        bgr, depth = color_r.render(scene.pose, scene.balls, rng)
+    m = mount or settings.camera.mounting
+    depth_m = dataclasses.replace(m, left_m=m.left_m + DEPTH_LEFT_OF_COLOR_M)
+    for scene in scenes:
+        bgr, depth = color_r.render(scene.pose, scene.balls, rng, m, scene.flats)
         if separate_depth:
-            _, depth = depth_r.render(scene.pose, scene.balls, rng)
+            _, depth = depth_r.render(scene.pose, scene.balls, rng, depth_m, scene.flats)
         yield bgr, depth
 
 

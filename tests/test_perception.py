@@ -236,21 +236,14 @@ def test_survey_refuses_balls_that_jump(settings):
 
 
 def test_a_blob_that_is_not_on_the_floor_is_not_a_ball(settings):
-    """A blue disc of exactly a ball's size for its depth, but 0.2 m above the floor (a
-    poster, a sleeve, something over the wall): only the floor-plane check drops it."""
-    import cv2
-
+    """A blue ball of a ball's size, round in depth, but 0.2 m above the floor (a toy on a
+    shelf, something over the wall): only the floor-plane check drops it."""
     from perception.frame import Frame
+    from sim.render import SceneBall
     cam = settings.camera
     color_r, _ = synthetic.renderers(settings)
-    bgr, depth = color_r.render((0.45, 0.0, 0.0), (), np.random.default_rng(0))
-    bgr, depth = bgr.copy(), depth.copy()
-    centre = robot_to_camera(np.array([[2.5, 0.1, 0.036 + 0.2]]), cam.mounting)[0]
-    (u, v), = project(cam.intrinsics, centre[None, :])
-    r = cam.fx * 0.036 / centre[2]
-    cv2.circle(bgr, (int(round(u)), int(round(v))), int(round(r)), (230, 80, 20), -1)
-    cv2.circle(depth, (int(round(u)), int(round(v))), int(round(r)),
-               int((centre[2] - 0.036) / cam.depth_scale_m), -1)
+    bgr, depth = color_r.render((0.45, 0.0, 0.0), (SceneBall(2.95, 0.1, "blue", 0.236, 0.036),),
+                                np.random.default_rng(0))
     frame = Frame(bgr, depth, cam.intrinsics, cam.depth_scale_m, 0.0, 0)
     loose = synthetic.with_detector(settings, floor_tolerance_m=10.0)
     assert len(Detector(loose.detector, cam).detect(frame).blue) == 1  # a ball by size

@@ -191,7 +191,7 @@ def _robot(settings, scenario=None, world="ideal"):
                               (ScenarioBall("blue", 3.0, 1.0),), 3)
     sim = dataclasses.replace(settings.sim, world=world)
     return SimulatedRobot(sc, sim, settings.camera, settings.myrio.frame,
-                          Gates(0.25, 5.0, 0.32, 1.3, 0.08))
+                          Gates.of(settings.detector))
 
 
 def test_scripted_drive_over_tcp_moves_the_robot_as_commanded(settings):
@@ -229,7 +229,7 @@ def test_the_last_command_holds_until_the_next_frame(settings):
     quick = dataclasses.replace(settings.sim, command_timeout_s=0.05, world="ideal")
     sc = generate(1)
     robot = SimulatedRobot(sc, quick, settings.camera, settings.myrio.frame,
-                           Gates(0.25, 5.0, 0.32, 1.3, 0.08))
+                           Gates.of(settings.detector))
     with MyRioClient(link_to(settings, robot.port)) as client:
         robot.connected()
         client.send(MotionCommand(forward=0.5))

@@ -117,8 +117,7 @@ def test_the_perception_model_drops_what_is_not_on_the_floor(settings):
     d = settings.detector
 
     def seen(tolerance: float) -> int:
-        gates = Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m, d.hidden_ratio,
-                      tolerance)
+        gates = Gates.of(dataclasses.replace(d, floor_tolerance_m=tolerance))
         cam = SimCamera(world, settings.camera, sim, gates, seed=3, faults=faults)
         return len(cam.observe().red)
     assert seen(10.0) == 1 and seen(d.floor_tolerance_m) == 0

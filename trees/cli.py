@@ -107,12 +107,21 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(overlay_yaml(cal, args.bag))
     before_each = counts(frames, cal.old, settings.camera)
-    after_each = counts(frames, cal.new, settings.camera)
+    after_each = counts(frames, cal.new, cal.camera or settings.camera)
     before, after = per_frame(before_each), per_frame(after_each)
     most = max(range(len(frames)), key=lambda i: sum(after_each[i].values()))
     found = frames[most]  # the frame the new thresholds find most in, for the picture
     picture = out.with_name(out.stem + "-masks.png")
     cv2.imwrite(str(picture), masks_picture(found, cal.old, cal.new))
+    cam, m = settings.camera, cal.mount
+    assert m is not None
+    if cal.camera is not None:
+        print(f"mounting from the floor in {m.frames} of {m.of} frames: pitch {m.pitch_deg:.2f}° "
+              f"(configured {cam.pitch_deg:.2f}°), roll {m.roll_deg:.2f}° "
+              f"({cam.roll_deg:.2f}°), height {m.height_m:.3f} m ({cam.mount_height_m:.3f} m)")
+    else:
+        print(f"mounting: the floor was seen well enough in only {m.frames} of {m.of} frames "
+              "(too little floor in the lower image); the configured mounting stays")
     print(f"{cal.frames} frames; balls found without thresholds: " +
           ", ".join(f"{c} {n}" for c, n in cal.balls.items()))
     print(f"{'colour':>6} {'before':>7} {'after':>7}  balls detected per frame")

@@ -199,7 +199,8 @@ class RunLog:
         self.frames = 0
         self.never_wait = never_wait  # on the robot: an image the encoder has no room for
         self.images_dropped = 0       # is dropped, rather than hold up the tick loop
-        q = quaternion_from_matrix(camera_rotation(camera.mounting.pitch_rad))
+        mount = camera.mounting
+        q = quaternion_from_matrix(camera_rotation(mount.pitch_rad, mount.roll_rad))
         self.mount_rotation = Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])
         length, width = arena
         h, t = 0.15, 0.02  # wall height and thickness as drawn, m

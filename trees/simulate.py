@@ -67,8 +67,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
               "Foxglove WebSocket)", flush=True)
     d = st.detector
     robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
-                           Gates(d.min_range_m, d.max_range_m, d.blue_min_range_m,
-                                 d.hidden_ratio, d.floor_tolerance_m))
+                           Gates.of(d))
     link = dataclasses.replace(st.myrio, host="127.0.0.1", port=robot.port)
     client = MyRioClient(link).start()
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
@@ -86,7 +85,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
             if frame is not None:
                 if runlog is not None:
                     runlog.frame(frame.stamp, frame)
-                last[0] = detector.detect(frame)
+                last[0] = dataclasses.replace(detector.detect(frame), received=robot.world.time)
                 timing.render.append(ready[0] - t0)
                 timing.detect.append(time.perf_counter() - ready[0])
             return last[0]
@@ -95,7 +94,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
             obs = robot.observation()
             ready[0] = time.perf_counter()
             if obs is not None:
-                last[0] = obs
+                last[0] = dataclasses.replace(obs, received=robot.world.time)
             return last[0]
 
     def send(cmd: MotionCommand) -> None:

@@ -18,3 +18,10 @@ sim:
       stalls_per_min: 0.0
       stall_max_s: 0.0
       roll: 0.0
+      mount_pitch_deg: 0.0
+      mount_roll_deg: 0.0
+      mount_height_m: 0.0
+      chassis_pitch_deg_per_mps2: 0.0
+      camera_latency_min_s: 0.0
+      camera_latency_max_s: 0.0
+      exposure_s: 0.0
