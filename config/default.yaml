@@ -34,6 +34,7 @@ detector:                     # ball detection on RGB-D frames (2019 field thres
   max_size_ratio: 3.0         # ... above this: false blob
   hidden_ratio: 1.3           # blue ratio above this: two balls in line, one hiding the other
   floor_tolerance_m: 0.08     # a ball's centre lies one radius above the floor, within this (else not a ball), m
+  white_balance: [1.0, 1.0, 1.0]  # gains on blue, green, red before the thresholds (corral calibrate fits them to the room's light), factor
   min_fill: 0.6               # a blob filling less of the ellipse a sphere would project to is flat (paper, tape) or partial, fraction
   bulge_max_range_m: 2.5      # within this range depth resolves a sphere's bulge: a blob must show it ..., m
   bulge_at: 0.65              # ... read this far from the blob's centre (4 sides), fraction of its radius

@@ -61,6 +61,22 @@ class Found:
 
     color: str
     hsv: np.ndarray  # (N, 3) uint8
+    xy: tuple[float, float] = (0.0, 0.0)  # where, robot frame, m
+    single: bool = True  # one ball alone in its blob (not two in line)
+
+
+SAME_BALL_M = 0.1  # a detection this near a found ball is that ball
+
+
+def disagreements(found: list[Found], seen: dict[str, list[tuple[float, float]]],
+                  color: str) -> tuple[int, int]:
+    """(balls of ``color`` found but not detected as ``color``, detections of ``color``
+    where a ball of another colour was found) in one frame."""
+    missed = sum(1 for f in found if f.color == color and f.single
+                 and not any(math.dist(f.xy, q) <= SAME_BALL_M for q in seen[color]))
+    confused = sum(1 for q in seen[color] if any(
+        f.color != color and math.dist(f.xy, q) <= SAME_BALL_M for f in found))
+    return missed, confused
 
 
 def _hue_distance(a: float, b: float) -> float:
@@ -73,12 +89,19 @@ def _circular_mean_hue(h: np.ndarray) -> float:
     return (math.degrees(math.atan2(np.sin(angle).mean(), np.cos(angle).mean())) / 2) % 180.0
 
 
-def _grey_world(bgr: np.ndarray) -> np.ndarray:
-    """The image with each channel scaled so that its mean is grey: under a warm or cold
+def grey_world_gains(bgr: np.ndarray) -> np.ndarray:
+    """Per-channel gains (B, G, R) that make the image's mean grey: under a warm or cold
     light the floor and the walls become grey again, and only the balls stay coloured."""
     means = bgr.reshape(-1, 3).mean(axis=0) + 1e-6
-    gain = means.mean() / means
-    return np.clip(bgr.astype(np.float32) * gain, 0, 255).astype(np.uint8)
+    return means.mean() / means
+
+
+def white_balance(frames: list[Frame]) -> tuple[float, float, float]:
+    """The room's white balance: the median over frames of the grey-world gains of their
+    lower half, which is mostly floor (above the walls anything may be)."""
+    gains = np.median([grey_world_gains(f.color[f.color.shape[0] // 2::4, ::4])
+                       for f in frames], axis=0)
+    return (round(float(gains[0]), 3), round(float(gains[1]), 3), round(float(gains[2]), 3))
 
 
 @dataclass(frozen=True)
@@ -114,10 +137,9 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
     """The balls of one frame, by shape, size, depth and the floor plane alone, with the
     detector's own gates (so that what it should detect is exactly these)."""
     s = detector.s
-    small = detector.downscaled(frame.color)
-    hsv = cv2.cvtColor(small, cv2.COLOR_BGR2HSV)
-    balanced = cv2.cvtColor(_grey_world(small), cv2.COLOR_BGR2HSV)  # the room's cast taken out
-    sat = balanced[:, :, 1]
+    # the room's cast taken out by the white balance the detector will apply
+    hsv = cv2.cvtColor(detector.balanced(detector.downscaled(frame.color)), cv2.COLOR_BGR2HSV)
+    sat = hsv[:, :, 1]
     otsu, _ = cv2.threshold(sat, 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     cut = max(fit.min_sat, int(otsu))
     mask = detector.opened(((sat >= cut) & (hsv[:, :, 2] >= fit.min_val)).astype(np.uint8)
@@ -131,20 +153,21 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
         if not (s.min_size_ratio <= ratio <= s.max_size_ratio and
                 s.min_range_m <= z <= s.max_range_m):
             continue
-        if not detector.on_floor(float(camera_to_robot(centre[None, :], detector.mount)[0, 2])):
+        robot = camera_to_robot(centre[None, :], detector.mount)[0]
+        if not detector.on_floor(float(robot[2])):
             continue
         blob = np.zeros(mask.shape, np.uint8)
         cv2.drawContours(blob, [c], -1, 255, -1)
         inside = (blob > 0) & (mask > 0)
-        pixels = hsv[inside]  # the thresholds are fitted to the pixels as the camera sees them
-        hue = _circular_mean_hue(balanced[inside][:, 0])  # named by the cast-free hue
+        pixels = hsv[inside]  # the thresholds are fitted to the pixels the detector sees
+        hue = _circular_mean_hue(pixels[:, 0])
         name = min(CANONICAL_HUE, key=lambda k: _hue_distance(hue, CANONICAL_HUE[k]))
         two = name == "blue" and ratio > s.hidden_ratio  # two balls in line: one detection
         if not two and not detector.round_enough(frame, b, centre):
             continue
         if name == "blue" and z < s.blue_min_range_m:
             continue
-        found.append(Found(name, pixels))
+        found.append(Found(name, pixels, (float(robot[0]), float(robot[1])), not two))
     return found
 
 
@@ -239,12 +262,13 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
     mount = fit_mounting(kept, camera, s.floor)
     if mount.frames >= fit.min_floor_frames:
         camera = _fitted_camera(camera, mount)
+    old, s = s, dataclasses.replace(s, white_balance=white_balance(kept))
     detector = Detector(s, camera)
     pixels: dict[str, list[np.ndarray]] = {c: [] for c in COLORS}
-    found_each: list[dict[str, int]] = []
+    found_each: list[list[Found]] = []
     for frame in kept:
         found = find_balls(frame, detector, fit)
-        found_each.append({c: sum(1 for b in found if b.color == c) for c in COLORS})
+        found_each.append(found)
         for ball in found:
             pixels[ball.color].append(ball.hsv)
     counted = {c: len(p) for c, p in pixels.items()}
@@ -264,16 +288,16 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
         why.update({c: r for c, r in ranges.items() if isinstance(r, str)})
         if not usable:
             continue
-        seen = counts(kept, dataclasses.replace(s, **chosen, **usable), camera)
+        seen = detections(kept, dataclasses.replace(s, **chosen, **usable), camera)
         for c, r in usable.items():
-            wrong = [i for i, n in enumerate(seen) if n[c] != found_each[i][c]]
-            if not wrong:
+            missed, confused = (sum(n) for n in zip(*(disagreements(f, d, c) for f, d in zip(
+                found_each, seen, strict=True)), strict=True))
+            if not missed and not confused:
                 chosen[c], margins[c] = r, margin
                 why.pop(c, None)
                 continue
-            more = sum(seen[i][c] > found_each[i][c] for i in wrong)
-            why[c] = (f"with hue {r.h_min}-{r.h_max} {len(wrong)} of {len(kept)} frames detect "
-                      f"{'more' if more else 'fewer'} {c} balls than calibration found")
+            why[c] = (f"with hue {r.h_min}-{r.h_max} {missed} of its balls are not detected "
+                      f"and {confused} detections are balls of another colour")
     refused = [c for c in COLORS if pixels[c] and c not in chosen]
     if refused:
         c = refused[0]
@@ -282,7 +306,16 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
     new = dataclasses.replace(s, **chosen)
     fitted = tuple(c for c in COLORS if pixels[c])
     fitted_camera = camera if mount.frames >= fit.min_floor_frames else None
-    return Calibration(s, new, counted, len(kept), fitted, mount, fitted_camera, margins), kept
+    return Calibration(old, new, counted, len(kept), fitted, mount, fitted_camera,
+                       margins), kept
+
+
+def detections(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
+               ) -> list[dict[str, list[tuple[float, float]]]]:
+    """Where balls are detected in each frame, per colour, with settings ``s``."""
+    detector = Detector(s, camera)
+    return [{c: [b.xy for b in getattr(obs, c)] for c in COLORS}
+            for obs in (detector.detect(frame) for frame in frames)]
 
 
 def counts(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
@@ -310,6 +343,8 @@ def overlay_yaml(cal: Calibration, source: str) -> str:
                   f"  roll_deg: {cam.roll_deg}",
                   f"  mount_height_m: {cam.mount_height_m}"]
     lines.append("detector:")
+    lines.append(f"  white_balance: [{', '.join(str(g) for g in cal.new.white_balance)}]"
+                 "   # B, G, R gains of this room's light")
     for c in COLORS:
         r = getattr(cal.new, c)
         note = "" if c in cal.fitted else "   # not seen: unchanged"

@@ -72,6 +72,8 @@ class DetectorSettings:
     bulge_at: float = field(metadata={"range": (0.2, 0.9)})
     bulge_min: float = field(metadata={"range": (0.0, 1.0)})
     floor: FloorSettings
+    white_balance: tuple[float, ...] = field(default=(1.0, 1.0, 1.0),
+                                             metadata={"range": (0.1, 10.0)})
 
 
 class BadFrame(ValueError):
@@ -162,9 +164,17 @@ class Detector:
                                    min(1.0, fill)), c, r))
         return found
 
+    def balanced(self, small: np.ndarray) -> np.ndarray:
+        """The (downscaled) colour image with the room's white balance applied: the colour
+        thresholds are for balls under a neutral light."""
+        gains = self.s.white_balance
+        if all(g == 1.0 for g in gains):
+            return small
+        return cv2.multiply(small, np.array([*gains, 0.0]), dtype=cv2.CV_8U)
+
     def masks(self, color: np.ndarray) -> dict[str, np.ndarray]:
         """The opened mask of each ball colour, at 1/downscale resolution."""
-        hsv = cv2.cvtColor(self.downscaled(color), cv2.COLOR_BGR2HSV)
+        hsv = cv2.cvtColor(self.balanced(self.downscaled(color)), cv2.COLOR_BGR2HSV)
         return {name: self.opened(getattr(self.s, name).mask(hsv)) for name in COLORS}
 
     def blobs(self, color: np.ndarray) -> dict[str, list[Blob]]:

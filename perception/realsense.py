@@ -72,7 +72,11 @@ class _Pipeline:
             raise CameraError(f"{name}: colour format {self.color_format} is not supported "
                               f"(expected one of {', '.join(_TO_BGR)})")
         self.color_intr, self.depth_intr = _intrinsics(color), _intrinsics(depth)
-        self.depth_from_color = _extrinsics(color, depth)
+        try:
+            self.depth_from_color = _extrinsics(color, depth)
+        except RuntimeError as exc:  # a recording without the colour stream's transform
+            raise CameraError(f"{name}: no colour-to-depth extrinsics ({exc}): depth cannot "
+                              "be read at the balls' colour pixels") from None
         self.depth_scale = profile.get_device().first_depth_sensor().get_depth_scale()
         self.align = rs.align(rs.stream.color) if align else None
         self.last_number = -1

@@ -130,7 +130,8 @@ class BagStyle:
     (dozens of option topics, names with spaces, post-processing topics, more device
     info); ``time_base_s`` puts every message and stamp at system time (the header stays
     at 0); ``color_frames`` False declares the colour stream but writes none of its
-    frames; ``drop`` lists frame indices whose colour image is missing (a dropped frame).
+    frames; ``drop`` lists frame indices whose colour image is missing (a dropped frame);
+    ``extrinsics`` False leaves out the colour stream's transform to depth.
     """
 
     file_version: int = 3
@@ -138,6 +139,7 @@ class BagStyle:
     time_base_s: float = 0.0
     color_frames: bool = True
     drop: frozenset[int] = frozenset()
+    extrinsics: bool = True
 
 
 _EXTRA_OPTIONS = ("Exposure", "Gain", "Enable Auto Exposure", "Visual Preset", "Laser Power",
@@ -205,6 +207,8 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
             # extrinsics to the reference (the depth stream); identity rotation, whose
             # librealsense quaternion (column-major, w negated) is (0, 0, 0, -1)
             vec, quat = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Quaternion"]
+            if sensor == 1 and not style.extrinsics:
+                continue
             put(f"{prefix}/tf/0", "geometry_msgs/msg/Transform",
                 T["geometry_msgs/msg/Transform"](translation=vec(x=offset[0], y=offset[1],
                                                                  z=offset[2]),

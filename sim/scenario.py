@@ -143,7 +143,7 @@ def load_scenario(path: str | Path) -> Scenario:
     return parse(read_yaml(path, ScenarioError), str(path))
 
 
-EVALUATION_SEEDS = range(1000, 1200)  # run once per piece of work, for reported figures only
+EVALUATION_SEEDS = range(1000, 2000)  # blocks of 200, each run once for reported figures only
 TUNING_ONLY = "CORRAL_TUNING_ONLY"  # set (the test suite sets it): evaluation arenas refused
 
 
@@ -151,7 +151,7 @@ def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
     """A random legal arena (the field rules of docs/contracts.md) that depends only on
     ``seed``."""
     if seed in EVALUATION_SEEDS and os.environ.get(TUNING_ONLY):
-        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1199), and "
+        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999), and "
                             f"{TUNING_ONLY} is set: tests and tuning use seeds below 1000")
     rng = random.Random(seed)
     length, width = 5.0, 3.0

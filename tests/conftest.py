@@ -10,7 +10,7 @@ import pytest
 
 from sim.scenario import TUNING_ONLY
 
-# The evaluation protocol: tests never run evaluation arenas (seeds 1000-1199); subprocesses
+# The evaluation protocol: tests never run evaluation arenas (seeds 1000-1999); subprocesses
 # and worker processes inherit this, and generate() refuses them.
 os.environ[TUNING_ONLY] = "1"
 

@@ -128,13 +128,15 @@ def test_bench_three_arenas_end_to_end(tmp_path):
 
 
 def test_the_suite_never_runs_evaluation_arenas():
-    """The protocol: evaluation seeds 1000-1199 are refused while tests run, in this process
-    and in every process it starts."""
+    """The protocol: evaluation seeds 1000-1999 (every block) are refused while tests run, in
+    this process and in every process it starts."""
     from sim.scenario import ScenarioError, generate
-    with pytest.raises(ScenarioError, match="evaluation arena"):
-        generate(1000)
+    for seed in (1000, 1200, 1399, 1400, 1999):
+        with pytest.raises(ScenarioError, match="evaluation arena"):
+            generate(seed)
     proc = subprocess.run([sys.executable, "-m", "trees.cli", "sim", "--seed", "1199",
                            "--perception", "model"], capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 2 and "evaluation arena" in proc.stderr
     generate(999)  # tuning arenas are fine
+    generate(2000)

@@ -12,6 +12,7 @@ import sys
 import numpy as np
 import pytest
 
+from perception.calibrate import clear_of, hues_overlap
 from perception.geometry import project, robot_to_camera
 from perception.recording import write_db3
 from tests.synthetic import SCENES, frames, spec
@@ -19,7 +20,8 @@ from tests.synthetic import SCENES, frames, spec
 # (gain per B, G, R channel, added B, G, R): each a room where the 2019 thresholds fail
 LIGHTS = {"warm cast": ((0.70, 0.85, 1.00), (0, 25, 50)),
           "dim room": ((0.40, 0.40, 0.40), (0, 0, 0)),
-          "cold cast": ((1.30, 1.05, 0.55), (0, 0, 0))}
+          "cold cast": ((1.30, 1.05, 0.55), (0, 0, 0)),
+          "strong warm cast": ((0.50, 0.75, 1.00), (0, 30, 70))}
 MATCH_M = 0.20  # a detection this near a true ball of its colour is that ball
 IN_VIEW_M = 4.0
 
@@ -98,6 +100,69 @@ def test_calibration_finds_every_ball_the_defaults_miss(settings, recordings, li
     after = _score(settings, _perceive(path, "--config", str(overlay)))
     print(f"\n{light}: missed/false before {before}, after {after}")
     assert after == (0, 0), f"after calibration: {after[0]} missed, {after[1]} false"
+    ranges = _ranges(overlay)
+    for a in ranges:
+        for b in ranges:
+            assert a == b or not hues_overlap(ranges[a], ranges[b]), (a, b, ranges)
+
+
+def _ranges(overlay) -> dict:
+    import yaml
+
+    from perception.detector import HsvRange
+    data = yaml.safe_load(overlay.read_text())["detector"]
+    return {c: HsvRange(**data[c]) for c in ("blue", "red", "green")}
+
+
+def test_hue_ranges_that_overlap_are_told_and_narrowed():
+    from perception.detector import HsvRange
+    blue = HsvRange(91, 12, 100, 255, 60, 255)  # wraps through red: the issue's bad fit
+    red = HsvRange(169, 8, 134, 255, 106, 255)
+    assert hues_overlap(blue, red) and hues_overlap(red, blue)
+    assert not hues_overlap(HsvRange(100, 121, 0, 255, 0, 255), red)
+    narrowed = clear_of(blue, [red], 110.0)
+    assert narrowed is not None and (narrowed.h_min, narrowed.h_max) == (91, 168)
+    assert clear_of(blue, [red], 2.0) is None  # its centre is red's
+
+
+@pytest.mark.parametrize("off", [(2.5, 1.5, 0.015), (-3.0, -2.0, -0.02)],
+                         ids=["2.5° down, rolled left, high", "3° up, rolled right, low"])
+def test_calibration_fits_the_mounting_from_the_floor(settings, tmp_path, off):
+    from tests.synthetic import off_mounting
+    path = tmp_path / "off.db3"
+    write_db3(path, frames(settings, separate_depth=False, mount=off_mounting(settings, *off)),
+              spec(settings, False, "bgr8"))
+    overlay = tmp_path / "overlay.yaml"
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+                           "--out", str(overlay)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "configured 18.00°" in proc.stdout  # fitted against configured
+    import yaml
+    camera = yaml.safe_load(overlay.read_text())["camera"]
+    pitch, roll, height = off
+    assert abs(camera["pitch_deg"] - (18.0 + pitch)) <= 0.5
+    assert abs(camera["roll_deg"] - roll) <= 0.5
+    assert abs(camera["mount_height_m"] - (0.30 + height)) <= 0.01
+
+
+def test_too_little_floor_to_fit_the_mounting_is_one_line(settings, tmp_path):
+    """Depth only far away (the lower image empty): the colours are fitted, the mounting
+    is not, and one line says so."""
+    path = tmp_path / "nofloor.db3"
+    base = list(frames(settings, separate_depth=False))
+    blind = []
+    for bgr, depth in base:
+        depth = depth.copy()
+        depth[depth.shape[0] // 2:] = 0  # no depth in the lower image
+        blind.append((bgr, depth))
+    write_db3(path, blind, spec(settings, False, "bgr8"))
+    overlay = tmp_path / "o.yaml"
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+                           "--out", str(overlay)], capture_output=True, text=True, timeout=120)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("mounting")]
+    assert len(lines) == 1 and "not fitted" in lines[0], proc.stdout + proc.stderr
+    if proc.returncode == 0:
+        assert "camera:" not in overlay.read_text()
 
 
 def test_a_recording_without_balls_is_one_line(settings, tmp_path):

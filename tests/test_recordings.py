@@ -119,6 +119,21 @@ def test_a_declared_colour_stream_without_frames_is_one_line(settings, tmp_path)
     assert str(path) in str(info.value) and "\n" not in str(info.value)
 
 
+def test_a_recording_without_extrinsics_is_one_line(settings, tmp_path):
+    path = _write(settings, tmp_path, "bag", 640, 848, "rgb8", BagStyle(extrinsics=False))
+    try:
+        rec = Recording(path)
+        try:
+            list(rec.frames())
+        finally:
+            rec.close()
+    except CameraError as exc:
+        message = str(exc)
+    else:
+        pytest.fail("a recording without extrinsics played")
+    assert str(path) in message and "\n" not in message and "extrinsics" in message
+
+
 def test_an_unfinished_recording_is_one_line(settings, tmp_path):
     path = _write(settings, tmp_path, "bag", 640, 848, "rgb8", BagStyle())
     data = bytearray(path.read_bytes())

@@ -24,14 +24,19 @@ FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_b
           "missed detections": dict(miss=0.05),
           "false blobs and distractors": dict(false_blobs=0.3, distractors=2),
           "frame drops": dict(frame_drop=0.05),
-          "camera stalls": dict(stalls_per_min=6.0, stall_max_s=0.5)}
+          "camera stalls": dict(stalls_per_min=6.0, stall_max_s=0.5),
+          "camera off its mounting": dict(mount_pitch_deg=1.5, mount_roll_deg=1.0,
+                                          mount_height_m=0.01),
+          "chassis pitching": dict(chassis_pitch_deg_per_mps2=0.3),
+          "camera latency": dict(camera_latency_min_s=0.04, camera_latency_max_s=0.08),
+          "motion blur (rendered)": dict(exposure_s=0.010, perception="render")}
 ARENAS = range(0, 10)  # tuning arenas
 
 
-def with_fault(settings, **fault):
+def with_fault(settings, perception: str = "model", **fault):
     """The ideal world with one fault, as the realistic profile."""
     profile = dataclasses.replace(settings.sim.worlds.ideal, **fault)
-    sim = dataclasses.replace(settings.sim, perception="model", world="realistic",
+    sim = dataclasses.replace(settings.sim, perception=perception, world="realistic",
                               worlds=dataclasses.replace(settings.sim.worlds,
                                                          realistic=profile))
     return dataclasses.replace(settings, sim=sim)

@@ -120,7 +120,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
               f"(configured {cam.pitch_deg:.2f}°), roll {m.roll_deg:.2f}° "
               f"({cam.roll_deg:.2f}°), height {m.height_m:.3f} m ({cam.mount_height_m:.3f} m)")
     else:
-        print(f"mounting: the floor was seen well enough in only {m.frames} of {m.of} frames "
+        print(f"mounting not fitted: the floor was seen well enough in {m.frames} of {m.of} frames "
               "(too little floor in the lower image); the configured mounting stays")
     print(f"{cal.frames} frames; balls found without thresholds: " +
           ", ".join(f"{c} {n}" for c, n in cal.balls.items()))
@@ -394,8 +394,8 @@ def build_parser() -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=1000,
-                   help="first arena seed (default 1000: the evaluation arenas 1000-1199, "
+    p.add_argument("--seed", type=int, default=1200,
+                   help="first arena seed (default 1200: the evaluation block 1200-1399, "
                         "for reported figures; tune on seeds below 1000)")
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
