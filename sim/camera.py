@@ -59,6 +59,7 @@ class SimCamera:
         self.floor = FloorTracker(gates.floor, camera.mounting)  # the model's floor fit
         self._grid = sample_grid(camera.width, camera.height, gates.floor)
         self._in_flight: deque[tuple[float, Frame | Observation]] = deque()
+        self.delivered = 0  # frames (or model observations) that reached the controller
 
     def mounting(self, rounded: bool = False) -> Mounting:
         """Where the camera really is now: the configured mounting, off by the run's mounting
@@ -76,6 +77,7 @@ class SimCamera:
         """What reaches the controller this tick: the newest item whose latency has passed
         (older ones it overtook are dropped, as the robot's feed keeps only the newest)."""
         if self.faults is None or self.faults.ideal or self.faults.p.camera_latency_max_s <= 0:
+            self.delivered += item is not None
             return item
         now = self.world.time
         if item is not None:
@@ -83,6 +85,7 @@ class SimCamera:
         out = None
         while self._in_flight and self._in_flight[0][0] <= now + 1e-9:
             out = self._in_flight.popleft()[1]
+        self.delivered += out is not None
         return out
 
     def scene(self) -> list[SceneBall]:

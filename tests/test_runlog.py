@@ -25,7 +25,8 @@ SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/detections": "foxglove.SceneUpdate", "/arena": "foxglove.SceneUpdate",
            "/tf": "foxglove.FrameTransforms", "/pose/believed": "foxglove.PoseInFrame",
            "/pose/true": "foxglove.PoseInFrame", "/tree": "corral.Tree",
-           "/command": "corral.Command", "/health": "corral.Health"}
+           "/command": "corral.Command", "/health": "corral.Health",
+           "/camera/floor": "corral.Floor"}
 
 
 def _read(path: Path) -> tuple[dict[str, str], Counter, list[dict]]:
@@ -59,8 +60,9 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
                   "/camera/detections", "/pose/true"):
         assert counts[topic] == ticks, topic
     assert counts["/pose/believed"] == ticks  # Localise writes a pose from the first tick
-    frames = result.robot.camera.number  # the frames the simulated camera delivered
+    frames = result.robot.camera.delivered  # the frames that reached the controller
     assert counts["/camera/image"] == counts["/camera/calibration"] == frames > 0
+    assert counts["/camera/floor"] >= 0.9 * ticks  # every tick once a frame came
     assert tree[-1]["statuses"]["Mission"] in {"SUCCESS", "FAILURE", "RUNNING"}
     assert any("TrackBlue 1" in t["running"] for t in tree)
 

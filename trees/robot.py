@@ -2,7 +2,9 @@
 
 Every tick, on the wall clock:
 - take the newest frame from the camera's own thread, if one came, and detect balls in it;
-  the Observation is stamped with the frame's arrival, so the safety guard sees its age;
+  the Observation is stamped at the frame's capture (its arrival less the latency the
+  camera's host-clock timestamp shows, if it is one) and keeps its arrival apart, so the
+  safety guard sees its age and ConfirmBalls moves a late frame's balls by the motion since;
 - tick the mission (trees.runner), which sends a command or STOP;
 - sleep until the next tick.
 
@@ -34,6 +36,16 @@ from trees.runner import Runner
 from trees.settings import Settings
 
 log = logging.getLogger(__name__)
+
+
+MAX_LATENCY_S = 0.5  # a camera timestamp further from the host clock is not on it
+
+
+def capture_latency(stamp: float, wall_now: float) -> float:
+    """How long ago a frame was captured, from its SDK timestamp (s) when that is on the
+    host clock (a live D435's global time); 0 for a recording's own timeline."""
+    late = wall_now - stamp
+    return late if 0.0 <= late <= MAX_LATENCY_S else 0.0
 
 
 @dataclass
@@ -85,7 +97,9 @@ class RobotLoop:
                 log.warning("camera frame %d dropped: %s", frame.number, exc)
             else:
                 self.frames += 1
-                self.observation = dataclasses.replace(obs, stamp=arrived)
+                self.observation = dataclasses.replace(
+                    obs, stamp=arrived - capture_latency(frame.stamp, time.time()),
+                    received=arrived)
         return self.observation
 
     def request_stop(self) -> None:

@@ -14,7 +14,9 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/tf`` (FrameTransforms), ``/pose/believed`` and, simulated, ``/pose/true`` (PoseInFrame);
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
-- ``/health`` (JSON): link, observation age, frames.
+- ``/health`` (JSON): link, observation age, frames;
+- ``/camera/floor`` (JSON): the floor fitted in depth (the camera's pitch, roll, height and
+  where they came from); the ``robot`` → ``camera`` transform follows it.
 Images are encoded on a worker thread so the tick loop does not wait for JPEG; on the
 robot (``never_wait``) an image the worker has no room for is dropped and counted.
 """
@@ -74,7 +76,7 @@ BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}
 TOPICS = ("/camera/image", "/camera/calibration", "/camera/depth", "/camera/detections",
           "/detections", "/arena", "/tf", "/pose/believed", "/pose/true", "/tree", "/command",
-          "/health")
+          "/health", "/camera/floor")
 
 
 @dataclass(frozen=True)
@@ -196,6 +198,10 @@ class RunLog:
         self.health = _json_channel("/health", "corral.Health", {
             "link_healthy": {"type": "boolean"}, "observation_age_s": {"type": "number"},
             "frames": {"type": "integer"}, "images_dropped": {"type": "integer"}}, ctx)
+        self.floor = _json_channel("/camera/floor", "corral.Floor", {
+            "pitch_deg": {"type": "number"}, "roll_deg": {"type": "number"},
+            "height_m": {"type": "number"}, "source": {"type": "string"},
+            "inliers": {"type": "integer"}}, ctx)
         self.frames = 0
         self.never_wait = never_wait  # on the robot: an image the encoder has no room for
         self.images_dropped = 0       # is dropped, rather than hold up the tick loop
@@ -284,17 +290,24 @@ class RunLog:
                           "filtered_by": list(v.filtered_by)}, log_time=ns)
         self.tree.log({"running": list(v.running), "doing": v.doing, "statuses": v.statuses},
                       log_time=ns)
-        age = None if obs is None else round(v.now - obs.stamp, 4)
+        age = None if obs is None else round(v.now - obs.arrival, 4)
         self.health.log({"link_healthy": v.link_healthy, "observation_age_s": age,
                          "frames": self.frames, "images_dropped": self.images_dropped},
                         log_time=ns)
+        if obs is not None and obs.floor is not None:
+            self.floor.log(obs.floor.summary(), log_time=ns)
 
     def _transforms(self, v: TickView, ns: int, ts: Timestamp) -> None:
-        m = self.camera.mounting
+        m, rotation = self.camera.mounting, self.mount_rotation
+        obs = v.observation
+        if obs is not None and obs.floor is not None and obs.floor.source != "configured":
+            m = obs.floor.mounting(m)  # the camera where the floor shows it
+            q = quaternion_from_matrix(camera_rotation(m.pitch_rad, m.roll_rad))
+            rotation = Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])
         transforms = [FrameTransform(
             timestamp=ts, parent_frame_id="robot", child_frame_id="camera",
             translation=Vector3(x=m.forward_m, y=m.left_m, z=m.height_m),
-            rotation=self.mount_rotation)]
+            rotation=rotation)]
         for frame_id, pose, channel in (("robot", v.pose, self.believed),
                                         ("robot_true", v.true_pose, self.true)):
             if pose is None:
