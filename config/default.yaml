@@ -297,7 +297,8 @@ sim:                          # the embedded world: `corral sim` and every missi
       mount_height_m: 0.0     # ... its height, m
       chassis_pitch_deg_per_mps2: 0.0  # the chassis pitches the camera down this much per m/s² of braking (up when accelerating), deg/(m/s²)
       camera_latency_min_s: 0.0  # frames reach the controller this long after capture or more (stamped at capture), s
-      camera_latency_max_s: 0.0  # ... and at most this long, drawn per frame, s
+      camera_latency_max_s: 0.0  # ... and at most this long, drawn per run, s
+      camera_latency_jitter_s: 0.0  # ... give or take this much per frame, s
       exposure_s: 0.0         # render mode: the colour image integrates the motion over this exposure (motion blur), s
     realistic:                # a real omni-wheel robot on a real floor (the default)
       gain_bias: 1.0          # factor
@@ -320,6 +321,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       chassis_pitch_deg_per_mps2: 0.3  # deg/(m/s²)
       camera_latency_min_s: 0.04  # s
       camera_latency_max_s: 0.08  # s
+      camera_latency_jitter_s: 0.008  # s
       exposure_s: 0.010       # s
     harsh:                    # a tired battery, a dusty floor, a busy room
       gain_bias: 1.0          # factor
@@ -342,4 +344,5 @@ sim:                          # the embedded world: `corral sim` and every missi
       chassis_pitch_deg_per_mps2: 0.5  # deg/(m/s²)
       camera_latency_min_s: 0.04  # s
       camera_latency_max_s: 0.12  # s
+      camera_latency_jitter_s: 0.015  # s
       exposure_s: 0.025       # s

@@ -31,6 +31,7 @@ class WorldProfile:
     chassis_pitch_deg_per_mps2: float = field(metadata={"range": (0.0, 5.0)})
     camera_latency_min_s: float = field(metadata={"range": (0.0, 1.0)})
     camera_latency_max_s: float = field(metadata={"range": (0.0, 1.0)})
+    camera_latency_jitter_s: float = field(metadata={"range": (0.0, 0.5)})
     exposure_s: float = field(metadata={"range": (0.0, 0.1)})
 
 

@@ -60,15 +60,19 @@ class Faults:
         self.mount_error = (math.radians(float(camera.uniform(-1, 1)) * p.mount_pitch_deg),
                             math.radians(float(camera.uniform(-1, 1)) * p.mount_roll_deg),
                             float(camera.uniform(-1, 1)) * p.mount_height_m)
+        self.camera_latency_s = float(camera.uniform(p.camera_latency_min_s,
+                                                     p.camera_latency_max_s))
         self._last_delivery = -math.inf
 
     def delivery(self, captured: float) -> float:
-        """When a frame captured at ``captured`` reaches the controller (frames keep their
-        order)."""
+        """When a frame captured at ``captured`` reaches the controller: the run's latency,
+        give or take the jitter (frames keep their order)."""
         p = self.p
         if self.ideal or p.camera_latency_max_s <= 0:
             return captured
-        late = float(self.camera_rng.uniform(p.camera_latency_min_s, p.camera_latency_max_s))
+        jitter = p.camera_latency_jitter_s
+        late = max(0.0, self.camera_latency_s + float(self.camera_rng.uniform(-jitter,
+                                                                              jitter)))
         self._last_delivery = max(self._last_delivery, captured + late)
         return self._last_delivery
 

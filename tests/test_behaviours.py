@@ -19,7 +19,8 @@ from behaviours.safety import SafeToMove, Stop
 from behaviours.search import SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
 from perception.geometry import to_frame, wrap
-from tests.behaviour_harness import Board
+from perception.observation import Observation
+from tests.behaviour_harness import Board, balls
 from transport.codec import STOP, MotionCommand
 
 
@@ -46,6 +47,47 @@ def test_safe_to_move_needs_fresh_observation_and_link(b, board):
     board.set(K.LINK_HEALTHY, True)
     board.set(K.OBSERVATION, None)
     assert board.tick(safe)[0] == Status.FAILURE
+
+
+def test_a_late_frame_is_fresh_by_its_arrival_until_it_is_too_late(b, board):
+    """A camera 100 ms late: the frame's age counts from its arrival, not its capture;
+    beyond ``max_latency_s`` it is too old to steer by."""
+    import dataclasses
+    safe = SafeToMove(b.safety)
+    late = Observation(board.now - 0.1, balls([(2.0, 0.0)]), received=board.now)
+    board.set(K.OBSERVATION, late)
+    assert board.tick(safe)[0] == Status.SUCCESS and "0.10 s late" in safe.feedback_message
+    board.set(K.OBSERVATION, dataclasses.replace(late, stamp=board.now - 0.2,
+                                                 received=board.now - 0.2))
+    assert board.tick(safe)[0] == Status.FAILURE and "old" in safe.feedback_message
+    too_late = b.safety.max_latency_s + 0.05
+    board.set(K.OBSERVATION, dataclasses.replace(late, stamp=board.now - too_late,
+                                                 received=board.now))
+    assert board.tick(safe)[0] == Status.FAILURE and "after its capture" in \
+        safe.feedback_message
+
+
+def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settings):
+    """Driving ahead at 0.5 m/s, a frame captured 0.1 s ago shows a ball about 5 cm farther
+    than it now is; ConfirmBalls hands it out where it stands now."""
+    from behaviours.memory import ConfirmBalls
+    board = Board()
+    confirm = ConfirmBalls(settings.confirm, settings.behaviours.drive)
+    board.set(K.RAW_OBSERVATION, None)
+    board.set(K.SENT, MotionCommand(forward=1.0))
+    for _ in range(30):  # a second at full speed: the wheels are up to speed
+        board.tick(confirm)
+        board.set(K.SENT, MotionCommand(forward=1.0))
+    seen = []
+    for k in range(3):  # the same ball, each frame captured 0.1 s before it arrives
+        truth_at_capture = 2.0 + 0.5 * 0.1
+        board.set(K.RAW_OBSERVATION, Observation(board.now - 0.1, balls(
+            [(truth_at_capture, 0.0)]), frame=k, received=board.now))
+        board.tick(confirm)
+        board.set(K.SENT, MotionCommand(forward=1.0))
+        obs = board.get(K.OBSERVATION)
+        seen += [b.x for b in obs.blue]
+    assert seen and all(x == pytest.approx(2.0, abs=0.01) for x in seen), seen
 
 
 def test_stop_commands_stop_and_keeps_running(board):

@@ -28,7 +28,8 @@ FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_b
           "camera off its mounting": dict(mount_pitch_deg=1.5, mount_roll_deg=1.0,
                                           mount_height_m=0.01),
           "chassis pitching": dict(chassis_pitch_deg_per_mps2=0.3),
-          "camera latency": dict(camera_latency_min_s=0.04, camera_latency_max_s=0.08),
+          "camera latency": dict(camera_latency_min_s=0.04, camera_latency_max_s=0.08,
+                                 camera_latency_jitter_s=0.008),
           "motion blur (rendered)": dict(exposure_s=0.010, perception="render")}
 ARENAS = range(0, 10)  # tuning arenas
 
@@ -126,3 +127,34 @@ def test_the_perception_model_drops_what_is_not_on_the_floor(settings):
         cam = SimCamera(world, settings.camera, sim, gates, seed=3, faults=faults)
         return len(cam.observe().red)
     assert seen(10.0) == 1 and seen(d.floor_tolerance_m) == 0
+
+
+def test_late_frames_arrive_in_order_after_the_runs_latency_stamped_at_capture(settings):
+    p = settings.sim.worlds.realistic
+    f = Faults(p, 5, (5.0, 3.0), 0.25)
+    assert p.camera_latency_min_s <= f.camera_latency_s <= p.camera_latency_max_s
+    captures = [k / 30 for k in range(300)]
+    arrivals = [f.delivery(t) for t in captures]
+    assert arrivals == sorted(arrivals)  # no frame overtakes another
+    late = [a - t for a, t in zip(arrivals, captures, strict=True)]
+    assert all(abs(x - f.camera_latency_s) <= p.camera_latency_jitter_s + 1e-9 for x in late)
+
+
+def test_the_render_mode_camera_delivers_frames_late_and_stamped_at_capture(settings):
+    from sim.camera import Gates, SimCamera
+    from sim.world import World
+    sc = generate(3)
+    profile = dataclasses.replace(settings.sim.worlds.ideal, camera_latency_min_s=0.07,
+                                  camera_latency_max_s=0.07)
+    faults = Faults(profile, 3, (sc.length, sc.width), 0.25)
+    world = World(sc, settings.sim, faults=faults)
+    cam = SimCamera(world, settings.camera, settings.sim, Gates.of(settings.detector), seed=3,
+                    faults=faults)
+    got = []
+    for _ in range(6):
+        frame = cam.frame()
+        got.append(None if frame is None else (world.time, frame.stamp))
+        world.step(MotionCommand(), 1 / 30)
+    # 70 ms late, ticks 33 ms apart: each frame is handed over on the third tick after it
+    assert got[:3] == [None, None, None]
+    assert all(now - stamp == pytest.approx(3 / 30) for now, stamp in got[3:])

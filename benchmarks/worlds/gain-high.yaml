@@ -24,4 +24,5 @@ sim:
       chassis_pitch_deg_per_mps2: 0.0
       camera_latency_min_s: 0.0
       camera_latency_max_s: 0.0
+      camera_latency_jitter_s: 0.0
       exposure_s: 0.0
