@@ -14,7 +14,13 @@ import numpy as np
 from perception.detector import DetectorSettings
 from perception.floor import FloorSettings, FloorTracker, grid_points, sample_grid
 from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
-from perception.geometry import camera_rotation, camera_to_robot, project, robot_to_camera
+from perception.geometry import (
+    camera_rotation,
+    camera_to_robot,
+    project,
+    robot_to_camera,
+    to_frame,
+)
 from perception.observation import COLORS, Ball, Observation
 from sim.config import SimSettings
 from sim.faults import Faults
@@ -153,10 +159,8 @@ class SimCamera:
             height = radius if ball.z is None else ball.z
             pts = []
             for x, y, yaw in poses:
-                dx, dy = ball.x - x, ball.y - y
-                robot = (math.cos(yaw) * dx + math.sin(yaw) * dy,
-                         -math.sin(yaw) * dx + math.cos(yaw) * dy, height)
-                pts.append(robot_to_camera(np.array([robot]), mount)[0])
+                bx, by = to_frame((ball.x, ball.y), (x, y), yaw)
+                pts.append(robot_to_camera(np.array([[bx, by, height]]), mount)[0])
             if min(p[2] for p in pts) <= max(radius, 0.2):
                 continue
             (u0, v0), (u1, v1) = project(intr, np.array(pts))
