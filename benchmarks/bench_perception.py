@@ -97,6 +97,7 @@ def main() -> None:
         for _ in range(args.passes):
             rec = Recording(path)
             p = rec._p
+            rec._playback.resume()  # the recording is opened paused; its reader resumes it
             while True:
                 ok, fs = p.pipe.try_wait_for_frames(2000)
                 if not ok:

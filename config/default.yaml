@@ -47,11 +47,12 @@ detector:                     # ball detection on RGB-D frames (2019 field thres
     min_range_m: 0.3          # grid points nearer than this are not used, m
     max_range_m: 3.5          # ... nor farther than this (depth noise grows with range²), m
     inlier_m: 0.015           # a point this near a candidate plane supports it, m
-    iterations: 40            # RANSAC candidate planes per fit, count
+    iterations: 24            # RANSAC candidate planes per fit (the floor is most of the grid), count
     min_inliers: 40           # fewer floor points than this: the last estimate holds, count
     max_tilt_deg: 8.0         # a plane tilted more than this from the configured floor is not the floor, deg
     max_height_error_m: 0.08  # ... nor one this much nearer or farther than the configured height, m
-    smoothing: 0.5            # share of each frame's fit applied to the estimate, fraction
+    smoothing: 0.5            # share of each fit applied to the estimate, fraction
+    every_frames: 2           # the floor is fitted on every this many frames (the estimate holds between), count
 
 survey:                       # the multi-frame look before planning
   frames: 5                   # consistent frames averaged into the survey, count

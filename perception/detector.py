@@ -216,9 +216,14 @@ class Detector:
             return None
         win = frame.depth[max(0, vi - hw):vi + hw + 1, max(0, ui - hw):ui + hw + 1]
         valid = win[win > 0]
-        if valid.size < self.s.min_depth_pixels:
+        n = valid.size
+        if n < self.s.min_depth_pixels:
             return None
-        return float(np.median(valid)) * frame.depth_scale_m
+        k = n // 2  # the median, as np.median gives it, at a fraction of its cost
+        if n % 2:
+            return float(np.partition(valid, k)[k]) * frame.depth_scale_m
+        part = np.partition(valid, (k - 1, k))
+        return (float(part[k - 1]) + float(part[k])) / 2 * frame.depth_scale_m
 
     def surface_depth(self, frame: Frame, u: float, v: float, radius: float) -> float | None:
         """Optical depth (colour camera) of the ball surface seen at colour pixel (u, v)."""
@@ -255,20 +260,25 @@ class Detector:
         expected = c.fx * math.tan(alpha) / (cos_t * cos_t)  # radial half-axis of the image
         return centre, z, radius / expected
 
-    def depth_along(self, frame: Frame, u: float, v: float, z_guess: float,
-                    hw: int) -> float | None:
-        """Optical depth along the colour ray through (u, v), read in a small window of the
-        depth image (carried there at ``z_guess`` when depth has its own imager)."""
+    def depths_along(self, frame: Frame, rays: np.ndarray, z_guess: np.ndarray,
+                     hw: int) -> list[float | None]:
+        """Optical depth along each colour ray (rows of ``rays``, z = 1), read in a small
+        window of the depth image (carried there at ``z_guess`` when depth has its own
+        imager)."""
         c = frame.intrinsics
         if frame.depth_intrinsics is None:
-            return self._window_median(frame, u, v, hw, c)
+            return [self._window_median(frame, c.fx * r[0] + c.cx, c.fy * r[1] + c.cy, hw, c)
+                    for r in rays]
         d, m = frame.depth_intrinsics, frame.depth_from_color
         assert m is not None
-        ray = np.array([(u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0])
-        p = m[:3, :3] @ (ray * z_guess) + m[:3, 3]
-        zd = self._window_median(frame, d.fx * p[0] / p[2] + d.cx, d.fy * p[1] / p[2] + d.cy,
-                                 max(1, round(hw * d.fx / c.fx)), d)
-        return None if zd is None else (zd - m[2, 3]) / float((m[:3, :3] @ ray)[2])
+        p = (rays * z_guess[:, None]) @ m[:3, :3].T + m[:3, 3]
+        along = rays @ m[2, :3]  # depth-camera z per unit of colour optical depth
+        hd = max(1, round(hw * d.fx / c.fx))
+        out: list[float | None] = []
+        for (x, y, z), k in zip(p, along, strict=True):
+            zd = self._window_median(frame, d.fx * x / z + d.cx, d.fy * y / z + d.cy, hd, d)
+            out.append(None if zd is None else (zd - m[2, 3]) / float(k))
+        return out
 
     def bulge(self, frame: Frame, u: float, v: float, radius: float,
               centre: np.ndarray) -> float | None:
@@ -288,8 +298,7 @@ class Detector:
         sphere = (bb - np.sqrt(disc)) / aa
         # a plane's inverse depth is affine in the pixel: its centre's equals the sides' mean
         expected = float(1 / sphere[0] - (1 / sphere[1:]).mean())
-        seen = [self.depth_along(frame, pu, pv, float(z), hw)
-                for (pu, pv), z in zip(pixels, sphere, strict=True)]
+        seen = self.depths_along(frame, rays, sphere, hw)
         if any(z is None or z <= 0 for z in seen) or expected <= 0:
             return None
         inverse = [1 / z for z in seen]  # type: ignore[operator]
@@ -315,7 +324,8 @@ class Detector:
         """Raises BadFrame for a frame that cannot be read (see :func:`check_frame`)."""
         check_frame(frame)
         s = self.s
-        floor = self.floor.update(frame_points(frame, s.floor))
+        floor = self.floor.update(frame_points(frame, s.floor)) if self.floor.due() else \
+            self.floor.estimate
         mount = floor.mounting(self.mount)
         found: dict[str, list[Ball]] = {}
         hidden: int | None = None

@@ -39,6 +39,7 @@ class FloorSettings:
     max_tilt_deg: float = field(metadata={"range": (0.1, 45.0)})
     max_height_error_m: float = field(metadata={"range": (0.001, 1.0)})
     smoothing: float = field(metadata={"range": (0.01, 1.0)})
+    every_frames: int = field(metadata={"range": (1, 1000)})
 
 
 Source = Literal["configured", "fitted", "held"]
@@ -147,6 +148,12 @@ class FloorTracker:
         self.prior = configured(mount)
         self.estimate = self.prior
         self.rng = np.random.default_rng(0)  # the same frames give the same fit
+        self.frames = 0
+
+    def due(self) -> bool:
+        """Whether this frame is one to fit on (every ``every_frames``); counts the frame."""
+        self.frames += 1
+        return self.s.enabled and (self.frames - 1) % self.s.every_frames == 0
 
     def update(self, points: np.ndarray) -> FloorEstimate:
         """The estimate after the floor seen in ``points`` (optical frame, m)."""

@@ -245,7 +245,8 @@ class SimCamera:
         really is and placed on the floor the detector would fit."""
         cam, g = self.camera, self.gates
         intr, mount = cam.intrinsics, self.mounting()
-        floor = self.floor.update(self.floor_points(mount))
+        floor = self.floor.update(self.floor_points(mount)) if self.floor.due() else \
+            self.floor.estimate
         believed = floor.mounting(cam.mounting)
         x, y, yaw = self.world.pose
         scene = self.scene()
