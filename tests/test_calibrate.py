@@ -143,6 +143,12 @@ def test_calibration_fits_the_mounting_from_the_floor(settings, tmp_path, off):
     assert abs(camera["pitch_deg"] - (18.0 + pitch)) <= 0.5
     assert abs(camera["roll_deg"] - roll) <= 0.5
     assert abs(camera["mount_height_m"] - (0.30 + height)) <= 0.01
+    seen = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag", str(path)],
+                          capture_output=True, text=True, timeout=120)
+    floor = [ln for ln in seen.stdout.splitlines() if ln.startswith("floor (fitted)")]
+    assert len(floor) == 1, seen.stdout
+    fitted_pitch = float(floor[0].split("pitch ")[1].split("°")[0])
+    assert abs(fitted_pitch - (18.0 + pitch)) <= 0.5
 
 
 def test_too_little_floor_to_fit_the_mounting_is_one_line(settings, tmp_path):

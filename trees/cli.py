@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -69,11 +70,19 @@ def cmd_perceive(args: argparse.Namespace) -> int:
                     else ""
                 print(f"{i:>5} {frame.stamp:>8.3f}  {fmt(obs.blue)} / {fmt(obs.red)} / "
                       f"{fmt(obs.green)}{hidden}")
+            mount = settings.camera.mounting if obs.floor is None else \
+                obs.floor.mounting(settings.camera.mounting)
             if out is not None:
                 cv2.imwrite(str(out / f"frame_{i:05d}.png"),
-                            annotate(frame, obs, settings.camera.mounting, detector.radius))
+                            annotate(frame, obs, mount, detector.radius))
     finally:
         rec.close()
+    floor, cam = detector.floor.estimate, settings.camera
+    if not args.json:
+        print(f"floor ({floor.source}): pitch {math.degrees(floor.pitch_rad):.2f}° (configured "
+              f"{cam.pitch_deg:.2f}°), roll {math.degrees(floor.roll_rad):.2f}° "
+              f"({cam.roll_deg:.2f}°), height {floor.height_m:.3f} m "
+              f"({cam.mount_height_m:.3f} m)")
     if out is not None and not args.json:
         print(f"annotated images in {out}/")
     return 0
