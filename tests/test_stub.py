@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import link_to
 from transport.client import MyRioClient
 from transport.codec import MotionCommand
@@ -36,3 +38,11 @@ def test_stub_prints_frames_from_client(settings):
                         "lift=+0.000")
     assert "left=-0.250" in lines[1]
     assert "turn=+0.125" in lines[2] and "lift=+1.000" in lines[2]
+
+
+@pytest.mark.parametrize("value", ["99999", "-1", "port"])
+def test_a_bad_stub_port_is_one_line(value):
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "myrio-stub", "--port", value],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "--port: expected a port in 0-65535" in proc.stderr and repr(value) in proc.stderr

@@ -32,7 +32,8 @@ def cmd_myrio_stub(args: argparse.Namespace) -> int:
     from transport.stub import serve
 
     fmap = _settings(args).myrio.frame
-    serve(args.host, args.port, fmap, sys.stdout, count=args.count)
+    serve(args.host, port_number("--port", args.port, any_port=True), fmap, sys.stdout,
+          count=args.count)
     return 0
 
 
@@ -220,11 +221,25 @@ def cmd_tree(args: argparse.Namespace) -> int:
     return 0
 
 
-def parse_address(text: str) -> tuple[str, int]:
+def _is_port(text: str, low: int) -> bool:
+    return text.isdigit() and low <= int(text) <= 65535
+
+
+def port_number(option: str, value: int | str, any_port: bool = False) -> int:
+    """A TCP port given on the command line, or a one-line SettingsError naming the option
+    (``any_port``: 0 asks for any free one). Every ``--port`` and ``HOST:PORT`` is checked
+    by :func:`_is_port`."""
+    low, text = (0 if any_port else 1), str(value)
+    if not _is_port(text, low):
+        raise SettingsError(f"{option}: expected a port in {low}-65535, got {text!r}")
+    return int(text)
+
+
+def parse_address(text: str, option: str = "--myrio") -> tuple[str, int]:
     """``HOST:PORT`` → (host, port), or a one-line SettingsError naming the value."""
     host, sep, port = text.rpartition(":")
-    if not sep or not host or not port.isdigit() or not 0 < int(port) <= 65535:
-        raise SettingsError(f"--myrio: expected HOST:PORT with a port in 1-65535, got {text!r}")
+    if not sep or not host or not _is_port(port, 1):
+        raise SettingsError(f"{option}: expected HOST:PORT with a port in 1-65535, got {text!r}")
     return host.strip("[]"), int(port)
 
 
@@ -335,7 +350,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="A stand-in for the myRIO on a bench: accepts the TCP "
                                    "client and prints each decoded 96-byte frame.")
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default: loopback)")
-    p.add_argument("--port", type=int, default=4000, help="TCP port (default 4000; 0 = any)")
+    p.add_argument("--port", default="4000", help="TCP port (default 4000; 0 = any)")
     p.add_argument("--count", type=int, default=None, help="exit after this many frames")
     _add_config(p)
     p.set_defaults(func=cmd_myrio_stub)
