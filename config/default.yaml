@@ -276,7 +276,8 @@ sim:                          # the embedded world: `corral sim` and every missi
   rim_cos: 0.2                # depth is invalid where the ball's surface is this oblique, cosine
   noise_bank: 4               # pre-drawn noise images the renderer picks from, count
   model_pixel_noise: 0.5      # perception model: image position noise of a ball, px
-  command_timeout_s: 2.0      # no myRIO frame for this long: the last command holds, s
+  command_timeout_s: 2.0      # each step waits this long (wall time) for the controller's frame; none: the last command holds, s
+  myrio_watchdog_s: 0.25      # the myRIO's watchdog: no frame for this long (simulated time) and the wheels stop (0: none), s
   worlds:                     # the world profiles; each run draws its own faults from its seed
     ideal:                    # the perfect robot: it does exactly what its calibration says
       gain_bias: 1.0          # every drive gain is this times its draw (a calibration corner: 0.85, 1.15), factor

@@ -70,6 +70,7 @@ class SimSettings:
     noise_bank: int = field(metadata={"range": (1, 32)})
     model_pixel_noise: float = field(metadata={"range": (0.0, 10.0)})
     command_timeout_s: float = field(metadata={"range": (0.01, 60.0)})
+    myrio_watchdog_s: float = field(metadata={"range": (0.0, 60.0)})
     worlds: WorldProfiles
 
     @property

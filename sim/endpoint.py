@@ -2,7 +2,8 @@
 
 The world asks it for the next command once per step, so the simulation runs in lock-step
 with the controller; a frame that does not come in time leaves the last command in force,
-as the real myRIO would.
+until the myRIO's watchdog stops the wheels: no frame for ``watchdog_s`` of simulated time
+and the command is STOP, as the real myRIO's code must do (docs/myrio.md).
 """
 
 from __future__ import annotations
@@ -18,9 +19,13 @@ log = logging.getLogger(__name__)
 class MyRioEndpoint:
     """Listens on 127.0.0.1 (ephemeral port) for the controller's myRIO client."""
 
-    def __init__(self, fmap: FrameMap, timeout_s: float) -> None:
+    GONE_WAIT_S = 0.05  # with the controller gone, each step waits this long for it (wall)
+
+    def __init__(self, fmap: FrameMap, timeout_s: float, watchdog_s: float = 0.0) -> None:
         self.fmap = fmap
         self.timeout_s = timeout_s
+        self.watchdog_s = watchdog_s  # 0: none, the last command holds for ever
+        self.last_frame_at: float | None = None
         self.server = socket.create_server(("127.0.0.1", 0))
         self.server.settimeout(timeout_s)
         self.conn: socket.socket | None = None
@@ -41,23 +46,33 @@ class MyRioEndpoint:
         if first is not None:
             self.last = decode(first, self.fmap)
 
-    def next_command(self) -> MotionCommand:
-        """The next frame's command; the last one holds when none comes within the timeout."""
+    def next_command(self, now: float | None = None) -> MotionCommand:
+        """The next frame's command at simulated time ``now``; the last one holds when none
+        comes within the timeout, and STOP once none came for the watchdog's time."""
         try:
             if self.conn is None:
+                self.server.settimeout(min(self.timeout_s, self.GONE_WAIT_S))
                 self.conn, _ = self.server.accept()
                 self.conn.settimeout(self.timeout_s)
             data = recv_frame(self.conn)
         except (TimeoutError, OSError) as exc:
             self.missed += 1
-            log.warning("simulated myRIO: no frame (%s); the last command holds", exc)
-            return self.last
+            log.warning("simulated myRIO: no frame (%s)", exc)
+            return self._held(now)
         if data is None:
             self.conn.close()
             self.conn = None
-            return self.last
+            return self._held(now)
         self.frames += 1
+        self.last_frame_at = now
         self.last = decode(data, self.fmap)
+        return self.last
+
+    def _held(self, now: float | None) -> MotionCommand:
+        """The last command, or STOP once the watchdog has run out."""
+        if self.watchdog_s > 0 and now is not None and self.last_frame_at is not None \
+                and now - self.last_frame_at >= self.watchdog_s - 1e-9:
+            return STOP
         return self.last
 
     def close(self) -> None:

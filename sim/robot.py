@@ -27,7 +27,7 @@ class SimulatedRobot:
         self.world = World(scenario, s, faults=faults)
         self.camera = SimCamera(self.world, camera, s, gates, seed=scenario.seed,
                                 faults=faults)
-        self.endpoint = MyRioEndpoint(fmap, s.command_timeout_s)
+        self.endpoint = MyRioEndpoint(fmap, s.command_timeout_s, s.myrio_watchdog_s)
         self.dt = 1.0 / camera.fps
         self.steps = 0
 
@@ -42,7 +42,7 @@ class SimulatedRobot:
 
     def advance(self) -> None:
         """Wait for the controller's next myRIO frame, then step the world by one frame time."""
-        self.world.step(self.endpoint.next_command(), self.dt)
+        self.world.step(self.endpoint.next_command(self.world.time), self.dt)
         self.steps += 1
 
     def frame(self) -> Frame | None:

@@ -263,3 +263,32 @@ def test_same_seed_same_run_to_the_bit(settings):
     a, b = _scripted_run(settings, 11), _scripted_run(settings, 11)
     assert a[0] == b[0] and a[1] == b[1] and a[2] == b[2]
     assert np.array_equal(a[3].color, b[3].color) and np.array_equal(a[3].depth, b[3].depth)
+
+
+def test_the_simulated_myrio_watchdog_stops_the_wheels_when_the_pc_dies(settings):
+    """The PC dies mid-drive (frames just stop, no closing STOP): the last command holds only
+    until the watchdog (0.25 s of no frame), then the wheels are stopped, within 0.3 s of
+    the last frame."""
+    import socket
+
+    from transport.codec import STOP, encode
+    robot = _robot(settings)
+    fmap = settings.myrio.frame
+    pc = socket.create_connection(("127.0.0.1", robot.port), timeout=10)
+    pc.sendall(encode(STOP, fmap))  # every connection opens with STOP
+    robot.connected()
+    for _ in range(30):  # a second at full speed ahead
+        pc.sendall(encode(MotionCommand(forward=1.0), fmap))
+        robot.advance()
+    last_frame = robot.world.time - robot.dt  # the step that took the last frame began here
+    pc.close()  # the PC dies
+    stopped_at = None
+    for _ in range(20):
+        robot.advance()
+        if stopped_at is None and robot.world.command == STOP:
+            stopped_at = robot.world.time - robot.dt
+    assert settings.sim.myrio_watchdog_s == 0.25
+    assert stopped_at is not None and stopped_at - last_frame <= 0.3
+    assert stopped_at - last_frame >= 0.25 - 1e-9  # it held the last command until then
+    assert robot.world.vel[0] < 0.2 * settings.sim.forward_full_mps  # the wheels run down
+    robot.close()

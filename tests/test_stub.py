@@ -46,3 +46,26 @@ def test_a_bad_stub_port_is_one_line(value):
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
     assert "--port: expected a port in 0-65535" in proc.stderr and repr(value) in proc.stderr
+
+
+def test_stub_warns_when_frames_stop_for_longer_than_the_watchdog(settings):
+    import socket
+
+    from transport.codec import STOP, encode
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "2"],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        port = int(proc.stdout.readline().rsplit(":", 1)[1])
+        with socket.create_connection(("127.0.0.1", port), timeout=10) as pc:
+            pc.sendall(encode(STOP, settings.myrio.frame))
+            assert proc.stdout.readline().startswith("client")
+            assert proc.stdout.readline().startswith("frame 1:")
+            # nothing more is sent: the next line is the watchdog's warning, once
+            warning = proc.stdout.readline()
+            assert warning.startswith("warning: no frame for 0.25 s"), warning
+            pc.sendall(encode(MotionCommand(forward=0.5), settings.myrio.frame))
+            assert proc.stdout.readline().startswith("frame 2: forward=+0.500")
+        assert proc.wait(timeout=30) == 0
+    finally:
+        proc.kill()

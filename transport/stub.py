@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import select
 import socket
 from typing import TextIO
 
@@ -14,8 +15,13 @@ def format_frame(n: int, data: bytes, fmap: FrameMap) -> str:
             f"roller={cmd.roller:+.3f} lift={cmd.lift:+.3f}")
 
 
-def serve(host: str, port: int, fmap: FrameMap, out: TextIO, count: int | None = None) -> int:
-    """Accept one client at a time and print each decoded frame; returns frames printed."""
+WATCHDOG_S = 0.25  # a myRIO stops its wheels when no frame came for this long (docs/myrio.md)
+
+
+def serve(host: str, port: int, fmap: FrameMap, out: TextIO, count: int | None = None,
+          watchdog_s: float = WATCHDOG_S) -> int:
+    """Accept one client at a time and print each decoded frame, and a warning when frames
+    stop for longer than a myRIO's watchdog; returns frames printed."""
     printed = 0
     with socket.create_server((host, port)) as server:
         bound = server.getsockname()
@@ -24,7 +30,15 @@ def serve(host: str, port: int, fmap: FrameMap, out: TextIO, count: int | None =
             conn, peer = server.accept()
             print(f"client {peer[0]}:{peer[1]} connected", file=out, flush=True)
             with conn:
+                silent = False
                 while count is None or printed < count:
+                    if not select.select([conn], [], [], watchdog_s)[0]:
+                        if not silent:
+                            print(f"warning: no frame for {watchdog_s:g} s: a myRIO's watchdog "
+                                  "stops the wheels now", file=out, flush=True)
+                        silent = True
+                        continue
+                    silent = False
                     data = recv_frame(conn)
                     if data is None:
                         print("client disconnected", file=out, flush=True)
