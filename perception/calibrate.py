@@ -321,9 +321,7 @@ def detections(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
 def counts(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
            ) -> list[dict[str, int]]:
     """Balls detected in each frame, per colour, with settings ``s``."""
-    detector = Detector(s, camera)
-    return [{c: len(getattr(obs, c)) for c in COLORS}
-            for obs in (detector.detect(frame) for frame in frames)]
+    return [{c: len(seen[c]) for c in COLORS} for seen in detections(frames, s, camera)]
 
 
 def per_frame(found: list[dict[str, int]]) -> dict[str, float]:
