@@ -79,8 +79,20 @@ class _Pipeline:
                               "be read at the balls' colour pixels") from None
         self.depth_scale = profile.get_device().first_depth_sensor().get_depth_scale()
         self.align = rs.align(rs.stream.color) if align else None
+        self.device = profile.get_device()
+        self.fps = color.fps()
         self.last_number = -1
         self.dropped = 0
+
+    def device_info(self) -> dict[str, str]:
+        """The camera's name, serial number and firmware, as far as the device tells."""
+        out = {}
+        for key, what in (("name", "name"), ("serial", "serial_number"),
+                          ("firmware", "firmware_version")):
+            info = getattr(self.rs.camera_info, what)
+            if self.device.supports(info):
+                out[key] = str(self.device.get_info(info))
+        return out
 
     def to_frame(self, frames: Any) -> Frame | None:
         color = frames.get_color_frame()

@@ -243,6 +243,35 @@ def parse_address(text: str, option: str = "--myrio") -> tuple[str, int]:
     return host.strip("[]"), int(port)
 
 
+def cmd_check(args: argparse.Namespace) -> int:
+    from perception.realsense import RealSenseCamera, Recording
+    from trees.check import Line, camera_lines, first_frames, link_line
+
+    settings = _settings(args)
+    host, port = parse_address(args.myrio) if args.myrio else (settings.myrio.host,
+                                                                settings.myrio.port)
+    lines: list[Line] = []
+    try:
+        source = Recording(args.camera) if args.camera else RealSenseCamera(settings.camera)
+    except CameraError as exc:
+        lines.append(Line("fail", "camera", str(exc)))
+    else:
+        try:
+            frames = first_frames(source.frames())
+            p = source._p
+            i = p.color_intr
+            lines += camera_lines(p.device_info(), (i.width, i.height, p.fps),
+                                  (i.fx, i.fy, i.cx, i.cy), frames, settings)
+        except CameraError as exc:
+            lines.append(Line("fail", "camera", str(exc)))
+        finally:
+            source.close()
+    lines.append(link_line(host, port, settings))
+    for line in lines:
+        print(line, flush=True)
+    return 1 if any(line.level == "fail" for line in lines) else 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
     import signal
@@ -462,6 +491,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="serve the run live on 127.0.0.1:<log.live_port> for Foxglove")
     _add_config(p)
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("check", help="the pre-flight check: camera, mounting, colours, link",
+                       description="One line per check (ok, warn or fail, with the fix): the "
+                                   "camera's device, streams, rates and intrinsics against the "
+                                   "config, the floor it sees against the configured mounting "
+                                   "(fails beyond 1° or 1 cm), the balls in view per colour, "
+                                   "and the link to the myRIO (it connects and sends one STOP "
+                                   "frame). It never moves the robot. Exits 0 when nothing "
+                                   "fails.")
+    p.add_argument("--camera", metavar="FILE",
+                   help="check this .bag/.db3 recording instead of the live camera")
+    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
+                   "myrio.host and myrio.port)")
+    _add_config(p)
+    p.set_defaults(func=cmd_check)
     return parser
 
 
