@@ -272,6 +272,35 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 1 if any(line.level == "fail" for line in lines) else 0
 
 
+def cmd_teleop(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from transport.client import MyRioClient
+    from trees import teleop
+
+    settings = _settings(args)
+    if not 0.0 < args.speed <= 1.0:
+        raise SettingsError(f"--speed: expected a fraction of full scale in (0, 1], got "
+                            f"{args.speed:g}")
+    if not sys.stdin.isatty():
+        raise SettingsError("corral teleop: needs a terminal to read keys from (stdin is not "
+                            "one)")
+    link = settings.myrio
+    if args.myrio:
+        host, port = parse_address(args.myrio)
+        link = dataclasses.replace(link, host=host, port=port)
+    print(f"teleop: myRIO at {link.host}:{link.port}, speed {args.speed:g}, frames at "
+          f"{settings.run.tick_hz:g} Hz; STOP {teleop.DEAD_MAN_S:g} s after the last key",
+          flush=True)
+    client = MyRioClient(link).start()
+    try:
+        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed)
+    finally:
+        client.close()  # STOP last
+    print(f"teleop: {sent} frames sent; the last was STOP", flush=True)
+    return 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
     import signal
@@ -505,6 +534,19 @@ def build_parser() -> argparse.ArgumentParser:
                    "myrio.host and myrio.port)")
     _add_config(p)
     p.set_defaults(func=cmd_check)
+    p = sub.add_parser("teleop", help="drive the robot by hand from this terminal",
+                       description="w/s forward/back, a/d left/right, q/e turn left "
+                                   "(counter-clockwise)/right, space STOP, Esc or Ctrl-C "
+                                   "quits. Hold a key to move; 0.3 s after the last key "
+                                   "press it sends STOP (a dead man's switch). Frames go at "
+                                   "run.tick_hz the whole time, STOP first and last, and the "
+                                   "status line shows the command and the raw frame values.")
+    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
+                   "myrio.host and myrio.port)")
+    p.add_argument("--speed", type=float, default=0.3,
+                   help="command of each key, a fraction of full scale (default 0.3)")
+    _add_config(p)
+    p.set_defaults(func=cmd_teleop)
     return parser
 
 
