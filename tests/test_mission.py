@@ -21,7 +21,7 @@ from behaviours import blackboard as K
 from perception.observation import Observation
 from sim.scenario import generate, load_scenario
 from tests.behaviour_harness import balls
-from transport.codec import STOP
+from transport.codec import STOP, MotionCommand
 from trees.mission import command_filters, create_mission_tree
 from trees.runner import MissionError, Runner
 from trees.simulate import simulate
@@ -107,9 +107,25 @@ def test_link_down_stops_everything(settings):
 
 
 def test_no_command_written_means_stop(settings):
-    script = Script(settings, blue=[], red=[], green=[])
-    script.tick(3)  # surveying: standing still
-    assert set(script.sent) == {STOP}
+    """A tree whose behaviour writes nothing, after a tick that commanded motion: the
+    runner's own fallback sends STOP (the mission's Survey writes STOP itself, so a whole
+    mission would not show it)."""
+    import py_trees
+
+    from behaviours.blackboard import COMMAND
+    from trees.runner import Runner
+
+    class Quiet(py_trees.behaviour.Behaviour):
+        def update(self) -> py_trees.common.Status:
+            return py_trees.common.Status.RUNNING
+
+    sent = []
+    runner = Runner(Quiet("quiet"), clock=lambda: 0.0, perceive=lambda: None,
+                    send=sent.append, link_healthy=lambda: True)
+    runner.bb.set(COMMAND, MotionCommand(forward=0.5))  # left over from an earlier tick
+    for _ in range(3):
+        runner.tick()
+    assert sent == [STOP, STOP, STOP]
 
 
 def test_a_behaviour_that_raises_stops_the_robot_with_the_tick(settings, monkeypatch):
