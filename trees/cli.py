@@ -16,6 +16,7 @@ from config import key_name
 from perception.calibrate import CalibrationError
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
+from transport.client import LinkSettings
 from trees.runlog import LiveViewError
 from trees.runner import MissionError
 from trees.settings import Settings, SettingsError, load_settings
@@ -243,13 +244,22 @@ def parse_address(text: str, option: str = "--myrio") -> tuple[str, int]:
     return host.strip("[]"), int(port)
 
 
+def _link(settings: Settings, args: argparse.Namespace) -> LinkSettings:
+    """The myRIO link from the settings, with ``--myrio HOST:PORT`` over it."""
+    import dataclasses
+
+    if not args.myrio:
+        return settings.myrio
+    host, port = parse_address(args.myrio)
+    return dataclasses.replace(settings.myrio, host=host, port=port)
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     from perception.realsense import RealSenseCamera, Recording
     from trees.check import Line, camera_lines, first_frames, link_line
 
     settings = _settings(args)
-    host, port = parse_address(args.myrio) if args.myrio else (settings.myrio.host,
-                                                                settings.myrio.port)
+    link = _link(settings, args)
     lines: list[Line] = []
     try:
         source = Recording(args.camera) if args.camera else RealSenseCamera(settings.camera)
@@ -266,14 +276,13 @@ def cmd_check(args: argparse.Namespace) -> int:
             lines.append(Line("fail", "camera", str(exc)))
         finally:
             source.close()
-    lines.append(link_line(host, port, settings))
+    lines.append(link_line(link.host, link.port, settings))
     for line in lines:
         print(line, flush=True)
     return 1 if any(line.level == "fail" for line in lines) else 0
 
 
 def cmd_teleop(args: argparse.Namespace) -> int:
-    import dataclasses
 
     from transport.client import MyRioClient
     from trees import teleop
@@ -285,10 +294,7 @@ def cmd_teleop(args: argparse.Namespace) -> int:
     if not sys.stdin.isatty():
         raise SettingsError("corral teleop: needs a terminal to read keys from (stdin is not "
                             "one)")
-    link = settings.myrio
-    if args.myrio:
-        host, port = parse_address(args.myrio)
-        link = dataclasses.replace(link, host=host, port=port)
+    link = _link(settings, args)
     print(f"teleop: myRIO at {link.host}:{link.port}, speed {args.speed:g}, frames at "
           f"{settings.run.tick_hz:g} Hz; STOP {teleop.DEAD_MAN_S:g} s after the last key",
           flush=True)
@@ -302,7 +308,6 @@ def cmd_teleop(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    import dataclasses
     import signal
     import time
 
@@ -315,10 +320,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     st = _settings(args)
     if args.loop and not args.camera:
         raise SettingsError("--loop: goes with --camera FILE (a recording to play again)")
-    link = st.myrio
-    if args.myrio:
-        host, port = parse_address(args.myrio)
-        link = dataclasses.replace(link, host=host, port=port)
+    link = _link(st, args)
     print(f"settings: {st.source}", flush=True)
     # the logs first: a bad path or a live-view port in use is one line before anything starts
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
@@ -391,6 +393,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_myrio(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
+                   "myrio.host and myrio.port)")
+
+
 def _add_config(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", metavar="FILE",
                    help="YAML overlaid on config/default.yaml (only the keys it changes)")
@@ -426,13 +433,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_config(p)
     p.set_defaults(func=cmd_perceive)
 
-    p = sub.add_parser("calibrate", help="fit the colour thresholds to the balls in a recording",
-                       description="Finds the balls in a RealSense recording without colour "
-                                   "thresholds (round, saturated blobs whose size matches "
-                                   "their depth, on the floor), names them by hue, and "
-                                   "writes a --config overlay of the detector's colour "
-                                   "ranges, a picture of the masks before and after, and "
-                                   "the balls detected per frame before and after.")
+    p = sub.add_parser("calibrate", help="fit the camera's mounting and the colour thresholds "
+                                         "to a recording",
+                       description="Fits the camera's pitch, roll and height from the "
+                                   "floor seen in depth, then finds the balls in a RealSense "
+                                   "recording without colour thresholds (round, saturated "
+                                   "blobs whose size matches their depth, on the floor), "
+                                   "names them by hue, and writes a --config overlay of the "
+                                   "mounting, the room's white balance and the detector's "
+                                   "colour ranges (checked on the recording: a colour no "
+                                   "range fits is refused), a picture of the masks before "
+                                   "and after, and the balls detected per frame before and "
+                                   "after.")
     p.add_argument("--bag", required=True, metavar="FILE", help="a .bag or .db3 recording")
     p.add_argument("--out", default="calibration.yaml", metavar="FILE",
                    help="the overlay to write (default calibration.yaml); the masks picture "
@@ -512,8 +524,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="play this .bag/.db3 recording in real time as the camera")
     p.add_argument("--loop", action="store_true",
                    help="with --camera: start the recording again each time it ends")
-    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
-                   "myrio.host and myrio.port)")
+    _add_myrio(p)
     p.add_argument("--log", metavar="FILE", help="write one JSON line per tick here, and "
                    "run.mcap (for Foxglove) beside it")
     p.add_argument("--live", action="store_true",
@@ -530,8 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "fails.")
     p.add_argument("--camera", metavar="FILE",
                    help="check this .bag/.db3 recording instead of the live camera")
-    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
-                   "myrio.host and myrio.port)")
+    _add_myrio(p)
     _add_config(p)
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("teleop", help="drive the robot by hand from this terminal",
@@ -541,8 +551,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "press it sends STOP (a dead man's switch). Frames go at "
                                    "run.tick_hz the whole time, STOP first and last, and the "
                                    "status line shows the command and the raw frame values.")
-    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
-                   "myrio.host and myrio.port)")
+    _add_myrio(p)
     p.add_argument("--speed", type=float, default=0.3,
                    help="command of each key, a fraction of full scale (default 0.3)")
     _add_config(p)
