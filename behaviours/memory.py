@@ -40,9 +40,8 @@ Motion = tuple[float, float, float]  # dx, dy (m) and dyaw (rad), in the axes it
 
 def compose(motion: Motion, step: Motion) -> Motion:
     """``motion`` followed by ``step`` (given in the axes ``motion`` ends in)."""
-    mx, my, myaw = motion
-    c, s = math.cos(myaw), math.sin(myaw)
-    return (mx + c * step[0] - s * step[1], my + s * step[0] + c * step[1], myaw + step[2])
+    x, y = from_frame(step[:2], motion[:2], motion[2])
+    return (x, y, motion[2] + step[2])
 
 
 def since_capture(obs: Observation, motion: Motion) -> Observation:

@@ -22,7 +22,7 @@ import cv2
 import numpy as np
 
 from perception.frame import Intrinsics, Mounting
-from perception.geometry import camera_rotation
+from perception.geometry import Point, camera_rotation, to_frame
 
 # HSV (OpenCV: H 0-180) of the lit side of each ball; shading scales V down to 60 %, which
 # keeps every pixel inside the field thresholds (green's V must stay within 66-146).
@@ -194,12 +194,10 @@ class Renderer:
         """A flat patch: rays meet its plane; in front of what is drawn, it is painted (and its
         depth is the plane's)."""
         x, y, yaw = pose
-        c, s = math.cos(yaw), math.sin(yaw)
 
-        def robot(v: tuple[float, float, float]) -> np.ndarray:
-            return np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]])
-        px, py, pz = patch.centre
-        centre = robot((px - x, py - y, pz)) - view.cam
+        def robot(v: tuple[float, float, float], origin: Point = (0.0, 0.0)) -> np.ndarray:
+            return np.array([*to_frame((v[0], v[1]), origin, yaw), v[2]])
+        centre = robot(patch.centre, (x, y)) - view.cam
         n, ax = robot(patch.normal), robot(patch.axis)
         across = np.cross(n, ax)
         o, no, ao, xo = (view.rot.T @ v for v in (centre, n, ax, across))  # optical frame
