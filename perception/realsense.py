@@ -14,6 +14,7 @@ import subprocess
 import sys
 import threading
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +59,15 @@ _TO_BGR: dict[str, int | None] = {"bgr8": None, "rgb8": cv2.COLOR_RGB2BGR,
                                   "yuyv": cv2.COLOR_YUV2BGR_YUY2}
 
 
+@dataclass(frozen=True)
+class StreamInfo:
+    """What a source's device says of itself and its colour stream (for ``corral check``)."""
+
+    device: dict[str, str]  # name, serial, firmware, as far as the device tells
+    color: Intrinsics
+    fps: int
+
+
 class _Pipeline:
     """Shared part of both sources: turns the SDK's framesets into Frames, once each, and
     counts what it had to leave out (a colour frame number skipped, or a frameset with no
@@ -84,15 +94,15 @@ class _Pipeline:
         self.last_number = -1
         self.dropped = 0
 
-    def device_info(self) -> dict[str, str]:
-        """The camera's name, serial number and firmware, as far as the device tells."""
-        out = {}
+    def stream_info(self) -> StreamInfo:
+        """The device's name, serial number and firmware, and the colour stream."""
+        device = {}
         for key, what in (("name", "name"), ("serial", "serial_number"),
                           ("firmware", "firmware_version")):
             info = getattr(self.rs.camera_info, what)
             if self.device.supports(info):
-                out[key] = str(self.device.get_info(info))
-        return out
+                device[key] = str(self.device.get_info(info))
+        return StreamInfo(device, self.color_intr, self.fps)
 
     def to_frame(self, frames: Any) -> Frame | None:
         color = frames.get_color_frame()
@@ -143,6 +153,9 @@ class RealSenseCamera:
         except RuntimeError as exc:
             raise CameraError(f"RealSense camera '{self.name}' would not start: {exc}") from None
         self._p = _Pipeline(rs, pipe, profile, align, f"camera '{self.name}'")
+
+    def stream_info(self) -> StreamInfo:
+        return self._p.stream_info()
 
     def describe(self) -> str:
         i = self._p.color_intr
@@ -258,6 +271,9 @@ class Recording:
     def dropped(self) -> int:
         """Frames the file (or the SDK) left out, from gaps in the colour frame numbers."""
         return self._p.dropped
+
+    def stream_info(self) -> StreamInfo:
+        return self._p.stream_info()
 
     def describe(self) -> str:
         c, d = self._p.color_intr, self._p.depth_intr

@@ -19,6 +19,7 @@ from perception.calibrate import fit_mounting
 from perception.detector import Detector
 from perception.frame import Frame
 from perception.observation import COLORS
+from perception.realsense import StreamInfo
 from transport.codec import STOP, encode
 from trees.settings import Settings
 
@@ -40,11 +41,10 @@ class Line:
         return f"{self.level:<4} {self.name}: {self.text}"
 
 
-def camera_lines(device: dict[str, str], color: tuple[int, int, int],
-                 intrinsics: tuple[float, float, float, float], frames: list[Frame],
-                 settings: Settings) -> list[Line]:
-    """The camera's checks: ``color`` is (width, height, fps) as the device streams it."""
-    cam = settings.camera
+def camera_lines(info: StreamInfo, frames: list[Frame], settings: Settings) -> list[Line]:
+    """The camera's checks, from what its device says and the frames it gave."""
+    cam, device, i = settings.camera, info.device, info.color
+    color = (i.width, i.height, info.fps)
     out = [Line("ok", "camera", ", ".join(f"{k} {v}" for k, v in device.items()))
            if device.get("name") else Line("warn", "camera", "the device gives no name, "
                                            "serial or firmware (a recording made offline?)")]
@@ -54,7 +54,7 @@ def camera_lines(device: dict[str, str], color: tuple[int, int, int],
                    "warn", "streams", f"colour {color[0]}×{color[1]} at {color[2]} fps, the "
                    f"config says {want[0]}×{want[1]} at {want[2]}: set camera.width, "
                    "camera.height and camera.fps"))
-    fx, fy, cx, cy = intrinsics
+    fx, fy, cx, cy = i.fx, i.fy, i.cx, i.cy
     off = max(abs(fx - cam.fx) / cam.fx, abs(fy - cam.fy) / cam.fy,
               abs(cx - cam.cx) / cam.width, abs(cy - cam.cy) / cam.height)
     text = f"fx {fx:.1f} fy {fy:.1f} cx {cx:.1f} cy {cy:.1f} px"

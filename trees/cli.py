@@ -268,10 +268,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     else:
         try:
             frames = first_frames(source.frames())
-            p = source._p
-            i = p.color_intr
-            lines += camera_lines(p.device_info(), (i.width, i.height, p.fps),
-                                  (i.fx, i.fy, i.cx, i.cy), frames, settings)
+            lines += camera_lines(source.stream_info(), frames, settings)
         except CameraError as exc:
             lines.append(Line("fail", "camera", str(exc)))
         finally:
