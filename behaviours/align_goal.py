@@ -7,7 +7,7 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour, clamp
+from behaviours.base import Condition, MissionBehaviour, clamp
 from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, POSE
 from behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
 from perception.geometry import to_frame
@@ -26,10 +26,10 @@ class AlignToGoal(MissionBehaviour):
     reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
     writes = (FINAL_LEFT,)
 
-    def __init__(self, s: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
+    def __init__(self, align: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
                  name: str = "AlignToGoal") -> None:
         super().__init__(name)
-        self.s, self.cal, self.arena = s, drive, arena
+        self.align, self.cal, self.arena = align, drive, arena
         self.final_until: float | None = None
 
     def initialise(self) -> None:
@@ -39,9 +39,9 @@ class AlignToGoal(MissionBehaviour):
     def final_time(self, ahead_m: float) -> float:
         """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
         now: at the learned forward gain, less the wheels' run-on after the stop."""
-        s, cal = self.s, self.cal
-        speed = s.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
-        return self.now + max(0.0, ahead_m - s.final_range_m) / speed - cal.response_time_s
+        align, cal = self.align, self.cal
+        speed = align.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return self.now + max(0.0, ahead_m - align.final_range_m) / speed - cal.response_time_s
 
     def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
         """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame):
@@ -57,7 +57,7 @@ class AlignToGoal(MissionBehaviour):
         return (seen[0] + (other[0] - this[0]) / 2, seen[1] + (other[1] - this[1]) / 2)
 
     def update(self) -> Status:
-        s = self.s
+        align = self.align
         greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
         if self.final_until is not None:
             if len(greens) == 2:  # still in view: the rest of the approach from what is seen
@@ -67,7 +67,7 @@ class AlignToGoal(MissionBehaviour):
             if left <= 0.0:
                 self.drive()
                 return Status.SUCCESS
-            self.drive(forward=s.approach_speed)
+            self.drive(forward=align.approach_speed)
             return Status.RUNNING
         if not greens:
             return Status.FAILURE
@@ -75,37 +75,37 @@ class AlignToGoal(MissionBehaviour):
             g = greens[0]
             mid = self.middle_beside(g.xy)
             # nearer than the hand-off the other one may be under the view: back up a little
-            forward = s.approach_speed if g.x > s.handoff_m else \
-                -s.approach_speed if g.x < s.handoff_m - s.back_band_m else 0.0
+            forward = align.approach_speed if g.x > align.handoff_m else \
+                -align.approach_speed if g.x < align.handoff_m - align.back_band_m else 0.0
             self.drive(forward=forward,
-                       turn=clamp(s.turn_gain * math.atan2(mid[1], mid[0]), s.max_turn))
+                       turn=clamp(align.turn_gain * math.atan2(mid[1], mid[0]), align.max_turn))
             self.feedback_message = "one green ball"
             return Status.RUNNING
         left, right = greens[0], greens[-1]
         mid = ((left.x + right.x) / 2, (left.y + right.y) / 2)
-        if mid[0] > s.far_m:
+        if mid[0] > align.far_m:
             far = max(greens, key=lambda b: b.range)
-            self.drive(forward=s.far_speed,
-                       turn=clamp(s.turn_gain * math.atan2(far.y, far.x), s.max_turn))
+            self.drive(forward=align.far_speed,
+                       turn=clamp(align.turn_gain * math.atan2(far.y, far.x), align.max_turn))
             self.feedback_message = "far: head for the farther green ball"
             return Status.RUNNING
         skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
-        square = abs(skew) <= math.radians(s.square_tolerance_deg)
-        centred = abs(mid[1]) <= s.centre_tolerance_m
-        if square and centred and mid[0] <= s.handoff_m:
+        square = abs(skew) <= math.radians(align.square_tolerance_deg)
+        centred = abs(mid[1]) <= align.centre_tolerance_m
+        if square and centred and mid[0] <= align.handoff_m:
             self.final_until = self.final_time(mid[0])
             self.bb.set(FINAL_LEFT, max(0.0, self.final_until - self.now))
-            self.drive(forward=s.approach_speed)
-            self.feedback_message = f"final approach {mid[0] - s.final_range_m:.2f} m"
+            self.drive(forward=align.approach_speed)
+            self.feedback_message = f"final approach {mid[0] - align.final_range_m:.2f} m"
             return Status.RUNNING
-        forward = s.approach_speed if mid[0] > s.handoff_m else 0.0
-        self.drive(forward=forward, turn=clamp(-s.turn_gain * skew, s.max_turn),
-                   left=clamp(s.lateral_gain_per_m * mid[1], s.max_lateral))
+        forward = align.approach_speed if mid[0] > align.handoff_m else 0.0
+        self.drive(forward=forward, turn=clamp(-align.turn_gain * skew, align.max_turn),
+                   left=clamp(align.lateral_gain_per_m * mid[1], align.max_lateral))
         self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
         return Status.RUNNING
 
 
-class AtBasket(MissionBehaviour):
+class AtBasket(Condition):
     """SUCCESS once the final approach to the basket has been driven to its end."""
 
     reads = (FINAL_LEFT,)

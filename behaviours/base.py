@@ -4,6 +4,7 @@ Observation, and writing the one command of the tick."""
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
 import py_trees
 from py_trees.common import Access
@@ -15,6 +16,7 @@ from transport.codec import MotionCommand
 
 
 def clamp(v: float, limit: float) -> float:
+    """``v`` limited to [-limit, limit]."""
     return max(-limit, min(limit, v))
 
 
@@ -46,28 +48,42 @@ class Odometry:
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):
-    """A behaviour that reads the clock and the Observation and may write ``/command``;
-    subclasses name the other keys they read and write."""
+    """A behaviour of the mission: reads the clock and the Observation.
+
+    Subclasses name the other keys they read and write in ``reads`` and ``writes``; the
+    blackboard client registers exactly those. An action (``commands`` true) may also
+    write ``/command``; conditions and the data-gathering branch may not.
+    """
 
     reads: tuple[str, ...] = ()
     writes: tuple[str, ...] = ()
+    commands: ClassVar[bool] = True
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self.bb = self.attach_blackboard_client(name=name)
         for key in (CLOCK, OBSERVATION, *self.reads):
             self.bb.register_key(key=key, access=Access.READ)
-        for key in (COMMAND, *self.writes):
+        for key in ((COMMAND,) if self.commands else ()) + tuple(self.writes):
             self.bb.register_key(key=key, access=Access.WRITE)
 
     @property
     def now(self) -> float:
+        """The mission's clock, s (simulated or wall time: the runner's)."""
         return float(self.bb.get(CLOCK))
 
     @property
     def obs(self) -> Observation:
+        """The confirmed Observation of this tick."""
         return self.bb.get(OBSERVATION)
 
     def drive(self, forward: float = 0.0, left: float = 0.0, turn: float = 0.0,
               roller: float = 0.0, lift: float = 0.0) -> None:
+        """Writes this tick's command (all zero: STOP); only actions may."""
         self.bb.set(COMMAND, MotionCommand(forward, left, turn, roller, lift))
+
+
+class Condition(MissionBehaviour):
+    """A condition: SUCCESS or FAILURE within one tick, no state kept, no command."""
+
+    commands = False

@@ -1,23 +1,33 @@
 """The blackboard contract: every key the mission uses, its type, and who writes it.
 
 Behaviours and tests take key names only from here. Values live with their producers:
-Observation in perception, MotionCommand in transport, Plan in behaviours.planner.
+Observation in perception, MotionCommand in transport, Plan in behaviours.planning.order.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from behaviours.planner import Plan
+from behaviours.planning.order import Plan
 from perception.observation import Observation
 from transport.codec import MotionCommand
+
+EVERY = "every mission behaviour"  # in ``readers``: each behaviour of the tree reads it
 
 
 @dataclass(frozen=True)
 class Key:
+    """One blackboard key: its name, its value's type, who writes and reads it, and why.
+
+    ``writers`` and ``readers`` are class names (``Runner`` for the runner, the command
+    filters by theirs). ``tests/test_contract.py`` derives both from the access each
+    behaviour registers and fails when they differ from what is written here.
+    """
+
     name: str
     type: type | str
-    writer: str
+    writers: tuple[str, ...]
+    readers: tuple[str, ...]
     why: str
 
 
@@ -43,46 +53,74 @@ LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
 FINAL_LEFT = "/mission/final_left"
 PUSH_LEFT = "/mission/push_left"
+DODGES = "/mission/dodges"
 
 KEYS: tuple[Key, ...] = (
-    Key(CLOCK, float, "runner", "simulated or wall time, s; behaviours never read a clock"),
-    Key(RAW_OBSERVATION, Observation, "runner", "the newest frame's detections, as they are"),
-    Key(OBSERVATION, Observation, "ConfirmBalls",
+    Key(CLOCK, float, ("Runner",), (EVERY,),
+        "simulated or wall time, s; behaviours never read a clock"),
+    Key(RAW_OBSERVATION, Observation, ("Runner",), ("ConfirmBalls",),
+        "the newest frame's detections, as they are"),
+    Key(OBSERVATION, Observation, ("ConfirmBalls",), (EVERY, "KeepOffWalls"),
         "the balls confirmed over frames: what every decision reads"),
-    Key(SURVEY_FRAMES, "list[Observation]", "Survey", "frames looked at before planning"),
-    Key(SURVEY, Observation, "Survey", "the multi-frame average that Plan uses"),
-    Key(PLAN, Plan, "Plan", "visiting order, rough angles, mode, predicted cost"),
-    Key(COLLECTED, int, "TrackBlue", "planned stages whose ball was taken in"),
-    Key(SKIPPED, int, "SearchBlue, Unstick",
+    Key(SURVEY_FRAMES, "list[Observation]", ("Survey",), ("Survey",),
+        "frames looked at before planning"),
+    Key(SURVEY, Observation, ("Survey",), ("Localise", "Plan"),
+        "the multi-frame average that Plan uses"),
+    Key(PLAN, Plan, ("Plan",), ("BackOff", "BallDone", "Localise", "Plan", "RotateRoughAngle",
+                                "SearchBlue", "SearchGoal", "TrackBlue"),
+        "visiting order, rough angles, mode, predicted cost"),
+    Key(COLLECTED, int, ("TrackBlue",), ("BallDone", "TrackBlue"),
+        "planned stages whose ball was taken in"),
+    Key(SKIPPED, int, ("SearchBlue", "Unstick"), ("BallDone", "SearchBlue", "TrackBlue", "Unstick"),
         "stages given up after a full search or after being stuck too often"),
-    Key(TAKEN, "tuple[int, ...]", "TrackBlue",
+    Key(TAKEN, "tuple[int, ...]", ("TrackBlue",),
+        ("BackOff", "Localise", "RotateRoughAngle", "SearchBlue", "SearchGoal", "TrackBlue"),
         "the plan's targets taken in so far (by where the mouth was), whatever the stage"),
-    Key(HEADING_CORRECTION, float, "AvoidRed, SearchBlue",
+    Key(HEADING_CORRECTION, float, ("RotateRoughAngle", "SearchBlue", "SearchGoal", "TurnBack"),
+        ("RotateRoughAngle", "SearchBlue", "SearchGoal", "TurnBack"),
         "turn (rad) made off-plan, to add to the next rough angle"),
-    Key(TURN_DONE, "dict[str, float]", "RotateRoughAngle",
-        "seconds of each rough turn already made, so a paused turn resumes"),
-    Key(PUSHING, bool, "TrackBlue", "true during the forced push: no dodging then"),
-    Key(COMMAND, "MotionCommand | None", "the running behaviour",
-        "what to send this tick; None means STOP"),
-    Key(SENT, MotionCommand, "runner", "the command sent last tick, for dead reckoning"),
-    Key(WANTED, MotionCommand, "runner",
+    Key(TURN_DONE, "dict[str, tuple[float, float]]", ("RotateRoughAngle",), ("RotateRoughAngle",),
+        "each rough turn's (target heading rad, seconds still allowed), by behaviour name,"
+        " so a paused turn resumes"),
+    Key(PUSHING, bool, ("TrackBlue",), ("RedInPath",),
+        "true during the forced push: no dodging then"),
+    Key(COMMAND, "MotionCommand | None",
+        ("AlignToGoal", "BackOff", "BackOut", "Detour", "LaneDodge", "Release",
+         "RotateRoughAngle", "Runner", "SearchBlue", "SearchGoal", "Stop", "Survey",
+         "TrackBlue", "TurnBack", "Unstick"), ("Runner",),
+        "what to send this tick; None means STOP (the runner clears it each tick)"),
+    Key(SENT, MotionCommand, ("Runner",), ("ConfirmBalls", "Localise", "RedInPath", "TrackBlue"),
+        "the command sent last tick, for dead reckoning"),
+    Key(WANTED, MotionCommand, ("Runner",), ("Unstick",),
         "what the tree commanded last tick, before the command filters changed it"),
-    Key(LINK_HEALTHY, bool, "runner", "the myRIO link's last send got through"),
-    Key(RED_MEMORY, "tuple[tuple[float, float], ...]", "RememberRed",
+    Key(LINK_HEALTHY, bool, ("Runner",), ("SafeToMove",),
+        "the myRIO link's last send got through"),
+    Key(RED_MEMORY, "tuple[tuple[float, float], ...]", ("RememberRed",),
+        ("BackOut", "Detour", "KeepOffRed", "LaneDodge", "RedInPath", "SideOpen", "SlowNearRed",
+         "TurnBack", "Unstick"),
         "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone "
         "(one seen in few frames only for a second)"),
-    Key(POSE, "tuple[float, float, float]", "Localise",
+    Key(POSE, "Pose2 | None", ("Localise",),
+        ("AlignToGoal", "BackOff", "Detour", "KeepOffWalls", "LaneDodge", "Localise",
+         "RememberRed", "RotateRoughAngle", "SearchBlue", "SearchGoal", "SideOpen", "TrackBlue",
+         "Unstick"),
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
-    Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", "Localise",
+    Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", ("Localise",),
+        ("Localise", "RememberRed"),
         "balls that stand still at known world places: the survey's (red ones refined by"
         " later fixes) and the green ones"),
-    Key(PUSH_LEFT, "float | None", "TrackBlue",
+    Key(PUSH_LEFT, "float | None", ("TrackBlue",), ("TrackBlue",),
         "seconds of the forced push still to drive (None: not pushing)"),
-    Key(FINAL_LEFT, "float | None", "AlignToGoal",
+    Key(FINAL_LEFT, "float | None", ("AlignToGoal",), ("AlignToGoal", "AtBasket"),
         "seconds of the final approach to the basket still to drive (None: not begun)"),
-    Key(DRIVE_GAINS, "tuple[float, float, float]", "Localise",
+    Key(DRIVE_GAINS, "tuple[float, float, float]", ("Localise",),
+        ("AlignToGoal", "RotateRoughAngle", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
+    Key(DODGES, "dict[str, DodgeMemory]", ("BackOut", "Detour", "LaneDodge"),
+        ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
+        "per stage, what the last dodge left for the next: the side that did not clear, the"
+        " side that did and when, whether it backed out"),
 )
 
 INITIAL: dict[str, object] = {
@@ -91,7 +129,7 @@ INITIAL: dict[str, object] = {
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
-    FINAL_LEFT: None, PUSH_LEFT: None,
+    FINAL_LEFT: None, PUSH_LEFT: None, DODGES: {},
 }
 
-__all__ = ["KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]
+__all__ = ["EVERY", "KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

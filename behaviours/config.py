@@ -7,6 +7,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from perception.geometry import Pose2
+
 
 @dataclass(frozen=True)
 class DriveCalibration:
@@ -208,9 +210,9 @@ class ArenaSettings:
     green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
 
     @property
-    def start(self) -> tuple[float, float, float]:
+    def start(self) -> Pose2:
         """The start pose (world x, y in m, yaw in rad)."""
-        return (self.start_x_m, self.start_y_m, math.radians(self.start_yaw_deg))
+        return Pose2(self.start_x_m, self.start_y_m, math.radians(self.start_yaw_deg))
 
 
 @dataclass(frozen=True)

@@ -20,15 +20,14 @@ from py_trees.common import Status
 from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, PLAN, POSE, SENT, SURVEY, TAKEN
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
-from perception.geometry import from_frame, wrap
+from perception.geometry import Pose2, from_frame, rotate, wrap
 from perception.observation import COLORS, Observation
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)
 Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), landmark, weight
 
 
-def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float
-             ) -> tuple[float, float, float]:
+def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float) -> Pose2:
     """The world pose (x, y, yaw) that carries robot-frame points onto their world
     landmarks, weighted: ``pairs`` of (robot point, world point, weight). With landmarks
     closer together than ``min_spread_m`` the heading stays ``yaw``."""
@@ -43,8 +42,8 @@ def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float
         den = sum(w * ((p[0] - pbar[0]) * (q[0] - qbar[0]) + (p[1] - pbar[1]) * (q[1] - qbar[1]))
                   for p, q, w in pairs)
         yaw = math.atan2(num, den)
-    c, s = math.cos(yaw), math.sin(yaw)
-    return (qbar[0] - (c * pbar[0] - s * pbar[1]), qbar[1] - (s * pbar[0] + c * pbar[1]), yaw)
+    turned = rotate(pbar, yaw)
+    return Pose2(qbar[0] - turned[0], qbar[1] - turned[1], yaw)
 
 
 def spread(pairs: list[Pair]) -> float:
@@ -59,8 +58,8 @@ class GainLearner:
     displacement they show against the forward and sideways displacements the commands
     imply; older windows weigh less."""
 
-    def __init__(self, s: LocaliseSettings) -> None:
-        self.s = s
+    def __init__(self, localise: LocaliseSettings) -> None:
+        self.localise = localise
         self.gains = (1.0, 1.0, 1.0)
         self.drift = 0.0  # rad/s of turn while moving, on top of the turn commanded
         self.odo_turn = 0.0  # since the last good fix, at calibration (gain 1)
@@ -75,34 +74,35 @@ class GainLearner:
     def step(self, dx: float, dy: float, dyaw: float, yaw: float, moving_s: float) -> None:
         """Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``,
         over ``moving_s`` seconds of commanded motion."""
-        c, s = math.cos(yaw), math.sin(yaw)
+        cos, sin = math.cos(yaw), math.sin(yaw)
         self.odo_turn += dyaw
         self.odo_time += moving_s
-        self.odo_fwd[0] += c * dx
-        self.odo_fwd[1] += s * dx
-        self.odo_lat[0] -= s * dy
-        self.odo_lat[1] += c * dy
+        self.odo_fwd[0] += cos * dx
+        self.odo_fwd[1] += sin * dx
+        self.odo_lat[0] -= sin * dy
+        self.odo_lat[1] += cos * dy
 
     def learn_turn(self, heading: float) -> None:
         """Close the turn window at a good fix's ``heading``: fit the turn gain and the
         drift to every window so far (either alone while the other is not yet seen). A
         window that no turn gain within the limits, or drift within its limit, explains is
         left out: a wrong fix, or a turn held by a wall."""
-        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
+        localise = self.localise
+        lo, hi = min(localise.gain_limits), max(localise.gain_limits)
         o, t, gt = self.odo_turn, self.odo_time, self.gains[2]
         told = gt * o + self.drift * t
         seen = told + wrap(heading - self.turn_fix - told)  # type: ignore[operator]
-        limit = math.radians(s.drift_limit_deg_s)
-        if abs(o) >= math.radians(s.learn_min_turn_deg) and \
+        limit = math.radians(localise.drift_limit_deg_s)
+        if abs(o) >= math.radians(localise.learn_min_turn_deg) and \
                 not lo <= (seen - self.drift * t) / o <= hi or \
-                abs(o) < math.radians(s.learn_min_turn_deg) and t > 0 and \
+                abs(o) < math.radians(localise.learn_min_turn_deg) and t > 0 and \
                 abs(seen - gt * o) / t > limit:
             return  # a window no drive within the limits explains: a wrong fix, a stall
-        m = [s.learn_memory * a + b for a, b in zip(
+        m = [localise.learn_memory * a + b for a, b in zip(
             self.turn_sums, (o * o, o * t, t * t, o * seen, t * seen), strict=True)]
         self.turn_sums = m
-        turned = m[0] >= math.radians(s.learn_min_turn_deg) ** 2
-        moved = m[2] >= s.learn_drift_s ** 2
+        turned = m[0] >= math.radians(localise.learn_min_turn_deg) ** 2
+        moved = m[2] >= localise.learn_drift_s ** 2
         det = m[0] * m[2] - m[1] * m[1]
         if turned and moved and det > 0.2 * m[0] * m[2]:  # both, told apart
             gt, self.drift = (m[3] * m[2] - m[4] * m[1]) / det, (m[4] * m[0] - m[3] * m[1]) / det
@@ -119,7 +119,8 @@ class GainLearner:
         too little sideways motion). A window whose displacement no gain within the limits
         explains is left out (pushing against a wall once taught a forward gain of 0.6 on a
         drive at 1.02)."""
-        s, lo, hi = self.s, min(self.s.gain_limits), max(self.s.gain_limits)
+        localise = self.localise
+        lo, hi = min(localise.gain_limits), max(localise.gain_limits)
         f, lat = self.odo_fwd, self.odo_lat
         told = math.hypot(f[0] + lat[0], f[1] + lat[1])  # at gain 1
         if told == 0 or not lo <= math.hypot(*d) / told <= hi:
@@ -127,7 +128,7 @@ class GainLearner:
         new = (f[0] * f[0] + f[1] * f[1], f[0] * lat[0] + f[1] * lat[1],
                lat[0] * lat[0] + lat[1] * lat[1], f[0] * d[0] + f[1] * d[1],
                lat[0] * d[0] + lat[1] * d[1])
-        m = [s.learn_memory * a + b for a, b in zip(self.move_sums, new, strict=True)]
+        m = [localise.learn_memory * a + b for a, b in zip(self.move_sums, new, strict=True)]
         self.move_sums = m
         gf, gl, gt = self.gains
         det = m[0] * m[2] - m[1] * m[1]
@@ -138,18 +139,20 @@ class GainLearner:
             gf = (m[3] - gl * m[1]) / m[0]
         self.gains = (min(hi, max(lo, gf)), min(hi, max(lo, gl)), gt)
 
-    def good_fix(self, pose: tuple[float, float, float]) -> None:
+    def good_fix(self, pose: Pose2) -> None:
         """A fix that also fixed the heading. Once the turn, the time moving or the travel
         since the fix the window started from is large enough, learn from that window and
         start the next."""
-        s = self.s
-        if self.turn_fix is None or abs(self.odo_turn) >= math.radians(s.learn_min_turn_deg) \
-                or self.odo_time >= s.learn_drift_s:
+        localise = self.localise
+        if self.turn_fix is None or \
+                abs(self.odo_turn) >= math.radians(localise.learn_min_turn_deg) \
+                or self.odo_time >= localise.learn_drift_s:
             if self.turn_fix is not None:
                 self.learn_turn(pose[2])
             self.turn_fix, self.odo_turn, self.odo_time = pose[2], 0.0, 0.0
         f, lat = self.odo_fwd, self.odo_lat
-        if self.move_fix is None or math.hypot(*f) + math.hypot(*lat) >= s.learn_min_travel_m:
+        travel = math.hypot(*f) + math.hypot(*lat)
+        if self.move_fix is None or travel >= localise.learn_min_travel_m:
             if self.move_fix is not None:
                 self.learn_travel((pose[0] - self.move_fix[0], pose[1] - self.move_fix[1]))
             self.move_fix, self.odo_fwd, self.odo_lat = pose[:2], [0.0, 0.0], [0.0, 0.0]
@@ -159,24 +162,26 @@ class Localise(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
     is in, the landmarks."""
 
+    commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
     writes = (POSE, LANDMARKS, DRIVE_GAINS)
 
-    def __init__(self, s: LocaliseSettings, a: ArenaSettings, drive: DriveCalibration,
+    def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
         super().__init__(name)
-        self.s, self.a, self.odometry = s, a, Odometry(drive)
+        self.localise, self.arena, self.odometry = localise, arena, Odometry(drive)
         self.last_frame: int | None = None
-        self.learner = GainLearner(s)
+        self.learner = GainLearner(localise)
         self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
 
-    def start(self) -> tuple[float, float, float]:
-        return self.a.start
+    def start(self) -> Pose2:
+        """The known start pose, world frame."""
+        return Pose2(*self.arena.start)
 
     def greens(self) -> tuple[Landmark, Landmark]:
-        a = self.a
-        return (("green", a.green_x_m, a.green_half_spacing_m),
-                ("green", a.green_x_m, -a.green_half_spacing_m))
+        arena = self.arena
+        return (("green", arena.green_x_m, arena.green_half_spacing_m),
+                ("green", arena.green_x_m, -arena.green_half_spacing_m))
 
     def landmarks(self) -> tuple[Landmark, ...]:
         marks = self.bb.get(LANDMARKS)
@@ -207,8 +212,8 @@ class Localise(MissionBehaviour):
         gains = self.learner.gains
         dx, dy = odo[0] * gains[0], odo[1] * gains[1]
         dyaw = odo[2] * gains[2] + self.learner.drift * moving_s
-        c, s = math.cos(yaw + dyaw / 2), math.sin(yaw + dyaw / 2)  # at mid-turn
-        pose = (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw)
+        mid_turn = Pose2(x, y, yaw + dyaw / 2)  # the body moved along its mid-turn heading
+        pose = Pose2(*mid_turn.apply((dx, dy)), yaw + dyaw)
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
@@ -217,58 +222,58 @@ class Localise(MissionBehaviour):
         self.bb.set(DRIVE_GAINS, self.learner.gains)
         return Status.SUCCESS
 
-    def green_pair(self, obs: Observation, pose: tuple[float, float, float]) -> list[Pair]:
+    def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:
         """Both green balls in view at their known spacing: they are the basket's, whatever
         the drift. They stand against the basket wall, so a camera that sees them faces that
         wall: the one on the robot's left is the one at world -y, whatever the pose says
         (a pose turned half round once read them the other way and stayed lost)."""
-        greens = [b for b in obs.green if b.range <= self.s.max_range_m + 1.0]
+        greens = [b for b in obs.green if b.range <= self.localise.max_range_m + 1.0]
         if len(greens) != 2:
             return []
-        a, b = greens
-        spacing = 2 * self.a.green_half_spacing_m
-        if abs(math.dist(a.xy, b.xy) - spacing) > self.s.pair_spacing_tolerance_m:
+        one, other = greens
+        spacing = 2 * self.arena.green_half_spacing_m
+        if abs(math.dist(one.xy, other.xy) - spacing) > self.localise.pair_spacing_tolerance_m:
             return []
-        left, right = (a, b) if a.y > b.y else (b, a)
+        left, right = (one, other) if one.y > other.y else (other, one)
         g_pos, g_neg = self.greens()
         wl, wr = g_neg, g_pos  # facing world -x, the robot's left is world -y
         return [(left.xy, (wl[1], wl[2]), 1.0), (right.xy, (wr[1], wr[2]), 1.0)]
 
-    def correct(self, pose: tuple[float, float, float],
-                obs: Observation) -> tuple[float, float, float]:
+    def correct(self, pose: Pose2,
+                obs: Observation) -> Pose2:
         """Match, then keep the largest set of matches that agree on one shift of the pose
         (a false blob, a pushed ball or a wrong match does not), and fit to those. Both green
         balls of the basket fix the pose alone."""
-        s, marks = self.s, self.landmarks()
+        localise, marks = self.localise, self.landmarks()
         pair = self.green_pair(obs, pose)
         if pair:
-            inliers, k = pair, s.pair_gain
+            inliers, k = pair, localise.pair_gain
         else:
-            inliers, k = self.agreeing(self.matches(obs, pose, marks), pose), s.gain
-            if len(inliers) < s.min_matches:
+            inliers, k = self.agreeing(self.matches(obs, pose, marks), pose), localise.gain
+            if len(inliers) < localise.min_matches:
                 inliers = self.search_heading(obs, pose, marks)
-        if len(inliers) < s.min_matches:
+        if len(inliers) < localise.min_matches:
             return pose
-        fix = fit_pose(inliers, pose[2], s.min_spread_m)
-        if spread(inliers) >= s.min_spread_m:
+        fix = fit_pose(inliers, pose[2], localise.min_spread_m)
+        if spread(inliers) >= localise.min_spread_m:
             self.learner.good_fix(fix)
         # far landmarks fix the heading poorly, and the position inherits range × that error
         far = min(math.hypot(*p[0]) for p in inliers)
-        k *= min(1.0, (s.full_gain_range_m / far) ** 2)
-        new = (pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
-               pose[2] + k * wrap(fix[2] - pose[2]))
+        k *= min(1.0, (localise.full_gain_range_m / far) ** 2)
+        new = Pose2(pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
+                    pose[2] + k * wrap(fix[2] - pose[2]))
         if not pair and all(math.dist(from_frame(q, pose[:2], pose[2]),
-                                          from_frame(q, fix[:2], fix[2])) <= s.agree_m
+                                          from_frame(q, fix[:2], fix[2])) <= localise.agree_m
                             for q, _, _ in inliers):
             self.refine(inliers, fix)  # only while the pose was right already
         return new
 
-    def refine(self, inliers: list[Pair], pose: tuple[float, float, float]) -> None:
+    def refine(self, inliers: list[Pair], pose: Pose2) -> None:
         """Red balls that agreed with a fix (one the pose agreed with too) move their
         landmark toward where that fix puts them, weighed by how exactly each was seen
         (the survey saw them from afar; a red ball 0.2 m off its survey place was once
         driven into, unseen in the blind zone, where the memory put it by the pose)."""
-        s, marks = self.s, list(self.bb.get(LANDMARKS))
+        localise, marks = self.localise, list(self.bb.get(LANDMARKS))
         start = self.start()
         for seen, mark, _ in inliers:
             i = next((j for j, m in enumerate(marks) if m[0] == "red" and (m[1], m[2]) == mark),
@@ -277,50 +282,52 @@ class Localise(MissionBehaviour):
                 continue
             if i not in self.mark_var:
                 far = math.dist(mark, start[:2])
-                self.mark_var[i] = (s.sigma_m + s.sigma_per_m2 * far * far) ** 2
+                self.mark_var[i] = (localise.sigma_m + localise.sigma_per_m2 * far * far) ** 2
             r = math.hypot(*seen)
-            var = (s.sigma_m + s.sigma_per_m2 * r * r) ** 2 + s.refine_pose_sigma_m ** 2
+            var = (localise.sigma_m + localise.sigma_per_m2 * r * r) ** 2 + \
+                localise.refine_pose_sigma_m ** 2
             k = self.mark_var[i] / (self.mark_var[i] + var)
             wx, wy = from_frame(seen, pose[:2], pose[2])
             marks[i] = ("red", mark[0] + k * (wx - mark[0]), mark[1] + k * (wy - mark[1]))
             self.mark_var[i] *= 1.0 - k
         self.bb.set(LANDMARKS, tuple(marks))
 
-    def search_heading(self, obs: Observation, pose: tuple[float, float, float],
+    def search_heading(self, obs: Observation, pose: Pose2,
                        marks: tuple[Landmark, ...]) -> list[Pair]:
         """Nothing agrees where the pose puts the balls seen: is the heading off? Turned by
         up to ``search_deg`` either way, the turn under which most matches agree, if at
         least ``search_min_matches`` spread ones do (a pose turned 25° by a wrong turn gain
         once saw three landmarks and matched none, and stayed lost)."""
-        s, best = self.s, []
-        steps = int(s.search_deg / s.search_step_deg)
+        localise, best = self.localise, []
+        steps = int(localise.search_deg / localise.search_step_deg)
         for k in sorted(range(-steps, steps + 1), key=abs)[1:]:
-            turned = (pose[0], pose[1], pose[2] + math.radians(k * s.search_step_deg))
+            turned = Pose2(pose[0], pose[1], pose[2] + math.radians(k * localise.search_step_deg))
             agree = self.agreeing(self.matches(obs, turned, marks), turned)
-            if len(agree) > len(best) and len(agree) >= s.search_min_matches and \
-                    spread(agree) >= s.min_spread_m:
+            if len(agree) > len(best) and len(agree) >= localise.search_min_matches and \
+                    spread(agree) >= localise.min_spread_m:
                 best = agree
         return best
 
-    def matches(self, obs: Observation, pose: tuple[float, float, float],
+    def matches(self, obs: Observation, pose: Pose2,
                 marks: tuple[Landmark, ...]) -> list[Pair]:
         """Each ball seen with the nearest landmark of its colour, if near enough."""
-        s, pairs = self.s, []
+        localise, pairs = self.localise, []
         for colour in COLORS:
             for b in getattr(obs, colour):
-                if b.range > s.max_range_m:
+                if b.range > localise.max_range_m:
                     continue
                 wx, wy = from_frame(b.xy, pose[:2], pose[2])
                 near = min((m for m in marks if m[0] == colour),
                            key=lambda m: math.hypot(m[1] - wx, m[2] - wy), default=None)
                 if near is None:
                     continue
-                if math.hypot(near[1] - wx, near[2] - wy) <= s.gate_m + s.gate_per_m * b.range:
-                    sigma = s.sigma_m + s.sigma_per_m2 * b.range * b.range
+                gate = localise.gate_m + localise.gate_per_m * b.range
+                if math.hypot(near[1] - wx, near[2] - wy) <= gate:
+                    sigma = localise.sigma_m + localise.sigma_per_m2 * b.range * b.range
                     pairs.append((b.xy, (near[1], near[2]), 1.0 / (sigma * sigma)))
         return pairs
 
-    def agreeing(self, pairs: list[Pair], pose: tuple[float, float, float]) -> list[Pair]:
+    def agreeing(self, pairs: list[Pair], pose: Pose2) -> list[Pair]:
         """The largest subset of ``pairs`` whose shifts (landmark minus where the pose puts
         the ball) agree within ``agree_m`` of one of them."""
         def shift(pair: Pair) -> tuple[float, float]:
@@ -330,7 +337,7 @@ class Localise(MissionBehaviour):
         best: list[Pair] = []
         for a in shifts:
             agree = [p for p, b in zip(pairs, shifts, strict=True)
-                     if math.dist(a, b) <= self.s.agree_m]
+                     if math.dist(a, b) <= self.localise.agree_m]
             if len(agree) > len(best):
                 best = agree
         return best

@@ -60,29 +60,30 @@ def since_capture(obs: Observation, motion: Motion) -> Observation:
 class RememberRed(MissionBehaviour):
     """Always SUCCESS; writes ``/perception/red_memory``."""
 
+    commands = False  # gathers data (or plans): never moves the robot
     reads = (POSE, LANDMARKS)
     writes = (RED_MEMORY,)
 
-    def __init__(self, s: MemorySettings, name: str = "Remember red balls") -> None:
+    def __init__(self, memory: MemorySettings, name: str = "Remember red balls") -> None:
         super().__init__(name)
-        self.s = s
+        self.memory = memory
         self.last_frame: int | None = None
         # remembered red balls: where (world frame), in how many frames seen, when last seen
         self.world: list[tuple[Point, int, float]] = []
 
     def visible(self, x: float, y: float) -> bool:
-        s = self.s
-        return s.visible_from_m <= x <= s.visible_to_m and \
-            abs(math.atan2(y, x)) <= math.radians(s.half_fov_deg)
+        memory = self.memory
+        return memory.visible_from_m <= x <= memory.visible_to_m and \
+            abs(math.atan2(y, x)) <= math.radians(memory.half_fov_deg)
 
     def surveyed(self, pose: tuple[float, float, float]) -> list[Point]:
         """The survey's red balls where ``pose`` puts them, near enough to matter."""
         at = [to_frame((x, y), pose[:2], pose[2])
               for colour, x, y in self.bb.get(LANDMARKS) if colour == "red"]
-        return [p for p in at if math.hypot(*p) <= self.s.forget_m]
+        return [p for p in at if math.hypot(*p) <= self.memory.forget_m]
 
     def update(self) -> Status:
-        s, pose, now = self.s, self.bb.get(POSE), self.now
+        memory, pose, now = self.memory, self.bb.get(POSE), self.now
         if pose is None:
             return Status.SUCCESS
         obs = self.obs
@@ -91,37 +92,38 @@ class RememberRed(MissionBehaviour):
             here = [(to_frame(p, pose[:2], pose[2]), n, t) for p, n, t in self.world]
             seen = []
             for b in obs.red:  # a ball seen again keeps its count of frames
-                near = [n for p, n, _ in here if math.dist(p, b.xy) <= s.match_m]
+                near = [n for p, n, _ in here if math.dist(p, b.xy) <= memory.match_m]
                 seen.append((b.xy, max(near, default=0) + 1, now))
             kept = [(p, n, t) for p, n, t in here
-                    if not self.visible(*p) and math.hypot(*p) <= s.forget_m
-                    and (n >= s.trust_frames or now - t <= s.doubt_s)
-                    and all(math.dist(p, q) > s.match_m for q, _, _ in seen)]
+                    if not self.visible(*p) and math.hypot(*p) <= memory.forget_m
+                    and (n >= memory.trust_frames or now - t <= memory.doubt_s)
+                    and all(math.dist(p, q) > memory.match_m for q, _, _ in seen)]
             known = seen + kept
-            filled = [(p, s.trust_frames, now) for p in self.surveyed(pose)
+            filled = [(p, memory.trust_frames, now) for p in self.surveyed(pose)
                       if not self.visible(*p)
-                      and all(math.dist(p, q) > s.landmark_match_m for q, _, _ in known)]
+                      and all(math.dist(p, q) > memory.landmark_match_m for q, _, _ in known)]
             self.world = [(from_frame(p, pose[:2], pose[2]), n, t) for p, n, t in known + filled]
         here_now = [to_frame(p, pose[:2], pose[2]) for p, _, _ in self.world]
-        self.bb.set(RED_MEMORY, tuple(p for p in here_now if math.hypot(*p) <= s.forget_m))
+        self.bb.set(RED_MEMORY, tuple(p for p in here_now if math.hypot(*p) <= memory.forget_m))
         return Status.SUCCESS
 
 
 class ConfirmBalls(MissionBehaviour):
     """Always SUCCESS; on each new frame writes ``/perception/observation``: the balls seen
-    in enough frames running (perception.confirm), moved by the body's own motion since the
+    in enough frames (perception.confirm), moved by the body's own motion since the
     frame's capture (a camera delivers late). Without a new frame the last one stays, with
     its stamps, so the safety guard sees its age."""
 
     HISTORY_S = 0.6  # the motion of this long is kept, for frames this late
 
+    commands = False  # gathers data (or plans): never moves the robot
     reads = (RAW_OBSERVATION, SENT)
     writes = (OBSERVATION,)
 
-    def __init__(self, s: ConfirmSettings, drive: DriveCalibration,
+    def __init__(self, confirm: ConfirmSettings, drive: DriveCalibration,
                  name: str = "Confirm balls") -> None:
         super().__init__(name)
-        self.confirmer, self.odometry = Confirmer(s), Odometry(drive)
+        self.confirmer, self.odometry = Confirmer(confirm), Odometry(drive)
         self.last_frame: int | None = None
         self.moved: Motion = (0.0, 0.0, 0.0)
         self.steps: deque[tuple[float, Motion]] = deque()  # (tick time, the motion up to it)

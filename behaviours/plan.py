@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
+from behaviours.base import Condition, MissionBehaviour
 from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
-from behaviours.planner import PlannerSettings, make_plan
+from behaviours.planning.order import PlannerSettings, make_plan
 from perception.geometry import Point, from_frame
 from perception.survey import SurveySettings, survey
 
@@ -18,17 +18,17 @@ class Survey(MissionBehaviour):
     reads = (SURVEY_FRAMES,)
     writes = (SURVEY_FRAMES, SURVEY)
 
-    def __init__(self, s: SurveySettings, name: str = "Survey") -> None:
+    def __init__(self, survey_settings: SurveySettings, name: str = "Survey") -> None:
         super().__init__(name)
-        self.s = s
+        self.survey_settings = survey_settings
 
     def update(self) -> Status:
         if self.bb.get(SURVEY) is not None:
             return Status.SUCCESS
         frames = [*self.bb.get(SURVEY_FRAMES), self.obs]
         self.bb.set(SURVEY_FRAMES, frames)
-        result = survey(frames, self.s)
-        if result is None and len(frames) >= self.s.max_frames:
+        result = survey(frames, self.survey_settings)
+        if result is None and len(frames) >= self.survey_settings.max_frames:
             result = frames[-1]
         if result is None:
             self.drive()
@@ -40,16 +40,17 @@ class Survey(MissionBehaviour):
 class Plan(MissionBehaviour):
     """Plans once from the survey and writes ``/plan``."""
 
+    commands = False  # gathers data (or plans): never moves the robot
     reads = (SURVEY, PLAN)
     writes = (PLAN,)
 
-    def __init__(self, s: PlannerSettings, name: str = "Plan") -> None:
+    def __init__(self, planner: PlannerSettings, name: str = "Plan") -> None:
         super().__init__(name)
-        self.s = s
+        self.planner = planner
 
     def update(self) -> Status:
         if self.bb.get(PLAN) is None:
-            self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.s))
+            self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.planner))
         self.feedback_message = self.bb.get(PLAN).mode
         return Status.SUCCESS
 
@@ -61,7 +62,7 @@ def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
         collected + skipped >= plan.balls_after(stage)
 
 
-class BallDone(MissionBehaviour):
+class BallDone(Condition):
     """SUCCESS when stage ``index`` needs no more work (see :func:`stage_done`)."""
 
     reads = (PLAN, COLLECTED, SKIPPED)

@@ -14,15 +14,15 @@ from py_trees.common import Status
 from behaviours.base import MissionBehaviour
 from behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
 from behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
-from behaviours.walls import room
-from perception.geometry import Point, nearest_on_box, wrap
+from behaviours.planning.walls import room
+from perception.geometry import Point, Pose2, nearest_on_box, wrap
 
 # Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.
 WAYS_OUT = ((-1.0, 0.0), (-math.sqrt(0.5), math.sqrt(0.5)), (-math.sqrt(0.5), -math.sqrt(0.5)),
             (0.0, 1.0), (0.0, -1.0))
 
 
-def way_out(pose: tuple[float, float, float] | None, reds: tuple[Point, ...], step_m: float,
+def way_out(pose: Pose2 | None, reds: tuple[Point, ...], step_m: float,
             clear_m: float, a: ArenaSettings) -> tuple[float, float]:
     """The first of WAYS_OUT along which a step of ``step_m`` stays inside the walls' margin
     (by the pose) and brings no red ball nearer the body's outline than ``clear_m`` (one
@@ -57,41 +57,45 @@ class Unstick(MissionBehaviour):
     reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
     writes = (SKIPPED,)
 
-    def __init__(self, s: ProgressSettings, tag: str, index: int | None, drive: DriveCalibration,
-                 arena: ArenaSettings, clear_m: float) -> None:
+    def __init__(self, progress: ProgressSettings, *, tag: str, index: int | None,
+                 drive: DriveCalibration, arena: ArenaSettings, clear_m: float) -> None:
         super().__init__(f"Unstick {tag}")
-        self.s, self.index, self.arena, self.clear_m = s, index, arena, clear_m
-        self.step_m = s.reverse * min(drive.forward_full_mps, drive.lateral_full_mps) * s.recover_s
-        self.anchor: tuple[float, tuple[float, float, float]] | None = None
+        self.progress, self.index, self.arena, self.clear_m = progress, index, arena, clear_m
+        slowest = min(drive.forward_full_mps, drive.lateral_full_mps)
+        self.step_m = progress.reverse * slowest * progress.recover_s
+        self.anchor: tuple[float, Pose2] | None = None
         self.until: float | None = None
         self.way = WAYS_OUT[0]
         self.recoveries = 0
 
     def update(self) -> Status:
-        s, now, pose = self.s, self.now, self.bb.get(POSE)
+        progress, now, pose = self.progress, self.now, self.bb.get(POSE)
         if self.until is not None:
             if now < self.until:
-                self.drive(forward=s.reverse * self.way[0], left=s.reverse * self.way[1])
+                self.drive(forward=progress.reverse * self.way[0],
+                           left=progress.reverse * self.way[1])
+                self.feedback_message = f"stuck: stepping out ({self.recoveries})"
                 return Status.RUNNING
             self.until, self.anchor = None, None
-            if self.index is not None and self.recoveries >= s.max_recoveries:
+            if self.index is not None and self.recoveries >= progress.max_recoveries:
                 self.bb.set(SKIPPED, self.bb.get(SKIPPED) + 1)
                 self.feedback_message = "given up: stuck"
                 return Status.SUCCESS
             return Status.FAILURE
         w = self.bb.get(WANTED)
-        wanting = abs(w.forward) + abs(w.left) > s.min_command or abs(w.turn) > s.min_command
+        wanting = abs(w.forward) + abs(w.left) > progress.min_command or \
+            abs(w.turn) > progress.min_command
         if pose is None or not wanting or self.anchor is None or \
-                math.dist(pose[:2], self.anchor[1][:2]) > s.progress_m or \
-                abs(wrap(pose[2] - self.anchor[1][2])) > math.radians(s.progress_deg):
+                math.dist(pose[:2], self.anchor[1][:2]) > progress.progress_m or \
+                abs(wrap(pose[2] - self.anchor[1][2])) > math.radians(progress.progress_deg):
             self.anchor = None if pose is None or not wanting else (now, pose)
             return Status.FAILURE
-        if now - self.anchor[0] < s.window_s:
+        if now - self.anchor[0] < progress.window_s:
             return Status.FAILURE
         self.recoveries += 1
-        self.until = now + s.recover_s
+        self.until = now + progress.recover_s
         self.way = way_out(pose, self.bb.get(RED_MEMORY) or (), self.step_m, self.clear_m,
                            self.arena)
-        self.drive(forward=s.reverse * self.way[0], left=s.reverse * self.way[1])
+        self.drive(forward=progress.reverse * self.way[0], left=progress.reverse * self.way[1])
         self.feedback_message = f"stuck: stepping out ({self.recoveries})"
         return Status.RUNNING

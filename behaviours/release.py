@@ -11,23 +11,23 @@ from behaviours.config import ReleaseSettings
 class Release(MissionBehaviour):
     """RUNNING through the three timed phases, then SUCCESS with the module still up."""
 
-    def __init__(self, s: ReleaseSettings, name: str = "Release") -> None:
+    def __init__(self, release: ReleaseSettings, name: str = "Release") -> None:
         super().__init__(name)
-        self.s = s
+        self.release = release
         self.started = 0.0
 
     def initialise(self) -> None:
         self.started = self.now
 
     def update(self) -> Status:
-        s, t = self.s, self.now - self.started
-        if t < s.lift_s:
+        release, t = self.release, self.now - self.started
+        if t < release.lift_s:
             self.drive(lift=1.0)
             self.feedback_message = "lift"
-        elif t < s.lift_s + s.push_s:
-            self.drive(forward=s.push_speed, lift=1.0)
+        elif t < release.lift_s + release.push_s:
+            self.drive(forward=release.push_speed, lift=1.0)
             self.feedback_message = "push in"
-        elif t < s.lift_s + s.push_s + s.reverse_s:
+        elif t < release.lift_s + release.push_s + release.reverse_s:
             self.drive(lift=1.0, roller=1.0)
             self.feedback_message = "reverse the roller"
         else:

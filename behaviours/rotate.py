@@ -38,12 +38,12 @@ class RotateRoughAngle(MissionBehaviour):
     reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
-    def __init__(self, index: int, s: RotateSettings, drive: DriveCalibration,
+    def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
                  basket: tuple[float, float] = (0.0, 0.0),
                  start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
-        self.index, self.s, self.basket, self.start = index, s, basket, start
-        self.rate = drive.turn_rate(s.speed)
+        self.index, self.rotate, self.basket, self.start = index, rotate, basket, start
+        self.rate = drive.turn_rate(rotate.speed)
         self.end, self.deadline = 0.0, 0.0
 
     def initialise(self) -> None:
@@ -63,23 +63,24 @@ class RotateRoughAngle(MissionBehaviour):
             self.end = yaw + angle
             self.bb.set(HEADING_CORRECTION, 0.0)
             gain = self.bb.get(DRIVE_GAINS)[2]
-            left_s = self.s.patience * abs(angle) / (self.rate * gain) + 1.0
-            if abs(angle) < math.radians(self.s.tolerance_deg):
+            left_s = self.rotate.patience * abs(angle) / (self.rate * gain) + 1.0
+            if abs(angle) < math.radians(self.rotate.tolerance_deg):
                 left_s = 0.0
         self.deadline = self.now + left_s
 
     def update(self) -> Status:
         remaining = wrap(self.end - self.bb.get(POSE)[2])
-        finished = abs(remaining) <= math.radians(self.s.tolerance_deg) or \
+        finished = abs(remaining) <= math.radians(self.rotate.tolerance_deg) or \
             self.now >= self.deadline
         done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
         done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)
         self.bb.set(TURN_DONE, done)
         if finished:
+            self.feedback_message = "facing the aim" if self.now < self.deadline else "time up"
             return Status.SUCCESS
         gain = self.bb.get(DRIVE_GAINS)[2]
         step = self.rate * gain / 30.0  # slow down over the last frame's worth of turn
-        speed = self.s.speed * min(1.0, max(0.3, abs(remaining) / max(step * 3, 1e-6)))
+        speed = self.rotate.speed * min(1.0, max(0.3, abs(remaining) / max(step * 3, 1e-6)))
         self.drive(turn=math.copysign(speed, remaining))
         self.feedback_message = f"{math.degrees(remaining):+.0f}° to go"
         return Status.RUNNING

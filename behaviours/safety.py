@@ -2,21 +2,22 @@
 
 from __future__ import annotations
 
+import py_trees
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
+from behaviours.base import Condition, MissionBehaviour
 from behaviours.blackboard import LINK_HEALTHY
 from behaviours.config import SafetySettings
 
 
-class SafeToMove(MissionBehaviour):
+class SafeToMove(Condition):
     """SUCCESS while the Observation is fresh and the myRIO link is up; when in doubt, FAILURE."""
 
     reads = (LINK_HEALTHY,)
 
-    def __init__(self, s: SafetySettings, name: str = "Fresh observation, link up?") -> None:
+    def __init__(self, safety: SafetySettings, name: str = "Fresh observation, link up?") -> None:
         super().__init__(name)
-        self.s = s
+        self.safety = safety
 
     def update(self) -> Status:
         obs = self.obs
@@ -27,10 +28,10 @@ class SafeToMove(MissionBehaviour):
             self.feedback_message = "myRIO link down"
             return Status.FAILURE
         age, late = self.now - obs.arrival, obs.arrival - obs.stamp
-        if not 0.0 <= age <= self.s.max_observation_age_s:
+        if not 0.0 <= age <= self.safety.max_observation_age_s:
             self.feedback_message = f"observation {age:.2f} s old"
             return Status.FAILURE
-        if late > self.s.max_latency_s:
+        if late > self.safety.max_latency_s:
             self.feedback_message = f"frame arrived {late:.2f} s after its capture"
             return Status.FAILURE
         self.feedback_message = f"observation {age:.2f} s old, {late:.2f} s late"
@@ -38,9 +39,19 @@ class SafeToMove(MissionBehaviour):
 
 
 class Stop(MissionBehaviour):
-    """Commands STOP and keeps RUNNING, so the branches below it are halted."""
+    """Commands STOP and keeps RUNNING, so the branches below it are halted.
+
+    ``why``, the guard's condition, gives the reason it shows ("observation 0.31 s old").
+    """
+
+    def __init__(self, name: str = "Stop", why: py_trees.behaviour.Behaviour | None = None
+                 ) -> None:
+        super().__init__(name)
+        self.why = why
 
     def update(self) -> Status:
+        """Holds the robot still, saying why."""
         self.drive()
-        self.feedback_message = "holding the robot still"
+        reason = "" if self.why is None else self.why.feedback_message
+        self.feedback_message = f"stopped: {reason}" if reason else "holding the robot still"
         return Status.RUNNING

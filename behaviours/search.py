@@ -31,10 +31,10 @@ class Search(MissionBehaviour):
     reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN)
     writes = (HEADING_CORRECTION,)
 
-    def __init__(self, name: str, s: SearchSettings, drive: DriveCalibration,
+    def __init__(self, name: str, search: SearchSettings, drive: DriveCalibration,
                  index: int | None, start: Pose = (0.0, 0.0, 0.0)) -> None:
         super().__init__(name)
-        self.s, self.cal, self.index, self.start = s, drive, index, start
+        self.search, self.cal, self.index, self.start = search, drive, index, start
         self.turned, self.last, self.direction = 0.0, 0.0, 1.0
 
     def initialise(self) -> None:
@@ -51,7 +51,7 @@ class Search(MissionBehaviour):
         self.last = self.now
 
     def speed(self) -> float:
-        return self.s.turn_speed
+        return self.search.turn_speed
 
     def step(self) -> bool:
         """Turn one tick; False once the whole search has been turned."""
@@ -61,7 +61,7 @@ class Search(MissionBehaviour):
         self.turned += self.cal.turn_rate(speed) * dt
         self.bb.set(HEADING_CORRECTION, self.bb.get(HEADING_CORRECTION)
                     - self.direction * self.cal.turn_rate(speed) * dt)
-        if self.turned >= math.radians(self.s.give_up_deg):
+        if self.turned >= math.radians(self.search.give_up_deg):
             self.drive()
             return False
         self.drive(turn=self.direction * speed)
@@ -76,9 +76,9 @@ class SearchBlue(Search):
     reads = (*Search.reads, SKIPPED)
     writes = (*Search.writes, SKIPPED)
 
-    def __init__(self, index: int, s: SearchSettings, drive: DriveCalibration,
+    def __init__(self, index: int, search: SearchSettings, drive: DriveCalibration,
                  start: Pose = (0.0, 0.0, 0.0)) -> None:
-        super().__init__(f"SearchBlue {index + 1}", s, drive, index, start)
+        super().__init__(f"SearchBlue {index + 1}", search, drive, index, start)
 
     def update(self) -> Status:
         if self.step():
@@ -97,10 +97,10 @@ class BackOff(MissionBehaviour):
 
     reads = (PLAN, POSE, TAKEN)
 
-    def __init__(self, index: int | None, s: SearchSettings, start: Pose,
+    def __init__(self, index: int | None, search: SearchSettings, start: Pose,
                  basket: Point = (0.0, 0.0)) -> None:
         super().__init__("Back off the basket" if index is None else f"Back off ball {index + 1}")
-        self.index, self.s, self.start, self.basket = index, s, start, basket
+        self.index, self.search, self.start, self.basket = index, search, start, basket
         self.spent, self.last = 0.0, 0.0
 
     def target(self, pose: Pose) -> Point | None:
@@ -112,15 +112,16 @@ class BackOff(MissionBehaviour):
         self.last = self.now  # ``spent`` is kept: the backing off per ball is bounded
 
     def update(self) -> Status:
-        s, now = self.s, self.now
+        search, now = self.search, self.now
         self.spent += now - self.last
         self.last = now
         pose = self.bb.get(POSE)
         ball = None if pose is None else self.target(pose)
         reach = math.inf if ball is None else math.hypot(*ball)
-        if reach >= s.back_within_m or reach == 0.0 or self.spent > s.back_max_s:
+        if reach >= search.back_within_m or reach == 0.0 or self.spent > search.back_max_s:
             return Status.FAILURE
-        self.drive(forward=-s.back_speed * ball[0] / reach, left=-s.back_speed * ball[1] / reach)
+        self.drive(forward=-search.back_speed * ball[0] / reach,
+                   left=-search.back_speed * ball[1] / reach)
         self.feedback_message = f"ball believed {reach:.2f} m away"
         return Status.RUNNING
 
@@ -128,12 +129,12 @@ class BackOff(MissionBehaviour):
 class SearchGoal(Search):
     """Slows down after ``slow_after_deg`` without a green ball; FAILURE after a full search."""
 
-    def __init__(self, s: SearchSettings, drive: DriveCalibration) -> None:
-        super().__init__("SearchGoal", s, drive, None)
+    def __init__(self, search: SearchSettings, drive: DriveCalibration) -> None:
+        super().__init__("SearchGoal", search, drive, None)
 
     def speed(self) -> float:
-        slow = self.turned >= math.radians(self.s.slow_after_deg)
-        return self.s.slow_speed if slow else self.s.turn_speed
+        slow = self.turned >= math.radians(self.search.slow_after_deg)
+        return self.search.slow_speed if slow else self.search.turn_speed
 
     def update(self) -> Status:
         return Status.RUNNING if self.step() else Status.FAILURE

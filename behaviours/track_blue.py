@@ -47,10 +47,10 @@ class TrackBlue(MissionBehaviour):
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
 
-    def __init__(self, index: int, s: TrackSettings, drive: DriveCalibration,
+    def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
                  start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         super().__init__(f"TrackBlue {index + 1}")
-        self.index, self.s, self.cal, self.start = index, s, drive, start
+        self.index, self.track, self.cal, self.start = index, track, drive, start
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
@@ -70,44 +70,44 @@ class TrackBlue(MissionBehaviour):
         plan, pose = self.bb.get(PLAN), self.bb.get(POSE)
         if plan is None or pose is None:
             return
-        mouth = from_frame((self.s.mouth_x_m, 0.0), pose[:2], pose[2])
+        mouth = from_frame((self.track.mouth_x_m, 0.0), pose[:2], pose[2])
         taken = self.bb.get(TAKEN)
         near = [(math.dist(mouth, from_frame(t, self.start[:2], self.start[2])), k)
                 for k, t in enumerate(plan.targets) if k not in taken]
-        if near and min(near)[0] <= self.s.taken_m:
+        if near and min(near)[0] <= self.track.taken_m:
             self.bb.set(TAKEN, (*taken, min(near)[1]))
 
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre: where it
         is seen while in view, then where the motion since puts it (a turn still dying out,
         or a sideways drift, moves it off the mouth after the camera lost it)."""
-        s = self.s
+        track = self.track
         if self.pushed is None:
             return 0.0
         dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS))
         self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
-        seen = [b for b in self.obs.blue if b.x <= s.near_m
-                and math.dist(b.xy, self.pushed) <= s.lock_m]
+        seen = [b for b in self.obs.blue if b.x <= track.near_m
+                and math.dist(b.xy, self.pushed) <= track.lock_m]
         if seen:  # only the ball being pushed: one farther on would pull the mouth off it
             self.pushed = min(seen, key=lambda b: math.dist(b.xy, self.pushed)).xy
-        return clamp(s.lateral_gain_per_m * self.pushed[1], s.max_lateral)
+        return clamp(track.lateral_gain_per_m * self.pushed[1], track.max_lateral)
 
     def choose(self) -> Ball | None:
         """The target (see :func:`pick_target`), or the ball tracked last tick if it is still
         seen near where it was. Only the current position is used to steer."""
         blues = self.obs.blue
-        ahead = [b for b in blues if abs(b.y) <= self.s.corridor_m]
+        ahead = [b for b in blues if abs(b.y) <= self.track.corridor_m]
         if not ahead and self.locked is not None:
             near = min(blues, key=lambda b: math.dist(b.xy, self.locked), default=None)
-            if near is not None and math.dist(near.xy, self.locked) <= self.s.lock_m:
+            if near is not None and math.dist(near.xy, self.locked) <= self.track.lock_m:
                 return near
-        return pick_target(blues, self.s.corridor_m)
+        return pick_target(blues, self.track.corridor_m)
 
     def terminate(self, new_status: Status) -> None:
         self.bb.set(PUSHING, False)
 
     def update(self) -> Status:
-        s = self.s
+        track = self.track
         if self.push_until is not None:
             if self.now >= self.push_until:
                 collected = self.bb.get(COLLECTED) + 1
@@ -122,37 +122,37 @@ class TrackBlue(MissionBehaviour):
                 return Status.SUCCESS if done else Status.RUNNING
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
-            self.drive(forward=s.push_speed, left=self.follow())
+            self.drive(forward=track.push_speed, left=self.follow())
             return Status.RUNNING
         ball = self.choose()
         if ball is None:
             self.locked = None
             return Status.FAILURE
         self.locked = ball.xy
-        band = s.band_far_m if ball.x > s.far_m else s.band_near_m
-        left = 0.0 if abs(ball.y) <= band else clamp(s.lateral_gain_per_m * ball.y,
-                                                     s.max_lateral)
-        if ball.x > s.near_m:
+        band = track.band_far_m if ball.x > track.far_m else track.band_near_m
+        left = 0.0 if abs(ball.y) <= band else clamp(track.lateral_gain_per_m * ball.y,
+                                                     track.max_lateral)
+        if ball.x > track.near_m:
             self.lining_since = None
         elif self.lining_since is None:
             self.lining_since = self.now
-        lined_up = s.band_near_m if self.lining_since is None or \
-            self.now - self.lining_since < s.line_up_s else s.line_up_band_m
-        if ball.x <= s.near_m and abs(ball.y) <= lined_up:
-            distance = ball.x - s.mouth_x_m + s.push_past_m
+        lined_up = track.band_near_m if self.lining_since is None or \
+            self.now - self.lining_since < track.line_up_s else track.line_up_band_m
+        if ball.x <= track.near_m and abs(ball.y) <= lined_up:
+            distance = ball.x - track.mouth_x_m + track.push_past_m
             gain = self.bb.get(DRIVE_GAINS)[0]
-            self.push_until = self.now + distance / (s.push_speed * self.cal.forward_full_mps
+            self.push_until = self.now + distance / (track.push_speed * self.cal.forward_full_mps
                                                      * gain)
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
-            self.drive(forward=s.push_speed)
+            self.drive(forward=track.push_speed)
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING
-        speed = s.far_speed if ball.x > s.far_m else s.medium_speed
+        speed = track.far_speed if ball.x > track.far_m else track.medium_speed
         if abs(ball.y) > band:  # slow enough that the sideways correction ends by near_m
-            speed = min(speed, s.max_lateral * max(0.0, ball.x - s.near_m) / abs(ball.y))
-        if ball.x <= s.near_m:
+            speed = min(speed, track.max_lateral * max(0.0, ball.x - track.near_m) / abs(ball.y))
+        if ball.x <= track.near_m:
             speed = 0.0  # close but off to the side: line up first
         self.drive(forward=speed, left=left)
         self.feedback_message = f"ball at ({ball.x:.2f}, {ball.y:+.2f})"

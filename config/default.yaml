@@ -60,8 +60,8 @@ survey:                       # the multi-frame look before planning
   match_radius_m: 0.15        # a ball moving more than this between frames is not the same, m
 
 confirm:                      # ConfirmBalls: what the decisions see (one-frame blobs are not balls)
-  frames: 2                   # a ball is reported once seen in this many frames running, count
-  keep_missed: 1              # ... and stays through this many missed frames, count
+  frames: 2                   # a ball is reported once matched in this many frames (not necessarily running: see keep_missed), count
+  keep_missed: 1              # a track (confirmed or not) survives this many missed frames in a row, count
   match_m: 0.12               # a ball seen this near where the motion puts a known one is that ball, m
   match_per_m: 0.06           # ... plus this per metre of range, m/m
 

@@ -1,5 +1,9 @@
-"""Confirm: a ball is reported once it has been seen in two frames running, near where the
-robot's own motion says it should be; it then stays through one missed frame.
+"""Confirm: a ball is reported once it has been matched in ``frames`` frames.
+
+A match is a sighting near where the robot's own motion says a known ball should be. The
+frames need not be consecutive: a track survives ``keep_missed`` missed frames, so with the
+defaults (2 and 1) seen, missed, seen confirms a ball, and a confirmed ball stays through
+one missed frame.
 
 Real detectors flicker: a reflection, a speck or a sleeve makes a blob for one frame, and a
 ball in glare is missed for one. A single-frame blob of the wrong colour in the path would

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -54,6 +55,12 @@ def segment_distance(p: Point, a: Point, b: Point) -> float:
     return abs(segment_offset(p, a, b)[1])
 
 
+def rotate(p: Point, yaw: float) -> Point:
+    """Vector ``p`` turned by ``yaw`` counter-clockwise (works on numpy arrays too)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (c * p[0] - s * p[1], s * p[0] + c * p[1])
+
+
 def to_frame(p: Point, origin: Point, yaw: float) -> Point:
     """World point p in the frame of a pose (origin, yaw)."""
     dx, dy = p[0] - origin[0], p[1] - origin[1]
@@ -65,6 +72,44 @@ def from_frame(p: Point, origin: Point, yaw: float) -> Point:
     """Point p given in the frame of a pose (origin, yaw), back in the outer frame."""
     c, s = math.cos(yaw), math.sin(yaw)
     return (origin[0] + c * p[0] - s * p[1], origin[1] + s * p[0] + c * p[1])
+
+
+class Pose2(NamedTuple):
+    """A pose in the plane: position (m) and heading (rad, counter-clockwise from +x).
+
+    Also a motion: where a body ends up, given in the frame it started in. A tuple, so
+    ``x, y, yaw = pose`` still reads it.
+    """
+
+    x: float
+    y: float
+    yaw: float
+
+    @property
+    def xy(self) -> Point:
+        """The position alone."""
+        return (self.x, self.y)
+
+    def apply(self, p: Point) -> Point:
+        """Point ``p``, given in this pose's frame, in the outer frame."""
+        return from_frame(p, (self.x, self.y), self.yaw)
+
+    def relative(self, p: Point) -> Point:
+        """Outer-frame point ``p`` in this pose's frame."""
+        return to_frame(p, (self.x, self.y), self.yaw)
+
+    def compose(self, step: Pose2) -> Pose2:
+        """This pose followed by ``step``, given in the axes this pose ends in."""
+        x, y = self.apply(step.xy)
+        return Pose2(x, y, self.yaw + step.yaw)
+
+    def inverse(self) -> Pose2:
+        """The pose that undoes this one: ``p.compose(p.inverse())`` is the identity."""
+        x, y = to_frame((0.0, 0.0), (self.x, self.y), self.yaw)
+        return Pose2(x, y, -self.yaw)
+
+
+IDENTITY = Pose2(0.0, 0.0, 0.0)
 
 
 def grid_path(free: np.ndarray, start: tuple[int, int], goal: Point,

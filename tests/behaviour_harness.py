@@ -12,7 +12,8 @@ import py_trees
 from py_trees.common import Access
 
 from behaviours import blackboard as K
-from behaviours.planner import Plan
+from behaviours.planning.order import Plan
+from perception.geometry import Pose2
 from perception.observation import Ball, Observation
 from transport.codec import STOP, MotionCommand
 
@@ -43,6 +44,8 @@ class Board:
         self.drive, self.gains = drive, gains
 
     def set(self, key: str, value: object) -> None:
+        if key == K.POSE and value is not None:
+            value = Pose2(*value)  # as Localise writes it
         self.client.set(key, value)
 
     def get(self, key: str) -> object:

@@ -348,7 +348,7 @@ def _remember(board, red, driving=True):
 
 def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
     """Turning on the spot (a search) sweeps red balls through the band: nothing to dodge."""
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.5, 0.0)], driving=False)
     assert board.tick(avoid)[0] == Status.FAILURE
     _remember(board, [(0.5, 0.0)])
@@ -356,14 +356,14 @@ def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
 
 
 def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
     assert board.tick(avoid)[0] == Status.FAILURE
 
 
 @pytest.mark.parametrize(("red", "profile"), [((0.45, 0.05), "near"), ((0.65, -0.05), "far")])
 def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [red])
     status, cmd = board.tick(avoid)
     side = -1.0 if red[1] > 0 else 1.0
@@ -377,7 +377,7 @@ def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
 def test_a_dodge_takes_the_side_with_the_nearer_free_lane(b, board):
     """Away from the ball in the lane is left, but two more red balls wait there; the lane
     on the right is free after a short move, so the dodge goes right."""
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.7, -0.05), (0.8, 0.3), (0.75, 0.55)])
     assert board.tick(avoid)[1].left < 0
 
@@ -385,7 +385,7 @@ def test_a_dodge_takes_the_side_with_the_nearer_free_lane(b, board):
 def test_a_dodge_never_moves_sideways_into_a_red_ball_beside_the_body(b, board):
     """The lane red ball is ahead on the right, so away is left, but a red ball stands
     beside the body's left flank: the dodge goes right, crossing ahead of nothing."""
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.7, -0.05), (0.05, 0.3)])
     assert board.tick(avoid)[1].left < 0
 
@@ -393,7 +393,7 @@ def test_a_dodge_never_moves_sideways_into_a_red_ball_beside_the_body(b, board):
 def test_boxed_in_the_dodge_backs_out(b, board):
     """Red balls beside both flanks and one in the lane: no sideways move is safe, so the
     dodge backs straight out."""
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
     assert board.tick(avoid)[1] == MotionCommand(forward=-b.avoid.reverse)
 
@@ -424,7 +424,7 @@ def _boxed_in(b, pose, reds, blue=None):
 def _detour_clears(b, board, look, avoid) -> None:
     """The dodge is on a planned way; it leaves the lane free, the body clear of every
     red ball all along."""
-    from behaviours.avoid_red import lane_free
+    from behaviours.planning.lanes import lane_free
     from perception.geometry import nearest_on_box
     hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
     status, cmd = board.tick(avoid)
@@ -446,8 +446,8 @@ def test_boxed_in_on_the_way_home_the_dodge_takes_a_way_round(b):
     dodge plans a way to the basket instead."""
     board, look = _boxed_in(b, (4.16, 0.67, math.radians(192.0)),
                             [(3.377, 0.302), (3.868, 0.907), (4.07, -0.011)])
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home",
-                      b.align.handoff_m)
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="home",
+                      goal_reach_m=b.align.handoff_m)
     _detour_clears(b, board, look, avoid)
 
 
@@ -458,7 +458,7 @@ def test_boxed_in_again_on_the_way_to_a_ball_the_dodge_takes_a_way_round(b):
     start = (2.5, 0.0, 0.0)
     board, look = _boxed_in(b, start, [(3.3, -0.04), (2.57, 0.33), (2.63, -0.57)],
                             blue=(4.03, -0.02))
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     status, cmd = board.tick(avoid)
     assert status == Status.RUNNING and cmd == MotionCommand(forward=-b.avoid.reverse)
     while status == Status.RUNNING:  # backs out, then turns back
@@ -471,7 +471,7 @@ def test_boxed_in_again_on_the_way_to_a_ball_the_dodge_takes_a_way_round(b):
 
 
 def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
-    from behaviours.avoid_red import KeepOffRed
+    from behaviours.filters import KeepOffRed
     keep = KeepOffRed(b.avoid, b.arena)
     beside = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + 0.05),)}  # at the left flank
     out = keep(MotionCommand(forward=0.6, left=0.4, turn=0.2), beside)
@@ -482,7 +482,7 @@ def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b)
 
 
 def test_avoid_red_turns_back_and_records_the_correction(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right
@@ -504,7 +504,7 @@ def test_a_dodge_soon_after_one_that_cleared_goes_the_same_way(b, board):
     """Dodged right and turned back to the target, the red ball is in the lane again, now a
     little to the right: the next dodge goes right again (left would be nearer, and undo
     the first)."""
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right: away from the ball
@@ -513,13 +513,13 @@ def test_a_dodge_soon_after_one_that_cleared_goes_the_same_way(b, board):
     assert board.tick(avoid)[0] == Status.FAILURE
     _remember(board, [(0.6, -0.05)])  # in the lane again, a little right
     assert board.tick(avoid)[1].left < 0  # right again
-    later = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "2")
+    later = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="2")
     _remember(board, [(0.6, -0.05)])
     assert board.tick(later)[1].left > 0  # without the first dodge: away, to the left
 
 
 def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.05)])
     board.tick(avoid)
     _remember(board, [(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
@@ -528,7 +528,7 @@ def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
 
 
 def test_avoid_red_dodges_the_other_way_when_a_red_ball_waits_there(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
     assert board.tick(avoid)[1].left > 0
 
@@ -568,7 +568,7 @@ def test_a_red_ball_beyond_the_tracked_blue_one_is_not_in_the_path(b, board):
 
 
 def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     board.tick(avoid)  # dodging
@@ -586,7 +586,7 @@ def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
 
 
 def test_no_dodge_during_the_forced_push(b, board):
-    avoid = avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "1")
+    avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
     _remember(board, [(0.6, 0.0)])
     board.set(K.PUSHING, True)
     assert board.tick(avoid)[0] == Status.FAILURE
@@ -945,7 +945,7 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
 
 
 def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
-    from behaviours.walls import KeepOffWalls
+    from behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = keep(MotionCommand(forward=0.4, left=0.5, turn=0.1), {K.POSE: pose})
@@ -956,7 +956,7 @@ def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
 def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
     """The pose says a wall is just to the left, but a green ball stands 1 m to the left:
     the pose is wrong, and the motion toward the goal the camera shows is left in."""
-    from behaviours.walls import KeepOffWalls
+    from behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = MotionCommand(forward=0.1, left=0.5)
@@ -967,7 +967,7 @@ def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
 
 
 def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
-    from behaviours.walls import KeepOffWalls
+    from behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena)
     cmd = MotionCommand(forward=0.6, left=-0.3)
     assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd
@@ -977,7 +977,8 @@ def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
 
 def _unstick(b, index):
     from behaviours.progress import Unstick
-    return Unstick(b.progress, "1", index, b.drive, b.arena, b.avoid.keep_off_m)
+    return Unstick(b.progress, tag="1", index=index, drive=b.drive, arena=b.arena,
+                   clear_m=b.avoid.keep_off_m)
 
 
 def test_unstick_waits_while_the_pose_follows_the_wanted_motion(b):
@@ -1030,7 +1031,7 @@ def test_stuck_with_a_red_ball_behind_it_steps_out_the_way_the_filters_let_throu
     """A red ball just behind the body: straight back would be taken out by Keep off red
     balls (the robot once stood still at the time limit so); the recovery goes another way,
     which the filter passes whole, and not toward the ball."""
-    from behaviours.avoid_red import KeepOffRed
+    from behaviours.filters import KeepOffRed
     behind = (-b.arena.body_length_m / 2 - 0.06, 0.05)
     cmd = _stuck_way(b, board, (2.5, 0.0, 0.0), reds=[behind])
     assert cmd != MotionCommand(forward=-b.progress.reverse)

@@ -58,7 +58,7 @@ class Script:
         return status
 
     def bb(self, key: str) -> object:
-        return self.runner.bb.get(key)
+        return self.runner.watch.get(key)
 
 
 def test_tree_has_the_mission_shape(settings):

@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
-from behaviours.planner import (
+from behaviours.planning.order import (
     CostModel,
     brute_force,
     dynamic_program,

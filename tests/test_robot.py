@@ -124,7 +124,7 @@ def test_a_stalled_camera_stops_the_robot_every_tick_then_the_mission_resumes(
     assert all(t["running"][-1] == "Stop" for t in during)
     after = [t for t in ticks if t["t"] >= 4.0]
     assert any(t["command"] != [0.0] * 5 for t in after), "the mission resumed"
-    assert loop.runner.bb.get(K.PLAN) is not None
+    assert loop.runner.watch.get(K.PLAN) is not None
     camera.q.put(None)
 
 

@@ -1,7 +1,7 @@
 """The whole mission, on one screen.
 
     Mission (Parallel: all four every tick)
-    ├── Confirm balls: only balls seen in two frames running reach the decisions
+    ├── Confirm balls: only balls seen in enough recent frames reach the decisions
     ├── Localise: dead reckoning from the known start, corrected by the landmarks seen
     ├── Remember red balls (seen, kept by the pose in the blind zone, the survey's by pose)
     └── Safely
@@ -10,7 +10,8 @@
             ├── Survey, then Plan
             ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
             │       Unstick (wanted motion, no progress: step out a free way; given up after two),
-            │       AvoidRed (red ball in the path? dodge, turn back), else TrackBlue,
+            │       AvoidRed (red ball in the path? dodge: a lane, else a detour, else back
+            │       out; then turn back), else TrackBlue,
             │       else BackOff (too near to be seen), else SearchBlue
             ├── RotateRoughAngle(home)
             ├── at the basket? else Unstick, else AvoidRed when blocked, else AlignToGoal,
@@ -35,7 +36,8 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
 from behaviours.align_goal import AlignToGoal, AtBasket
-from behaviours.avoid_red import KeepOffRed, SlowNearRed, avoid_red
+from behaviours.avoid_red import avoid_red
+from behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
 from behaviours.localise import Localise
 from behaviours.memory import ConfirmBalls, RememberRed
 from behaviours.plan import BallDone, Plan, Survey
@@ -45,52 +47,61 @@ from behaviours.rotate import HOME, RotateRoughAngle
 from behaviours.safety import SafeToMove, Stop
 from behaviours.search import BackOff, SearchBlue, SearchGoal
 from behaviours.track_blue import TrackBlue
-from behaviours.walls import KeepOffWalls
 from trees.runner import CommandFilter
 from trees.settings import Settings
 
 
-def collect_ball(i: int, st: Settings) -> py_trees.behaviour.Behaviour:
-    b = st.behaviours
-    approach = Selector(f"Approach ball {i + 1}", memory=False, children=[
-        Unstick(b.progress, f"{i + 1}", i, b.drive, b.arena, b.avoid.keep_off_m),
-        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, f"{i + 1}"),
-        TrackBlue(i, b.track, b.drive, b.arena.start),
-        BackOff(i, b.search, b.arena.start),
-        SearchBlue(i, b.search, b.drive, b.arena.start)])
-    return Selector(f"Ball {i + 1}", memory=False, children=[
-        BallDone(i),
-        Sequence(f"Collect ball {i + 1}", memory=True, children=[
-            RotateRoughAngle(i, b.rotate, b.drive, start=b.arena.start), approach])])
+def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour:
+    """The subtree of one planned ball: done already, or turn toward it, then approach it."""
+    parts, tag = settings.behaviours, f"{index + 1}"
+    approach = Selector(f"Approach ball {tag}", memory=False, children=[
+        Unstick(parts.progress, tag=tag, index=index, drive=parts.drive, arena=parts.arena,
+                clear_m=parts.avoid.keep_off_m),
+        avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
+                  tag=tag),
+        TrackBlue(index, parts.track, parts.drive, parts.arena.start),
+        BackOff(index, parts.search, parts.arena.start),
+        SearchBlue(index, parts.search, parts.drive, parts.arena.start)])
+    return Selector(f"Ball {tag}", memory=False, children=[
+        BallDone(index),
+        Sequence(f"Collect ball {tag}", memory=True, children=[
+            RotateRoughAngle(index, parts.rotate, parts.drive, start=parts.arena.start),
+            approach])])
 
 
-def create_mission_tree(st: Settings) -> py_trees.behaviour.Behaviour:
-    b = st.behaviours
+def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
+    """The mission's tree, built from the settings (see the drawing above)."""
+    parts = settings.behaviours
+    safe = SafeToMove(parts.safety)
     guard = Sequence("Safety guard", memory=False, children=[
-        Inverter("Unsafe?", SafeToMove(b.safety)), Stop("Stop")])
+        Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
     home = Selector("Approach the basket", memory=False, children=[
-        AtBasket(), Unstick(b.progress, "home", None, b.drive, b.arena, b.avoid.keep_off_m),
-        avoid_red(b.avoid, b.drive, b.arena, b.track.corridor_m, "home", b.align.handoff_m),
-        AlignToGoal(b.align, b.drive, b.arena),
-        BackOff(None, b.search, b.arena.start, (b.arena.green_x_m, 0.0)),
-        SearchGoal(b.search, b.drive)])
-    basket = (b.arena.green_x_m + b.align.handoff_m, 0.0)  # where the approach is aimed
+        AtBasket(),
+        Unstick(parts.progress, tag="home", index=None, drive=parts.drive, arena=parts.arena,
+                clear_m=parts.avoid.keep_off_m),
+        avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
+                  tag="home", goal_reach_m=parts.align.handoff_m),
+        AlignToGoal(parts.align, parts.drive, parts.arena),
+        BackOff(None, parts.search, parts.arena.start, (parts.arena.green_x_m, 0.0)),
+        SearchGoal(parts.search, parts.drive)])
+    basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
-            Survey(st.survey), Plan(st.planner)]),
-        *(collect_ball(i, st) for i in range(st.planner.expected_blue)),
-        RotateRoughAngle(HOME, b.rotate, b.drive, basket=basket),
+            Survey(settings.survey), Plan(settings.planner)]),
+        *(collect_ball(i, settings) for i in range(settings.planner.expected_blue)),
+        RotateRoughAngle(HOME, parts.rotate, parts.drive, basket=basket),
         home,
-        Release(b.release)])
+        Release(parts.release)])
     safely = Selector("Safely", memory=False, children=[guard, run])
     return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
                                                                         synchronise=False),
-                    children=[ConfirmBalls(st.confirm, b.drive),
-                              Localise(b.localise, b.arena, b.drive),
-                              RememberRed(b.memory), safely])
+                    children=[ConfirmBalls(settings.confirm, parts.drive),
+                              Localise(parts.localise, parts.arena, parts.drive),
+                              RememberRed(parts.memory), safely])
 
 
-def command_filters(st: Settings) -> list[CommandFilter]:
+def command_filters(settings: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
-    b = st.behaviours
-    return [SlowNearRed(b.avoid), KeepOffRed(b.avoid, b.arena), KeepOffWalls(b.arena)]
+    parts = settings.behaviours
+    return [SlowNearRed(parts.avoid), KeepOffRed(parts.avoid, parts.arena),
+            KeepOffWalls(parts.arena)]

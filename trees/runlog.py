@@ -122,12 +122,12 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
               true_pose: Sequence[float] | None = None) -> TickView:
     """The tick the runner has just made, as the log shows it."""
     nodes = runner.running_nodes()
-    pose = runner.bb.get(POSE)
-    return TickView(now=float(runner.bb.get(CLOCK)), observation=runner.bb.get(OBSERVATION),
+    pose = runner.watch.get(POSE)
+    return TickView(now=float(runner.watch.get(CLOCK)), observation=runner.watch.get(OBSERVATION),
                     pose=None if pose is None else tuple(pose),
-                    command=runner.bb.get(SENT).values(), filtered_by=runner.last_filtered,
+                    command=runner.watch.get(SENT).values(), filtered_by=runner.last_filtered,
                     running=[n.name for n in nodes], doing=nodes[-1].feedback_message,
-                    statuses=runner.snapshot(), link_healthy=bool(runner.bb.get(LINK_HEALTHY)),
+                    statuses=runner.snapshot(), link_healthy=bool(runner.watch.get(LINK_HEALTHY)),
                     balls=balls, true_pose=None if true_pose is None else (
                         float(true_pose[0]), float(true_pose[1]), float(true_pose[2])))
 

@@ -22,6 +22,7 @@ from behaviours.blackboard import (
     CLOCK,
     COMMAND,
     INITIAL,
+    KEYS,
     LINK_HEALTHY,
     RAW_OBSERVATION,
     SENT,
@@ -72,10 +73,15 @@ class Runner:
         self.nodes = list(root.iterate())  # the tree's shape never changes during a run
         self.last_filtered: list[str] = []  # the filters that changed the last command
         self.bb = py_trees.blackboard.Client(name="Runner")
-        for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, *INITIAL):
+        for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, WANTED):
             self.bb.register_key(key=key, access=Access.WRITE)
+        self.watch = py_trees.blackboard.Client(name="Logs")  # what the logs show; reads only
+        for key in (k.name for k in KEYS):
+            self.watch.register_key(key=key, access=Access.READ)
+        fresh = py_trees.blackboard.Client(name="Fresh mission")
         for key, value in INITIAL.items():  # a fresh mission, whatever ran before
-            self.bb.set(key, value.copy() if isinstance(value, dict | list) else value)
+            fresh.register_key(key=key, access=Access.WRITE)
+            fresh.set(key, value.copy() if isinstance(value, dict | list) else value)
         self.reader = py_trees.blackboard.Client(name="Command filters")
         for key in {k for f in self.filters for k in f.reads}:
             self.reader.register_key(key=key, access=Access.READ)

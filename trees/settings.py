@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from behaviours.config import BehaviourSettings
-from behaviours.planner import PlannerSettings
+from behaviours.planning.order import PlannerSettings
 from config import key_name, read_yaml
 from perception.confirm import ConfirmSettings
 from perception.detector import DetectorSettings

@@ -112,7 +112,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
     try:
         while True:
             status = runner.tick()
-            pose = runner.bb.get(POSE)
+            pose = runner.watch.get(POSE)
             if pose is not None:
                 believed.append((pose[0], pose[1]))
             if runlog is not None:
@@ -143,7 +143,7 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
     if out is not None:
         (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
         (out / "tree.json").write_text(json.dumps(runner.snapshot(), indent=1) + "\n")
-        plan = runner.bb.get(PLAN)
+        plan = runner.watch.get(PLAN)
         sx, sy, syaw = scenario.start
         planned = [from_frame(p, (sx, sy), syaw) for p in plan.targets] if plan else []
         mode = plan.mode if plan else "no plan"

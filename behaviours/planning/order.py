@@ -91,20 +91,20 @@ class Plan:
 class CostModel:
     """Leg costs, headings and on-the-way pick-ups between the start (node N) and N balls."""
 
-    def __init__(self, blue: list[Point], red: list[Point], s: PlannerSettings,
+    def __init__(self, blue: list[Point], red: list[Point], planner: PlannerSettings,
                  start: Point = (0.0, 0.0), yaw0: float = 0.0) -> None:
-        self.s = s
+        self.planner = planner
         self.n = n = len(blue)
         self.pts = pts = [*blue, start]
         self.yaw0, self.yaw_final = yaw0, wrap(yaw0 + math.pi)
-        self.omega = math.radians(s.turn_rate_deg_s)
+        self.omega = math.radians(planner.turn_rate_deg_s)
         self.leg = np.zeros((n + 1, n + 1))
         self.dodges = np.zeros((n + 1, n + 1), dtype=int)
         self.head = np.zeros((n + 1, n + 1))
         self.onway = np.zeros((n + 1, n + 1), dtype=np.int64)
         for a, b in itertools.permutations(range(n + 1), 2):
             self.head[a, b] = bearing(pts[a], pts[b])
-            cost, dodges = distance(pts[a], pts[b]) / s.straight_speed_mps, 0
+            cost, dodges = distance(pts[a], pts[b]) / planner.straight_speed_mps, 0
             for r in red:
                 extra = self.dodge_cost(r, pts[a], pts[b])
                 if extra is not None:
@@ -113,19 +113,19 @@ class CostModel:
             for m in range(n):
                 if m not in (a, b):
                     t, off = segment_offset(pts[m], pts[a], pts[b])
-                    if 0.0 < t < 1.0 and abs(off) <= s.pickup_halfwidth_m:
+                    if 0.0 < t < 1.0 and abs(off) <= planner.pickup_halfwidth_m:
                         self.onway[a, b] |= 1 << m
 
     def dodge_cost(self, red: Point, a: Point, b: Point) -> float | None:
         """Extra seconds of one dodge around ``red`` on leg a→b, None when no dodge is needed."""
-        s = self.s
+        planner = self.planner
         off = abs(segment_offset(red, a, b)[1])
-        if off >= s.red_safe_range_m:
+        if off >= planner.red_safe_range_m:
             return None
-        shift, half = s.red_safe_range_m - off, s.dodge_half_length_m
-        diagonal = 2 * math.hypot(half, shift) / s.dodge_speed_mps
-        return (diagonal - 2 * half / s.straight_speed_mps
-                + s.dodge_switches * s.dodge_switch_s + s.dodge_overhead_s)
+        shift, half = planner.red_safe_range_m - off, planner.dodge_half_length_m
+        diagonal = 2 * math.hypot(half, shift) / planner.dodge_speed_mps
+        return (diagonal - 2 * half / planner.straight_speed_mps
+                + planner.dodge_switches * planner.dodge_switch_s + planner.dodge_overhead_s)
 
     def turn(self, h_in: float, h_out: float) -> float:
         return abs(wrap(h_out - h_in)) / self.omega
@@ -237,7 +237,7 @@ def _backtrack(model: CostModel, value: np.ndarray, turn: np.ndarray, mask: int,
 
 def best_order(model: CostModel) -> list[int]:
     """Brute force where it is cheap, the dynamic program beyond."""
-    if model.n <= model.s.brute_force_max:
+    if model.n <= model.planner.brute_force_max:
         return brute_force(model)[1]
     return dynamic_program(model)[1]
 
@@ -259,48 +259,49 @@ def rough_angles(model: CostModel, stops: list[int], others: list[Point]) -> tup
     """The turn at the start, at each stop and toward home; small ones become 0, and the first
     is nudged away from the blue ball nearest in bearing to the first target, so the tracker
     locks onto the right one."""
-    s = model.s
-    small = math.radians(s.small_angle_deg)
+    planner = model.planner
+    small = math.radians(planner.small_angle_deg)
     angles, h, cur = [], model.yaw0, model.n
     for k in [*stops, model.n]:
         a = wrap(model.head[cur, k] - h)
         angles.append(0.0 if abs(a) < small else a)
         h, cur = model.head[cur, k], k
-    if stops and others and s.first_nudge_deg > 0:
+    if stops and others and planner.first_nudge_deg > 0:
         start, target = model.pts[model.n], model.pts[stops[0]]
         aim = bearing(start, target)
         side = min((wrap(bearing(start, p) - aim) for p in others if p != target), key=abs,
                    default=None)
         if side is not None:
-            angles[0] -= math.copysign(math.radians(s.first_nudge_deg), side)
+            angles[0] -= math.copysign(math.radians(planner.first_nudge_deg), side)
     return tuple(angles)
 
 
-def make_plan(obs: Observation, s: PlannerSettings) -> Plan:
+def make_plan(obs: Observation, planner: PlannerSettings) -> Plan:
     """Plan from a survey taken at the start pose (robot frame: start at origin, facing +x)."""
     blue = [b.xy for b in obs.blue]
     red = [b.xy for b in obs.red]
     hidden = obs.blue_hidden_behind
-    if s.mode == "optimal" and hidden is not None and len(blue) + 1 >= s.expected_blue:
+    if planner.mode == "optimal" and hidden is not None and len(blue) + 1 >= planner.expected_blue:
         mode: Mode = "occluded"
         front = blue[hidden]
         reach = math.hypot(*front)
-        behind = (front[0] * (reach + s.hidden_gap_m) / reach,
-                  front[1] * (reach + s.hidden_gap_m) / reach)
+        behind = (front[0] * (reach + planner.hidden_gap_m) / reach,
+                  front[1] * (reach + planner.hidden_gap_m) / reach)
         points, index = [*blue, behind], [*range(len(blue)), -1]
-        model = CostModel(points, red, s)
+        model = CostModel(points, red, planner)
         rest = [k for k in range(len(blue)) if k != hidden]
         stops = min(([hidden, len(blue), *p] for p in itertools.permutations(rest)),
                     key=lambda st: model.route(st)[0])
     else:
-        mode = "optimal" if s.mode == "optimal" and len(blue) >= s.expected_blue else "greedy"
+        full = len(blue) >= planner.expected_blue
+        mode = "optimal" if planner.mode == "optimal" and full else "greedy"
         points, index = blue, list(range(len(blue)))
-        model = CostModel(points, red, s)
+        model = CostModel(points, red, planner)
         stops = best_order(model) if mode == "optimal" else greedy_order(model)
     cost, dodges, got = model.route(stops)
     others = list(points)  # the tracker could mistake another blue ball for the target
     return Plan(mode=mode, order=tuple(index[k] for k in stops),
                 targets=tuple(points[k] for k in stops),
                 angles=rough_angles(model, stops, others), cost_s=cost, dodges=dodges,
-                unseen=max(0, s.expected_blue - bin(got).count("1")),
+                unseen=max(0, planner.expected_blue - bin(got).count("1")),
                 collected_by=model.collected_by(stops))

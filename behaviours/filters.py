@@ -1,0 +1,126 @@
+"""The command filters: what adjusts the tree's command on its way to the wheels.
+
+Not behaviours: the runner applies them after the tree, in the order
+``trees.mission.command_filters`` gives, and never to STOP, so a STOP always reaches the
+wheels. Each names the blackboard keys it reads and gets their values in a dict.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from behaviours.base import clamp
+from behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
+from behaviours.config import ArenaSettings, AvoidSettings
+from behaviours.planning.lanes import nearest_in
+from behaviours.planning.walls import corners, gap, walls
+from perception.geometry import Point, Pose2, nearest_on_box
+from perception.observation import Observation
+from transport.codec import MotionCommand
+
+
+class SlowNearRed:
+    """Caps the forward speed near a red ball ahead of the path.
+
+    A dodge that begins there then has room to clear the ball, whatever the drive's true
+    speed.
+    """
+
+    name = "Slow near red balls"
+    reads = (RED_MEMORY,)
+
+    def __init__(self, avoid: AvoidSettings) -> None:
+        self.avoid = avoid
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        """``cmd`` with its forward speed capped at ``slow_forward`` near a red ball."""
+        avoid = self.avoid
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        if cmd.forward <= avoid.slow_forward or \
+                nearest_in(reds, avoid, avoid.slow_band_m, avoid.slow_within_m) is None:
+            return cmd
+        return dataclasses.replace(cmd, forward=avoid.slow_forward)
+
+
+class KeepOffRed:
+    """Takes out the translation toward a red ball that is already near the body.
+
+    "Near" is the ball's centre within ``keep_off_m`` of the body's outline (the margin
+    includes the ball's radius). What it does not do, on purpose:
+
+    - turns pass unfiltered: the turning behaviours keep their own clearance
+      (``sweep_clear_m``), and a turn held back would leave a search turning for ever;
+    - a ball whose centre lies inside the body box is skipped: it is already under the
+      roller, so no direction is "toward" it.
+
+    Whatever a behaviour wants (a sideways correction, a dodge, backing off), the body
+    does not go on into a red ball; the rest of the motion stays.
+    """
+
+    name = "Keep off red balls"
+    reads = (RED_MEMORY,)
+
+    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings) -> None:
+        self.avoid = avoid
+        self.half_length, self.half_width = arena.body_length_m / 2, arena.body_width_m / 2
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        """``cmd`` less its translation toward each red ball near the outline."""
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        forward, left = cmd.forward, cmd.left
+        for px, py in reds:
+            qx, qy = nearest_on_box((px, py), self.half_length, self.half_width)
+            distance = math.hypot(px - qx, py - qy)
+            if distance >= self.avoid.keep_off_m or distance == 0.0:
+                continue
+            nx, ny = (px - qx) / distance, (py - qy) / distance  # from the body to the ball
+            toward = forward * nx + left * ny
+            if toward > 0.0:
+                forward, left = forward - toward * nx, left - toward * ny
+        if (forward, left) == (cmd.forward, cmd.left):
+            return cmd
+        return dataclasses.replace(cmd, forward=forward, left=left)
+
+
+class KeepOffWalls:
+    """Takes out the motion toward a wall within the margin, and eases the body away.
+
+    The camera cannot see the walls, so this works from Localise's pose. A ball seen
+    beyond a believed wall proves the pose wrong there, and that wall is not kept off.
+    """
+
+    name = "Keep off the walls"
+    reads = (POSE, OBSERVATION)
+
+    def __init__(self, arena: ArenaSettings) -> None:
+        self.arena = arena
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        """``cmd`` with the motion toward each near wall taken out, plus a push away."""
+        pose = values[POSE]
+        if pose is None:
+            return cmd
+        arena = self.arena
+        pose = Pose2(*pose)  # type: ignore[misc]
+        body = corners(pose, arena)
+        obs = values.get(OBSERVATION)
+        seen = [] if not isinstance(obs, Observation) else [
+            ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
+        forward, left = cmd.forward, cmd.left
+        for wall in walls(arena):
+            if gap(wall, body) >= arena.wall_margin_m:
+                continue
+            nx, ny, off = wall
+            bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
+            centre_gap = nx * pose.x + ny * pose.y - off
+            if any(centre_gap + u * bx + v * by < -arena.seen_beyond_m for u, v in seen):
+                continue  # a ball stands where the wall would be: the pose is wrong
+            toward = forward * bx + left * by
+            if toward < 0:  # take out the motion toward the wall
+                forward, left = forward - toward * bx, left - toward * by
+            forward, left = forward + arena.push_off * bx, left + arena.push_off * by
+        if (forward, left) == (cmd.forward, cmd.left):
+            return cmd
+        return MotionCommand(clamp(forward, 1.0), clamp(left, 1.0), cmd.turn, cmd.roller,
+                             cmd.lift)

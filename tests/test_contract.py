@@ -1,0 +1,96 @@
+"""The blackboard contract (behaviours/blackboard.py) against the access the tree registers."""
+
+from __future__ import annotations
+
+import collections
+
+import py_trees
+import pytest
+
+from behaviours import blackboard as K
+from behaviours.base import Condition, MissionBehaviour
+from trees.mission import command_filters, create_mission_tree
+from trees.runner import Runner
+
+
+def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], set[str]]:
+    """Who writes and reads each key, by class, from the blackboard clients themselves."""
+    root = create_mission_tree(settings)
+    filters = command_filters(settings)
+    runner = Runner(root, clock=lambda: 0.0, perceive=lambda: None, send=lambda cmd: None,
+                    link_healthy=lambda: True, filters=filters)
+    writers, readers = collections.defaultdict(set), collections.defaultdict(set)
+    behaviours = set()
+    for node in root.iterate():
+        if isinstance(node, MissionBehaviour):
+            behaviours.add(type(node).__name__)
+        for client in node.blackboards:
+            for key in client.write:
+                writers[key].add(type(node).__name__)
+            for key in client.read:
+                readers[key].add(type(node).__name__)
+    for key in runner.bb.write:
+        writers[key].add("Runner")
+    for f in filters:
+        for key in f.reads:
+            readers[key].add(type(f).__name__)
+    readers[K.COMMAND].add("Runner")  # the runner reads /command after every tick
+    return writers, readers, behaviours
+
+
+def expanded(names: tuple[str, ...], behaviours: set[str]) -> set[str]:
+    return set().union(*({*behaviours} if n == K.EVERY else {n} for n in names))
+
+
+@pytest.fixture(scope="module")
+def access(settings):
+    return derived_access(settings)
+
+
+@pytest.mark.parametrize("key", K.KEYS, ids=lambda k: k.name)
+def test_contract_names_each_keys_writers_as_registered(key, access):
+    writers, _, behaviours = access
+    assert writers[key.name] == expanded(key.writers, behaviours)
+
+
+@pytest.mark.parametrize("key", K.KEYS, ids=lambda k: k.name)
+def test_contract_names_each_keys_readers_as_registered(key, access):
+    _, readers, behaviours = access
+    assert readers[key.name] == expanded(key.readers, behaviours)
+
+
+def test_every_key_the_tree_uses_is_in_the_contract(access):
+    writers, readers, _ = access
+    assert set(writers) | set(readers) <= {k.name for k in K.KEYS}
+    assert set(K.INITIAL) <= {k.name for k in K.KEYS}
+
+
+def test_conditions_and_the_data_gatherers_cannot_write_the_command(settings):
+    root = create_mission_tree(settings)
+    for node in root.iterate():
+        if isinstance(node, Condition) or (isinstance(node, MissionBehaviour)
+                                           and not node.commands):
+            assert all(K.COMMAND not in c.write for c in node.blackboards), node.name
+    conditions = {type(n).__name__ for n in root.iterate() if isinstance(n, Condition)}
+    assert {"SafeToMove", "RedInPath", "SideOpen", "DetourAllowed", "BallDone",
+            "AtBasket"} <= conditions
+
+
+def test_a_condition_that_tries_to_drive_is_refused():
+    py_trees.blackboard.Blackboard.clear()
+
+    class Drives(Condition):
+        def update(self):
+            self.drive(forward=1.0)
+            return py_trees.common.Status.SUCCESS
+
+    with pytest.raises(AttributeError, match="write access"):
+        Drives("drives").tick_once()
+
+
+def test_the_contract_shows_in_py_trees_own_blackboard_display(settings):
+    py_trees.blackboard.Blackboard.clear()
+    create_mission_tree(settings)
+    text = py_trees.display.unicode_blackboard(display_only_key_metadata=True)
+    line = next(row for row in text.splitlines() if K.DODGES in row)
+    assert "Detour 1 (rw)" in line and "(r)" in line  # the strategies write, guards read
