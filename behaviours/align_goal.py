@@ -1,5 +1,8 @@
-"""AlignToGoal: the 2019 robot's three phases — head for the farther green ball, square up
-and centre between the two, then the final approach to 0.30 m."""
+"""AlignToGoal: square up on the two green balls, then the final approach.
+
+AlignToGoal: the 2019 robot's three phases — head for the farther green ball, square up
+and centre between the two, then the final approach to 0.30 m.
+"""
 
 from __future__ import annotations
 
@@ -14,14 +17,17 @@ from perception.geometry import to_frame
 
 
 class AlignToGoal(MissionBehaviour):
-    """RUNNING while approaching, SUCCESS when the final approach is done, FAILURE when no
+    """RUNNING while approaching the basket; SUCCESS when the final approach is done.
+
+    RUNNING while approaching, SUCCESS when the final approach is done, FAILURE when no
     green ball is seen (BackOff or SearchGoal acts). With one green ball in view it turns
     to where the middle must be (:meth:`middle_beside`), closing in from beyond the
     hand-off and backing up from nearer (the other one may be under the camera's view).
     The final approach is timed from the green balls while both are in view, then open
     loop (they leave the image before the mouth reaches the basket) at the learned forward
     gain; the time it has left is kept in ``/mission/final_left``, so a halted approach
-    resumes."""
+    resumes.
+    """
 
     reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
     writes = (FINAL_LEFT,)
@@ -33,20 +39,26 @@ class AlignToGoal(MissionBehaviour):
         self.final_until: float | None = None
 
     def initialise(self) -> None:
+        """Resumes a final approach that a halt interrupted."""
         left = self.bb.get(FINAL_LEFT)
         self.final_until = None if left is None else self.now + left
 
     def final_time(self, ahead_m: float) -> float:
-        """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
-        now: at the learned forward gain, less the wheels' run-on after the stop."""
+        """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead.
+
+        When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
+        now: at the learned forward gain, less the wheels' run-on after the stop.
+        """
         align, cal = self.align, self.cal
         speed = align.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
         return self.now + max(0.0, ahead_m - align.final_range_m) / speed - cal.response_time_s
 
     def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
-        """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame):
-        which of the two it is, the pose tells (the one it puts nearer there); without a
-        pose, the one on the left is taken for the left one."""
+        """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame).
+
+        Which of the two it is, the pose tells (the one it puts nearer there); without a
+        pose, the one on the left is taken for the left one.
+        """
         a, pose = self.arena, self.bb.get(POSE)
         half = a.green_half_spacing_m
         if pose is None:
@@ -57,6 +69,7 @@ class AlignToGoal(MissionBehaviour):
         return (seen[0] + (other[0] - this[0]) / 2, seen[1] + (other[1] - this[1]) / 2)
 
     def update(self) -> Status:
+        """Heads for, squares up on, or drives the final approach to the green balls."""
         align = self.align
         greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
         if self.final_until is not None:
@@ -114,4 +127,5 @@ class AtBasket(Condition):
         super().__init__(name)
 
     def update(self) -> Status:
+        """SUCCESS once the final approach has no time left to drive."""
         return Status.SUCCESS if self.bb.get(FINAL_LEFT) == 0.0 else Status.FAILURE

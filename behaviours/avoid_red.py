@@ -271,8 +271,11 @@ class Detour(DodgeStep):
 
 
 class BackOut(DodgeStep):
-    """RUNNING while reversing straight out; SUCCESS once the lane is free or after
-    ``max_reverse_s``, when the next dodge chooses again."""
+    """RUNNING while reversing straight out; SUCCESS once the lane is free or time is up.
+
+    RUNNING while reversing straight out; SUCCESS once the lane is free or after
+    ``max_reverse_s``, when the next dodge chooses again.
+    """
 
     reads = (RED_MEMORY, DODGES)
     writes = (DODGES,)

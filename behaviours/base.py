@@ -1,5 +1,8 @@
-"""What every mission behaviour shares: its blackboard client, the clock, the current
-Observation, and writing the one command of the tick."""
+"""What every mission behaviour shares: its blackboard client, the clock, the command.
+
+What every mission behaviour shares: its blackboard client, the clock, the current
+Observation, and writing the one command of the tick.
+"""
 
 from __future__ import annotations
 
@@ -21,12 +24,14 @@ def clamp(v: float, limit: float) -> float:
 
 
 class Odometry:
-    """What the commands sent moved the body since the previous call, as calibrated: the
-    one dead-reckoning step of every behaviour that keeps things in the robot's frame.
-    The wheels follow a command with a first-order lag (``response_time_s``), so the body
-    is taken to move at the lagging speed, not the one asked for: a turn is still going on
-    for a while after its command stopped, and a sighting during it must not be read
-    against a heading the body has not reached yet."""
+    """What the commands sent moved the body since the previous call, as calibrated.
+
+    The one dead-reckoning step of every behaviour that keeps things in the robot's frame. The
+    wheels follow a command with a first-order lag (``response_time_s``), so the body is taken
+    to move at the lagging speed, not the one asked for: a turn is still going on for a while
+    after its command stopped, and a sighting during it must not be read against a heading the
+    body has not reached yet.
+    """
 
     def __init__(self, drive: DriveCalibration, now: float | None = None,
                  cmd: MotionCommand | None = None) -> None:
@@ -38,6 +43,7 @@ class Odometry:
     def __call__(self, now: float, cmd: MotionCommand,
                  gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
                  ) -> tuple[float, float, float]:
+        """The body's motion (forward m, left m, turn rad) since the last call, at ``gains``."""
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
         tau = self.cal.response_time_s

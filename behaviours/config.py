@@ -1,6 +1,8 @@
-"""Thresholds and speeds of the mission behaviours (config key ``behaviours``); defaults are
-the 2019 robot's values. Speeds are fractions of full scale; ``drive`` holds the calibration
-that turns them into m/s and rad/s for the open-loop moves."""
+"""Thresholds and speeds of the mission behaviours (config key ``behaviours``).
+
+Defaults are the 2019 robot's values. Speeds are fractions of full scale; ``drive`` holds the
+calibration that turns them into m/s and rad/s for the open-loop moves.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from perception.geometry import Pose2
 
 @dataclass(frozen=True)
 class DriveCalibration:
+    """Config key ``behaviours.drive``: full-scale speeds and the wheels' response time."""
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
@@ -24,16 +27,21 @@ class DriveCalibration:
     def motion(self, forward: float, left: float, turn: float, dt: float,
                gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
                ) -> tuple[float, float, float]:
-        """What a command held for ``dt`` moves the body, as calibrated and corrected by the
+        """What a command held for ``dt`` moves the body: (forward m, left m, turn rad).
+
+        What a command held for ``dt`` moves the body, as calibrated and corrected by the
         learned ``gains`` (forward, lateral, turn): (forward m, left m, turn rad), the
-        translation along the body's axes."""
+        translation along the body's axes.
+        """
         return (forward * self.forward_full_mps * dt * gains[0],
                 left * self.lateral_full_mps * dt * gains[1],
                 turn * math.radians(self.turn_full_deg_s) * dt * gains[2])
 
     def toward(self, dx: float, dy: float, largest: float) -> tuple[float, float]:
-        """The (forward, left) command that moves the body along (dx, dy), as calibrated,
-        with its larger part ``largest``."""
+        """The (forward, left) command that moves the body along (dx, dy).
+
+        As calibrated, with its larger part ``largest``.
+        """
         f, left = dx / self.forward_full_mps, dy / self.lateral_full_mps
         scale = largest / max(abs(f), abs(left))
         return f * scale, left * scale
@@ -41,6 +49,7 @@ class DriveCalibration:
 
 @dataclass(frozen=True)
 class LocaliseSettings:
+    """Config key ``behaviours.localise``."""
     gain: float = field(metadata={"range": (0.0, 1.0)})
     gate_m: float = field(metadata={"range": (0.01, 3.0)})
     gate_per_m: float = field(metadata={"range": (0.0, 2.0)})
@@ -67,12 +76,14 @@ class LocaliseSettings:
 
 @dataclass(frozen=True)
 class SafetySettings:
+    """Config key ``behaviours.safety``."""
     max_observation_age_s: float = field(metadata={"range": (0.01, 10.0)})
     max_latency_s: float = field(metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)
 class RotateSettings:
+    """Config key ``behaviours.rotate``."""
     speed: float = field(metadata={"range": (0.05, 1.0)})
     tolerance_deg: float = field(metadata={"range": (0.1, 30.0)})
     patience: float = field(metadata={"range": (1.0, 10.0)})
@@ -80,6 +91,7 @@ class RotateSettings:
 
 @dataclass(frozen=True)
 class TrackSettings:
+    """Config key ``behaviours.track``."""
     far_m: float = field(metadata={"range": (0.1, 5.0)})
     near_m: float = field(metadata={"range": (0.1, 2.0)})
     band_far_m: float = field(metadata={"range": (0.0, 1.0)})
@@ -100,6 +112,7 @@ class TrackSettings:
 
 @dataclass(frozen=True)
 class AvoidSettings:
+    """Config key ``behaviours.avoid``: the red-ball dodge and the red-ball filters."""
     band_m: float = field(metadata={"range": (0.0, 1.0)})
     trigger_m: float = field(metadata={"range": (0.1, 3.0)})
     near_m: float = field(metadata={"range": (0.05, 2.0)})
@@ -136,6 +149,7 @@ class AvoidSettings:
 
 @dataclass(frozen=True)
 class SearchSettings:
+    """Config key ``behaviours.search``."""
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     slow_speed: float = field(metadata={"range": (0.05, 1.0)})
     slow_after_deg: float = field(metadata={"range": (0.0, 3600.0)})
@@ -147,6 +161,7 @@ class SearchSettings:
 
 @dataclass(frozen=True)
 class ProgressSettings:
+    """Config key ``behaviours.progress``: Unstick."""
     window_s: float = field(metadata={"range": (0.1, 60.0)})
     progress_m: float = field(metadata={"range": (0.0, 2.0)})
     progress_deg: float = field(metadata={"range": (0.0, 180.0)})
@@ -158,6 +173,7 @@ class ProgressSettings:
 
 @dataclass(frozen=True)
 class AlignSettings:
+    """Config key ``behaviours.align``."""
     far_m: float = field(metadata={"range": (0.2, 5.0)})
     handoff_m: float = field(metadata={"range": (0.3, 3.0)})
     back_band_m: float = field(metadata={"range": (0.0, 2.0)})
@@ -174,6 +190,7 @@ class AlignSettings:
 
 @dataclass(frozen=True)
 class ReleaseSettings:
+    """Config key ``behaviours.release``."""
     lift_s: float = field(metadata={"range": (0.0, 10.0)})
     push_s: float = field(metadata={"range": (0.0, 10.0)})
     push_speed: float = field(metadata={"range": (0.0, 1.0)})
@@ -182,6 +199,7 @@ class ReleaseSettings:
 
 @dataclass(frozen=True)
 class MemorySettings:
+    """Config key ``behaviours.memory``: RememberRed."""
     visible_from_m: float = field(metadata={"range": (0.0, 3.0)})
     half_fov_deg: float = field(metadata={"range": (1.0, 90.0)})
     visible_to_m: float = field(metadata={"range": (0.5, 10.0)})
@@ -217,6 +235,7 @@ class ArenaSettings:
 
 @dataclass(frozen=True)
 class BehaviourSettings:
+    """Config key ``behaviours``: each behaviour's section."""
     drive: DriveCalibration
     arena: ArenaSettings
     localise: LocaliseSettings

@@ -28,9 +28,12 @@ Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), l
 
 
 def fit_pose(pairs: list[Pair], yaw: float, min_spread_m: float) -> Pose2:
-    """The world pose (x, y, yaw) that carries robot-frame points onto their world
+    """The world pose that carries robot-frame points onto their landmarks, weighted.
+
+    The world pose (x, y, yaw) that carries robot-frame points onto their world
     landmarks, weighted: ``pairs`` of (robot point, world point, weight). With landmarks
-    closer together than ``min_spread_m`` the heading stays ``yaw``."""
+    closer together than ``min_spread_m`` the heading stays ``yaw``.
+    """
     total = sum(w for _, _, w in pairs)
     pbar = (sum(p[0] * w for p, _, w in pairs) / total, sum(p[1] * w for p, _, w in pairs) / total)
     qbar = (sum(q[0] * w for _, q, w in pairs) / total, sum(q[1] * w for _, q, w in pairs) / total)
@@ -52,11 +55,14 @@ def spread(pairs: list[Pair]) -> float:
 
 
 class GainLearner:
-    """How the drive really moves against its calibration, from pairs of good fixes: the
+    """How the drive really moves against its calibration, learned from pairs of good fixes.
+
+    How the drive really moves against its calibration, from pairs of good fixes: the
     turn the fixes show against the turn the commands imply and the time spent moving (a
     turn gain and a yaw drift while moving: least squares over all such windows), and the
     displacement they show against the forward and sideways displacements the commands
-    imply; older windows weigh less."""
+    imply; older windows weigh less.
+    """
 
     def __init__(self, localise: LocaliseSettings) -> None:
         self.localise = localise
@@ -72,8 +78,11 @@ class GainLearner:
         self.move_sums = [0.0, 0.0, 0.0, 0.0, 0.0]  # Σff, Σfl, Σll, Σf·D, Σl·D
 
     def step(self, dx: float, dy: float, dyaw: float, yaw: float, moving_s: float) -> None:
-        """Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``,
-        over ``moving_s`` seconds of commanded motion."""
+        """Adds one odometry step at gain 1 to the open windows.
+
+        Odometry at gain 1 (dx, dy along the body, dyaw), the body at world ``yaw``,
+        over ``moving_s`` seconds of commanded motion.
+        """
         cos, sin = math.cos(yaw), math.sin(yaw)
         self.odo_turn += dyaw
         self.odo_time += moving_s
@@ -83,10 +92,13 @@ class GainLearner:
         self.odo_lat[1] += cos * dy
 
     def learn_turn(self, heading: float) -> None:
-        """Close the turn window at a good fix's ``heading``: fit the turn gain and the
+        """Closes the turn window: fits the turn gain and the yaw drift to every window so far.
+
+        Close the turn window at a good fix's ``heading``: fit the turn gain and the
         drift to every window so far (either alone while the other is not yet seen). A
         window that no turn gain within the limits, or drift within its limit, explains is
-        left out: a wrong fix, or a turn held by a wall."""
+        left out: a wrong fix, or a turn held by a wall.
+        """
         localise = self.localise
         lo, hi = min(localise.gain_limits), max(localise.gain_limits)
         o, t, gt = self.odo_turn, self.odo_time, self.gains[2]
@@ -114,11 +126,14 @@ class GainLearner:
         self.gains = (self.gains[0], self.gains[1], min(hi, max(lo, gt)))
 
     def learn_travel(self, d: tuple[float, float]) -> None:
-        """Close the travel window with the displacement ``d`` the fixes show: fit the
+        """Closes the travel window: fits the forward and lateral gains to every window so far.
+
+        Close the travel window with the displacement ``d`` the fixes show: fit the
         forward and lateral gains to every window so far (forward alone while there has been
         too little sideways motion). A window whose displacement no gain within the limits
         explains is left out (pushing against a wall once taught a forward gain of 0.6 on a
-        drive at 1.02)."""
+        drive at 1.02).
+        """
         localise = self.localise
         lo, hi = min(localise.gain_limits), max(localise.gain_limits)
         f, lat = self.odo_fwd, self.odo_lat
@@ -140,9 +155,11 @@ class GainLearner:
         self.gains = (min(hi, max(lo, gf)), min(hi, max(lo, gl)), gt)
 
     def good_fix(self, pose: Pose2) -> None:
-        """A fix that also fixed the heading. Once the turn, the time moving or the travel
-        since the fix the window started from is large enough, learn from that window and
-        start the next."""
+        """A fix that also fixed the heading.
+
+        Once the turn, the time moving or the travel since the fix the window started from
+        is large enough, learn from that window and start the next.
+        """
         localise = self.localise
         if self.turn_fix is None or \
                 abs(self.odo_turn) >= math.radians(localise.learn_min_turn_deg) \
@@ -159,8 +176,11 @@ class GainLearner:
 
 
 class Localise(MissionBehaviour):
-    """Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
-    is in, the landmarks."""
+    """Always SUCCESS; writes the pose, the learned drive gains and the landmarks.
+
+    Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
+    is in, the landmarks.
+    """
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
@@ -179,11 +199,13 @@ class Localise(MissionBehaviour):
         return Pose2(*self.arena.start)
 
     def greens(self) -> tuple[Landmark, Landmark]:
+        """The basket's two green balls as landmarks, world frame."""
         arena = self.arena
         return (("green", arena.green_x_m, arena.green_half_spacing_m),
                 ("green", arena.green_x_m, -arena.green_half_spacing_m))
 
     def landmarks(self) -> tuple[Landmark, ...]:
+        """The landmarks now: the survey's balls not taken in, and the green ones."""
         marks = self.bb.get(LANDMARKS)
         survey = self.bb.get(SURVEY)
         if not marks and survey is not None:
@@ -201,6 +223,7 @@ class Localise(MissionBehaviour):
         return marks or self.greens()
 
     def update(self) -> Status:
+        """Dead-reckons the pose, then corrects it by a new frame's landmarks."""
         now = self.bb.get(CLOCK)
         x, y, yaw = self.bb.get(POSE) or self.start()
         sent = self.bb.get(SENT)
@@ -223,10 +246,13 @@ class Localise(MissionBehaviour):
         return Status.SUCCESS
 
     def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:
-        """Both green balls in view at their known spacing: they are the basket's, whatever
+        """Both green balls in view at their spacing, paired with the basket's two.
+
+        Both green balls in view at their known spacing: they are the basket's, whatever
         the drift. They stand against the basket wall, so a camera that sees them faces that
         wall: the one on the robot's left is the one at world -y, whatever the pose says
-        (a pose turned half round once read them the other way and stayed lost)."""
+        (a pose turned half round once read them the other way and stayed lost).
+        """
         greens = [b for b in obs.green if b.range <= self.localise.max_range_m + 1.0]
         if len(greens) != 2:
             return []
@@ -241,9 +267,12 @@ class Localise(MissionBehaviour):
 
     def correct(self, pose: Pose2,
                 obs: Observation) -> Pose2:
-        """Match, then keep the largest set of matches that agree on one shift of the pose
+        """The pose corrected by the largest set of matches that agree.
+
+        Match, then keep the largest set of matches that agree on one shift of the pose
         (a false blob, a pushed ball or a wrong match does not), and fit to those. Both green
-        balls of the basket fix the pose alone."""
+        balls of the basket fix the pose alone.
+        """
         localise, marks = self.localise, self.landmarks()
         pair = self.green_pair(obs, pose)
         if pair:
@@ -269,10 +298,13 @@ class Localise(MissionBehaviour):
         return new
 
     def refine(self, inliers: list[Pair], pose: Pose2) -> None:
-        """Red balls that agreed with a fix (one the pose agreed with too) move their
+        """Moves red landmarks that agreed with a fix toward where the fix puts them.
+
+        Red balls that agreed with a fix (one the pose agreed with too) move their
         landmark toward where that fix puts them, weighed by how exactly each was seen
         (the survey saw them from afar; a red ball 0.2 m off its survey place was once
-        driven into, unseen in the blind zone, where the memory put it by the pose)."""
+        driven into, unseen in the blind zone, where the memory put it by the pose).
+        """
         localise, marks = self.localise, list(self.bb.get(LANDMARKS))
         start = self.start()
         for seen, mark, _ in inliers:
@@ -294,10 +326,13 @@ class Localise(MissionBehaviour):
 
     def search_heading(self, obs: Observation, pose: Pose2,
                        marks: tuple[Landmark, ...]) -> list[Pair]:
-        """Nothing agrees where the pose puts the balls seen: is the heading off? Turned by
+        """The matches under the turned heading most of them agree on, if enough.
+
+        Nothing agrees where the pose puts the balls seen: is the heading off? Turned by
         up to ``search_deg`` either way, the turn under which most matches agree, if at
         least ``search_min_matches`` spread ones do (a pose turned 25° by a wrong turn gain
-        once saw three landmarks and matched none, and stayed lost)."""
+        once saw three landmarks and matched none, and stayed lost).
+        """
         localise, best = self.localise, []
         steps = int(localise.search_deg / localise.search_step_deg)
         for k in sorted(range(-steps, steps + 1), key=abs)[1:]:
@@ -328,8 +363,11 @@ class Localise(MissionBehaviour):
         return pairs
 
     def agreeing(self, pairs: list[Pair], pose: Pose2) -> list[Pair]:
-        """The largest subset of ``pairs`` whose shifts (landmark minus where the pose puts
-        the ball) agree within ``agree_m`` of one of them."""
+        """The largest subset of ``pairs`` whose shifts agree within ``agree_m``.
+
+        The largest subset of ``pairs`` whose shifts (landmark minus where the pose puts
+        the ball) agree within ``agree_m`` of one of them.
+        """
         def shift(pair: Pair) -> tuple[float, float]:
             wx, wy = from_frame(pair[0], pose[:2], pose[2])
             return (pair[1][0] - wx, pair[1][1] - wy)

@@ -11,7 +11,8 @@ and adds what it sees. One seen in fewer than ``trust_frames`` frames is forgott
 once stayed there, never seen again and never dropped, and held the robot off the basket
 for a minute and a half. Red balls of the survey never move, so where the pose puts them
 fills what neither the view nor the memory holds (one never seen since the start, or one
-the memory lost)."""
+the memory lost).
+"""
 
 from __future__ import annotations
 
@@ -45,8 +46,11 @@ def compose(motion: Motion, step: Motion) -> Motion:
 
 
 def since_capture(obs: Observation, motion: Motion) -> Observation:
-    """``obs`` seen where its balls stand now, after the body made ``motion`` since the
-    frame was captured: a late frame steers by where the balls are, not where they were."""
+    """``obs`` with its balls where they stand now, after the body made ``motion``.
+
+    ``obs`` seen where its balls stand now, after the body made ``motion`` since the
+    frame was captured: a late frame steers by where the balls are, not where they were.
+    """
     if motion == (0.0, 0.0, 0.0):
         return obs
 
@@ -72,6 +76,7 @@ class RememberRed(MissionBehaviour):
         self.world: list[tuple[Point, int, float]] = []
 
     def visible(self, x: float, y: float) -> bool:
+        """True when the camera sees the floor at robot-frame (x, y)."""
         memory = self.memory
         return memory.visible_from_m <= x <= memory.visible_to_m and \
             abs(math.atan2(y, x)) <= math.radians(memory.half_fov_deg)
@@ -83,6 +88,7 @@ class RememberRed(MissionBehaviour):
         return [p for p in at if math.hypot(*p) <= self.memory.forget_m]
 
     def update(self) -> Status:
+        """Updates the red balls remembered, from the new frame and the pose."""
         memory, pose, now = self.memory, self.bb.get(POSE), self.now
         if pose is None:
             return Status.SUCCESS
@@ -109,10 +115,13 @@ class RememberRed(MissionBehaviour):
 
 
 class ConfirmBalls(MissionBehaviour):
-    """Always SUCCESS; on each new frame writes ``/perception/observation``: the balls seen
+    """Always SUCCESS; writes the balls confirmed over frames, moved to where they are now.
+
+    Always SUCCESS; on each new frame writes ``/perception/observation``: the balls seen
     in enough frames (perception.confirm), moved by the body's own motion since the
     frame's capture (a camera delivers late). Without a new frame the last one stays, with
-    its stamps, so the safety guard sees its age."""
+    its stamps, so the safety guard sees its age.
+    """
 
     HISTORY_S = 0.6  # the motion of this long is kept, for frames this late
 
@@ -129,6 +138,7 @@ class ConfirmBalls(MissionBehaviour):
         self.steps: deque[tuple[float, Motion]] = deque()  # (tick time, the motion up to it)
 
     def update(self) -> Status:
+        """Confirms the new frame's balls and moves them to where they stand now."""
         now = self.now
         step = self.odometry(now, self.bb.get(SENT))
         self.moved = compose(self.moved, step)  # since the last frame, in its axes

@@ -12,8 +12,11 @@ from perception.survey import SurveySettings, survey
 
 
 class Survey(MissionBehaviour):
-    """Stands still collecting frames until enough agree (the 2019 cor_init); after
-    ``max_frames`` it plans with the latest frame rather than wait for ever."""
+    """Stands still collecting frames until enough agree, then writes the survey.
+
+    Stands still collecting frames until enough agree (the 2019 cor_init); after
+    ``max_frames`` it plans with the latest frame rather than wait for ever.
+    """
 
     reads = (SURVEY_FRAMES,)
     writes = (SURVEY_FRAMES, SURVEY)
@@ -23,6 +26,7 @@ class Survey(MissionBehaviour):
         self.survey_settings = survey_settings
 
     def update(self) -> Status:
+        """Adds this frame; SUCCESS once enough frames agree."""
         if self.bb.get(SURVEY) is not None:
             return Status.SUCCESS
         frames = [*self.bb.get(SURVEY_FRAMES), self.obs]
@@ -49,6 +53,7 @@ class Plan(MissionBehaviour):
         self.planner = planner
 
     def update(self) -> Status:
+        """Plans once from the survey."""
         if self.bb.get(PLAN) is None:
             self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.planner))
         self.feedback_message = self.bb.get(PLAN).mode
@@ -56,8 +61,11 @@ class Plan(MissionBehaviour):
 
 
 def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
-    """Stage ``stage`` needs no more work: the plan has fewer stages, or enough balls were
-    taken in (those on the way included) or given up."""
+    """True when stage ``stage`` needs no more work.
+
+    Stage ``stage`` needs no more work: the plan has fewer stages, or enough balls were
+    taken in (those on the way included) or given up.
+    """
     return plan is None or stage >= plan.stages or \
         collected + skipped >= plan.balls_after(stage)
 
@@ -72,6 +80,7 @@ class BallDone(Condition):
         self.index = index
 
     def update(self) -> Status:
+        """SUCCESS when this stage needs no more work."""
         done = stage_done(self.bb.get(PLAN), self.index, self.bb.get(COLLECTED),
                           self.bb.get(SKIPPED))
         return Status.SUCCESS if done else Status.FAILURE
@@ -79,10 +88,13 @@ class BallDone(Condition):
 
 def planned_target(plan: object, stage: int, start: tuple[float, float, float],
                    taken: tuple[int, ...] = ()) -> Point | None:
-    """Where stage ``stage``'s ball was seen in the survey, in the world frame (the survey is
+    """Where stage ``stage``'s ball was seen in the survey, world frame, or None.
+
+    Where stage ``stage``'s ball was seen in the survey, in the world frame (the survey is
     taken at the known ``start`` pose); if that ball was already taken in (the tracker met
     another first), the next planned one not taken; None for a stage searched for after
-    the plan, or when every planned ball is in."""
+    the plan, or when every planned ball is in.
+    """
     if plan is None:
         return None
     n = len(plan.targets)  # an earlier stage that took another ball left its own one out

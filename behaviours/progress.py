@@ -1,9 +1,11 @@
-"""Unstick: no approach waits for ever. Commanded motion that moves the body nowhere (a red
-ball or a wall that the command filters keep it off, a wheel against an obstacle) ends in
-a recovery: step out the way that is free (straight back first, else back and aside, else
-sideways, by the walls from the pose and the red balls remembered), then try again; too
-many for one ball, and it is given up. A recovery held back by a red ball behind once left
-the robot standing still at the time limit."""
+"""Unstick: no approach waits for ever.
+
+Commanded motion that moves the body nowhere (a red ball or a wall that the command filters keep it
+off, a wheel against an obstacle) ends in a recovery: step out the way that is free (straight back
+first, else back and aside, else sideways, by the walls from the pose and the red balls remembered),
+then try again; too many for one ball, and it is given up. A recovery held back by a red ball behind
+once left the robot standing still at the time limit.
+"""
 
 from __future__ import annotations
 
@@ -24,10 +26,13 @@ WAYS_OUT = ((-1.0, 0.0), (-math.sqrt(0.5), math.sqrt(0.5)), (-math.sqrt(0.5), -m
 
 def way_out(pose: Pose2 | None, reds: tuple[Point, ...], step_m: float,
             clear_m: float, a: ArenaSettings) -> tuple[float, float]:
-    """The first of WAYS_OUT along which a step of ``step_m`` stays inside the walls' margin
+    """The first way out that the walls and the red balls leave free, else the clearest.
+
+    The first of WAYS_OUT along which a step of ``step_m`` stays inside the walls' margin
     (by the pose) and brings no red ball nearer the body's outline than ``clear_m`` (one
     already nearer, no nearer still): the way the command filters let through. When none
-    does, the one that keeps most clear."""
+    does, the one that keeps most clear.
+    """
     hl, hw = a.body_length_m / 2, a.body_width_m / 2
 
     def gap(p: Point) -> float:
@@ -47,12 +52,15 @@ def way_out(pose: Pose2 | None, reds: tuple[Point, ...], step_m: float,
 
 
 class Unstick(MissionBehaviour):
-    """FAILURE while the approach makes progress (the next branch acts); RUNNING while
+    """Steps the robot out when wanted motion makes no progress; gives a ball up in the end.
+
+    FAILURE while the approach makes progress (the next branch acts); RUNNING while
     stepping out (:func:`way_out`) after ``window_s`` of wanted motion in which the pose
     moved less than ``progress_m`` and turned less than ``progress_deg``; at the end of a
     recovery FAILURE again, or, after ``max_recoveries`` for the ball of stage ``index``,
     SUCCESS with the stage given up (``/mission/skipped``). Toward the basket (``index``
-    None) it never gives up. The first child of its approach, so it watches every tick."""
+    None) it never gives up. The first child of its approach, so it watches every tick.
+    """
 
     reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
     writes = (SKIPPED,)
@@ -69,6 +77,7 @@ class Unstick(MissionBehaviour):
         self.recoveries = 0
 
     def update(self) -> Status:
+        """Watches for wanted motion without progress, and steps out when it finds it."""
         progress, now, pose = self.progress, self.now, self.bb.get(POSE)
         if self.until is not None:
             if now < self.until:

@@ -17,9 +17,11 @@ class Release(MissionBehaviour):
         self.started = 0.0
 
     def initialise(self) -> None:
+        """Starts the release's clock."""
         self.started = self.now
 
     def update(self) -> Status:
+        """Lifts, pushes in, then reverses the roller, each phase by the clock."""
         release, t = self.release, self.now - self.started
         if t < release.lift_s:
             self.drive(lift=1.0)
@@ -32,5 +34,6 @@ class Release(MissionBehaviour):
             self.feedback_message = "reverse the roller"
         else:
             self.drive(lift=1.0)
+            self.feedback_message = "released"
             return Status.SUCCESS
         return Status.RUNNING

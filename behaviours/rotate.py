@@ -33,7 +33,8 @@ class RotateRoughAngle(MissionBehaviour):
     turn is closed on the landmark-corrected heading, so a drive that turns more or less
     than its calibration says still ends where it should. The end is kept in
     ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
-    turn that takes far longer than it should (a heading that never settles) ends anyway."""
+    turn that takes far longer than it should (a heading that never settles) ends anyway.
+    """
 
     reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN)
     writes = (HEADING_CORRECTION, TURN_DONE)
@@ -47,6 +48,7 @@ class RotateRoughAngle(MissionBehaviour):
         self.end, self.deadline = 0.0, 0.0
 
     def initialise(self) -> None:
+        """Aims the turn, or resumes one a halt interrupted."""
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         if self.name in done:
@@ -69,6 +71,7 @@ class RotateRoughAngle(MissionBehaviour):
         self.deadline = self.now + left_s
 
     def update(self) -> Status:
+        """Turns until facing the aim or out of time."""
         remaining = wrap(self.end - self.bb.get(POSE)[2])
         finished = abs(remaining) <= math.radians(self.rotate.tolerance_deg) or \
             self.now >= self.deadline

@@ -20,6 +20,7 @@ class SafeToMove(Condition):
         self.safety = safety
 
     def update(self) -> Status:
+        """SUCCESS while the observation is fresh, on time, and the link is up."""
         obs = self.obs
         if obs is None:
             self.feedback_message = "no observation yet"

@@ -1,5 +1,8 @@
-"""SearchBlue and SearchGoal: turn toward the target's side until it shows up; BackOff
-first steps away from a ball believed too near for the camera to see."""
+"""SearchBlue, SearchGoal and BackOff: find a target that is out of view.
+
+SearchBlue and SearchGoal: turn toward the target's side until it shows up; BackOff
+first steps away from a ball believed too near for the camera to see.
+"""
 
 from __future__ import annotations
 
@@ -18,15 +21,21 @@ Pose = tuple[float, float, float]
 
 def believed(plan: object, stage: int, start: Pose, pose: Pose,
              taken: tuple[int, ...]) -> Point | None:
-    """Where the pose puts stage ``stage``'s surveyed ball (see :func:`planned_target`), in
-    the robot frame."""
+    """Where the pose puts stage ``stage``'s surveyed ball, robot frame.
+
+    Where the pose puts stage ``stage``'s surveyed ball (see :func:`planned_target`), in
+    the robot frame.
+    """
     target = planned_target(plan, stage, start, taken)
     return None if target is None else to_frame(target, pose[:2], pose[2])
 
 
 class Search(MissionBehaviour):
-    """Turns on the spot; what it turns is recorded as heading correction. The branch
-    before it (tracking) takes over as soon as the target is seen."""
+    """Turns on the spot toward the target's side; the turn counts as heading correction.
+
+    Turns on the spot; what it turns is recorded as heading correction. The branch
+    before it (tracking) takes over as soon as the target is seen.
+    """
 
     reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN)
     writes = (HEADING_CORRECTION,)
@@ -38,9 +47,11 @@ class Search(MissionBehaviour):
         self.turned, self.last, self.direction = 0.0, 0.0, 1.0
 
     def initialise(self) -> None:
-        """Turning toward the side where the pose puts the surveyed ball, else the planned
-        side. ``turned`` is kept over interruptions (a dodge, a glimpse of a ball that went
-        away), so a search does give up in the end."""
+        """Turning toward the side where the pose puts the surveyed ball, else the planned side.
+
+        ``turned`` is kept over interruptions (a dodge, a glimpse of a ball that went away),
+        so a search does give up in the end.
+        """
         plan = self.bb.get(PLAN)
         i = len(plan.order) if self.index is None else self.index
         angle = plan.angles[i] if plan is not None and i < len(plan.angles) else 0.0
@@ -51,6 +62,7 @@ class Search(MissionBehaviour):
         self.last = self.now
 
     def speed(self) -> float:
+        """The turn command, fraction of full scale."""
         return self.search.turn_speed
 
     def step(self) -> bool:
@@ -70,8 +82,11 @@ class Search(MissionBehaviour):
 
 
 class SearchBlue(Search):
-    """SUCCESS after a full search with nothing found: the stage is given up (``/mission/
-    skipped``) and the mission goes on without that ball."""
+    """Searches for stage ``index``'s ball; SUCCESS, with the stage given up, if none shows.
+
+    SUCCESS after a full search with nothing found: the stage is given up (``/mission/
+    skipped``) and the mission goes on without that ball.
+    """
 
     reads = (*Search.reads, SKIPPED)
     writes = (*Search.writes, SKIPPED)
@@ -81,6 +96,7 @@ class SearchBlue(Search):
         super().__init__(f"SearchBlue {index + 1}", search, drive, index, start)
 
     def update(self) -> Status:
+        """Turns until the ball shows, or gives the stage up after a full turn."""
         if self.step():
             return Status.RUNNING
         self.bb.set(SKIPPED, self.bb.get(SKIPPED) + 1)
@@ -88,12 +104,15 @@ class SearchBlue(Search):
 
 
 class BackOff(MissionBehaviour):
-    """RUNNING while stepping straight away from stage ``index``'s ball (``index`` None: the
+    """RUNNING while stepping away from a target believed too near for the camera to see.
+
+    RUNNING while stepping straight away from stage ``index``'s ball (``index`` None: the
     middle of the basket's green balls), which the pose puts nearer than ``back_within_m``
     (the camera sees the floor only from about half a metre ahead, so a turn on the spot
     there never finds it); FAILURE when it is farther, or not known, or ``back_max_s`` of
     backing off is spent on it (a wall in the way): the search then turns. Only acts when
-    its target is not in view (tracking or aligning comes first)."""
+    its target is not in view (tracking or aligning comes first).
+    """
 
     reads = (PLAN, POSE, TAKEN)
 
@@ -104,14 +123,17 @@ class BackOff(MissionBehaviour):
         self.spent, self.last = 0.0, 0.0
 
     def target(self, pose: Pose) -> Point | None:
+        """Where the target is believed to be, robot frame, or None."""
         if self.index is None:
             return to_frame(self.basket, pose[:2], pose[2])
         return believed(self.bb.get(PLAN), self.index, self.start, pose, self.bb.get(TAKEN))
 
     def initialise(self) -> None:
+        """Starts counting the time spent backing off."""
         self.last = self.now  # ``spent`` is kept: the backing off per ball is bounded
 
     def update(self) -> Status:
+        """Steps away from a target too near to be seen; FAILURE once far enough."""
         search, now = self.search, self.now
         self.spent += now - self.last
         self.last = now
@@ -133,8 +155,10 @@ class SearchGoal(Search):
         super().__init__("SearchGoal", search, drive, None)
 
     def speed(self) -> float:
+        """The turn command: slower once it has turned ``slow_after_deg``."""
         slow = self.turned >= math.radians(self.search.slow_after_deg)
         return self.search.slow_speed if slow else self.search.turn_speed
 
     def update(self) -> Status:
+        """Turns, slowing down; FAILURE after a full search (the tree tries again)."""
         return Status.RUNNING if self.step() else Status.FAILURE

@@ -1,5 +1,8 @@
-"""TrackBlue: drive onto the blue ball nearest the image centre, sideways corrections only,
-so the heading stays the planned one; then a forced push takes it in."""
+"""TrackBlue: drive onto a blue ball with sideways corrections, then push it in.
+
+TrackBlue: drive onto the blue ball nearest the image centre, sideways corrections only,
+so the heading stays the planned one; then a forced push takes it in.
+"""
 
 from __future__ import annotations
 
@@ -26,9 +29,12 @@ from perception.observation import Ball
 
 
 def pick_target(blues: tuple[Ball, ...], corridor_m: float) -> Ball | None:
-    """The nearest blue ball in the corridor ahead: the roller meets it first, so it is the
+    """The blue ball to line up with: the nearest in the corridor ahead, else the most central.
+
+    The nearest blue ball in the corridor ahead: the roller meets it first, so it is the
     one to line up with (two balls nearly in line fooled "nearest the image centre");
-    without one, the ball nearest the image centre."""
+    without one, the ball nearest the image centre.
+    """
     ahead = [b for b in blues if abs(b.y) <= corridor_m]
     if ahead:
         return min(ahead, key=lambda b: b.x)
@@ -36,13 +42,16 @@ def pick_target(blues: tuple[Ball, ...], corridor_m: float) -> Ball | None:
 
 
 class TrackBlue(MissionBehaviour):
-    """RUNNING while approaching or pushing; each push counts one ball collected, and it is
+    """RUNNING while approaching or pushing; SUCCESS once the stage has all its balls.
+
+    RUNNING while approaching or pushing; each push counts one ball collected, and it is
     SUCCESS once stage ``index`` has all its balls (a ball on the way is pushed in first).
     Lining up near the ball that has not centred it within ``band_near_m`` after
     ``line_up_s`` (a red ball beside it that the filters keep the body off) pushes once it
     is within ``line_up_band_m``, still inside the mouth.
     FAILURE when this tick's Observation shows no blue ball. It never steers by a position
-    older than the current Observation: it keeps none."""
+    older than the current Observation: it keeps none.
+    """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
@@ -58,6 +67,7 @@ class TrackBlue(MissionBehaviour):
         self.odometry = Odometry(drive)
 
     def initialise(self) -> None:
+        """Resumes a push that a halt interrupted."""
         left = self.bb.get(PUSH_LEFT)  # a push halted by the guard goes on where it stopped
         self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
@@ -65,8 +75,11 @@ class TrackBlue(MissionBehaviour):
         self.lining_since: float | None = None  # when lining up before the push began
 
     def mark_taken(self) -> None:
-        """The planned ball nearest the mouth, if near enough, is in: later stages and the
-        landmarks leave it out, whichever stage it was planned for."""
+        """Marks the planned ball nearest the mouth as taken in, if near enough.
+
+        The planned ball nearest the mouth, if near enough, is in: later stages and the
+        landmarks leave it out, whichever stage it was planned for.
+        """
         plan, pose = self.bb.get(PLAN), self.bb.get(POSE)
         if plan is None or pose is None:
             return
@@ -78,9 +91,11 @@ class TrackBlue(MissionBehaviour):
             self.bb.set(TAKEN, (*taken, min(near)[1]))
 
     def follow(self) -> float:
-        """The sideways command that keeps the pushed ball on the mouth's centre: where it
-        is seen while in view, then where the motion since puts it (a turn still dying out,
-        or a sideways drift, moves it off the mouth after the camera lost it)."""
+        """The sideways command that keeps the pushed ball on the mouth's centre.
+
+        Where it is seen while in view, then where the motion since puts it (a turn still
+        dying out, or a sideways drift, moves it off the mouth after the camera lost it).
+        """
         track = self.track
         if self.pushed is None:
             return 0.0
@@ -93,8 +108,11 @@ class TrackBlue(MissionBehaviour):
         return clamp(track.lateral_gain_per_m * self.pushed[1], track.max_lateral)
 
     def choose(self) -> Ball | None:
-        """The target (see :func:`pick_target`), or the ball tracked last tick if it is still
-        seen near where it was. Only the current position is used to steer."""
+        """The ball to steer by: the target, or the one tracked last tick if still near.
+
+        The target (see :func:`pick_target`), or the ball tracked last tick if it is still
+        seen near where it was. Only the current position is used to steer.
+        """
         blues = self.obs.blue
         ahead = [b for b in blues if abs(b.y) <= self.track.corridor_m]
         if not ahead and self.locked is not None:
@@ -104,9 +122,11 @@ class TrackBlue(MissionBehaviour):
         return pick_target(blues, self.track.corridor_m)
 
     def terminate(self, new_status: Status) -> None:
+        """Ends the push flag, however the behaviour ends."""
         self.bb.set(PUSHING, False)
 
     def update(self) -> Status:
+        """Approaches the target ball with sideways corrections, then pushes it in."""
         track = self.track
         if self.push_until is not None:
             if self.now >= self.push_until:

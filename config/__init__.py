@@ -1,5 +1,8 @@
-"""Configuration files: ``default.yaml`` holds every tunable of corral; and the one way YAML
-files (settings and scenarios) are read, so a bad file always reads as one line."""
+"""Configuration: ``default.yaml`` with every tunable, and the one YAML reader.
+
+Configuration files: ``default.yaml`` holds every tunable of corral; and the one way YAML
+files (settings and scenarios) are read, so a bad file always reads as one line.
+"""
 
 from __future__ import annotations
 

@@ -1,0 +1,1 @@
+"""Frame sources, the detector, the floor fit, calibration and geometry."""

@@ -12,7 +12,8 @@ every frame), so that "on the floor" means the real floor. Then the fit checks i
 hue range may overlap another colour's, and on the recording itself the balls detected
 with the new thresholds must be, frame by frame, the balls the calibration found. Where
 they are not, the range is fitted again with tighter margins, and a colour that no margin
-makes right is refused in one line."""
+makes right is refused in one line.
+"""
 
 from __future__ import annotations
 
@@ -35,8 +36,11 @@ CANONICAL_HUE = {"blue": 110.0, "red": 0.0, "green": 60.0}  # OpenCV hue units (
 
 @dataclass(frozen=True)
 class Fit:
-    """Margins of the fit: wider keeps balls under changing light, narrower keeps out
-    things of a similar colour."""
+    """Margins of the colour fit: wider keeps balls under changing light, narrower keeps out.
+
+    Margins of the fit: wider keeps balls under changing light, narrower keeps out
+    things of a similar colour.
+    """
 
     hue_margin: int = 5  # OpenCV hue units
     sat_margin: int = 25
@@ -70,8 +74,11 @@ SAME_BALL_M = 0.1  # a detection this near a found ball is that ball
 
 def disagreements(found: list[Found], seen: dict[str, list[tuple[float, float]]],
                   color: str) -> tuple[int, int]:
-    """(balls of ``color`` found but not detected as ``color``, detections of ``color``
-    where a ball of another colour was found) in one frame."""
+    """Balls of ``color`` missed, and ``color`` detections on other colours' balls, in one frame.
+
+    (balls of ``color`` found but not detected as ``color``, detections of ``color``
+    where a ball of another colour was found) in one frame.
+    """
     missed = sum(1 for f in found if f.color == color and f.single
                  and not any(math.dist(f.xy, q) <= SAME_BALL_M for q in seen[color]))
     confused = sum(1 for q in seen[color] if any(
@@ -90,15 +97,21 @@ def _circular_mean_hue(h: np.ndarray) -> float:
 
 
 def grey_world_gains(bgr: np.ndarray) -> np.ndarray:
-    """Per-channel gains (B, G, R) that make the image's mean grey: under a warm or cold
-    light the floor and the walls become grey again, and only the balls stay coloured."""
+    """Per-channel gains (B, G, R) that make the image's mean grey.
+
+    Under a warm or cold light the floor and the walls become grey again, and only the balls
+    stay coloured.
+    """
     means = bgr.reshape(-1, 3).mean(axis=0) + 1e-6
     return means.mean() / means
 
 
 def white_balance(frames: list[Frame]) -> tuple[float, float, float]:
-    """The room's white balance: the median over frames of the grey-world gains of their
-    lower half, which is mostly floor (above the walls anything may be)."""
+    """The room's white balance: the median grey-world gains of the frames' lower half.
+
+    The room's white balance: the median over frames of the grey-world gains of their
+    lower half, which is mostly floor (above the walls anything may be).
+    """
     gains = np.median([grey_world_gains(f.color[f.color.shape[0] // 2::4, ::4])
                        for f in frames], axis=0)
     return (round(float(gains[0]), 3), round(float(gains[1]), 3), round(float(gains[2]), 3))
@@ -134,8 +147,11 @@ def fit_mounting(frames: list[Frame], camera: CameraSettings, s: FloorSettings
 
 
 def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
-    """The balls of one frame, by shape, size, depth and the floor plane alone, with the
-    detector's own gates (so that what it should detect is exactly these)."""
+    """The balls of one frame by shape, size, depth and the floor alone, with no colour.
+
+    The balls of one frame, by shape, size, depth and the floor plane alone, with the
+    detector's own gates (so that what it should detect is exactly these).
+    """
     s = detector.s
     # the room's cast taken out by the white balance the detector will apply
     hsv = cv2.cvtColor(detector.balanced(detector.downscaled(frame.color)), cv2.COLOR_BGR2HSV)
@@ -183,8 +199,11 @@ def hues_overlap(a: HsvRange, b: HsvRange) -> bool:
 
 
 def clear_of(r: HsvRange, others: list[HsvRange], centre: float) -> HsvRange | None:
-    """``r`` narrowed, from its ends toward ``centre``, until it shares no hue with
-    ``others``; None when nothing around the centre is left."""
+    """``r`` narrowed toward ``centre`` until it shares no hue with ``others``, or None.
+
+    ``r`` narrowed, from its ends toward ``centre``, until it shares no hue with
+    ``others``; None when nothing around the centre is left.
+    """
     lo, width = hue_span(r)
     c = int(round((centre - lo) % 180))
     if c >= width:
@@ -238,8 +257,7 @@ def _fitted_camera(camera: CameraSettings, mount: MountFit) -> CameraSettings:
 
 def _ranges(pixels: dict[str, list[np.ndarray]], s: DetectorSettings, fit: Fit
             ) -> dict[str, HsvRange | str]:
-    """Each seen colour's range at these margins, clear of the other colours' (or why
-    none is)."""
+    """Each seen colour's range at these margins, clear of the other colours' (or why none is)."""
     out: dict[str, HsvRange | str] = {}
     raw = {c: fit_range(np.concatenate(p), fit) for c, p in pixels.items() if p}
     for c, r in raw.items():
@@ -254,8 +272,11 @@ def _ranges(pixels: dict[str, list[np.ndarray]], s: DetectorSettings, fit: Fit
 
 def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettings,
               fit: Fit = Fit()) -> tuple[Calibration, list[Frame]]:
-    """Fit the camera's mounting and ``s``'s colour ranges to ``frames``, and check the
-    ranges on them; also returns the frames, kept for the comparison and the picture."""
+    """Fits the camera's mounting and the colour ranges to ``frames``, and checks them.
+
+    Fit the camera's mounting and ``s``'s colour ranges to ``frames``, and check the
+    ranges on them; also returns the frames, kept for the comparison and the picture.
+    """
     kept = list(frames)
     if not kept:
         raise CalibrationError("no frame in the recording")

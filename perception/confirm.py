@@ -32,19 +32,24 @@ class ConfirmSettings:
 
 @dataclass
 class Track:
+    """One ball followed over frames: its last sighting, hits and misses in a row."""
     ball: Ball
     hits: int = 1
     misses: int = 0
 
 
 class Confirmer:
+    """The tracks of each colour, updated frame by frame."""
     def __init__(self, s: ConfirmSettings) -> None:
         self.s = s
         self.tracks: dict[str, list[Track]] = {c: [] for c in COLORS}
 
     def update(self, obs: Observation, moved: tuple[float, float, float]) -> Observation:
-        """The confirmed balls after a new frame ``obs``; ``moved`` is the robot's motion
-        since the last frame (forward m, left m, turn rad)."""
+        """The confirmed balls after a new frame ``obs`` and the robot's motion since the last.
+
+        The confirmed balls after a new frame ``obs``; ``moved`` is the robot's motion
+        since the last frame (forward m, left m, turn rad).
+        """
         dx, dy, dyaw = moved
         c, s = math.cos(dyaw), math.sin(dyaw)
         out: dict[str, list[Ball]] = {}

@@ -39,6 +39,7 @@ class HsvRange:
     v_max: int = field(metadata={"range": (0, 255)})
 
     def mask(self, hsv: np.ndarray) -> np.ndarray:
+        """The pixels of ``hsv`` inside this range, as a 0/255 mask."""
         lo = (self.s_min, self.v_min)
         hi = (self.s_max, self.v_max)
         if self.h_min <= self.h_max:
@@ -81,8 +82,11 @@ class BadFrame(ValueError):
 
 
 def check_frame(frame: Frame) -> None:
-    """Raise BadFrame unless colour is H×W×3 uint8 and depth a non-empty 2-D uint16 image
-    of the size its intrinsics say."""
+    """Raises BadFrame unless the colour and depth images have the expected shapes.
+
+    Raise BadFrame unless colour is H×W×3 uint8 and depth a non-empty 2-D uint16 image
+    of the size its intrinsics say.
+    """
     color, depth = frame.color, frame.depth
     c, d = frame.intrinsics, frame.depth_intrinsics or frame.intrinsics
     for intr in (c, d):
@@ -146,8 +150,11 @@ class Detector:
                                                                  self.kernel)
 
     def mask_blobs(self, mask: np.ndarray) -> list[tuple[Blob, np.ndarray, float]]:
-        """The blobs of a downscaled, opened mask: each in full-resolution pixels, with its
-        contour and its enclosing radius in mask pixels."""
+        """The blobs of a downscaled, opened mask, in full-resolution pixels.
+
+        The blobs of a downscaled, opened mask: each in full-resolution pixels, with its
+        contour and its enclosing radius in mask pixels.
+        """
         f = self.s.downscale
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         found = []
@@ -165,8 +172,10 @@ class Detector:
         return found
 
     def balanced(self, small: np.ndarray) -> np.ndarray:
-        """The (downscaled) colour image with the room's white balance applied: the colour
-        thresholds are for balls under a neutral light."""
+        """The (downscaled) colour image with the room's white balance applied.
+
+        The colour thresholds are for balls under a neutral light.
+        """
         gains = self.s.white_balance
         if all(g == 1.0 for g in gains):
             return small
@@ -196,11 +205,14 @@ class Detector:
 
     def _window_depth(self, frame: Frame, u: float, v: float, radius: float,
                       intr: Intrinsics) -> float | None:
-        """Depth in metres of the ball's nearest point, from the valid pixels of a square
+        """Depth (m) of the ball's nearest point, from the valid pixels of a square inside it.
+
+        Depth in metres of the ball's nearest point, from the valid pixels of a square
         inside its image (radius in this image's pixels).
 
         The median of the window sees the sphere's surface a little behind its nearest point;
-        that offset follows from where the valid pixels lie, and is taken off."""
+        that offset follows from where the valid pixels lie, and is taken off.
+        """
         hw = max(1, int(self.s.depth_window * radius / math.sqrt(2)))
         median = self._window_median(frame, u, v, hw, intr)
         if median is None:
@@ -262,9 +274,12 @@ class Detector:
 
     def depths_along(self, frame: Frame, rays: np.ndarray, z_guess: np.ndarray,
                      hw: int) -> list[float | None]:
-        """Optical depth along each colour ray (rows of ``rays``, z = 1), read in a small
+        """Optical depth along each colour ray, read in a small window of the depth image.
+
+        Optical depth along each colour ray (rows of ``rays``, z = 1), read in a small
         window of the depth image (carried there at ``z_guess`` when depth has its own
-        imager)."""
+        imager).
+        """
         c = frame.intrinsics
         if frame.depth_intrinsics is None:
             return [self._window_median(frame, c.fx * r[0] + c.cx, c.fy * r[1] + c.cy, hw, c)
@@ -282,10 +297,13 @@ class Detector:
 
     def bulge(self, frame: Frame, u: float, v: float, radius: float,
               centre: np.ndarray) -> float | None:
-        """How much of a sphere's bulge the depth shows: the depth ``bulge_at`` of the radius
+        """How much of a sphere's bulge the depth shows: about 1 for a ball, 0 for flat things.
+
+        How much of a sphere's bulge the depth shows: the depth ``bulge_at`` of the radius
         to each side of the blob's centre, less the depth at it, over the same for the
         sphere at ``centre`` (optical frame). About 1 for a ball, about 0 for a flat thing
-        (paper or tape on the floor, a patch on a wall); None where depth is missing."""
+        (paper or tape on the floor, a patch on a wall); None where depth is missing.
+        """
         c, k = frame.intrinsics, self.s.bulge_at * radius
         hw = max(1, int(0.2 * radius))
         pixels = ((u, v), (u - k, v), (u + k, v), (u, v - k), (u, v + k))
@@ -305,8 +323,11 @@ class Detector:
         return (inverse[0] - sum(inverse[1:]) / 4) / expected
 
     def round_enough(self, frame: Frame, blob: Blob, centre: np.ndarray) -> bool:
-        """A ball's blob fills the ellipse a sphere projects to, and near enough for depth to
-        resolve it, its depth bulges like a sphere's; a flat thing's does neither."""
+        """True when a blob is round like a ball, not flat like paper or tape.
+
+        A ball's blob fills the ellipse a sphere projects to, and near enough for depth to
+        resolve it, its depth bulges like a sphere's; a flat thing's does neither.
+        """
         dist = float(np.linalg.norm(centre))
         if blob.fill < self.s.min_fill * float(centre[2]) / dist:  # the ellipse's share
             return False
@@ -316,8 +337,11 @@ class Detector:
         return seen is None or seen >= self.s.bulge_min
 
     def on_floor(self, z: float) -> bool:
-        """A ball lies on the floor: its centre is one radius above it. Posters, clothes and
-        whatever is seen over the walls are not."""
+        """True when a ball's centre lies one radius above the floor.
+
+        A ball lies on the floor: its centre is one radius above it. Posters, clothes and
+        whatever is seen over the walls are not.
+        """
         return abs(z - self.radius) <= self.s.floor_tolerance_m
 
     def detect(self, frame: Frame) -> Observation:

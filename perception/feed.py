@@ -15,6 +15,7 @@ from perception.frame import Frame
 
 
 class FrameFeed:
+    """Frames from a source on their own thread; the tick loop takes the newest."""
     def __init__(self, frames: Iterable[Frame], clock: Callable[[], float],
                  name: str = "camera") -> None:
         self._frames = frames
@@ -28,6 +29,7 @@ class FrameFeed:
         self._thread = threading.Thread(target=self._run, name=f"{name}-feed", daemon=True)
 
     def start(self) -> FrameFeed:
+        """Starts the reader thread; returns self."""
         self._thread.start()
         return self
 

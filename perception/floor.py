@@ -47,9 +47,12 @@ Source = Literal["configured", "fitted", "held"]
 
 @dataclass(frozen=True)
 class FloorEstimate:
-    """The camera's pitch and roll (rad) and height (m) over the floor, and where they came
+    """The camera's pitch, roll and height over the floor, and where they came from.
+
+    The camera's pitch and roll (rad) and height (m) over the floor, and where they came
     from: ``fitted`` this frame, ``held`` from earlier frames (too little floor now), or
-    ``configured`` (no floor seen yet)."""
+    ``configured`` (no floor seen yet).
+    """
 
     pitch_rad: float
     roll_rad: float
@@ -71,6 +74,7 @@ class FloorEstimate:
 
 
 def configured(mount: Mounting) -> FloorEstimate:
+    """The estimate before any fit: the configured mounting."""
     return FloorEstimate(mount.pitch_rad, mount.roll_rad, mount.height_m, "configured")
 
 
@@ -84,8 +88,11 @@ def sample_grid(width: int, height: int, s: FloorSettings) -> tuple[np.ndarray, 
 
 def grid_points(intr: Intrinsics, u: np.ndarray, v: np.ndarray, z: np.ndarray,
                 s: FloorSettings) -> np.ndarray:
-    """(N, 3) optical-frame points of the grid pixels (u, v) at depths z (m) within the
-    fit's range."""
+    """(N, 3) optical-frame points of the grid pixels at their depths, within range.
+
+    (N, 3) optical-frame points of the grid pixels (u, v) at depths z (m) within the
+    fit's range.
+    """
     ok = (z >= s.min_range_m) & (z <= s.max_range_m)
     return deproject(intr, u[ok], v[ok], z[ok])
 
@@ -103,12 +110,15 @@ def frame_points(frame: Frame, s: FloorSettings) -> np.ndarray:
 
 def fit_plane(points: np.ndarray, prior: FloorEstimate, s: FloorSettings,
               rng: np.random.Generator) -> tuple[np.ndarray, float, int] | None:
-    """The floor among ``points`` (optical frame): (unit up normal, camera height, inliers),
+    """The floor among ``points`` (optical frame), or None when no plane near ``prior`` holds.
+
+    The floor among ``points`` (optical frame): (unit up normal, camera height, inliers),
     or None when no plane near ``prior`` holds ``min_inliers`` of them.
 
     RANSAC over random triples; a candidate whose normal is more than ``max_tilt_deg`` off
     the prior's, or whose height is more than ``max_height_error_m`` off, is not the floor
-    (a wall, a ball's side). The best is refined by least squares on its inliers."""
+    (a wall, a ball's side). The best is refined by least squares on its inliers.
+    """
     n = len(points)
     if n < max(3, s.min_inliers):
         return None
@@ -140,8 +150,11 @@ def fit_plane(points: np.ndarray, prior: FloorEstimate, s: FloorSettings,
 
 
 class FloorTracker:
-    """The floor over frames: each good fit pulls the estimate ``smoothing`` of the way to
-    it; a frame with too little floor holds the last estimate."""
+    """The floor over frames: fits smoothed, the last estimate held when too little is seen.
+
+    The floor over frames: each good fit pulls the estimate ``smoothing`` of the way to
+    it; a frame with too little floor holds the last estimate.
+    """
 
     def __init__(self, s: FloorSettings, mount: Mounting) -> None:
         self.s = s

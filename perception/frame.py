@@ -28,10 +28,12 @@ class CameraSettings:
 
     @property
     def intrinsics(self) -> Intrinsics:
+        """The configured intrinsics of the colour stream."""
         return Intrinsics(self.width, self.height, self.fx, self.fy, self.cx, self.cy)
 
     @property
     def mounting(self) -> Mounting:
+        """The configured mounting, in radians."""
         return Mounting(
             self.mount_forward_m, self.mount_left_m, self.mount_height_m,
             math.radians(self.pitch_deg), math.radians(self.roll_deg),
@@ -52,8 +54,11 @@ class Intrinsics:
 
 @dataclass(frozen=True)
 class Mounting:
-    """Where the camera sits on the robot: offsets in metres; pitch (down) and roll (about
-    the robot's forward axis, + lifts the camera's left side, REP 103) in radians."""
+    """Where the camera sits on the robot: offsets (m), pitch and roll (rad).
+
+    Where the camera sits on the robot: offsets in metres; pitch (down) and roll (about
+    the robot's forward axis, + lifts the camera's left side, REP 103) in radians.
+    """
 
     forward_m: float
     left_m: float

@@ -28,18 +28,25 @@ def bearing(a: Point, b: Point) -> float:
 
 
 def distance(a: Point, b: Point) -> float:
+    """Distance from a to b, m."""
     return math.hypot(b[0] - a[0], b[1] - a[1])
 
 
 def nearest_on_box(p: Point, half_length: float, half_width: float) -> Point:
-    """The point of a box centred on the origin (the robot body, robot frame) nearest p;
-    p itself when inside."""
+    """The point of a box centred on the origin nearest p; p itself when inside.
+
+    The point of a box centred on the origin (the robot body, robot frame) nearest p;
+    p itself when inside.
+    """
     return (max(-half_length, min(half_length, p[0])), max(-half_width, min(half_width, p[1])))
 
 
 def segment_offset(p: Point, a: Point, b: Point) -> tuple[float, float]:
-    """Where p lies relative to segment a→b: (fraction t along it, clamped to [0, 1],
-    and the signed lateral offset, + to the left of the direction of travel)."""
+    """Where p lies relative to segment a→b: (fraction along it, signed lateral offset).
+
+    Where p lies relative to segment a→b: (fraction t along it, clamped to [0, 1],
+    and the signed lateral offset, + to the left of the direction of travel).
+    """
     dx, dy = b[0] - a[0], b[1] - a[1]
     length2 = dx * dx + dy * dy
     if length2 == 0.0:
@@ -52,6 +59,7 @@ def segment_offset(p: Point, a: Point, b: Point) -> tuple[float, float]:
 
 
 def segment_distance(p: Point, a: Point, b: Point) -> float:
+    """Distance from p to the segment a→b, m."""
     return abs(segment_offset(p, a, b)[1])
 
 
@@ -114,8 +122,11 @@ IDENTITY = Pose2(0.0, 0.0, 0.0)
 
 def grid_path(free: np.ndarray, start: tuple[int, int], goal: Point,
               reach: float) -> list[tuple[int, int]] | None:
-    """The shortest 8-connected way through the ``free`` cells of a grid from ``start`` to
-    any cell within ``reach`` of ``goal`` (all in cells), by A*; None when there is none."""
+    """The shortest 8-connected way through a grid's free cells to near ``goal``, by A*.
+
+    The shortest 8-connected way through the ``free`` cells of a grid from ``start`` to
+    any cell within ``reach`` of ``goal`` (all in cells), by A*; None when there is none.
+    """
     rows, cols = free.shape
     gx, gy = goal
 
@@ -154,12 +165,15 @@ def line_free(free: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
 
 
 def camera_rotation(pitch_rad: float, roll_rad: float = 0.0) -> np.ndarray:
-    """Rotation taking camera-optical vectors (x right, y down, z forward) to the robot frame
+    """The rotation from camera-optical vectors to the robot frame.
+
+    Rotation taking camera-optical vectors (x right, y down, z forward) to the robot frame
     (x forward, y left, z up): pitched down by ``pitch_rad``, then rolled by ``roll_rad``
     about the robot's x axis (+ lifts the left side).
 
     The floor's up normal seen from the camera is then (-sin r, -cos p cos r, -sin p cos r),
-    which :func:`mounting_from_floor` inverts."""
+    which :func:`mounting_from_floor` inverts.
+    """
     c, s = math.cos(pitch_rad), math.sin(pitch_rad)
     # optical axis z_c → (c, 0, -s); right x_c → (0, -1, 0); down y_c → (-s, 0, -c)
     pitched = np.array([[0.0, -s, c], [-1.0, 0.0, 0.0], [0.0, -c, -s]])
@@ -175,8 +189,11 @@ def floor_normal(pitch_rad: float, roll_rad: float) -> np.ndarray:
 
 
 def mounting_from_floor(normal_c: np.ndarray) -> tuple[float, float]:
-    """(pitch, roll) in radians of the camera that sees the floor's up normal ``normal_c``
-    (optical frame, unit); the inverse of :func:`floor_normal`."""
+    """The camera's (pitch, roll), rad, from the floor's up normal in the optical frame.
+
+    (pitch, roll) in radians of the camera that sees the floor's up normal ``normal_c``
+    (optical frame, unit); the inverse of :func:`floor_normal`.
+    """
     n = np.asarray(normal_c, dtype=float)
     roll = math.asin(max(-1.0, min(1.0, -float(n[0]))))
     return math.atan2(-float(n[2]), -float(n[1])), roll

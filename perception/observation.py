@@ -11,8 +11,11 @@ COLORS = ("blue", "red", "green")  # the ball colours, in the order of Observati
 
 @dataclass(frozen=True)
 class Ball:
-    """One detected ball: centre (x forward, y left) in metres in the robot frame,
-    camera range to its centre in metres, and its image radius in pixels."""
+    """One detected ball: its centre in the robot frame, its range and its image radius.
+
+    One detected ball: centre (x forward, y left) in metres in the robot frame,
+    camera range to its centre in metres, and its image radius in pixels.
+    """
 
     x: float
     y: float
@@ -21,13 +24,17 @@ class Ball:
 
     @property
     def xy(self) -> tuple[float, float]:
+        """The centre, robot frame (x forward, y left), m."""
         return (self.x, self.y)
 
 
 @dataclass(frozen=True)
 class Observation:
-    """One frame's detections. ``blue_hidden_behind`` is the index in ``blue`` of a ball whose
-    blob is too large for its depth: a second blue ball hides behind it, in line."""
+    """One frame's detections.
+
+    ``blue_hidden_behind`` is the index in ``blue`` of a ball whose blob is too large for its
+    depth: a second blue ball hides behind it, in line.
+    """
 
     stamp: float
     blue: tuple[Ball, ...] = ()
@@ -44,6 +51,7 @@ class Observation:
         return self.stamp if self.received is None else self.received
 
     def counts(self) -> tuple[int, int, int]:
+        """How many blue, red and green balls it holds."""
         return (len(self.blue), len(self.red), len(self.green))
 
     def summary(self) -> dict[str, object]:

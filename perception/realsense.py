@@ -29,6 +29,7 @@ class CameraError(RuntimeError):
 
 
 def import_rs() -> Any:
+    """The pyrealsense2 module, or a one-line CameraError when it cannot be imported."""
     try:
         import pyrealsense2 as rs
     except ImportError as exc:
@@ -69,9 +70,12 @@ class StreamInfo:
 
 
 class _Pipeline:
-    """Shared part of both sources: turns the SDK's framesets into Frames, once each, and
+    """What both sources share: SDK framesets into Frames, once each, drops counted.
+
+    Shared part of both sources: turns the SDK's framesets into Frames, once each, and
     counts what it had to leave out (a colour frame number skipped, or a frameset with no
-    depth) as dropped frames."""
+    depth) as dropped frames.
+    """
 
     def __init__(self, rs: Any, pipe: Any, profile: Any, align: bool, name: str) -> None:
         self.rs, self.pipe = rs, pipe
@@ -155,16 +159,21 @@ class RealSenseCamera:
         self._p = _Pipeline(rs, pipe, profile, align, f"camera '{self.name}'")
 
     def stream_info(self) -> StreamInfo:
+        """The device and its colour stream, as the SDK reports them."""
         return self._p.stream_info()
 
     def describe(self) -> str:
+        """One line naming the camera, for the run's start."""
         i = self._p.color_intr
         return f"RealSense {self.name}: colour {i.width}×{i.height}, depth scale " \
                f"{self._p.depth_scale:g} m"
 
     def frames(self) -> Iterator[Frame]:
-        """Frames as they come. Each wait is bounded; a camera that stays silent is asked
-        whether it is still connected, and one that is gone ends in a CameraError."""
+        """Frames as they come.
+
+        Each wait is bounded; a camera that stays silent is asked whether it is still
+        connected, and one that is gone ends in a CameraError.
+        """
         silent = 0.0
         while True:
             ok, frames = self._p.pipe.try_wait_for_frames(self.wait_ms)
@@ -179,9 +188,11 @@ class RealSenseCamera:
                 yield frame
 
     def connected(self) -> bool:
+        """True while the device is still there."""
         return len(self._rs.context().query_devices()) > 0
 
     def close(self) -> None:
+        """Stops the pipeline."""
         try:
             self._p.pipe.stop()
         except RuntimeError:  # already stopped by an unplugged device
@@ -217,7 +228,9 @@ def _sdk_message(msg: Any) -> str:
 
 
 class Recording:
-    """Playback of a recording: every frame once, in order; with ``real_time`` paced by the
+    """Playback of a recording: every frame once, in order, optionally in real time.
+
+    Playback of a recording: every frame once, in order; with ``real_time`` paced by the
     recorded stamps, as the camera gave them (``corral run --camera``).
 
     The end is the SDK's end of stream. Real recordings drop frames and carry wall-clock or
@@ -225,7 +238,8 @@ class Recording:
     out are counted in ``dropped``. What is an error, as one line naming the file: anything
     the SDK logs as an error during playback, and a file that gives no frame at all (a
     declared stream with no frames in it). The file plays from when ``frames`` is first
-    read, so a consumer that starts late loses nothing."""
+    read, so a consumer that starts late loses nothing.
+    """
 
     def __init__(self, path: str | Path, align: bool = False, open_timeout_s: float = 20.0,
                  frame_timeout_ms: int = 2000, buffer_frames: int = 240,
@@ -273,17 +287,22 @@ class Recording:
         return self._p.dropped
 
     def stream_info(self) -> StreamInfo:
+        """The recorded device and its colour stream."""
         return self._p.stream_info()
 
     def describe(self) -> str:
+        """One line naming the recording, for the run's start."""
         c, d = self._p.color_intr, self._p.depth_intr
         return (f"{self.path}: colour {c.width}×{c.height} {self._p.color_format}, depth "
                 f"{d.width}×{d.height}, {self.duration_s:.2f} s")
 
     def _read(self, out: queue.Queue, stop: threading.Event) -> None:
-        """Reader thread: takes each frameset from the SDK as soon as it comes. Playback
-        drops frames when the pipeline is not drained quickly, even off real time, so a slow
-        consumer (annotating, writing images) must not stand between it and the SDK."""
+        """Reader thread: takes each frameset from the SDK as soon as it comes.
+
+        Playback drops frames when the pipeline is not drained quickly, even off real time,
+        so a slow consumer (annotating, writing images) must not stand between it and the
+        SDK.
+        """
         waited_ms, step_ms = 0, min(100, self._timeout)
         try:
             self._playback.resume()  # from here on a stopped playback is the end of the file
@@ -304,6 +323,7 @@ class Recording:
         out.put(None)
 
     def frames(self) -> Iterator[Frame]:
+        """Every frame of the recording, once, in order."""
         out: queue.Queue = queue.Queue(maxsize=self._buffer)
         stop = threading.Event()
         reader = threading.Thread(target=self._read, args=(out, stop), daemon=True,
@@ -336,6 +356,7 @@ class Recording:
                               "frames?)")
 
     def close(self) -> None:
+        """Stops the playback."""
         try:
             self._p.pipe.stop()
         except RuntimeError:
@@ -343,8 +364,11 @@ class Recording:
 
 
 class Replay:
-    """A recording played in real time as the robot's camera (``corral run --camera``);
-    with ``loop``, from the start again each time it ends."""
+    """A recording played in real time as the robot's camera, optionally looped.
+
+    A recording played in real time as the robot's camera (``corral run --camera``);
+    with ``loop``, from the start again each time it ends.
+    """
 
     def __init__(self, path: str | Path, loop: bool = False) -> None:
         self.path, self.loop = Path(path), loop
@@ -352,9 +376,11 @@ class Replay:
         self.dropped = 0  # frames the file left out, over every pass
 
     def describe(self) -> str:
+        """One line naming the recording played, for the run's start."""
         return self._first.describe() + (", looped" if self.loop else "")
 
     def frames(self) -> Iterator[Frame]:
+        """The recording's frames in real time, again from the start with ``loop``."""
         rec: Recording | None = self._first
         while True:
             assert rec is not None
@@ -368,6 +394,7 @@ class Replay:
             rec = Recording(self.path, real_time=True, probed=True)
 
     def close(self) -> None:
+        """Stops the playback."""
         self._first.close()
 
 

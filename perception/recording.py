@@ -1,4 +1,6 @@
-"""Writing RealSense recordings from synthetic frames: ``.db3`` through the SDK's own
+"""Writing RealSense recordings from synthetic frames, in both formats the SDK reads.
+
+Writing RealSense recordings from synthetic frames: ``.db3`` through the SDK's own
 recorder on a software device, and ROS 1 ``.bag`` (the RealSense Viewer's older format)
 written offline with ``rosbags`` in the layout librealsense's ROS 1 reader expects.
 
@@ -24,8 +26,11 @@ Pair = tuple[np.ndarray, np.ndarray]  # (colour BGR uint8, depth uint16)
 
 @dataclass(frozen=True)
 class StreamSpec:
-    """The two streams of a recording. Depth sits ``depth_offset_m`` (x, y, z) from colour in
-    the colour camera's optical frame, with parallel axes: p_depth = p_colour - offset."""
+    """The two streams of a recording.
+
+    Depth sits ``depth_offset_m`` (x, y, z) from colour in the colour camera's optical frame,
+    with parallel axes: p_depth = p_colour - offset.
+    """
 
     color: Intrinsics
     depth: Intrinsics
@@ -153,8 +158,11 @@ _POST_PROCESSING = ("Decimation Filter", "Spatial Filter", "Temporal Filter",
 
 def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
               style: BagStyle = BagStyle()) -> int:
-    """Write a ROS 1 ``.bag`` that librealsense plays back; uncompressed, because its
-    reader fails on LZ4 chunks written by rosbags and crashes on BZ2."""
+    """Writes a ROS 1 ``.bag`` that librealsense plays back.
+
+    Write a ROS 1 ``.bag`` that librealsense plays back; uncompressed, because its
+    reader fails on LZ4 chunks written by rosbags and crashes on BZ2.
+    """
     from rosbags.rosbag1 import Writer
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 

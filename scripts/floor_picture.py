@@ -1,6 +1,6 @@
 """Draw the floor the detector fits over a rendered frame (the README's docs/floor-fit.png).
 
-    python scripts/floor_picture.py docs/floor-fit.png
+python scripts/floor_picture.py docs/floor-fit.png
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from trees.settings import load_settings  # noqa: E402
 
 
 def main(out: str) -> None:
+    """Draws docs/floor-fit.png: the floor fitted over a rendered frame, off its mounting."""
     settings = load_settings()
     cam, fs = settings.camera, settings.detector.floor
     truth = off_mounting(settings, 2.5, 1.5, 0.015)

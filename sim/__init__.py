@@ -1,0 +1,1 @@
+"""The embedded simulated world: robot, camera, myRIO endpoint, faults and the bound."""

@@ -1,5 +1,8 @@
-"""What the simulated robot's camera gives: rendered RGB-D Frames, or (``--perception model``)
-an Observation computed geometrically with the same field of view, occlusion and noise."""
+"""The simulated robot's camera: rendered RGB-D Frames, or a geometric Observation.
+
+What the simulated robot's camera gives: rendered RGB-D Frames, or (``--perception model``)
+an Observation computed geometrically with the same field of view, occlusion and noise.
+"""
 
 from __future__ import annotations
 
@@ -51,8 +54,11 @@ PITCH_STEP_RAD = math.radians(0.1)  # rendered mountings are rounded to this (vi
 
 
 class SimCamera:
-    """The simulated camera, mounted as the world's faults say (the controller is told only
-    the configured mounting); frames reach the controller after its latency."""
+    """The simulated camera, mounted as the world's faults say, delivering late.
+
+    The simulated camera, mounted as the world's faults say (the controller is told only
+    the configured mounting); frames reach the controller after its latency.
+    """
 
     def __init__(self, world: World, camera: CameraSettings, s: SimSettings, gates: Gates,
                  seed: int, faults: Faults | None = None) -> None:
@@ -68,8 +74,11 @@ class SimCamera:
         self.delivered = 0  # frames (or model observations) that reached the controller
 
     def mounting(self, rounded: bool = False) -> Mounting:
-        """Where the camera really is now: the configured mounting, off by the run's mounting
-        error, pitched by the chassis (``rounded`` to PITCH_STEP_RAD for the renderer)."""
+        """Where the camera really is now: configured, off by the run's error, pitched by braking.
+
+        Where the camera really is now: the configured mounting, off by the run's mounting
+        error, pitched by the chassis (``rounded`` to PITCH_STEP_RAD for the renderer).
+        """
         m, f = self.camera.mounting, self.faults
         if f is None or f.ideal:
             return m
@@ -80,8 +89,11 @@ class SimCamera:
                                    height_m=m.height_m + f.mount_error[2])
 
     def _deliver(self, item: Frame | Observation | None) -> Frame | Observation | None:
-        """What reaches the controller this tick: the newest item whose latency has passed
-        (older ones it overtook are dropped, as the robot's feed keeps only the newest)."""
+        """What reaches the controller this tick: the newest item whose latency has passed.
+
+        What reaches the controller this tick: the newest item whose latency has passed
+        (older ones it overtook are dropped, as the robot's feed keeps only the newest).
+        """
         if self.faults is None or self.faults.ideal or self.faults.p.camera_latency_max_s <= 0:
             self.delivered += item is not None
             return item
@@ -95,8 +107,11 @@ class SimCamera:
         return out
 
     def scene(self) -> list[SceneBall]:
-        """What is there to be seen this frame: the balls on the floor and the green ones
-        (less those the detector misses this frame), and the things over the walls."""
+        """What there is to be seen this frame: balls on the floor, green balls, distractors.
+
+        What is there to be seen this frame: the balls on the floor and the green ones
+        (less those the detector misses this frame), and the things over the walls.
+        """
         w, f = self.world, self.faults
         out = [SceneBall(b.x, b.y, b.color) for b in w.balls if b.state == "floor"]
         out += [SceneBall(x, y, "green") for x, y in w.scenario.green]
@@ -111,8 +126,11 @@ class SimCamera:
                                                                1.0 / self.camera.fps)
 
     def frame(self) -> Frame | None:
-        """The frame that reaches the controller now (rendered at its capture); None when
-        none does (a drop, a stall, or still in flight)."""
+        """The rendered frame that reaches the controller now, or None.
+
+        The frame that reaches the controller now (rendered at its capture); None when
+        none does (a drop, a stall, or still in flight).
+        """
         frame = self._capture() if self.comes() else None
         out = self._deliver(frame)
         assert out is None or isinstance(out, Frame)
@@ -147,8 +165,11 @@ class SimCamera:
                 p1[2] + a * (p0[2] - p1[2]))
 
     def _blur(self, color: np.ndarray, scene: list[SceneBall], mount: Mounting) -> None:
-        """Motion blur: each ball's image smears along the way it moved in the image over the
-        exposure (the floor and walls are plain, so only the balls show it)."""
+        """Motion blur: each ball's image smears along its motion over the exposure.
+
+        Motion blur: each ball's image smears along the way it moved in the image over the
+        exposure (the floor and walls are plain, so only the balls show it).
+        """
         f = self.faults
         if f is None or f.ideal or f.p.exposure_s <= 0:
             return
@@ -182,8 +203,11 @@ class SimCamera:
                 roi[:] = cv2.filter2D(roi, -1, kernel, borderType=cv2.BORDER_REPLICATE)
 
     def _paint_false_blobs(self, color: np.ndarray) -> None:
-        """Coloured specks and reflections on the floor, of any size: through the real
-        detector, which drops most of them (their size does not match their depth)."""
+        """Paints coloured specks and reflections on the floor, of any size.
+
+        Coloured specks and reflections on the floor, of any size: through the real
+        detector, which drops most of them (their size does not match their depth).
+        """
         if self.faults is None:
             return
         h, w = color.shape[:2]
@@ -196,8 +220,11 @@ class SimCamera:
             cv2.circle(color, (u, v), radius, tuple(int(c) for c in bgr), -1)
 
     def _false_balls(self, intr: Intrinsics) -> list[tuple[str, float, float]]:
-        """The perception model's false blobs: ones that passed the size check, somewhere on
-        the floor in view (robot frame, m)."""
+        """The perception model's false blobs, on the floor in view (robot frame, m).
+
+        The perception model's false blobs: ones that passed the size check, somewhere on
+        the floor in view (robot frame, m).
+        """
         if self.faults is None:
             return []
         rng = self.faults.rng
@@ -213,8 +240,11 @@ class SimCamera:
         return self.number - 1
 
     def floor_points(self, mount: Mounting) -> np.ndarray:
-        """The floor fit's grid as the depth camera would see it from ``mount``: the floor
-        with depth noise; rays that leave the arena before the floor (walls) are left out."""
+        """The floor fit's grid as the depth camera would see it from ``mount``.
+
+        The floor with depth noise; rays that leave the arena before the floor (walls) are
+        left out.
+        """
         intr, (u, v) = self.camera.intrinsics, self._grid
         rays = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones(len(u))], 1)
         robot = rays @ camera_rotation(mount.pitch_rad, mount.roll_rad).T
@@ -233,16 +263,22 @@ class SimCamera:
         return grid_points(intr, u, v, noisy, self.gates.floor)
 
     def observe(self) -> Observation | None:
-        """The perception model's Observation that reaches the controller now; None when
-        none does (a drop, a stall, or still in flight)."""
+        """The perception model's Observation that reaches the controller now, or None.
+
+        The perception model's Observation that reaches the controller now; None when
+        none does (a drop, a stall, or still in flight).
+        """
         obs = self._model() if self.comes() else None
         out = self._deliver(obs)
         assert out is None or isinstance(out, Observation)
         return out
 
     def _model(self) -> Observation:
-        """Who is in view, who hides whom, with sensor-like noise, seen from where the camera
-        really is and placed on the floor the detector would fit."""
+        """The perception model's view: who is in view, who hides whom, with sensor-like noise.
+
+        Who is in view, who hides whom, with sensor-like noise, seen from where the camera
+        really is and placed on the floor the detector would fit.
+        """
         cam, g = self.camera, self.gates
         intr, mount = cam.intrinsics, self.mounting()
         floor = self.floor.update(self.floor_points(mount)) if self.floor.due() else \

@@ -8,8 +8,11 @@ from typing import Literal
 
 @dataclass(frozen=True)
 class WorldProfile:
-    """How the simulated robot and its camera err (one of ``sim.worlds``). Every draw is
-    seeded by the run's seed, so a run repeats to the bit; all zeros is the ideal world."""
+    """How the simulated robot and its camera err (one of ``sim.worlds``).
+
+    Every draw is seeded by the run's seed, so a run repeats to the bit; all zeros is the ideal
+    world.
+    """
 
     gain_bias: float = field(metadata={"range": (0.1, 3.0)})
     gain_spread: float = field(metadata={"range": (0.0, 0.9)})
@@ -37,6 +40,7 @@ class WorldProfile:
 
 @dataclass(frozen=True)
 class WorldProfiles:
+    """Config key ``sim.worlds``: the faults of each world."""
     ideal: WorldProfile
     realistic: WorldProfile
     harsh: WorldProfile
@@ -75,4 +79,5 @@ class SimSettings:
 
     @property
     def profile(self) -> WorldProfile:
+        """The faults of the world chosen in ``sim.world``."""
         return getattr(self.worlds, self.world)

@@ -35,11 +35,15 @@ class MyRioEndpoint:
 
     @property
     def port(self) -> int:
+        """The loopback port it listens on."""
         return int(self.server.getsockname()[1])
 
     def accept(self) -> None:
-        """Take the controller's connection and its opening STOP (every connection starts
-        with one), so the lock-step that follows pairs each step with the tick's frame."""
+        """Takes the controller's connection and its opening STOP.
+
+        Take the controller's connection and its opening STOP (every connection starts
+        with one), so the lock-step that follows pairs each step with the tick's frame.
+        """
         self.conn, _ = self.server.accept()
         self.conn.settimeout(self.timeout_s)
         first = recv_frame(self.conn)
@@ -47,8 +51,11 @@ class MyRioEndpoint:
             self.last = decode(first, self.fmap)
 
     def next_command(self, now: float | None = None) -> MotionCommand:
-        """The next frame's command at simulated time ``now``; the last one holds when none
-        comes within the timeout, and STOP once none came for the watchdog's time."""
+        """The next frame's command at simulated time ``now``, as the myRIO would act on it.
+
+        The next frame's command at simulated time ``now``; the last one holds when none
+        comes within the timeout, and STOP once none came for the watchdog's time.
+        """
         try:
             if self.conn is None:
                 self.server.settimeout(min(self.timeout_s, self.GONE_WAIT_S))
@@ -76,6 +83,7 @@ class MyRioEndpoint:
         return self.last
 
     def close(self) -> None:
+        """Closes the listening socket and the connection."""
         if self.conn is not None:
             self.conn.close()
         self.server.close()

@@ -38,6 +38,7 @@ class Distractor:
 
 
 class Faults:
+    """The run's faults, drawn from its seed, asked for step by step."""
     def __init__(self, p: WorldProfile, seed: int, arena: tuple[float, float],
                  wall_height_m: float) -> None:
         self.p = p
@@ -65,8 +66,10 @@ class Faults:
         self._last_delivery = -math.inf
 
     def delivery(self, captured: float) -> float:
-        """When a frame captured at ``captured`` reaches the controller: the run's latency,
-        give or take the jitter (frames keep their order)."""
+        """When a frame captured at ``captured`` reaches the controller.
+
+        The run's latency, give or take the jitter (frames keep their order).
+        """
         p = self.p
         if self.ideal or p.camera_latency_max_s <= 0:
             return captured
@@ -94,8 +97,7 @@ class Faults:
 
     # -- drive -------------------------------------------------------------------------
     def command(self, cmd: MotionCommand, now: float) -> MotionCommand:
-        """The command the wheels act on now: the one sent ``latency_s`` ago, less the dead
-        band."""
+        """The command the wheels act on now: the one sent ``latency_s`` ago, less the dead band."""
         if self.ideal:
             return cmd
         self._pending.append((now, cmd))
@@ -135,14 +137,17 @@ class Faults:
         return not (p.frame_drop > 0 and rng.random() < p.frame_drop)
 
     def missed(self) -> bool:
+        """True when the detector misses a ball this frame."""
         return not self.ideal and self.p.miss > 0 and self.rng.random() < self.p.miss
 
     def false_blob_count(self) -> int:
+        """How many false blobs this frame shows."""
         if self.ideal or self.p.false_blobs <= 0:
             return 0
         return int(self.rng.poisson(self.p.false_blobs))
 
     def range_noise(self, rng_m: float) -> tuple[float, float]:
+        """Extra position noise (x, y) for a ball at range ``rng_m``, m."""
         if self.ideal or self.p.range_noise_per_m <= 0:
             return (0.0, 0.0)
         sigma = self.p.range_noise_per_m * rng_m

@@ -12,7 +12,8 @@ run's drive gains) while it turns, which it does concurrently and so never costs
   counted only where the disc is clear of a leg's ends (so that freedom at the ends can
   never make the detour too long), and the largest detour of a leg, not their sum.
 Every relaxation makes the bound smaller, never larger: its legs are lengths that any
-legal path must have. Zero-mean slip is the one thing it does not bound."""
+legal path must have. Zero-mean slip is the one thing it does not bound.
+"""
 
 from __future__ import annotations
 
@@ -39,6 +40,7 @@ class Envelope:
 
 def envelope(sc: Scenario, s: SimSettings,
              gains: Sequence[float] = (1.0, 1.0, 1.0)) -> Envelope:
+    """The honest bound for a scenario: a time no successful run can beat, s."""
     hl, hw = s.body_length_m / 2, s.body_width_m / 2
     (_, ya), (_, yb) = sc.green
     return Envelope(speed_mps=math.hypot(s.forward_full_mps * gains[0],
@@ -69,8 +71,11 @@ def around(a: Point, b: Point, centre: Point, radius: float) -> float:
 
 def leg_m(a: Point, slack_a: float, b: Point, slack_b: float, reds: Sequence[Point],
           clearance: float) -> float:
-    """The shortest legal path between a point within ``slack_a`` of a and one within
-    ``slack_b`` of b is at least this long."""
+    """A lower bound on the legal path between points near a and near b, m.
+
+    The shortest legal path between a point within ``slack_a`` of a and one within
+    ``slack_b`` of b is at least this long.
+    """
     straight = math.dist(a, b)
     detour = max((around(a, b, r, clearance) - straight for r in reds
                   if math.dist(r, a) > slack_a + clearance
@@ -79,8 +84,11 @@ def leg_m(a: Point, slack_a: float, b: Point, slack_b: float, reds: Sequence[Poi
 
 
 def to_zone_m(p: Point, slack: float, env: Envelope) -> float:
-    """From within ``slack`` of p to where the centre can put the mouth in the zone (the
-    zone grown by the mouth's offset, a box around every such place)."""
+    """The shortest way from within ``slack`` of p to where the mouth is in the zone, m.
+
+    From within ``slack`` of p to where the centre can put the mouth in the zone (the
+    zone grown by the mouth's offset, a box around every such place).
+    """
     x_max, y_lo, y_hi = env.zone
     grow = env.mouth_ahead_m
     dx = max(0.0, p[0] - (x_max + grow))
@@ -89,8 +97,7 @@ def to_zone_m(p: Point, slack: float, env: Envelope) -> float:
 
 
 def order_time(sc: Scenario, env: Envelope, order: Sequence[int]) -> float:
-    """Seconds to take the blue balls in this order (indices into the blue balls), then
-    release."""
+    """Seconds to take the blue balls in this order (indices into the blue balls), then release."""
     blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
     reds = [(b.x, b.y) for b in sc.balls if b.color == "red"]
     at, slack, metres = sc.start[:2], 0.0, 0.0

@@ -36,8 +36,11 @@ LIGHT = np.array([0.3, 0.2, 0.93]) / np.linalg.norm([0.3, 0.2, 0.93])  # from ab
 
 @dataclass(frozen=True)
 class SceneBall:
-    """A ball in the world frame, as the renderer needs it; one on the floor unless ``z``
-    (its centre's height) and ``radius`` say otherwise (things seen over the walls)."""
+    """A ball in the world frame, as the renderer needs it.
+
+    One on the floor unless ``z`` (its centre's height) and ``radius`` say otherwise (things
+    seen over the walls).
+    """
 
     x: float
     y: float
@@ -60,9 +63,11 @@ class View:
 
 @dataclass(frozen=True)
 class FlatPatch:
-    """A flat coloured thing (paper, tape, a patch on a wall) in the world frame: centre,
-    unit normal, unit in-plane axis, half sizes along that axis and across it (m), disc or
-    rectangle. It has no thickness: depth sees what is behind it."""
+    """A flat coloured thing (paper, tape, a patch on a wall) in the world frame.
+
+    Centre, unit normal, unit in-plane axis, half sizes along that axis and across it (m), disc
+    or rectangle. It has no thickness: depth sees what is behind it.
+    """
 
     centre: tuple[float, float, float]
     normal: tuple[float, float, float]
@@ -84,6 +89,7 @@ class RenderNoise:
 
 
 def hsv_to_bgr(hsv: tuple[int, int, int]) -> np.ndarray:
+    """An OpenCV HSV colour as a BGR pixel."""
     pixel = np.uint8([[list(hsv)]])
     return cv2.cvtColor(pixel, cv2.COLOR_HSV2BGR)[0, 0].astype(np.float32)
 
@@ -177,8 +183,11 @@ class Renderer:
     def render(self, pose: tuple[float, float, float], balls: Sequence[SceneBall],
                rng: np.random.Generator, mount: Mounting | None = None,
                flats: Sequence[FlatPatch] = ()) -> tuple[np.ndarray, np.ndarray]:
-        """Colour and depth seen from the robot at world pose (x, y, yaw), by a camera with
-        ``mount`` (default: the renderer's own mounting)."""
+        """Colour and depth seen from the robot at a world pose, by a camera with ``mount``.
+
+        Colour and depth seen from the robot at world pose (x, y, yaw), by a camera with
+        ``mount`` (default: the renderer's own mounting).
+        """
         view = self._view(self.mount if mount is None else mount)
         k = int(rng.integers(self.noise.bank))
         depth = self._floor_depth(view, k).copy()
@@ -191,8 +200,11 @@ class Renderer:
 
     def _draw_flat(self, view: View, pose: tuple[float, float, float], patch: FlatPatch,
                    depth: np.ndarray, color: np.ndarray, k: int) -> None:
-        """A flat patch: rays meet its plane; in front of what is drawn, it is painted (and its
-        depth is the plane's)."""
+        """Draws a flat patch where it lies in front of what is drawn.
+
+        A flat patch: rays meet its plane; in front of what is drawn, it is painted (and its
+        depth is the plane's).
+        """
         x, y, yaw = pose
 
         def robot(v: tuple[float, float, float], origin: Point = (0.0, 0.0)) -> np.ndarray:
@@ -309,8 +321,11 @@ class Renderer:
                     balls: Sequence[SceneBall],
                     depth: np.ndarray, color: np.ndarray, rng: np.random.Generator,
                     k: int) -> None:
-        """Ray-sphere hits in the optical frame, where a ray is (xn, yn, 1): every term is an
-        outer sum of a column part and a row part, so each ball costs a few passes of its box."""
+        """Draws ray-sphere hits in the optical frame, a few passes of each ball's box.
+
+        Ray-sphere hits in the optical frame, where a ray is (xn, yn, 1): every term is an
+        outer sum of a column part and a row part, so each ball costs a few passes of its box.
+        """
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         light = view.rot.T @ LIGHT  # optical frame

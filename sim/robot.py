@@ -1,6 +1,9 @@
-"""The embedded world as the controller meets it: a camera that gives Frames (or, in model
+"""The embedded world as the controller meets it: a camera and a myRIO on loopback.
+
+The embedded world as the controller meets it: a camera that gives Frames (or, in model
 mode, Observations) and a simulated myRIO on a loopback TCP port. Nothing else connects the
-two sides."""
+two sides.
+"""
 
 from __future__ import annotations
 
@@ -18,6 +21,7 @@ from transport.codec import FrameMap
 
 
 class SimulatedRobot:
+    """The world, its camera and its myRIO endpoint, stepped in lock-step with the ticks."""
     def __init__(self, scenario: Scenario, s: SimSettings, camera: CameraSettings,
                  fmap: FrameMap, gates: Gates) -> None:
         self.scenario, self.s = scenario, s
@@ -33,11 +37,15 @@ class SimulatedRobot:
 
     @property
     def port(self) -> int:
+        """The simulated myRIO's loopback port."""
         return self.endpoint.port
 
     def connected(self) -> None:
-        """The controller's client has connected: take its connection (see
-        :meth:`MyRioEndpoint.accept`)."""
+        """Takes the controller's connection once its client has connected.
+
+        The controller's client has connected: take its connection (see
+        :meth:`MyRioEndpoint.accept`).
+        """
         self.endpoint.accept()
 
     def advance(self) -> None:
@@ -79,4 +87,5 @@ class SimulatedRobot:
                 "planner": planner, "world": self.s.world, "reason": reason}
 
     def close(self) -> None:
+        """Closes the simulated myRIO."""
         self.endpoint.close()

@@ -1,5 +1,8 @@
-"""Scenario files (the fixed YAML format of docs/contracts.md), their validation, and a generator of
-random legal arenas that follows the field rules."""
+"""Scenario files: their validation, and a generator of random legal arenas.
+
+Scenario files (the fixed YAML format of docs/contracts.md), their validation, and a generator of
+random legal arenas that follows the field rules.
+"""
 
 from __future__ import annotations
 
@@ -27,6 +30,7 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class ScenarioBall:
+    """One ball of a scenario: colour and world position, m."""
     color: str
     x: float
     y: float
@@ -45,6 +49,7 @@ class Scenario:
     seed: int
 
     def to_yaml(self) -> str:
+        """The scenario in the fixed file format."""
         data = {
             "name": self.name, "arena": {"length_m": self.length, "width_m": self.width},
             "start": {"x_m": self.start[0], "y_m": self.start[1],
@@ -139,6 +144,7 @@ def _check_geometry(sc: Scenario, origin: str) -> None:
 
 
 def load_scenario(path: str | Path) -> Scenario:
+    """The scenario in ``path``, or a one-line error naming the file and key."""
     path = Path(path)
     return parse(read_yaml(path, ScenarioError), str(path))
 
@@ -148,8 +154,7 @@ TUNING_ONLY = "CORRAL_TUNING_ONLY"  # set (the test suite sets it): evaluation a
 
 
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
-    """A random legal arena (the field rules of docs/contracts.md) that depends only on
-    ``seed``."""
+    """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
     if seed in EVALUATION_SEEDS and os.environ.get(TUNING_ONLY):
         raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999), and "
                             f"{TUNING_ONLY} is set: tests and tuning use seeds below 1000")

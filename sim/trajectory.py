@@ -1,5 +1,8 @@
-"""The top-down picture of a run: arena, balls, the planned order, the driven path, and where
-pick-ups, touches, wall hits and the release happened."""
+"""The top-down picture of a run.
+
+Arena, balls, the planned order, the driven path, and where pick-ups, touches, wall hits and the
+release happened.
+"""
 
 from __future__ import annotations
 
@@ -28,6 +31,7 @@ def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
 def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
                     path: str | Path,
                     believed: Sequence[tuple[float, float]] = ()) -> None:
+    """Draws the run from above and writes it to ``out``."""
     sc = world.scenario
     w, h = int(sc.length * PX_PER_M) + 2 * MARGIN, int(sc.width * PX_PER_M) + 2 * MARGIN
     legend = 70

@@ -1,4 +1,6 @@
-"""Arena physics: a holonomic robot with a first-order drive, a roller mouth that takes in
+"""Arena physics: a holonomic robot, a roller mouth, pushed balls, walls, the basket.
+
+Arena physics: a holonomic robot with a first-order drive, a roller mouth that takes in
 balls, balls pushed by the body, walls that stop it, and release into the basket.
 
 Lock-step: :meth:`World.step` advances simulated time by exactly ``dt`` for one command,
@@ -18,6 +20,7 @@ from transport.codec import STOP, MotionCommand
 
 @dataclass
 class SimBall:
+    """A ball in the world: position, velocity and state (on the floor, in, released)."""
     color: str
     x: float
     y: float
@@ -41,6 +44,7 @@ class Event:
 
 @dataclass
 class World:
+    """The arena's physics, stepped by the commands the wheels act on."""
     scenario: Scenario
     s: SimSettings
     time: float = 0.0
@@ -65,14 +69,17 @@ class World:
 
     # -- what the summary counts ---------------------------------------------------------
     def count(self, color: str, state: str) -> int:
+        """How many balls of ``color`` are in ``state``."""
         return sum(1 for b in self.balls if b.color == color and b.state == state)
 
     @property
     def red_touched(self) -> int:
+        """How many red balls the body has touched."""
         return sum(1 for b in self.balls if b.color == "red" and b.touched)
 
     @property
     def blue_total(self) -> int:
+        """How many blue balls the arena holds."""
         return sum(1 for b in self.balls if b.color == "blue")
 
     def mouth(self) -> tuple[float, float]:
@@ -83,6 +90,7 @@ class World:
 
     # -- one step ------------------------------------------------------------------------
     def step(self, cmd: MotionCommand, dt: float) -> None:
+        """Moves the world on by ``dt`` under ``cmd``."""
         self.command = cmd
         s = self.s
         if self.faults is not None:  # what the wheels act on: late, less the dead band

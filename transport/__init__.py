@@ -1,0 +1,1 @@
+"""The myRIO frame codec, the TCP client and the stub."""

@@ -48,11 +48,13 @@ class MyRioClient:
         self._thread = threading.Thread(target=self._run, name="myrio-sender", daemon=True)
 
     def start(self) -> MyRioClient:
+        """Starts the sender thread; returns self."""
         self._thread.start()
         return self
 
     @property
     def healthy(self) -> bool:
+        """True when the last send got through."""
         return self._healthy
 
     def wait_connected(self, timeout_s: float) -> bool:

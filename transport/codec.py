@@ -32,6 +32,7 @@ class MotionCommand:
     lift: float = 0.0
 
     def values(self) -> tuple[float, float, float, float, float]:
+        """(forward, left, turn, roller, lift)."""
         return (self.forward, self.left, self.turn, self.roller, self.lift)
 
 

@@ -10,6 +10,7 @@ from transport.codec import FrameMap, decode, recv_frame
 
 
 def format_frame(n: int, data: bytes, fmap: FrameMap) -> str:
+    """One printed line for frame ``n``: the mapped commands and the raw values."""
     cmd = decode(data, fmap)
     return (f"frame {n}: forward={cmd.forward:+.3f} left={cmd.left:+.3f} turn={cmd.turn:+.3f} "
             f"roller={cmd.roller:+.3f} lift={cmd.lift:+.3f}")
@@ -20,8 +21,11 @@ WATCHDOG_S = 0.25  # a myRIO stops its wheels when no frame came for this long (
 
 def serve(host: str, port: int, fmap: FrameMap, out: TextIO, count: int | None = None,
           watchdog_s: float = WATCHDOG_S) -> int:
-    """Accept one client at a time and print each decoded frame, and a warning when frames
-    stop for longer than a myRIO's watchdog; returns frames printed."""
+    """Accepts one client at a time and prints each decoded frame; returns frames printed.
+
+    Accept one client at a time and print each decoded frame, and a warning when frames
+    stop for longer than a myRIO's watchdog; returns frames printed.
+    """
     printed = 0
     with socket.create_server((host, port)) as server:
         bound = server.getsockname()

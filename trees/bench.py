@@ -1,5 +1,8 @@
-"""``corral bench``: many missions in parallel, their statistics against the greedy baseline
-and the honest bound (sim/oracle.py), and pictures of the distribution and of the worst runs."""
+"""``corral bench``: many missions in parallel, their statistics and pictures.
+
+``corral bench``: many missions in parallel, their statistics against the greedy baseline
+and the honest bound (sim/oracle.py), and pictures of the distribution and of the worst runs.
+"""
 
 from __future__ import annotations
 
@@ -45,6 +48,7 @@ def percentile(values: Sequence[float], q: float) -> float:
 
 
 def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The statistics of a set of runs: success with its interval, times, touches, reasons."""
     times = [r["time_s"] for r in runs]
     ok = sum(r["success"] for r in runs)
     lo, hi = wilson(ok, len(runs))
@@ -63,8 +67,11 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
-    """One mission in a worker process, pinned to one core (the tick loop's threads then
-    hand over without crossing cores)."""
+    """Runs one mission in a worker process, pinned to one core.
+
+    One mission in a worker process, pinned to one core (the tick loop's threads then
+    hand over without crossing cores).
+    """
     st, sc, out, slot = args
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
@@ -100,6 +107,7 @@ def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) 
 
 def run_bench(st: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
               out: Path | None, stream: TextIO = sys.stderr) -> dict[str, list[dict[str, Any]]]:
+    """Runs every scenario with every planner in ``jobs`` processes."""
     work = []
     for planner in planners:
         ps = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=planner))
@@ -116,6 +124,7 @@ def run_bench(st: Settings, scenarios: list[Scenario], planners: list[str], jobs
 
 
 def table(by: dict[str, list[dict[str, Any]]]) -> str:
+    """The printed table of the runs, one column per planner."""
     cols = list(by)
     rows = [("runs", lambda s: f"{s['runs']}"),
             ("success", lambda s: f"{100 * s['success_rate']:.1f} % "
@@ -197,6 +206,7 @@ def worst_grid(runs: list[dict[str, Any]], path: Path, count: int = 6) -> None:
 
 
 def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
+    """The arenas to run: ``count`` seeds from ``seed``, or every file in ``folder``."""
     if folder:
         files = sorted(Path(folder).glob("*.yaml"))
         if not files:
@@ -207,6 +217,7 @@ def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
 
 
 def write_outputs(by: dict[str, list[dict[str, Any]]], out: Path) -> None:
+    """Writes runs.json, histogram.png and worst.png to ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "runs.json").write_text(json.dumps(by, indent=1) + "\n")
     histogram(by, out / "histogram.png")

@@ -1,5 +1,7 @@
-"""The ``corral`` command line. User mistakes end in one line on stderr and a non-zero exit;
-bugs keep their traceback."""
+"""The ``corral`` command line.
+
+User mistakes end in one line on stderr and a non-zero exit; bugs keep their traceback.
+"""
 
 from __future__ import annotations
 
@@ -30,6 +32,7 @@ def _settings(args: argparse.Namespace) -> Settings:
 
 
 def cmd_myrio_stub(args: argparse.Namespace) -> int:
+    """``corral myrio-stub``."""
     from transport.stub import serve
 
     fmap = _settings(args).myrio.frame
@@ -39,6 +42,7 @@ def cmd_myrio_stub(args: argparse.Namespace) -> int:
 
 
 def cmd_perceive(args: argparse.Namespace) -> int:
+    """``corral perceive``."""
     import json
 
     import cv2
@@ -103,6 +107,7 @@ def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
 
 
 def cmd_calibrate(args: argparse.Namespace) -> int:
+    """``corral calibrate``."""
     import cv2
 
     from perception.calibrate import calibrate, counts, masks_picture, overlay_yaml, per_frame
@@ -144,6 +149,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def cmd_sim(args: argparse.Namespace) -> int:
+    """``corral sim``."""
     import json
 
     from sim.scenario import generate, load_scenario
@@ -173,8 +179,11 @@ def cmd_sim(args: argparse.Namespace) -> int:
 
 
 def apply_statuses(root: Any, statuses: object, path: object) -> None:
-    """Set each named behaviour's status from a tree.json snapshot; a file that is not one
-    is a one-line SettingsError naming it."""
+    """Sets each named behaviour's status from a tree.json snapshot.
+
+    Set each named behaviour's status from a tree.json snapshot; a file that is not one
+    is a one-line SettingsError naming it.
+    """
     from py_trees.common import Status
 
     names = [s.name for s in Status]
@@ -203,7 +212,7 @@ def load_statuses(root: Any, path: Path) -> None:
 
 
 def cmd_tree(args: argparse.Namespace) -> int:
-
+    """``corral tree``."""
     import py_trees
 
     from trees.mission import create_mission_tree
@@ -227,9 +236,12 @@ def _is_port(text: str, low: int) -> bool:
 
 
 def port_number(option: str, value: int | str, any_port: bool = False) -> int:
-    """A TCP port given on the command line, or a one-line SettingsError naming the option
+    """A TCP port given on the command line, or a one-line SettingsError naming the option.
+
+    A TCP port given on the command line, or a one-line SettingsError naming the option
     (``any_port``: 0 asks for any free one). Every ``--port`` and ``HOST:PORT`` is checked
-    by :func:`_is_port`."""
+    by :func:`_is_port`.
+    """
     low, text = (0 if any_port else 1), str(value)
     if not _is_port(text, low):
         raise SettingsError(f"{option}: expected a port in {low}-65535, got {text!r}")
@@ -255,6 +267,7 @@ def _link(settings: Settings, args: argparse.Namespace) -> LinkSettings:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
+    """``corral check``."""
     from perception.realsense import RealSenseCamera, Recording
     from trees.check import Line, camera_lines, first_frames, link_line
 
@@ -280,7 +293,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_teleop(args: argparse.Namespace) -> int:
-
+    """``corral teleop``."""
     from transport.client import MyRioClient
     from trees import teleop
 
@@ -305,6 +318,7 @@ def cmd_teleop(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    """``corral run``."""
     import signal
     import time
 
@@ -366,6 +380,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    """``corral bench``."""
     import json
 
     from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
@@ -401,6 +416,7 @@ def _add_config(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The command line, every subcommand with its help."""
     parser = argparse.ArgumentParser(
         prog="corral",
         description="Controller of the corral ball-collecting robot: a py_trees mission tree "
@@ -557,6 +573,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line; a user's mistake is one line and a non-zero exit."""
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")

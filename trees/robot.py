@@ -42,8 +42,11 @@ MAX_LATENCY_S = 0.5  # a camera timestamp further from the host clock is not on 
 
 
 def capture_latency(stamp: float, wall_now: float) -> float:
-    """How long ago a frame was captured, from its SDK timestamp (s) when that is on the
-    host clock (a live D435's global time); 0 for a recording's own timeline."""
+    """How long ago a frame was captured, when its timestamp is on the host clock; else 0.
+
+    How long ago a frame was captured, from its SDK timestamp (s) when that is on the
+    host clock (a live D435's global time); 0 for a recording's own timeline.
+    """
     late = wall_now - stamp
     return late if 0.0 <= late <= MAX_LATENCY_S else 0.0
 
@@ -61,6 +64,7 @@ class Outcome:
 
 
 class RobotLoop:
+    """The tick loop on the robot: the camera's feed, the runner and the myRIO link."""
     def __init__(self, st: Settings, feed: FrameFeed, client: MyRioClient,
                  clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep,

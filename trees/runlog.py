@@ -158,8 +158,11 @@ class LiveViewError(RuntimeError):
 
 
 class RunLog:
-    """The channels of one run, written to ``mcap_path`` and/or served live on
-    127.0.0.1:``live_port``. ``close()`` finishes the file and stops the server."""
+    """The channels of one run, written to a file and/or served live on 127.0.0.1.
+
+    The channels of one run, written to ``mcap_path`` and/or served live on
+    127.0.0.1:``live_port``. ``close()`` finishes the file and stops the server.
+    """
 
     def __init__(self, s: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
@@ -224,6 +227,7 @@ class RunLog:
 
     @property
     def port(self) -> int | None:
+        """The live view's port, or None when not serving."""
         return None if self.server is None else self.server.port
 
     # -- images ------------------------------------------------------------------------
@@ -272,6 +276,7 @@ class RunLog:
         return max(0, round(now * 1e9))
 
     def tick(self, v: TickView) -> None:
+        """Writes one tick's channels."""
         ns, ts = self._ns(v.now), _stamp(v.now)
         self._transforms(v, ns, ts)
         obs = v.observation
@@ -339,8 +344,11 @@ class RunLog:
         self.annotations.log(ImageAnnotations(circles=circles), log_time=ns)
 
     def _arena(self, balls: Sequence[ArenaBall], ns: int, ts: Timestamp) -> None:
-        """The walls and the balls on the floor, every tick: a panel opened or seeked at any
-        time shows the whole arena."""
+        """The walls and the balls on the floor, written every tick.
+
+        The walls and the balls on the floor, every tick: a panel opened or seeked at any
+        time shows the whole arena.
+        """
         d = self.ball_d
         entities = [self.walls, SceneEntity(timestamp=ts, frame_id="world", id="balls", spheres=[
             SpherePrimitive(pose=Pose(position=Vector3(x=b.x, y=b.y, z=d / 2),
@@ -361,8 +369,11 @@ class RunLog:
 
 
 def foxglove_layout() -> str:
-    """The layout in docs/: the 3-D arena with what was detected, the image with its
-    detections, the tree's running path and the commands over time."""
+    """The Foxglove layout in docs/: arena, image, tree and commands.
+
+    The layout in docs/: the 3-D arena with what was detected, the image with its
+    detections, the tree's running path and the commands over time.
+    """
     import foxglove.layouts as fl
 
     three_d = fl.ThreeDeePanel(title="Arena (world)", config=fl.ThreeDeeConfig(

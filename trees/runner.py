@@ -53,10 +53,13 @@ class CommandFilter(Protocol):
     name: str
     reads: tuple[str, ...]  # blackboard keys it needs
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand: ...
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        """``cmd`` adjusted; ``values`` holds the keys named in ``reads``."""
+        ...
 
 
 class Runner:
+    """Ticks the tree, filters its command and sends it; owns the clock."""
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
                  perceive: Callable[[], Observation | None],
                  send: Callable[[MotionCommand], None],
@@ -101,6 +104,7 @@ class Runner:
         return [node.name for node in self.running_nodes()]
 
     def tick(self) -> Status:
+        """One tick: clock, observation, tree, filters, send, log."""
         now = self.clock()
         self.bb.set(CLOCK, now)
         obs = self.perceive()
@@ -136,8 +140,10 @@ class Runner:
         return self.root.status
 
     def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:
-        """``cmd`` through every filter in order, and the names of those that changed it;
-        STOP passes through untouched."""
+        """``cmd`` through every filter in order, and the names of those that changed it.
+
+        STOP passes through untouched.
+        """
         changed_by: list[str] = []
         if cmd == STOP:
             return cmd, changed_by

@@ -35,8 +35,11 @@ class SettingsError(ValueError):
 
 @dataclass(frozen=True)
 class RunSettings:
-    """The robot's tick loop and camera watch (config key ``run``; used by trees.robot,
-    kept here because that module needs Settings itself)."""
+    """The robot's tick loop and camera watch (config key ``run``).
+
+    The robot's tick loop and camera watch (config key ``run``; used by trees.robot,
+    kept here because that module needs Settings itself).
+    """
 
     tick_hz: float = dataclasses.field(metadata={"range": (20.0, 200.0)})
     camera_wait_s: float = dataclasses.field(metadata={"range": (0.01, 5.0)})
@@ -61,6 +64,7 @@ class Settings:
 
 
 def default_path() -> Path:
+    """The path of ``config/default.yaml``."""
     return Path(str(resources.files("config").joinpath("default.yaml")))
 
 

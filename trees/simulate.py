@@ -1,5 +1,8 @@
-"""``corral sim``: the mission tree in the embedded world, through a frame source and the
-real myRIO client on loopback, exactly as on the robot."""
+"""``corral sim``: the mission tree in the embedded world, exactly as on the robot.
+
+``corral sim``: the mission tree in the embedded world, through a frame source and the
+real myRIO client on loopback, exactly as on the robot.
+"""
 
 from __future__ import annotations
 
@@ -38,6 +41,7 @@ class Timing:
 
 @dataclasses.dataclass
 class SimResult:
+    """What one simulated mission gives: its summary and its world."""
     summary: dict[str, Any]
     runner: Runner
     robot: SimulatedRobot
@@ -51,10 +55,13 @@ def _fresh(path: Path) -> Path:
 
 def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bool = False,
              real_time: bool = False) -> SimResult:
-    """Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json,
+    """Runs one mission in the embedded world, and writes or serves its logs.
+
+    Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json,
     trajectory.png and run.mcap there; with ``live``, serve the run.mcap channels on
     127.0.0.1 (``log.live_port``) for Foxglove; ``real_time`` paces simulated time to the
-    wall clock, so a person can watch."""
+    wall clock, so a person can watch.
+    """
     timing = Timing()
     started = time.perf_counter()
     # the log first: a live-view port in use is one line before the world starts

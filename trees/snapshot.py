@@ -1,4 +1,6 @@
-"""One moment of a run.mcap as a picture, laid out like docs/foxglove-layout.json: the
+"""One moment of a run.mcap as a picture, laid out like the Foxglove layout.
+
+One moment of a run.mcap as a picture, laid out like docs/foxglove-layout.json: the
 arena from above (walls, balls, the true and the believed robot, what it detected), the
 camera image with its detections, and the tree's running path with the command sent.
 
@@ -99,6 +101,7 @@ def _top_view(m: dict[str, Any], length: float, width: float, px: int = 140) -> 
 
 
 def picture(path: Path, at_s: float, length: float = 5.0, width: float = 3.0) -> np.ndarray:
+    """One moment of a run.mcap, at ``at_s`` seconds, as an image."""
     m = moment(path, at_s)
     top = _top_view(m, length, width)
     if "/camera/image" in m:
@@ -134,6 +137,7 @@ def picture(path: Path, at_s: float, length: float = 5.0, width: float = 3.0) ->
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m trees.snapshot``."""
     ap = argparse.ArgumentParser(description="One moment of a run.mcap as a picture.")
     ap.add_argument("mcap", help="a run.mcap written by corral sim or corral run")
     ap.add_argument("--at", type=float, required=True, help="seconds into the run")

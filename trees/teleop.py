@@ -27,8 +27,11 @@ QUIT_KEYS = {"\x1b", "\x03"}  # Esc, Ctrl-C
 
 
 def command_for(key: str, speed: float) -> MotionCommand | None:
-    """The command a key asks for (robot terms, REP 103); STOP for space; None for a key
-    that is not a driving key."""
+    """The command a key asks for (REP 103); STOP for space; None for other keys.
+
+    The command a key asks for (robot terms, REP 103); STOP for space; None for a key
+    that is not a driving key.
+    """
     motion = {"w": (speed, 0.0, 0.0), "s": (-speed, 0.0, 0.0), "a": (0.0, speed, 0.0),
               "d": (0.0, -speed, 0.0), "q": (0.0, 0.0, speed), "e": (0.0, 0.0, -speed)}
     if key == " ":
@@ -48,9 +51,11 @@ class DeadMan:
     pressed_at: float = -1e9
 
     def key(self, cmd: MotionCommand, now: float) -> None:
+        """A driving key was pressed at ``now``."""
         self.command, self.pressed_at = cmd, now
 
     def now(self, now: float) -> MotionCommand:
+        """The command to send at ``now``: STOP once no key came for the hold time."""
         return self.command if now - self.pressed_at <= self.hold_s else STOP
 
 

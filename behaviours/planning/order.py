@@ -62,9 +62,12 @@ class PlannerSettings:
 
 @dataclass(frozen=True)
 class Plan:
-    """The route to drive. ``order`` indexes the survey's blue list (-1: the hidden ball);
-    ``angles`` are the rough turns in radians (counter-clockwise +) at the start, at each stop,
-    the last one toward home; ``unseen`` balls are left to search for."""
+    """The route to drive.
+
+    ``order`` indexes the survey's blue list (-1: the hidden ball); ``angles`` are the rough
+    turns in radians (counter-clockwise +) at the start, at each stop, the last one toward home;
+    ``unseen`` balls are left to search for.
+    """
 
     mode: Mode
     order: tuple[int, ...]
@@ -76,8 +79,11 @@ class Plan:
     collected_by: tuple[int, ...] = ()
 
     def balls_after(self, stage: int) -> int:
-        """Balls taken in once stage ``stage`` is done: balls on the way count too, and each
-        unseen ball, searched for after the plan, is one more."""
+        """How many balls are in once stage ``stage`` is done.
+
+        Balls taken in once stage ``stage`` is done: balls on the way count too, and each
+        unseen ball, searched for after the plan, is one more.
+        """
         if stage < len(self.collected_by):
             return self.collected_by[stage]
         last = self.collected_by[-1] if self.collected_by else 0
@@ -85,6 +91,7 @@ class Plan:
 
     @property
     def stages(self) -> int:
+        """How many stages the plan has (one per stop)."""
         return len(self.order) + self.unseen
 
 
@@ -128,6 +135,7 @@ class CostModel:
                 + planner.dodge_switches * planner.dodge_switch_s + planner.dodge_overhead_s)
 
     def turn(self, h_in: float, h_out: float) -> float:
+        """Seconds to turn from heading ``h_in`` to ``h_out``."""
         return abs(wrap(h_out - h_in)) / self.omega
 
     def collected_by(self, stops: list[int]) -> tuple[int, ...]:
@@ -140,8 +148,10 @@ class CostModel:
         return tuple(out)
 
     def route(self, stops: list[int]) -> tuple[float, int, int]:
-        """(cost, dodges, collected mask) of driving ``stops`` then home; the same sums, in the
-        same order, as the dynamic program."""
+        """(cost, dodges, collected mask) of driving ``stops`` then home.
+
+        The same sums, in the same order, as the dynamic program.
+        """
         home, cur, h, cost, dodges, got = self.n, self.n, self.yaw0, 0.0, 0, 0
         for k in [*stops, home]:
             cost = cost + self.turn(h, self.head[cur, k])
@@ -154,12 +164,16 @@ class CostModel:
 
     @property
     def full(self) -> int:
+        """The bit mask with every blue ball collected."""
         return (1 << self.n) - 1
 
 
 def brute_force(model: CostModel) -> tuple[float, list[int]]:
-    """Cheapest stop sequence by trying every order; a ball already collected on the way is
-    skipped."""
+    """The cheapest stop sequence, by trying every order.
+
+    Cheapest stop sequence by trying every order; a ball already collected on the way is
+    skipped.
+    """
     best: tuple[float, list[int]] = (math.inf, [])
     for perm in itertools.permutations(range(model.n)):
         stops: list[int] = []
@@ -174,8 +188,11 @@ def brute_force(model: CostModel) -> tuple[float, list[int]]:
 
 
 def dynamic_program(model: CostModel) -> tuple[float, list[int]]:
-    """Cheapest stop sequence by a DP over (collected mask, last stop j, previous stop i),
-    vectorised over all masks with the same number of balls."""
+    """The cheapest stop sequence, by a dynamic program over collected sets.
+
+    Cheapest stop sequence by a DP over (collected mask, last stop j, previous stop i),
+    vectorised over all masks with the same number of balls.
+    """
     n, home = model.n, model.n
     if n == 0:
         return model.route([])[0], []
@@ -256,9 +273,12 @@ def greedy_order(model: CostModel) -> list[int]:
 
 
 def rough_angles(model: CostModel, stops: list[int], others: list[Point]) -> tuple[float, ...]:
-    """The turn at the start, at each stop and toward home; small ones become 0, and the first
+    """The turn at the start, at each stop and toward home, rad.
+
+    The turn at the start, at each stop and toward home; small ones become 0, and the first
     is nudged away from the blue ball nearest in bearing to the first target, so the tracker
-    locks onto the right one."""
+    locks onto the right one.
+    """
     planner = model.planner
     small = math.radians(planner.small_angle_deg)
     angles, h, cur = [], model.yaw0, model.n
