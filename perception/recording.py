@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import gc
 import struct
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -172,7 +172,6 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
     path = Path(path)
     path.unlink(missing_ok=True)
     conns: dict[str, object] = {}
-    base_ns = int(round(style.time_base_s * 1e9))
     with Writer(path) as writer:
         def put(topic: str, msgtype: str, msg: object, t_ns: int, extra: bytes = b"") -> None:
             if topic not in conns:
@@ -223,44 +222,54 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
                                                  rotation=quat(x=0.0, y=0.0, z=0.0, w=-1.0)),
                 1)
             if style.extras:
-                for option in _EXTRA_OPTIONS:
-                    opt = f"{base}/option/{option}"
-                    put(f"{opt}/value", f32, T[f32](data=1.0), 1)
-                    put(f"{opt}/description", string, T[string](data=f"{option} of {name}"), 1)
-                for k_pp, block in enumerate(_POST_PROCESSING):
-                    put(f"{base}/post_processing", string, T[string](data=block), 1)
-                    put(f"{base}/post_processing/{k_pp}/option/Filter Magnitude/value", f32,
-                        T[f32](data=2.0), 1)
+                _put_extras(put, T, base, name)
         opt = "/device_0/sensor_0/option/Depth_Units"
         put(f"{opt}/value", f32, T[f32](data=spec.depth_scale_m), 1)
         put(f"{opt}/description", string, T[string](data="Number of meters represented by a "
                                                          "single depth unit"), 1)
         count = 0
-        image = T["sensor_msgs/msg/Image"]
         for i, (bgr, depth) in enumerate(frames):
-            stamp_ns = base_ns + int(round(i * 1e9 / spec.fps))
-            t_ns = stamp_ns + 2  # frames come after the static info at time 1 ns
-            sec, nsec = divmod(stamp_ns, 1_000_000_000)
-            images = [(0, "Depth", "mono16", np.ascontiguousarray(depth, dtype="<u2"),
-                       spec.depth_scale_m)]
-            if style.color_frames and i not in style.drop:
-                images.append((1, "Color", spec.color_format,
-                               _color_bytes(bgr, spec.color_format), 0.0))
-            for sensor, stream, enc, pixels, units in images:
-                prefix = f"/device_0/sensor_{sensor}/{stream}_0"
-                msg = image(header=header(seq=i, stamp=time(sec=sec, nanosec=nsec),
-                                          frame_id="0"),
-                            height=pixels.shape[0], width=pixels.shape[1], encoding=enc,
-                            is_bigendian=0, step=pixels.shape[1] * pixels.itemsize * (
-                                pixels.shape[2] if pixels.ndim == 3 else 1),
-                            data=pixels.reshape(-1).view(np.uint8))
-                # RealSense's Image carries a trailing float32 depth_units
-                put(f"{prefix}/image/data", "sensor_msgs/msg/Image", msg, t_ns,
-                    struct.pack("<f", units))
-                md = f"{prefix}/image/metadata"
-                for key, value in (("timestamp_domain", "System Time" if base_ns else
-                                    "Hardware Clock"),
-                                   ("system_time", str(stamp_ns // 1_000_000))):
-                    put(md, kv, T[kv](key=key, value=value), t_ns)
+            _put_frame(put, T, spec, style, i, bgr, depth)
             count += 1
     return count
+
+
+def _put_extras(put: Callable[..., None], T: Any, base: str, name: str) -> None:  # noqa: N803
+    """The option and post-processing topics a real camera's recording carries."""
+    string, f32 = "std_msgs/msg/String", "std_msgs/msg/Float32"
+    for option in _EXTRA_OPTIONS:
+        opt = f"{base}/option/{option}"
+        put(f"{opt}/value", f32, T[f32](data=1.0), 1)
+        put(f"{opt}/description", string, T[string](data=f"{option} of {name}"), 1)
+    for k_pp, block in enumerate(_POST_PROCESSING):
+        put(f"{base}/post_processing", string, T[string](data=block), 1)
+        put(f"{base}/post_processing/{k_pp}/option/Filter Magnitude/value", f32,
+            T[f32](data=2.0), 1)
+
+
+def _put_frame(put: Callable[..., None], T: Any, spec: StreamSpec, style: BagStyle,  # noqa: N803
+               i: int, bgr: np.ndarray, depth: np.ndarray) -> None:
+    """Frame ``i``'s images (depth, and colour unless dropped) with their metadata."""
+    kv, image = "diagnostic_msgs/msg/KeyValue", T["sensor_msgs/msg/Image"]
+    header, time = T["std_msgs/msg/Header"], T["builtin_interfaces/msg/Time"]
+    base_ns = int(round(style.time_base_s * 1e9))
+    stamp_ns = base_ns + int(round(i * 1e9 / spec.fps))
+    t_ns = stamp_ns + 2  # frames come after the static info at time 1 ns
+    sec, nsec = divmod(stamp_ns, 1_000_000_000)
+    images = [(0, "Depth", "mono16", np.ascontiguousarray(depth, dtype="<u2"),
+               spec.depth_scale_m)]
+    if style.color_frames and i not in style.drop:
+        images.append((1, "Color", spec.color_format, _color_bytes(bgr, spec.color_format), 0.0))
+    for sensor, stream, enc, pixels, units in images:
+        prefix = f"/device_0/sensor_{sensor}/{stream}_0"
+        msg = image(header=header(seq=i, stamp=time(sec=sec, nanosec=nsec), frame_id="0"),
+                    height=pixels.shape[0], width=pixels.shape[1], encoding=enc,
+                    is_bigendian=0, step=pixels.shape[1] * pixels.itemsize * (
+                        pixels.shape[2] if pixels.ndim == 3 else 1),
+                    data=pixels.reshape(-1).view(np.uint8))
+        # RealSense's Image carries a trailing float32 depth_units
+        put(f"{prefix}/image/data", "sensor_msgs/msg/Image", msg, t_ns, struct.pack("<f", units))
+        md = f"{prefix}/image/metadata"
+        for key, value in (("timestamp_domain", "System Time" if base_ns else "Hardware Clock"),
+                           ("system_time", str(stamp_ns // 1_000_000))):
+            put(md, kv, T[kv](key=key, value=value), t_ns)

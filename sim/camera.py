@@ -276,21 +276,38 @@ class SimCamera:
     def _model(self) -> Observation:
         """The perception model's view: who is in view, who hides whom, with sensor-like noise.
 
-        Who is in view, who hides whom, with sensor-like noise, seen from where the camera
-        really is and placed on the floor the detector would fit.
+        Seen from where the camera really is and placed on the floor the detector would fit.
         """
-        cam, g = self.camera, self.gates
-        intr, mount = cam.intrinsics, self.mounting()
+        mount = self.mounting()
         floor = self.floor.update(self.floor_points(mount)) if self.floor.due() else \
             self.floor.estimate
-        believed = floor.mounting(cam.mounting)
-        x, y, yaw = self.world.pose
         scene = self.scene()
+        noise = self.rng.standard_normal((len(scene), 3)).tolist()
+        kept = self._unoccluded(self._projected(scene, mount, noise))
+        found, hidden_index = self._placed(kept, floor.mounting(self.camera.mounting))
+        for color, fx_, fy_ in self._false_balls(self.camera.intrinsics):
+            found[color].append(Ball(fx_, fy_, math.hypot(fx_, fy_), 10.0))
+            found[color].sort(key=lambda b: b.range)
+            if color == "blue" and hidden_index is not None:  # keep pointing at its ball
+                hidden_index = None
+        return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
+                           red=tuple(found["red"]), green=tuple(found["green"]),
+                           blue_hidden_behind=hidden_index, frame=self._next_number(),
+                           floor=floor)
+
+    def _projected(self, scene: list[SceneBall], mount: Mounting,
+                   noise: list[list[float]]) -> list[list]:
+        """Each ball wholly in the image, nearest first.
+
+        Each as [range, colour, u, v, image radius, optical centre, hides a blue ball,
+        noise].
+        """
+        intr = self.camera.intrinsics
+        x, y, yaw = self.world.pose
         cy, sy = math.cos(yaw), math.sin(yaw)
         # robot → optical, as plain floats: a handful of balls per tick
         rot = camera_rotation(mount.pitch_rad, mount.roll_rad).tolist()
         off = (mount.forward_m, mount.left_m, mount.height_m)
-        noise = self.rng.standard_normal((len(scene), 3)).tolist()
         seen = []
         for ball, n in zip(scene, noise, strict=True):
             dx, dy = ball.x - x, ball.y - y
@@ -308,9 +325,16 @@ class SimCamera:
                 continue  # a ball cut by the image border fails the detector's size check
             seen.append([dist, ball.color, u, v, r, c, False, n])
         seen.sort(key=lambda t: t[0])
+        return seen
+
+    def _unoccluded(self, seen: list[list]) -> list[list]:
+        """The balls not hidden behind, or merged into, a nearer one.
+
+        A blue ball that merged into a nearer blue one marks it (two in line).
+        """
         kept: list[list] = []
         for item in seen:
-            dist, color, u, v, r = item[:5]
+            _, color, u, v, r = item[:5]
             hidden = False
             for near in kept:
                 d = math.hypot(u - near[2], v - near[3])
@@ -319,44 +343,46 @@ class SimCamera:
                 elif d < near[4] + r and near[1] == color:
                     hidden = True  # merged into the nearer blob of the same colour
                     ratio = (d + near[4] + r) / (2 * near[4])
-                    near[6] = near[6] or (color == "blue" and ratio > g.hidden_ratio)
+                    near[6] = near[6] or (color == "blue" and ratio > self.gates.hidden_ratio)
             if not hidden:
                 kept.append(item)
-        found: dict[str, list[Ball]] = {"blue": [], "red": [], "green": []}
+        return kept
+
+    def _placed(self, kept: list[list], believed: Mounting
+                ) -> tuple[dict[str, list[Ball]], int | None]:
+        """The balls the detector's gates pass, placed by the believed mounting.
+
+        Also the index of a blue ball that hides another, or None.
+        """
+        intr, g = self.camera.intrinsics, self.gates
         centres, names, twos, radii = [], [], [], []
         for dist, color, u, v, r, c, two, n in kept:
-            z = c[2] - BALL_RADIUS_M * c[2] / dist  # optical depth of the nearest surface
-            if not g.min_range_m <= z <= g.max_range_m:
+            depth = c[2] - BALL_RADIUS_M * c[2] / dist  # optical depth of the nearest surface
+            if not g.min_range_m <= depth <= g.max_range_m:
                 continue
-            if color == "blue" and z < g.blue_min_range_m:
+            if color == "blue" and depth < g.blue_min_range_m:
                 continue
             un = u + self.s.model_pixel_noise * n[0]
             vn = v + self.s.model_pixel_noise * n[1]
-            zn = z + self.s.depth_noise_per_m * z * z * n[2] / max(1.0, r / 2)
+            zn = depth + self.s.depth_noise_per_m * depth * depth * n[2] / max(1.0, r / 2)
             ray = ((un - intr.cx) / intr.fx, (vn - intr.cy) / intr.fy, 1.0)
             norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + 1.0)
             centres.append([ray[i] * (zn + BALL_RADIUS_M / norm) for i in range(3)])
             names.append(color)
             twos.append(two)
             radii.append(r)
+        found: dict[str, list[Ball]] = {"blue": [], "red": [], "green": []}
         hidden_index = None
-        if centres:
-            robot_pts = camera_to_robot(np.array(centres), believed).tolist()
-            for (rx, ry, rz), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
-                                                      strict=True):
-                if abs(rz - BALL_RADIUS_M) > g.floor_tolerance_m:
-                    continue  # the detector's floor-plane check
-                if two:
-                    hidden_index = len(found["blue"])
-                dist = math.sqrt(sum(v * v for v in c))
-                ex, ey = self.faults.range_noise(dist) if self.faults else (0.0, 0.0)
-                found[color].append(Ball(rx + ex, ry + ey, dist, r))
-        for color, fx_, fy_ in self._false_balls(intr):
-            found[color].append(Ball(fx_, fy_, math.hypot(fx_, fy_), 10.0))
-            found[color].sort(key=lambda b: b.range)
-            if color == "blue" and hidden_index is not None:  # keep pointing at its ball
-                hidden_index = None
-        return Observation(stamp=self.world.time, blue=tuple(found["blue"]),
-                           red=tuple(found["red"]), green=tuple(found["green"]),
-                           blue_hidden_behind=hidden_index, frame=self._next_number(),
-                           floor=floor)
+        if not centres:
+            return found, hidden_index
+        robot_pts = camera_to_robot(np.array(centres), believed).tolist()
+        for (rx, ry, rz), c, color, two, r in zip(robot_pts, centres, names, twos, radii,
+                                                  strict=True):
+            if abs(rz - BALL_RADIUS_M) > g.floor_tolerance_m:
+                continue  # the detector's floor-plane check
+            if two:
+                hidden_index = len(found["blue"])
+            dist = math.sqrt(sum(v * v for v in c))
+            ex, ey = self.faults.range_noise(dist) if self.faults else (0.0, 0.0)
+            found[color].append(Ball(rx + ex, ry + ey, dist, r))
+        return found, hidden_index

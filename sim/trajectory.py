@@ -28,28 +28,34 @@ def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
     cv2.putText(img, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, color, thick, cv2.LINE_AA)
 
 
-def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
-                    path: str | Path,
-                    believed: Sequence[tuple[float, float]] = ()) -> None:
-    """Draws the run from above and writes it to ``out``."""
-    sc = world.scenario
-    w, h = int(sc.length * PX_PER_M) + 2 * MARGIN, int(sc.width * PX_PER_M) + 2 * MARGIN
-    legend = 70
-    img = np.full((h + legend, w, 3), 255, np.uint8)
+class _Canvas:
+    """The picture and the arena's world-to-pixel map."""
 
-    def px(x: float, y: float) -> tuple[int, int]:
-        return (int(round(MARGIN + x * PX_PER_M)), int(round(MARGIN + (sc.width / 2 - y)
-                                                              * PX_PER_M)))
+    def __init__(self, world: World, legend: int) -> None:
+        sc = world.scenario
+        self.length, self.width = sc.length, sc.width
+        self.w = int(sc.length * PX_PER_M) + 2 * MARGIN
+        self.h = int(sc.width * PX_PER_M) + 2 * MARGIN
+        self.img = np.full((self.h + legend, self.w, 3), 255, np.uint8)
+        self.r = max(3, int(BALL_RADIUS_M * PX_PER_M))
 
+    def px(self, x: float, y: float) -> tuple[int, int]:
+        """The pixel of world point (x, y)."""
+        return (int(round(MARGIN + x * PX_PER_M)),
+                int(round(MARGIN + (self.width / 2 - y) * PX_PER_M)))
+
+
+def _draw_arena(canvas: _Canvas, world: World) -> None:
+    """The floor, the walls with metre ticks, the basket, and the balls' start and end."""
+    img, px, sc, r = canvas.img, canvas.px, world.scenario, canvas.r
     cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (236, 240, 242), -1)
     cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (40, 40, 40), 3)
     for m in range(1, int(sc.length) + 1):  # metre ticks
         u, v = px(m, -sc.width / 2)
         cv2.line(img, (u, v), (u, v + 6), (40, 40, 40), 1)
         _text(img, f"{m} m", (u - 12, v + 20), 0.4)
-    (gx1, gy1), (gx2, gy2) = sc.green
+    (_, gy1), (_, gy2) = sc.green
     cv2.line(img, px(0, gy1), px(0, gy2), (40, 170, 40), 6)  # the basket
-    r = max(3, int(BALL_RADIUS_M * PX_PER_M))
     for b in sc.balls:  # where each ball started
         cv2.circle(img, px(b.x, b.y), r, BGR[b.color], 1, cv2.LINE_AA)
     for g in sc.green:
@@ -57,9 +63,14 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
     for b in world.balls:  # where each ball ended (on the floor)
         if b.state == "floor":
             cv2.circle(img, px(b.x, b.y), r, BGR[b.color], -1, cv2.LINE_AA)
-    start = sc.start[:2]
+
+
+def _draw_plan(canvas: _Canvas, start: tuple[float, float],
+               planned: Sequence[tuple[float, float]]) -> None:
+    """The planned order, dashed, each stop numbered."""
+    img, px = canvas.img, canvas.px
     plan_pts = [start, *planned, start]
-    for a, b in zip(plan_pts, plan_pts[1:], strict=False):  # the planned order, dashed
+    for a, b in zip(plan_pts, plan_pts[1:], strict=False):
         pa, pb = np.array(px(*a), float), np.array(px(*b), float)
         n = max(1, int(np.linalg.norm(pb - pa) / 12))
         for k in range(0, n, 2):
@@ -69,43 +80,68 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
     for i, p in enumerate(planned):
         u, v = px(*p)
         _text(img, str(i + 1), (u + 8, v - 8), 0.6, PLAN_BGR, 2)
+
+
+def _draw_paths(canvas: _Canvas, world: World, believed: Sequence[tuple[float, float]]) -> None:
+    """The true path, the believed one dashed, and the robot's final pose."""
+    img, px = canvas.img, canvas.px
     pts = np.array([px(x, y) for _, x, y, _ in world.path], np.int32)
     if len(pts) > 1:
         cv2.polylines(img, [pts], False, PATH_BGR, 2, cv2.LINE_AA)
     guess = np.array([px(x, y) for x, y in believed], np.int32)
-    if len(guess) > 1:  # where the robot thought it was, dashed: the drift shows
-        for k in range(0, len(guess) - 1, 6):
-            seg = guess[k:k + 4]
-            if len(seg) > 1:
-                cv2.polylines(img, [seg], False, BELIEVED_BGR, 2, cv2.LINE_AA)
+    for k in range(0, len(guess) - 1, 6):  # where the robot thought it was: the drift shows
+        seg = guess[k:k + 4]
+        if len(seg) > 1:
+            cv2.polylines(img, [seg], False, BELIEVED_BGR, 2, cv2.LINE_AA)
     x, y, yaw = world.pose
     tip = px(x + 0.25 * np.cos(yaw), y + 0.25 * np.sin(yaw))
     cv2.arrowedLine(img, px(x, y), tip, (0, 0, 0), 2, cv2.LINE_AA, tipLength=0.35)
+
+
+EVENT_MARKERS = {"touch": ((0, 0, 230), cv2.MARKER_TILTED_CROSS, 16),
+                 "wall": ((0, 140, 255), cv2.MARKER_TRIANGLE_UP, 16),
+                 "release": ((0, 160, 0), cv2.MARKER_STAR, 20),
+                 "drop": ((0, 0, 230), cv2.MARKER_STAR, 20)}
+
+
+def _draw_events(canvas: _Canvas, world: World) -> None:
+    """Pick-ups as rings; touches, wall hits, the release and drops as markers."""
     for e in world.events:
-        p = px(e.x, e.y)
+        p = canvas.px(e.x, e.y)
         if e.kind == "pickup":
-            cv2.circle(img, p, r + 5, BGR.get(e.color, (0, 0, 0)), 2, cv2.LINE_AA)
-        elif e.kind == "touch":
-            cv2.drawMarker(img, p, (0, 0, 230), cv2.MARKER_TILTED_CROSS, 16, 2)
-        elif e.kind == "wall":
-            cv2.drawMarker(img, p, (0, 140, 255), cv2.MARKER_TRIANGLE_UP, 16, 2)
-        elif e.kind in ("release", "drop"):
-            cv2.drawMarker(img, p, (0, 160, 0) if e.kind == "release" else (0, 0, 230),
-                           cv2.MARKER_STAR, 20, 2)
-    # legend, wrapped to the picture's width
-    y0 = h + 18
+            cv2.circle(canvas.img, p, canvas.r + 5, BGR.get(e.color, (0, 0, 0)), 2, cv2.LINE_AA)
+        elif e.kind in EVENT_MARKERS:
+            color, marker, size = EVENT_MARKERS[e.kind]
+            cv2.drawMarker(canvas.img, p, color, marker, size, 2)
+
+
+def _draw_legend(canvas: _Canvas, title: str, with_believed: bool) -> None:
+    """The title and the legend, wrapped to the picture's width."""
+    img, y0 = canvas.img, canvas.h + 18
     _text(img, title, (10, y0), 0.5, (0, 0, 0), 1)
     items = [("ball: hollow where it started, filled where it ended", (30, 30, 30)),
              ("planned order", PLAN_BGR), ("driven path (true)", PATH_BGR),
-             *([("believed path (the robot's own pose)", BELIEVED_BGR)] if len(believed) > 1
+             *([("believed path (the robot's own pose)", BELIEVED_BGR)] if with_believed
                else []),
              ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0))]
     u, v = 10, y0 + 24
     for text, color in items:
         width = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.4, 1)[0][0]
-        if u + width > w - 10:
+        if u + width > canvas.w - 10:
             u, v = 10, v + 18
         _text(img, text, (u, v), 0.4, color)
         u += width + 18
-    cv2.imwrite(str(path), img)
+
+
+def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
+                    path: str | Path,
+                    believed: Sequence[tuple[float, float]] = ()) -> None:
+    """Draws the run from above and writes it to ``path``."""
+    canvas = _Canvas(world, legend=70)
+    _draw_arena(canvas, world)
+    _draw_plan(canvas, world.scenario.start[:2], planned)
+    _draw_paths(canvas, world, believed)
+    _draw_events(canvas, world)
+    _draw_legend(canvas, title, len(believed) > 1)
+    cv2.imwrite(str(path), canvas.img)

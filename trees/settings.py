@@ -106,6 +106,21 @@ def _describe(tp: Any, meta: typing.Mapping[str, Any]) -> str:
     return name or str(tp)
 
 
+def _scalar(tp: Any, value: Any) -> Any:
+    """``value`` as the scalar type ``tp`` (bool, int, float, str), or TypeError."""
+    if tp is bool and not isinstance(value, bool):
+        raise TypeError
+    if tp is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise TypeError
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise TypeError
+        return float(value)
+    if tp is str and not isinstance(value, str):
+        raise TypeError
+    return value
+
+
 def _convert(tp: Any, meta: typing.Mapping[str, Any], value: Any) -> Any:
     """Return ``value`` as ``tp`` or raise TypeError/ValueError; no silent coercion of text."""
     origin = typing.get_origin(tp)
@@ -118,20 +133,9 @@ def _convert(tp: Any, meta: typing.Mapping[str, Any], value: Any) -> Any:
         if not isinstance(value, list) or not value:
             raise TypeError
         return tuple(_convert(elem, meta, v) for v in value)
+    value = _scalar(tp, value)
     if tp is bool:
-        if not isinstance(value, bool):
-            raise TypeError
         return value
-    if tp is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise TypeError
-    elif tp is float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise TypeError
-        value = float(value)
-    elif tp is str:
-        if not isinstance(value, str):
-            raise TypeError
     if "choices" in meta and value not in meta["choices"]:
         raise ValueError
     if "range" in meta and not (meta["range"][0] <= value <= meta["range"][1]):

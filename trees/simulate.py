@@ -1,7 +1,6 @@
 """``corral sim``: the mission tree in the embedded world, exactly as on the robot.
 
-``corral sim``: the mission tree in the embedded world, through a frame source and the
-real myRIO client on loopback, exactly as on the robot.
+Through a frame source and the real myRIO client on loopback, as on the robot.
 """
 
 from __future__ import annotations
@@ -14,7 +13,7 @@ from typing import Any
 
 from behaviours.blackboard import PLAN, POSE
 from perception.detector import Detector
-from perception.geometry import from_frame
+from perception.geometry import Pose2
 from perception.observation import Observation
 from sim.camera import Gates
 from sim.robot import SimulatedRobot
@@ -53,66 +52,113 @@ def _fresh(path: Path) -> Path:
     return path
 
 
-def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bool = False,
-             real_time: bool = False) -> SimResult:
-    """Runs one mission in the embedded world, and writes or serves its logs.
-
-    Run one mission; with ``out``, write summary.json, ticks.jsonl, tree.json,
-    trajectory.png and run.mcap there; with ``live``, serve the run.mcap channels on
-    127.0.0.1 (``log.live_port``) for Foxglove; ``real_time`` paces simulated time to the
-    wall clock, so a person can watch.
-    """
-    timing = Timing()
-    started = time.perf_counter()
-    # the log first: a live-view port in use is one line before the world starts
-    mcap = None if out is None or not st.log.mcap else _fresh(out / "run.mcap")
+def _open_runlog(settings: Settings, scenario: Scenario, out: Path | None,
+                 live: bool) -> RunLog | None:
+    """The run's Foxglove channels (a file in ``out``, a live server), or None for neither."""
+    mcap = None if out is None or not settings.log.mcap else _fresh(out / "run.mcap")
     runlog = None if mcap is None and not live else RunLog(
-        st.log, st.camera, (scenario.length, scenario.width), mcap, live=live,
-        ball_diameter_m=st.detector.ball_diameter_m)
+        settings.log, settings.camera, (scenario.length, scenario.width), mcap, live=live,
+        ball_diameter_m=settings.detector.ball_diameter_m)
     if runlog is not None and runlog.port is not None:
         print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection, "
               "Foxglove WebSocket)", flush=True)
-    d = st.detector
-    robot = SimulatedRobot(scenario, st.sim, st.camera, st.myrio.frame,
-                           Gates.of(d))
-    link = dataclasses.replace(st.myrio, host="127.0.0.1", port=robot.port)
+    return runlog
+
+
+class _Perceive:
+    """The runner's perceive step in the embedded world.
+
+    A rendered frame through the real detector, or the perception model; a frame that does
+    not come leaves the last one.
+    """
+
+    def __init__(self, settings: Settings, robot: SimulatedRobot, runlog: RunLog | None,
+                 timing: Timing) -> None:
+        self.robot, self.runlog, self.timing = robot, runlog, timing
+        self.detector = Detector(settings.detector, settings.camera) \
+            if settings.sim.perception == "render" else None
+        self.ready = 0.0  # when this tick's frame (or model observation) became available
+        self.last: Observation | None = None
+
+    def __call__(self) -> Observation | None:
+        """This tick's Observation, stamped with its arrival in simulated time."""
+        robot = self.robot
+        if self.detector is None:
+            obs = robot.observation()
+            self.ready = time.perf_counter()
+            if obs is not None:
+                self.last = dataclasses.replace(obs, received=robot.world.time)
+            return self.last
+        t0 = time.perf_counter()
+        frame = robot.frame()
+        self.ready = time.perf_counter()
+        if frame is not None:
+            if self.runlog is not None:
+                self.runlog.frame(frame.stamp, frame)
+            self.last = dataclasses.replace(self.detector.detect(frame),
+                                            received=robot.world.time)
+            self.timing.render.append(self.ready - t0)
+            self.timing.detect.append(time.perf_counter() - self.ready)
+        return self.last
+
+
+def _ending(robot: SimulatedRobot, runner: Runner, status: str) -> str | None:
+    """Why the run ends now (the world's verdict, the tree's end), or None to go on."""
+    reason = robot.finished()
+    if reason is None and status == "SUCCESS":
+        world = robot.world
+        reason = (f"released {world.count('blue', 'delivered')} of {world.blue_total} blue "
+                  "balls into the basket")
+    elif reason is None and status == "FAILURE":
+        reason = f"mission failed at {' > '.join(runner.running_path())}"
+    return reason
+
+
+def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str,
+                   believed: list[tuple[float, float]]) -> None:
+    """summary.json, tree.json and trajectory.png in ``out``."""
+    summary, runner = result.summary, result.runner
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    (out / "tree.json").write_text(json.dumps(runner.snapshot(), indent=1) + "\n")
+    plan = runner.watch.get(PLAN)
+    start = Pose2(*scenario.start)
+    planned = [start.apply(p) for p in plan.targets] if plan else []
+    mode = plan.mode if plan else "no plan"
+    title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
+             f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
+    draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed)
+
+
+def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
+             live: bool = False, real_time: bool = False) -> SimResult:
+    """Runs one mission in the embedded world, and writes or serves its logs.
+
+    With ``out``, summary.json, ticks.jsonl, tree.json, trajectory.png and run.mcap go
+    there; with ``live``, the run.mcap channels are served on 127.0.0.1 (``log.live_port``)
+    for Foxglove; ``real_time`` paces simulated time to the wall clock, so a person can
+    watch.
+    """
+    timing = Timing()
+    started = time.perf_counter()
+    runlog = _open_runlog(settings, scenario, out, live)  # a port in use: one line, first
+    robot = SimulatedRobot(scenario, settings.sim, settings.camera, settings.myrio.frame,
+                           Gates.of(settings.detector))
+    link = dataclasses.replace(settings.myrio, host="127.0.0.1", port=robot.port)
     client = MyRioClient(link).start()
     if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
         raise RuntimeError("the simulated myRIO did not accept the connection")
     robot.connected()
-    ready = [0.0]  # when this tick's frame (or model observation) became available
-    last: list[Observation | None] = [None]  # a frame that does not come leaves the last one
-    if st.sim.perception == "render":
-        detector = Detector(d, st.camera)
-
-        def perceive() -> Observation | None:
-            t0 = time.perf_counter()
-            frame = robot.frame()
-            ready[0] = time.perf_counter()
-            if frame is not None:
-                if runlog is not None:
-                    runlog.frame(frame.stamp, frame)
-                last[0] = dataclasses.replace(detector.detect(frame), received=robot.world.time)
-                timing.render.append(ready[0] - t0)
-                timing.detect.append(time.perf_counter() - ready[0])
-            return last[0]
-    else:
-        def perceive() -> Observation | None:
-            obs = robot.observation()
-            ready[0] = time.perf_counter()
-            if obs is not None:
-                last[0] = dataclasses.replace(obs, received=robot.world.time)
-            return last[0]
+    perceive = _Perceive(settings, robot, runlog, timing)
 
     def send(cmd: MotionCommand) -> None:
         client.send(cmd)
-        timing.frame_to_command.append(time.perf_counter() - ready[0])
+        timing.frame_to_command.append(time.perf_counter() - perceive.ready)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     log = open(out / "ticks.jsonl", "w") if out is not None else None  # noqa: SIM115
-    runner = Runner(create_mission_tree(st), clock=lambda: robot.world.time, perceive=perceive,
-                    send=send, link_healthy=lambda: client.healthy, log=log,
-                    tick_times=timing.tree, filters=command_filters(st))
+    runner = Runner(create_mission_tree(settings), clock=lambda: robot.world.time,
+                    perceive=perceive, send=send, link_healthy=lambda: client.healthy,
+                    log=log, tick_times=timing.tree, filters=command_filters(settings))
     believed: list[tuple[float, float]] = []  # the controller's own pose, for the picture
     pace = time.perf_counter()
     greens = [ArenaBall("green", x, y) for x, y in scenario.green]
@@ -123,18 +169,12 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
             if pose is not None:
                 believed.append((pose[0], pose[1]))
             if runlog is not None:
-                w = robot.world
-                runlog.tick(tick_view(runner, [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)
-                                                          for b in w.balls)], w.pose))
+                balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)
+                                    for b in robot.world.balls)]
+                runlog.tick(tick_view(runner, balls, robot.world.pose))
             if real_time:  # a person is watching: simulated seconds take wall seconds
                 time.sleep(max(0.0, pace + robot.world.time - time.perf_counter()))
-            reason = robot.finished()
-            if reason is None and status.name == "SUCCESS":
-                w = robot.world
-                reason = (f"released {w.count('blue', 'delivered')} of {w.blue_total} blue "
-                          "balls into the basket")
-            elif reason is None and status.name == "FAILURE":
-                reason = f"mission failed at {' > '.join(runner.running_path())}"
+            reason = _ending(robot, runner, status.name)
             if reason is not None:
                 break
             robot.advance()
@@ -146,15 +186,8 @@ def simulate(st: Settings, scenario: Scenario, out: Path | None = None, live: bo
         if runlog is not None:
             runlog.close()
     timing.wall_s = time.perf_counter() - started
-    summary = robot.summary(st.planner.mode, runner.ticks, reason)
+    result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
+                       robot, timing)
     if out is not None:
-        (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-        (out / "tree.json").write_text(json.dumps(runner.snapshot(), indent=1) + "\n")
-        plan = runner.watch.get(PLAN)
-        sx, sy, syaw = scenario.start
-        planned = [from_frame(p, (sx, sy), syaw) for p in plan.targets] if plan else []
-        mode = plan.mode if plan else "no plan"
-        title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
-                 f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
-        draw_trajectory(robot.world, planned, title, out / "trajectory.png", believed)
-    return SimResult(summary, runner, robot, timing)
+        _write_outputs(out, result, scenario, reason, believed)
+    return result
