@@ -33,30 +33,22 @@ from behaviours.blackboard import (
 )
 from behaviours.config import DriveCalibration, MemorySettings
 from perception.confirm import Confirmer, ConfirmSettings
-from perception.geometry import Point, from_frame, to_frame
+from perception.geometry import IDENTITY, Point, Pose2
 from perception.observation import Ball, Observation
 
-Motion = tuple[float, float, float]  # dx, dy (m) and dyaw (rad), in the axes it started in
 
-
-def compose(motion: Motion, step: Motion) -> Motion:
-    """``motion`` followed by ``step`` (given in the axes ``motion`` ends in)."""
-    x, y = from_frame(step[:2], motion[:2], motion[2])
-    return (x, y, motion[2] + step[2])
-
-
-def since_capture(obs: Observation, motion: Motion) -> Observation:
+def since_capture(obs: Observation, motion: Pose2) -> Observation:
     """``obs`` with its balls where they stand now, after the body made ``motion``.
 
-    ``obs`` seen where its balls stand now, after the body made ``motion`` since the
-    frame was captured: a late frame steers by where the balls are, not where they were.
+    ``motion`` is the body's motion since the frame was captured, in the axes it began
+    in: a late frame steers by where the balls are, not where they were.
     """
-    if motion == (0.0, 0.0, 0.0):
+    if motion == IDENTITY:
         return obs
 
     def moved(balls: tuple[Ball, ...]) -> tuple[Ball, ...]:
-        return tuple(dataclasses.replace(b, x=p[0], y=p[1]) for b in balls
-                     for p in (to_frame(b.xy, motion[:2], motion[2]),))
+        return tuple(dataclasses.replace(ball, x=p[0], y=p[1]) for ball in balls
+                     for p in (motion.relative(ball.xy),))
     return dataclasses.replace(obs, blue=moved(obs.blue), red=moved(obs.red),
                                green=moved(obs.green))
 
@@ -81,9 +73,9 @@ class RememberRed(MissionBehaviour):
         return memory.visible_from_m <= x <= memory.visible_to_m and \
             abs(math.atan2(y, x)) <= math.radians(memory.half_fov_deg)
 
-    def surveyed(self, pose: tuple[float, float, float]) -> list[Point]:
+    def surveyed(self, pose: Pose2) -> list[Point]:
         """The survey's red balls where ``pose`` puts them, near enough to matter."""
-        at = [to_frame((x, y), pose[:2], pose[2])
+        at = [pose.relative((x, y))
               for colour, x, y in self.bb.get(LANDMARKS) if colour == "red"]
         return [p for p in at if math.hypot(*p) <= self.memory.forget_m]
 
@@ -91,15 +83,16 @@ class RememberRed(MissionBehaviour):
         """Updates the red balls remembered, from the new frame and the pose."""
         memory, pose, now = self.memory, self.bb.get(POSE), self.now
         if pose is None:
+            self.feedback_message = "no pose yet"
             return Status.SUCCESS
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
-            here = [(to_frame(p, pose[:2], pose[2]), n, t) for p, n, t in self.world]
+            here = [(pose.relative(p), n, t) for p, n, t in self.world]
             seen = []
-            for b in obs.red:  # a ball seen again keeps its count of frames
-                near = [n for p, n, _ in here if math.dist(p, b.xy) <= memory.match_m]
-                seen.append((b.xy, max(near, default=0) + 1, now))
+            for ball in obs.red:  # a ball seen again keeps its count of frames
+                near = [n for p, n, _ in here if math.dist(p, ball.xy) <= memory.match_m]
+                seen.append((ball.xy, max(near, default=0) + 1, now))
             kept = [(p, n, t) for p, n, t in here
                     if not self.visible(*p) and math.hypot(*p) <= memory.forget_m
                     and (n >= memory.trust_frames or now - t <= memory.doubt_s)
@@ -108,9 +101,10 @@ class RememberRed(MissionBehaviour):
             filled = [(p, memory.trust_frames, now) for p in self.surveyed(pose)
                       if not self.visible(*p)
                       and all(math.dist(p, q) > memory.landmark_match_m for q, _, _ in known)]
-            self.world = [(from_frame(p, pose[:2], pose[2]), n, t) for p, n, t in known + filled]
-        here_now = [to_frame(p, pose[:2], pose[2]) for p, _, _ in self.world]
+            self.world = [(pose.apply(p), n, t) for p, n, t in known + filled]
+        here_now = [pose.relative(p) for p, _, _ in self.world]
         self.bb.set(RED_MEMORY, tuple(p for p in here_now if math.hypot(*p) <= memory.forget_m))
+        self.feedback_message = f"{len(self.bb.get(RED_MEMORY))} red balls near"
         return Status.SUCCESS
 
 
@@ -134,26 +128,26 @@ class ConfirmBalls(MissionBehaviour):
         super().__init__(name)
         self.confirmer, self.odometry = Confirmer(confirm), Odometry(drive)
         self.last_frame: int | None = None
-        self.moved: Motion = (0.0, 0.0, 0.0)
-        self.steps: deque[tuple[float, Motion]] = deque()  # (tick time, the motion up to it)
+        self.moved = IDENTITY
+        self.steps: deque[tuple[float, Pose2]] = deque()  # (tick time, the motion up to it)
 
     def update(self) -> Status:
         """Confirms the new frame's balls and moves them to where they stand now."""
         now = self.now
-        step = self.odometry(now, self.bb.get(SENT))
-        self.moved = compose(self.moved, step)  # since the last frame, in its axes
+        step = Pose2(*self.odometry(now, self.bb.get(SENT)))
+        self.moved = self.moved.compose(step)  # since the last frame, in its axes
         self.steps.append((now, step))
         while self.steps and self.steps[0][0] < now - self.HISTORY_S:
             self.steps.popleft()
         raw = self.bb.get(RAW_OBSERVATION)
         if raw is not None and raw.frame != self.last_frame:
             self.last_frame = raw.frame
-            since: Motion = (0.0, 0.0, 0.0)
-            for t, m in self.steps:
+            since = IDENTITY
+            for t, step in self.steps:
                 if t > raw.stamp + 1e-9:
-                    since = compose(since, m)
+                    since = since.compose(step)
             self.feedback_message = f"frame {raw.frame}, {now - raw.stamp:.2f} s after capture"
             self.bb.set(OBSERVATION, self.confirmer.update(since_capture(raw, since),
                                                            self.moved))
-            self.moved = (0.0, 0.0, 0.0)
+            self.moved = IDENTITY
         return Status.SUCCESS

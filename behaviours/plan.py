@@ -7,7 +7,7 @@ from py_trees.common import Status
 from behaviours.base import Condition, MissionBehaviour
 from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
 from behaviours.planning.order import PlannerSettings, make_plan
-from perception.geometry import Point, from_frame
+from perception.geometry import Point, Pose2, from_frame
 from perception.survey import SurveySettings, survey
 
 
@@ -86,7 +86,7 @@ class BallDone(Condition):
         return Status.SUCCESS if done else Status.FAILURE
 
 
-def planned_target(plan: object, stage: int, start: tuple[float, float, float],
+def planned_target(plan: object, stage: int, start: Pose2,
                    taken: tuple[int, ...] = ()) -> Point | None:
     """Where stage ``stage``'s ball was seen in the survey, world frame, or None.
 

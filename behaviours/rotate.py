@@ -17,7 +17,7 @@ from behaviours.blackboard import (
 )
 from behaviours.config import DriveCalibration, RotateSettings
 from behaviours.plan import planned_target
-from perception.geometry import bearing, wrap
+from perception.geometry import IDENTITY, Pose2, bearing, wrap
 
 HOME = -1
 
@@ -41,7 +41,7 @@ class RotateRoughAngle(MissionBehaviour):
 
     def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
                  basket: tuple[float, float] = (0.0, 0.0),
-                 start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+                 start: Pose2 = IDENTITY) -> None:
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
         self.index, self.rotate, self.basket, self.start = index, rotate, basket, start
         self.rate = drive.turn_rate(rotate.speed)

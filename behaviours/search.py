@@ -14,12 +14,10 @@ from behaviours.base import MissionBehaviour
 from behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED, TAKEN
 from behaviours.config import DriveCalibration, SearchSettings
 from behaviours.plan import planned_target
-from perception.geometry import Point, to_frame
-
-Pose = tuple[float, float, float]
+from perception.geometry import IDENTITY, Point, Pose2, to_frame
 
 
-def believed(plan: object, stage: int, start: Pose, pose: Pose,
+def believed(plan: object, stage: int, start: Pose2, pose: Pose2,
              taken: tuple[int, ...]) -> Point | None:
     """Where the pose puts stage ``stage``'s surveyed ball, robot frame.
 
@@ -41,7 +39,7 @@ class Search(MissionBehaviour):
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, name: str, search: SearchSettings, drive: DriveCalibration,
-                 index: int | None, start: Pose = (0.0, 0.0, 0.0)) -> None:
+                 index: int | None, start: Pose2 = IDENTITY) -> None:
         super().__init__(name)
         self.search, self.cal, self.index, self.start = search, drive, index, start
         self.turned, self.last, self.direction = 0.0, 0.0, 1.0
@@ -92,7 +90,7 @@ class SearchBlue(Search):
     writes = (*Search.writes, SKIPPED)
 
     def __init__(self, index: int, search: SearchSettings, drive: DriveCalibration,
-                 start: Pose = (0.0, 0.0, 0.0)) -> None:
+                 start: Pose2 = IDENTITY) -> None:
         super().__init__(f"SearchBlue {index + 1}", search, drive, index, start)
 
     def update(self) -> Status:
@@ -116,13 +114,13 @@ class BackOff(MissionBehaviour):
 
     reads = (PLAN, POSE, TAKEN)
 
-    def __init__(self, index: int | None, search: SearchSettings, start: Pose,
+    def __init__(self, index: int | None, search: SearchSettings, start: Pose2,
                  basket: Point = (0.0, 0.0)) -> None:
         super().__init__("Back off the basket" if index is None else f"Back off ball {index + 1}")
         self.index, self.search, self.start, self.basket = index, search, start, basket
         self.spent, self.last = 0.0, 0.0
 
-    def target(self, pose: Pose) -> Point | None:
+    def target(self, pose: Pose2) -> Point | None:
         """Where the target is believed to be, robot frame, or None."""
         if self.index is None:
             return to_frame(self.basket, pose[:2], pose[2])

@@ -24,7 +24,7 @@ from behaviours.blackboard import (
 )
 from behaviours.config import DriveCalibration, TrackSettings
 from behaviours.plan import stage_done
-from perception.geometry import Point, from_frame, to_frame
+from perception.geometry import IDENTITY, Point, Pose2, from_frame, to_frame
 from perception.observation import Ball
 
 
@@ -57,7 +57,7 @@ class TrackBlue(MissionBehaviour):
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
-                 start: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+                 start: Pose2 = IDENTITY) -> None:
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
         self.push_until: float | None = None

@@ -33,9 +33,9 @@ def main() -> None:
     walls = {"without": 0.0, "with": 0.0}
     sim_s, size = 0.0, 0
     for seed in range(1, args.seeds + 1):
-        for name, st in (("without", off), ("with", base)):
+        for name, settings in (("without", off), ("with", base)):
             with tempfile.TemporaryDirectory() as out:
-                r = simulate(st, generate(seed), Path(out))
+                r = simulate(settings, generate(seed), Path(out))
                 walls[name] += r.timing.wall_s
                 if name == "with":
                     sim_s += r.summary["time_s"]

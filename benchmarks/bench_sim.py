@@ -37,8 +37,8 @@ def main() -> None:
     print(f"{'mode':>7} {'missions':>8} {'sim s':>8} {'wall s':>8} {'ratio':>8}  goal")
     results = {}
     for mode, goal in (("render", "≥ 3× (5× stretch)"), ("model", "≥ 200×")):
-        st = dataclasses.replace(base, sim=dataclasses.replace(base.sim, perception=mode))
-        runs = [simulate(st, generate(seed)) for seed in range(1, args.seeds + 1)]
+        settings = dataclasses.replace(base, sim=dataclasses.replace(base.sim, perception=mode))
+        runs = [simulate(settings, generate(seed)) for seed in range(1, args.seeds + 1)]
         sim_s = sum(r.summary["time_s"] for r in runs)
         wall = sum(r.timing.wall_s for r in runs)
         results[mode] = runs

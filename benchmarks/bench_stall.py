@@ -122,27 +122,27 @@ def main() -> None:
     parser.add_argument("--stalls", type=int, default=80)
     parser.add_argument("--drops", type=int, default=8)
     args = parser.parse_args()
-    st = load_settings()
+    settings = load_settings()
     tmp = Path(tempfile.mkdtemp(prefix="corral-stall-"))
     rec = tmp / "start.db3"
     cam = Intrinsics(640, 480, 615.0, 615.0, 320.0, 240.0)
-    color_r, _ = synthetic.renderers(dataclasses.replace(st, camera=dataclasses.replace(
-        st.camera, width=640, height=480, fx=615.0, fy=615.0, cx=320.0, cy=240.0)))
+    color_r, _ = synthetic.renderers(dataclasses.replace(settings, camera=dataclasses.replace(
+        settings.camera, width=640, height=480, fx=615.0, fy=615.0, cx=320.0, cy=240.0)))
     import numpy as np
     rng_np = np.random.default_rng(0)
     scene = synthetic.SCENES[1]
     frames = [color_r.render(scene.pose, scene.balls, rng_np) for _ in range(4)]
     write_db3(rec, (frames[i % 4] for i in range(45)),
-              StreamSpec(cam, cam, "bgr8", st.camera.depth_scale_m, 30))
+              StreamSpec(cam, cam, "bgr8", settings.camera.depth_scale_m, 30))
 
     listener = Listener()
-    link = dataclasses.replace(st.myrio, host="127.0.0.1", port=listener.port)
+    link = dataclasses.replace(settings.myrio, host="127.0.0.1", port=listener.port)
     client = MyRioClient(link).start()
     client.wait_connected(5)
     replay = Replay(rec, loop=True)
     stalling = Stalling(replay.frames(), random.Random(7), (0.5, 0.9), (0.3, 0.6))
     feed = FrameFeed(iter(stalling), clock).start()
-    loop = RobotLoop(st, feed, client)
+    loop = RobotLoop(settings, feed, client)
     runner = threading.Thread(target=lambda: loop.run(), daemon=True)
     runner.start()
     while len(stalling.stalls) < args.stalls + 1:
@@ -193,8 +193,8 @@ def main() -> None:
           f"{statistics.median(rates):.1f} (goal ≥ 20)")
     print(f"link back → first motion frame: median {1000 * statistics.median(returns):.0f} ms, "
           f"max {1000 * max(returns):.0f} ms over {len(returns)} returns (goal ≤ 1000 ms)")
-    print(f"tick rate {st.run.tick_hz:g} Hz, observation age limit "
-          f"{1000 * st.behaviours.safety.max_observation_age_s:.0f} ms")
+    print(f"tick rate {settings.run.tick_hz:g} Hz, observation age limit "
+          f"{1000 * settings.behaviours.safety.max_observation_age_s:.0f} ms")
 
 
 if __name__ == "__main__":

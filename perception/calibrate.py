@@ -128,14 +128,14 @@ class MountFit:
     of: int  # frames looked at
 
 
-def fit_mounting(frames: list[Frame], camera: CameraSettings, s: FloorSettings
+def fit_mounting(frames: list[Frame], camera: CameraSettings, settings: FloorSettings
                  ) -> MountFit:
     """The pitch, roll and height of the camera from the floor fitted in each frame."""
     prior = configured(camera.mounting)
     rng = np.random.default_rng(0)
     fits = []
     for frame in frames:
-        fit = fit_plane(frame_points(frame, s), prior, s, rng)
+        fit = fit_plane(frame_points(frame, settings), prior, settings, rng)
         if fit is not None:
             pitch, roll = mounting_from_floor(fit[0])
             fits.append((math.degrees(pitch), math.degrees(roll), fit[1]))
@@ -152,7 +152,7 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
     The balls of one frame, by shape, size, depth and the floor plane alone, with the
     detector's own gates (so that what it should detect is exactly these).
     """
-    s = detector.s
+    settings = detector.s
     # the room's cast taken out by the white balance the detector will apply
     hsv = cv2.cvtColor(detector.balanced(detector.downscaled(frame.color)), cv2.COLOR_BGR2HSV)
     sat = hsv[:, :, 1]
@@ -166,8 +166,8 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
         if located is None:
             continue
         centre, z, ratio = located
-        if not (s.min_size_ratio <= ratio <= s.max_size_ratio and
-                s.min_range_m <= z <= s.max_range_m):
+        if not (settings.min_size_ratio <= ratio <= settings.max_size_ratio and
+                settings.min_range_m <= z <= settings.max_range_m):
             continue
         robot = camera_to_robot(centre[None, :], detector.mount)[0]
         if not detector.on_floor(float(robot[2])):
@@ -178,10 +178,10 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
         pixels = hsv[inside]  # the thresholds are fitted to the pixels the detector sees
         hue = _circular_mean_hue(pixels[:, 0])
         name = min(CANONICAL_HUE, key=lambda k: _hue_distance(hue, CANONICAL_HUE[k]))
-        two = name == "blue" and ratio > s.hidden_ratio  # two balls in line: one detection
+        two = name == "blue" and ratio > settings.hidden_ratio  # two balls in line: one detection
         if not two and not detector.round_enough(frame, b, centre):
             continue
-        if name == "blue" and z < s.blue_min_range_m:
+        if name == "blue" and z < settings.blue_min_range_m:
             continue
         found.append(Found(name, pixels, (float(robot[0]), float(robot[1])), not two))
     return found
@@ -255,13 +255,13 @@ def _fitted_camera(camera: CameraSettings, mount: MountFit) -> CameraSettings:
                                mount_height_m=round(mount.height_m, 4))
 
 
-def _ranges(pixels: dict[str, list[np.ndarray]], s: DetectorSettings, fit: Fit
+def _ranges(pixels: dict[str, list[np.ndarray]], settings: DetectorSettings, fit: Fit
             ) -> dict[str, HsvRange | str]:
     """Each seen colour's range at these margins, clear of the other colours' (or why none is)."""
     out: dict[str, HsvRange | str] = {}
     raw = {c: fit_range(np.concatenate(p), fit) for c, p in pixels.items() if p}
     for c, r in raw.items():
-        others = [raw.get(o, getattr(s, o)) for o in COLORS if o != c]
+        others = [raw.get(o, getattr(settings, o)) for o in COLORS if o != c]
         if hue_span(r)[1] > fit.max_hue_width:
             out[c] = f"its balls' hues spread over {hue_span(r)[1]} of 180"
             continue
@@ -270,7 +270,7 @@ def _ranges(pixels: dict[str, list[np.ndarray]], s: DetectorSettings, fit: Fit
     return out
 
 
-def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettings,
+def calibrate(frames: Iterable[Frame], settings: DetectorSettings, camera: CameraSettings,
               fit: Fit = Fit()) -> tuple[Calibration, list[Frame]]:
     """Fits the camera's mounting and the colour ranges to ``frames``, and checks them.
 
@@ -280,11 +280,11 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
     kept = list(frames)
     if not kept:
         raise CalibrationError("no frame in the recording")
-    mount = fit_mounting(kept, camera, s.floor)
+    mount = fit_mounting(kept, camera, settings.floor)
     if mount.frames >= fit.min_floor_frames:
         camera = _fitted_camera(camera, mount)
-    old, s = s, dataclasses.replace(s, white_balance=white_balance(kept))
-    detector = Detector(s, camera)
+    old, settings = settings, dataclasses.replace(settings, white_balance=white_balance(kept))
+    detector = Detector(settings, camera)
     pixels: dict[str, list[np.ndarray]] = {c: [] for c in COLORS}
     found_each: list[list[Found]] = []
     for frame in kept:
@@ -304,12 +304,13 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
         if not todo:
             break
         trial = dataclasses.replace(fit, hue_margin=margin, quantile=quantile)
-        ranges = _ranges({c: pixels[c] for c in todo}, dataclasses.replace(s, **chosen), trial)
+        ranges = _ranges({c: pixels[c] for c in todo}, dataclasses.replace(settings, **chosen),
+                         trial)
         usable = {c: r for c, r in ranges.items() if isinstance(r, HsvRange)}
         why.update({c: r for c, r in ranges.items() if isinstance(r, str)})
         if not usable:
             continue
-        seen = detections(kept, dataclasses.replace(s, **chosen, **usable), camera)
+        seen = detections(kept, dataclasses.replace(settings, **chosen, **usable), camera)
         for c, r in usable.items():
             missed, confused = (sum(n) for n in zip(*(disagreements(f, d, c) for f, d in zip(
                 found_each, seen, strict=True)), strict=True))
@@ -324,25 +325,25 @@ def calibrate(frames: Iterable[Frame], s: DetectorSettings, camera: CameraSettin
         c = refused[0]
         raise CalibrationError(f"{c}: no range fits: {why.get(c, 'no margin fits')}; "
                                "nothing was written")
-    new = dataclasses.replace(s, **chosen)
+    new = dataclasses.replace(settings, **chosen)
     fitted = tuple(c for c in COLORS if pixels[c])
     fitted_camera = camera if mount.frames >= fit.min_floor_frames else None
     return Calibration(old, new, counted, len(kept), fitted, mount, fitted_camera,
                        margins), kept
 
 
-def detections(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
+def detections(frames: list[Frame], settings: DetectorSettings, camera: CameraSettings
                ) -> list[dict[str, list[tuple[float, float]]]]:
     """Where balls are detected in each frame, per colour, with settings ``s``."""
-    detector = Detector(s, camera)
+    detector = Detector(settings, camera)
     return [{c: [b.xy for b in getattr(obs, c)] for c in COLORS}
             for obs in (detector.detect(frame) for frame in frames)]
 
 
-def counts(frames: list[Frame], s: DetectorSettings, camera: CameraSettings
+def counts(frames: list[Frame], settings: DetectorSettings, camera: CameraSettings
            ) -> list[dict[str, int]]:
     """Balls detected in each frame, per colour, with settings ``s``."""
-    return [{c: len(seen[c]) for c in COLORS} for seen in detections(frames, s, camera)]
+    return [{c: len(seen[c]) for c in COLORS} for seen in detections(frames, settings, camera)]
 
 
 def per_frame(found: list[dict[str, int]]) -> dict[str, float]:
@@ -379,10 +380,10 @@ def masks_picture(frame: Frame, old: DetectorSettings, new: DetectorSettings) ->
     """The frame, then what the old and the new thresholds take in, side by side."""
     hsv = cv2.cvtColor(frame.color, cv2.COLOR_BGR2HSV)
     tiles = [frame.color.copy()]
-    for s, label in ((old, "before"), (new, "after")):
+    for settings, label in ((old, "before"), (new, "after")):
         tile = np.full_like(frame.color, 30)
         for c in COLORS:
-            tile[getattr(s, c).mask(hsv) > 0] = MASK_BGR[c]
+            tile[getattr(settings, c).mask(hsv) > 0] = MASK_BGR[c]
         cv2.putText(tile, label, (20, 50), cv2.FONT_HERSHEY_SIMPLEX, 1.5, (255, 255, 255), 3,
                     cv2.LINE_AA)
         tiles.append(tile)

@@ -17,6 +17,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
+from perception.geometry import Pose2
 from perception.observation import COLORS, Ball, Observation
 
 
@@ -40,8 +41,8 @@ class Track:
 
 class Confirmer:
     """The tracks of each colour, updated frame by frame."""
-    def __init__(self, s: ConfirmSettings) -> None:
-        self.s = s
+    def __init__(self, settings: ConfirmSettings) -> None:
+        self.settings = settings
         self.tracks: dict[str, list[Track]] = {c: [] for c in COLORS}
 
     def update(self, obs: Observation, moved: tuple[float, float, float]) -> Observation:
@@ -50,29 +51,28 @@ class Confirmer:
         The confirmed balls after a new frame ``obs``; ``moved`` is the robot's motion
         since the last frame (forward m, left m, turn rad).
         """
-        dx, dy, dyaw = moved
-        c, s = math.cos(dyaw), math.sin(dyaw)
+        motion = Pose2(*moved)
         out: dict[str, list[Ball]] = {}
         hidden_ball = obs.blue[obs.blue_hidden_behind] if obs.blue_hidden_behind is not None \
             else None
         for colour in COLORS:
             tracks = []
             for t in self.tracks[colour]:  # where the motion puts what was seen
-                x, y = t.ball.x - dx, t.ball.y - dy
-                ball = dataclasses.replace(t.ball, x=c * x + s * y, y=-s * x + c * y)
+                x, y = motion.relative(t.ball.xy)
+                ball = dataclasses.replace(t.ball, x=x, y=y)
                 tracks.append(Track(ball, t.hits, t.misses + 1))
             free = list(tracks)
             for b in getattr(obs, colour):
-                gate = self.s.match_m + self.s.match_per_m * b.range
+                gate = self.settings.match_m + self.settings.match_per_m * b.range
                 near = min(free, key=lambda t: math.dist(t.ball.xy, b.xy), default=None)
                 if near is not None and math.dist(near.ball.xy, b.xy) <= gate:
                     free.remove(near)
                     near.ball, near.hits, near.misses = b, near.hits + 1, 0
                 else:
                     tracks.append(Track(b, 1, 0))
-            self.tracks[colour] = [t for t in tracks if t.misses <= self.s.keep_missed]
+            self.tracks[colour] = [t for t in tracks if t.misses <= self.settings.keep_missed]
             out[colour] = sorted((t.ball for t in self.tracks[colour]
-                                  if t.hits >= self.s.frames), key=lambda b: b.range)
+                                  if t.hits >= self.settings.frames), key=lambda b: b.range)
         hidden = next((i for i, b in enumerate(out["blue"]) if b is hidden_ball), None)
         return dataclasses.replace(obs, blue=tuple(out["blue"]), red=tuple(out["red"]),
                                    green=tuple(out["green"]), blue_hidden_behind=hidden)

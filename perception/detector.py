@@ -130,17 +130,17 @@ class Blob:
 class Detector:
     """Frame → Observation, with the camera mounting from the settings."""
 
-    def __init__(self, s: DetectorSettings, camera: CameraSettings) -> None:
-        self.s = s
+    def __init__(self, settings: DetectorSettings, camera: CameraSettings) -> None:
+        self.settings = settings
         self.mount: Mounting = camera.mounting
-        self.floor = FloorTracker(s.floor, self.mount)
-        self.radius = s.ball_diameter_m / 2
-        k = s.morph_kernel_px
+        self.floor = FloorTracker(settings.floor, self.mount)
+        self.radius = settings.ball_diameter_m / 2
+        k = settings.morph_kernel_px
         self.kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)) if k > 1 else None
 
     def downscaled(self, color: np.ndarray) -> np.ndarray:
         """The colour image at the 1/downscale resolution masks are made at."""
-        f = self.s.downscale
+        f = self.settings.downscale
         return color if f == 1 else cv2.resize(
             color, (color.shape[1] // f, color.shape[0] // f), interpolation=cv2.INTER_NEAREST)
 
@@ -155,14 +155,14 @@ class Detector:
         The blobs of a downscaled, opened mask: each in full-resolution pixels, with its
         contour and its enclosing radius in mask pixels.
         """
-        f = self.s.downscale
+        f = self.settings.downscale
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         found = []
         for c in contours:
             _, r = cv2.minEnclosingCircle(c)
             radius = (r + 0.5) * f  # the circle passes through pixel centres
             m = cv2.moments(c)
-            if radius >= self.s.min_radius_px and m["m00"] > 0:
+            if radius >= self.settings.min_radius_px and m["m00"] > 0:
                 # the area centroid is sub-pixel even on a coarse mask
                 u, v = m["m10"] / m["m00"], m["m01"] / m["m00"]
                 bottom = (float(c[:, 0, 1].max()) + 1) * f - 0.5
@@ -176,7 +176,7 @@ class Detector:
 
         The colour thresholds are for balls under a neutral light.
         """
-        gains = self.s.white_balance
+        gains = self.settings.white_balance
         if all(g == 1.0 for g in gains):
             return small
         return cv2.multiply(small, np.array([*gains, 0.0]), dtype=cv2.CV_8U)
@@ -184,7 +184,7 @@ class Detector:
     def masks(self, color: np.ndarray) -> dict[str, np.ndarray]:
         """The opened mask of each ball colour, at 1/downscale resolution."""
         hsv = cv2.cvtColor(self.balanced(self.downscaled(color)), cv2.COLOR_BGR2HSV)
-        return {name: self.opened(getattr(self.s, name).mask(hsv)) for name in COLORS}
+        return {name: self.opened(getattr(self.settings, name).mask(hsv)) for name in COLORS}
 
     def blobs(self, color: np.ndarray) -> dict[str, list[Blob]]:
         """Colour blobs per ball colour, found at 1/downscale resolution."""
@@ -193,7 +193,7 @@ class Detector:
 
     def disc_fill(self, mask: np.ndarray, u: float, v: float, radius: float) -> float:
         """The share of the disc at full-resolution (u, v, radius) that ``mask`` covers."""
-        f = self.s.downscale
+        f = self.settings.downscale
         cu, cv_, r = (u + 0.5) / f - 0.5, (v + 0.5) / f - 0.5, radius / f
         lo_u, hi_u = max(0, int(cu - r)), min(mask.shape[1], int(cu + r) + 1)
         lo_v, hi_v = max(0, int(cv_ - r)), min(mask.shape[0], int(cv_ + r) + 1)
@@ -213,7 +213,7 @@ class Detector:
         The median of the window sees the sphere's surface a little behind its nearest point;
         that offset follows from where the valid pixels lie, and is taken off.
         """
-        hw = max(1, int(self.s.depth_window * radius / math.sqrt(2)))
+        hw = max(1, int(self.settings.depth_window * radius / math.sqrt(2)))
         median = self._window_median(frame, u, v, hw, intr)
         if median is None:
             return None
@@ -229,7 +229,7 @@ class Detector:
         win = frame.depth[max(0, vi - hw):vi + hw + 1, max(0, ui - hw):ui + hw + 1]
         valid = win[win > 0]
         n = valid.size
-        if n < self.s.min_depth_pixels:
+        if n < self.settings.min_depth_pixels:
             return None
         k = n // 2  # the median, as np.median gives it, at a fraction of its cost
         if n % 2:
@@ -246,31 +246,31 @@ class Detector:
         m = frame.depth_from_color
         assert m is not None
         ray = np.array([(u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0])
-        z = c.fx * self.radius / max(radius, 1e-6)  # first guess: the range its size implies
+        depth = c.fx * self.radius / max(radius, 1e-6)  # first guess: the range its size implies
         for _ in range(2):
-            p = m[:3, :3] @ (ray * z) + m[:3, 3]
+            p = m[:3, :3] @ (ray * depth) + m[:3, 3]
             ud, vd = d.fx * p[0] / p[2] + d.cx, d.fy * p[1] / p[2] + d.cy
             zd = self._window_depth(frame, ud, vd, radius * d.fx / c.fx, d)
             if zd is None:
                 return None
-            z = (zd - m[2, 3]) / float((m[:3, :3] @ ray)[2])  # along the colour ray
-        return z
+            depth = (zd - m[2, 3]) / float((m[:3, :3] @ ray)[2])  # along the colour ray
+        return depth
 
     def locate(self, frame: Frame, u: float, v: float, radius: float
                ) -> tuple[np.ndarray, float, float] | None:
         """(centre in the camera frame, surface depth, size ratio) of a ball at (u, v)."""
-        z = self.surface_depth(frame, u, v, radius)
-        if z is None:
+        depth = self.surface_depth(frame, u, v, radius)
+        if depth is None:
             return None
         c = frame.intrinsics
         ray = np.array([(u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0])
         unit = ray / np.linalg.norm(ray)
-        centre = ray * z + unit * self.radius
+        centre = ray * depth + unit * self.radius
         dist = float(np.linalg.norm(centre))
         cos_t = float(unit[2])
         alpha = math.asin(min(1.0, self.radius / dist))
         expected = c.fx * math.tan(alpha) / (cos_t * cos_t)  # radial half-axis of the image
-        return centre, z, radius / expected
+        return centre, depth, radius / expected
 
     def depths_along(self, frame: Frame, rays: np.ndarray, z_guess: np.ndarray,
                      hw: int) -> list[float | None]:
@@ -304,7 +304,7 @@ class Detector:
         sphere at ``centre`` (optical frame). About 1 for a ball, about 0 for a flat thing
         (paper or tape on the floor, a patch on a wall); None where depth is missing.
         """
-        c, k = frame.intrinsics, self.s.bulge_at * radius
+        c, k = frame.intrinsics, self.settings.bulge_at * radius
         hw = max(1, int(0.2 * radius))
         pixels = ((u, v), (u - k, v), (u + k, v), (u, v - k), (u, v + k))
         rays = np.array([((pu - c.cx) / c.fx, (pv - c.cy) / c.fy, 1.0) for pu, pv in pixels])
@@ -329,60 +329,61 @@ class Detector:
         resolve it, its depth bulges like a sphere's; a flat thing's does neither.
         """
         dist = float(np.linalg.norm(centre))
-        if blob.fill < self.s.min_fill * float(centre[2]) / dist:  # the ellipse's share
+        if blob.fill < self.settings.min_fill * float(centre[2]) / dist:  # the ellipse's share
             return False
-        if dist > self.s.bulge_max_range_m:
+        if dist > self.settings.bulge_max_range_m:
             return True
         seen = self.bulge(frame, blob.u, blob.v, blob.radius, centre)
-        return seen is None or seen >= self.s.bulge_min
+        return seen is None or seen >= self.settings.bulge_min
 
-    def on_floor(self, z: float) -> bool:
+    def on_floor(self, height_m: float) -> bool:
         """True when a ball's centre lies one radius above the floor.
 
         A ball lies on the floor: its centre is one radius above it. Posters, clothes and
         whatever is seen over the walls are not.
         """
-        return abs(z - self.radius) <= self.s.floor_tolerance_m
+        return abs(height_m - self.radius) <= self.settings.floor_tolerance_m
 
     def detect(self, frame: Frame) -> Observation:
         """Raises BadFrame for a frame that cannot be read (see :func:`check_frame`)."""
         check_frame(frame)
-        s = self.s
-        floor = self.floor.update(frame_points(frame, s.floor)) if self.floor.due() else \
+        settings = self.settings
+        floor = self.floor.update(frame_points(frame, settings.floor)) if self.floor.due() else \
             self.floor.estimate
         mount = floor.mounting(self.mount)
         found: dict[str, list[Ball]] = {}
         hidden: int | None = None
         for name, mask in self.masks(frame.color).items():
             balls: list[tuple[Ball, bool]] = []
-            for b, _, _ in self.mask_blobs(mask):
-                located = self.locate(frame, b.u, b.v, b.radius)
+            for blob, _, _ in self.mask_blobs(mask):
+                located = self.locate(frame, blob.u, blob.v, blob.radius)
                 if located is None:
                     continue
-                centre, z, ratio = located
-                two = name == "blue" and s.hidden_ratio < ratio <= s.max_size_ratio
+                centre, depth, ratio = located
+                two = name == "blue" and settings.hidden_ratio < ratio <= settings.max_size_ratio
                 if two:  # the near ball is the blob's lower end, a whole ball
-                    near = Blob(b.u, b.bottom - b.radius / ratio, b.radius / ratio, b.bottom)
+                    near = Blob(blob.u, blob.bottom - blob.radius / ratio, blob.radius / ratio,
+                                blob.bottom)
                     located = self.locate(frame, near.u, near.v, near.radius)
                     if located is None:
                         continue
-                    centre, z, _ = located
+                    centre, depth, _ = located
                     near = dataclasses.replace(near, fill=self.disc_fill(mask, near.u, near.v,
                                                                          near.radius))
                     if not self.round_enough(frame, near, centre):
                         continue
-                elif not s.min_size_ratio <= ratio <= s.max_size_ratio or \
-                        not self.round_enough(frame, b, centre):
+                elif not settings.min_size_ratio <= ratio <= settings.max_size_ratio or \
+                        not self.round_enough(frame, blob, centre):
                     continue
-                if not s.min_range_m <= z <= s.max_range_m:
+                if not settings.min_range_m <= depth <= settings.max_range_m:
                     continue
-                if name == "blue" and z < s.blue_min_range_m:
+                if name == "blue" and depth < settings.blue_min_range_m:
                     continue
-                x, y, z = camera_to_robot(centre[None, :], mount)[0]
-                if not self.on_floor(float(z)):
+                x, y, height = camera_to_robot(centre[None, :], mount)[0]
+                if not self.on_floor(float(height)):
                     continue
-                balls.append((Ball(float(x), float(y), float(np.linalg.norm(centre)), b.radius),
-                              two))
+                balls.append((Ball(float(x), float(y), float(np.linalg.norm(centre)),
+                                   blob.radius), two))
             balls.sort(key=lambda t: t[0].range)
             found[name] = [ball for ball, _ in balls]
             if name == "blue":

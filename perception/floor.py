@@ -78,37 +78,38 @@ def configured(mount: Mounting) -> FloorEstimate:
     return FloorEstimate(mount.pitch_rad, mount.roll_rad, mount.height_m, "configured")
 
 
-def sample_grid(width: int, height: int, s: FloorSettings) -> tuple[np.ndarray, np.ndarray]:
+def sample_grid(width: int, height: int, settings: FloorSettings) -> tuple[np.ndarray, np.ndarray]:
     """The pixel columns and rows (int arrays, one per grid point) sampled for the fit."""
-    us = np.linspace(0.04 * (width - 1), 0.96 * (width - 1), s.grid_cols)
-    vs = np.linspace(s.top_row * (height - 1), 0.98 * (height - 1), s.grid_rows)
+    us = np.linspace(0.04 * (width - 1), 0.96 * (width - 1), settings.grid_cols)
+    vs = np.linspace(settings.top_row * (height - 1), 0.98 * (height - 1), settings.grid_rows)
     uu, vv = np.meshgrid(np.round(us).astype(int), np.round(vs).astype(int))
     return uu.ravel(), vv.ravel()
 
 
 def grid_points(intr: Intrinsics, u: np.ndarray, v: np.ndarray, z: np.ndarray,
-                s: FloorSettings) -> np.ndarray:
+                settings: FloorSettings) -> np.ndarray:
     """(N, 3) optical-frame points of the grid pixels at their depths, within range.
 
     (N, 3) optical-frame points of the grid pixels (u, v) at depths z (m) within the
     fit's range.
     """
-    ok = (z >= s.min_range_m) & (z <= s.max_range_m)
+    ok = (z >= settings.min_range_m) & (z <= settings.max_range_m)
     return deproject(intr, u[ok], v[ok], z[ok])
 
 
-def frame_points(frame: Frame, s: FloorSettings) -> np.ndarray:
+def frame_points(frame: Frame, settings: FloorSettings) -> np.ndarray:
     """(N, 3) points of the sampled grid in the colour camera's optical frame, m."""
     intr = frame.depth_intrinsics or frame.intrinsics
-    u, v = sample_grid(intr.width, intr.height, s)
-    points = grid_points(intr, u, v, frame.depth[v, u].astype(float) * frame.depth_scale_m, s)
+    u, v = sample_grid(intr.width, intr.height, settings)
+    depth_m = frame.depth[v, u].astype(float) * frame.depth_scale_m
+    points = grid_points(intr, u, v, depth_m, settings)
     m = frame.depth_from_color
     if m is not None:  # depth camera → colour camera: the inverse of colour → depth
         points = (points - m[:3, 3]) @ m[:3, :3]
     return points
 
 
-def fit_plane(points: np.ndarray, prior: FloorEstimate, s: FloorSettings,
+def fit_plane(points: np.ndarray, prior: FloorEstimate, settings: FloorSettings,
               rng: np.random.Generator) -> tuple[np.ndarray, float, int] | None:
     """The floor among ``points`` (optical frame), or None when no plane near ``prior`` holds.
 
@@ -120,10 +121,10 @@ def fit_plane(points: np.ndarray, prior: FloorEstimate, s: FloorSettings,
     (a wall, a ball's side). The best is refined by least squares on its inliers.
     """
     n = len(points)
-    if n < max(3, s.min_inliers):
+    if n < max(3, settings.min_inliers):
         return None
     prior_n = floor_normal(prior.pitch_rad, prior.roll_rad)
-    picks = rng.integers(0, n, size=(s.iterations, 3))
+    picks = rng.integers(0, n, size=(settings.iterations, 3))
     a, b, c = points[picks[:, 0]], points[picks[:, 1]], points[picks[:, 2]]
     normals = np.cross(b - a, c - a)
     length = np.linalg.norm(normals, axis=1)
@@ -131,16 +132,16 @@ def fit_plane(points: np.ndarray, prior: FloorEstimate, s: FloorSettings,
     normals = normals[good] / length[good, None]
     normals *= np.sign(normals @ prior_n)[:, None]  # up, as the prior's
     heights = -np.einsum("ij,ij->i", normals, a[good])
-    plausible = (normals @ prior_n >= math.cos(math.radians(s.max_tilt_deg))) & \
-        (np.abs(heights - prior.height_m) <= s.max_height_error_m)
+    plausible = (normals @ prior_n >= math.cos(math.radians(settings.max_tilt_deg))) & \
+        (np.abs(heights - prior.height_m) <= settings.max_height_error_m)
     if not plausible.any():
         return None
     normals, heights = normals[plausible], heights[plausible]
     residual = np.abs(points @ normals.T + heights[None, :])  # (points, candidates)
-    counts = (residual <= s.inlier_m).sum(axis=0)
+    counts = (residual <= settings.inlier_m).sum(axis=0)
     best = int(np.argmax(counts))
-    inliers = residual[:, best] <= s.inlier_m
-    if int(inliers.sum()) < s.min_inliers:
+    inliers = residual[:, best] <= settings.inlier_m
+    if int(inliers.sum()) < settings.min_inliers:
         return None
     on = points[inliers]
     centroid = on.mean(axis=0)
@@ -156,8 +157,8 @@ class FloorTracker:
     it; a frame with too little floor holds the last estimate.
     """
 
-    def __init__(self, s: FloorSettings, mount: Mounting) -> None:
-        self.s = s
+    def __init__(self, settings: FloorSettings, mount: Mounting) -> None:
+        self.settings = settings
         self.prior = configured(mount)
         self.estimate = self.prior
         self.rng = np.random.default_rng(0)  # the same frames give the same fit
@@ -166,13 +167,13 @@ class FloorTracker:
     def due(self) -> bool:
         """Whether this frame is one to fit on (every ``every_frames``); counts the frame."""
         self.frames += 1
-        return self.s.enabled and (self.frames - 1) % self.s.every_frames == 0
+        return self.settings.enabled and (self.frames - 1) % self.settings.every_frames == 0
 
     def update(self, points: np.ndarray) -> FloorEstimate:
         """The estimate after the floor seen in ``points`` (optical frame, m)."""
-        if not self.s.enabled:
+        if not self.settings.enabled:
             return self.estimate
-        fit = fit_plane(points, self.prior, self.s, self.rng)
+        fit = fit_plane(points, self.prior, self.settings, self.rng)
         if fit is None:
             if self.estimate.source == "fitted":
                 self.estimate = dataclasses.replace(self.estimate, source="held", inliers=0)
@@ -180,7 +181,7 @@ class FloorTracker:
         normal, height, inliers = fit
         pitch, roll = mounting_from_floor(normal)
         old = self.estimate
-        k = 1.0 if old.source == "configured" else self.s.smoothing
+        k = 1.0 if old.source == "configured" else self.settings.smoothing
         self.estimate = FloorEstimate(old.pitch_rad + k * (pitch - old.pitch_rad),
                                       old.roll_rad + k * (roll - old.roll_rad),
                                       old.height_m + k * (height - old.height_m),

@@ -37,19 +37,20 @@ def _average(first: tuple[Ball, ...], group: Sequence[tuple[Ball, ...]], radius:
     return tuple(out)
 
 
-def survey(observations: Sequence[Observation], s: SurveySettings) -> Observation | None:
+def survey(observations: Sequence[Observation], settings: SurveySettings) -> Observation | None:
     """The averaged Observation once ``s.frames`` consistent frames exist, else None."""
     if not observations:
         return None
     keyed = [((o.counts(), o.blue_hidden_behind is not None), o) for o in observations]
     best, n = Counter(k for k, _ in keyed).most_common(1)[0]
-    if n < s.frames:
+    if n < settings.frames:
         return None
-    group = [o for k, o in keyed if k == best][-s.frames:]
+    group = [o for k, o in keyed if k == best][-settings.frames:]
     ref = group[0]
     colours = {}
     for name in ("blue", "red", "green"):
-        avg = _average(getattr(ref, name), [getattr(o, name) for o in group], s.match_radius_m)
+        avg = _average(getattr(ref, name), [getattr(o, name) for o in group],
+                       settings.match_radius_m)
         if avg is None:
             return None
         colours[name] = avg

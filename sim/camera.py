@@ -18,6 +18,7 @@ from perception.detector import DetectorSettings
 from perception.floor import FloorSettings, FloorTracker, grid_points, sample_grid
 from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
 from perception.geometry import (
+    Pose2,
     camera_rotation,
     camera_to_robot,
     project,
@@ -60,14 +61,15 @@ class SimCamera:
     the configured mounting); frames reach the controller after its latency.
     """
 
-    def __init__(self, world: World, camera: CameraSettings, s: SimSettings, gates: Gates,
+    def __init__(self, world: World, camera: CameraSettings, sim: SimSettings, gates: Gates,
                  seed: int, faults: Faults | None = None) -> None:
         self.world, self.camera, self.gates = world, camera, gates
-        self.s, self.faults = s, faults
+        self.sim, self.faults = sim, faults
         self.rng = np.random.default_rng(seed)
         self.number = 0
         self._renderer: Renderer | None = None
-        self.noise = RenderNoise(s.depth_noise_per_m, s.color_noise, s.rim_cos, s.noise_bank)
+        self.noise = RenderNoise(sim.depth_noise_per_m, sim.color_noise, sim.rim_cos,
+                                 sim.noise_bank)
         self.floor = FloorTracker(gates.floor, camera.mounting)  # the model's floor fit
         self._grid = sample_grid(camera.width, camera.height, gates.floor)
         self._in_flight: deque[tuple[float, Frame | Observation]] = deque()
@@ -139,11 +141,11 @@ class SimCamera:
     def _capture(self) -> Frame:
         """Render what the camera sees now, from where it really is."""
         if self._renderer is None:  # built on first use: the model mode never needs it
-            sc = self.world.scenario
+            scenario = self.world.scenario
             self._renderer = Renderer(self.camera.intrinsics, self.camera.mounting,
-                                      (sc.length, sc.width), self.s.wall_height_m,
+                                      (scenario.length, scenario.width), self.sim.wall_height_m,
                                       BALL_RADIUS_M, self.camera.depth_scale_m, self.noise,
-                                      seed=sc.seed)
+                                      seed=scenario.seed)
         mount = self.mounting(rounded=True)
         scene = self.scene()
         color, depth = self._renderer.render(tuple(self.world.pose), scene, self.rng, mount)
@@ -250,15 +252,13 @@ class SimCamera:
         robot = rays @ camera_rotation(mount.pitch_rad, mount.roll_rad).T
         with np.errstate(divide="ignore"):
             z = np.where(robot[:, 2] < 0, -mount.height_m / robot[:, 2], np.inf)
-        x, y, yaw = self.world.pose
         fx = mount.forward_m + z * robot[:, 0]
         fy = mount.left_m + z * robot[:, 1]
-        wx = x + math.cos(yaw) * fx - math.sin(yaw) * fy
-        wy = y + math.sin(yaw) * fx + math.cos(yaw) * fy
-        sc = self.world.scenario
-        inside = (wx >= 0) & (wx <= sc.length) & (np.abs(wy) <= sc.width / 2)
+        wx, wy = Pose2(*self.world.pose).apply((fx, fy))  # numpy arrays: all the grid at once
+        scenario = self.world.scenario
+        inside = (wx >= 0) & (wx <= scenario.length) & (np.abs(wy) <= scenario.width / 2)
         z = np.where(inside, z, np.inf)
-        noisy = z + self.s.depth_noise_per_m * np.where(np.isfinite(z), z * z, 0) * \
+        noisy = z + self.sim.depth_noise_per_m * np.where(np.isfinite(z), z * z, 0) * \
             self.rng.standard_normal(len(z))
         return grid_points(intr, u, v, noisy, self.gates.floor)
 
@@ -362,9 +362,9 @@ class SimCamera:
                 continue
             if color == "blue" and depth < g.blue_min_range_m:
                 continue
-            un = u + self.s.model_pixel_noise * n[0]
-            vn = v + self.s.model_pixel_noise * n[1]
-            zn = depth + self.s.depth_noise_per_m * depth * depth * n[2] / max(1.0, r / 2)
+            un = u + self.sim.model_pixel_noise * n[0]
+            vn = v + self.sim.model_pixel_noise * n[1]
+            zn = depth + self.sim.depth_noise_per_m * depth * depth * n[2] / max(1.0, r / 2)
             ray = ((un - intr.cx) / intr.fx, (vn - intr.cy) / intr.fy, 1.0)
             norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + 1.0)
             centres.append([ray[i] * (zn + BALL_RADIUS_M / norm) for i in range(3)])

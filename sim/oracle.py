@@ -38,17 +38,17 @@ class Envelope:
     zone: tuple[float, float, float]  # release zone: mouth x at most, mouth y between, m
 
 
-def envelope(sc: Scenario, s: SimSettings,
+def envelope(scenario: Scenario, sim: SimSettings,
              gains: Sequence[float] = (1.0, 1.0, 1.0)) -> Envelope:
     """The honest bound for a scenario: a time no successful run can beat, s."""
-    hl, hw = s.body_length_m / 2, s.body_width_m / 2
-    (_, ya), (_, yb) = sc.green
-    return Envelope(speed_mps=math.hypot(s.forward_full_mps * gains[0],
-                                         s.lateral_full_mps * gains[1]),
-                    reach_m=math.hypot(hl, s.mouth_width_m / 2),
-                    mouth_ahead_m=hl - s.mouth_depth_m / 2,
+    hl, hw = sim.body_length_m / 2, sim.body_width_m / 2
+    (_, ya), (_, yb) = scenario.green
+    return Envelope(speed_mps=math.hypot(sim.forward_full_mps * gains[0],
+                                         sim.lateral_full_mps * gains[1]),
+                    reach_m=math.hypot(hl, sim.mouth_width_m / 2),
+                    mouth_ahead_m=hl - sim.mouth_depth_m / 2,
                     clearance_m=min(hl, hw) + BALL_RADIUS_M,
-                    zone=(s.release_zone_m, min(ya, yb), max(ya, yb)))
+                    zone=(sim.release_zone_m, min(ya, yb), max(ya, yb)))
 
 
 def around(a: Point, b: Point, centre: Point, radius: float) -> float:
@@ -96,11 +96,11 @@ def to_zone_m(p: Point, slack: float, env: Envelope) -> float:
     return max(0.0, math.hypot(dx, dy) - slack)
 
 
-def order_time(sc: Scenario, env: Envelope, order: Sequence[int]) -> float:
+def order_time(scenario: Scenario, env: Envelope, order: Sequence[int]) -> float:
     """Seconds to take the blue balls in this order (indices into the blue balls), then release."""
-    blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
-    reds = [(b.x, b.y) for b in sc.balls if b.color == "red"]
-    at, slack, metres = sc.start[:2], 0.0, 0.0
+    blue = [(b.x, b.y) for b in scenario.balls if b.color == "blue"]
+    reds = [(b.x, b.y) for b in scenario.balls if b.color == "red"]
+    at, slack, metres = scenario.start[:2], 0.0, 0.0
     for i in order:
         metres += leg_m(at, slack, blue[i], env.reach_m, reds, env.clearance_m)
         at, slack = blue[i], env.reach_m
@@ -108,18 +108,18 @@ def order_time(sc: Scenario, env: Envelope, order: Sequence[int]) -> float:
     return metres / env.speed_mps
 
 
-def honest_bound(sc: Scenario, s: SimSettings,
+def honest_bound(scenario: Scenario, sim: SimSettings,
                  gains: Sequence[float] = (1.0, 1.0, 1.0)) -> float:
     """Seconds: the best order of the blue balls, then the release."""
-    env = envelope(sc, s, gains)
-    n = sum(b.color == "blue" for b in sc.balls)
-    return min(order_time(sc, env, order) for order in itertools.permutations(range(n)))
+    env = envelope(scenario, sim, gains)
+    n = sum(b.color == "blue" for b in scenario.balls)
+    return min(order_time(scenario, env, order) for order in itertools.permutations(range(n)))
 
 
-def nearest_first(sc: Scenario) -> tuple[int, ...]:
+def nearest_first(scenario: Scenario) -> tuple[int, ...]:
     """The greedy order: always the nearest blue ball not yet taken."""
-    blue = [(b.x, b.y) for b in sc.balls if b.color == "blue"]
-    at, left, order = sc.start[:2], set(range(len(blue))), []
+    blue = [(b.x, b.y) for b in scenario.balls if b.color == "blue"]
+    at, left, order = scenario.start[:2], set(range(len(blue))), []
     while left:
         i = min(left, key=lambda k: (math.dist(at, blue[k]), k))
         order.append(i)

@@ -22,16 +22,16 @@ from transport.codec import FrameMap
 
 class SimulatedRobot:
     """The world, its camera and its myRIO endpoint, stepped in lock-step with the ticks."""
-    def __init__(self, scenario: Scenario, s: SimSettings, camera: CameraSettings,
+    def __init__(self, scenario: Scenario, sim: SimSettings, camera: CameraSettings,
                  fmap: FrameMap, gates: Gates) -> None:
-        self.scenario, self.s = scenario, s
-        faults = None if s.world == "ideal" else Faults(
-            s.profile, scenario.seed, (scenario.length, scenario.width), s.wall_height_m)
+        self.scenario, self.sim = scenario, sim
+        faults = None if sim.world == "ideal" else Faults(
+            sim.profile, scenario.seed, (scenario.length, scenario.width), sim.wall_height_m)
         self.faults = faults
-        self.world = World(scenario, s, faults=faults)
-        self.camera = SimCamera(self.world, camera, s, gates, seed=scenario.seed,
+        self.world = World(scenario, sim, faults=faults)
+        self.camera = SimCamera(self.world, camera, sim, gates, seed=scenario.seed,
                                 faults=faults)
-        self.endpoint = MyRioEndpoint(fmap, s.command_timeout_s, s.myrio_watchdog_s)
+        self.endpoint = MyRioEndpoint(fmap, sim.command_timeout_s, sim.myrio_watchdog_s)
         self.dt = 1.0 / camera.fps
         self.steps = 0
 
@@ -68,7 +68,7 @@ class SimulatedRobot:
             return "collected a red ball"
         if w.count("blue", "delivered") == w.blue_total:
             return f"released {w.blue_total} blue balls into the basket"
-        if w.time >= self.s.time_limit_s - 1e-9:
+        if w.time >= self.sim.time_limit_s - 1e-9:
             return f"time limit of {self.s.time_limit_s:g} s reached"
         return None
 
@@ -78,13 +78,13 @@ class SimulatedRobot:
         delivered = w.count("blue", "delivered")
         red_collected = w.count("red", "carried") + w.count("red", "delivered")
         success = (delivered == w.blue_total and red_collected == 0 and w.red_touched == 0
-                   and w.wall_hits == 0 and w.time <= self.s.time_limit_s + 1e-9)
+                   and w.wall_hits == 0 and w.time <= self.sim.time_limit_s + 1e-9)
         return {"scenario": self.scenario.name, "success": success,
                 "time_s": round(w.time, 3),
                 "blue_collected": delivered + w.count("blue", "carried"),
                 "blue_delivered": delivered, "red_collected": red_collected,
                 "red_touched": w.red_touched, "wall_hits": w.wall_hits, "ticks": ticks,
-                "planner": planner, "world": self.s.world, "reason": reason}
+                "planner": planner, "world": self.sim.world, "reason": reason}
 
     def close(self) -> None:
         """Closes the simulated myRIO."""

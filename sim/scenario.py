@@ -89,9 +89,10 @@ def parse(data: Any, origin: str) -> Scenario:
         f"{origin}: arena.width_m", arena["width_m"])
     if length <= 0 or width <= 0:
         raise ScenarioError(f"{origin}: arena: expected a positive size, got {length} × {width}")
-    st = _mapping(f"{origin}: start", top["start"], {"x_m", "y_m", "yaw_deg"})
-    start = (_num(f"{origin}: start.x_m", st["x_m"]), _num(f"{origin}: start.y_m", st["y_m"]),
-             math.radians(_num(f"{origin}: start.yaw_deg", st["yaw_deg"])))
+    start_map = _mapping(f"{origin}: start", top["start"], {"x_m", "y_m", "yaw_deg"})
+    start = (_num(f"{origin}: start.x_m", start_map["x_m"]),
+             _num(f"{origin}: start.y_m", start_map["y_m"]),
+             math.radians(_num(f"{origin}: start.yaw_deg", start_map["yaw_deg"])))
     goal = _mapping(f"{origin}: goal", top["goal"], {"green"})
     greens = goal["green"]
     if not isinstance(greens, list) or len(greens) != 2:

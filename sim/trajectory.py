@@ -32,10 +32,10 @@ class _Canvas:
     """The picture and the arena's world-to-pixel map."""
 
     def __init__(self, world: World, legend: int) -> None:
-        sc = world.scenario
-        self.length, self.width = sc.length, sc.width
-        self.w = int(sc.length * PX_PER_M) + 2 * MARGIN
-        self.h = int(sc.width * PX_PER_M) + 2 * MARGIN
+        scenario = world.scenario
+        self.length, self.width = scenario.length, scenario.width
+        self.w = int(scenario.length * PX_PER_M) + 2 * MARGIN
+        self.h = int(scenario.width * PX_PER_M) + 2 * MARGIN
         self.img = np.full((self.h + legend, self.w, 3), 255, np.uint8)
         self.r = max(3, int(BALL_RADIUS_M * PX_PER_M))
 
@@ -47,18 +47,19 @@ class _Canvas:
 
 def _draw_arena(canvas: _Canvas, world: World) -> None:
     """The floor, the walls with metre ticks, the basket, and the balls' start and end."""
-    img, px, sc, r = canvas.img, canvas.px, world.scenario, canvas.r
-    cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (236, 240, 242), -1)
-    cv2.rectangle(img, px(0, sc.width / 2), px(sc.length, -sc.width / 2), (40, 40, 40), 3)
-    for m in range(1, int(sc.length) + 1):  # metre ticks
-        u, v = px(m, -sc.width / 2)
+    img, px, scenario, r = canvas.img, canvas.px, world.scenario, canvas.r
+    corner, far_corner = px(0, scenario.width / 2), px(scenario.length, -scenario.width / 2)
+    cv2.rectangle(img, corner, far_corner, (236, 240, 242), -1)
+    cv2.rectangle(img, corner, far_corner, (40, 40, 40), 3)
+    for m in range(1, int(scenario.length) + 1):  # metre ticks
+        u, v = px(m, -scenario.width / 2)
         cv2.line(img, (u, v), (u, v + 6), (40, 40, 40), 1)
         _text(img, f"{m} m", (u - 12, v + 20), 0.4)
-    (_, gy1), (_, gy2) = sc.green
+    (_, gy1), (_, gy2) = scenario.green
     cv2.line(img, px(0, gy1), px(0, gy2), (40, 170, 40), 6)  # the basket
-    for b in sc.balls:  # where each ball started
+    for b in scenario.balls:  # where each ball started
         cv2.circle(img, px(b.x, b.y), r, BGR[b.color], 1, cv2.LINE_AA)
-    for g in sc.green:
+    for g in scenario.green:
         cv2.circle(img, px(*g), r, BGR["green"], -1, cv2.LINE_AA)
     for b in world.balls:  # where each ball ended (on the floor)
         if b.state == "floor":

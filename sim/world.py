@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from perception.geometry import Pose2
 from sim.config import SimSettings
 from sim.faults import Faults
 from sim.scenario import BALL_RADIUS_M, Scenario
@@ -46,7 +47,7 @@ class Event:
 class World:
     """The arena's physics, stepped by the commands the wheels act on."""
     scenario: Scenario
-    s: SimSettings
+    sim: SimSettings
     time: float = 0.0
     pose: list[float] = field(default_factory=list)
     vel: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # forward, left, turn
@@ -85,21 +86,21 @@ class World:
     def mouth(self) -> tuple[float, float]:
         """World position of the middle of the roller mouth."""
         x, y, yaw = self.pose
-        ahead = self.s.body_length_m / 2 - self.s.mouth_depth_m / 2
+        ahead = self.sim.body_length_m / 2 - self.sim.mouth_depth_m / 2
         return (x + ahead * math.cos(yaw), y + ahead * math.sin(yaw))
 
     # -- one step ------------------------------------------------------------------------
     def step(self, cmd: MotionCommand, dt: float) -> None:
         """Moves the world on by ``dt`` under ``cmd``."""
         self.command = cmd
-        s = self.s
+        sim = self.sim
         if self.faults is not None:  # what the wheels act on: late, less the dead band
             cmd = self.faults.command(cmd, self.time)
-        target = (cmd.forward * s.forward_full_mps, cmd.left * s.lateral_full_mps,
-                  math.radians(cmd.turn * s.turn_full_deg_s))
+        target = (cmd.forward * sim.forward_full_mps, cmd.left * sim.lateral_full_mps,
+                  math.radians(cmd.turn * sim.turn_full_deg_s))
         if self.faults is not None:
             target = self.faults.velocity(target)
-        k = 1.0 if s.response_time_s == 0 else 1.0 - math.exp(-dt / s.response_time_s)
+        k = 1.0 if sim.response_time_s == 0 else 1.0 - math.exp(-dt / sim.response_time_s)
         before = self.vel[0]
         self.vel = [v + k * (t - v) for v, t in zip(self.vel, target, strict=True)]
         if self.faults is not None and dt > 0:
@@ -110,7 +111,7 @@ class World:
         ny = y + (self.vel[0] * math.sin(mid) + self.vel[1] * math.cos(mid)) * dt
         nyaw = yaw + self.vel[2] * dt
         self.time += dt
-        if self._inside((nx, ny, nyaw)):
+        if self._inside(Pose2(nx, ny, nyaw)):
             self.pose = [nx, ny, nyaw]
             self.in_wall_contact = False
         else:  # the wall stops the body
@@ -124,13 +125,11 @@ class World:
         self._release(cmd)
         self.path.append((self.time, *self.pose))
 
-    def _corners(self, pose: tuple[float, float, float]) -> list[tuple[float, float]]:
-        x, y, yaw = pose
-        hl, hw = self.s.body_length_m / 2, self.s.body_width_m / 2
-        c, s = math.cos(yaw), math.sin(yaw)
-        return [(x + c * a - s * b, y + s * a + c * b) for a in (-hl, hl) for b in (-hw, hw)]
+    def _corners(self, pose: Pose2) -> list[tuple[float, float]]:
+        hl, hw = self.sim.body_length_m / 2, self.sim.body_width_m / 2
+        return [pose.apply((u, v)) for u in (-hl, hl) for v in (-hw, hw)]
 
-    def _inside(self, pose: tuple[float, float, float]) -> bool:
+    def _inside(self, pose: Pose2) -> bool:
         half = self.scenario.width / 2
         return all(0.0 <= cx <= self.scenario.length and -half <= cy <= half
                    for cx, cy in self._corners(pose))
@@ -156,16 +155,14 @@ class World:
                 ball.vx = ball.vy = 0.0
 
     def _balls(self, cmd: MotionCommand, dt: float) -> None:
-        x, y, yaw = self.pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        hl, hw = self.s.body_length_m / 2, self.s.body_width_m / 2
-        mw, md, r = self.s.mouth_width_m / 2, self.s.mouth_depth_m, BALL_RADIUS_M
+        body = Pose2(*self.pose)
+        hl, hw = self.sim.body_length_m / 2, self.sim.body_width_m / 2
+        mw, md, r = self.sim.mouth_width_m / 2, self.sim.mouth_depth_m, BALL_RADIUS_M
         down = cmd.lift < 0.5
         for ball in self.balls:
             if ball.state != "floor":
                 continue
-            dx, dy = ball.x - x, ball.y - y
-            bx, by = c * dx + s * dy, -s * dx + c * dy  # body frame
+            bx, by = body.relative((ball.x, ball.y))  # body frame
             in_channel = abs(by) <= mw and bx >= hl - md - r
             if down and in_channel and bx <= hl:
                 ball.state = "carried"
@@ -186,8 +183,7 @@ class World:
                 bx = hl + r if side == "x+" else -hl - r if side == "x-" else bx
                 by = hw + r if side == "y+" else -hw - r if side == "y-" else by
             old = (ball.x, ball.y)
-            ball.x = x + c * bx - s * by
-            ball.y = y + s * bx + c * by
+            ball.x, ball.y = body.apply((bx, by))
             roll = self.faults.p.roll if self.faults is not None else 0.0
             if roll > 0 and dt > 0:  # a brushed ball rolls on, a little
                 vx, vy = roll * (ball.x - old[0]) / dt, roll * (ball.y - old[1]) / dt
@@ -205,9 +201,9 @@ class World:
             return
         mx, my = self.mouth()
         (_, ya), (_, yb) = self.scenario.green
-        at_basket = mx <= self.s.release_zone_m and min(ya, yb) <= my <= max(ya, yb)
+        at_basket = mx <= self.sim.release_zone_m and min(ya, yb) <= my <= max(ya, yb)
         yaw = self.pose[2]
-        ahead = self.s.body_length_m / 2 + BALL_RADIUS_M + 0.01
+        ahead = self.sim.body_length_m / 2 + BALL_RADIUS_M + 0.01
         delivered = 0
         for ball in carried:
             if at_basket:

@@ -21,6 +21,7 @@ from mcap.reader import make_reader
 from behaviours import blackboard as K
 from perception.feed import FrameFeed
 from perception.frame import Frame
+from perception.geometry import Pose2
 from perception.realsense import CameraError
 from perception.recording import write_db3
 from tests import synthetic
@@ -158,16 +159,24 @@ def test_a_recording_that_ends_stops_the_robot(settings, start_frame, listener):
     assert len(sent) <= 2
 
 
+def _pose_writer():
+    """The test's own blackboard client for ``/mission/pose`` (the seam these tests set)."""
+    import py_trees
+    board = py_trees.blackboard.Client(name="test")
+    board.register_key(key=K.POSE, access=py_trees.common.Access.WRITE)
+    return board
+
+
 def test_guard_stop_reaches_the_wheels_unchanged_next_to_a_wall(settings):
     """The guard's Stop must not be rewritten by the wall filter into a push-off."""
     script = Script(settings)
     script.tick(settings.survey.frames + settings.confirm.frames + 3)
     a = settings.behaviours.arena
-    script.runner.bb.register_key(key=K.POSE, access=__import__("py_trees").common.Access.WRITE)
-    near = (2.5, a.width_m / 2 - a.body_width_m / 2 - 0.02, 0.0)  # inside the wall margin
+    board = _pose_writer()
+    near = Pose2(2.5, a.width_m / 2 - a.body_width_m / 2 - 0.02, 0.0)  # inside the wall margin
     script.stale = True
     for _ in range(5):
-        script.runner.bb.set(K.POSE, near)
+        board.set(K.POSE, near)
         script.tick()
     assert script.sent[-5:] == [STOP] * 5
 
@@ -176,8 +185,7 @@ def test_the_wall_filter_acts_on_motion_after_the_tree(settings):
     script = Script(settings)
     a = settings.behaviours.arena
     cmd = dataclasses.replace(STOP, left=0.5)
-    script.runner.bb.register_key(key=K.POSE, access=__import__("py_trees").common.Access.WRITE)
-    script.runner.bb.set(K.POSE, (2.5, a.width_m / 2 - a.body_width_m / 2 - 0.02, 0.0))
+    _pose_writer().set(K.POSE, Pose2(2.5, a.width_m / 2 - a.body_width_m / 2 - 0.02, 0.0))
     out, by = script.runner.filtered(cmd)
     assert by == ["Keep off the walls"] and out.left == pytest.approx(-a.push_off)
     assert script.runner.filtered(STOP) == (STOP, [])

@@ -72,12 +72,12 @@ def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
     One mission in a worker process, pinned to one core (the tick loop's threads then
     hand over without crossing cores).
     """
-    st, sc, out, slot = args
+    settings, scenario, out, slot = args
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
     from trees.simulate import simulate
 
-    result = simulate(st, sc, Path(out) if out else None)
+    result = simulate(settings, scenario, Path(out) if out else None)
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
     end_t, *end_pose = path[-1]
     moved_t = next((t for t, *pose in reversed(path)
@@ -85,8 +85,8 @@ def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
                    0.0)
     faults = result.robot.world.faults
     gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)  # this run's drive
-    greedy = order_time(sc, envelope(sc, st.sim, gains), nearest_first(sc))
-    return {**result.summary, "bound_s": round(honest_bound(sc, st.sim, gains), 3),
+    greedy = order_time(scenario, envelope(scenario, settings.sim, gains), nearest_first(scenario))
+    return {**result.summary, "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
             "bound_nearest_first_s": round(greedy, 3),
             "still_at_end_s": round(end_t - moved_t, 3), "picture": (
         str(Path(out) / "trajectory.png") if out else None)}
@@ -105,15 +105,16 @@ def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) 
     stream.flush()
 
 
-def run_bench(st: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
+def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
               out: Path | None, stream: TextIO = sys.stderr) -> dict[str, list[dict[str, Any]]]:
     """Runs every scenario with every planner in ``jobs`` processes."""
     work = []
     for planner in planners:
-        ps = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=planner))
-        for sc in scenarios:
-            run_dir = str(out / "runs" / f"{planner}-{sc.name}") if out else None
-            work.append((ps, sc, run_dir, len(work)))
+        ps = dataclasses.replace(settings,
+                                 planner=dataclasses.replace(settings.planner, mode=planner))
+        for scenario in scenarios:
+            run_dir = str(out / "runs" / f"{planner}-{scenario.name}") if out else None
+            work.append((ps, scenario, run_dir, len(work)))
     results: list[dict[str, Any]] = []
     started, tty = time.monotonic(), stream.isatty()
     with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
@@ -123,9 +124,9 @@ def run_bench(st: Settings, scenarios: list[Scenario], planners: list[str], jobs
     return {p: [r for r in results if r["planner"] == p] for p in planners}
 
 
-def table(by: dict[str, list[dict[str, Any]]]) -> str:
+def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
     """The printed table of the runs, one column per planner."""
-    cols = list(by)
+    cols = list(runs_by_planner)
     rows = [("runs", lambda s: f"{s['runs']}"),
             ("success", lambda s: f"{100 * s['success_rate']:.1f} % "
                                   f"[{100 * s['success_ci95'][0]:.1f}, "
@@ -139,35 +140,35 @@ def table(by: dict[str, list[dict[str, Any]]]) -> str:
             ("red collected", lambda s: f"{s['red_collected']}"),
             ("wall hits", lambda s: f"{s['wall_hits']}"),
             ("time limit, standing still > 5 s", lambda s: f"{s['stuck_at_limit']}")]
-    st = {c: stats(by[c]) for c in cols}
+    table_stats = {c: stats(runs_by_planner[c]) for c in cols}
     lines = ["| " + " | ".join(["", *cols]) + " |", "|" + "---|" * (len(cols) + 1)]
     for name, fmt in rows:
-        lines.append("| " + " | ".join([name, *(fmt(st[c]) for c in cols)]) + " |")
-    if "optimal" in st and "greedy" in st:
+        lines.append("| " + " | ".join([name, *(fmt(table_stats[c]) for c in cols)]) + " |")
+    if "optimal" in table_stats and "greedy" in table_stats:
         lines.append(f"| mean time optimal ÷ greedy | "
-                     f"{st['optimal']['mean_s'] / st['greedy']['mean_s']:.3f} |" +
+                     f"{table_stats['optimal']['mean_s'] / table_stats['greedy']['mean_s']:.3f} |" +
                      " |" * (len(cols) - 1))
-        runs = by["optimal"]
+        runs = runs_by_planner["optimal"]
         best = statistics.fmean(r["bound_s"] for r in runs)
         nearest = statistics.fmean(r["bound_nearest_first_s"] for r in runs)
         lines.append(f"| honest bound, best order ÷ nearest first | {best / nearest:.3f} |" +
                      " |" * (len(cols) - 1))
     for c in cols:
-        for reason, n in sorted(st[c]["failures"].items(), key=lambda t: -t[1]):
+        for reason, n in sorted(table_stats[c]["failures"].items(), key=lambda t: -t[1]):
             lines.append(f"| failed ({c}): {reason} | {n} |" + " |" * (len(cols) - 1))
     return "\n".join(lines) + "\n"
 
 
-def histogram(by: dict[str, list[dict[str, Any]]], path: Path) -> None:
+def histogram(runs_by_planner: dict[str, list[dict[str, Any]]], path: Path) -> None:
     """Simulated mission times per planner, as bars side by side."""
     colours = {"optimal": (200, 120, 30), "greedy": (60, 160, 230)}
-    times = [r["time_s"] for runs in by.values() for r in runs]
+    times = [r["time_s"] for runs in runs_by_planner.values() for r in runs]
     lo, hi = 0.0, max(times) * 1.05
     bins = 24
     w, h, m = 900, 420, 60
     img = np.full((h, w, 3), 255, np.uint8)
     counts = {p: np.histogram([r["time_s"] for r in runs], bins=bins, range=(lo, hi))[0]
-              for p, runs in by.items()}
+              for p, runs in runs_by_planner.items()}
     top = max(int(c.max()) for c in counts.values()) or 1
     bw = (w - 2 * m) / bins
     for k, (p, c) in enumerate(counts.items()):
@@ -216,10 +217,10 @@ def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
     return [generate(seed + k) for k in range(count)]
 
 
-def write_outputs(by: dict[str, list[dict[str, Any]]], out: Path) -> None:
+def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
     """Writes runs.json, histogram.png and worst.png to ``out``."""
     out.mkdir(parents=True, exist_ok=True)
-    (out / "runs.json").write_text(json.dumps(by, indent=1) + "\n")
-    histogram(by, out / "histogram.png")
-    worst_grid([r for runs in by.values() for r in runs], out / "worst.png")
-    (out / "table.md").write_text(table(by))
+    (out / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
+    histogram(runs_by_planner, out / "histogram.png")
+    worst_grid([r for runs in runs_by_planner.values() for r in runs], out / "worst.png")
+    (out / "table.md").write_text(table(runs_by_planner))

@@ -94,16 +94,17 @@ def cmd_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
-def _with_overrides(st: Settings, args: argparse.Namespace) -> Settings:
+def _with_overrides(settings: Settings, args: argparse.Namespace) -> Settings:
     import dataclasses
 
+    replace = dataclasses.replace
     if getattr(args, "planner", None):
-        st = dataclasses.replace(st, planner=dataclasses.replace(st.planner, mode=args.planner))
+        settings = replace(settings, planner=replace(settings.planner, mode=args.planner))
     if getattr(args, "perception", None):
-        st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, perception=args.perception))
+        settings = replace(settings, sim=replace(settings.sim, perception=args.perception))
     if getattr(args, "world", None):
-        st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, world=args.world))
-    return st
+        settings = replace(settings, sim=replace(settings.sim, world=args.world))
+    return settings
 
 
 def cmd_calibrate(args: argparse.Namespace) -> int:
@@ -155,25 +156,25 @@ def cmd_sim(args: argparse.Namespace) -> int:
     from sim.scenario import generate, load_scenario
     from trees.simulate import simulate
 
-    st = _with_overrides(_settings(args), args)
+    settings = _with_overrides(_settings(args), args)
     scenario = load_scenario(args.scenario) if args.scenario else generate(args.seed)
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     if args.real_time and not args.live:
         raise SettingsError("--real-time: goes with --live (paces the run for a viewer)")
-    result = simulate(st, scenario, out, live=args.live, real_time=args.real_time)
+    result = simulate(settings, scenario, out, live=args.live, real_time=args.real_time)
     s = result.summary
     if args.json:
         print(json.dumps(s))
     else:
         verdict = "SUCCESS" if s["success"] else "FAILED"
         print(f"{s['scenario']}: {verdict} in {s['time_s']:.1f} s simulated ({s['ticks']} ticks, "
-              f"{s['planner']} planner, {st.sim.perception} perception, {s['world']} world)")
+              f"{s['planner']} planner, {settings.sim.perception} perception, {s['world']} world)")
         print(f"  blue collected {s['blue_collected']}, delivered {s['blue_delivered']}; "
               f"red collected {s['red_collected']}, touched {s['red_touched']}; "
               f"wall hits {s['wall_hits']}")
         print(f"  {s['reason']}")
         print(f"  picture: {out / 'trajectory.png'}   log: {out / 'ticks.jsonl'}")
-        if st.log.mcap:
+        if settings.log.mcap:
             print(f"  Foxglove: {out / 'run.mcap'} (layout: docs/foxglove-layout.json)")
     return 0 if s["success"] else 1
 
@@ -328,17 +329,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     from trees.robot import RobotLoop
     from trees.runlog import RunLog
 
-    st = _settings(args)
+    settings = _settings(args)
     if args.loop and not args.camera:
         raise SettingsError("--loop: goes with --camera FILE (a recording to play again)")
-    link = _link(st, args)
-    print(f"settings: {st.source}", flush=True)
+    link = _link(settings, args)
+    print(f"settings: {settings.source}", flush=True)
     # the logs first: a bad path or a live-view port in use is one line before anything starts
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
-    mcap = Path(args.log).parent / "run.mcap" if args.log and st.log.mcap else None
+    mcap = Path(args.log).parent / "run.mcap" if args.log and settings.log.mcap else None
+    arena = settings.behaviours.arena
     runlog = None if mcap is None and not args.live else RunLog(
-        st.log, st.camera, (st.behaviours.arena.length_m, st.behaviours.arena.width_m), mcap,
-        live=args.live, ball_diameter_m=st.detector.ball_diameter_m, never_wait=True)
+        settings.log, settings.camera, (arena.length_m, arena.width_m), mcap,
+        live=args.live, ball_diameter_m=settings.detector.ball_diameter_m, never_wait=True)
     if runlog is not None and runlog.port is not None:
         print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
     source: RealSenseCamera | Replay
@@ -346,8 +348,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.camera:
             source = Replay(args.camera, loop=args.loop)
         else:
-            source = RealSenseCamera(st.camera, wait_ms=int(st.run.camera_wait_s * 1000),
-                                     lost_s=st.run.camera_lost_s)
+            source = RealSenseCamera(settings.camera,
+                                     wait_ms=int(settings.run.camera_wait_s * 1000),
+                                     lost_s=settings.run.camera_lost_s)
     except BaseException:
         for opened in (log, runlog):
             if opened is not None:
@@ -360,7 +363,7 @@ def cmd_run(args: argparse.Namespace) -> int:
           f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}",
           flush=True)
     feed = FrameFeed(source.frames(), time.monotonic).start()
-    loop = RobotLoop(st, feed, client, log_file=log, runlog=runlog)
+    loop = RobotLoop(settings, feed, client, log_file=log, runlog=runlog)
     signal.signal(signal.SIGTERM, lambda *_: loop.request_stop())  # stop the robot first
     try:
         outcome = loop.run()
@@ -385,20 +388,21 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
 
-    st = _with_overrides(_settings(args), args)
+    settings = _with_overrides(_settings(args), args)
     if args.count < 1 or args.jobs < 1:
         raise SettingsError("bench: --count and --jobs take a whole number of at least 1")
     scenarios = scenarios_from(args.count, args.seed, args.scenarios)
     planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
     out = Path(args.out) if args.out else None
-    by = run_bench(st, scenarios, planners, args.jobs, out)
+    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out)
     if out is not None:
-        write_outputs(by, out)
+        write_outputs(runs_by_planner, out)
     if args.json:
-        print(json.dumps({p: stats(runs) for p, runs in by.items()}))
+        print(json.dumps({p: stats(runs) for p, runs in runs_by_planner.items()}))
     else:
-        print(f"{len(scenarios)} arenas, {st.sim.perception} perception, {st.sim.world} world")
-        print(table(by), end="")
+        print(f"{len(scenarios)} arenas, {settings.sim.perception} perception, "
+              f"{settings.sim.world} world")
+        print(table(runs_by_planner), end="")
         if out is not None:
             print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
                   f"worst runs: {out / 'worst.png'}")

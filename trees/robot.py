@@ -65,17 +65,17 @@ class Outcome:
 
 class RobotLoop:
     """The tick loop on the robot: the camera's feed, the runner and the myRIO link."""
-    def __init__(self, st: Settings, feed: FrameFeed, client: MyRioClient,
+    def __init__(self, settings: Settings, feed: FrameFeed, client: MyRioClient,
                  clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep,
                  log_file: TextIO | None = None, runlog: RunLog | None = None) -> None:
         self.feed, self.clock, self.sleep = feed, clock, sleep
         self.runlog = runlog  # run.mcap and the live view, when asked for
-        a = st.behaviours.arena  # what the robot knows of the arena: where the greens stand
+        a = settings.behaviours.arena  # what the robot knows of the arena: where the greens stand
         self.known = [ArenaBall("green", a.green_x_m, side * a.green_half_spacing_m)
                       for side in (1.0, -1.0)]
-        self.period = 1.0 / st.run.tick_hz
-        self.detector = Detector(st.detector, st.camera)
+        self.period = 1.0 / settings.run.tick_hz
+        self.detector = Detector(settings.detector, settings.camera)
         self.observation: Observation | None = None
         self.frames = self.bad_frames = self.stop_ticks = 0
         self._stop_requested = threading.Event()
@@ -83,9 +83,9 @@ class RobotLoop:
         def send(cmd: MotionCommand) -> None:
             client.send(cmd)
             self.stop_ticks += cmd == STOP
-        self.runner = Runner(create_mission_tree(st), clock=clock, perceive=self.perceive,
+        self.runner = Runner(create_mission_tree(settings), clock=clock, perceive=self.perceive,
                              send=send, link_healthy=lambda: client.healthy, log=log_file,
-                             filters=command_filters(st))
+                             filters=command_filters(settings))
 
     def perceive(self) -> Observation | None:
         """The newest Observation; a new one only when a new frame came."""

@@ -164,10 +164,10 @@ class RunLog:
     127.0.0.1:``live_port``. ``close()`` finishes the file and stops the server.
     """
 
-    def __init__(self, s: LogSettings, camera: CameraSettings, arena: tuple[float, float],
+    def __init__(self, settings: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
                  ball_diameter_m: float = 0.072, never_wait: bool = False) -> None:
-        self.s, self.camera = s, camera
+        self.settings, self.camera = settings, camera
         self.ball_d = ball_diameter_m
         self.context = Context()
         ctx = self.context
@@ -177,15 +177,15 @@ class RunLog:
         if live:
             try:
                 self.server = foxglove.start_server(name="corral", host="127.0.0.1",
-                                                    port=s.live_port, context=ctx)
+                                                    port=settings.live_port, context=ctx)
             except RuntimeError as exc:  # the SDK's one error type: a port in use, mostly
                 if self.writer is not None:
                     self.writer.close()
-                raise LiveViewError(f"--live: cannot serve on 127.0.0.1:{s.live_port} "
+                raise LiveViewError(f"--live: cannot serve on 127.0.0.1:{settings.live_port} "
                                     f"(log.live_port): {exc}") from None
         self.image = CompressedImageChannel("/camera/image", context=ctx)
         self.calibration = CameraCalibrationChannel("/camera/calibration", context=ctx)
-        self.depth = RawImageChannel("/camera/depth", context=ctx) if s.depth else None
+        self.depth = RawImageChannel("/camera/depth", context=ctx) if settings.depth else None
         self.annotations = ImageAnnotationsChannel("/camera/detections", context=ctx)
         self.detections = SceneUpdateChannel("/detections", context=ctx)
         self.scene = SceneUpdateChannel("/arena", context=ctx)
@@ -234,7 +234,7 @@ class RunLog:
     def frame(self, now: float, frame: Frame) -> None:
         """A new camera frame: queued for JPEG every ``image_every`` frames (0: none)."""
         self.frames += 1
-        every = self.s.image_every
+        every = self.settings.image_every
         if every and (self.frames - 1) % every == 0:
             try:
                 self.jobs.put((now, frame.color), block=not self.never_wait)
@@ -249,12 +249,13 @@ class RunLog:
 
     def _encode(self) -> None:
         """Worker thread: scale and JPEG-encode queued colour images, then log them."""
-        k, c = self.s.image_scale, self.camera
+        k, c = self.settings.image_scale, self.camera
         size = (max(1, round(c.width * k)), max(1, round(c.height * k)))
         while (job := self.jobs.get()) is not None:
             now, color = job
             small = color if k == 1.0 else cv2.resize(color, size, interpolation=cv2.INTER_AREA)
-            ok, jpeg = cv2.imencode(".jpg", small, [cv2.IMWRITE_JPEG_QUALITY, self.s.jpeg_quality])
+            quality = [cv2.IMWRITE_JPEG_QUALITY, self.settings.jpeg_quality]
+            ok, jpeg = cv2.imencode(".jpg", small, quality)
             if ok:
                 self.image.log(CompressedImage(timestamp=_stamp(now), frame_id="camera",
                                                data=jpeg.tobytes(), format="jpeg"),
@@ -329,7 +330,7 @@ class RunLog:
         """Where each confirmed ball falls in the (scaled) image, as a circle."""
         circles = []
         if balls:
-            k, c = self.s.image_scale, self.camera
+            k, c = self.settings.image_scale, self.camera
             pts = np.array([[b.x, b.y, self.ball_d / 2] for _, b in balls])
             cam = robot_to_camera(pts, c.mounting)
             uv = project(c.intrinsics, cam) * k

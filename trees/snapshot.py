@@ -22,6 +22,8 @@ import numpy as np
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
+from perception.geometry import Pose2
+
 BGR = {"blue": (230, 120, 30), "red": (40, 40, 220), "green": (60, 170, 40)}
 TOPICS = ("/camera/image", "/camera/detections", "/arena", "/detections", "/pose/believed",
           "/pose/true", "/tree", "/command")
@@ -74,29 +76,26 @@ def _top_view(m: dict[str, Any], length: float, width: float, px: int = 140) -> 
             cv2.circle(img, to_px(s.pose.position.x, s.pose.position.y), 6,
                        _color_of(s.color), -1, cv2.LINE_AA)
 
-    def robot(pose: Any, colour: tuple[int, int, int], dashed: bool) -> None:
-        x, y = pose.position.x, pose.position.y
+    def pose2(pose: Any) -> Pose2:
         q = pose.orientation
-        yaw = 2 * math.atan2(q.z, q.w)
-        c, s = math.cos(yaw), math.sin(yaw)
-        corners = [to_px(x + c * u - s * v, y + s * u + c * v)
+        return Pose2(pose.position.x, pose.position.y, 2 * math.atan2(q.z, q.w))
+
+    def robot(pose: Any, colour: tuple[int, int, int], dashed: bool) -> None:
+        body = pose2(pose)
+        corners = [to_px(*body.apply((u, v)))
                    for u, v in ((0.2, 0.15), (0.2, -0.15), (-0.2, -0.15), (-0.2, 0.15))]
         cv2.polylines(img, [np.array(corners)], True, colour, 1 if dashed else 2, cv2.LINE_AA)
-        cv2.line(img, to_px(x, y), to_px(x + 0.25 * c, y + 0.25 * s), colour, 2, cv2.LINE_AA)
+        cv2.line(img, to_px(*body.xy), to_px(*body.apply((0.25, 0.0))), colour, 2, cv2.LINE_AA)
     if "/pose/true" in m:
         robot(m["/pose/true"].pose, (30, 30, 30), False)
     if "/pose/believed" in m:
         pose = m["/pose/believed"].pose
         robot(pose, (200, 40, 200), True)
-        q = pose.orientation
-        yaw = 2 * math.atan2(q.z, q.w)
-        c, s = math.cos(yaw), math.sin(yaw)
+        believed = pose2(pose)
         for entity in getattr(m.get("/detections"), "entities", ()):
-            for sp in entity.spheres:  # robot frame, placed by the believed pose
-                bx, by = sp.pose.position.x, sp.pose.position.y
-                wx = pose.position.x + c * bx - s * by
-                wy = pose.position.y + s * bx + c * by
-                cv2.circle(img, to_px(wx, wy), 10, _color_of(sp.color), 2, cv2.LINE_AA)
+            for sphere in entity.spheres:  # robot frame, placed by the believed pose
+                at = believed.apply((sphere.pose.position.x, sphere.pose.position.y))
+                cv2.circle(img, to_px(*at), 10, _color_of(sphere.color), 2, cv2.LINE_AA)
     return img
 
 
