@@ -1,22 +1,14 @@
 """AvoidRed: a dodge away from a red ball in the path, then a turn back to the target.
 
-The dodge is a Selector of three guarded strategies, so ``corral tree --status``, the
-tick log and ``run.mcap`` show which one ran:
-
-- **lane dodge**: a side is open; drive diagonally to the nearer free lane;
-- **detour**: both sides are shut; drive to the corners of a grid way past the balls
-  (on the way home always, on the way to a blue ball only once backing out did not help);
-- **back out**: reverse straight out, then choose again.
-
-What one dodge leaves for the next at the same stage (the side that did not clear, the
-side that did, whether it was boxed in) is kept on the blackboard, in
-``/mission/dodges``. The turn back is recorded so the next rough angle makes up for it.
-The whole sits under SuccessIsFailure: once turned back, the next branch acts.
+The subtree is a memory Sequence under SuccessIsFailure, so once turned back the next
+branch acts: *Red in path?*, then the dodge, a Selector of three guarded strategies
+(behaviours.dodge: lane dodge, detour, back out) so that ``corral tree --status``, the
+tick log and ``run.mcap`` show which one ran, then *Turn back*, whose turn goes into
+``/mission/heading_correction`` so the next rough angle makes up for it.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import py_trees
@@ -24,41 +16,12 @@ from py_trees.common import Status
 from py_trees.composites import Selector, Sequence
 from py_trees.decorators import SuccessIsFailure
 
+from behaviours.algorithms.lanes import nearest_in
 from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import DODGES, HEADING_CORRECTION, POSE, PUSHING, RED_MEMORY, SENT
+from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
 from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
-from behaviours.planning.lanes import SHUT, detour, lane_dodge, lane_free, nearest_in
-from behaviours.track_blue import pick_target
-from perception.geometry import Point, Pose2
-from perception.observation import Observation
-
-
-@dataclasses.dataclass(frozen=True)
-class DodgeMemory:
-    """What the last dodge at one stage leaves for the next."""
-
-    blocked: float | None = None  # the side of the last dodge that ran out of time
-    cleared: tuple[float, float] | None = None  # the side and time of the last that cleared
-    backed_out: bool = False  # the last dodge was boxed in and found no detour to drive
-
-
-def target_point(obs: Observation | None, goal: bool, corridor_m: float) -> Point | None:
-    """Where the robot is heading, robot frame: TrackBlue's target, or the green balls' middle."""
-    if obs is None:
-        return None
-    if goal:
-        if not obs.green:
-            return None
-        return (sum(b.x for b in obs.green) / len(obs.green),
-                sum(b.y for b in obs.green) / len(obs.green))
-    ball = pick_target(obs.blue, corridor_m)
-    return None if ball is None else ball.xy
-
-
-def target_bearing(obs: Observation | None, goal: bool, corridor_m: float) -> float | None:
-    """The bearing of :func:`target_point`, rad, or None when it is not in view."""
-    p = target_point(obs, goal, corridor_m)
-    return None if p is None else math.atan2(p[1], p[0])
+from behaviours.dodge import BackOut, Detour, DetourAllowed, LaneDodge, SideOpen
+from behaviours.track_blue import pick_target, target_bearing
 
 
 class RedInPath(Condition):
@@ -98,209 +61,6 @@ class RedInPath(Condition):
         self.feedback_message = "clear" if red is None else \
             f"red ball at ({red[0]:+.2f}, {red[1]:+.2f})"
         return Status.FAILURE if red is None else Status.SUCCESS
-
-
-class DodgeStep(MissionBehaviour):
-    """What the dodge's parts share: the stage's DodgeMemory on the blackboard."""
-
-    reads = (DODGES,)
-
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str, name: str) -> None:
-        super().__init__(name)
-        self.avoid, self.arena, self.tag = avoid, arena, tag
-
-    @property
-    def memory(self) -> DodgeMemory:
-        """This stage's memory of its last dodge."""
-        return self.bb.get(DODGES).get(self.tag, DodgeMemory())
-
-    def remember(self, **change: object) -> None:
-        """Changes this stage's memory (a new dict: the blackboard's value is not mutated)."""
-        self.bb.set(DODGES, {**self.bb.get(DODGES),
-                             self.tag: dataclasses.replace(self.memory, **change)})
-
-    def side_now(self) -> tuple[float, tuple[float, float]]:
-        """The lane dodge's side (SHUT: boxed in) and profile, from the memory."""
-        avoid, memory = self.avoid, self.memory
-        keep = None if memory.cleared is None or self.now - memory.cleared[1] > \
-            avoid.keep_side_s else memory.cleared[0]
-        return lane_dodge(self.bb.get(RED_MEMORY), avoid, self.arena, self.bb.get(POSE),
-                          memory.blocked, keep)
-
-
-class SideOpen(DodgeStep, Condition):
-    """SUCCESS when the lane dodge has a side open (walls, balls beside, the last try)."""
-
-    reads = (RED_MEMORY, POSE, DODGES)
-
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str) -> None:
-        super().__init__(avoid, arena, tag, f"Side open {tag}?")
-
-    def update(self) -> Status:
-        """SUCCESS when :func:`lane_dodge` finds a side."""
-        side = self.side_now()[0]
-        self.feedback_message = "boxed in" if side == SHUT else \
-            ("left" if side > 0 else "right") + " is open"
-        return Status.FAILURE if side == SHUT else Status.SUCCESS
-
-
-class LaneDodge(DodgeStep):
-    """RUNNING while driving diagonally toward the open side; SUCCESS once the lane is free.
-
-    The side and profile are chosen once, when it begins. While a red ball nearer than
-    ``near_m`` is ahead on that side or in the lane the move is sideways only. After
-    ``max_dodge_s`` it gives up (SUCCESS), and the next dodge goes the other way.
-    """
-
-    reads = (RED_MEMORY, POSE, DODGES)
-    writes = (DODGES,)
-
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str) -> None:
-        super().__init__(avoid, arena, tag, f"Lane dodge {tag}")
-        self.side, self.profile, self.since = SHUT, (0.0, 0.0), 0.0
-
-    def initialise(self) -> None:
-        """Chooses the side and the profile, and forgets the last blocked side."""
-        self.side, self.profile = self.side_now()
-        self.since = self.now
-        self.remember(blocked=None, backed_out=False)
-
-    def update(self) -> Status:
-        """Drives toward the side until the lane is free or the time is up."""
-        avoid, reds = self.avoid, self.bb.get(RED_MEMORY)
-        if lane_free(reds, avoid):
-            self.remember(cleared=(self.side, self.now))
-            self.feedback_message = "lane free"
-            return Status.SUCCESS
-        if self.now - self.since >= avoid.max_dodge_s:
-            self.remember(blocked=self.side)
-            self.feedback_message = "out of time: the other side next"
-            return Status.SUCCESS
-        sweeping = any(0.0 < p[0] < avoid.near_m and self.side * p[1] > -avoid.band_m
-                       for p in reds)
-        self.drive(forward=0.0 if sweeping else self.profile[0],
-                   left=self.side * self.profile[1])
-        self.feedback_message = "dodge " + ("left" if self.side > 0 else "right")
-        return Status.RUNNING
-
-
-class DetourAllowed(DodgeStep, Condition):
-    """SUCCESS when a boxed-in dodge may detour: on the way home, or after backing out.
-
-    On the way to a blue ball a dodge boxed in backs out first: a detour there drives at
-    the ball with the red one still in the lane. The next one, if boxed in again, detours.
-    """
-
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str,
-                 goal: bool) -> None:
-        super().__init__(avoid, arena, tag, f"Detour allowed {tag}?")
-        self.goal = goal
-
-    def update(self) -> Status:
-        """SUCCESS on the way home, or when the last dodge here backed out."""
-        allowed = self.goal or self.memory.backed_out
-        self.feedback_message = "yes" if allowed else "back out first"
-        return Status.SUCCESS if allowed else Status.FAILURE
-
-
-class Detour(DodgeStep):
-    """RUNNING while driving, at its heading, to the corners of a detour; FAILURE if none.
-
-    The way is planned by :func:`detour` again from each corner reached, up to
-    ``detour_corners``. SUCCESS when the lane is free, no way is left, or the time is up.
-    """
-
-    reads = (RED_MEMORY, POSE, DODGES)
-    writes = (DODGES,)
-
-    def __init__(self, avoid: AvoidSettings, drive: DriveCalibration, arena: ArenaSettings,
-                 corridor_m: float, goal_reach_m: float | None, tag: str) -> None:
-        super().__init__(avoid, arena, tag, f"Detour {tag}")
-        self.cal = drive
-        self.corridor_m, self.goal_reach_m = corridor_m, goal_reach_m
-        self.side, self.profile, self.since, self.limit = SHUT, (0.0, 0.0), 0.0, 0.0
-        self.corner: Point | None = None  # the corner, world frame
-        self.move: Point = (0.0, 0.0)  # ... and as it was seen from where the move began
-        self.turns = 0  # corners passed
-
-    def plan(self, reds: tuple[Point, ...], pose: Pose2 | None) -> bool:
-        """Aims the move at the next corner of the way; False when there is none."""
-        avoid, goal = self.avoid, self.goal_reach_m is not None
-        target = target_point(self.obs, goal, self.corridor_m)
-        reach = avoid.detour_reach_m if self.goal_reach_m is None else self.goal_reach_m
-        corner = None if target is None or pose is None else \
-            detour(reds, target, reach, avoid, self.arena, Pose2(*pose))
-        if corner is None:
-            return False
-        self.profile = self.cal.toward(*corner, avoid.detour_speed)
-        self.side = math.copysign(1.0, self.profile[1])
-        self.corner, self.move = Pose2(*pose).apply(corner), corner
-        speed = math.hypot(*self.cal.motion(*self.profile, 0.0, 1.0)[:2])
-        self.limit = self.now - self.since + \
-            max(avoid.max_dodge_s, 2.0 * math.hypot(*corner) / speed)
-        return True
-
-    def initialise(self) -> None:
-        """Plans the first corner, and forgets the last blocked side."""
-        self.since, self.corner, self.turns, self.side = self.now, None, 0, SHUT
-        planned = self.plan(self.bb.get(RED_MEMORY), self.bb.get(POSE))
-        self.remember(blocked=None, backed_out=not planned)
-
-    def update(self) -> Status:
-        """Drives to the corner; at it, plans the next one from there."""
-        avoid, reds, pose = self.avoid, self.bb.get(RED_MEMORY), self.bb.get(POSE)
-        if self.corner is None:
-            self.feedback_message = "no way round"
-            return Status.FAILURE
-        ahead = None if pose is None else Pose2(*pose).relative(self.corner)
-        if ahead is not None and ahead[0] * self.move[0] + ahead[1] * self.move[1] <= 0.0:
-            self.turns += 1  # at the corner: on to the next one of the way, from here
-            ahead = self.move if self.turns < avoid.detour_corners and self.plan(reds, pose) \
-                else None  # the new corner, as plan() saw it from here
-        if lane_free(reds, avoid) or ahead is None:
-            self.remember(cleared=(self.side, self.now))
-            self.feedback_message = "lane free" if ahead is not None else "way's end"
-            return Status.SUCCESS
-        if self.now - self.since >= self.limit:
-            self.remember(blocked=self.side)
-            self.feedback_message = "out of time"
-            return Status.SUCCESS
-        self.drive(forward=self.profile[0], left=self.profile[1])
-        self.feedback_message = f"detour to ({ahead[0]:+.2f}, {ahead[1]:+.2f})"
-        return Status.RUNNING
-
-
-class BackOut(DodgeStep):
-    """RUNNING while reversing straight out; SUCCESS once the lane is free or time is up.
-
-    RUNNING while reversing straight out; SUCCESS once the lane is free or after
-    ``max_reverse_s``, when the next dodge chooses again.
-    """
-
-    reads = (RED_MEMORY, DODGES)
-    writes = (DODGES,)
-
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str) -> None:
-        super().__init__(avoid, arena, tag, f"Back out {tag}")
-        self.since = 0.0
-
-    def initialise(self) -> None:
-        """Starts the clock, and forgets the last blocked side."""
-        self.since = self.now
-        self.remember(blocked=None, backed_out=True)
-
-    def update(self) -> Status:
-        """Reverses until the lane is free or the time is up."""
-        if lane_free(self.bb.get(RED_MEMORY), self.avoid):
-            self.remember(cleared=None)
-            self.feedback_message = "lane free"
-            return Status.SUCCESS
-        if self.now - self.since >= self.avoid.max_reverse_s:
-            self.feedback_message = "out of time"
-            return Status.SUCCESS
-        self.drive(forward=-self.avoid.reverse)
-        self.feedback_message = "back out"
-        return Status.RUNNING
 
 
 class TurnBack(MissionBehaviour):

@@ -1,14 +1,14 @@
 """The blackboard contract: every key the mission uses, its type, and who writes it.
 
 Behaviours and tests take key names only from here. Values live with their producers:
-Observation in perception, MotionCommand in transport, Plan in behaviours.planning.order.
+Observation in perception, MotionCommand in transport, Plan in behaviours.algorithms.order.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from behaviours.planning.order import Plan
+from behaviours.algorithms.order import Plan
 from perception.observation import Observation
 from transport.codec import MotionCommand
 

@@ -10,11 +10,11 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from behaviours.algorithms.lanes import nearest_in
+from behaviours.algorithms.walls import corners, gap, walls
 from behaviours.base import clamp
 from behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
 from behaviours.config import ArenaSettings, AvoidSettings
-from behaviours.planning.lanes import nearest_in
-from behaviours.planning.walls import corners, gap, walls
 from perception.geometry import Point, Pose2, nearest_on_box
 from perception.observation import Observation
 from transport.codec import MotionCommand

@@ -4,12 +4,10 @@ The camera sees the floor only from about 0.55 m ahead of the robot's centre, so
 next to the path vanishes just when it matters. The balls are remembered in the world
 frame, placed by Localise's pose when seen, and handed out where the pose puts them now:
 red balls do not move, and the pose is corrected by landmarks where the commands alone
-drift (a memory moved by the commands once put a red ball in the blind zone 0.2 m off,
-and the robot drove into it). Each frame drops those the camera would see but does not,
-and adds what it sees. One seen in fewer than ``trust_frames`` frames is forgotten
-``doubt_s`` after it was last seen: a false blob confirmed just before the blind zone
-once stayed there, never seen again and never dropped, and held the robot off the basket
-for a minute and a half. Red balls of the survey never move, so where the pose puts them
+drift. Each frame drops those the camera would see but does not, and adds what it sees.
+One seen in fewer than ``trust_frames`` frames is forgotten ``doubt_s`` after it was last
+seen (a false blob confirmed just before the blind zone is never seen again to be
+dropped). Red balls of the survey never move, so where the pose puts them
 fills what neither the view nor the memory holds (one never seen since the start, or one
 the memory lost).
 """

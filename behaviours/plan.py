@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from behaviours.algorithms.order import PlannerSettings, make_plan
 from behaviours.base import Condition, MissionBehaviour
 from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
-from behaviours.planning.order import PlannerSettings, make_plan
 from perception.geometry import Point, Pose2, from_frame
 from perception.survey import SurveySettings, survey
 

@@ -1,10 +1,10 @@
 """Unstick: no approach waits for ever.
 
-Commanded motion that moves the body nowhere (a red ball or a wall that the command filters keep it
-off, a wheel against an obstacle) ends in a recovery: step out the way that is free (straight back
-first, else back and aside, else sideways, by the walls from the pose and the red balls remembered),
-then try again; too many for one ball, and it is given up. A recovery held back by a red ball behind
-once left the robot standing still at the time limit.
+Commanded motion that moves the body nowhere (a red ball or a wall that the command
+filters keep it off, a wheel against an obstacle) ends in a recovery: step out the way that
+is free (straight back first, else back and aside, else sideways, by the walls from the
+pose and the red balls remembered), then try again; too many for one ball, and it is given
+up. The way out is one the command filters let through, so a recovery is never held back.
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ import math
 
 from py_trees.common import Status
 
+from behaviours.algorithms.walls import room
 from behaviours.base import MissionBehaviour
 from behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
 from behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
-from behaviours.planning.walls import room
 from perception.geometry import Point, Pose2, nearest_on_box, wrap
 
 # Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.

@@ -91,7 +91,7 @@ class SearchBlue(Search):
 
     def __init__(self, index: int, search: SearchSettings, drive: DriveCalibration,
                  start: Pose2 = IDENTITY) -> None:
-        super().__init__(f"SearchBlue {index + 1}", search, drive, index, start)
+        super().__init__(f"SearchBlue {index + 1}", search, drive, index=index, start=start)
 
     def update(self) -> Status:
         """Turns until the ball shows, or gives the stage up after a full turn."""

@@ -11,7 +11,7 @@ import random
 import statistics
 import time
 
-from behaviours.planning.order import make_plan
+from behaviours.algorithms.order import make_plan
 from perception.observation import Ball, Observation
 from trees.settings import load_settings
 

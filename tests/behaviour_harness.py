@@ -12,7 +12,7 @@ import py_trees
 from py_trees.common import Access
 
 from behaviours import blackboard as K
-from behaviours.planning.order import Plan
+from behaviours.algorithms.order import Plan
 from perception.geometry import Pose2
 from perception.observation import Ball, Observation
 from transport.codec import STOP, MotionCommand

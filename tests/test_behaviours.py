@@ -424,7 +424,7 @@ def _boxed_in(b, pose, reds, blue=None):
 def _detour_clears(b, board, look, avoid) -> None:
     """The dodge is on a planned way; it leaves the lane free, the body clear of every
     red ball all along."""
-    from behaviours.planning.lanes import lane_free
+    from behaviours.algorithms.lanes import lane_free
     from perception.geometry import nearest_on_box
     hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
     status, cmd = board.tick(avoid)

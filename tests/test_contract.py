@@ -94,3 +94,16 @@ def test_the_contract_shows_in_py_trees_own_blackboard_display(settings):
     text = py_trees.display.unicode_blackboard(display_only_key_metadata=True)
     line = next(row for row in text.splitlines() if K.DODGES in row)
     assert "Detour 1 (rw)" in line and "(r)" in line  # the strategies write, guards read
+
+
+def test_corral_tree_shows_the_dodge_strategies_and_the_contract(capsys):
+    from trees.cli import main
+    assert main(["tree"]) == 0
+    tree = capsys.readouterr().out
+    for name in ("Side open 1?", "Lane dodge 1", "Detour allowed 1?", "Detour 1",
+                 "Back out 1", "Detour home"):
+        assert name in tree
+    assert main(["tree", "--blackboard"]) == 0
+    contract = capsys.readouterr().out
+    assert f"{K.DODGES}  (dict[str, DodgeMemory])" in contract
+    assert "written by BackOut, Detour, LaneDodge" in contract

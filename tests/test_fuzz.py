@@ -22,7 +22,7 @@ from perception.frame import Frame, Intrinsics
 from perception.observation import Observation
 from sim.scenario import ScenarioError, parse
 from transport.codec import FRAME_BYTES, MotionCommand, decode, encode
-from trees.cli import load_statuses
+from trees.commands_sim import load_statuses
 from trees.mission import create_mission_tree
 from trees.settings import Settings, SettingsError, load_settings
 

@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
-from behaviours.planning.order import (
+from behaviours.algorithms.order import (
     CostModel,
     brute_force,
     dynamic_program,

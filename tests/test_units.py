@@ -11,20 +11,20 @@ import pytest
 from py_trees.common import Status
 
 from behaviours import blackboard as K
+from behaviours.algorithms.fixes import GainLearner, fit_pose
+from behaviours.algorithms.lanes import LEFT, RIGHT, SHUT, choose_side, detour, lane_dodge
 from behaviours.align_goal import AtBasket
-from behaviours.avoid_red import (
+from behaviours.avoid_red import TurnBack
+from behaviours.dodge import (
     BackOut,
     Detour,
     DetourAllowed,
     DodgeMemory,
     LaneDodge,
     SideOpen,
-    TurnBack,
 )
 from behaviours.filters import KeepOffRed, SlowNearRed
-from behaviours.localise import GainLearner, fit_pose
 from behaviours.memory import RememberRed
-from behaviours.planning.lanes import LEFT, RIGHT, SHUT, choose_side, detour, lane_dodge
 from perception.geometry import Pose2, from_frame, to_frame
 from tests.behaviour_harness import Board
 from transport.codec import MotionCommand

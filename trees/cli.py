@@ -7,406 +7,28 @@ from __future__ import annotations
 
 import argparse
 import logging
-import math
 import os
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
-from typing import Any
 
-from config import key_name
 from perception.calibrate import CalibrationError
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
-from transport.client import LinkSettings
+from trees.commands_robot import (
+    cmd_calibrate,
+    cmd_check,
+    cmd_myrio_stub,
+    cmd_perceive,
+    cmd_run,
+    cmd_teleop,
+)
+from trees.commands_sim import cmd_bench, cmd_sim, cmd_tree
 from trees.runlog import LiveViewError
 from trees.runner import MissionError
-from trees.settings import Settings, SettingsError, load_settings
+from trees.settings import SettingsError
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
                                             CalibrationError, LiveViewError, MissionError)
-
-
-def _settings(args: argparse.Namespace) -> Settings:
-    return load_settings(getattr(args, "config", None))
-
-
-def cmd_myrio_stub(args: argparse.Namespace) -> int:
-    """``corral myrio-stub``."""
-    from transport.stub import serve
-
-    fmap = _settings(args).myrio.frame
-    serve(args.host, port_number("--port", args.port, any_port=True), fmap, sys.stdout,
-          count=args.count)
-    return 0
-
-
-def cmd_perceive(args: argparse.Namespace) -> int:
-    """``corral perceive``."""
-    import json
-
-    import cv2
-
-    from perception.annotate import annotate
-    from perception.detector import Detector
-    from perception.realsense import Recording
-
-    settings = _settings(args)
-    detector = Detector(settings.detector, settings.camera)
-    out = Path(args.out) if args.out else None
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-    rec = Recording(args.bag, align=args.full_align)
-    if not args.json:
-        print(rec.describe())
-        print(f"{'frame':>5} {'stamp s':>8}  blue / red / green (x, y) m in the robot frame")
-    try:
-        for i, frame in enumerate(rec.frames()):
-            obs = detector.detect(frame)
-            if args.json:
-                def pts(balls: tuple) -> list:
-                    return [[round(b.x, 4), round(b.y, 4)] for b in balls]
-                print(json.dumps({"frame": i, "stamp": round(frame.stamp, 6),
-                                  "blue": pts(obs.blue), "red": pts(obs.red),
-                                  "green": pts(obs.green)}), flush=True)
-            else:
-                def fmt(balls: tuple) -> str:
-                    return " ".join(f"({b.x:.2f},{b.y:+.2f})" for b in balls) or "-"
-                hidden = "  (a blue ball hides another)" if obs.blue_hidden_behind is not None \
-                    else ""
-                print(f"{i:>5} {frame.stamp:>8.3f}  {fmt(obs.blue)} / {fmt(obs.red)} / "
-                      f"{fmt(obs.green)}{hidden}")
-            mount = settings.camera.mounting if obs.floor is None else \
-                obs.floor.mounting(settings.camera.mounting)
-            if out is not None:
-                cv2.imwrite(str(out / f"frame_{i:05d}.png"),
-                            annotate(frame, obs, mount, detector.radius))
-    finally:
-        rec.close()
-    floor, cam = detector.floor.estimate, settings.camera
-    if not args.json:
-        print(f"floor ({floor.source}): pitch {math.degrees(floor.pitch_rad):.2f}° (configured "
-              f"{cam.pitch_deg:.2f}°), roll {math.degrees(floor.roll_rad):.2f}° "
-              f"({cam.roll_deg:.2f}°), height {floor.height_m:.3f} m "
-              f"({cam.mount_height_m:.3f} m)")
-    if out is not None and not args.json:
-        print(f"annotated images in {out}/")
-    return 0
-
-
-def _with_overrides(settings: Settings, args: argparse.Namespace) -> Settings:
-    import dataclasses
-
-    replace = dataclasses.replace
-    if getattr(args, "planner", None):
-        settings = replace(settings, planner=replace(settings.planner, mode=args.planner))
-    if getattr(args, "perception", None):
-        settings = replace(settings, sim=replace(settings.sim, perception=args.perception))
-    if getattr(args, "world", None):
-        settings = replace(settings, sim=replace(settings.sim, world=args.world))
-    return settings
-
-
-def cmd_calibrate(args: argparse.Namespace) -> int:
-    """``corral calibrate``."""
-    import cv2
-
-    from perception.calibrate import calibrate, counts, masks_picture, overlay_yaml, per_frame
-    from perception.realsense import Recording
-
-    settings = _settings(args)
-    out = Path(args.out)
-    rec = Recording(args.bag)
-    try:
-        cal, frames = calibrate(rec.frames(), settings.detector, settings.camera)
-    finally:
-        rec.close()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(overlay_yaml(cal, args.bag))
-    before_each = counts(frames, cal.old, settings.camera)
-    after_each = counts(frames, cal.new, cal.camera or settings.camera)
-    before, after = per_frame(before_each), per_frame(after_each)
-    most = max(range(len(frames)), key=lambda i: sum(after_each[i].values()))
-    found = frames[most]  # the frame the new thresholds find most in, for the picture
-    picture = out.with_name(out.stem + "-masks.png")
-    cv2.imwrite(str(picture), masks_picture(found, cal.old, cal.new))
-    cam, m = settings.camera, cal.mount
-    assert m is not None
-    if cal.camera is not None:
-        print(f"mounting from the floor in {m.frames} of {m.of} frames: pitch {m.pitch_deg:.2f}° "
-              f"(configured {cam.pitch_deg:.2f}°), roll {m.roll_deg:.2f}° "
-              f"({cam.roll_deg:.2f}°), height {m.height_m:.3f} m ({cam.mount_height_m:.3f} m)")
-    else:
-        print(f"mounting not fitted: the floor was seen well enough in {m.frames} of {m.of} frames "
-              "(too little floor in the lower image); the configured mounting stays")
-    print(f"{cal.frames} frames; balls found without thresholds: " +
-          ", ".join(f"{c} {n}" for c, n in cal.balls.items()))
-    print(f"{'colour':>6} {'before':>7} {'after':>7}  balls detected per frame")
-    for c in before:
-        kept = "" if c in cal.fitted else "  (not seen: thresholds unchanged)"
-        print(f"{c:>6} {before[c]:>7.2f} {after[c]:>7.2f}{kept}")
-    print(f"overlay: {out} (use: --config {out})   masks before/after: {picture}")
-    return 0
-
-
-def cmd_sim(args: argparse.Namespace) -> int:
-    """``corral sim``."""
-    import json
-
-    from sim.scenario import generate, load_scenario
-    from trees.simulate import simulate
-
-    settings = _with_overrides(_settings(args), args)
-    scenario = load_scenario(args.scenario) if args.scenario else generate(args.seed)
-    out = Path(args.out) if args.out else Path("runs") / scenario.name
-    if args.real_time and not args.live:
-        raise SettingsError("--real-time: goes with --live (paces the run for a viewer)")
-    result = simulate(settings, scenario, out, live=args.live, real_time=args.real_time)
-    s = result.summary
-    if args.json:
-        print(json.dumps(s))
-    else:
-        verdict = "SUCCESS" if s["success"] else "FAILED"
-        print(f"{s['scenario']}: {verdict} in {s['time_s']:.1f} s simulated ({s['ticks']} ticks, "
-              f"{s['planner']} planner, {settings.sim.perception} perception, {s['world']} world)")
-        print(f"  blue collected {s['blue_collected']}, delivered {s['blue_delivered']}; "
-              f"red collected {s['red_collected']}, touched {s['red_touched']}; "
-              f"wall hits {s['wall_hits']}")
-        print(f"  {s['reason']}")
-        print(f"  picture: {out / 'trajectory.png'}   log: {out / 'ticks.jsonl'}")
-        if settings.log.mcap:
-            print(f"  Foxglove: {out / 'run.mcap'} (layout: docs/foxglove-layout.json)")
-    return 0 if s["success"] else 1
-
-
-def apply_statuses(root: Any, statuses: object, path: object) -> None:
-    """Sets each named behaviour's status from a tree.json snapshot.
-
-    Set each named behaviour's status from a tree.json snapshot; a file that is not one
-    is a one-line SettingsError naming it.
-    """
-    from py_trees.common import Status
-
-    names = [s.name for s in Status]
-    if not isinstance(statuses, dict):
-        raise SettingsError(f"{path}: expected a mapping of behaviour names to statuses, got "
-                            f"{type(statuses).__name__}")
-    for name, status in statuses.items():
-        if status not in names:
-            raise SettingsError(f"{path}: {key_name(name)}: expected one of {', '.join(names)}, "
-                                f"got {status!r}")
-    for node in root.iterate():
-        if node.name in statuses:
-            node.status = Status[statuses[node.name]]
-
-
-def load_statuses(root: Any, path: Path) -> None:
-    """Read a tree.json snapshot into the tree's statuses; one line if it is not one."""
-    import json
-
-    try:
-        statuses = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise SettingsError(f"{path}: expected a tree.json snapshot from 'corral sim --out': "
-                            f"{' '.join(str(exc).split())}") from None
-    apply_statuses(root, statuses, path)
-
-
-def cmd_tree(args: argparse.Namespace) -> int:
-    """``corral tree``."""
-    import py_trees
-
-    from trees.mission import create_mission_tree
-
-    root = create_mission_tree(_settings(args))
-    if args.status:
-        load_statuses(root, Path(args.status))
-    if args.dot:
-        Path(args.dot).write_text(py_trees.display.dot_tree(root).to_string())
-        print(f"wrote {args.dot}")
-        return 0
-    show = bool(args.status)
-    text = py_trees.display.ascii_tree(root, show_status=show) if args.ascii else \
-        py_trees.display.unicode_tree(root, show_status=show)
-    print(text)
-    return 0
-
-
-def _is_port(text: str, low: int) -> bool:
-    return text.isdigit() and low <= int(text) <= 65535
-
-
-def port_number(option: str, value: int | str, any_port: bool = False) -> int:
-    """A TCP port given on the command line, or a one-line SettingsError naming the option.
-
-    A TCP port given on the command line, or a one-line SettingsError naming the option
-    (``any_port``: 0 asks for any free one). Every ``--port`` and ``HOST:PORT`` is checked
-    by :func:`_is_port`.
-    """
-    low, text = (0 if any_port else 1), str(value)
-    if not _is_port(text, low):
-        raise SettingsError(f"{option}: expected a port in {low}-65535, got {text!r}")
-    return int(text)
-
-
-def parse_address(text: str, option: str = "--myrio") -> tuple[str, int]:
-    """``HOST:PORT`` → (host, port), or a one-line SettingsError naming the value."""
-    host, sep, port = text.rpartition(":")
-    if not sep or not host or not _is_port(port, 1):
-        raise SettingsError(f"{option}: expected HOST:PORT with a port in 1-65535, got {text!r}")
-    return host.strip("[]"), int(port)
-
-
-def _link(settings: Settings, args: argparse.Namespace) -> LinkSettings:
-    """The myRIO link from the settings, with ``--myrio HOST:PORT`` over it."""
-    import dataclasses
-
-    if not args.myrio:
-        return settings.myrio
-    host, port = parse_address(args.myrio)
-    return dataclasses.replace(settings.myrio, host=host, port=port)
-
-
-def cmd_check(args: argparse.Namespace) -> int:
-    """``corral check``."""
-    from perception.realsense import RealSenseCamera, Recording
-    from trees.check import Line, camera_lines, first_frames, link_line
-
-    settings = _settings(args)
-    link = _link(settings, args)
-    lines: list[Line] = []
-    try:
-        source = Recording(args.camera) if args.camera else RealSenseCamera(settings.camera)
-    except CameraError as exc:
-        lines.append(Line("fail", "camera", str(exc)))
-    else:
-        try:
-            frames = first_frames(source.frames())
-            lines += camera_lines(source.stream_info(), frames, settings)
-        except CameraError as exc:
-            lines.append(Line("fail", "camera", str(exc)))
-        finally:
-            source.close()
-    lines.append(link_line(link.host, link.port, settings))
-    for line in lines:
-        print(line, flush=True)
-    return 1 if any(line.level == "fail" for line in lines) else 0
-
-
-def cmd_teleop(args: argparse.Namespace) -> int:
-    """``corral teleop``."""
-    from transport.client import MyRioClient
-    from trees import teleop
-
-    settings = _settings(args)
-    if not 0.0 < args.speed <= 1.0:
-        raise SettingsError(f"--speed: expected a fraction of full scale in (0, 1], got "
-                            f"{args.speed:g}")
-    if not sys.stdin.isatty():
-        raise SettingsError("corral teleop: needs a terminal to read keys from (stdin is not "
-                            "one)")
-    link = _link(settings, args)
-    print(f"teleop: myRIO at {link.host}:{link.port}, speed {args.speed:g}, frames at "
-          f"{settings.run.tick_hz:g} Hz; STOP {teleop.DEAD_MAN_S:g} s after the last key",
-          flush=True)
-    client = MyRioClient(link).start()
-    try:
-        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed)
-    finally:
-        client.close()  # STOP last
-    print(f"teleop: {sent} frames sent; the last was STOP", flush=True)
-    return 0
-
-
-def cmd_run(args: argparse.Namespace) -> int:
-    """``corral run``."""
-    import signal
-    import time
-
-    from perception.feed import FrameFeed
-    from perception.realsense import RealSenseCamera, Replay
-    from transport.client import MyRioClient
-    from trees.robot import RobotLoop
-    from trees.runlog import RunLog
-
-    settings = _settings(args)
-    if args.loop and not args.camera:
-        raise SettingsError("--loop: goes with --camera FILE (a recording to play again)")
-    link = _link(settings, args)
-    print(f"settings: {settings.source}", flush=True)
-    # the logs first: a bad path or a live-view port in use is one line before anything starts
-    log = open(args.log, "w") if args.log else None  # noqa: SIM115
-    mcap = Path(args.log).parent / "run.mcap" if args.log and settings.log.mcap else None
-    arena = settings.behaviours.arena
-    runlog = None if mcap is None and not args.live else RunLog(
-        settings.log, settings.camera, (arena.length_m, arena.width_m), mcap,
-        live=args.live, ball_diameter_m=settings.detector.ball_diameter_m, never_wait=True)
-    if runlog is not None and runlog.port is not None:
-        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
-    source: RealSenseCamera | Replay
-    try:
-        if args.camera:
-            source = Replay(args.camera, loop=args.loop)
-        else:
-            source = RealSenseCamera(settings.camera,
-                                     wait_ms=int(settings.run.camera_wait_s * 1000),
-                                     lost_s=settings.run.camera_lost_s)
-    except BaseException:
-        for opened in (log, runlog):
-            if opened is not None:
-                opened.close()
-        raise
-    print(f"camera: {source.describe()}", flush=True)
-    client = MyRioClient(link).start()
-    up = client.wait_connected(link.connect_timeout_s * 2)
-    print(f"myRIO: {link.host}:{link.port} "
-          f"{'connected' if up else 'not answering (the robot stays stopped until it does)'}",
-          flush=True)
-    feed = FrameFeed(source.frames(), time.monotonic).start()
-    loop = RobotLoop(settings, feed, client, log_file=log, runlog=runlog)
-    signal.signal(signal.SIGTERM, lambda *_: loop.request_stop())  # stop the robot first
-    try:
-        outcome = loop.run()
-    finally:
-        feed.close()
-        client.close()  # sends a last STOP
-        source.close()
-        if log is not None:
-            log.close()
-        if runlog is not None:
-            runlog.close()
-    extra = f", {source.dropped} dropped in the file" if isinstance(source, Replay) else ""
-    print(f"{outcome.reason} after {outcome.ticks} ticks ({outcome.frames} frames"
-          f"{extra}, {outcome.bad_frames} unreadable; STOP in {outcome.stop_ticks} ticks); "
-          "the robot was stopped")
-    return 1 if outcome.status == "FAILURE" else 0
-
-
-def cmd_bench(args: argparse.Namespace) -> int:
-    """``corral bench``."""
-    import json
-
-    from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
-
-    settings = _with_overrides(_settings(args), args)
-    if args.count < 1 or args.jobs < 1:
-        raise SettingsError("bench: --count and --jobs take a whole number of at least 1")
-    scenarios = scenarios_from(args.count, args.seed, args.scenarios)
-    planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
-    out = Path(args.out) if args.out else None
-    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out)
-    if out is not None:
-        write_outputs(runs_by_planner, out)
-    if args.json:
-        print(json.dumps({p: stats(runs) for p, runs in runs_by_planner.items()}))
-    else:
-        print(f"{len(scenarios)} arenas, {settings.sim.perception} perception, "
-              f"{settings.sim.world} world")
-        print(table(runs_by_planner), end="")
-        if out is not None:
-            print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
-                  f"worst runs: {out / 'worst.png'}")
-    return 0
 
 
 def _add_myrio(p: argparse.ArgumentParser) -> None:
@@ -505,8 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=1200,
-                   help="first arena seed (default 1200: the evaluation block 1200-1399, "
+    p.add_argument("--seed", type=int, default=1400,
+                   help="first arena seed (default 1400: the evaluation block 1400-1599, "
                         "for reported figures; tune on seeds below 1000)")
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
@@ -528,6 +150,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ascii", action="store_true", help="ASCII instead of unicode")
     p.add_argument("--status", metavar="FILE", help="tree.json written by 'corral sim --out'")
     p.add_argument("--dot", metavar="FILE", help="write Graphviz dot text (no Graphviz needed)")
+    p.add_argument("--blackboard", action="store_true",
+                   help="print the blackboard contract: each key, its type, who writes and who "
+                        "reads it (tests/test_contract.py checks it against the tree)")
     _add_config(p)
     p.set_defaults(func=cmd_tree)
 

@@ -59,9 +59,9 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
                 clear_m=parts.avoid.keep_off_m),
         avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
                   tag=tag),
-        TrackBlue(index, parts.track, parts.drive, parts.arena.start),
-        BackOff(index, parts.search, parts.arena.start),
-        SearchBlue(index, parts.search, parts.drive, parts.arena.start)])
+        TrackBlue(index, parts.track, parts.drive, start=parts.arena.start),
+        BackOff(index, parts.search, start=parts.arena.start),
+        SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
     return Selector(f"Ball {tag}", memory=False, children=[
         BallDone(index),
         Sequence(f"Collect ball {tag}", memory=True, children=[
@@ -82,7 +82,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
                   tag="home", goal_reach_m=parts.align.handoff_m),
         AlignToGoal(parts.align, parts.drive, parts.arena),
-        BackOff(None, parts.search, parts.arena.start, (parts.arena.green_x_m, 0.0)),
+        BackOff(None, parts.search, start=parts.arena.start,
+                basket=(parts.arena.green_x_m, 0.0)),
         SearchGoal(parts.search, parts.drive)])
     basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[

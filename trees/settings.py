@@ -17,8 +17,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
+from behaviours.algorithms.order import PlannerSettings
 from behaviours.config import BehaviourSettings
-from behaviours.planning.order import PlannerSettings
 from config import key_name, read_yaml
 from perception.confirm import ConfirmSettings
 from perception.detector import DetectorSettings

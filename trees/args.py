@@ -1,0 +1,66 @@
+"""What the command line's options mean: settings with overrides, ports and addresses.
+
+Every ``--port`` and ``HOST:PORT`` is checked here, so a bad one is the same one line
+everywhere.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from transport.client import LinkSettings
+from trees.settings import Settings, SettingsError, load_settings
+
+
+def settings_from(args: argparse.Namespace) -> Settings:
+    """The settings: config/default.yaml with the ``--config`` overlay, if any."""
+    return load_settings(getattr(args, "config", None))
+
+
+def with_overrides(settings: Settings, args: argparse.Namespace) -> Settings:
+    """``settings`` with the command line's ``--planner``, ``--perception`` and ``--world``."""
+    import dataclasses
+
+    replace = dataclasses.replace
+    if getattr(args, "planner", None):
+        settings = replace(settings, planner=replace(settings.planner, mode=args.planner))
+    if getattr(args, "perception", None):
+        settings = replace(settings, sim=replace(settings.sim, perception=args.perception))
+    if getattr(args, "world", None):
+        settings = replace(settings, sim=replace(settings.sim, world=args.world))
+    return settings
+
+
+def _is_port(text: str, low: int) -> bool:
+    return text.isdigit() and low <= int(text) <= 65535
+
+
+def port_number(option: str, value: int | str, any_port: bool = False) -> int:
+    """A TCP port given on the command line, or a one-line SettingsError naming the option.
+
+    A TCP port given on the command line, or a one-line SettingsError naming the option
+    (``any_port``: 0 asks for any free one). Every ``--port`` and ``HOST:PORT`` is checked
+    by :func:`_is_port`.
+    """
+    low, text = (0 if any_port else 1), str(value)
+    if not _is_port(text, low):
+        raise SettingsError(f"{option}: expected a port in {low}-65535, got {text!r}")
+    return int(text)
+
+
+def parse_address(text: str, option: str = "--myrio") -> tuple[str, int]:
+    """``HOST:PORT`` → (host, port), or a one-line SettingsError naming the value."""
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not _is_port(port, 1):
+        raise SettingsError(f"{option}: expected HOST:PORT with a port in 1-65535, got {text!r}")
+    return host.strip("[]"), int(port)
+
+
+def link_from(settings: Settings, args: argparse.Namespace) -> LinkSettings:
+    """The myRIO link from the settings, with ``--myrio HOST:PORT`` over it."""
+    import dataclasses
+
+    if not args.myrio:
+        return settings.myrio
+    host, port = parse_address(args.myrio)
+    return dataclasses.replace(settings.myrio, host=host, port=port)
