@@ -152,7 +152,7 @@ def find_balls(frame: Frame, detector: Detector, fit: Fit) -> list[Found]:
     The balls of one frame, by shape, size, depth and the floor plane alone, with the
     detector's own gates (so that what it should detect is exactly these).
     """
-    settings = detector.s
+    settings = detector.settings
     # the room's cast taken out by the white balance the detector will apply
     hsv = cv2.cvtColor(detector.balanced(detector.downscaled(frame.color)), cv2.COLOR_BGR2HSV)
     sat = hsv[:, :, 1]
