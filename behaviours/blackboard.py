@@ -54,6 +54,8 @@ DRIVE_GAINS = "/mission/drive_gains"
 FINAL_LEFT = "/mission/final_left"
 PUSH_LEFT = "/mission/push_left"
 DODGES = "/mission/dodges"
+DRIVE_MOVES = "/calibration/moves"
+DRIVE_POSES = "/calibration/poses"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, ("Runner",), (EVERY,),
@@ -121,6 +123,10 @@ KEYS: tuple[Key, ...] = (
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
         " side that did and when, whether it backed out"),
+    Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("TimedMove",),
+        "corral calibrate-drive: the scripted moves made so far, with their times"),
+    Key(DRIVE_POSES, "list[tuple[float, Pose2]]", ("MeasurePose",), ("MeasurePose",),
+        "corral calibrate-drive: each frame's capture time and the pose its green balls give"),
 )
 
 INITIAL: dict[str, object] = {
@@ -129,7 +135,7 @@ INITIAL: dict[str, object] = {
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
-    FINAL_LEFT: None, PUSH_LEFT: None, DODGES: {},
+    FINAL_LEFT: None, PUSH_LEFT: None, DODGES: {}, DRIVE_MOVES: [], DRIVE_POSES: [],
 }
 
 __all__ = ["EVERY", "KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

@@ -248,3 +248,16 @@ class BehaviourSettings:
     search: SearchSettings
     align: AlignSettings
     release: ReleaseSettings
+
+
+@dataclass(frozen=True)
+class DriveTestSettings:
+    """Config key ``drive_test``: the scripted moves of ``corral calibrate-drive``."""
+
+    speeds: tuple[float, ...] = field(metadata={"range": (0.05, 1.0)})
+    travel_m: float = field(metadata={"range": (0.05, 0.5)})
+    turn_deg: float = field(metadata={"range": (3.0, 45.0)})
+    settle_s: float = field(metadata={"range": (0.3, 5.0)})
+    rest_s: float = field(metadata={"range": (0.1, 2.0)})
+    sim_start_x_m: float = field(metadata={"range": (0.8, 3.0)})
+

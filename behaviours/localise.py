@@ -17,7 +17,14 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.algorithms.fixes import GainLearner, Landmark, Pair, fit_pose, spread
+from behaviours.algorithms.fixes import (
+    GainLearner,
+    Landmark,
+    Pair,
+    basket_pairs,
+    fit_pose,
+    spread,
+)
 from behaviours.base import MissionBehaviour, Odometry
 from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, PLAN, POSE, SENT, SURVEY, TAKEN
 from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
@@ -102,17 +109,9 @@ class Localise(MissionBehaviour):
         stand against the basket wall, so a camera that sees them faces that wall: the one
         on the robot's left is the one at world -y, whatever the pose says.
         """
-        greens = [b for b in obs.green if b.range <= self.localise.max_range_m + 1.0]
-        if len(greens) != 2:
-            return []
-        one, other = greens
-        spacing = 2 * self.arena.green_half_spacing_m
-        if abs(math.dist(one.xy, other.xy) - spacing) > self.localise.pair_spacing_tolerance_m:
-            return []
-        left, right = (one, other) if one.y > other.y else (other, one)
-        g_pos, g_neg = self.greens()
-        wl, wr = g_neg, g_pos  # facing world -x, the robot's left is world -y
-        return [(left.xy, (wl[1], wl[2]), 1.0), (right.xy, (wr[1], wr[2]), 1.0)]
+        greens = [b.xy for b in obs.green if b.range <= self.localise.max_range_m + 1.0]
+        return basket_pairs(greens, self.arena.green_x_m, self.arena.green_half_spacing_m,
+                            self.localise.pair_spacing_tolerance_m)
 
     def correct(self, pose: Pose2,
                 obs: Observation) -> Pose2:

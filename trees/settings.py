@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from behaviours.algorithms.order import PlannerSettings
-from behaviours.config import BehaviourSettings
+from behaviours.config import BehaviourSettings, DriveTestSettings
 from config import key_name, read_yaml
 from perception.confirm import ConfirmSettings
 from perception.detector import DetectorSettings
@@ -60,6 +60,7 @@ class Settings:
     sim: SimSettings
     run: RunSettings
     log: LogSettings
+    drive_test: DriveTestSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 

@@ -5,9 +5,11 @@ Through a frame source and the real myRIO client on loopback, as on the robot.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -65,7 +67,7 @@ def _open_runlog(settings: Settings, scenario: Scenario, out: Path | None,
     return runlog
 
 
-class _Perceive:
+class SimPerceive:
     """The runner's perceive step in the embedded world.
 
     A rendered frame through the real detector, or the perception model; a frame that does
@@ -129,6 +131,24 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str
     draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed)
 
 
+@contextlib.contextmanager
+def sim_link(settings: Settings, scenario: Scenario) -> Iterator[tuple[SimulatedRobot,
+                                                                          MyRioClient]]:
+    """The simulated robot and the real myRIO client, connected over loopback; closed after."""
+    robot = SimulatedRobot(scenario, settings.sim, settings.camera, settings.myrio.frame,
+                           Gates.of(settings.detector))
+    link = dataclasses.replace(settings.myrio, host="127.0.0.1", port=robot.port)
+    client = MyRioClient(link).start()
+    try:
+        if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
+            raise RuntimeError("the simulated myRIO did not accept the connection")
+        robot.connected()
+        yield robot, client
+    finally:
+        client.close()
+        robot.close()
+
+
 def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
              live: bool = False, real_time: bool = False) -> SimResult:
     """Runs one mission in the embedded world, and writes or serves its logs.
@@ -141,14 +161,26 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     timing = Timing()
     started = time.perf_counter()
     runlog = _open_runlog(settings, scenario, out, live)  # a port in use: one line, first
-    robot = SimulatedRobot(scenario, settings.sim, settings.camera, settings.myrio.frame,
-                           Gates.of(settings.detector))
-    link = dataclasses.replace(settings.myrio, host="127.0.0.1", port=robot.port)
-    client = MyRioClient(link).start()
-    if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
-        raise RuntimeError("the simulated myRIO did not accept the connection")
-    robot.connected()
-    perceive = _Perceive(settings, robot, runlog, timing)
+    try:
+        with sim_link(settings, scenario) as (robot, client):
+            runner, reason, believed = _run(settings, scenario, robot, client, runlog, timing,
+                                            out, real_time)
+    finally:
+        if runlog is not None:
+            runlog.close()
+    timing.wall_s = time.perf_counter() - started
+    result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
+                       robot, timing)
+    if out is not None:
+        _write_outputs(out, result, scenario, reason, believed)
+    return result
+
+
+def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: MyRioClient,
+         runlog: RunLog | None, timing: Timing, out: Path | None,
+         real_time: bool) -> tuple[Runner, str, list[tuple[float, float]]]:
+    """The mission's tick loop in lock-step with the world: (runner, why it ended, poses)."""
+    perceive = SimPerceive(settings, robot, runlog, timing)
 
     def send(cmd: MotionCommand) -> None:
         client.send(cmd)
@@ -176,18 +208,8 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
                 time.sleep(max(0.0, pace + robot.world.time - time.perf_counter()))
             reason = _ending(robot, runner, status.name)
             if reason is not None:
-                break
+                return runner, reason, believed
             robot.advance()
     finally:
-        client.close()
-        robot.close()
         if log is not None:
             log.close()
-        if runlog is not None:
-            runlog.close()
-    timing.wall_s = time.perf_counter() - started
-    result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
-                       robot, timing)
-    if out is not None:
-        _write_outputs(out, result, scenario, reason, believed)
-    return result

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 from behaviours.config import LocaliseSettings
-from perception.geometry import Pose2, rotate, wrap
+from perception.geometry import Point, Pose2, rotate, wrap
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)
 Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), landmark, weight
@@ -158,3 +158,22 @@ class GainLearner:
             if self.move_fix is not None:
                 self.learn_travel((pose[0] - self.move_fix[0], pose[1] - self.move_fix[1]))
             self.move_fix, self.odo_fwd, self.odo_lat = pose[:2], [0.0, 0.0], [0.0, 0.0]
+
+
+def basket_pairs(greens: list[Point], green_x_m: float, half_spacing_m: float,
+                 tolerance_m: float) -> list[Pair]:
+    """Two green balls seen at the basket's spacing, each paired with its world place.
+
+    ``greens`` are robot-frame points. Two green balls at their known spacing are the
+    basket's, whatever the drift. They stand against the basket wall, so a camera that sees
+    them faces that wall: the one on the robot's left is the one at world -y. Empty unless
+    exactly two are given and their spacing fits within ``tolerance_m``.
+    """
+    if len(greens) != 2:
+        return []
+    one, other = greens
+    if abs(math.dist(one, other) - 2 * half_spacing_m) > tolerance_m:
+        return []
+    left, right = (one, other) if one[1] > other[1] else (other, one)
+    return [(left, (green_x_m, -half_spacing_m), 1.0), (right, (green_x_m, half_spacing_m), 1.0)]
+

@@ -1,0 +1,191 @@
+"""The drive calibration's behaviours: scripted moves, and the pose from the green balls.
+
+``corral calibrate-drive`` (trees/calibrate_drive.py) runs them in a tree of their own: a
+check that both green balls are in view, then each TimedMove in turn, while MeasurePose
+writes down every frame's pose. The fit (behaviours/algorithms/drive_fit.py) reads both.
+"""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from behaviours.algorithms.drive_fit import Move
+from behaviours.algorithms.fixes import basket_pairs, fit_pose
+from behaviours.base import Condition, MissionBehaviour
+from behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
+from behaviours.config import ArenaSettings, DriveCalibration
+from perception.geometry import Pose2, wrap
+from perception.observation import Observation
+
+SPACING_TOLERANCE_M = 0.1  # two green balls this near the basket's spacing are its pair, m
+
+
+def basket_pose(obs: Observation | None, arena: ArenaSettings) -> Pose2 | None:
+    """The robot's world pose from the basket's two green balls in ``obs``, or None."""
+    if obs is None:
+        return None
+    pairs = basket_pairs([b.xy for b in obs.green], arena.green_x_m,
+                         arena.green_half_spacing_m, SPACING_TOLERANCE_M)
+    return fit_pose(pairs, 0.0, 0.0) if pairs else None
+
+
+class GreensInView(Condition):
+    """SUCCESS when the newest frame shows both green balls at the basket's spacing."""
+
+    reads = (RAW_OBSERVATION,)
+
+    def __init__(self, arena: ArenaSettings, name: str = "Both green balls in view?") -> None:
+        super().__init__(name)
+        self.arena = arena
+
+    def update(self) -> Status:
+        """SUCCESS when :func:`basket_pose` finds the pose."""
+        pose = basket_pose(self.bb.get(RAW_OBSERVATION), self.arena)
+        self.feedback_message = "no" if pose is None else \
+            f"at ({pose.x:.2f}, {pose.y:.2f}) m from the basket"
+        return Status.FAILURE if pose is None else Status.SUCCESS
+
+
+class MeasurePose(MissionBehaviour):
+    """Always SUCCESS; appends each new frame's pose from the green balls to the record.
+
+    It reads the raw detections, stamped at their capture: confirming them would move
+    them by the very drive calibration being measured.
+    """
+
+    commands = False
+    reads = (RAW_OBSERVATION, DRIVE_POSES)
+    writes = (DRIVE_POSES,)
+
+    def __init__(self, arena: ArenaSettings, name: str = "Measure the pose") -> None:
+        super().__init__(name)
+        self.arena = arena
+        self.last_frame: int | None = None
+
+    def update(self) -> Status:
+        """Adds the pose of a new frame, if both green balls are in it."""
+        obs = self.bb.get(RAW_OBSERVATION)
+        if obs is None or obs.frame == self.last_frame:
+            return Status.SUCCESS
+        self.last_frame = obs.frame
+        pose = basket_pose(obs, self.arena)
+        if pose is not None:
+            self.bb.set(DRIVE_POSES, [*self.bb.get(DRIVE_POSES), (obs.stamp, pose)])
+        self.feedback_message = f"{len(self.bb.get(DRIVE_POSES))} poses"
+        return Status.SUCCESS
+
+
+class MoveDone(Condition):
+    """SUCCESS when the move named ``move`` is recorded already.
+
+    Progress lives on the blackboard: after the guard has held the robot the moves go on
+    where they stopped, and the one cut short is made again.
+    """
+
+    reads = (DRIVE_MOVES,)
+
+    def __init__(self, move: str) -> None:
+        super().__init__(f"{move}: done?")
+        self.move = move
+
+    def update(self) -> Status:
+        """SUCCESS when ``/calibration/moves`` holds the move."""
+        done = any(m.name == self.move for m in self.bb.get(DRIVE_MOVES))
+        return Status.SUCCESS if done else Status.FAILURE
+
+
+class ReturnToStart(MissionBehaviour):
+    """RUNNING while driving back to where the calibration began, by the green balls' pose.
+
+    A drive drifts while it moves (in heading most of all); going back to the first pose
+    measured, and facing as it did, before each move keeps both green balls in view and
+    the robot near its start. SUCCESS within ``tolerance_m`` and ``tolerance_deg``, or
+    after ``max_s``; while no fresh pose comes it holds still.
+    """
+
+    reads = (DRIVE_POSES,)
+
+    def __init__(self, name: str, drive: DriveCalibration, gain: float = 2.0,
+                 max_command: float = 0.3, min_command: float = 0.08, tolerance_m: float = 0.01,
+                 tolerance_deg: float = 1.0, max_s: float = 8.0) -> None:
+        super().__init__(name)
+        self.cal, self.gain = drive, gain
+        self.max_command, self.min_command = max_command, min_command
+        self.tolerance_m, self.tolerance = tolerance_m, math.radians(tolerance_deg)
+        self.max_s, self.since = max_s, 0.0
+
+    def initialise(self) -> None:
+        """Starts the clock."""
+        self.since = self.now
+
+    def command(self, error: float, full: float, tolerance: float) -> float:
+        """A proportional command toward ``error`` (in units of ``full`` per second)."""
+        if abs(error) <= tolerance:
+            return 0.0
+        size = max(self.min_command, min(self.max_command, self.gain * abs(error) / full))
+        return math.copysign(size, error)
+
+    def update(self) -> Status:
+        """Drives toward the first pose until within the tolerances."""
+        poses = self.bb.get(DRIVE_POSES)
+        late = self.now - self.since > self.max_s
+        if not poses or self.now - poses[-1][0] > 0.25:
+            self.drive()
+            self.feedback_message = "waiting for a pose"
+            return Status.SUCCESS if late else Status.RUNNING
+        start, here = poses[0][1], poses[-1][1]
+        ex, ey = here.relative(start.xy)
+        eyaw = wrap(start.yaw - here.yaw)
+        cal = self.cal
+        forward = self.command(ex, cal.forward_full_mps, self.tolerance_m)
+        left = self.command(ey, cal.lateral_full_mps, self.tolerance_m)
+        turn = self.command(eyaw, math.radians(cal.turn_full_deg_s), self.tolerance)
+        if late or forward == left == turn == 0.0:
+            self.feedback_message = f"at the start ({ex:+.3f}, {ey:+.3f} m)"
+            return Status.SUCCESS
+        self.drive(forward=forward, left=left, turn=turn)
+        self.feedback_message = f"back to the start: {ex:+.2f}, {ey:+.2f} m, " \
+            f"{math.degrees(eyaw):+.1f}°"
+        return Status.RUNNING
+
+
+class TimedMove(MissionBehaviour):
+    """RUNNING while holding one command for ``hold_s``, then STOP for ``settle_s``; SUCCESS.
+
+    On success the move (when the command began and stopped, when the wheels were still
+    again) is appended to ``/calibration/moves``; holding still (command 0) is not.
+    """
+
+    reads = (DRIVE_MOVES,)
+    writes = (DRIVE_MOVES,)
+
+    def __init__(self, name: str, axis: str, command: float, hold_s: float,
+                 settle_s: float) -> None:
+        super().__init__(name)
+        self.axis, self.command, self.hold_s, self.settle_s = axis, command, hold_s, settle_s
+        self.began = self.stopped = 0.0
+
+    def initialise(self) -> None:
+        """Starts the move's clock."""
+        self.began, self.stopped = self.now, 0.0
+
+    def update(self) -> Status:
+        """Holds the command, then STOP, then records the move."""
+        elapsed = self.now - self.began
+        if elapsed < self.hold_s:
+            self.drive(**{self.axis: self.command})
+            self.feedback_message = f"{self.name}: {self.command:+.2f} {self.axis}"
+            return Status.RUNNING
+        if not self.stopped:
+            self.stopped = self.now  # the first tick that sends STOP
+        if self.now - self.stopped < self.settle_s:
+            self.drive()
+            self.feedback_message = f"{self.name}: settling"
+            return Status.RUNNING
+        if self.command:  # holding still is no move to measure
+            move = Move(self.name, self.axis, self.command, self.began, self.stopped, self.now)
+            self.bb.set(DRIVE_MOVES, [*self.bb.get(DRIVE_MOVES), move])
+        self.feedback_message = f"{self.name}: done"
+        return Status.SUCCESS

@@ -1,0 +1,179 @@
+"""``corral calibrate-drive``: the drive measured by the camera, from in front of the basket.
+
+    Calibrate drive (Parallel)
+    ├── Confirm balls (for the safety guard)
+    ├── Measure the pose: each frame's pose from the two green balls
+    └── Safely
+        ├── Safety guard: fresh observation and link up, else Stop (a move cut short is
+        │       made again once it lets go: the moves done stay done, on the blackboard)
+        └── Moves (Sequence, memory)
+            ├── Both green balls in view?
+            └── for each move (forward, back, left, right at each speed, then a turn each
+                way at each): done? else back to the start, hold still, make the move
+
+Each move returns to where it began, so the robot stays within about ``travel_m`` of its
+start. The fit (behaviours/algorithms/drive_fit.py) gives ``behaviours.drive``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import py_trees
+from py_trees.common import ParallelPolicy
+from py_trees.composites import Parallel, Selector, Sequence
+from py_trees.decorators import Inverter
+
+from behaviours.algorithms.drive_fit import DriveFit, FitError, fit_drive
+from behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
+from behaviours.config import DriveCalibration
+from behaviours.drive_test import GreensInView, MeasurePose, MoveDone, ReturnToStart, TimedMove
+from behaviours.memory import ConfirmBalls
+from behaviours.safety import SafeToMove, Stop
+from sim.scenario import Scenario, generate
+from trees.runner import Runner
+from trees.settings import Settings
+from trees.simulate import SimPerceive, Timing, sim_link
+
+
+class DriveTestError(RuntimeError):
+    """The calibration could not finish; the message is one line, and nothing is written."""
+
+
+def planned_moves(settings: Settings) -> list[tuple[str, str, float, float]]:
+    """(name, axis, command, hold s) of each move, in order: each way, at each speed."""
+    test, drive = settings.drive_test, settings.behaviours.drive
+    full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
+            "turn": drive.turn_full_deg_s}
+    amount = {"forward": test.travel_m, "left": test.travel_m, "turn": test.turn_deg}
+    words = {"forward": ("forward", "back"), "left": ("left", "right"),
+             "turn": ("turn left", "turn right")}
+    out = []
+    for axis in ("forward", "left", "turn"):
+        for speed in test.speeds:
+            hold = amount[axis] / (full[axis] * speed)
+            for word, sign in zip(words[axis], (1.0, -1.0), strict=True):
+                out.append((f"{word} at {speed:.2f}", axis, sign * speed, hold))
+    return out
+
+
+def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
+    """The calibration's tree (see the drawing above)."""
+    parts, test = settings.behaviours, settings.drive_test
+    safe = SafeToMove(parts.safety)
+    guard = Sequence("Safety guard", memory=False, children=[
+        Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
+    def step(name: str, axis: str, command: float, hold: float) -> py_trees.behaviour.Behaviour:
+        return Selector(name, memory=False, children=[
+            MoveDone(name),
+            Sequence(f"Make {name}", memory=True, children=[
+                ReturnToStart(f"Back to the start: {name}", parts.drive),
+                TimedMove(f"Hold still: {name}", "forward", 0.0, 0.0, test.settle_s),
+                TimedMove(name, axis, command, hold, test.settle_s)])])
+    moves = Sequence("Moves", memory=True, children=[
+        GreensInView(parts.arena), *(step(*move) for move in planned_moves(settings))])
+    safely = Selector("Safely", memory=False, children=[guard, moves])
+    return Parallel("Calibrate drive", policy=ParallelPolicy.SuccessOnSelected(
+        [safely], synchronise=False), children=[
+            ConfirmBalls(settings.confirm, parts.drive), MeasurePose(parts.arena), safely])
+
+
+@dataclass(frozen=True)
+class DriveTest:
+    """One calibration's outcome: the fit, and in the simulator the truth beside it."""
+
+    fit: DriveFit
+    truth: DriveCalibration | None = None
+    sim_time_s: float = 0.0
+
+
+def _fit(runner: Runner, rest_s: float) -> DriveFit:
+    try:
+        return fit_drive(list(runner.watch.get(DRIVE_MOVES)), list(runner.watch.get(DRIVE_POSES)),
+                         rest_s)
+    except FitError as exc:
+        raise DriveTestError(f"calibrate-drive: {exc}; nothing written") from None
+
+
+def sim_scenario(settings: Settings, seed: int) -> Scenario:
+    """Arena ``seed`` with the robot placed in front of the basket, facing it."""
+    arena = generate(seed)
+    return dataclasses.replace(arena, name=f"{arena.name}-drive-test",
+                               start=(settings.drive_test.sim_start_x_m, 0.0, math.pi))
+
+
+def run_in_sim(settings: Settings, seed: int) -> DriveTest:
+    """The calibration on the simulated robot of arena ``seed`` (its drive as drawn)."""
+    scenario = sim_scenario(settings, seed)
+    with sim_link(settings, scenario) as (robot, client):
+        perceive = SimPerceive(settings, robot, None, Timing())
+        runner = Runner(drive_test_tree(settings), clock=lambda: robot.world.time,
+                        perceive=perceive, send=client.send, link_healthy=lambda: client.healthy)
+        limit = 600.0  # simulated seconds: far more than the moves take
+        while True:
+            status = runner.tick()
+            if status.name == "FAILURE":
+                raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m "
+                                     "ahead; nothing moved")
+            if status.name == "SUCCESS" or robot.world.time > limit:
+                break
+            robot.advance()
+        faults, sim = robot.world.faults, settings.sim
+        gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
+        truth = DriveCalibration(sim.forward_full_mps * gains[0], sim.lateral_full_mps * gains[1],
+                                 sim.turn_full_deg_s * gains[2], sim.response_time_s)
+        return DriveTest(_fit(runner, settings.drive_test.rest_s), truth, robot.world.time)
+
+
+def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
+                 stop_requested: Callable[[], bool]) -> DriveTest:
+    """The calibration on the robot: ``loop_factory(root=..., until=...)`` is its RobotLoop."""
+    def until(runner: Runner) -> str | None:
+        return "a key was pressed" if stop_requested() else None
+    loop = loop_factory(root=drive_test_tree(settings), until=until)
+    started = time.monotonic()
+    outcome = loop.run()  # type: ignore[attr-defined]
+    if outcome.status == "FAILURE":
+        raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m ahead; "
+                             "the robot was stopped")
+    if outcome.status != "SUCCESS":
+        raise DriveTestError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
+                             "stopped, nothing written")
+    return DriveTest(_fit(loop.runner, settings.drive_test.rest_s),  # type: ignore[attr-defined]
+                     None, time.monotonic() - started)
+
+
+def report(test: DriveTest, configured: DriveCalibration) -> list[str]:
+    """The measured drive against the configured one (and the truth, in the simulator)."""
+    fit, truth = test.fit, test.truth
+    rows = [("forward at full scale", "m/s", fit.forward.speed, fit.forward.uncertainty,
+             configured.forward_full_mps, truth and truth.forward_full_mps),
+            ("sideways at full scale", "m/s", fit.left.speed, fit.left.uncertainty,
+             configured.lateral_full_mps, truth and truth.lateral_full_mps),
+            ("turn at full scale", "deg/s", fit.turn.speed, fit.turn.uncertainty,
+             configured.turn_full_deg_s, truth and truth.turn_full_deg_s),
+            ("response time", "s", fit.response_time_s, fit.response_uncertainty_s,
+             configured.response_time_s, truth and truth.response_time_s)]
+    lines = []
+    for label, unit, value, spread, was, real in rows:
+        line = f"{label:24s} {value:7.3f} ± {spread:.3f} {unit:5s} (configured {was:.3f}"
+        if real:
+            line += f"; true {real:.3f}, off {100 * (value / real - 1):+.1f} %"
+        lines.append(line + ")")
+    lines.append(f"the command's dead time {1000 * fit.dead_time_s:.0f} ms; the robot went at "
+                 f"most {fit.farthest_m:.2f} m from its start")
+    return lines
+
+
+def overlay(fit: DriveFit) -> str:
+    """The ``--config`` overlay with the measured ``behaviours.drive``."""
+    return ("# corral calibrate-drive: the drive as the camera measured it\n"
+            "behaviours:\n  drive:\n"
+            f"    forward_full_mps: {fit.forward.speed:.4f}\n"
+            f"    lateral_full_mps: {fit.left.speed:.4f}\n"
+            f"    turn_full_deg_s: {fit.turn.speed:.3f}\n"
+            f"    response_time_s: {fit.response_time_s:.3f}\n")
