@@ -8,6 +8,7 @@ writes down every frame's pose. The fit (behaviours/algorithms/drive_fit.py) rea
 from __future__ import annotations
 
 import math
+import statistics
 
 from py_trees.common import Status
 
@@ -19,33 +20,62 @@ from behaviours.config import ArenaSettings, DriveCalibration
 from perception.geometry import Pose2, wrap
 from perception.observation import Observation
 
-SPACING_TOLERANCE_M = 0.1  # two green balls this near the basket's spacing are its pair, m
+SPACING_TOLERANCE_M = 0.05  # two green balls this near the basket's spacing are its pair, m
+MAX_RANGE_M = 2.5  # the basket's green balls are nearer than this; farther ones are not them, m
 
 
 def basket_pose(obs: Observation | None, arena: ArenaSettings) -> Pose2 | None:
-    """The robot's world pose from the basket's two green balls in ``obs``, or None."""
+    """The robot's world pose from the basket's two green balls in ``obs``, or None.
+
+    Of the green blobs in range, the pair nearest the basket's spacing is taken: a green
+    thing seen over the basket wall is farther, and rarely at that spacing from a ball.
+    """
     if obs is None:
         return None
-    pairs = basket_pairs([b.xy for b in obs.green], arena.green_x_m,
-                         arena.green_half_spacing_m, SPACING_TOLERANCE_M)
-    return fit_pose(pairs, 0.0, 0.0) if pairs else None
+    near = [b.xy for b in obs.green if b.range <= MAX_RANGE_M]
+    spacing = 2 * arena.green_half_spacing_m
+    pairs = sorted(((abs(math.dist(a, b) - spacing), [a, b])
+                    for k, a in enumerate(near) for b in near[k + 1:]), key=lambda t: t[0])
+    if not pairs:
+        return None
+    matched = basket_pairs(pairs[0][1], arena.green_x_m, arena.green_half_spacing_m,
+                           SPACING_TOLERANCE_M)
+    return fit_pose(matched, 0.0, 0.0) if matched else None
 
 
-class GreensInView(Condition):
-    """SUCCESS when the newest frame shows both green balls at the basket's spacing."""
+def median_pose(poses: list[Pose2]) -> Pose2:
+    """The component-wise median of ``poses`` (a wrong frame or two do not move it)."""
+    yaw0 = poses[0].yaw
+    return Pose2(statistics.median(p.x for p in poses), statistics.median(p.y for p in poses),
+                 yaw0 + statistics.median(wrap(p.yaw - yaw0) for p in poses))
+
+
+class SeeGreens(MissionBehaviour):
+    """RUNNING, still, until a frame shows both green balls at the basket's spacing.
+
+    SUCCESS then; FAILURE when none has for ``wait_s`` (the robot is not facing the basket).
+    """
 
     reads = (RAW_OBSERVATION,)
 
-    def __init__(self, arena: ArenaSettings, name: str = "Both green balls in view?") -> None:
+    def __init__(self, arena: ArenaSettings, wait_s: float = 3.0,
+                 name: str = "See both green balls") -> None:
         super().__init__(name)
-        self.arena = arena
+        self.arena, self.wait_s, self.since = arena, wait_s, 0.0
+
+    def initialise(self) -> None:
+        """Starts the clock."""
+        self.since = self.now
 
     def update(self) -> Status:
-        """SUCCESS when :func:`basket_pose` finds the pose."""
+        """SUCCESS when :func:`basket_pose` finds the pose; FAILURE after ``wait_s``."""
         pose = basket_pose(self.bb.get(RAW_OBSERVATION), self.arena)
-        self.feedback_message = "no" if pose is None else \
-            f"at ({pose.x:.2f}, {pose.y:.2f}) m from the basket"
-        return Status.FAILURE if pose is None else Status.SUCCESS
+        if pose is not None:
+            self.feedback_message = f"at ({pose.x:.2f}, {pose.y:.2f}) m from the basket"
+            return Status.SUCCESS
+        self.drive()
+        self.feedback_message = "waiting for both green balls"
+        return Status.FAILURE if self.now - self.since > self.wait_s else Status.RUNNING
 
 
 class MeasurePose(MissionBehaviour):
@@ -107,9 +137,14 @@ class ReturnToStart(MissionBehaviour):
 
     reads = (DRIVE_POSES,)
 
-    def __init__(self, name: str, drive: DriveCalibration, gain: float = 2.0,
-                 max_command: float = 0.3, min_command: float = 0.08, tolerance_m: float = 0.01,
-                 tolerance_deg: float = 1.0, max_s: float = 8.0) -> None:
+    START_FRAMES = 15  # the start is the median of the first this many poses (at rest)
+    RECENT_FRAMES = 8  # where the robot is: the median of the last this many poses
+    MAX_AWAY_M = 0.8  # farther than this from the start is a wrong pose, not a drift: FAILURE
+
+    def __init__(self, name: str, drive: DriveCalibration, gain: float = 1.5,
+                 max_command: float = 0.3, min_command: float = 0.08,
+                 tolerance_m: float = 0.015, tolerance_deg: float = 1.5,
+                 max_s: float = 6.0) -> None:
         super().__init__(name)
         self.cal, self.gain = drive, gain
         self.max_command, self.min_command = max_command, min_command
@@ -131,13 +166,17 @@ class ReturnToStart(MissionBehaviour):
         """Drives toward the first pose until within the tolerances."""
         poses = self.bb.get(DRIVE_POSES)
         late = self.now - self.since > self.max_s
-        if not poses or self.now - poses[-1][0] > 0.25:
+        if len(poses) < self.START_FRAMES or self.now - poses[-1][0] > 0.25:
             self.drive()
-            self.feedback_message = "waiting for a pose"
+            self.feedback_message = "waiting for poses"
             return Status.SUCCESS if late else Status.RUNNING
-        start, here = poses[0][1], poses[-1][1]
+        start = median_pose([p for _, p in poses[:self.START_FRAMES]])
+        here = median_pose([p for _, p in poses[-self.RECENT_FRAMES:]])
         ex, ey = here.relative(start.xy)
         eyaw = wrap(start.yaw - here.yaw)
+        if math.hypot(ex, ey) > self.MAX_AWAY_M:
+            self.feedback_message = f"{math.hypot(ex, ey):.2f} m from the start: a wrong pose"
+            return Status.FAILURE
         cal = self.cal
         forward = self.command(ex, cal.forward_full_mps, self.tolerance_m)
         left = self.command(ey, cal.lateral_full_mps, self.tolerance_m)

@@ -251,11 +251,11 @@ run:                          # the robot's tick loop (corral run)
 
 drive_test:                   # corral calibrate-drive: scripted moves watched by the camera, from in front of the basket
   speeds: [0.3, 0.6]          # each move is made at each of these commands, each way, fraction of full scale
-  travel_m: 0.25              # a move forward, back, left or right is timed for this travel at the configured speed, m
+  travel_m: 0.30              # a move forward, back, left or right is timed for this travel at the configured speed, m
   turn_deg: 10.0              # a turn each way is timed for this angle at the configured rate (both green balls stay in view), deg
-  settle_s: 1.2               # STOP held after each move, so the wheels are still before the next, s
-  rest_s: 0.3                 # the last this long of each wait is the pose at rest (medianed), s
-  sim_start_x_m: 1.3          # --sim places the robot this far in front of the basket, facing it, m
+  settle_s: 1.6               # STOP held after each move, so the wheels are still before the next, s
+  rest_s: 0.8                 # the last this long of each wait is the pose at rest (medianed), s
+  sim_start_x_m: 1.6          # --sim places the robot this far in front of the basket, facing it (on the robot: about as far), m
 
 log:                          # run.mcap (corral sim/bench --out/run) and the live view (--live), for Foxglove
   mcap: true                  # write run.mcap beside the other files of a run, bool

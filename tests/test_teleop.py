@@ -106,3 +106,42 @@ def _drain(fd: int, into: list[bytes]) -> None:
             into.append(chunk)
     except OSError:
         pass
+
+
+def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
+    """A Twist from Foxglove's Teleop panel (client publish over the live WebSocket) is a
+    key press: its command is sent, limited to --speed, and STOP follows the hold time."""
+    import json
+    import struct
+
+    import websockets.sync.client as ws_client
+
+    from transport.codec import STOP, MotionCommand
+    from trees.teleop import DEAD_MAN_S, DeadMan, TeleopPanel, serve_panel
+
+    now = [100.0]
+    dead_man = DeadMan()
+    listener = TeleopPanel(dead_man, 0.5, clock=lambda: now[0])
+    server = serve_panel(dead_man, 0.5, "127.0.0.1", 0, listener)
+    try:
+        with ws_client.connect(f"ws://127.0.0.1:{server.port}",
+                               subprotocols=["foxglove.sdk.v1"]) as ws:
+            assert json.loads(ws.recv())["op"] == "serverInfo"
+            ws.send(json.dumps({"op": "advertise", "channels": [
+                {"id": 1, "topic": "/cmd_vel", "encoding": "json",
+                 "schemaName": "geometry_msgs/Twist"}]}))
+            twist = {"linear": {"x": 0.9, "y": 0.0, "z": 0.0},
+                     "angular": {"x": 0.0, "y": 0.0, "z": -0.2}}
+            ws.send(bytes([1]) + struct.pack("<I", 1) + json.dumps(twist).encode())
+            assert listener.received.wait(5.0)
+    finally:
+        server.stop()
+    assert dead_man.now(100.0) == MotionCommand(forward=0.5, turn=-0.2)  # limited to --speed
+    assert dead_man.now(100.0 + DEAD_MAN_S + 0.01) == STOP
+
+
+def test_a_malformed_twist_is_ignored():
+    from trees.teleop import twist_command
+    assert twist_command(b"not json", 0.3) is None
+    assert twist_command(b'{"linear": {"x": "nan"}}', 0.3) is None
+    assert twist_command(b'{"linear": {"x": -2}, "angular": {"z": 0.1}}', 0.3).forward == -0.3

@@ -7,6 +7,7 @@ everywhere.
 from __future__ import annotations
 
 import argparse
+import sys
 
 from transport.client import LinkSettings
 from trees.settings import Settings, SettingsError, load_settings
@@ -64,3 +65,33 @@ def link_from(settings: Settings, args: argparse.Namespace) -> LinkSettings:
         return settings.myrio
     host, port = parse_address(args.myrio)
     return dataclasses.replace(settings.myrio, host=host, port=port)
+
+
+def live_host(args: argparse.Namespace) -> str:
+    """Where ``--live`` serves: loopback, or ``--live-host ADDRESS`` with a one-line warning.
+
+    The address must be one of this machine's (it is bound, not reached).
+    """
+    import ipaddress
+    import socket
+
+    host = getattr(args, "live_host", None)
+    if host is None:
+        return "127.0.0.1"
+    if not getattr(args, "live", False):
+        raise SettingsError("--live-host: goes with --live (where to serve the live view)")
+    try:
+        ipaddress.ip_address(host)
+    except ValueError:
+        raise SettingsError(f"--live-host: expected an IP address of this machine, got "
+                            f"{host!r}") from None
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
+            probe.bind((host, 0))
+    except OSError as exc:
+        raise SettingsError(f"--live-host {host}: not an address of this machine "
+                            f"({exc.strerror})") from None
+    print(f"warning: --live-host {host}: anyone on that network can watch this run "
+          "(read-only)", file=sys.stderr, flush=True)
+    return host
+

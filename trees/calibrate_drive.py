@@ -7,7 +7,7 @@
         ├── Safety guard: fresh observation and link up, else Stop (a move cut short is
         │       made again once it lets go: the moves done stay done, on the blackboard)
         └── Moves (Sequence, memory)
-            ├── Both green balls in view?
+            ├── See both green balls (a few seconds, else the calibration fails)
             └── for each move (forward, back, left, right at each speed, then a turn each
                 way at each): done? else back to the start, hold still, make the move
 
@@ -17,11 +17,19 @@ start. The fit (behaviours/algorithms/drive_fit.py) gives ``behaviours.drive``.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import os
+import select
+import termios
+import threading
 import time
-from collections.abc import Callable
+import tty
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
 
 import py_trees
 from py_trees.common import ParallelPolicy
@@ -31,9 +39,10 @@ from py_trees.decorators import Inverter
 from behaviours.algorithms.drive_fit import DriveFit, FitError, fit_drive
 from behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
 from behaviours.config import DriveCalibration
-from behaviours.drive_test import GreensInView, MeasurePose, MoveDone, ReturnToStart, TimedMove
+from behaviours.drive_test import MeasurePose, MoveDone, ReturnToStart, SeeGreens, TimedMove
 from behaviours.memory import ConfirmBalls
 from behaviours.safety import SafeToMove, Stop
+from sim.faults import Faults
 from sim.scenario import Scenario, generate
 from trees.runner import Runner
 from trees.settings import Settings
@@ -75,7 +84,7 @@ def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                 TimedMove(f"Hold still: {name}", "forward", 0.0, 0.0, test.settle_s),
                 TimedMove(name, axis, command, hold, test.settle_s)])])
     moves = Sequence("Moves", memory=True, children=[
-        GreensInView(parts.arena), *(step(*move) for move in planned_moves(settings))])
+        SeeGreens(parts.arena), *(step(*move) for move in planned_moves(settings))])
     safely = Selector("Safely", memory=False, children=[guard, moves])
     return Parallel("Calibrate drive", policy=ParallelPolicy.SuccessOnSelected(
         [safely], synchronise=False), children=[
@@ -89,6 +98,7 @@ class DriveTest:
     fit: DriveFit
     truth: DriveCalibration | None = None
     sim_time_s: float = 0.0
+    true_farthest_m: float | None = None  # in the simulator: how far the body really went
 
 
 def _fit(runner: Runner, rest_s: float) -> DriveFit:
@@ -106,6 +116,16 @@ def sim_scenario(settings: Settings, seed: int) -> Scenario:
                                start=(settings.drive_test.sim_start_x_m, 0.0, math.pi))
 
 
+def sim_truth(settings: Settings, scenario: Scenario) -> DriveCalibration:
+    """The simulated robot's true drive: the world's, times the gains its seed draws."""
+    sim = settings.sim
+    faults = None if sim.world == "ideal" else Faults(
+        sim.profile, scenario.seed, (scenario.length, scenario.width), sim.wall_height_m)
+    gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
+    return DriveCalibration(sim.forward_full_mps * gains[0], sim.lateral_full_mps * gains[1],
+                            sim.turn_full_deg_s * gains[2], sim.response_time_s)
+
+
 def run_in_sim(settings: Settings, seed: int) -> DriveTest:
     """The calibration on the simulated robot of arena ``seed`` (its drive as drawn)."""
     scenario = sim_scenario(settings, seed)
@@ -114,19 +134,18 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
         runner = Runner(drive_test_tree(settings), clock=lambda: robot.world.time,
                         perceive=perceive, send=client.send, link_healthy=lambda: client.healthy)
         limit = 600.0  # simulated seconds: far more than the moves take
+        farthest = 0.0
         while True:
             status = runner.tick()
+            farthest = max(farthest, math.dist(robot.world.pose[:2], scenario.start[:2]))
             if status.name == "FAILURE":
                 raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m "
                                      "ahead; nothing moved")
             if status.name == "SUCCESS" or robot.world.time > limit:
                 break
             robot.advance()
-        faults, sim = robot.world.faults, settings.sim
-        gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
-        truth = DriveCalibration(sim.forward_full_mps * gains[0], sim.lateral_full_mps * gains[1],
-                                 sim.turn_full_deg_s * gains[2], sim.response_time_s)
-        return DriveTest(_fit(runner, settings.drive_test.rest_s), truth, robot.world.time)
+        return DriveTest(_fit(runner, settings.drive_test.rest_s), sim_truth(settings, scenario),
+                         robot.world.time, farthest)
 
 
 def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
@@ -164,8 +183,13 @@ def report(test: DriveTest, configured: DriveCalibration) -> list[str]:
         if real:
             line += f"; true {real:.3f}, off {100 * (value / real - 1):+.1f} %"
         lines.append(line + ")")
-    lines.append(f"the command's dead time {1000 * fit.dead_time_s:.0f} ms; the robot went at "
-                 f"most {fit.farthest_m:.2f} m from its start")
+    went = f"{fit.farthest_m:.2f} m" if test.true_farthest_m is None else \
+        f"{fit.farthest_m:.2f} m (truly {test.true_farthest_m:.2f} m)"
+    lines.append(f"the command's dead time {1000 * fit.dead_time_s:.0f} ms; at rest the robot "
+                 f"was at most {went} from its start")
+    if fit.skipped:
+        lines.append(f"not measured (both green balls not seen enough at rest): "
+                     f"{', '.join(fit.skipped)}")
     return lines
 
 
@@ -177,3 +201,39 @@ def overlay(fit: DriveFit) -> str:
             f"    lateral_full_mps: {fit.left.speed:.4f}\n"
             f"    turn_full_deg_s: {fit.turn.speed:.3f}\n"
             f"    response_time_s: {fit.response_time_s:.3f}\n")
+
+
+def write_overlay(path: Path, fit: DriveFit) -> None:
+    """Writes the overlay, or one line naming the file when it cannot be written."""
+    try:
+        path.write_text(overlay(fit))
+    except OSError as exc:
+        raise DriveTestError(f"calibrate-drive: --out {path}: {exc.strerror}") from None
+
+
+@contextlib.contextmanager
+def any_key_stops(stream: TextIO) -> Iterator[Callable[[], bool]]:
+    """Whether a key was pressed on ``stream`` (a terminal: raw mode, restored after)."""
+    pressed = threading.Event()
+    if not stream.isatty():
+        yield pressed.is_set
+        return
+    fd = stream.fileno()
+    saved = termios.tcgetattr(fd)
+    done = threading.Event()
+
+    def watch() -> None:
+        while not done.is_set():
+            if select.select([fd], [], [], 0.05)[0]:
+                os.read(fd, 1)
+                pressed.set()
+                return
+    tty.setcbreak(fd)
+    thread = threading.Thread(target=watch, name="any key", daemon=True)
+    thread.start()
+    try:
+        yield pressed.is_set
+    finally:
+        done.set()
+        thread.join(1.0)
+        termios.tcsetattr(fd, termios.TCSADRAIN, saved)

@@ -14,8 +14,10 @@ from collections.abc import Callable, Sequence
 from perception.calibrate import CalibrationError
 from perception.realsense import CameraError
 from sim.scenario import ScenarioError
+from trees.calibrate_drive import DriveTestError
 from trees.commands_robot import (
     cmd_calibrate,
+    cmd_calibrate_drive,
     cmd_check,
     cmd_myrio_stub,
     cmd_perceive,
@@ -28,12 +30,20 @@ from trees.runner import MissionError
 from trees.settings import SettingsError
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
-                                            CalibrationError, LiveViewError, MissionError)
+                                            CalibrationError, LiveViewError, MissionError,
+                                            DriveTestError)
 
 
 def _add_myrio(p: argparse.ArgumentParser) -> None:
     p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
                    "myrio.host and myrio.port)")
+
+
+def _add_live_host(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--live-host", metavar="ADDRESS",
+                   help="with --live: serve on this address of the robot's PC instead of "
+                        "loopback, so a laptop on its network can watch (read-only; anyone "
+                        "on that network can)")
 
 
 def _add_config(p: argparse.ArgumentParser) -> None:
@@ -112,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--live", action="store_true",
                    help="serve the run.mcap channels live on 127.0.0.1:<log.live_port> for "
                         "Foxglove (Open connection, Foxglove WebSocket)")
+    _add_live_host(p)
     p.add_argument("--real-time", action="store_true",
                    help="with --live: simulated seconds take wall seconds, so you can watch")
     _add_config(p)
@@ -171,6 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "run.mcap (for Foxglove) beside it")
     p.add_argument("--live", action="store_true",
                    help="serve the run live on 127.0.0.1:<log.live_port> for Foxglove")
+    _add_live_host(p)
     _add_config(p)
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("check", help="the pre-flight check: camera, mounting, colours, link",
@@ -196,8 +208,41 @@ def build_parser() -> argparse.ArgumentParser:
     _add_myrio(p)
     p.add_argument("--speed", type=float, default=0.3,
                    help="command of each key, a fraction of full scale (default 0.3)")
+    p.add_argument("--live", action="store_true",
+                   help="also take Foxglove's Teleop panel (geometry_msgs/Twist, JSON) on "
+                        "127.0.0.1:<log.live_port>, with the same dead man's switch")
+    _add_live_host(p)
     _add_config(p)
     p.set_defaults(func=cmd_teleop)
+
+    p = sub.add_parser("calibrate-drive", help="measure the drive with the camera, from in "
+                                               "front of the basket",
+                       description="Drives a short scripted sequence (forward and back, left "
+                                   "and right, a turn each way, each at two speeds, back to "
+                                   "the start before each) with both green balls in view, "
+                                   "measures each move from the green balls' pose, and fits "
+                                   "behaviours.drive: the full-scale speeds, the turn rate "
+                                   "and the response time. Prints them against the "
+                                   "configured ones; --out writes the --config overlay. Any "
+                                   "key or the safety guard stops the robot.")
+    _add_myrio(p)
+    p.add_argument("--camera", metavar="FILE",
+                   help="a .bag/.db3 recording instead of the live camera (to try the "
+                        "pipeline: a recording does not follow the commands)")
+    p.add_argument("--out", metavar="FILE", help="write the measured behaviours.drive here")
+    p.add_argument("--sim", action="store_true",
+                   help="the same sequence on the embedded world's robot, placed "
+                        "drive_test.sim_start_x_m in front of the basket")
+    p.add_argument("--seed", type=int, default=1,
+                   help="with --sim: the arena, and so the simulated drive's drawn gains "
+                        "(default 1)")
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+                   help="with --sim: how the simulated robot errs (default sim.world)")
+    p.add_argument("--perception", choices=("render", "model"),
+                   help="with --sim: rendered frames through the detector, or the model "
+                        "(default sim.perception)")
+    _add_config(p)
+    p.set_defaults(func=cmd_calibrate_drive)
     return parser
 
 

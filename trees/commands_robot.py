@@ -11,8 +11,8 @@ import sys
 from pathlib import Path
 
 from perception.realsense import CameraError
-from trees.args import link_from, port_number, settings_from
-from trees.settings import SettingsError
+from trees.args import link_from, live_host, port_number, settings_from, with_overrides
+from trees.settings import Settings, SettingsError
 
 
 def cmd_myrio_stub(args: argparse.Namespace) -> int:
@@ -159,12 +159,13 @@ def cmd_teleop(args: argparse.Namespace) -> int:
         raise SettingsError("corral teleop: needs a terminal to read keys from (stdin is not "
                             "one)")
     link = link_from(settings, args)
+    panel = (live_host(args), settings.log.live_port) if args.live else None
     print(f"teleop: myRIO at {link.host}:{link.port}, speed {args.speed:g}, frames at "
           f"{settings.run.tick_hz:g} Hz; STOP {teleop.DEAD_MAN_S:g} s after the last key",
           flush=True)
     client = MyRioClient(link).start()
     try:
-        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed)
+        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed, panel=panel)
     finally:
         client.close()  # STOP last
     print(f"teleop: {sent} frames sent; the last was STOP", flush=True)
@@ -191,11 +192,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
     mcap = Path(args.log).parent / "run.mcap" if args.log and settings.log.mcap else None
     arena = settings.behaviours.arena
+    host = live_host(args)
     runlog = None if mcap is None and not args.live else RunLog(
         settings.log, settings.camera, (arena.length_m, arena.width_m), mcap,
-        live=args.live, ball_diameter_m=settings.detector.ball_diameter_m, never_wait=True)
+        live=args.live, ball_diameter_m=settings.detector.ball_diameter_m, never_wait=True,
+        live_host=host)
     if runlog is not None and runlog.port is not None:
-        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection)", flush=True)
+        print(f"live view: ws://{host}:{runlog.port} (Foxglove: Open connection)", flush=True)
     source: RealSenseCamera | Replay
     try:
         if args.camera:
@@ -233,3 +236,59 @@ def cmd_run(args: argparse.Namespace) -> int:
           f"{extra}, {outcome.bad_frames} unreadable; STOP in {outcome.stop_ticks} ticks); "
           "the robot was stopped")
     return 1 if outcome.status == "FAILURE" else 0
+
+
+def cmd_calibrate_drive(args: argparse.Namespace) -> int:
+    """``corral calibrate-drive``."""
+    from trees import calibrate_drive as drive_test
+
+    settings = with_overrides(settings_from(args), args)
+    out = Path(args.out) if args.out else None
+    if out is not None and not out.parent.is_dir():  # before anything moves
+        raise SettingsError(f"--out {out}: no such folder: {out.parent}")
+    configured = settings.behaviours.drive
+    if args.sim:
+        print(f"calibrate-drive: simulated robot of arena {args.seed}, {settings.sim.world} "
+              f"world, {settings.drive_test.sim_start_x_m:g} m in front of the basket",
+              flush=True)
+        test = drive_test.run_in_sim(settings, args.seed)
+    else:
+        test = _drive_test_on_robot(settings, args)
+    print("\n".join(drive_test.report(test, configured)))
+    if out is not None:
+        drive_test.write_overlay(out, test.fit)
+        print(f"wrote {out} (use it with --config)")
+    return 0
+
+
+def _drive_test_on_robot(settings: Settings, args: argparse.Namespace) -> object:
+    import time
+
+    from perception.feed import FrameFeed
+    from perception.realsense import RealSenseCamera, Replay
+    from transport.client import MyRioClient
+    from trees import calibrate_drive as drive_test
+    from trees.robot import RobotLoop
+
+    link = link_from(settings, args)
+    source: RealSenseCamera | Replay
+    if args.camera:
+        source = Replay(args.camera)
+        print("calibrate-drive: a recording does not follow the commands: use it to try the "
+              "pipeline, not for figures", flush=True)
+    else:
+        source = RealSenseCamera(settings.camera, wait_ms=int(settings.run.camera_wait_s * 1000),
+                                 lost_s=settings.run.camera_lost_s)
+    print(f"calibrate-drive: camera {source.describe()}; myRIO {link.host}:{link.port}; the "
+          "robot moves about in front of the basket. Any key stops it.", flush=True)
+    client = MyRioClient(link).start()
+    feed = FrameFeed(source.frames(), time.monotonic).start()
+    try:
+        with drive_test.any_key_stops(sys.stdin) as pressed:
+            return drive_test.run_on_robot(
+                settings, lambda **kw: RobotLoop(settings, feed, client, filters=(), **kw),
+                pressed)
+    finally:
+        feed.close()
+        client.close()  # STOP last
+        source.close()

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from config import key_name
-from trees.args import settings_from, with_overrides
+from trees.args import live_host, settings_from, with_overrides
 from trees.settings import SettingsError
 
 
@@ -23,7 +23,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("runs") / scenario.name
     if args.real_time and not args.live:
         raise SettingsError("--real-time: goes with --live (paces the run for a viewer)")
-    result = simulate(settings, scenario, out, live=args.live, real_time=args.real_time)
+    result = simulate(settings, scenario, out, live=args.live, real_time=args.real_time,
+                      live_host=live_host(args))
     s = result.summary
     if args.json:
         print(json.dumps(s))

@@ -20,9 +20,11 @@ import dataclasses
 import logging
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TextIO
+
+import py_trees
 
 from perception.detector import BadFrame, Detector
 from perception.feed import FrameFeed
@@ -32,7 +34,7 @@ from transport.client import MyRioClient
 from transport.codec import STOP, MotionCommand
 from trees.mission import command_filters, create_mission_tree
 from trees.runlog import ArenaBall, RunLog, tick_view
-from trees.runner import Runner
+from trees.runner import CommandFilter, Runner
 from trees.settings import Settings
 
 log = logging.getLogger(__name__)
@@ -68,7 +70,14 @@ class RobotLoop:
     def __init__(self, settings: Settings, feed: FrameFeed, client: MyRioClient,
                  clock: Callable[[], float] = time.monotonic,
                  sleep: Callable[[float], None] = time.sleep,
-                 log_file: TextIO | None = None, runlog: RunLog | None = None) -> None:
+                 log_file: TextIO | None = None, runlog: RunLog | None = None,
+                 root: py_trees.behaviour.Behaviour | None = None,
+                 filters: Sequence[CommandFilter] | None = None,
+                 until: Callable[[Runner], str | None] | None = None) -> None:
+        """The mission's tree and filters unless ``root`` and ``filters`` say otherwise.
+
+        ``until``, asked after every tick, ends the run with its reason when it gives one.
+        """
         self.feed, self.clock, self.sleep = feed, clock, sleep
         self.runlog = runlog  # run.mcap and the live view, when asked for
         a = settings.behaviours.arena  # what the robot knows of the arena: where the greens stand
@@ -83,9 +92,11 @@ class RobotLoop:
         def send(cmd: MotionCommand) -> None:
             client.send(cmd)
             self.stop_ticks += cmd == STOP
-        self.runner = Runner(create_mission_tree(settings), clock=clock, perceive=self.perceive,
-                             send=send, link_healthy=lambda: client.healthy, log=log_file,
-                             filters=command_filters(settings))
+        self.until = until
+        self.runner = Runner(create_mission_tree(settings) if root is None else root,
+                             clock=clock, perceive=self.perceive, send=send,
+                             link_healthy=lambda: client.healthy, log=log_file,
+                             filters=command_filters(settings) if filters is None else filters)
 
     def perceive(self) -> Observation | None:
         """The newest Observation; a new one only when a new frame came."""
@@ -137,6 +148,11 @@ class RobotLoop:
                 if status != "RUNNING":
                     self.runner.stop()
                     reason = f"mission {status.lower()}"
+                    break
+                why = None if self.until is None else self.until(self.runner)
+                if why is not None:
+                    self.runner.stop()
+                    reason = why
                     break
                 next_tick += self.period
                 delay = next_tick - self.clock()

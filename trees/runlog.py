@@ -166,8 +166,9 @@ class RunLog:
 
     def __init__(self, settings: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
-                 ball_diameter_m: float = 0.072, never_wait: bool = False) -> None:
-        self.settings, self.camera = settings, camera
+                 ball_diameter_m: float = 0.072, never_wait: bool = False,
+                 live_host: str = "127.0.0.1") -> None:
+        self.settings, self.camera, self.live_host = settings, camera, live_host
         self.ball_d = ball_diameter_m
         self.context = Context()
         ctx = self.context
@@ -176,12 +177,12 @@ class RunLog:
         self.server = None
         if live:
             try:
-                self.server = foxglove.start_server(name="corral", host="127.0.0.1",
+                self.server = foxglove.start_server(name="corral", host=live_host,
                                                     port=settings.live_port, context=ctx)
             except RuntimeError as exc:  # the SDK's one error type: a port in use, mostly
                 if self.writer is not None:
                     self.writer.close()
-                raise LiveViewError(f"--live: cannot serve on 127.0.0.1:{settings.live_port} "
+                raise LiveViewError(f"--live: cannot serve on {live_host}:{settings.live_port} "
                                     f"(log.live_port): {exc}") from None
         self.image = CompressedImageChannel("/camera/image", context=ctx)
         self.calibration = CameraCalibrationChannel("/camera/calibration", context=ctx)

@@ -55,14 +55,14 @@ def _fresh(path: Path) -> Path:
 
 
 def _open_runlog(settings: Settings, scenario: Scenario, out: Path | None,
-                 live: bool) -> RunLog | None:
+                 live: bool, live_host: str = "127.0.0.1") -> RunLog | None:
     """The run's Foxglove channels (a file in ``out``, a live server), or None for neither."""
     mcap = None if out is None or not settings.log.mcap else _fresh(out / "run.mcap")
     runlog = None if mcap is None and not live else RunLog(
         settings.log, settings.camera, (scenario.length, scenario.width), mcap, live=live,
-        ball_diameter_m=settings.detector.ball_diameter_m)
+        ball_diameter_m=settings.detector.ball_diameter_m, live_host=live_host)
     if runlog is not None and runlog.port is not None:
-        print(f"live view: ws://127.0.0.1:{runlog.port} (Foxglove: Open connection, "
+        print(f"live view: ws://{live_host}:{runlog.port} (Foxglove: Open connection, "
               "Foxglove WebSocket)", flush=True)
     return runlog
 
@@ -150,17 +150,18 @@ def sim_link(settings: Settings, scenario: Scenario) -> Iterator[tuple[Simulated
 
 
 def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
-             live: bool = False, real_time: bool = False) -> SimResult:
+             live: bool = False, real_time: bool = False,
+             live_host: str = "127.0.0.1") -> SimResult:
     """Runs one mission in the embedded world, and writes or serves its logs.
 
     With ``out``, summary.json, ticks.jsonl, tree.json, trajectory.png and run.mcap go
-    there; with ``live``, the run.mcap channels are served on 127.0.0.1 (``log.live_port``)
-    for Foxglove; ``real_time`` paces simulated time to the wall clock, so a person can
-    watch.
+    there; with ``live``, the run.mcap channels are served on ``live_host`` (loopback by
+    default; port ``log.live_port``) for Foxglove; ``real_time`` paces simulated time to
+    the wall clock, so a person can watch.
     """
     timing = Timing()
     started = time.perf_counter()
-    runlog = _open_runlog(settings, scenario, out, live)  # a port in use: one line, first
+    runlog = _open_runlog(settings, scenario, out, live, live_host)  # a port in use: first
     try:
         with sim_link(settings, scenario) as (robot, client):
             runner, reason, believed = _run(settings, scenario, robot, client, runlog, timing,

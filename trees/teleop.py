@@ -10,17 +10,25 @@ swapped sign in ``myrio.frame`` shows at once.
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import select
 import sys
 import termios
+import threading
 import time
 import tty
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import TextIO
+
+import foxglove
+from foxglove.websocket import Capability, Client, ClientChannel, ServerListener, WebSocketServer
 
 from transport.client import MyRioClient
 from transport.codec import STOP, FrameMap, MotionCommand, encode, raw_values
+from trees.runlog import LiveViewError
 
 DEAD_MAN_S = 0.3  # no key for this long: STOP
 QUIT_KEYS = {"\x1b", "\x03"}  # Esc, Ctrl-C
@@ -44,19 +52,80 @@ def command_for(key: str, speed: float) -> MotionCommand | None:
 
 @dataclass
 class DeadMan:
-    """The command to send now: the last key's, until ``hold_s`` after it; then STOP."""
+    """The command to send now: the last key's, until ``hold_s`` after it; then STOP.
+
+    Keys come from the terminal and, with ``--live``, from Foxglove's Teleop panel on the
+    server's thread: a lock keeps each command with its time.
+    """
 
     hold_s: float = DEAD_MAN_S
     command: MotionCommand = STOP
     pressed_at: float = -1e9
+    lock: threading.Lock = field(default_factory=threading.Lock)
 
     def key(self, cmd: MotionCommand, now: float) -> None:
         """A driving key was pressed at ``now``."""
-        self.command, self.pressed_at = cmd, now
+        with self.lock:
+            self.command, self.pressed_at = cmd, now
 
     def now(self, now: float) -> MotionCommand:
         """The command to send at ``now``: STOP once no key came for the hold time."""
-        return self.command if now - self.pressed_at <= self.hold_s else STOP
+        with self.lock:
+            return self.command if now - self.pressed_at <= self.hold_s else STOP
+
+
+def twist_command(data: bytes, speed: float) -> MotionCommand | None:
+    """The command a Teleop panel's ``geometry_msgs/Twist`` (JSON) asks for, or None.
+
+    The panel's values are fractions of full scale here (REP 103: linear.x forward,
+    linear.y left, angular.z counter-clockwise), each limited to ``speed``.
+    """
+    try:
+        twist = json.loads(data)
+        linear, angular = twist.get("linear", {}), twist.get("angular", {})
+        values = [float(linear.get("x", 0.0)), float(linear.get("y", 0.0)),
+                  float(angular.get("z", 0.0))]
+    except (ValueError, TypeError, AttributeError):
+        return None
+    if not all(math.isfinite(v) for v in values):
+        return None
+    forward, left, turn = (max(-speed, min(speed, v)) for v in values)
+    return MotionCommand(forward=forward, left=left, turn=turn)
+
+
+class TeleopPanel(ServerListener):
+    """Foxglove's Teleop panel, over the live view's WebSocket, into the dead man's switch."""
+
+    def __init__(self, dead_man: DeadMan, speed: float,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.dead_man, self.speed, self.clock = dead_man, speed, clock
+        self.messages = 0
+        self.received = threading.Event()  # set on each command taken (for watchers)
+
+    def on_message_data(self, client: Client, client_channel: ClientChannel,
+                        data: bytes) -> None:
+        """A Twist from the panel counts as a key press; anything else is ignored."""
+        cmd = twist_command(data, self.speed)
+        if cmd is not None:
+            self.messages += 1
+            self.dead_man.key(cmd, self.clock())
+            self.received.set()
+
+
+def serve_panel(dead_man: DeadMan, speed: float, host: str, port: int,
+                listener: TeleopPanel | None = None) -> WebSocketServer:
+    """The WebSocket Foxglove's Teleop panel publishes to (the only one that takes input).
+
+    A port in use is one line (LiveViewError) naming the address.
+    """
+    try:
+        return foxglove.start_server(name="corral teleop", host=host, port=port,
+                                     capabilities=[Capability.ClientPublish],
+                                     supported_encodings=["json"],
+                                     server_listener=listener or TeleopPanel(dead_man, speed))
+    except RuntimeError as exc:
+        raise LiveViewError(f"--live: cannot serve on {host}:{port} (log.live_port): "
+                            f"{exc}") from None
 
 
 def status(cmd: MotionCommand, fmap: FrameMap) -> str:
@@ -69,9 +138,10 @@ def status(cmd: MotionCommand, fmap: FrameMap) -> str:
 
 
 def drive(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
-          keys_fd: int, out: TextIO) -> int:
+          keys_fd: int, out: TextIO, dead_man: DeadMan | None = None) -> int:
     """The loop: read keys without waiting, send a frame every tick; returns frames sent."""
-    dead_man, period, sent = DeadMan(), 1.0 / tick_hz, 0
+    dead_man = DeadMan() if dead_man is None else dead_man
+    period, sent = 1.0 / tick_hz, 0
     next_tick = time.monotonic()
     shown = ""
     while True:
@@ -97,15 +167,25 @@ def drive(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
 
 
 def run(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
-        out: TextIO = sys.stdout) -> int:
-    """Drive from this terminal until Esc or Ctrl-C; the terminal is restored after."""
+        out: TextIO = sys.stdout, panel: tuple[str, int] | None = None) -> int:
+    """Drive from this terminal until Esc or Ctrl-C; the terminal is restored after.
+
+    ``panel`` (host, port) also serves Foxglove's Teleop panel, with the same dead man.
+    """
     fd = sys.stdin.fileno()
     saved = termios.tcgetattr(fd)
+    dead_man = DeadMan()
+    server = None if panel is None else serve_panel(dead_man, speed, *panel)
     out.write("w/s forward/back, a/d left/right, q/e turn left/right, space STOP, "
               "Esc quits\r\n")
+    if server is not None:
+        out.write(f"Foxglove Teleop panel: ws://{panel[0]}:{server.port} (publish rate at "
+                  "least 5 Hz; its speeds are fractions of full scale)\r\n")
     try:
         tty.setraw(fd)
-        return drive(client, fmap, tick_hz, speed, fd, out)
+        return drive(client, fmap, tick_hz, speed, fd, out, dead_man)
     finally:
         termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+        if server is not None:
+            server.stop()
         out.write("\r\n")

@@ -67,21 +67,29 @@ class DriveFit:
     response_time_s: float
     response_uncertainty_s: float
     dead_time_s: float
-    farthest_m: float  # the farthest the robot went from where it began, m
+    farthest_m: float  # the farthest a pose at rest was from the first, m
+    skipped: tuple[str, ...] = ()  # moves not measured: too few frames at rest
 
 
 class FitError(ValueError):
     """The moves cannot be measured: too few poses at rest, or an axis with no move."""
 
 
+def _trimmed_mean(values: list[float], cut: float = 0.2) -> float:
+    """The mean of ``values`` less the ``cut`` share at each end (a wrong frame or two)."""
+    ordered = sorted(values)
+    k = int(len(ordered) * cut)
+    return statistics.fmean(ordered[k:len(ordered) - k])
+
+
 def _rest_pose(samples: list[tuple[float, Pose2]], start: float, end: float) -> Pose2 | None:
-    """The median pose of the samples in [start, end], or None when there are fewer than 3."""
+    """The pose at rest from the samples in [start, end] (trimmed means), or None (< 3)."""
     near = [p for t, p in samples if start <= t <= end]
     if len(near) < 3:
         return None
     yaw0 = near[0].yaw
-    return Pose2(statistics.median(p.x for p in near), statistics.median(p.y for p in near),
-                 yaw0 + statistics.median(wrap(p.yaw - yaw0) for p in near))
+    return Pose2(_trimmed_mean([p.x for p in near]), _trimmed_mean([p.y for p in near]),
+                 yaw0 + _trimmed_mean([wrap(p.yaw - yaw0) for p in near]))
 
 
 def displacement(before: Pose2, after: Pose2, axis: str) -> float:
@@ -126,45 +134,53 @@ def fit_drive(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: flo
     taus = np.arange(0.01, 0.6001, 0.005) if taus is None else taus
     dead_times = np.arange(-0.05, 0.2501, 0.005) if dead_times is None else dead_times
     speeds: dict[str, list[float]] = {axis: [] for axis in AXES}
-    courses = []  # (times since the command began, travel, settled travel, hold)
-    origin = _rest_pose(samples, moves[0].began - rest_s, moves[0].began) if moves else None
-    farthest = 0.0
+    courses = []  # (times since the command began, travel, settled travel, hold, noise)
+    rests = []
+    skipped = []
     for move in moves:
         before = _rest_pose(samples, move.began - rest_s, move.began)
         after = _rest_pose(samples, move.settled - rest_s, move.settled)
         if before is None or after is None:
-            raise FitError(f"move {move.name!r}: too few frames with both green balls at rest")
+            skipped.append(move.name)  # both green balls not seen enough at rest
+            continue
+        rests += [before, after]
         travel = displacement(before, after, move.axis)
         scale = math.degrees(1.0) if move.axis == "turn" else 1.0
         speeds[move.axis].append(scale * travel / (move.command * move.hold_s))
         window = [(t, p) for t, p in samples if move.began - rest_s <= t <= move.settled]
+        still = [displacement(before, p, move.axis) for t, p in window if t <= move.began]
+        noise = statistics.pvariance(still) if len(still) > 2 else 0.0
         courses.append((np.array([t - move.began for t, _ in window]),
                         np.array([displacement(before, p, move.axis) for _, p in window]),
-                        travel, move.hold_s))
-        if origin is not None:
-            farthest = max([farthest, *(math.dist(origin.xy, p.xy) for _, p in window)])
-    missing = [axis for axis in AXES if not speeds[axis]]
-    if missing:
-        raise FitError(f"no move on {', '.join(missing)}")
+                        travel, move.hold_s, noise))
+    short = [axis for axis in AXES if len(speeds[axis]) < 2]
+    if short:
+        raise FitError(f"fewer than two moves measured on {', '.join(short)} (both green "
+                       "balls must stay in view)")
     tau, dead, tau_spread = _fit_response(courses, taus, dead_times)
+    farthest = max(math.dist(rests[0].xy, p.xy) for p in rests)
     return DriveFit(_axis_fit(speeds["forward"]), _axis_fit(speeds["left"]),
                     _axis_fit([abs(v) for v in speeds["turn"]]), tau, tau_spread, dead,
-                    farthest)
+                    farthest, tuple(skipped))
 
 
-def _fit_response(courses: list[tuple[np.ndarray, np.ndarray, float, float]],
+def _fit_response(courses: list[tuple[np.ndarray, np.ndarray, float, float, float]],
                   taus: np.ndarray, dead_times: np.ndarray) -> tuple[float, float, float]:
     """(time constant, dead time, the time constant's spread over moves) by grid search.
 
     Every move's travel is compared, normalised by its settled travel, with a first-order
-    drive's; the pair with the least squared error over all moves wins. The spread is the
-    standard error of the best time constants of the moves one by one.
+    drive's; each move weighs by how still its poses were at rest (a turn or a sideways
+    move measured through a noisy heading weighs less than a move toward the basket). The
+    pair with the least weighted squared error wins. The spread is the standard error of
+    the best time constants of the moves one by one.
     """
-    def errors(t: np.ndarray, travel: np.ndarray, settled: float, hold: float) -> np.ndarray:
+    def errors(t: np.ndarray, travel: np.ndarray, settled: float, hold: float,
+               noise: float) -> np.ndarray:
         unit = travel / (settled / hold) if settled != 0 else travel  # travel at unit speed
         model = _shape(t[None, None, :] - dead_times[None, :, None], hold,
                        taus[:, None, None])
-        return np.sum((unit[None, None, :] - model) ** 2, axis=2) / hold ** 2
+        weight = 1.0 / max(noise / (settled / hold) ** 2, 1e-8)
+        return weight * np.sum((unit[None, None, :] - model) ** 2, axis=2)
     per_move = [errors(*course) for course in courses]
     total = np.sum(per_move, axis=0)
     i, j = np.unravel_index(int(np.argmin(total)), total.shape)

@@ -1,0 +1,158 @@
+"""corral calibrate-drive: the scripted moves, the pure fit, and the whole run on the
+simulated robot against its drawn drive."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from behaviours import blackboard as K
+from behaviours.algorithms.drive_fit import Move, displacement, fit_drive
+from behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
+from perception.geometry import Pose2
+from tests.behaviour_harness import Board
+from trees.calibrate_drive import run_in_sim, sim_scenario, sim_truth
+from trees.settings import load_settings
+
+
+def synthetic(speeds, tau, dead, noise, rng, dt=1 / 30):
+    """Moves and poses of a first-order drive with ``speeds`` (forward m/s, left m/s, turn
+    rad/s at full scale), time constant ``tau`` and dead time ``dead``, seen with noise."""
+    moves, samples = [], []
+    t, pose, vel = 0.0, Pose2(1.6, 0.0, math.pi), np.zeros(3)
+    plan = [(axis, sign * c) for axis in ("forward", "left", "turn") for c in (0.3, 0.6)
+            for sign in (1, -1)]
+    for k, (axis, command) in enumerate(plan):
+        hold = 0.6 / abs(command)
+        began, stopped, settled = t + 1.0, t + 1.0 + hold, t + 1.0 + hold + 1.6
+        moves.append(Move(f"m{k}", axis, command, began, stopped, settled))
+        while t < settled:
+            on = began + dead <= t < stopped + dead
+            target = np.zeros(3)
+            target["forward left turn".split().index(axis)] = command if on else 0.0
+            vel += (1 - math.exp(-dt / tau)) * (target * np.array(speeds) - vel)
+            pose = pose.compose(Pose2(vel[0] * dt, vel[1] * dt, vel[2] * dt))
+            t += dt
+            seen = Pose2(*(np.array(pose) + rng.normal(0.0, noise, 3) * (0.01, 0.01, 0.005)))
+            samples.append((t, seen))
+    return moves, samples
+
+
+def test_the_fit_recovers_a_known_drive():
+    rng = np.random.default_rng(1)
+    speeds = (0.43, 0.57, math.radians(104.0))
+    moves, samples = synthetic(speeds, tau=0.2, dead=0.04, noise=0.3, rng=rng)
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    assert fit.forward.speed == pytest.approx(0.43, rel=0.01)
+    assert fit.left.speed == pytest.approx(0.57, rel=0.01)
+    assert fit.turn.speed == pytest.approx(104.0, rel=0.01)
+    assert fit.response_time_s == pytest.approx(0.2, rel=0.1)
+    assert fit.dead_time_s == pytest.approx(0.04, abs=0.02)
+    assert fit.forward.uncertainty < 0.01 and not fit.skipped
+
+
+def test_displacement_is_measured_in_the_axes_the_move_began_in():
+    before = Pose2(1.6, 0.0, math.pi)
+    after = before.compose(Pose2(0.2, -0.05, 0.1))
+    assert displacement(before, after, "forward") == pytest.approx(0.2)
+    assert displacement(before, after, "left") == pytest.approx(-0.05)
+    assert displacement(before, after, "turn") == pytest.approx(0.1)
+
+
+@pytest.fixture()
+def board():
+    return Board()
+
+
+def test_timed_move_holds_then_stops_then_records(settings, board):
+    move = TimedMove("left at 0.30", "left", 0.3, hold_s=0.5, settle_s=0.3)
+    commands = []
+    status = Status.RUNNING
+    while status == Status.RUNNING:
+        status, cmd = board.tick(move)
+        commands.append(cmd.left)
+    held = [c for c in commands if c == 0.3]
+    assert 0.5 <= len(held) * board.dt <= 0.5 + board.dt + 1e-9 and commands[-1] == 0.0
+    (recorded,) = board.get(K.DRIVE_MOVES)
+    assert recorded.axis == "left"
+    assert recorded.hold_s == pytest.approx(len(held) * board.dt)  # as held, tick by tick
+    assert board.tick(MoveDone("left at 0.30"))[0] == Status.SUCCESS
+    assert board.tick(MoveDone("right at 0.30"))[0] == Status.FAILURE
+
+
+def test_see_greens_waits_then_fails_without_them(settings, board):
+    see = SeeGreens(settings.behaviours.arena, wait_s=0.2)
+    board.set(K.RAW_OBSERVATION, None)
+    status = board.tick(see)[0]
+    while status == Status.RUNNING:
+        status = board.tick(see)[0]
+    assert status == Status.FAILURE and board.now >= 0.2
+
+
+def test_basket_pose_takes_the_pair_at_the_basket_s_spacing(settings):
+    from perception.geometry import to_frame
+    from perception.observation import Ball, Observation
+    arena = settings.behaviours.arena
+    pose = Pose2(1.6, 0.1, math.pi - 0.05)
+    greens = [to_frame((arena.green_x_m, side * arena.green_half_spacing_m), pose.xy, pose.yaw)
+              for side in (1, -1)]
+    over_the_wall = (2.4, 0.1)  # a green thing beyond the basket wall
+    balls = tuple(Ball(x, y, math.hypot(x, y), 10.0) for x, y in [*greens, over_the_wall])
+    found = basket_pose(Observation(0.0, (), (), balls), arena)
+    assert found == pytest.approx(pose, abs=1e-9)
+
+
+def test_return_to_start_refuses_to_chase_a_pose_far_from_the_start(settings, board):
+    back = ReturnToStart("Back", settings.behaviours.drive)
+    start = [(k / 30, Pose2(1.6, 0.0, math.pi)) for k in range(15)]
+    board.set(K.DRIVE_POSES, start + [(board.now, Pose2(1.6, 0.1, math.pi))] * 8)
+    status, cmd = board.tick(back)
+    # 10 cm toward world +y, facing world -x: the start lies to the robot's left
+    assert status == Status.RUNNING and cmd.left > 0 and cmd.forward == cmd.turn == 0.0
+    board.set(K.DRIVE_POSES, start + [(board.now + k / 30, Pose2(0.5, 1.0, math.pi))
+                                      for k in range(9)])
+    assert board.tick(back)[0] == Status.FAILURE  # 1.5 m off: a wrong pose, not a drift
+
+
+@pytest.mark.parametrize("seed", [3, 8])
+def test_calibrate_drive_sim_measures_the_drawn_drive(settings, seed):
+    """The issue's goal on two tuning arenas (model perception for speed): the speeds and
+    the turn rate within 3 % of the run's drawn truth, the robot within 0.6 m of its start."""
+    import dataclasses
+    model = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, world="realistic", perception="model"))
+    test = run_in_sim(model, seed)
+    truth = test.truth
+    assert truth == sim_truth(model, sim_scenario(model, seed))
+    assert test.fit.forward.speed == pytest.approx(truth.forward_full_mps, rel=0.03)
+    assert test.fit.left.speed == pytest.approx(truth.lateral_full_mps, rel=0.03)
+    assert test.fit.turn.speed == pytest.approx(truth.turn_full_deg_s, rel=0.03)
+    assert test.true_farthest_m <= 0.6
+
+
+def test_the_cli_writes_an_overlay_corral_loads(tmp_path):
+    out = tmp_path / "drive.yaml"
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", "--sim",
+                           "--seed", "4", "--perception", "model", "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "forward at full scale" in proc.stdout and "true" in proc.stdout
+    drive = load_settings(out).behaviours.drive
+    assert drive != load_settings().behaviours.drive
+    assert 0.3 < drive.forward_full_mps < 0.7
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--sim", "--out", "/no/such/folder/x.yaml"], "--out /no/such/folder/x.yaml: no such folder"),
+    (["--sim", "--seed", "1400"], "seed 1400: an evaluation arena"),
+])
+def test_calibrate_drive_mistakes_are_one_line(args, message):
+    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", *args],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
