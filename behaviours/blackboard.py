@@ -60,7 +60,7 @@ DRIVE_POSES = "/calibration/poses"
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, ("Runner",), (EVERY,),
         "simulated or wall time, s; behaviours never read a clock"),
-    Key(RAW_OBSERVATION, Observation, ("Runner",), ("ConfirmBalls",),
+    Key(RAW_OBSERVATION, Observation, ("Runner",), ("ConfirmBalls", "MeasurePose", "SeeGreens"),
         "the newest frame's detections, as they are"),
     Key(OBSERVATION, Observation, ("ConfirmBalls",), (EVERY, "KeepOffWalls"),
         "the balls confirmed over frames: what every decision reads"),
@@ -88,8 +88,8 @@ KEYS: tuple[Key, ...] = (
         "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None",
         ("AlignToGoal", "BackOff", "BackOut", "Detour", "LaneDodge", "Release",
-         "RotateRoughAngle", "Runner", "SearchBlue", "SearchGoal", "Stop", "Survey",
-         "TrackBlue", "TurnBack", "Unstick"), ("Runner",),
+         "ReturnToStart", "RotateRoughAngle", "Runner", "SearchBlue", "SearchGoal", "SeeGreens",
+         "Stop", "Survey", "TimedMove", "TrackBlue", "TurnBack", "Unstick"), ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
     Key(SENT, MotionCommand, ("Runner",), ("ConfirmBalls", "Localise", "RedInPath", "TrackBlue"),
         "the command sent last tick, for dead reckoning"),
@@ -123,9 +123,10 @@ KEYS: tuple[Key, ...] = (
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
         " side that did and when, whether it backed out"),
-    Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("TimedMove",),
+    Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "TimedMove"),
         "corral calibrate-drive: the scripted moves made so far, with their times"),
-    Key(DRIVE_POSES, "list[tuple[float, Pose2]]", ("MeasurePose",), ("MeasurePose",),
+    Key(DRIVE_POSES, "list[tuple[float, Pose2]]", ("MeasurePose",),
+        ("MeasurePose", "ReturnToStart"),
         "corral calibrate-drive: each frame's capture time and the pose its green balls give"),
 )
 

@@ -9,6 +9,7 @@ import pytest
 
 from behaviours import blackboard as K
 from behaviours.base import Condition, MissionBehaviour
+from trees.calibrate_drive import drive_test_tree
 from trees.mission import command_filters, create_mission_tree
 from trees.runner import Runner
 
@@ -21,7 +22,8 @@ def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], 
                     link_healthy=lambda: True, filters=filters)
     writers, readers = collections.defaultdict(set), collections.defaultdict(set)
     behaviours = set()
-    for node in root.iterate():
+    calibration = drive_test_tree(settings)  # corral calibrate-drive's tree shares the board
+    for node in [*root.iterate(), *calibration.iterate()]:
         if isinstance(node, MissionBehaviour):
             behaviours.add(type(node).__name__)
         for client in node.blackboards:

@@ -150,6 +150,7 @@ def cmd_teleop(args: argparse.Namespace) -> int:
     """``corral teleop``."""
     from transport.client import MyRioClient
     from trees import teleop
+    from trees.mission import command_filters
 
     settings = settings_from(args)
     if not 0.0 < args.speed <= 1.0:
@@ -165,7 +166,8 @@ def cmd_teleop(args: argparse.Namespace) -> int:
           flush=True)
     client = MyRioClient(link).start()
     try:
-        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed, panel=panel)
+        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed, panel=panel,
+                          filters=command_filters(settings))
     finally:
         client.close()  # STOP last
     print(f"teleop: {sent} frames sent; the last was STOP", flush=True)

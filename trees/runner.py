@@ -58,6 +58,23 @@ class CommandFilter(Protocol):
         ...
 
 
+def apply_filters(filters: Sequence[CommandFilter], cmd: MotionCommand,
+                  value: Callable[[str], object]) -> tuple[MotionCommand, list[str]]:
+    """``cmd`` through ``filters`` in order, and the names of those that changed it.
+
+    ``value`` gives a blackboard key's value. STOP passes through untouched.
+    """
+    changed_by: list[str] = []
+    if cmd == STOP:
+        return cmd, changed_by
+    for f in filters:
+        out = f(cmd, {key: value(key) for key in f.reads})
+        if out != cmd:
+            changed_by.append(f.name)
+        cmd = out
+    return cmd, changed_by
+
+
 class Runner:
     """Ticks the tree, filters its command and sends it; owns the clock."""
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
@@ -144,15 +161,7 @@ class Runner:
 
         STOP passes through untouched.
         """
-        changed_by: list[str] = []
-        if cmd == STOP:
-            return cmd, changed_by
-        for f in self.filters:
-            out = f(cmd, {key: self.reader.get(key) for key in f.reads})
-            if out != cmd:
-                changed_by.append(f.name)
-            cmd = out
-        return cmd, changed_by
+        return apply_filters(self.filters, cmd, self.reader.get)
 
     def stop(self) -> None:
         """Send STOP now, outside a tick (a camera or link problem, the end of a run)."""

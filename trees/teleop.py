@@ -19,18 +19,21 @@ import termios
 import threading
 import time
 import tty
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TextIO
 
 import foxglove
 from foxglove.websocket import Capability, Client, ClientChannel, ServerListener, WebSocketServer
 
+from behaviours.blackboard import INITIAL
 from transport.client import MyRioClient
 from transport.codec import STOP, FrameMap, MotionCommand, encode, raw_values
 from trees.runlog import LiveViewError
+from trees.runner import CommandFilter, apply_filters
 
 DEAD_MAN_S = 0.3  # no key for this long: STOP
+NOTHING_SEEN = dict(INITIAL)  # what the filters read in teleop: no pose, no red balls
 QUIT_KEYS = {"\x1b", "\x03"}  # Esc, Ctrl-C
 
 
@@ -138,8 +141,14 @@ def status(cmd: MotionCommand, fmap: FrameMap) -> str:
 
 
 def drive(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
-          keys_fd: int, out: TextIO, dead_man: DeadMan | None = None) -> int:
-    """The loop: read keys without waiting, send a frame every tick; returns frames sent."""
+          keys_fd: int, out: TextIO, dead_man: DeadMan | None = None,
+          filters: Sequence[CommandFilter] = ()) -> int:
+    """The loop: read keys without waiting, send a frame every tick; returns frames sent.
+
+    The commands go through ``filters`` as ``corral run``'s do. Teleop runs no camera, so
+    they see no pose and no red balls (the values the mission would have before its first
+    frame) and leave the keys' commands as they are.
+    """
     dead_man = DeadMan() if dead_man is None else dead_man
     period, sent = 1.0 / tick_hz, 0
     next_tick = time.monotonic()
@@ -155,7 +164,7 @@ def drive(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
             if cmd is not None:
                 dead_man.key(cmd, time.monotonic())
             continue
-        cmd = dead_man.now(time.monotonic())
+        cmd, _ = apply_filters(filters, dead_man.now(time.monotonic()), NOTHING_SEEN.get)
         client.send(cmd)
         sent += 1
         next_tick += period
@@ -167,7 +176,8 @@ def drive(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
 
 
 def run(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
-        out: TextIO = sys.stdout, panel: tuple[str, int] | None = None) -> int:
+        out: TextIO = sys.stdout, panel: tuple[str, int] | None = None,
+        filters: Sequence[CommandFilter] = ()) -> int:
     """Drive from this terminal until Esc or Ctrl-C; the terminal is restored after.
 
     ``panel`` (host, port) also serves Foxglove's Teleop panel, with the same dead man.
@@ -183,7 +193,7 @@ def run(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
                   "least 5 Hz; its speeds are fractions of full scale)\r\n")
     try:
         tty.setraw(fd)
-        return drive(client, fmap, tick_hz, speed, fd, out, dead_man)
+        return drive(client, fmap, tick_hz, speed, fd, out, dead_man, filters)
     finally:
         termios.tcsetattr(fd, termios.TCSADRAIN, saved)
         if server is not None:
