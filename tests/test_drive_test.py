@@ -156,3 +156,38 @@ def test_calibrate_drive_mistakes_are_one_line(args, message):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode != 0 and "Traceback" not in proc.stderr
     assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_on_the_robot_without_the_green_balls_it_stops_and_writes_nothing(settings, tmp_path):
+    """The robot's path (the camera feed, RobotLoop with the calibration's tree, the myRIO
+    client): a short recording of the arena from the start, facing away from the basket,
+    shows no green balls; the robot never moves (only STOP reaches the wire), the
+    calibration ends in one line, and nothing is written."""
+    import socket
+    import threading
+
+    from perception.recording import write_db3
+    from tests.synthetic import frames, spec
+    from transport.codec import STOP, decode, recv_frame
+
+    recording = tmp_path / "start.db3"
+    write_db3(recording, frames(settings, False), spec(settings, False, "bgr8"))
+    got: list[bytes] = []
+    with socket.create_server(("127.0.0.1", 0)) as listener:
+        def read() -> None:
+            conn, _ = listener.accept()
+            with conn:
+                while (data := recv_frame(conn)) is not None:
+                    got.append(data)
+        reader = threading.Thread(target=read, daemon=True)
+        reader.start()
+        out = tmp_path / "drive.yaml"
+        proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", "--camera",
+                               str(recording), "--myrio",
+                               f"127.0.0.1:{listener.getsockname()[1]}", "--out", str(out)],
+                              capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+        reader.join(30)
+    assert proc.returncode != 0 and len(proc.stderr.strip().splitlines()) == 1
+    assert "the robot was stopped" in proc.stderr and "nothing" in proc.stderr
+    assert got and all(decode(d, settings.myrio.frame) == STOP for d in got)
+    assert not out.exists()

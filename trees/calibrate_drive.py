@@ -158,7 +158,7 @@ def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
     outcome = loop.run()  # type: ignore[attr-defined]
     if outcome.status == "FAILURE":
         raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m ahead; "
-                             "the robot was stopped")
+                             "the robot was stopped, nothing written")
     if outcome.status != "SUCCESS":
         raise DriveTestError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
                              "stopped, nothing written")
