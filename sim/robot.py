@@ -69,7 +69,7 @@ class SimulatedRobot:
         if w.count("blue", "delivered") == w.blue_total:
             return f"released {w.blue_total} blue balls into the basket"
         if w.time >= self.sim.time_limit_s - 1e-9:
-            return f"time limit of {self.s.time_limit_s:g} s reached"
+            return f"time limit of {self.sim.time_limit_s:g} s reached"
         return None
 
     def summary(self, planner: str, ticks: int, reason: str) -> dict[str, Any]:

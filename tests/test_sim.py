@@ -292,3 +292,15 @@ def test_the_simulated_myrio_watchdog_stops_the_wheels_when_the_pc_dies(settings
     assert stopped_at - last_frame >= 0.25 - 1e-9  # it held the last command until then
     assert robot.world.vel[0] < 0.2 * settings.sim.forward_full_mps  # the wheels run down
     robot.close()
+
+
+def test_a_mission_out_of_time_ends_with_its_reason(settings):
+    """The world ends a run at sim.time_limit_s and says so in the summary."""
+    import dataclasses
+
+    from sim.scenario import generate
+    from trees.simulate import simulate
+    short = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, perception="model", time_limit_s=3.0))
+    summary = simulate(short, generate(2)).summary
+    assert not summary["success"] and summary["reason"] == "time limit of 3 s reached"

@@ -109,6 +109,16 @@ def _fit(runner: Runner, rest_s: float) -> DriveFit:
         raise DriveTestError(f"calibrate-drive: {exc}; nothing written") from None
 
 
+def failed_because(runner: Runner) -> str:
+    """Why the calibration's tree failed, in the words of the behaviour that failed."""
+    for node in runner.root.iterate():
+        if isinstance(node, SeeGreens) and node.status == py_trees.common.Status.FAILURE:
+            return "both green balls must be in view, about 1.6 m ahead"
+        if isinstance(node, ReturnToStart) and node.status == py_trees.common.Status.FAILURE:
+            return f"a pose from the green balls is wrong ({node.feedback_message})"
+    return "the moves failed"
+
+
 def sim_scenario(settings: Settings, seed: int) -> Scenario:
     """Arena ``seed`` with the robot placed in front of the basket, facing it."""
     arena = generate(seed)
@@ -139,8 +149,8 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
             status = runner.tick()
             farthest = max(farthest, math.dist(robot.world.pose[:2], scenario.start[:2]))
             if status.name == "FAILURE":
-                raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m "
-                                     "ahead; nothing moved")
+                raise DriveTestError(f"calibrate-drive: {failed_because(runner)}; nothing "
+                                     "written")
             if status.name == "SUCCESS" or robot.world.time > limit:
                 break
             robot.advance()
@@ -157,8 +167,8 @@ def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
     started = time.monotonic()
     outcome = loop.run()  # type: ignore[attr-defined]
     if outcome.status == "FAILURE":
-        raise DriveTestError("calibrate-drive: both green balls must be in view, 1-2 m ahead; "
-                             "the robot was stopped, nothing written")
+        raise DriveTestError(f"calibrate-drive: {failed_because(loop.runner)}; the robot "  # type: ignore[attr-defined]
+                             "was stopped, nothing written")
     if outcome.status != "SUCCESS":
         raise DriveTestError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
                              "stopped, nothing written")
