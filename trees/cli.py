@@ -138,8 +138,8 @@ def build_parser() -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=1400,
-                   help="first arena seed (default 1400: the evaluation block 1400-1599, "
+    p.add_argument("--seed", type=int, default=1600,
+                   help="first arena seed (default 1600: the evaluation block 1600-1799, "
                         "for reported figures; tune on seeds below 1000)")
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
