@@ -23,6 +23,19 @@ def settings() -> Settings:
 
 
 @pytest.fixture()
+def b(settings: Settings):
+    """The behaviours' settings, the section every behaviour test builds from."""
+    return settings.behaviours
+
+
+@pytest.fixture()
+def board():
+    """A fresh blackboard the test writes, with its own clock (tests/behaviour_harness.py)."""
+    from tests.behaviour_harness import Board
+    return Board()
+
+
+@pytest.fixture()
 def listener():
     """A loopback TCP listener on an ephemeral port, standing in for the myRIO."""
     server = socket.create_server(("127.0.0.1", 0))

@@ -23,17 +23,6 @@ from perception.observation import Observation
 from tests.behaviour_harness import Board, balls
 from transport.codec import STOP, MotionCommand
 
-
-@pytest.fixture()
-def b(settings):
-    return settings.behaviours
-
-
-@pytest.fixture()
-def board():
-    return Board()
-
-
 # -- safety ---------------------------------------------------------------------------------
 
 def test_safe_to_move_needs_fresh_observation_and_link(b, board):

@@ -15,7 +15,6 @@ from behaviours import blackboard as K
 from behaviours.algorithms.drive_fit import Move, displacement, fit_drive
 from behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
 from perception.geometry import Pose2
-from tests.behaviour_harness import Board
 from trees.calibrate_drive import run_in_sim, sim_scenario, sim_truth
 from trees.settings import load_settings
 
@@ -62,11 +61,6 @@ def test_displacement_is_measured_in_the_axes_the_move_began_in():
     assert displacement(before, after, "forward") == pytest.approx(0.2)
     assert displacement(before, after, "left") == pytest.approx(-0.05)
     assert displacement(before, after, "turn") == pytest.approx(0.1)
-
-
-@pytest.fixture()
-def board():
-    return Board()
 
 
 def test_timed_move_holds_then_stops_then_records(settings, board):

@@ -32,16 +32,6 @@ from transport.codec import MotionCommand
 INF = {LEFT: math.inf, RIGHT: math.inf}
 
 
-@pytest.fixture()
-def b(settings):
-    return settings.behaviours
-
-
-@pytest.fixture()
-def board():
-    return Board()
-
-
 def _driving(board, reds):
     board.set(K.RED_MEMORY, tuple(reds))
     board.set(K.SENT, MotionCommand(forward=0.35))
