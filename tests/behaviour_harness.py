@@ -51,6 +51,11 @@ class Board:
     def get(self, key: str) -> object:
         return self.client.get(key)
 
+    def remember_red(self, red, driving: bool = True) -> None:
+        """Red balls in the memory (robot frame), while driving ahead (or standing still)."""
+        self.set(K.RED_MEMORY, tuple(red))
+        self.set(K.SENT, MotionCommand(forward=0.35 if driving else 0.0))  # what it drives now
+
     def see(self, blue=(), red=(), green=(), hidden=None, stamp=None, frame=-1) -> None:
         self.set(K.OBSERVATION, Observation(self.now if stamp is None else stamp, balls(blue),
                                             balls(red), balls(green), hidden, frame=frame))

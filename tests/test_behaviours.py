@@ -330,30 +330,25 @@ def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
 
 # -- avoid red ------------------------------------------------------------------------------
 
-def _remember(board, red, driving=True):
-    board.set(K.RED_MEMORY, tuple(red))
-    board.set(K.SENT, MotionCommand(forward=0.35 if driving else 0.0))  # what it drives now
-
-
 def test_avoid_red_does_not_dodge_while_not_driving_forward(b, board):
     """Turning on the spot (a search) sweeps red balls through the band: nothing to dodge."""
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.5, 0.0)], driving=False)
+    board.remember_red([(0.5, 0.0)], driving=False)
     assert board.tick(avoid)[0] == Status.FAILURE
-    _remember(board, [(0.5, 0.0)])
+    board.remember_red([(0.5, 0.0)])
     assert board.tick(avoid)[0] == Status.RUNNING
 
 
 def test_avoid_red_idle_without_a_red_ball_in_the_band(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
+    board.remember_red([(0.6, 0.35), (1.5, 0.0)])  # aside, and too far
     assert board.tick(avoid)[0] == Status.FAILURE
 
 
 @pytest.mark.parametrize(("red", "profile"), [((0.45, 0.05), "near"), ((0.65, -0.05), "far")])
 def test_avoid_red_dodges_away_with_its_profile(b, board, red, profile):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [red])
+    board.remember_red([red])
     status, cmd = board.tick(avoid)
     side = -1.0 if red[1] > 0 else 1.0
     # a red ball nearer than near_m in the lane: sideways only, the body never closes on it
@@ -367,7 +362,7 @@ def test_a_dodge_takes_the_side_with_the_nearer_free_lane(b, board):
     """Away from the ball in the lane is left, but two more red balls wait there; the lane
     on the right is free after a short move, so the dodge goes right."""
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.7, -0.05), (0.8, 0.3), (0.75, 0.55)])
+    board.remember_red([(0.7, -0.05), (0.8, 0.3), (0.75, 0.55)])
     assert board.tick(avoid)[1].left < 0
 
 
@@ -375,7 +370,7 @@ def test_a_dodge_never_moves_sideways_into_a_red_ball_beside_the_body(b, board):
     """The lane red ball is ahead on the right, so away is left, but a red ball stands
     beside the body's left flank: the dodge goes right, crossing ahead of nothing."""
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.7, -0.05), (0.05, 0.3)])
+    board.remember_red([(0.7, -0.05), (0.05, 0.3)])
     assert board.tick(avoid)[1].left < 0
 
 
@@ -383,7 +378,7 @@ def test_boxed_in_the_dodge_backs_out(b, board):
     """Red balls beside both flanks and one in the lane: no sideways move is safe, so the
     dodge backs straight out."""
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
+    board.remember_red([(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
     assert board.tick(avoid)[1] == MotionCommand(forward=-b.avoid.reverse)
 
 
@@ -472,10 +467,10 @@ def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b)
 
 def test_avoid_red_turns_back_and_records_the_correction(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.05)])
+    board.remember_red([(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right
-    _remember(board, [(0.5, 0.35)])  # now clear of it
+    board.remember_red([(0.5, 0.35)])  # now clear of it
     board.see(blue=[(2.0, 0.25)])  # the target is off to the left
     status, cmd = board.tick(avoid)
     assert status == Status.RUNNING and cmd.turn == b.avoid.turn_speed
@@ -494,31 +489,31 @@ def test_a_dodge_soon_after_one_that_cleared_goes_the_same_way(b, board):
     little to the right: the next dodge goes right again (left would be nearer, and undo
     the first)."""
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.05)])
+    board.remember_red([(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(avoid)[1].left < 0  # dodging right: away from the ball
-    _remember(board, [(0.5, 0.35)])  # clear of it
+    board.remember_red([(0.5, 0.35)])  # clear of it
     board.see(blue=[(2.0, 0.0)])  # facing the target: no turn back
     assert board.tick(avoid)[0] == Status.FAILURE
-    _remember(board, [(0.6, -0.05)])  # in the lane again, a little right
+    board.remember_red([(0.6, -0.05)])  # in the lane again, a little right
     assert board.tick(avoid)[1].left < 0  # right again
     later = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="2")
-    _remember(board, [(0.6, -0.05)])
+    board.remember_red([(0.6, -0.05)])
     assert board.tick(later)[1].left > 0  # without the first dodge: away, to the left
 
 
 def test_red_appearing_mid_dodge_keeps_the_dodge_going(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.05)])
+    board.remember_red([(0.6, 0.05)])
     board.tick(avoid)
-    _remember(board, [(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
+    board.remember_red([(0.5, 0.35), (0.55, -0.12)])  # a second red ball, nearer the path
     status, cmd = board.tick(avoid)
     assert status == Status.RUNNING and cmd.left != 0
 
 
 def test_avoid_red_dodges_the_other_way_when_a_red_ball_waits_there(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
+    board.remember_red([(0.6, 0.05), (0.2, -0.4)])  # away is right, but a ball is there
     assert board.tick(avoid)[1].left > 0
 
 
@@ -528,7 +523,7 @@ def test_red_in_path_is_a_condition(b, board):
     for red, driving, expected in [([(0.5, 0.0)], True, Status.SUCCESS),
                                    ([(0.5, 0.0)], False, Status.FAILURE),
                                    ([(0.5, 0.4)], True, Status.FAILURE)]:
-        _remember(board, red, driving)
+        board.remember_red(red, driving)
         assert board.tick(red_in_path)[0] == expected
 
 
@@ -537,10 +532,10 @@ def test_on_the_way_home_a_red_ball_beyond_the_green_balls_is_not_in_the_path(b,
     the wall, and no dodge starts; a red ball in front of them does start one."""
     red_in_path = RedInPath(b.avoid, "Red in path home?", None, goal=True)
     board.see(green=[(0.65, 0.3), (0.65, -0.3)])
-    _remember(board, [(0.72, 0.0)], True)
+    board.remember_red([(0.72, 0.0)], True)
     assert board.tick(red_in_path)[0] == Status.FAILURE
     board.see(green=[(0.65, 0.3), (0.65, -0.3)])
-    _remember(board, [(0.55, 0.0)], True)
+    board.remember_red([(0.55, 0.0)], True)
     assert board.tick(red_in_path)[0] == Status.SUCCESS
 
 
@@ -549,26 +544,26 @@ def test_a_red_ball_beyond_the_tracked_blue_one_is_not_in_the_path(b, board):
     dodge that would only turn the robot away from its ball; one in front of it does."""
     red_in_path = RedInPath(b.avoid, "Red in path?", b.track.corridor_m)
     board.see(blue=[(0.45, 0.0)])
-    _remember(board, [(0.45 + b.avoid.past_target_m + 0.1, 0.05)], True)
+    board.remember_red([(0.45 + b.avoid.past_target_m + 0.1, 0.05)], True)
     assert board.tick(red_in_path)[0] == Status.FAILURE
     board.see(blue=[(0.8, 0.0)])
-    _remember(board, [(0.6, 0.05)], True)
+    board.remember_red([(0.6, 0.05)], True)
     assert board.tick(red_in_path)[0] == Status.SUCCESS
 
 
 def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.05)])
+    board.remember_red([(0.6, 0.05)])
     board.see(blue=[(2.0, 0.0)])
     board.tick(avoid)  # dodging
-    _remember(board, [(0.5, 0.35)])
+    board.remember_red([(0.5, 0.35)])
     board.see(blue=[(2.0, 0.25)])
     board.tick(avoid)  # turning back
     board.tick(avoid)
     avoid.stop(Status.INVALID)  # the safety guard halts the run
     recorded = board.get(K.HEADING_CORRECTION)
     assert recorded == pytest.approx(-b.drive.turn_rate(b.avoid.turn_speed) * board.dt)
-    _remember(board, [(1.5, 0.0)])  # resumed with nothing in the path
+    board.remember_red([(1.5, 0.0)])  # resumed with nothing in the path
     assert board.tick(avoid)[0] == Status.FAILURE
     avoid.stop(Status.INVALID)
     assert board.get(K.HEADING_CORRECTION) == recorded
@@ -576,7 +571,7 @@ def test_a_turn_back_halted_then_restarted_is_recorded_once(b, board):
 
 def test_no_dodge_during_the_forced_push(b, board):
     avoid = avoid_red(b.avoid, b.drive, b.arena, corridor_m=b.track.corridor_m, tag="1")
-    _remember(board, [(0.6, 0.0)])
+    board.remember_red([(0.6, 0.0)])
     board.set(K.PUSHING, True)
     assert board.tick(avoid)[0] == Status.FAILURE
 

@@ -32,11 +32,6 @@ from transport.codec import MotionCommand
 INF = {LEFT: math.inf, RIGHT: math.inf}
 
 
-def _driving(board, reds):
-    board.set(K.RED_MEMORY, tuple(reds))
-    board.set(K.SENT, MotionCommand(forward=0.35))
-
-
 # -- the pure lane geometry -----------------------------------------------------------------
 
 @pytest.mark.parametrize(("reds", "red", "blocked", "keep", "side"), [
@@ -93,19 +88,19 @@ def test_detour_is_none_when_the_walls_close_every_way(b):
 
 def test_side_open_is_a_condition_of_the_lane_dodge(b, board):
     side_open = SideOpen(b.avoid, b.arena, "1")
-    _driving(board, [(0.7, 0.05)])
+    board.remember_red([(0.7, 0.05)])
     assert board.tick(side_open)[0] == Status.SUCCESS and board.get(K.COMMAND) is None
-    _driving(board, [(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
+    board.remember_red([(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
     assert board.tick(side_open)[0] == Status.FAILURE
     assert side_open.feedback_message == "boxed in"
 
 
 def test_lane_dodge_drives_to_the_free_lane_and_remembers_the_side(b, board):
     dodge = LaneDodge(b.avoid, b.arena, "1")
-    _driving(board, [(0.7, 0.05)])
+    board.remember_red([(0.7, 0.05)])
     status, cmd = board.tick(dodge)
     assert status == Status.RUNNING and cmd.left == -b.avoid.far_lateral
-    _driving(board, [(0.7, 0.35)])  # the body moved right: the lane is free
+    board.remember_red([(0.7, 0.35)])  # the body moved right: the lane is free
     assert board.tick(dodge)[0] == Status.SUCCESS
     memory = board.get(K.DODGES)["1"]
     assert memory.cleared[0] == RIGHT and memory.blocked is None and not memory.backed_out
@@ -113,7 +108,7 @@ def test_lane_dodge_drives_to_the_free_lane_and_remembers_the_side(b, board):
 
 def test_lane_dodge_out_of_time_shuts_its_side_for_the_next(b, board):
     dodge = LaneDodge(b.avoid, b.arena, "1")
-    _driving(board, [(0.7, 0.05)])
+    board.remember_red([(0.7, 0.05)])
     status = board.tick(dodge)[0]
     while status == Status.RUNNING:  # the ball never leaves the lane
         status = board.tick(dodge)[0]
@@ -132,7 +127,7 @@ def test_detour_allowed_home_always_toward_a_ball_after_backing_out(b, board):
 
 def test_detour_fails_at_once_with_no_way_round(b, board):
     detour_step = Detour(b.avoid, b.drive, b.arena, b.track.corridor_m, None, "1")
-    _driving(board, [(0.7, 0.0)])  # no blue ball in view: nowhere to plan to
+    board.remember_red([(0.7, 0.0)])  # no blue ball in view: nowhere to plan to
     assert board.tick(detour_step) == (Status.FAILURE, MotionCommand())
     assert board.get(K.DODGES)["1"].backed_out  # the next boxed-in dodge may detour
 
@@ -141,7 +136,7 @@ def test_detour_drives_at_its_heading_toward_the_corner(b):
     board = Board(drive=b.drive)
     board.set(K.POSE, (2.0, 0.0, 0.0))
     board.see(blue=[(1.5, 0.0)])
-    _driving(board, [(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
+    board.remember_red([(0.7, 0.0), (0.05, 0.3), (0.05, -0.3)])
     detour_step = Detour(b.avoid, b.drive, b.arena, b.track.corridor_m, None, "1")
     status, cmd = board.tick(detour_step)
     forward, left = b.drive.toward(*detour_step.move, b.avoid.detour_speed)
@@ -153,16 +148,16 @@ def test_detour_drives_at_its_heading_toward_the_corner(b):
 
 def test_back_out_reverses_until_the_lane_is_free(b, board):
     back = BackOut(b.avoid, b.arena, "1")
-    _driving(board, [(0.3, 0.0)])
+    board.remember_red([(0.3, 0.0)])
     assert board.tick(back) == (Status.RUNNING, MotionCommand(forward=-b.avoid.reverse))
     assert board.get(K.DODGES)["1"].backed_out
-    _driving(board, [(0.3, 0.4)])
+    board.remember_red([(0.3, 0.4)])
     assert board.tick(back)[0] == Status.SUCCESS and board.get(K.DODGES)["1"].cleared is None
 
 
 def test_back_out_gives_up_after_its_time(b, board):
     back = BackOut(b.avoid, b.arena, "1")
-    _driving(board, [(0.3, 0.0)])
+    board.remember_red([(0.3, 0.0)])
     status = board.tick(back)[0]
     while status == Status.RUNNING:
         status = board.tick(back)[0]
