@@ -29,6 +29,8 @@ class AlignToGoal(MissionBehaviour):
     resumes.
     """
 
+    stage = "home"
+
     reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
     writes = (FINAL_LEFT,)
 
@@ -72,6 +74,8 @@ class AlignToGoal(MissionBehaviour):
         """Heads for, squares up on, or drives the final approach to the green balls."""
         align = self.align
         greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
+        distant = bool(greens) and sum(b.x for b in greens) / len(greens) > align.far_m
+        self.stage = "home" if self.final_until is None and distant else "squaring up"
         if self.final_until is not None:
             if len(greens) == 2:  # still in view: the rest of the approach from what is seen
                 self.final_until = self.final_time((greens[0].x + greens[1].x) / 2)

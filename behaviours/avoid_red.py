@@ -71,6 +71,8 @@ class TurnBack(MissionBehaviour):
     also when halted, goes into ``/mission/heading_correction``.
     """
 
+    stage = "dodge"
+
     reads = (HEADING_CORRECTION, RED_MEMORY)
     writes = (HEADING_CORRECTION,)
 

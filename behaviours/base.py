@@ -17,6 +17,10 @@ from behaviours.config import DriveCalibration
 from perception.observation import Observation
 from transport.codec import MotionCommand
 
+STAGES = ("survey", "rough turns", "approach", "push", "dodge", "home", "squaring up",
+          "release", "search", "stopped")
+"""The mission's stages, in the order ``corral bench`` shows where its seconds went."""
+
 
 def clamp(v: float, limit: float) -> float:
     """``v`` limited to [-limit, limit]."""
@@ -64,6 +68,7 @@ class MissionBehaviour(py_trees.behaviour.Behaviour):
     reads: tuple[str, ...] = ()
     writes: tuple[str, ...] = ()
     commands: ClassVar[bool] = True
+    stage = "search"  # the stage (one of STAGES) whose time a tick running this counts to
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -93,3 +98,4 @@ class Condition(MissionBehaviour):
     """A condition: SUCCESS or FAILURE within one tick, no state kept, no command."""
 
     commands = False
+    stage = "other"

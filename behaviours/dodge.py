@@ -38,6 +38,8 @@ class DodgeMemory:
 class DodgeStep(MissionBehaviour):
     """What the dodge's parts share: the stage's DodgeMemory on the blackboard."""
 
+    stage = "dodge"
+
     reads = (DODGES,)
 
     def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str, name: str) -> None:

@@ -18,6 +18,8 @@ class Survey(MissionBehaviour):
     ``max_frames`` it plans with the latest frame rather than wait for ever.
     """
 
+    stage = "survey"
+
     reads = (SURVEY_FRAMES,)
     writes = (SURVEY_FRAMES, SURVEY)
 
@@ -43,6 +45,8 @@ class Survey(MissionBehaviour):
 
 class Plan(MissionBehaviour):
     """Plans once from the survey and writes ``/plan``."""
+
+    stage = "survey"
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SURVEY, PLAN)

@@ -62,6 +62,8 @@ class Unstick(MissionBehaviour):
     None) it never gives up. The first child of its approach, so it watches every tick.
     """
 
+    stage = "search"
+
     reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
     writes = (SKIPPED,)
 

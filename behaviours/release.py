@@ -11,6 +11,8 @@ from behaviours.config import ReleaseSettings
 class Release(MissionBehaviour):
     """RUNNING through the three timed phases, then SUCCESS with the module still up."""
 
+    stage = "release"
+
     def __init__(self, release: ReleaseSettings, name: str = "Release") -> None:
         super().__init__(name)
         self.release = release

@@ -36,6 +36,8 @@ class RotateRoughAngle(MissionBehaviour):
     turn that takes far longer than it should (a heading that never settles) ends anyway.
     """
 
+    stage = "rough turns"
+
     reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN)
     writes = (HEADING_CORRECTION, TURN_DONE)
 

@@ -45,6 +45,8 @@ class Stop(MissionBehaviour):
     ``why``, the guard's condition, gives the reason it shows ("observation 0.31 s old").
     """
 
+    stage = "stopped"
+
     def __init__(self, name: str = "Stop", why: py_trees.behaviour.Behaviour | None = None
                  ) -> None:
         super().__init__(name)

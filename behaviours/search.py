@@ -35,6 +35,8 @@ class Search(MissionBehaviour):
     before it (tracking) takes over as soon as the target is seen.
     """
 
+    stage = "search"
+
     reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN)
     writes = (HEADING_CORRECTION,)
 
@@ -111,6 +113,8 @@ class BackOff(MissionBehaviour):
     backing off is spent on it (a wall in the way): the search then turns. Only acts when
     its target is not in view (tracking or aligning comes first).
     """
+
+    stage = "search"
 
     reads = (PLAN, POSE, TAKEN)
 

@@ -72,6 +72,7 @@ class TrackBlue(MissionBehaviour):
     older than the current Observation: it keeps none.
     """
 
+
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
 
@@ -92,6 +93,11 @@ class TrackBlue(MissionBehaviour):
         self.locked: tuple[float, float] | None = None
         self.pushed = None
         self.lining_since: float | None = None  # when lining up before the push began
+
+    @property
+    def stage(self) -> str:  # type: ignore[override]
+        """The push once it has begun, else the approach."""
+        return "approach" if self.push_until is None else "push"
 
     def mark_taken(self) -> None:
         """Marks the planned ball nearest the mouth as taken in, if near enough.

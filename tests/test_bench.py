@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from behaviours.base import STAGES
 from sim.oracle import around, envelope, honest_bound, nearest_first, order_time
 from sim.scenario import Scenario, ScenarioBall, generate, load_scenario
 from trees.bench import percentile, stats, wilson
@@ -110,6 +111,22 @@ def test_no_simulated_run_beats_its_bound(settings, world):
         assert result.summary["time_s"] > bound, sc.name
 
 
+def test_a_mission_s_seconds_fall_into_its_stages(settings):
+    """The stage profile: each stage that a whole mission passes through gets time, the
+    push only after an approach, and nothing is counted twice."""
+    st = dataclasses.replace(settings, sim=dataclasses.replace(settings.sim, perception="model"))
+    result = simulate(st, generate(3), None)
+    assert result.summary["success"]
+    stages = result.stages
+    for stage in ("survey", "rough turns", "approach", "push", "home", "squaring up",
+                  "release"):
+        assert stages.get(stage, 0.0) > 0.0, stage
+    assert set(stages) <= {*STAGES, "other"}
+    assert sum(stages.values()) == pytest.approx(result.summary["time_s"], abs=0.001)
+    assert stages["release"] <= st.behaviours.release.lift_s + st.behaviours.release.push_s \
+        + st.behaviours.release.reverse_s + 0.1
+
+
 def test_bench_three_arenas_end_to_end(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "trees.cli", "bench", "--count", "3",
                            "--seed", "0", "--planner", "both", "--jobs", "2", "--out",
@@ -123,8 +140,11 @@ def test_bench_three_arenas_end_to_end(tmp_path):
     assert [r["scenario"] for r in runs["optimal"]] == [r["scenario"] for r in runs["greedy"]]
     assert all(r["bound_s"] < r["time_s"] for r in runs["optimal"])
     assert "honest bound, best order ÷ nearest first" in proc.stdout
-    for name in ("histogram.png", "worst.png"):
+    for name in ("histogram.png", "stages.png", "worst.png"):
         assert (tmp_path / name).stat().st_size > 1000
+    assert "| s per mission: approach |" in proc.stdout
+    for r in runs["optimal"]:  # every simulated second is in exactly one stage
+        assert sum(r["stages_s"].values()) == pytest.approx(r["time_s"], abs=0.01)
 
 
 def test_the_suite_never_runs_evaluation_arenas():

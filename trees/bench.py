@@ -22,6 +22,7 @@ from typing import Any, TextIO
 import cv2
 import numpy as np
 
+from behaviours.base import STAGES
 from sim.oracle import envelope, honest_bound, nearest_first, order_time
 from sim.scenario import Scenario, generate, load_scenario
 from trees.settings import Settings
@@ -63,7 +64,16 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "stuck_at_limit": sum(1 for r in runs if r["reason"].startswith("time limit")
                                   and r.get("still_at_end_s", 0.0) > 5.0),
             "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
-            "failures": dict(Counter(r["reason"] for r in runs if not r["success"]))}
+            "failures": dict(Counter(r["reason"] for r in runs if not r["success"])),
+            "stages_s": stage_means(runs)}
+
+
+def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
+    """Mean seconds per mission in each stage (STAGES' order, then any other), over ``runs``."""
+    seen = {k for r in runs for k in r.get("stages_s", {})}
+    names = [k for k in STAGES if k in seen] + sorted(seen - set(STAGES))
+    return {k: statistics.fmean(r.get("stages_s", {}).get(k, 0.0) for r in runs)
+            for k in names} if runs else {}
 
 
 def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
@@ -88,7 +98,8 @@ def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
     greedy = order_time(scenario, envelope(scenario, settings.sim, gains), nearest_first(scenario))
     return {**result.summary, "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
             "bound_nearest_first_s": round(greedy, 3),
-            "still_at_end_s": round(end_t - moved_t, 3), "picture": (
+            "still_at_end_s": round(end_t - moved_t, 3),
+            "stages_s": {k: round(v, 3) for k, v in sorted(result.stages.items())}, "picture": (
         str(Path(out) / "trajectory.png") if out else None)}
 
 
@@ -153,6 +164,9 @@ def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
         nearest = statistics.fmean(r["bound_nearest_first_s"] for r in runs)
         lines.append(f"| honest bound, best order ÷ nearest first | {best / nearest:.3f} |" +
                      " |" * (len(cols) - 1))
+    for stage in dict.fromkeys(k for c in cols for k in table_stats[c]["stages_s"]):
+        lines.append(f"| s per mission: {stage} | " + " | ".join(
+            f"{table_stats[c]['stages_s'].get(stage, 0.0):.2f}" for c in cols) + " |")
     for c in cols:
         for reason, n in sorted(table_stats[c]["failures"].items(), key=lambda t: -t[1]):
             lines.append(f"| failed ({c}): {reason} | {n} |" + " |" * (len(cols) - 1))
@@ -191,6 +205,45 @@ def histogram(runs_by_planner: dict[str, list[dict[str, Any]]], path: Path) -> N
     cv2.imwrite(str(path), img)
 
 
+STAGE_COLOURS = {"survey": (180, 180, 180), "rough turns": (60, 160, 230),
+                 "approach": (200, 120, 30), "push": (120, 60, 10), "dodge": (40, 40, 200),
+                 "home": (60, 170, 60), "squaring up": (30, 110, 30),
+                 "release": (160, 60, 160), "search": (40, 200, 220),
+                 "stopped": (0, 0, 0), "other": (220, 220, 220)}  # BGR
+
+
+def stage_bars(bars: dict[str, dict[str, float]], path: Path,
+               title: str = "seconds per mission, by stage") -> None:
+    """One stacked bar per label: where a mission's mean seconds went, stage by stage."""
+    w, m, row, legend = 900, 150, 46, 26
+    h = 60 + row * len(bars) + legend * 2 + 30
+    img = np.full((h, w, 3), 255, np.uint8)
+    top = max((sum(b.values()) for b in bars.values()), default=1.0) or 1.0
+    scale = (w - m - 30) / top
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    cv2.putText(img, title, (10, 25), font, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
+    for k, (label, stages) in enumerate(bars.items()):
+        y0, x = 45 + row * k, float(m)
+        cv2.putText(img, label[:18], (10, y0 + 24), font, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+        for stage, sec in stages.items():
+            x1 = x + sec * scale
+            cv2.rectangle(img, (int(x), y0), (int(x1), y0 + row - 10),
+                          STAGE_COLOURS.get(stage, (120, 120, 120)), -1)
+            if x1 - x > 34:
+                cv2.putText(img, f"{sec:.1f}", (int(x) + 3, y0 + 23), font, 0.42,
+                            (255, 255, 255), 1, cv2.LINE_AA)
+            x = x1
+        cv2.putText(img, f"{sum(stages.values()):.1f} s", (int(x) + 5, y0 + 23), font, 0.45,
+                    (0, 0, 0), 1, cv2.LINE_AA)
+    names = list(dict.fromkeys(s for b in bars.values() for s in b))
+    for i, stage in enumerate(names):
+        x, y = 10 + (i % 5) * 175, h - 2 * legend - 10 + (i // 5) * legend
+        cv2.rectangle(img, (x, y), (x + 16, y + 16), STAGE_COLOURS.get(stage, (120, 120, 120)),
+                      -1)
+        cv2.putText(img, stage, (x + 22, y + 14), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.imwrite(str(path), img)
+
+
 def worst_grid(runs: list[dict[str, Any]], path: Path, count: int = 6) -> None:
     """The worst runs' trajectory pictures, failures first, then the slowest."""
     ranked = sorted((r for r in runs if r.get("picture")),
@@ -218,9 +271,11 @@ def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
 
 
 def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
-    """Writes runs.json, histogram.png and worst.png to ``out``."""
+    """Writes runs.json, table.md, histogram.png, stages.png and worst.png to ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
     histogram(runs_by_planner, out / "histogram.png")
+    stage_bars({p: stage_means(runs) for p, runs in runs_by_planner.items()},
+               out / "stages.png")
     worst_grid([r for runs in runs_by_planner.values() for r in runs], out / "worst.png")
     (out / "table.md").write_text(table(runs_by_planner))

@@ -134,5 +134,5 @@ def cmd_bench(args: argparse.Namespace) -> int:
         print(table(runs_by_planner), end="")
         if out is not None:
             print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
-                  f"worst runs: {out / 'worst.png'}")
+                  f"stages: {out / 'stages.png'}  worst runs: {out / 'worst.png'}")
     return 0

@@ -116,6 +116,13 @@ class Runner:
             node = running[0]
             path.append(node)
 
+    def stage(self) -> str:
+        """The mission stage (behaviours.base.STAGES) of the deepest RUNNING behaviour.
+
+        "other" when that is no stage's (nothing running, a composite).
+        """
+        return str(getattr(self.running_nodes()[-1], "stage", "other"))
+
     def running_path(self) -> list[str]:
         """Names from the root down the RUNNING behaviours to the deepest one."""
         return [node.name for node in self.running_nodes()]

@@ -47,6 +47,7 @@ class SimResult:
     runner: Runner
     robot: SimulatedRobot
     timing: Timing
+    stages: dict[str, float]  # simulated seconds that each stage ran (behaviours.base.STAGES)
 
 
 def _fresh(path: Path) -> Path:
@@ -164,14 +165,14 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     runlog = _open_runlog(settings, scenario, out, live, live_host)  # a port in use: first
     try:
         with sim_link(settings, scenario) as (robot, client):
-            runner, reason, believed = _run(settings, scenario, robot, client, runlog, timing,
-                                            out, real_time)
+            runner, reason, believed, stages = _run(settings, scenario, robot, client, runlog,
+                                                    timing, out, real_time)
     finally:
         if runlog is not None:
             runlog.close()
     timing.wall_s = time.perf_counter() - started
     result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
-                       robot, timing)
+                       robot, timing, stages)
     if out is not None:
         _write_outputs(out, result, scenario, reason, believed)
     return result
@@ -179,8 +180,11 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
 
 def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: MyRioClient,
          runlog: RunLog | None, timing: Timing, out: Path | None,
-         real_time: bool) -> tuple[Runner, str, list[tuple[float, float]]]:
-    """The mission's tick loop in lock-step with the world: (runner, why it ended, poses)."""
+         real_time: bool) -> tuple[Runner, str, list[tuple[float, float]], dict[str, float]]:
+    """The mission's tick loop in lock-step with the world.
+
+    It gives the runner, why the run ended, the believed poses and the seconds per stage.
+    """
     perceive = SimPerceive(settings, robot, runlog, timing)
 
     def send(cmd: MotionCommand) -> None:
@@ -195,6 +199,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
     believed: list[tuple[float, float]] = []  # the controller's own pose, for the picture
     pace = time.perf_counter()
     greens = [ArenaBall("green", x, y) for x, y in scenario.green]
+    stages: dict[str, float] = {}
     try:
         while True:
             status = runner.tick()
@@ -209,8 +214,10 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
                 time.sleep(max(0.0, pace + robot.world.time - time.perf_counter()))
             reason = _ending(robot, runner, status.name)
             if reason is not None:
-                return runner, reason, believed
-            robot.advance()
+                return runner, reason, believed, stages
+            stage, before = runner.stage(), robot.world.time
+            robot.advance()  # this tick's command runs until the next tick: its stage's time
+            stages[stage] = stages.get(stage, 0.0) + robot.world.time - before
     finally:
         if log is not None:
             log.close()
