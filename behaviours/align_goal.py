@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import math
 
+import py_trees
 from py_trees.common import Status
 
 from behaviours.base import Condition, MissionBehaviour, clamp
-from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, POSE
+from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
 from behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
 from perception.geometry import to_frame
 
@@ -26,13 +27,12 @@ class AlignToGoal(MissionBehaviour):
     The final approach is timed from the green balls while both are in view, then open
     loop (they leave the image before the mouth reaches the basket) at the learned forward
     gain; the time it has left is kept in ``/mission/final_left``, so a halted approach
-    resumes.
+    resumes. Its last ``lift_before_s`` lift the module, so the release finds it up.
     """
 
     stage = "home"
-
-    reads = (FINAL_LEFT, DRIVE_GAINS, POSE)
-    writes = (FINAL_LEFT,)
+    reads = (FINAL_LEFT, DRIVE_GAINS, POSE, SENT, LIFTED_AT)
+    writes = (FINAL_LEFT, LIFTED_AT)
 
     def __init__(self, align: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
                  name: str = "AlignToGoal") -> None:
@@ -81,10 +81,11 @@ class AlignToGoal(MissionBehaviour):
                 self.final_until = self.final_time((greens[0].x + greens[1].x) / 2)
             left = max(0.0, self.final_until - self.now)
             self.bb.set(FINAL_LEFT, left)
+            lift = lift_up(self.bb, self.now) if left <= align.lift_before_s else 0.0
             if left <= 0.0:
-                self.drive()
+                self.drive(lift=lift)
                 return Status.SUCCESS
-            self.drive(forward=align.approach_speed)
+            self.drive(forward=align.approach_speed, lift=lift)
             return Status.RUNNING
         if not greens:
             return Status.FAILURE
@@ -120,6 +121,19 @@ class AlignToGoal(MissionBehaviour):
                    left=clamp(align.lateral_gain_per_m * mid[1], align.max_lateral))
         self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
         return Status.RUNNING
+
+
+def lift_up(bb: py_trees.blackboard.Client, now: float) -> float:
+    """The lift command 1.0, and ``/mission/lifted_at`` kept: now, if it was down last tick."""
+    if bb.get(SENT).lift < 0.5 or bb.get(LIFTED_AT) is None:
+        bb.set(LIFTED_AT, now)
+    return 1.0
+
+
+def lifted_for(bb: py_trees.blackboard.Client, now: float) -> float:
+    """How long the lift has been up without a break, s (0 when the last command was down)."""
+    since = bb.get(LIFTED_AT)
+    return 0.0 if since is None or bb.get(SENT).lift < 0.5 else now - since
 
 
 class AtBasket(Condition):

@@ -52,6 +52,7 @@ POSE = "/mission/pose"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
 FINAL_LEFT = "/mission/final_left"
+LIFTED_AT = "/mission/lifted_at"
 PUSH_LEFT = "/mission/push_left"
 DODGES = "/mission/dodges"
 DRIVE_MOVES = "/calibration/moves"
@@ -91,15 +92,16 @@ KEYS: tuple[Key, ...] = (
          "ReturnToStart", "RotateRoughAngle", "Runner", "SearchBlue", "SearchGoal", "SeeGreens",
          "Stop", "Survey", "TimedMove", "TrackBlue", "TurnBack", "Unstick"), ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
-    Key(SENT, MotionCommand, ("Runner",), ("ConfirmBalls", "Localise", "RedInPath", "TrackBlue"),
+    Key(SENT, MotionCommand, ("Runner",),
+        ("AlignToGoal", "ConfirmBalls", "Localise", "RedInPath", "Release", "TrackBlue"),
         "the command sent last tick, for dead reckoning"),
     Key(WANTED, MotionCommand, ("Runner",), ("Unstick",),
         "what the tree commanded last tick, before the command filters changed it"),
     Key(LINK_HEALTHY, bool, ("Runner",), ("SafeToMove",),
         "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", ("RememberRed",),
-        ("BackOut", "Detour", "KeepOffRed", "LaneDodge", "RedInPath", "SideOpen", "SlowNearRed",
-         "TurnBack", "Unstick"),
+        ("BackOut", "Detour", "KeepOffRed", "LaneDodge", "RedInPath", "RotateRoughAngle",
+         "SideOpen", "SlowNearRed", "TurnBack", "Unstick"),
         "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone "
         "(one seen in few frames only for a second)"),
     Key(POSE, "Pose2 | None", ("Localise",),
@@ -115,6 +117,9 @@ KEYS: tuple[Key, ...] = (
         "seconds of the forced push still to drive (None: not pushing)"),
     Key(FINAL_LEFT, "float | None", ("AlignToGoal",), ("AlignToGoal", "AtBasket"),
         "seconds of the final approach to the basket still to drive (None: not begun)"),
+    Key(LIFTED_AT, "float | None", ("AlignToGoal", "Release"), ("AlignToGoal", "Release"),
+        "when the lift last went up and has stayed up since, mission clock s (None: down); "
+        "what the final approach lifted, the release need not lift again"),
     Key(DRIVE_GAINS, "tuple[float, float, float]", ("Localise",),
         ("AlignToGoal", "RotateRoughAngle", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
@@ -136,7 +141,8 @@ INITIAL: dict[str, object] = {
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
-    FINAL_LEFT: None, PUSH_LEFT: None, DODGES: {}, DRIVE_MOVES: [], DRIVE_POSES: [],
+    FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, DRIVE_MOVES: [],
+    DRIVE_POSES: [],
 }
 
 __all__ = ["EVERY", "KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]

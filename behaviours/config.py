@@ -87,6 +87,11 @@ class RotateSettings:
     speed: float = field(metadata={"range": (0.05, 1.0)})
     tolerance_deg: float = field(metadata={"range": (0.1, 30.0)})
     patience: float = field(metadata={"range": (1.0, 10.0)})
+    translate: str = field(metadata={"choices": ("none", "home", "all")})
+    translate_speed: float = field(metadata={"range": (0.0, 1.0)})
+    translate_within_deg: float = field(metadata={"range": (0.0, 180.0)})
+    translate_standoff_m: float = field(metadata={"range": (0.0, 5.0)})
+    translate_clear_m: float = field(metadata={"range": (0.0, 2.0)})
 
 
 @dataclass(frozen=True)
@@ -98,10 +103,13 @@ class TrackSettings:
     band_near_m: float = field(metadata={"range": (0.0, 1.0)})
     far_speed: float = field(metadata={"range": (0.0, 1.0)})
     medium_speed: float = field(metadata={"range": (0.0, 1.0)})
+    turn_gain: float = field(metadata={"range": (0.0, 10.0)})
+    max_turn: float = field(metadata={"range": (0.0, 1.0)})
     lateral_gain_per_m: float = field(metadata={"range": (0.0, 20.0)})
     max_lateral: float = field(metadata={"range": (0.0, 1.0)})
     push_speed: float = field(metadata={"range": (0.01, 1.0)})
     push_past_m: float = field(metadata={"range": (0.0, 1.0)})
+    push_patience: float = field(metadata={"range": (1.0, 10.0)})
     mouth_x_m: float = field(metadata={"range": (0.0, 1.0)})
     lock_m: float = field(metadata={"range": (0.0, 2.0)})
     corridor_m: float = field(metadata={"range": (0.0, 2.0)})
@@ -186,6 +194,7 @@ class AlignSettings:
     lateral_gain_per_m: float = field(metadata={"range": (0.0, 20.0)})
     max_turn: float = field(metadata={"range": (0.0, 1.0)})
     max_lateral: float = field(metadata={"range": (0.0, 1.0)})
+    lift_before_s: float = field(metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)

@@ -4,34 +4,47 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from behaviours.align_goal import lift_up, lifted_for
 from behaviours.base import MissionBehaviour
+from behaviours.blackboard import LIFTED_AT, SENT
 from behaviours.config import ReleaseSettings
 
 
 class Release(MissionBehaviour):
-    """RUNNING through the three timed phases, then SUCCESS with the module still up."""
+    """RUNNING through the three phases, then SUCCESS with the module still up.
+
+    The lift phase lasts until the module has been up for ``lift_s``: what the final
+    approach already lifted (``/mission/lifted_at``) counts, a break (a STOP) does not.
+    Then the push-in and the roller's reverse, each for its configured time.
+    """
 
     stage = "release"
+    reads = (SENT, LIFTED_AT)
+    writes = (LIFTED_AT,)
 
     def __init__(self, release: ReleaseSettings, name: str = "Release") -> None:
         super().__init__(name)
         self.release = release
-        self.started = 0.0
+        self.lifted: float | None = None  # when the module had been up for lift_s
 
     def initialise(self) -> None:
-        """Starts the release's clock."""
-        self.started = self.now
+        """Starts the release where the lift is."""
+        self.lifted = None
 
     def update(self) -> Status:
         """Lifts, pushes in, then reverses the roller, each phase by the clock."""
-        release, t = self.release, self.now - self.started
-        if t < release.lift_s:
-            self.drive(lift=1.0)
+        release = self.release
+        if self.lifted is None and lifted_for(self.bb, self.now) >= release.lift_s:
+            self.lifted = self.now
+        if self.lifted is None:
+            self.drive(lift=lift_up(self.bb, self.now))
             self.feedback_message = "lift"
-        elif t < release.lift_s + release.push_s:
+            return Status.RUNNING
+        t = self.now - self.lifted
+        if t < release.push_s:
             self.drive(forward=release.push_speed, lift=1.0)
             self.feedback_message = "push in"
-        elif t < release.lift_s + release.push_s + release.reverse_s:
+        elif t < release.push_s + release.reverse_s:
             self.drive(lift=1.0, roller=1.0)
             self.feedback_message = "reverse the roller"
         else:

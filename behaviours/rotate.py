@@ -12,12 +12,13 @@ from behaviours.blackboard import (
     HEADING_CORRECTION,
     PLAN,
     POSE,
+    RED_MEMORY,
     TAKEN,
     TURN_DONE,
 )
 from behaviours.config import DriveCalibration, RotateSettings
 from behaviours.plan import planned_target
-from perception.geometry import IDENTITY, Pose2, bearing, wrap
+from perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 
 HOME = -1
 
@@ -34,11 +35,13 @@ class RotateRoughAngle(MissionBehaviour):
     than its calibration says still ends where it should. The end is kept in
     ``/mission/turn_done``, so a turn halted by the safety guard resumes, not restarts; a
     turn that takes far longer than it should (a heading that never settles) ends anyway.
+    While it turns, the body also moves straight toward the aim (:meth:`translation`), as
+    an omnidirectional drive can, when that way is clear.
     """
 
     stage = "rough turns"
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
@@ -48,6 +51,7 @@ class RotateRoughAngle(MissionBehaviour):
         self.index, self.rotate, self.basket, self.start = index, rotate, basket, start
         self.rate = drive.turn_rate(rotate.speed)
         self.end, self.deadline = 0.0, 0.0
+        self.aim: Point | None = None  # where the body moves toward while it turns, world
 
     def initialise(self) -> None:
         """Aims the turn, or resumes one a halt interrupted."""
@@ -57,9 +61,8 @@ class RotateRoughAngle(MissionBehaviour):
             self.end, left_s = done[self.name]
         else:
             plan = self.bb.get(PLAN)
-            aim = self.basket if self.index == HOME else planned_target(
-                plan, self.index, self.start, self.bb.get(TAKEN)) if self.index > 0 else None
-            if aim is not None:  # from where the robot is, not the plan
+            aim = self.aim_point()
+            if aim is not None and self.index != 0:  # from where the robot is, not the plan
                 angle = wrap(bearing(self.bb.get(POSE)[:2], aim) - yaw)
             else:
                 planned = plan.angles[self.index] if self.index < len(plan.order) else 0.0
@@ -71,6 +74,52 @@ class RotateRoughAngle(MissionBehaviour):
             if abs(angle) < math.radians(self.rotate.tolerance_deg):
                 left_s = 0.0
         self.deadline = self.now + left_s
+        self.aim = self.aim_point()
+
+    def aim_point(self) -> Point | None:
+        """The stop this turn faces, world frame: the basket, or the stage's surveyed ball."""
+        if self.index == HOME:
+            return self.basket
+        return planned_target(self.bb.get(PLAN), self.index, self.start, self.bb.get(TAKEN))
+
+    def translation(self) -> tuple[float, float]:
+        """The (forward, left) command that moves the body toward the aim as it turns.
+
+        Straight along the line to the aim, at ``translate_speed`` on the larger axis,
+        until ``translate_standoff_m`` from it, for the turns ``translate`` names, once the
+        aim is within ``translate_within_deg`` of the heading. None when a red ball or another
+        planned blue ball is within ``translate_clear_m`` of the line to the aim (the camera
+        may not look that way: the memory and the survey do): the approach then needs room
+        to dodge.
+        """
+        rotate, pose = self.rotate, self.bb.get(POSE)
+        wanted = rotate.translate == "all" or (rotate.translate == "home" and self.index == HOME)
+        if self.aim is None or pose is None or rotate.translate_speed <= 0.0 or not wanted:
+            return (0.0, 0.0)
+        here = Pose2(*pose)
+        x, y = here.relative(self.aim)
+        length = math.hypot(x, y)
+        travel = length - rotate.translate_standoff_m
+        if travel <= 0.0:
+            return (0.0, 0.0)
+        ux, uy = x / length, y / length
+        if abs(math.atan2(y, x)) > math.radians(rotate.translate_within_deg):
+            return (0.0, 0.0)  # the body does not back toward what the camera has not faced
+        if any(segment_distance(p, (0.0, 0.0), (x, y)) < rotate.translate_clear_m
+               for p in (*self.bb.get(RED_MEMORY), *self.other_blue(here))):
+            return (0.0, 0.0)
+        scale = rotate.translate_speed / max(abs(ux), abs(uy))
+        return (ux * scale, uy * scale)
+
+    def other_blue(self, here: Pose2) -> list[Point]:
+        """The planned blue balls not taken in, but the aim, robot frame."""
+        plan = self.bb.get(PLAN)
+        if plan is None:
+            return []
+        taken = self.bb.get(TAKEN)
+        world = [self.start.apply(t) for k, t in enumerate(plan.targets) if k not in taken]
+        return [here.relative(p) for p in world
+                if self.aim is None or math.dist(p, self.aim) > 1e-6]
 
     def update(self) -> Status:
         """Turns until facing the aim or out of time."""
@@ -86,6 +135,7 @@ class RotateRoughAngle(MissionBehaviour):
         gain = self.bb.get(DRIVE_GAINS)[2]
         step = self.rate * gain / 30.0  # slow down over the last frame's worth of turn
         speed = self.rotate.speed * min(1.0, max(0.3, abs(remaining) / max(step * 3, 1e-6)))
-        self.drive(turn=math.copysign(speed, remaining))
+        forward, left = self.translation()
+        self.drive(forward=forward, left=left, turn=math.copysign(speed, remaining))
         self.feedback_message = f"{math.degrees(remaining):+.0f}° to go"
         return Status.RUNNING

@@ -150,11 +150,19 @@ class TrackBlue(MissionBehaviour):
         """Ends the push flag, however the behaviour ends."""
         self.bb.set(PUSHING, False)
 
+    def push_time(self, distance: float) -> float:
+        """Seconds that ``distance`` of push takes at ``push_speed`` and the learned gain."""
+        speed = self.track.push_speed * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return max(0.0, distance) / speed
+
     def update(self) -> Status:
         """Approaches the target ball with sideways corrections, then pushes it in."""
         track = self.track
         if self.push_until is not None:
-            if self.now >= self.push_until:
+            left = self.follow()  # also dead-reckons the pushed ball
+            taken_in = self.pushed is not None and \
+                self.pushed[0] <= track.mouth_x_m - track.push_past_m
+            if taken_in or self.now >= self.push_until:
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
                 self.mark_taken()
@@ -165,9 +173,10 @@ class TrackBlue(MissionBehaviour):
                 done = stage_done(self.bb.get(PLAN), self.index, collected,
                                   self.bb.get(SKIPPED))
                 return Status.SUCCESS if done else Status.RUNNING
-            self.bb.set(PUSHING, True)
-            self.bb.set(PUSH_LEFT, self.push_until - self.now)
-            self.drive(forward=track.push_speed, left=self.follow())
+            self.bb.set(PUSHING, True)  # a halt resumes with the time the rest should take
+            self.bb.set(PUSH_LEFT, self.push_until - self.now if self.pushed is None else
+                        self.push_time(self.pushed[0] - track.mouth_x_m + track.push_past_m))
+            self.drive(forward=track.push_speed, left=left)
             return Status.RUNNING
         ball = self.choose()
         if ball is None:
@@ -185,9 +194,8 @@ class TrackBlue(MissionBehaviour):
             self.now - self.lining_since < track.line_up_s else track.line_up_band_m
         if ball.x <= track.near_m and abs(ball.y) <= lined_up:
             distance = ball.x - track.mouth_x_m + track.push_past_m
-            gain = self.bb.get(DRIVE_GAINS)[0]
-            self.push_until = self.now + distance / (track.push_speed * self.cal.forward_full_mps
-                                                     * gain)
+            self.push_until = self.now + track.push_patience * self.push_time(distance) + \
+                self.cal.response_time_s
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
@@ -197,8 +205,11 @@ class TrackBlue(MissionBehaviour):
         speed = track.far_speed if ball.x > track.far_m else track.medium_speed
         if abs(ball.y) > band:  # slow enough that the sideways correction ends by near_m
             speed = min(speed, track.max_lateral * max(0.0, ball.x - track.near_m) / abs(ball.y))
+        turn = 0.0
         if ball.x <= track.near_m:
             speed = 0.0  # close but off to the side: line up first
-        self.drive(forward=speed, left=left)
+        else:  # the curve: facing the ball as it closes in lines the mouth up sooner
+            turn = clamp(track.turn_gain * math.atan2(ball.y, ball.x), track.max_turn)
+        self.drive(forward=speed, left=left, turn=turn)
         self.feedback_message = f"ball at ({ball.x:.2f}, {ball.y:+.2f})"
         return Status.RUNNING

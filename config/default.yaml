@@ -68,9 +68,9 @@ confirm:                      # ConfirmBalls: what the decisions see (one-frame 
 planner:                      # the route cost model (this robot as the behaviours drive it) and the plan rules
   mode: optimal               # optimal: exact best order; greedy: nearest ball first (baseline)
   expected_blue: 3            # blue balls in the arena, count
-  straight_speed_mps: 0.35    # mean speed of a leg as TrackBlue drives it (full speed far, slower near, the push), m/s
-  turn_rate_deg_s: 60.0       # rough-turn rate (0.8 of 90 deg/s, less the slow-down at the end), deg/s
-  dodge_speed_mps: 0.25       # speed on a dodge's diagonals (the far profile), m/s
+  straight_speed_mps: 0.44    # mean speed of a leg as the behaviours drive it (measured: path length ÷ seconds driving, arenas 0-39), m/s
+  turn_rate_deg_s: 80.0       # rough-turn rate (90 deg/s at full command, less the slow-down at the end), deg/s
+  dodge_speed_mps: 0.35       # speed on a dodge's diagonals (the far profile), m/s
   dodge_half_length_m: 0.35   # along-path length of each of a dodge's two diagonals, m
   dodge_switches: 2           # motion switches per dodge, count
   dodge_switch_s: 0.3         # time lost per motion switch (the wheels' response and latency), s
@@ -137,20 +137,28 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     max_observation_age_s: 0.1  # no frame arrived for this long: stop everything (3 frames at 30 fps), s
     max_latency_s: 0.3        # a frame that arrived this long after its capture is too old to steer by: stop, s
   rotate:
-    speed: 0.8                # turn command of the rough turns, fraction
+    speed: 1.0                # turn command of the rough turns (full: the camera's survey is done), fraction
     tolerance_deg: 2.0        # a rough turn ends this near its end heading, deg
     patience: 2.0             # ... or after this many times the time it should take (+1 s), factor
+    translate: home           # which rough turns also move the body straight toward their aim: none, home (the basket) or all (balls too: measured slower and less sure, docs/evaluation.md)
+    translate_speed: 1.0      # ... at this command on the larger axis, fraction
+    translate_within_deg: 90.0  # ... once the aim is this near the heading (the body never backs toward what the camera has not faced), deg
+    translate_standoff_m: 1.0 # ... until this far from the aim (home: the basket's approach point, align.handoff_m from the green balls), m
+    translate_clear_m: 0.33   # ... only while the line to the aim passes red balls and other planned blue balls this far off (else the approach needs room to dodge), m
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
     band_far_m: 0.15          # lateral band left alone beyond far_m, m
     band_near_m: 0.07         # lateral band left alone within far_m, m
     far_speed: 1.0            # forward command beyond far_m, fraction
-    medium_speed: 0.6         # forward command within far_m, fraction
+    medium_speed: 1.0         # forward command within far_m (the sideways correction's own cap slows it where the ball must be centred before it leaves the view), fraction
+    turn_gain: 1.5            # turn command per radian of the ball's bearing while approaching (the curve that ends lined up; 0: sideways only), 1/rad
+    max_turn: 0.4             # ... at most, fraction
     lateral_gain_per_m: 2.5   # sideways command per metre of offset, 1/m
     max_lateral: 0.5          # largest sideways command, fraction
-    push_speed: 0.6           # forward command of the forced push, fraction
-    push_past_m: 0.05         # the push ends this far past taking the ball in, m
+    push_speed: 1.0           # forward command of the forced push: the ground speed at which the roller must take a ball in (lower it for a roller that bounces balls off), fraction
+    push_past_m: 0.05         # the push ends when the ball, dead-reckoned from the commands sent, is this far past taking it in, m
+    push_patience: 2.0        # ... or after this many times the time it should take at push_speed (+ the wheels' response), factor
     mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
     lock_m: 0.25              # the tracked ball is the one within this of last tick's target, m
     corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
@@ -161,10 +169,10 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
     near_m: 0.5               # nearer than this: the more sideways profile, m
-    near_forward: 0.15        # forward command of the near profile, fraction
-    near_lateral: 0.6         # sideways command of the near profile, fraction
-    far_forward: 0.35         # forward command of the far profile, fraction
-    far_lateral: 0.4          # sideways command of the far profile, fraction
+    near_forward: 0.2         # forward command of the near profile, fraction
+    near_lateral: 0.8         # sideways command of the near profile (its path's slope: 1:4, as before at 0.15:0.6), fraction
+    far_forward: 0.5          # forward command of the far profile, fraction
+    far_lateral: 0.57         # sideways command of the far profile (its slope: as before at 0.35:0.4), fraction
     clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
     behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
     cross_cost_m: 0.5         # a dodge that sweeps across a near red ball's front counts this much longer, m
@@ -214,13 +222,14 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     square_tolerance_deg: 3.0 # squared when the green balls' line is this near square, deg
     centre_tolerance_m: 0.03  # centred when their midpoint is this near the centreline, m
     far_speed: 1.0            # forward command in the far phase, fraction
-    approach_speed: 0.5       # forward command while squaring and in the final approach, fraction
+    approach_speed: 1.0       # forward command while squaring and in the final approach (timed on the green balls, the wheels' response allowed for), fraction
     turn_gain: 1.5            # turn command per radian of error
     lateral_gain_per_m: 3.0   # sideways command per metre off centre, 1/m
     max_turn: 0.4             # largest turn command, fraction
     max_lateral: 0.4          # largest sideways command, fraction
+    lift_before_s: 0.8        # the final approach lifts the module this long before it ends, so the release finds it up (release.lift_s: the lift's own time), s
   release:                    # Release
-    lift_s: 0.8               # lifting the module, s
+    lift_s: 0.8               # the lift's own time to raise the module: the release waits until it has been up this long, s
     push_s: 0.4               # pushing in with the module up, s
     push_speed: 0.15          # forward command of the push-in, fraction
     reverse_s: 1.5            # roller reversed, s
