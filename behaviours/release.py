@@ -1,4 +1,4 @@
-"""Release: lift the module, push in, reverse the roller; each for its configured time."""
+"""Release: lift the module, then reverse the roller while pushing in; each for its time."""
 
 from __future__ import annotations
 
@@ -15,7 +15,9 @@ class Release(MissionBehaviour):
 
     The lift phase lasts until the module has been up for ``lift_s``: what the final
     approach already lifted (``/mission/lifted_at``) counts, a break (a STOP) does not.
-    Then the push-in and the roller's reverse, each for its configured time.
+    Then the roller reverses for ``reverse_s``, pushing in for its first ``push_s``: the
+    final approach ends with the mouth inside the release zone, so nothing waits for the
+    push-in.
     """
 
     stage = "release"
@@ -41,10 +43,10 @@ class Release(MissionBehaviour):
             self.feedback_message = "lift"
             return Status.RUNNING
         t = self.now - self.lifted
-        if t < release.push_s:
-            self.drive(forward=release.push_speed, lift=1.0)
-            self.feedback_message = "push in"
-        elif t < release.push_s + release.reverse_s:
+        if t < release.push_s:  # the mouth is in the release zone already: reverse at once
+            self.drive(forward=release.push_speed, lift=1.0, roller=1.0)
+            self.feedback_message = "push in, roller reversed"
+        elif t < release.reverse_s:
             self.drive(lift=1.0, roller=1.0)
             self.feedback_message = "reverse the roller"
         else:

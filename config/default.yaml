@@ -230,9 +230,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     lift_before_s: 0.8        # the final approach lifts the module this long before it ends, so the release finds it up (release.lift_s: the lift's own time), s
   release:                    # Release
     lift_s: 0.8               # the lift's own time to raise the module: the release waits until it has been up this long, s
-    push_s: 0.4               # pushing in with the module up, s
+    push_s: 0.4               # pushing in with the module up, the roller already reversing, s
     push_speed: 0.15          # forward command of the push-in, fraction
-    reverse_s: 1.5            # roller reversed, s
+    reverse_s: 1.5            # roller reversed, from the moment the module is up, s
 
 myrio:                        # TCP link to the NI myRIO
   host: 172.16.0.1            # myRIO address (the PC is the TCP client)

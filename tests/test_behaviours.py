@@ -3,6 +3,7 @@ commands emitted, and the edge cases."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -193,6 +194,52 @@ def test_rotate_home_faces_the_basket_from_the_pose_whatever_the_plan(b):
     assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
 
 
+def test_rotate_home_also_moves_toward_the_basket_once_it_is_not_behind(b):
+    """The omnidirectional turn home: the body moves straight toward the basket while it
+    turns, never backing toward it (the camera has not faced that way), and stops moving
+    translate_standoff_m from it; turning on the spot when told to."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.plan(unseen=1)  # its ball at (2, 0) lies on the way: no move while it is there
+    board.set(K.POSE, (3.0, 0.0, math.pi / 2))
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))[1]
+    assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0
+    board.set(K.TAKEN, (0, 1, 2))  # every planned ball is in
+    board.set(K.TURN_DONE, ())
+    board.set(K.POSE, (3.0, 0.0, 0.0))  # facing away from the basket at (0.8, 0)
+    ticks = _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert ticks[0].forward == 0.0 and ticks[0].left == 0.0  # the basket is behind: turn only
+    moving = [c for c in ticks if c.forward != 0.0 or c.left != 0.0]
+    assert moving and all(c.forward >= 0.0 for c in moving)  # never backwards
+    assert max(max(abs(c.forward), abs(c.left)) for c in moving) == \
+        pytest.approx(b.rotate.translate_speed)
+    assert board.get(K.POSE)[0] < 3.0 - 0.2  # it got nearer on the way round
+    board.set(K.POSE, (0.8 + b.rotate.translate_standoff_m - 0.1, 0.0, math.pi / 2))
+    board.set(K.TURN_DONE, ())
+    near = _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert all(c.forward == 0.0 and c.left == 0.0 for c in near)  # within the standoff
+    on_the_spot = dataclasses.replace(b.rotate, translate="none")
+    board.set(K.POSE, (3.0, 0.0, math.pi / 2))
+    board.set(K.TURN_DONE, ())
+    spot = _turn(board, RotateRoughAngle(HOME, on_the_spot, b.drive, basket=(0.8, 0.0)))
+    assert all(c.forward == 0.0 and c.left == 0.0 for c in spot)
+
+
+def test_rotate_home_does_not_move_toward_a_red_ball_on_the_way(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.plan(unseen=1)
+    board.set(K.TAKEN, (0, 1, 2))
+    board.set(K.POSE, (3.0, 0.0, -math.pi / 2))  # the basket to the right, a red ball too
+    board.set(K.RED_MEMORY, ((0.1, -1.0),))  # robot frame: 1 m to the right, on the line
+    status, cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert status == Status.RUNNING and cmd.turn < 0 and cmd.forward == cmd.left == 0.0
+    board.set(K.RED_MEMORY, ((0.1, 0.6),))  # behind its other side: free to move
+    board.set(K.TURN_DONE, ())
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))[1]
+    assert cmd.left < 0 and cmd.turn < 0
+
+
 def test_rotate_to_a_later_ball_faces_where_the_survey_saw_it(b):
     """After the first ball the robot is rarely where the plan put it: the turn faces the
     surveyed ball from the pose, and a heading correction left by a dodge is not added."""
@@ -218,14 +265,26 @@ def test_track_blue_fails_without_a_blue_ball(b, board):
 def test_track_blue_bands_and_speeds(b, board):
     board.plan()
     track = TrackBlue(0, b.track, b.drive)
-    board.see(blue=[(2.5, 0.10)])  # far, inside the wide band: straight on, fast
-    assert board.tick(track)[1] == MotionCommand(forward=b.track.far_speed)
-    board.see(blue=[(2.5, 0.30)])  # far, outside it: sideways correction to the left
+    board.see(blue=[(2.5, 0.10)])  # far, inside the wide band: no sideways move, fast,
+    turn = b.track.turn_gain * math.atan2(0.10, 2.5)  # turning toward it (the curve)
+    assert board.tick(track)[1] == MotionCommand(forward=b.track.far_speed,
+                                                 turn=pytest.approx(turn))
+    board.see(blue=[(2.5, 0.30)])  # far, outside it: sideways correction to the left too
     cmd = board.tick(track)[1]
-    assert cmd.forward == b.track.far_speed and cmd.left > 0 and cmd.turn == 0
+    assert cmd.forward == b.track.far_speed and cmd.left > 0 and cmd.turn > 0
     board.see(blue=[(0.8, 0.10)])  # near: the narrow band applies, medium speed
     cmd = board.tick(track)[1]
     assert cmd.forward == b.track.medium_speed and cmd.left > 0
+    board.see(blue=[(2.0, -1.0)])  # far off to the right: the turn is capped
+    assert board.tick(track)[1].turn == -b.track.max_turn
+
+
+def test_track_blue_turns_toward_its_ball_only_with_a_turn_gain(b, board):
+    board.plan()
+    sideways = dataclasses.replace(b.track, turn_gain=0.0)
+    board.see(blue=[(2.5, 0.30)])
+    cmd = board.tick(TrackBlue(0, sideways, b.drive))[1]
+    assert cmd.turn == 0.0 and cmd.left > 0
 
 
 def test_track_blue_forced_push_then_collected(b, board):
@@ -242,8 +301,44 @@ def test_track_blue_forced_push_then_collected(b, board):
     assert status == Status.SUCCESS and board.get(K.COLLECTED) == 1
     assert not board.get(K.PUSHING)
     distance = 0.58 - b.track.mouth_x_m + b.track.push_past_m
-    speed = b.track.push_speed * b.drive.forward_full_mps
-    assert pushes == pytest.approx(distance / speed / board.dt, abs=1.01)
+    speed = b.track.push_speed * b.drive.forward_full_mps  # from rest: the wheels' lag too
+    assert pushes == pytest.approx((distance / speed + b.drive.response_time_s) / board.dt,
+                                   abs=1.5)
+
+
+def test_track_blue_push_held_back_goes_on_until_the_ball_is_in(b, board):
+    """A push that the filters slow (a red ball near) ends when the ball, dead-reckoned from
+    what was sent, is in, not at the time a full-speed push would take; and a push that
+    never gets anywhere gives up after push_patience times that time."""
+    board.plan()
+    track = TrackBlue(0, b.track, b.drive)
+    board.see(blue=[(0.58, 0.0)])
+    board.tick(track)
+    board.see()
+    halved = dataclasses.replace(STOP, forward=b.track.push_speed / 2)
+    ticks = 0
+    while track.status == Status.RUNNING or ticks == 0:
+        track.tick_once()  # the tick as the runner would run it, the wheels at half the push
+        board.set(K.SENT, halved)
+        board.now += board.dt
+        board.set(K.CLOCK, board.now)
+        ticks += 1
+    distance = 0.58 - b.track.mouth_x_m + b.track.push_past_m
+    full = distance / (b.track.push_speed * b.drive.forward_full_mps) / board.dt
+    assert track.status == Status.SUCCESS and ticks > 1.8 * full
+    board.see(blue=[(0.58, 0.0)])
+    stuck = TrackBlue(0, b.track, b.drive)
+    board.tick(stuck)
+    board.see()
+    ticks = 0
+    while stuck.status == Status.RUNNING:
+        stuck.tick_once()
+        board.set(K.SENT, STOP)  # nothing moves: the push ends on its deadline
+        board.now += board.dt
+        board.set(K.CLOCK, board.now)
+        ticks += 1
+    assert ticks == pytest.approx(b.track.push_patience * full
+                                  + b.drive.response_time_s / board.dt, abs=1.5)
 
 
 def test_track_blue_ball_lost_mid_track_fails_at_once(b, board):
@@ -746,6 +841,36 @@ def test_align_with_one_green_ball_aims_beside_it(b, board):
 
 # -- release --------------------------------------------------------------------------------
 
+def test_the_final_approach_lifts_the_module_for_its_last_seconds(b, board):
+    slower = dataclasses.replace(b.align, approach_speed=0.5)  # longer than the lift's lead
+    align = AlignToGoal(slower, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])
+    board.tick(align)
+    board.see()
+    cmds = []
+    while (status := board.tick(align))[0] == Status.RUNNING:
+        cmds.append(status[1])
+    lifted = [c for c in cmds if c.lift == 1.0]
+    assert lifted and cmds[-1].lift == 1.0 and cmds[0].lift == 0.0
+    assert len(lifted) == pytest.approx(b.align.lift_before_s / board.dt, abs=1.5)
+    assert board.get(K.LIFTED_AT) == pytest.approx(board.now - (len(lifted) + 1) * board.dt,
+                                                   abs=1.01 * board.dt)
+
+
+def test_release_counts_the_lift_already_up_and_not_one_broken_by_a_stop(b, board):
+    """Lifted during the final approach, the release need not wait for the lift again; a
+    STOP in between (the lift came down) makes it wait the whole lift_s."""
+    def ticks_to_push(sent):
+        board.set(K.LIFTED_AT, board.now - b.release.lift_s)
+        board.set(K.SENT, sent)
+        release, n = Release(b.release), 0
+        while board.tick(release)[1].forward == 0.0:
+            n += 1
+        return n
+    assert ticks_to_push(MotionCommand(forward=1.0, lift=1.0)) == 0
+    assert ticks_to_push(STOP) == pytest.approx(b.release.lift_s / board.dt, abs=1.01)
+
+
 def test_release_lifts_pushes_reverses(b, board):
     release = Release(b.release)
     phases = []
@@ -755,7 +880,12 @@ def test_release_lifts_pushes_reverses(b, board):
         phases.append(cmd)
     assert status == Status.SUCCESS
     assert phases[0] == MotionCommand(lift=1.0)
-    assert MotionCommand(forward=b.release.push_speed, lift=1.0) in phases
+    lifting = sum(1 for c in phases[:-1] if c == MotionCommand(lift=1.0))  # not "released"
+    assert lifting == pytest.approx(b.release.lift_s / board.dt, abs=1.5)
+    pushing = [c for c in phases if c.forward > 0]  # pushing in with the roller reversed
+    assert pushing and all(c == MotionCommand(forward=b.release.push_speed, lift=1.0,
+                                              roller=1.0) for c in pushing)
+    assert len(pushing) == pytest.approx(b.release.push_s / board.dt, abs=1.01)
     assert MotionCommand(lift=1.0, roller=1.0) in phases
     reversing = sum(1 for c in phases if c.roller == 1.0)
     assert reversing == pytest.approx(b.release.reverse_s / board.dt, abs=1.01)
