@@ -219,7 +219,7 @@ def stage_bars(bars: dict[str, dict[str, float]], path: Path,
     h = 60 + row * len(bars) + legend * 2 + 30
     img = np.full((h, w, 3), 255, np.uint8)
     top = max((sum(b.values()) for b in bars.values()), default=1.0) or 1.0
-    scale = (w - m - 30) / top
+    scale = (w - m - 75) / top  # room for the total after the longest bar
     font = cv2.FONT_HERSHEY_SIMPLEX
     cv2.putText(img, title, (10, 25), font, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     for k, (label, stages) in enumerate(bars.items()):
