@@ -231,6 +231,7 @@ class ArenaSettings:
     body_length_m: float = field(metadata={"range": (0.05, 2.0)})
     body_width_m: float = field(metadata={"range": (0.05, 2.0)})
     wall_margin_m: float = field(metadata={"range": (0.0, 1.0)})
+    run_on_s: float = field(metadata={"range": (0.0, 2.0)})
     push_off: float = field(metadata={"range": (0.0, 1.0)})
     seen_beyond_m: float = field(metadata={"range": (0.0, 5.0)})
     green_x_m: float = field(metadata={"range": (-1.0, 50.0)})

@@ -14,7 +14,7 @@ from behaviours.algorithms.lanes import nearest_in
 from behaviours.algorithms.walls import corners, gap, walls
 from behaviours.base import clamp
 from behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
-from behaviours.config import ArenaSettings, AvoidSettings
+from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
 from perception.geometry import Point, Pose2, nearest_on_box
 from perception.observation import Observation
 from transport.codec import MotionCommand
@@ -88,13 +88,16 @@ class KeepOffWalls:
 
     The camera cannot see the walls, so this works from Localise's pose. A ball seen
     beyond a believed wall proves the pose wrong there, and that wall is not kept off.
+    The margin a motion toward a wall must leave grows with its speed: the body runs on
+    for the wheels' response and the command's latency (``arena.run_on_s``) after the
+    motion is taken out, so at any speed it stops ``wall_margin_m`` off the wall.
     """
 
     name = "Keep off the walls"
     reads = (POSE, OBSERVATION)
 
-    def __init__(self, arena: ArenaSettings) -> None:
-        self.arena = arena
+    def __init__(self, arena: ArenaSettings, drive: DriveCalibration) -> None:
+        self.arena, self.cal = arena, drive
 
     def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
         """``cmd`` with the motion toward each near wall taken out, plus a push away."""
@@ -109,17 +112,22 @@ class KeepOffWalls:
             ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
         forward, left = cmd.forward, cmd.left
         for wall in walls(arena):
-            if gap(wall, body) >= arena.wall_margin_m:
-                continue
             nx, ny, off = wall
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
+            speed = -(forward * self.cal.forward_full_mps * bx +
+                      left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
+            run_on = max(0.0, speed) * (self.cal.response_time_s + arena.run_on_s)
+            near = gap(wall, body)
+            if near >= arena.wall_margin_m + run_on:
+                continue
             centre_gap = nx * pose.x + ny * pose.y - off
             if any(centre_gap + u * bx + v * by < -arena.seen_beyond_m for u, v in seen):
                 continue  # a ball stands where the wall would be: the pose is wrong
             toward = forward * bx + left * by
             if toward < 0:  # take out the motion toward the wall
                 forward, left = forward - toward * bx, left - toward * by
-            forward, left = forward + arena.push_off * bx, left + arena.push_off * by
+            if near < arena.wall_margin_m:  # inside the margin itself: ease away
+                forward, left = forward + arena.push_off * bx, left + arena.push_off * by
         if (forward, left) == (cmd.forward, cmd.left):
             return cmd
         return MotionCommand(clamp(forward, 1.0), clamp(left, 1.0), cmd.turn, cmd.roller,

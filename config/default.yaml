@@ -97,6 +97,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_length_m: 0.40       # the robot body along x, m
     body_width_m: 0.30        # the robot body along y, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
+    run_on_s: 0.1             # a motion toward a wall is taken out this long (the command's latency), plus the wheels' response, before the margin: the body runs on that far at its speed, s
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
     seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
     green_x_m: 0.05           # the basket's green balls stand this far from its wall (world x), m

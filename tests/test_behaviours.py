@@ -1060,18 +1060,35 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
 
 def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
     from behaviours.filters import KeepOffWalls
-    keep = KeepOffWalls(b.arena)
+    keep = KeepOffWalls(b.arena, b.drive)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = keep(MotionCommand(forward=0.4, left=0.5, turn=0.1), {K.POSE: pose})
     assert cmd.forward == pytest.approx(0.4) and cmd.turn == 0.1
     assert cmd.left == pytest.approx(-b.arena.push_off)  # no longer toward it: eased away
 
 
+def test_keep_off_walls_leaves_room_for_the_run_on_at_speed(b):
+    """Outside the margin, but nearer than the body runs on at full speed toward the wall:
+    the motion toward it goes (no easing away: it is not inside the margin); at a crawl,
+    it stays."""
+    from behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive)
+    run_on = b.drive.lateral_full_mps * (b.drive.response_time_s + b.arena.run_on_s)
+    gap = b.arena.wall_margin_m + run_on / 2
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - gap, 0.0)
+    fast = keep(MotionCommand(forward=0.5, left=1.0), {K.POSE: pose})
+    assert fast.left == pytest.approx(0.0) and fast.forward == pytest.approx(0.5)
+    slow = MotionCommand(forward=0.5, left=0.1)
+    assert keep(slow, {K.POSE: pose}) is slow
+    away = MotionCommand(forward=0.5, left=-1.0)
+    assert keep(away, {K.POSE: pose}) is away
+
+
 def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
     """The pose says a wall is just to the left, but a green ball stands 1 m to the left:
     the pose is wrong, and the motion toward the goal the camera shows is left in."""
     from behaviours.filters import KeepOffWalls
-    keep = KeepOffWalls(b.arena)
+    keep = KeepOffWalls(b.arena, b.drive)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = MotionCommand(forward=0.1, left=0.5)
     board.see(green=[(0.3, 1.0)])
@@ -1082,7 +1099,7 @@ def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
 
 def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
     from behaviours.filters import KeepOffWalls
-    keep = KeepOffWalls(b.arena)
+    keep = KeepOffWalls(b.arena, b.drive)
     cmd = MotionCommand(forward=0.6, left=-0.3)
     assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd
 

@@ -25,6 +25,7 @@ import numpy as np
 from behaviours.base import STAGES
 from sim.oracle import envelope, honest_bound, nearest_first, order_time
 from sim.scenario import Scenario, generate, load_scenario
+from trees.distributed import LOCAL, ray_map
 from trees.settings import Settings
 
 
@@ -76,14 +77,14 @@ def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
             for k in names} if runs else {}
 
 
-def _job(args: tuple[Settings, Scenario, str | None, int]) -> dict[str, Any]:
-    """Runs one mission in a worker process, pinned to one core.
+def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, Any]:
+    """Runs one mission in a worker process; in the pool, pinned to one core.
 
-    One mission in a worker process, pinned to one core (the tick loop's threads then
-    hand over without crossing cores).
+    In the process pool the worker is pinned to one core (the tick loop's threads then hand
+    over without crossing cores); a Ray task (slot None) leaves placement to Ray.
     """
     settings, scenario, out, slot = args
-    if hasattr(os, "sched_setaffinity"):
+    if slot is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
     from trees.simulate import simulate
 
@@ -116,22 +117,40 @@ def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) 
     stream.flush()
 
 
+def missions(work: list[tuple[Settings, Scenario, str | None]], jobs: int,
+             ray: str | None = None, stream: TextIO = sys.stderr) -> list[dict[str, Any]]:
+    """Each (settings, arena, run folder) as one mission, in ``work``'s order.
+
+    In ``jobs`` processes of this machine, or as Ray tasks (``ray``: an address, or
+    ``LOCAL``); progress on ``stream`` as missions complete.
+    """
+    started, tty = time.monotonic(), stream.isatty()
+
+    def done(n: int) -> None:
+        _progress(n, len(work), started, stream, tty)
+    if ray is not None:
+        return ray_map(_job, [(*w, None) for w in work], None if ray == LOCAL else ray, done,
+                       cpus=jobs)
+    results: list[dict[str, Any]] = []
+    with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
+        for r in pool.imap(_job, [(*w, k) for k, w in enumerate(work)]):
+            results.append(r)
+            done(len(results))
+    return results
+
+
 def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
-              out: Path | None, stream: TextIO = sys.stderr) -> dict[str, list[dict[str, Any]]]:
-    """Runs every scenario with every planner in ``jobs`` processes."""
+              out: Path | None, stream: TextIO = sys.stderr,
+              ray: str | None = None) -> dict[str, list[dict[str, Any]]]:
+    """Runs every scenario with every planner, in ``jobs`` processes or on Ray."""
     work = []
     for planner in planners:
         ps = dataclasses.replace(settings,
                                  planner=dataclasses.replace(settings.planner, mode=planner))
         for scenario in scenarios:
             run_dir = str(out / "runs" / f"{planner}-{scenario.name}") if out else None
-            work.append((ps, scenario, run_dir, len(work)))
-    results: list[dict[str, Any]] = []
-    started, tty = time.monotonic(), stream.isatty()
-    with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
-        for r in pool.imap(_job, work):
-            results.append(r)
-            _progress(len(results), len(work), started, stream, tty)
+            work.append((ps, scenario, run_dir))
+    results = missions(work, jobs, ray, stream)
     return {p: [r for r in results if r["planner"] == p] for p in planners}
 
 

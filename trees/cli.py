@@ -25,6 +25,8 @@ from trees.commands_robot import (
     cmd_teleop,
 )
 from trees.commands_sim import cmd_bench, cmd_sim, cmd_tree
+from trees.commands_tune import add_parser as add_tune_parser
+from trees.distributed import LOCAL
 from trees.runlog import LiveViewError
 from trees.runner import MissionError
 from trees.settings import SettingsError
@@ -44,6 +46,14 @@ def _add_live_host(p: argparse.ArgumentParser) -> None:
                    help="with --live: serve on this address of the robot's PC instead of "
                         "loopback, so a laptop on its network can watch (read-only; anyone "
                         "on that network can)")
+
+
+def _add_ray(p: argparse.ArgumentParser) -> None:
+    """``--ray [ADDRESS]``: the missions as Ray tasks (the optional scale extra)."""
+    p.add_argument("--ray", nargs="?", const=LOCAL, metavar="ADDRESS",
+                   help="run each mission as a Ray task: alone, on a Ray started here; "
+                        "ADDRESS: an existing cluster (auto inside one, HEAD:6379, or "
+                        "ray://HEAD:10001). Needs pip install -e '.[scale]'")
 
 
 def _add_config(p: argparse.ArgumentParser) -> None:
@@ -152,8 +162,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR",
                    help="write runs.json, histogram.png, worst.png and each run's files")
     p.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    _add_ray(p)
     _add_config(p)
     p.set_defaults(func=cmd_bench)
+
+    add_tune_parser(sub, _add_ray, _add_config)
 
     p = sub.add_parser("tree", help="print the mission tree",
                        description="Prints the mission tree; with --status, the statuses of a "

@@ -123,7 +123,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     scenarios = scenarios_from(args.count, args.seed, args.scenarios)
     planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
     out = Path(args.out) if args.out else None
-    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out)
+    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out, ray=args.ray)
     if out is not None:
         write_outputs(runs_by_planner, out)
     if args.json:

@@ -105,4 +105,4 @@ def command_filters(settings: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
     parts = settings.behaviours
     return [SlowNearRed(parts.avoid), KeepOffRed(parts.avoid, parts.arena),
-            KeepOffWalls(parts.arena)]
+            KeepOffWalls(parts.arena, parts.drive)]

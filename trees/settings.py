@@ -183,8 +183,13 @@ def _defaults(path: Path, mtime_ns: int) -> dict[str, Any]:
     return _read(path)
 
 
-def load_settings(user_file: str | Path | None = None) -> Settings:
-    """Defaults, overlaid with ``user_file`` when given; raises SettingsError on any mistake."""
+def load_settings(user_file: str | Path | None = None, extra: dict[str, Any] | None = None,
+                  extra_source: str | Path = "overlay") -> Settings:
+    """Defaults, overlaid with ``user_file`` when given; raises SettingsError on any mistake.
+
+    ``extra`` (a mapping shaped as a config file, named ``extra_source`` in errors) is laid
+    over both: ``corral tune``'s trial values.
+    """
     base_path = default_path()
     merged = copy.deepcopy(_defaults(base_path, base_path.stat().st_mtime_ns))
     source = str(base_path)
@@ -193,5 +198,9 @@ def load_settings(user_file: str | Path | None = None) -> Settings:
         blame = Path(user_file)
         _overlay(merged, _read(blame), blame)
         source = f"{base_path} + {blame}"
+    if extra:
+        blame = Path(extra_source)
+        _overlay(merged, copy.deepcopy(extra), blame)
+        source = f"{source} + {blame}"
     merged["source"] = source
     return build(Settings, merged, blame)

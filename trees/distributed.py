@@ -1,0 +1,78 @@
+"""Missions as Ray tasks: ``corral bench --ray`` and ``corral tune`` on one machine or a cluster.
+
+Ray is optional (``pip install '.[scale]'``): nothing imports it until ``--ray`` asks. Each
+mission is one task. A worker that dies costs that task a retry (``max_retries``), not the
+bench. The code reaches the workers as the task's ``working_dir`` (this checkout, less the
+runs and caches), so a cluster needs only Python and the same packages, not a copy of
+corral. Results come back in the order the work was given, as the process pool's do, and
+are the same run for run: a mission is a pure function of its settings and its arena.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+from trees.settings import SettingsError
+
+ROOT = Path(__file__).resolve().parents[1]
+EXCLUDES = [".git", "runs", "out", "build", "*.egg-info", "__pycache__", ".pytest_cache",
+            ".ruff_cache", ".hypothesis", "docs/*.png"]
+RETRIES = 3  # a task whose worker died is run again this many times
+LOCAL = "local"  # ``--ray`` with no address: a Ray started for this run on this machine
+
+
+def _ray() -> Any:
+    """The ray module, or a one-line error that says how to install it."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise SettingsError("--ray: Ray is not installed; install the scale extra: "
+                            "pip install -e '.[scale]'") from exc
+    return ray
+
+
+@contextlib.contextmanager
+def connected(address: str | None, cpus: int | None = None) -> Iterator[Any]:
+    """Ray, initialised for this run: a local Ray (``address`` None) or a cluster's.
+
+    ``address`` is whatever ``ray.init`` takes: ``auto`` inside a cluster, ``HOST:PORT`` of
+    a head's GCS, or ``ray://HOST:10001`` for Ray Client. Shut down afterwards if this run
+    started it.
+    """
+    ray = _ray()
+    started = not ray.is_initialized()
+    if started:
+        try:
+            ray.init(address=address, num_cpus=cpus if address is None else None,
+                     runtime_env={"working_dir": str(ROOT), "excludes": EXCLUDES},
+                     include_dashboard=False, log_to_driver=False,
+                     logging_level="ERROR")
+        except (ConnectionError, ValueError, RuntimeError) as exc:
+            raise SettingsError(f"--ray {address or '(local)'}: could not connect to Ray: "
+                                f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+                                ) from exc
+    try:
+        yield ray
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def ray_map(fn: Callable[[Any], Any], work: Sequence[Any], address: str | None,
+            done: Callable[[int], None], cpus: int | None = None) -> list[Any]:
+    """``fn`` over ``work`` as Ray tasks, in ``work``'s order; ``done(n)`` after each one."""
+    with connected(address, cpus) as ray:
+        task = ray.remote(max_retries=RETRIES, num_cpus=1)(fn)
+        pending = {task.remote(item): k for k, item in enumerate(work)}
+        results: list[Any] = [None] * len(work)
+        finished = 0
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                results[pending.pop(ref)] = ray.get(ref)
+                finished += 1
+                done(finished)
+        return results
