@@ -70,7 +70,7 @@ planner:                      # the route cost model (this robot as the behaviou
   expected_blue: 3            # blue balls in the arena, count
   straight_speed_mps: 0.44    # mean speed of a leg as the behaviours drive it (measured: path length ÷ seconds driving, arenas 0-39), m/s
   turn_rate_deg_s: 80.0       # rough-turn rate (90 deg/s at full command, less the slow-down at the end), deg/s
-  dodge_speed_mps: 0.35       # speed on a dodge's diagonals (the far profile), m/s
+  dodge_speed_mps: 0.25       # speed on a dodge's diagonals (the far profile), m/s
   dodge_half_length_m: 0.35   # along-path length of each of a dodge's two diagonals, m
   dodge_switches: 2           # motion switches per dodge, count
   dodge_switch_s: 0.3         # time lost per motion switch (the wheels' response and latency), s
@@ -170,10 +170,10 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
     near_m: 0.5               # nearer than this: the more sideways profile, m
-    near_forward: 0.2         # forward command of the near profile, fraction
-    near_lateral: 0.8         # sideways command of the near profile (its path's slope: 1:4, as before at 0.15:0.6), fraction
-    far_forward: 0.5          # forward command of the far profile, fraction
-    far_lateral: 0.57         # sideways command of the far profile (its slope: as before at 0.35:0.4), fraction
+    near_forward: 0.15        # forward command of the near profile (1.4× faster, it touched red balls 3× as often in the harsh world), fraction
+    near_lateral: 0.6         # sideways command of the near profile, fraction
+    far_forward: 0.35         # forward command of the far profile, fraction
+    far_lateral: 0.4          # sideways command of the far profile, fraction
     clear_m: 0.30             # the dodge ends when the red ball is this far aside, m
     behind_m: 0.30            # ... or this far behind the centre (the body is past it), m
     cross_cost_m: 0.5         # a dodge that sweeps across a near red ball's front counts this much longer, m

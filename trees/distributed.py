@@ -11,6 +11,7 @@ are the same run for run: a mission is a pure function of its settings and its a
 from __future__ import annotations
 
 import contextlib
+import socket
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,26 @@ def _ray() -> Any:
     return ray
 
 
+def _reachable(address: str) -> None:
+    """A one-line SettingsError when nothing listens at a HOST:PORT (or ray://) address.
+
+    Ray's own client aborts the process (a C++ check) when the head is not there, so the
+    address is tried first; ``auto`` is left to Ray, which raises.
+    """
+    hostport = address.removeprefix("ray://")
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        if address != "auto":
+            raise SettingsError(f"--ray {address}: expected HOST:PORT, ray://HOST:PORT or "
+                                "auto")
+        return
+    try:
+        socket.create_connection((host, int(port)), timeout=3.0).close()
+    except OSError as exc:
+        raise SettingsError(f"--ray {address}: no Ray head answers there ({exc.strerror or exc}"
+                            "); start one with: ray start --head --port=PORT") from None
+
+
 @contextlib.contextmanager
 def connected(address: str | None, cpus: int | None = None) -> Iterator[Any]:
     """Ray, initialised for this run: a local Ray (``address`` None) or a cluster's.
@@ -44,6 +65,8 @@ def connected(address: str | None, cpus: int | None = None) -> Iterator[Any]:
     """
     ray = _ray()
     started = not ray.is_initialized()
+    if started and address is not None:
+        _reachable(address)
     if started:
         try:
             ray.init(address=address, num_cpus=cpus if address is None else None,
