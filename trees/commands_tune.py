@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib.util
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -61,14 +62,21 @@ def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
     p.set_defaults(func=cmd_tune)
 
 
+def _short(key: str) -> str:
+    """A config key's last two parts: ``track.far_m`` for behaviours.track.far_m."""
+    return ".".join(key.split(".")[-2:])
+
+
 def _line(trial: Any) -> str:
     """One trial as a progress line."""
-    values = ", ".join(f"{k.rsplit('.', 1)[-1]}={v:.3g}" if isinstance(v, float) else
-                       f"{k.rsplit('.', 1)[-1]}={v}" for k, v in trial.params.items())
+    values = ", ".join(f"{_short(k)}={v:.3g}" if isinstance(v, float) else f"{_short(k)}={v}"
+                       for k, v in trial.params.items())
     state = trial.state.name.lower()
-    value = f"{trial.value:.3f}" if trial.value is not None else \
-        f"{trial.intermediate_values[max(trial.intermediate_values)]:.3f} after " \
-        f"{trial.user_attrs.get('runs', '?')} arenas" if trial.intermediate_values else "-"
+    last = trial.value if trial.value is not None else \
+        trial.intermediate_values[max(trial.intermediate_values)] \
+        if trial.intermediate_values else math.nan
+    value = f"{last:.3f}" + (f" after {trial.user_attrs.get('runs', '?')} arenas"
+                             if state == "pruned" else "")
     return f"trial {trial.number}: {state} {value}  ({values})"
 
 

@@ -255,13 +255,13 @@ def history_picture(study: Any, path: Path) -> None:
     if not values:
         cv2.imwrite(str(path), img)
         return
-    lo, hi = min(values), max(values)
-    hi = hi if hi > lo else lo + 1.0
+    lo = min(values)  # failures (far above) sit on the top edge, so the rest can be read
+    hi = min(max(values), lo + 2.0 * (statistics.median(values) - lo) + 1.0)
     n = max(1, len(study.trials) - 1)
 
     def at(number: int, value: float) -> tuple[int, int]:
         return (int(m + (w - 2 * m) * number / n),
-                int(h - m - (h - 2 * m) * (value - lo) / (hi - lo)))
+                int(h - m - (h - 2 * m) * (min(value, hi) - lo) / (hi - lo)))
     for t in pruned:
         if t.intermediate_values:
             cv2.circle(img, at(t.number, t.intermediate_values[max(t.intermediate_values)]), 4,
@@ -275,9 +275,9 @@ def history_picture(study: Any, path: Path) -> None:
         cv2.line(img, a, (b[0], a[1]), (30, 30, 200), 2)
         cv2.line(img, (b[0], a[1]), b, (30, 30, 200), 2)
     cv2.line(img, (m, h - m), (w - m, h - m), (0, 0, 0), 1)
-    cv2.putText(img, f"objective per trial (lower is better): {lo:.2f} to {hi:.2f}; red: best "
-                "so far; grey: pruned (its last report)", (10, 25), font, 0.5, (0, 0, 0), 1,
-                cv2.LINE_AA)
+    cv2.putText(img, f"objective per trial (lower is better), {lo:.2f} to {hi:.2f} (above: on "
+                "the top edge); red: best so far; grey: pruned", (10, 25), font, 0.5,
+                (0, 0, 0), 1, cv2.LINE_AA)
     cv2.putText(img, f"trial 0 to {n}", (m, h - 20), font, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.imwrite(str(path), img)
 

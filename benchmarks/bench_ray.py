@@ -1,0 +1,101 @@
+"""corral bench --ray on a local two-node Ray cluster against the process pool.
+
+Starts a Ray head and a second worker node as separate processes (``ray start --head``,
+``ray start --address``), one CPU each, runs the same missions through them and through the
+process pool (two processes), checks that the runs are identical, and prints the wall time
+of each and Ray's overhead per mission: with the connection and the code's upload
+(``ray.init``), and without it (the tasks alone).
+
+    python benchmarks/bench_ray.py [--count 40] [--seed 0] [--perception model]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from sim.scenario import generate  # noqa: E402
+from trees.bench import missions  # noqa: E402
+from trees.distributed import connected  # noqa: E402
+from trees.settings import load_settings  # noqa: E402
+
+
+class Quiet:
+    """Drops the progress lines."""
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--perception", choices=("model", "render"), default="model")
+    args = parser.parse_args()
+    settings = load_settings()
+    settings = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, perception=args.perception))
+    work = [(settings, generate(args.seed + k), None) for k in range(args.count)]
+
+    t0 = time.perf_counter()
+    pool = missions(work, 2, None, Quiet())
+    pool_s = time.perf_counter() - t0
+
+    ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]
+    port = free_port()
+    address = f"127.0.0.1:{port}"
+    with tempfile.TemporaryDirectory() as temp:
+        subprocess.run([*ray_cli, "start", "--head", f"--port={port}", "--num-cpus=1",
+                        "--include-dashboard=false", f"--temp-dir={temp}",
+                        "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
+                       check=True, capture_output=True)
+        try:
+            subprocess.run([*ray_cli, "start", f"--address={address}", "--num-cpus=1",
+                            "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
+                           check=True, capture_output=True)
+            t0 = time.perf_counter()
+            with connected(address) as ray:
+                nodes = sum(n["Alive"] for n in ray.nodes())
+                t1 = time.perf_counter()
+                on_ray = missions(work, 2, address, Quiet())
+                t2 = time.perf_counter()
+        finally:
+            subprocess.run([*ray_cli, "stop", "--force"], capture_output=True)
+    same = [{k: v for k, v in r.items() if k != "picture"} for r in on_ray] == \
+        [{k: v for k, v in r.items() if k != "picture"} for r in pool]
+    n = args.count
+    print(f"{n} missions ({args.perception} perception, arenas {args.seed}-"
+          f"{args.seed + n - 1}); Ray cluster of {nodes} nodes, 1 CPU each")
+    print(f"process pool (2 processes): {pool_s:.1f} s, {pool_s / n:.3f} s per mission")
+    print(f"Ray, connecting and uploading the code: {t1 - t0:.1f} s")
+    print(f"Ray, the tasks: {t2 - t1:.1f} s, {(t2 - t1) / n:.3f} s per mission")
+    print(f"overhead per mission against the pool: {((t2 - t0) - pool_s) / n:+.3f} s with the "
+          f"connection, {((t2 - t1) - pool_s) / n:+.3f} s without "
+          f"({100 * ((t2 - t1) / pool_s - 1):+.1f} %)")
+    print(f"runs identical to the pool's: {'yes' if same else 'NO'}")
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
