@@ -168,6 +168,14 @@ def test_tune_refuses_evaluation_arenas():
     assert len(proc.stderr.strip().splitlines()) == 1
 
 
+def test_tune_a_storage_it_cannot_open_is_one_line(tmp_path):
+    proc = _corral("tune", "--space", "docs/tune-space.yaml", "--count", "2", "--pool",
+                   "--storage", "nosuch://db", "--out", str(tmp_path),
+                   cwd=Path(__file__).resolve().parents[1])
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("corral: error: --storage nosuch://db: cannot open")
+
+
 @pytest.mark.parametrize(("entry", "says"), [
     ({"behaviours.track.nope": {"low": 0, "high": 1}}, "nope: unknown key"),
     ({"behaviours.track.far_m": {"low": 2, "high": 1}}, "must be below high"),

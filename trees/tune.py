@@ -227,10 +227,15 @@ def search(study_def: Study, trials: int, storage: str, name: str, seed: int,
     """Runs the study until it holds ``trials`` finished trials; returns the optuna study."""
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(
-        study_name=name, storage=storage, load_if_exists=True, direction="minimize",
-        sampler=optuna.samplers.TPESampler(seed=seed),
-        pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0))
+    try:
+        study = optuna.create_study(
+            study_name=name, storage=storage, load_if_exists=True, direction="minimize",
+            sampler=optuna.samplers.TPESampler(seed=seed),
+            pruner=optuna.pruners.MedianPruner(n_startup_trials=5, n_warmup_steps=0))
+    except Exception as exc:  # noqa: BLE001 - whatever the storage's driver raises on a bad URL
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise SettingsError(f"--storage {storage}: cannot open the study there: "
+                            f"{first}") from None
     finished = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
 
     def left() -> int:
