@@ -57,13 +57,13 @@ class RotateRoughAngle(MissionBehaviour):
         """Aims the turn, or resumes one a halt interrupted."""
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
+        self.aim = self.aim_point()
         if self.name in done:
             self.end, left_s = done[self.name]
         else:
             plan = self.bb.get(PLAN)
-            aim = self.aim_point()
-            if aim is not None and self.index != 0:  # from where the robot is, not the plan
-                angle = wrap(bearing(self.bb.get(POSE)[:2], aim) - yaw)
+            if self.aim is not None and self.index != 0:  # from where the robot is, not the plan
+                angle = wrap(bearing(self.bb.get(POSE)[:2], self.aim) - yaw)
             else:
                 planned = plan.angles[self.index] if self.index < len(plan.order) else 0.0
                 angle = planned + self.bb.get(HEADING_CORRECTION)
@@ -74,7 +74,6 @@ class RotateRoughAngle(MissionBehaviour):
             if abs(angle) < math.radians(self.rotate.tolerance_deg):
                 left_s = 0.0
         self.deadline = self.now + left_s
-        self.aim = self.aim_point()
 
     def aim_point(self) -> Point | None:
         """The stop this turn faces, world frame: the basket, or the stage's surveyed ball."""

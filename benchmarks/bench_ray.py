@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import socket
-import subprocess
 import sys
 import tempfile
 import time
@@ -23,28 +21,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sim.scenario import generate  # noqa: E402
-from trees.bench import missions  # noqa: E402
-from trees.distributed import connected  # noqa: E402
+from trees.bench import Silent, missions  # noqa: E402
+from trees.distributed import connected, local_cluster  # noqa: E402
 from trees.settings import load_settings  # noqa: E402
-
-
-class Quiet:
-    """Drops the progress lines."""
-
-    def write(self, text: str) -> int:
-        return len(text)
-
-    def flush(self) -> None:
-        pass
-
-    def isatty(self) -> bool:
-        return False
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def main() -> int:
@@ -59,29 +38,16 @@ def main() -> int:
     work = [(settings, generate(args.seed + k), None) for k in range(args.count)]
 
     t0 = time.perf_counter()
-    pool = missions(work, 2, None, Quiet())
+    pool = missions(work, 2, None, Silent())
     pool_s = time.perf_counter() - t0
 
-    ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]
-    port = free_port()
-    address = f"127.0.0.1:{port}"
-    with tempfile.TemporaryDirectory() as temp:
-        subprocess.run([*ray_cli, "start", "--head", f"--port={port}", "--num-cpus=1",
-                        "--include-dashboard=false", f"--temp-dir={temp}",
-                        "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
-                       check=True, capture_output=True)
-        try:
-            subprocess.run([*ray_cli, "start", f"--address={address}", "--num-cpus=1",
-                            "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
-                           check=True, capture_output=True)
-            t0 = time.perf_counter()
-            with connected(address) as ray:
-                nodes = sum(n["Alive"] for n in ray.nodes())
-                t1 = time.perf_counter()
-                on_ray = missions(work, 2, address, Quiet())
-                t2 = time.perf_counter()
-        finally:
-            subprocess.run([*ray_cli, "stop", "--force"], capture_output=True)
+    with tempfile.TemporaryDirectory() as temp, local_cluster(temp) as address:
+        t0 = time.perf_counter()
+        with connected(address) as ray:
+            nodes = sum(n["Alive"] for n in ray.nodes())
+            t1 = time.perf_counter()
+            on_ray = missions(work, 2, address, Silent())
+            t2 = time.perf_counter()
     same = [{k: v for k, v in r.items() if k != "picture"} for r in on_ray] == \
         [{k: v for k, v in r.items() if k != "picture"} for r in pool]
     n = args.count

@@ -37,21 +37,9 @@ def _without_paths(runs: dict) -> dict:
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     """A Ray head and a second worker node, each its own `ray start` process, one CPU each."""
-    temp = tmp_path_factory.mktemp("ray")
-    port = _free_port()
-    address = f"127.0.0.1:{port}"
-    ray_cli = [sys.executable, "-m", "ray.scripts.scripts"]
-    subprocess.run([*ray_cli, "start", "--head", f"--port={port}", "--num-cpus=1",
-                    "--include-dashboard=false", f"--temp-dir={temp}",
-                    "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
-                   check=True, capture_output=True, timeout=180)
-    try:
-        subprocess.run([*ray_cli, "start", f"--address={address}", "--num-cpus=1",
-                        "--node-ip-address=127.0.0.1", "--disable-usage-stats"],
-                       check=True, capture_output=True, timeout=180)
+    from trees.distributed import local_cluster
+    with local_cluster(str(tmp_path_factory.mktemp("ray"))) as address:
         yield address
-    finally:
-        subprocess.run([*ray_cli, "stop", "--force"], capture_output=True, timeout=180)
 
 
 def test_bench_on_a_two_node_cluster_gives_the_process_pool_s_runs(cluster, tmp_path):

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import contextlib
 import socket
+import subprocess
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -33,6 +35,31 @@ def _ray() -> Any:
         raise SettingsError("--ray: Ray is not installed; install the scale extra: "
                             "pip install -e '.[scale]'") from exc
     return ray
+
+
+@contextlib.contextmanager
+def local_cluster(temp_dir: str, nodes: int = 2, cpus: int = 1) -> Iterator[str]:
+    """A Ray cluster on this machine, each node its own ``ray start`` process; its address.
+
+    The head, then ``nodes - 1`` worker nodes joining it, ``cpus`` each, all on 127.0.0.1;
+    ``ray stop --force`` afterwards. The cluster path of ``--ray`` without a second machine.
+    """
+    cli = [sys.executable, "-m", "ray.scripts.scripts"]
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"127.0.0.1:{port}"
+    common = [f"--num-cpus={cpus}", "--node-ip-address=127.0.0.1", "--disable-usage-stats"]
+    subprocess.run([*cli, "start", "--head", f"--port={port}", "--include-dashboard=false",
+                    f"--temp-dir={temp_dir}", *common], check=True, capture_output=True,
+                   timeout=180)
+    try:
+        for _ in range(nodes - 1):
+            subprocess.run([*cli, "start", f"--address={address}", *common], check=True,
+                           capture_output=True, timeout=180)
+        yield address
+    finally:
+        subprocess.run([*cli, "stop", "--force"], capture_output=True, timeout=180)
 
 
 def _reachable(address: str) -> None:

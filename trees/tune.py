@@ -23,10 +23,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
-import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 import cv2
 import numpy as np
@@ -34,7 +33,7 @@ import yaml
 
 from config import read_yaml
 from sim.scenario import EVALUATION_SEEDS, Scenario, generate
-from trees.bench import missions, stats, table
+from trees.bench import Silent, missions, stats, table
 from trees.settings import Settings, SettingsError, load_settings
 
 OBJECTIVES = ("mean_time", "mean_success_time")
@@ -173,7 +172,6 @@ class Study:
     chunks: int = 4
     jobs: int = 2
     ray: str | None = None
-    stream: TextIO = sys.stderr
 
     def settings(self, values: dict[str, Any]) -> Settings:
         """The settings of a trial: the config, the command line, then its values."""
@@ -181,8 +179,7 @@ class Study:
 
     def run(self, settings: Settings, arenas: Sequence[Scenario]) -> list[dict[str, Any]]:
         """The missions of ``arenas`` under ``settings``."""
-        return missions([(settings, a, None) for a in arenas], self.jobs, self.ray,
-                        _Quiet(self.stream))
+        return missions([(settings, a, None) for a in arenas], self.jobs, self.ray, Silent())
 
     def objective_of(self, trial: Any) -> float:
         """One trial: its missions chunk by chunk, reported, pruned when clearly worse."""
@@ -202,24 +199,6 @@ class Study:
             trial.set_user_attr(name, s[name])
         trial.set_user_attr("runs", len(runs))
         return value
-
-
-class _Quiet:
-    """A stream that drops a trial's per-mission progress lines (the trials report)."""
-
-    def __init__(self, stream: TextIO) -> None:
-        self.stream = stream
-
-    def write(self, text: str) -> int:
-        """Drops the text."""
-        return len(text)
-
-    def flush(self) -> None:
-        """Nothing to flush."""
-
-    def isatty(self) -> bool:
-        """Plain lines, never a bar."""
-        return False
 
 
 def search(study_def: Study, trials: int, storage: str, name: str, seed: int,
