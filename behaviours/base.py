@@ -68,7 +68,7 @@ class MissionBehaviour(py_trees.behaviour.Behaviour):
     reads: tuple[str, ...] = ()
     writes: tuple[str, ...] = ()
     commands: ClassVar[bool] = True
-    stage = "search"  # the stage (one of STAGES) whose time a tick running this counts to
+    stage = "other"  # the stage (one of STAGES) whose time a tick running this counts to
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -98,4 +98,3 @@ class Condition(MissionBehaviour):
     """A condition: SUCCESS or FAILURE within one tick, no state kept, no command."""
 
     commands = False
-    stage = "other"

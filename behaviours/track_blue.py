@@ -72,7 +72,6 @@ class TrackBlue(MissionBehaviour):
     older than the current Observation: it keeps none.
     """
 
-
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
 

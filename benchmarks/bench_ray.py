@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import io
 import sys
 import tempfile
 import time
@@ -21,7 +22,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sim.scenario import generate  # noqa: E402
-from trees.bench import Silent, missions  # noqa: E402
+from trees.bench import missions  # noqa: E402
 from trees.distributed import connected, local_cluster  # noqa: E402
 from trees.settings import load_settings  # noqa: E402
 
@@ -38,7 +39,7 @@ def main() -> int:
     work = [(settings, generate(args.seed + k), None) for k in range(args.count)]
 
     t0 = time.perf_counter()
-    pool = missions(work, 2, None, Silent())
+    pool = missions(work, 2, None, io.StringIO())
     pool_s = time.perf_counter() - t0
 
     with tempfile.TemporaryDirectory() as temp, local_cluster(temp) as address:
@@ -46,7 +47,7 @@ def main() -> int:
         with connected(address) as ray:
             nodes = sum(n["Alive"] for n in ray.nodes())
             t1 = time.perf_counter()
-            on_ray = missions(work, 2, address, Silent())
+            on_ray = missions(work, 2, address, io.StringIO())
             t2 = time.perf_counter()
     same = [{k: v for k, v in r.items() if k != "picture"} for r in on_ray] == \
         [{k: v for k, v in r.items() if k != "picture"} for r in pool]

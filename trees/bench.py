@@ -104,21 +104,6 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, A
         str(Path(out) / "trajectory.png") if out else None)}
 
 
-class Silent:
-    """A progress stream that drops what it is given (a tune trial's, a benchmark's)."""
-
-    def write(self, text: str) -> int:
-        """Drops the text."""
-        return len(text)
-
-    def flush(self) -> None:
-        """Nothing to flush."""
-
-    def isatty(self) -> bool:
-        """Plain lines, never a bar."""
-        return False
-
-
 def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) -> None:
     rate = done / max(1e-9, time.monotonic() - started)
     eta = (total - done) / rate if rate > 0 else 0.0

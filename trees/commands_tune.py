@@ -104,7 +104,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     where = "Ray" if ray is not None else f"{args.jobs} processes"
     print(f"tune: study {args.study!r} in {storage}, {len(space)} keys, arenas "
           f"{args.seed}-{args.seed + args.count - 1}, missions on {where}", flush=True)
-    with connected(None if ray in (None, LOCAL) else ray, args.jobs) if ray is not None \
+    with connected(None if ray == LOCAL else ray, args.jobs) if ray is not None \
             else contextlib.nullcontext():
         study = search(study_def, args.trials, storage, args.study, args.sampler_seed,
                        on_trial=lambda t: print(_line(t), flush=True))

@@ -21,6 +21,7 @@ file), ``report.md`` (its figures, the parameters' importances) and ``history.pn
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 import statistics
 from collections.abc import Callable, Sequence
@@ -33,10 +34,8 @@ import yaml
 
 from config import read_yaml
 from sim.scenario import EVALUATION_SEEDS, Scenario, generate
-from trees.bench import Silent, missions, stats, table
+from trees.bench import missions, stats, table
 from trees.settings import Settings, SettingsError, load_settings
-
-OBJECTIVES = ("mean_time", "mean_success_time")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -179,7 +178,8 @@ class Study:
 
     def run(self, settings: Settings, arenas: Sequence[Scenario]) -> list[dict[str, Any]]:
         """The missions of ``arenas`` under ``settings``."""
-        return missions([(settings, a, None) for a in arenas], self.jobs, self.ray, Silent())
+        return missions([(settings, a, None) for a in arenas], self.jobs, self.ray,
+                        io.StringIO())  # the trials report, not each mission
 
     def objective_of(self, trial: Any) -> float:
         """One trial: its missions chunk by chunk, reported, pruned when clearly worse."""
