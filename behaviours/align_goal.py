@@ -11,10 +11,10 @@ import math
 import py_trees
 from py_trees.common import Status
 
-from behaviours.base import Condition, MissionBehaviour, clamp
-from behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
-from behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
-from perception.geometry import to_frame
+from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
+from corral.behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
+from corral.perception.geometry import to_frame
 
 
 class AlignToGoal(MissionBehaviour):

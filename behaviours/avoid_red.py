@@ -16,12 +16,12 @@ from py_trees.common import Status
 from py_trees.composites import Selector, Sequence
 from py_trees.decorators import SuccessIsFailure
 
-from behaviours.algorithms.lanes import nearest_in
-from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
-from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
-from behaviours.dodge import BackOut, Detour, DetourAllowed, LaneDodge, SideOpen
-from behaviours.track_blue import pick_target, target_bearing
+from corral.behaviours.algorithms.lanes import nearest_in
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
+from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.dodge import BackOut, Detour, DetourAllowed, LaneDodge, SideOpen
+from corral.behaviours.track_blue import pick_target, target_bearing
 
 
 class RedInPath(Condition):

@@ -12,10 +12,10 @@ from typing import ClassVar
 import py_trees
 from py_trees.common import Access
 
-from behaviours.blackboard import CLOCK, COMMAND, OBSERVATION
-from behaviours.config import DriveCalibration
-from perception.observation import Observation
-from transport.codec import MotionCommand
+from corral.behaviours.blackboard import CLOCK, COMMAND, OBSERVATION
+from corral.behaviours.config import DriveCalibration
+from corral.perception.observation import Observation
+from corral.transport.codec import MotionCommand
 
 STAGES = ("survey", "rough turns", "approach", "push", "dodge", "home", "squaring up",
           "release", "search", "stopped")

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from behaviours.algorithms.order import Plan
-from perception.observation import Observation
-from transport.codec import MotionCommand
+from corral.behaviours.algorithms.order import Plan
+from corral.perception.observation import Observation
+from corral.transport.codec import MotionCommand
 
 EVERY = "every mission behaviour"  # in ``readers``: each behaviour of the tree reads it
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from perception.geometry import Pose2
+from corral.perception.geometry import Pose2
 
 
 @dataclass(frozen=True)

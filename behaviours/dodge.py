@@ -17,12 +17,12 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.algorithms.lanes import SHUT, detour, lane_dodge, lane_free
-from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import DODGES, POSE, RED_MEMORY
-from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
-from behaviours.track_blue import target_point
-from perception.geometry import Point, Pose2
+from corral.behaviours.algorithms.lanes import SHUT, detour, lane_dodge, lane_free
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.blackboard import DODGES, POSE, RED_MEMORY
+from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.track_blue import target_point
+from corral.perception.geometry import Point, Pose2
 
 
 @dataclasses.dataclass(frozen=True)

@@ -12,13 +12,13 @@ import statistics
 
 from py_trees.common import Status
 
-from behaviours.algorithms.drive_fit import Move
-from behaviours.algorithms.fixes import basket_pairs, fit_pose
-from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
-from behaviours.config import ArenaSettings, DriveCalibration
-from perception.geometry import Pose2, wrap
-from perception.observation import Observation
+from corral.behaviours.algorithms.drive_fit import Move
+from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
+from corral.behaviours.config import ArenaSettings, DriveCalibration
+from corral.perception.geometry import Pose2, wrap
+from corral.perception.observation import Observation
 
 SPACING_TOLERANCE_M = 0.05  # two green balls this near the basket's spacing are its pair, m
 MAX_RANGE_M = 2.5  # the basket's green balls are nearer than this; farther ones are not them, m

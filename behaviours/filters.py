@@ -10,14 +10,14 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from behaviours.algorithms.lanes import nearest_in
-from behaviours.algorithms.walls import corners, gap, walls
-from behaviours.base import clamp
-from behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
-from behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
-from perception.geometry import Point, Pose2, nearest_on_box
-from perception.observation import Observation
-from transport.codec import MotionCommand
+from corral.behaviours.algorithms.lanes import nearest_in
+from corral.behaviours.algorithms.walls import corners, gap, walls
+from corral.behaviours.base import clamp
+from corral.behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
+from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.perception.geometry import Point, Pose2, nearest_on_box
+from corral.perception.observation import Observation
+from corral.transport.codec import MotionCommand
 
 
 class SlowNearRed:

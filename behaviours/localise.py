@@ -17,7 +17,7 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.algorithms.fixes import (
+from corral.behaviours.algorithms.fixes import (
     GainLearner,
     Landmark,
     Pair,
@@ -25,11 +25,20 @@ from behaviours.algorithms.fixes import (
     fit_pose,
     spread,
 )
-from behaviours.base import MissionBehaviour, Odometry
-from behaviours.blackboard import CLOCK, DRIVE_GAINS, LANDMARKS, PLAN, POSE, SENT, SURVEY, TAKEN
-from behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
-from perception.geometry import Pose2, from_frame, wrap
-from perception.observation import COLORS, Observation
+from corral.behaviours.base import MissionBehaviour, Odometry
+from corral.behaviours.blackboard import (
+    CLOCK,
+    DRIVE_GAINS,
+    LANDMARKS,
+    PLAN,
+    POSE,
+    SENT,
+    SURVEY,
+    TAKEN,
+)
+from corral.behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
+from corral.perception.geometry import Pose2, from_frame, wrap
+from corral.perception.observation import COLORS, Observation
 
 
 class Localise(MissionBehaviour):

@@ -20,8 +20,8 @@ from collections import deque
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour, Odometry
-from behaviours.blackboard import (
+from corral.behaviours.base import MissionBehaviour, Odometry
+from corral.behaviours.blackboard import (
     LANDMARKS,
     OBSERVATION,
     POSE,
@@ -29,10 +29,10 @@ from behaviours.blackboard import (
     RED_MEMORY,
     SENT,
 )
-from behaviours.config import DriveCalibration, MemorySettings
-from perception.confirm import Confirmer, ConfirmSettings
-from perception.geometry import IDENTITY, Point, Pose2
-from perception.observation import Ball, Observation
+from corral.behaviours.config import DriveCalibration, MemorySettings
+from corral.perception.confirm import Confirmer, ConfirmSettings
+from corral.perception.geometry import IDENTITY, Point, Pose2
+from corral.perception.observation import Ball, Observation
 
 
 def since_capture(obs: Observation, motion: Pose2) -> Observation:

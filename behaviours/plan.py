@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from behaviours.algorithms.order import PlannerSettings, make_plan
-from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
-from perception.geometry import Point, Pose2, from_frame
-from perception.survey import SurveySettings, survey
+from corral.behaviours.algorithms.order import PlannerSettings, make_plan
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
+from corral.perception.geometry import Point, Pose2, from_frame
+from corral.perception.survey import SurveySettings, survey
 
 
 class Survey(MissionBehaviour):

@@ -13,11 +13,11 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.algorithms.walls import room
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
-from behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
-from perception.geometry import Point, Pose2, nearest_on_box, wrap
+from corral.behaviours.algorithms.walls import room
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
+from corral.behaviours.config import ArenaSettings, DriveCalibration, ProgressSettings
+from corral.perception.geometry import Point, Pose2, nearest_on_box, wrap
 
 # Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.
 WAYS_OUT = ((-1.0, 0.0), (-math.sqrt(0.5), math.sqrt(0.5)), (-math.sqrt(0.5), -math.sqrt(0.5)),

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from behaviours.align_goal import lift_up, lifted_for
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import LIFTED_AT, SENT
-from behaviours.config import ReleaseSettings
+from corral.behaviours.align_goal import lift_up, lifted_for
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import LIFTED_AT, SENT
+from corral.behaviours.config import ReleaseSettings
 
 
 class Release(MissionBehaviour):

@@ -6,8 +6,8 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import (
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import (
     DRIVE_GAINS,
     HEADING_CORRECTION,
     PLAN,
@@ -16,9 +16,9 @@ from behaviours.blackboard import (
     TAKEN,
     TURN_DONE,
 )
-from behaviours.config import DriveCalibration, RotateSettings
-from behaviours.plan import planned_target
-from perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
+from corral.behaviours.config import DriveCalibration, RotateSettings
+from corral.behaviours.plan import planned_target
+from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 
 HOME = -1
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import py_trees
 from py_trees.common import Status
 
-from behaviours.base import Condition, MissionBehaviour
-from behaviours.blackboard import LINK_HEALTHY
-from behaviours.config import SafetySettings
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.blackboard import LINK_HEALTHY
+from corral.behaviours.config import SafetySettings
 
 
 class SafeToMove(Condition):

@@ -10,11 +10,11 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour
-from behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED, TAKEN
-from behaviours.config import DriveCalibration, SearchSettings
-from behaviours.plan import planned_target
-from perception.geometry import IDENTITY, Point, Pose2, to_frame
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED, TAKEN
+from corral.behaviours.config import DriveCalibration, SearchSettings
+from corral.behaviours.plan import planned_target
+from corral.perception.geometry import IDENTITY, Point, Pose2, to_frame
 
 
 def believed(plan: object, stage: int, start: Pose2, pose: Pose2,

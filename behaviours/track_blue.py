@@ -10,8 +10,8 @@ import math
 
 from py_trees.common import Status
 
-from behaviours.base import MissionBehaviour, Odometry, clamp
-from behaviours.blackboard import (
+from corral.behaviours.base import MissionBehaviour, Odometry, clamp
+from corral.behaviours.blackboard import (
     COLLECTED,
     DRIVE_GAINS,
     PLAN,
@@ -22,10 +22,10 @@ from behaviours.blackboard import (
     SKIPPED,
     TAKEN,
 )
-from behaviours.config import DriveCalibration, TrackSettings
-from behaviours.plan import stage_done
-from perception.geometry import IDENTITY, Point, Pose2, from_frame, to_frame
-from perception.observation import Ball, Observation
+from corral.behaviours.config import DriveCalibration, TrackSettings
+from corral.behaviours.plan import stage_done
+from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, to_frame
+from corral.perception.observation import Ball, Observation
 
 
 def pick_target(blues: tuple[Ball, ...], corridor_m: float) -> Ball | None:

@@ -24,8 +24,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from transport.codec import STOP, decode, raw_values, recv_frame  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
+from corral.transport.codec import STOP, decode, raw_values, recv_frame  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
+from tests.command import CORRAL  # noqa: E402
 
 KEYS = (("w", "forward", 1), ("s", "forward", -1), ("a", "left", 1), ("d", "left", -1),
         ("q", "turn", 1), ("e", "turn", -1))
@@ -44,7 +45,7 @@ def teleop() -> None:
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
     master, slave = os.openpty()
-    proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "teleop", "--myrio",
+    proc = subprocess.Popen([*CORRAL, "teleop", "--myrio",
                              f"127.0.0.1:{server.getsockname()[1]}", "--speed", "0.4"],
                             stdin=slave, stdout=slave, stderr=slave, close_fds=True)
     os.close(slave)
@@ -96,7 +97,7 @@ def check_without_listener() -> None:
     with socket.create_server(("127.0.0.1", 0)) as gone:
         port = gone.getsockname()[1]
     started = time.monotonic()
-    proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "check", "--myrio",
+    proc = subprocess.Popen([*CORRAL, "check", "--myrio",
                              f"127.0.0.1:{port}"], stdout=subprocess.PIPE, text=True)
     seen = None
     for line in proc.stdout:  # type: ignore[union-attr]

@@ -45,10 +45,10 @@ def with_drive(settings, drive):  # noqa: ANN001, ANN201
 
 
 def run(job: tuple[int, str, bool, str]) -> dict:
-    from sim.scenario import generate
-    from trees.calibrate_drive import DriveTestError, run_in_sim, sim_truth
-    from trees.settings import load_settings
-    from trees.simulate import simulate
+    from corral.sim.scenario import generate
+    from corral.trees.calibrate_drive import DriveTestError, run_in_sim, sim_truth
+    from corral.trees.settings import load_settings
+    from corral.trees.simulate import simulate
     seed, world, missions, perception = job
     base = load_settings()
     base = dataclasses.replace(base, sim=dataclasses.replace(base.sim, world=world,

@@ -25,18 +25,18 @@ CONDITIONS = {"as configured": (0.0, 0.0), "2.5° down, 1.5 cm high": (2.5, 0.01
 def run(job: tuple[str, int]) -> tuple[str, int, bool, float]:
     import dataclasses
 
-    import sim.faults
-    from sim.scenario import generate
-    from trees.settings import load_settings
-    from trees.simulate import simulate
+    import corral.sim.faults
+    from corral.sim.scenario import generate
+    from corral.trees.settings import load_settings
+    from corral.trees.simulate import simulate
     name, seed = job
     pitch_deg, height_m = CONDITIONS[name]
-    original = sim.faults.Faults.__init__
+    original = corral.sim.faults.Faults.__init__
 
     def fixed(self, *args, **kwargs) -> None:  # noqa: ANN001
         original(self, *args, **kwargs)
         self.mount_error = (math.radians(pitch_deg), 0.0, height_m)
-    sim.faults.Faults.__init__ = fixed  # type: ignore[method-assign]
+    corral.sim.faults.Faults.__init__ = fixed  # type: ignore[method-assign]
     settings = load_settings()
     settings = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, perception="render", world="realistic"))

@@ -25,10 +25,11 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from perception.geometry import project, robot_to_camera  # noqa: E402
-from perception.recording import write_db3  # noqa: E402
+from corral.perception.geometry import project, robot_to_camera  # noqa: E402
+from corral.perception.recording import write_db3  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
+from tests.command import CORRAL  # noqa: E402
 from tests.synthetic import SCENES, frames, off_mounting, spec  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
 
 PITCH, ROLL, HEIGHT = (-3.0, -1.5, 0.0, 1.5, 3.0), (-2.0, 0.0, 2.0), (-0.02, 0.0, 0.02)
 
@@ -74,7 +75,7 @@ def main() -> None:
             mount = off_mounting(settings, pitch, roll, height)
             path = Path(tmp) / "off.db3"
             write_db3(path, frames(settings, False, mount=mount), spec(settings, False, "bgr8"))
-            out = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag",
+            out = subprocess.run([*CORRAL, "perceive", "--bag",
                                   str(path), "--json"], capture_output=True, text=True,
                                  check=True).stdout
             f, m, fp, near, far = score(settings, mount,
@@ -82,7 +83,7 @@ def main() -> None:
             totals = [totals[0] + f, totals[1] + m, totals[2] + fp, max(totals[3], near),
                       max(totals[4], far)]
             overlay = Path(tmp) / "o.yaml"
-            subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+            subprocess.run([*CORRAL, "calibrate", "--bag", str(path),
                             "--out", str(overlay)], capture_output=True, check=True)
             cam = yaml.safe_load(overlay.read_text())["camera"]
             errs = (abs(cam["pitch_deg"] - 18.0 - pitch), abs(cam["roll_deg"] - roll),

@@ -29,14 +29,14 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from perception.detector import Detector  # noqa: E402
-from perception.frame import Frame, Intrinsics, Mounting  # noqa: E402
-from perception.geometry import to_frame  # noqa: E402
-from perception.realsense import Recording, import_rs  # noqa: E402
-from perception.recording import StreamSpec, write_bag  # noqa: E402
-from sim.render import Renderer, SceneBall  # noqa: E402
+from corral.perception.detector import Detector  # noqa: E402
+from corral.perception.frame import Frame, Intrinsics, Mounting  # noqa: E402
+from corral.perception.geometry import to_frame  # noqa: E402
+from corral.perception.realsense import Recording, import_rs  # noqa: E402
+from corral.perception.recording import StreamSpec, write_bag  # noqa: E402
+from corral.sim.render import Renderer, SceneBall  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
 from tests import synthetic  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
 
 DEPTH = Intrinsics(1280, 720, 645.0, 645.0, 640.0, 360.0)
 

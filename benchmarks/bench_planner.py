@@ -11,9 +11,9 @@ import random
 import statistics
 import time
 
-from behaviours.algorithms.order import make_plan
-from perception.observation import Ball, Observation
-from trees.settings import load_settings
+from corral.behaviours.algorithms.order import make_plan
+from corral.perception.observation import Ball, Observation
+from corral.trees.settings import load_settings
 
 
 def layout(n: int, rng: random.Random) -> Observation:

@@ -21,10 +21,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sim.scenario import generate  # noqa: E402
-from trees.bench import missions  # noqa: E402
-from trees.distributed import connected, local_cluster  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
+from corral.sim.scenario import generate  # noqa: E402
+from corral.trees.bench import missions  # noqa: E402
+from corral.trees.distributed import connected, local_cluster  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
 
 
 def main() -> int:

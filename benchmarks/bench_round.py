@@ -21,11 +21,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from perception.detector import Detector  # noqa: E402
-from perception.frame import Frame  # noqa: E402
-from sim.render import FlatPatch, SceneBall  # noqa: E402
+from corral.perception.detector import Detector  # noqa: E402
+from corral.perception.frame import Frame  # noqa: E402
+from corral.sim.render import FlatPatch, SceneBall  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
 from tests.synthetic import renderers  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
 
 
 def cues(det: Detector, frame: Frame) -> list[tuple[float, float, float | None]]:

@@ -30,15 +30,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from perception.feed import FrameFeed  # noqa: E402
-from perception.frame import Intrinsics  # noqa: E402
-from perception.realsense import Replay  # noqa: E402
-from perception.recording import StreamSpec, write_db3  # noqa: E402
+from corral.perception.feed import FrameFeed  # noqa: E402
+from corral.perception.frame import Intrinsics  # noqa: E402
+from corral.perception.realsense import Replay  # noqa: E402
+from corral.perception.recording import StreamSpec, write_db3  # noqa: E402
+from corral.transport.client import MyRioClient  # noqa: E402
+from corral.transport.codec import FRAME_BYTES  # noqa: E402
+from corral.trees.robot import RobotLoop  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
 from tests import synthetic  # noqa: E402
-from transport.client import MyRioClient  # noqa: E402
-from transport.codec import FRAME_BYTES  # noqa: E402
-from trees.robot import RobotLoop  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
 
 clock = time.monotonic
 

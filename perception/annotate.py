@@ -5,9 +5,9 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from perception.frame import Frame, Mounting
-from perception.geometry import project, robot_to_camera
-from perception.observation import Observation
+from corral.perception.frame import Frame, Mounting
+from corral.perception.geometry import project, robot_to_camera
+from corral.perception.observation import Observation
 
 DRAW_BGR = {"blue": (255, 160, 0), "red": (0, 0, 255), "green": (0, 200, 0)}
 

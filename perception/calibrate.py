@@ -25,11 +25,11 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from perception.detector import Detector, DetectorSettings, HsvRange
-from perception.floor import FloorSettings, configured, fit_plane, frame_points
-from perception.frame import CameraSettings, Frame
-from perception.geometry import camera_to_robot, mounting_from_floor
-from perception.observation import COLORS
+from corral.perception.detector import Detector, DetectorSettings, HsvRange
+from corral.perception.floor import FloorSettings, configured, fit_plane, frame_points
+from corral.perception.frame import CameraSettings, Frame
+from corral.perception.geometry import camera_to_robot, mounting_from_floor
+from corral.perception.observation import COLORS
 
 CANONICAL_HUE = {"blue": 110.0, "red": 0.0, "green": 60.0}  # OpenCV hue units (0-180)
 

@@ -17,8 +17,8 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 
-from perception.geometry import Pose2
-from perception.observation import COLORS, Ball, Observation
+from corral.perception.geometry import Pose2
+from corral.perception.observation import COLORS, Ball, Observation
 
 
 @dataclass(frozen=True)

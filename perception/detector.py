@@ -21,10 +21,10 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from perception.floor import FloorSettings, FloorTracker, frame_points
-from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
-from perception.geometry import camera_to_robot
-from perception.observation import COLORS, Ball, Observation
+from corral.perception.floor import FloorSettings, FloorTracker, frame_points
+from corral.perception.frame import CameraSettings, Frame, Intrinsics, Mounting
+from corral.perception.geometry import camera_to_robot
+from corral.perception.observation import COLORS, Ball, Observation
 
 
 @dataclass(frozen=True)

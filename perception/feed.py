@@ -11,7 +11,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Callable, Iterable, Iterator
 
-from perception.frame import Frame
+from corral.perception.frame import Frame
 
 
 class FrameFeed:

@@ -19,8 +19,8 @@ from typing import Literal
 
 import numpy as np
 
-from perception.frame import Frame, Intrinsics, Mounting
-from perception.geometry import deproject, floor_normal, mounting_from_floor
+from corral.perception.frame import Frame, Intrinsics, Mounting
+from corral.perception.geometry import deproject, floor_normal, mounting_from_floor
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from perception.frame import Intrinsics, Mounting
+from corral.perception.frame import Intrinsics, Mounting
 
 Point = tuple[float, float]
 

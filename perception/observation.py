@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from perception.floor import FloorEstimate
+from corral.perception.floor import FloorEstimate
 
 COLORS = ("blue", "red", "green")  # the ball colours, in the order of Observation's fields
 

@@ -21,7 +21,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from perception.frame import CameraSettings, Frame, Intrinsics
+from corral.perception.frame import CameraSettings, Frame, Intrinsics
 
 
 class CameraError(RuntimeError):

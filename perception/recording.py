@@ -19,7 +19,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from perception.frame import Intrinsics
+from corral.perception.frame import Intrinsics
 
 Pair = tuple[np.ndarray, np.ndarray]  # (colour BGR uint8, depth uint16)
 

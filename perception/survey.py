@@ -12,7 +12,7 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from perception.observation import Ball, Observation
+from corral.perception.observation import Ball, Observation
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from perception.floor import configured, fit_plane, frame_points, sample_grid  # noqa: E402
-from perception.frame import Frame  # noqa: E402
-from perception.geometry import project, robot_to_camera  # noqa: E402
+from corral.perception.floor import configured, fit_plane, frame_points, sample_grid  # noqa: E402
+from corral.perception.frame import Frame  # noqa: E402
+from corral.perception.geometry import project, robot_to_camera  # noqa: E402
+from corral.trees.settings import load_settings  # noqa: E402
 from tests.synthetic import SCENES, frames, off_mounting  # noqa: E402
-from trees.settings import load_settings  # noqa: E402
 
 
 def main(out: str) -> None:
@@ -38,7 +38,7 @@ def main(out: str) -> None:
     on = np.abs((rays * z[:, None]) @ normal + height) <= fs.inlier_m
     for ui, vi, ok in zip(u, v, on, strict=True):
         cv2.circle(img, (int(ui), int(vi)), 6, (60, 200, 60) if ok else (40, 40, 230), -1)
-    from perception.geometry import mounting_from_floor
+    from corral.perception.geometry import mounting_from_floor
     pitch, roll = mounting_from_floor(normal)
     fitted = configured(cam.mounting).mounting(cam.mounting)
     fitted = type(fitted)(fitted.forward_m, fitted.left_m, height, pitch, roll)

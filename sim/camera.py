@@ -14,10 +14,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from perception.detector import DetectorSettings
-from perception.floor import FloorSettings, FloorTracker, grid_points, sample_grid
-from perception.frame import CameraSettings, Frame, Intrinsics, Mounting
-from perception.geometry import (
+from corral.perception.detector import DetectorSettings
+from corral.perception.floor import FloorSettings, FloorTracker, grid_points, sample_grid
+from corral.perception.frame import CameraSettings, Frame, Intrinsics, Mounting
+from corral.perception.geometry import (
     Pose2,
     camera_rotation,
     camera_to_robot,
@@ -25,12 +25,12 @@ from perception.geometry import (
     robot_to_camera,
     to_frame,
 )
-from perception.observation import COLORS, Ball, Observation
-from sim.config import SimSettings
-from sim.faults import Faults
-from sim.render import BALL_HSV, Renderer, RenderNoise, SceneBall, hsv_to_bgr
-from sim.scenario import BALL_RADIUS_M
-from sim.world import World
+from corral.perception.observation import COLORS, Ball, Observation
+from corral.sim.config import SimSettings
+from corral.sim.faults import Faults
+from corral.sim.render import BALL_HSV, Renderer, RenderNoise, SceneBall, hsv_to_bgr
+from corral.sim.scenario import BALL_RADIUS_M
+from corral.sim.world import World
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 import socket
 
-from transport.codec import STOP, FrameMap, MotionCommand, decode, recv_frame
+from corral.transport.codec import STOP, FrameMap, MotionCommand, decode, recv_frame
 
 log = logging.getLogger(__name__)
 

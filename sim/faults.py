@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.config import WorldProfile
-from transport.codec import STOP, MotionCommand
+from corral.sim.config import WorldProfile
+from corral.transport.codec import STOP, MotionCommand
 
 DISTRACTOR_COLORS = ("red", "blue", "green")
 

@@ -22,9 +22,9 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from perception.geometry import Point, wrap
-from sim.config import SimSettings
-from sim.scenario import BALL_RADIUS_M, Scenario
+from corral.perception.geometry import Point, wrap
+from corral.sim.config import SimSettings
+from corral.sim.scenario import BALL_RADIUS_M, Scenario
 
 
 @dataclass(frozen=True)

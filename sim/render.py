@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from perception.frame import Intrinsics, Mounting
-from perception.geometry import Point, camera_rotation, to_frame
+from corral.perception.frame import Intrinsics, Mounting
+from corral.perception.geometry import Point, camera_rotation, to_frame
 
 # HSV (OpenCV: H 0-180) of the lit side of each ball; shading scales V down to 60 %, which
 # keeps every pixel inside the field thresholds (green's V must stay within 66-146).

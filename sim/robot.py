@@ -9,15 +9,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from perception.frame import CameraSettings, Frame
-from perception.observation import Observation
-from sim.camera import Gates, SimCamera
-from sim.config import SimSettings
-from sim.endpoint import MyRioEndpoint
-from sim.faults import Faults
-from sim.scenario import Scenario
-from sim.world import World
-from transport.codec import FrameMap
+from corral.perception.frame import CameraSettings, Frame
+from corral.perception.observation import Observation
+from corral.sim.camera import Gates, SimCamera
+from corral.sim.config import SimSettings
+from corral.sim.endpoint import MyRioEndpoint
+from corral.sim.faults import Faults
+from corral.sim.scenario import Scenario
+from corral.sim.world import World
+from corral.transport.codec import FrameMap
 
 
 class SimulatedRobot:

@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from config import key_name, read_yaml
+from corral.config import key_name, read_yaml
 
 BALL_RADIUS_M = 0.036
 MIN_SPACING_M = 0.5       # field rule: between balls, and from the walls
@@ -150,14 +150,23 @@ def load_scenario(path: str | Path) -> Scenario:
     return parse(read_yaml(path, ScenarioError), str(path))
 
 
-EVALUATION_SEEDS = range(1000, 2000)  # blocks of 200, each run once for reported figures only
+TUNING_SEEDS = range(0, 1000)  # tuning arenas: tests, tuning, choosing between versions
+# Evaluation arenas come in blocks of 200, each run for one round of reported figures only,
+# then spent: 1000-1999 (every block spent), then 4000-4999 (4000, 4200, ... in that order).
+EVALUATION_SEEDS = (range(1000, 2000), range(4000, 5000))
+EVALUATION_BLOCKS = tuple(range(start, start + 200) for start in range(4000, 5000, 200))
 TUNING_ONLY = "CORRAL_TUNING_ONLY"  # set (the test suite sets it): evaluation arenas refused
+
+
+def is_evaluation_seed(seed: int) -> bool:
+    """Whether ``seed`` is an evaluation arena (spent or not), never for tests or tuning."""
+    return any(seed in seeds for seeds in EVALUATION_SEEDS)
 
 
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
     """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
-    if seed in EVALUATION_SEEDS and os.environ.get(TUNING_ONLY):
-        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999), and "
+    if is_evaluation_seed(seed) and os.environ.get(TUNING_ONLY):
+        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999 and 4000-4999), and "
                             f"{TUNING_ONLY} is set: tests and tuning use seeds below 1000")
     rng = random.Random(seed)
     length, width = 5.0, 3.0

@@ -12,8 +12,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from sim.scenario import BALL_RADIUS_M
-from sim.world import World
+from corral.sim.scenario import BALL_RADIUS_M
+from corral.sim.world import World
 
 PX_PER_M = 160
 MARGIN = 40

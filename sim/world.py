@@ -12,11 +12,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from perception.geometry import Pose2
-from sim.config import SimSettings
-from sim.faults import Faults
-from sim.scenario import BALL_RADIUS_M, Scenario
-from transport.codec import STOP, MotionCommand
+from corral.perception.geometry import Pose2
+from corral.sim.config import SimSettings
+from corral.sim.faults import Faults
+from corral.sim.scenario import BALL_RADIUS_M, Scenario
+from corral.transport.codec import STOP, MotionCommand
 
 
 @dataclass

@@ -11,11 +11,11 @@ import math
 import py_trees
 from py_trees.common import Access
 
-from behaviours import blackboard as K
-from behaviours.algorithms.order import Plan
-from perception.geometry import Pose2
-from perception.observation import Ball, Observation
-from transport.codec import STOP, MotionCommand
+from corral.behaviours import blackboard as K
+from corral.behaviours.algorithms.order import Plan
+from corral.perception.geometry import Pose2
+from corral.perception.observation import Ball, Observation
+from corral.transport.codec import STOP, MotionCommand
 
 
 def balls(points) -> tuple[Ball, ...]:

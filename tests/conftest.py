@@ -8,13 +8,13 @@ import socket
 
 import pytest
 
-from sim.scenario import TUNING_ONLY
+from corral.sim.scenario import TUNING_ONLY
 
 # The evaluation protocol: tests never run evaluation arenas (seeds 1000-1999); subprocesses
 # and worker processes inherit this, and generate() refuses them.
 os.environ[TUNING_ONLY] = "1"
 
-from trees.settings import Settings, load_settings
+from corral.trees.settings import Settings, load_settings
 
 
 @pytest.fixture(scope="session")

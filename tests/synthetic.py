@@ -9,11 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from perception.frame import Intrinsics, Mounting
-from perception.geometry import to_frame
-from perception.recording import StreamSpec
-from sim.render import FlatPatch, Renderer, RenderNoise, SceneBall
-from trees.settings import Settings
+from corral.perception.frame import Intrinsics, Mounting
+from corral.perception.geometry import to_frame
+from corral.perception.recording import StreamSpec
+from corral.sim.render import FlatPatch, Renderer, RenderNoise, SceneBall
+from corral.trees.settings import Settings
 
 NOISE = RenderNoise(depth_coeff_per_m=0.001, color_sigma=3.0, rim_cos=0.2, bank=4)
 DEPTH_IMAGER = Intrinsics(848, 480, 430.0, 430.0, 424.0, 240.0)

@@ -9,20 +9,20 @@ import math
 import pytest
 from py_trees.common import Status
 
-from behaviours import blackboard as K
-from behaviours.align_goal import AlignToGoal
-from behaviours.avoid_red import RedInPath, avoid_red
-from behaviours.memory import RememberRed
-from behaviours.plan import BallDone, Plan, Survey
-from behaviours.release import Release
-from behaviours.rotate import HOME, RotateRoughAngle
-from behaviours.safety import SafeToMove, Stop
-from behaviours.search import SearchBlue, SearchGoal
-from behaviours.track_blue import TrackBlue
-from perception.geometry import to_frame, wrap
-from perception.observation import Observation
+from corral.behaviours import blackboard as K
+from corral.behaviours.align_goal import AlignToGoal
+from corral.behaviours.avoid_red import RedInPath, avoid_red
+from corral.behaviours.memory import RememberRed
+from corral.behaviours.plan import BallDone, Plan, Survey
+from corral.behaviours.release import Release
+from corral.behaviours.rotate import HOME, RotateRoughAngle
+from corral.behaviours.safety import SafeToMove, Stop
+from corral.behaviours.search import SearchBlue, SearchGoal
+from corral.behaviours.track_blue import TrackBlue
+from corral.perception.geometry import to_frame, wrap
+from corral.perception.observation import Observation
+from corral.transport.codec import STOP, MotionCommand
 from tests.behaviour_harness import Board, balls
-from transport.codec import STOP, MotionCommand
 
 # -- safety ---------------------------------------------------------------------------------
 
@@ -60,7 +60,7 @@ def test_a_late_frame_is_fresh_by_its_arrival_until_it_is_too_late(b, board):
 def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settings):
     """Driving ahead at 0.5 m/s, a frame captured 0.1 s ago shows a ball about 5 cm farther
     than it now is; ConfirmBalls hands it out where it stands now."""
-    from behaviours.memory import ConfirmBalls
+    from corral.behaviours.memory import ConfirmBalls
     board = Board()
     confirm = ConfirmBalls(settings.confirm, settings.behaviours.drive)
     board.set(K.RAW_OBSERVATION, None)
@@ -395,7 +395,7 @@ def test_lining_up_that_cannot_finish_pushes_with_the_ball_inside_the_mouth(b, b
 def test_a_ball_taken_for_another_stage_is_not_looked_for_again(b, board):
     """The tracker met stage 2's ball first: at the end of that push the ball nearest the
     mouth is marked taken, so stage 2 then aims at the next planned ball not taken."""
-    from behaviours.plan import planned_target
+    from corral.behaviours.plan import planned_target
     start = (0.45, 0.0, 0.0)
     plan = board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
     board.set(K.POSE, (3.45 - b.track.mouth_x_m - 0.02, 1.0, 0.0))  # mouth at stage 2's ball
@@ -503,8 +503,8 @@ def _boxed_in(b, pose, reds, blue=None):
 def _detour_clears(b, board, look, avoid) -> None:
     """The dodge is on a planned way; it leaves the lane free, the body clear of every
     red ball all along."""
-    from behaviours.algorithms.lanes import lane_free
-    from perception.geometry import nearest_on_box
+    from corral.behaviours.algorithms.lanes import lane_free
+    from corral.perception.geometry import nearest_on_box
     hl, hw = b.arena.body_length_m / 2, b.arena.body_width_m / 2
     status, cmd = board.tick(avoid)
     assert status == Status.RUNNING and "detour" in avoid.tip().feedback_message
@@ -550,7 +550,7 @@ def test_boxed_in_again_on_the_way_to_a_ball_the_dodge_takes_a_way_round(b):
 
 
 def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
-    from behaviours.filters import KeepOffRed
+    from corral.behaviours.filters import KeepOffRed
     keep = KeepOffRed(b.avoid, b.arena)
     beside = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + 0.05),)}  # at the left flank
     out = keep(MotionCommand(forward=0.6, left=0.4, turn=0.2), beside)
@@ -736,7 +736,7 @@ def test_search_blue_turns_toward_the_believed_ball_then_gives_up(b, board):
 def test_back_off_steps_away_from_a_ball_too_near_to_be_seen(b):
     """Stage 2's ball is believed half a metre ahead, under the camera's view: BackOff
     reverses straight away from it until it is back_within_m away, then hands over."""
-    from behaviours.search import BackOff
+    from corral.behaviours.search import BackOff
     from tests.behaviour_harness import Board
     board = Board(drive=b.drive)
     board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
@@ -753,7 +753,7 @@ def test_back_off_steps_away_from_a_ball_too_near_to_be_seen(b):
 
 def test_back_off_gives_up_when_the_robot_does_not_get_away(b, board):
     """A wall behind (the pose does not move): after back_max_s the search takes over."""
-    from behaviours.search import BackOff
+    from corral.behaviours.search import BackOff
     board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
     board.set(K.POSE, (2.95, 1.0, 0.0))
     back = BackOff(1, b.search, (0.45, 0.0, 0.0))
@@ -894,14 +894,14 @@ def test_release_lifts_pushes_reverses(b, board):
 # -- walls ----------------------------------------------------------------------------------
 
 def _localise(b):
-    from behaviours.localise import Localise
+    from corral.behaviours.localise import Localise
     return Localise(b.localise, b.arena, b.drive)
 
 
 def _seen_from(pose, world_balls, frame):
     """What a perfect camera at the true ``pose`` reports of ``world_balls`` (colour, x, y)."""
-    from perception.geometry import to_frame
-    from perception.observation import Ball, Observation
+    from corral.perception.geometry import to_frame
+    from corral.perception.observation import Ball, Observation
     out = {"blue": [], "red": [], "green": []}
     for colour, x, y in world_balls:
         rx, ry = to_frame((x, y), pose[:2], pose[2])
@@ -1059,7 +1059,7 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
 
 
 def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
-    from behaviours.filters import KeepOffWalls
+    from corral.behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena, b.drive)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = keep(MotionCommand(forward=0.4, left=0.5, turn=0.1), {K.POSE: pose})
@@ -1071,7 +1071,7 @@ def test_keep_off_walls_leaves_room_for_the_run_on_at_speed(b):
     """Outside the margin, but nearer than the body runs on at full speed toward the wall:
     the motion toward it goes (no easing away: it is not inside the margin); at a crawl,
     it stays."""
-    from behaviours.filters import KeepOffWalls
+    from corral.behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena, b.drive)
     run_on = b.drive.lateral_full_mps * (b.drive.response_time_s + b.arena.run_on_s)
     gap = b.arena.wall_margin_m + run_on / 2
@@ -1087,7 +1087,7 @@ def test_keep_off_walls_leaves_room_for_the_run_on_at_speed(b):
 def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
     """The pose says a wall is just to the left, but a green ball stands 1 m to the left:
     the pose is wrong, and the motion toward the goal the camera shows is left in."""
-    from behaviours.filters import KeepOffWalls
+    from corral.behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena, b.drive)
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
     cmd = MotionCommand(forward=0.1, left=0.5)
@@ -1098,7 +1098,7 @@ def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
 
 
 def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
-    from behaviours.filters import KeepOffWalls
+    from corral.behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena, b.drive)
     cmd = MotionCommand(forward=0.6, left=-0.3)
     assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd
@@ -1107,7 +1107,7 @@ def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
 # -- unstick --------------------------------------------------------------------------------
 
 def _unstick(b, index):
-    from behaviours.progress import Unstick
+    from corral.behaviours.progress import Unstick
     return Unstick(b.progress, tag="1", index=index, drive=b.drive, arena=b.arena,
                    clear_m=b.avoid.keep_off_m)
 
@@ -1162,7 +1162,7 @@ def test_stuck_with_a_red_ball_behind_it_steps_out_the_way_the_filters_let_throu
     """A red ball just behind the body: straight back would be taken out by Keep off red
     balls (the robot once stood still at the time limit so); the recovery goes another way,
     which the filter passes whole, and not toward the ball."""
-    from behaviours.filters import KeepOffRed
+    from corral.behaviours.filters import KeepOffRed
     behind = (-b.arena.body_length_m / 2 - 0.06, 0.05)
     cmd = _stuck_way(b, board, (2.5, 0.0, 0.0), reds=[behind])
     assert cmd != MotionCommand(forward=-b.progress.reverse)

@@ -6,17 +6,17 @@ import dataclasses
 import json
 import math
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from behaviours.base import STAGES
-from sim.oracle import around, envelope, honest_bound, nearest_first, order_time
-from sim.scenario import Scenario, ScenarioBall, generate, load_scenario
-from trees.bench import percentile, stats, wilson
-from trees.simulate import simulate
+from corral.behaviours.base import STAGES
+from corral.sim.oracle import around, envelope, honest_bound, nearest_first, order_time
+from corral.sim.scenario import Scenario, ScenarioBall, generate, load_scenario
+from corral.trees.bench import percentile, stats, wilson
+from corral.trees.simulate import simulate
+from tests.command import CORRAL
 
 SCENARIOS = Path(__file__).parent / "scenarios"
 
@@ -128,7 +128,7 @@ def test_a_mission_s_seconds_fall_into_its_stages(settings):
 
 
 def test_bench_three_arenas_end_to_end(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "bench", "--count", "3",
+    proc = subprocess.run([*CORRAL, "bench", "--count", "3",
                            "--seed", "0", "--planner", "both", "--jobs", "2", "--out",
                            str(tmp_path)],
                           capture_output=True, text=True, timeout=300)
@@ -148,15 +148,29 @@ def test_bench_three_arenas_end_to_end(tmp_path):
 
 
 def test_the_suite_never_runs_evaluation_arenas():
-    """The protocol: evaluation seeds 1000-1999 (every block) are refused while tests run, in
-    this process and in every process it starts."""
-    from sim.scenario import ScenarioError, generate
-    for seed in (1000, 1200, 1399, 1400, 1999):
+    """The protocol: evaluation seeds (1000-1999, spent, and 4000-4999, every block) are
+    refused while tests run, in this process and in every process it starts."""
+    from corral.sim.scenario import EVALUATION_BLOCKS, ScenarioError, generate
+    spent = range(1000, 2000)
+    for seed in (spent.start, spent.start + 399, spent.stop - 1,
+                 *(seed for block in EVALUATION_BLOCKS for seed in (block.start, block[-1]))):
         with pytest.raises(ScenarioError, match="evaluation arena"):
             generate(seed)
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "sim", "--seed", "1199",
-                           "--perception", "model"], capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 2 and "evaluation arena" in proc.stderr
-    generate(999)  # tuning arenas are fine
+    for seed in (spent[199], EVALUATION_BLOCKS[0].start):
+        proc = subprocess.run([*CORRAL, "sim", "--seed", str(seed), "--perception", "model"],
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2 and "evaluation arena" in proc.stderr
+    assert [block.start for block in EVALUATION_BLOCKS] == [4000, 4200, 4400, 4600, 4800]
+    generate(999)  # tuning arenas are fine, and so are seeds outside every block
     generate(2000)
+    generate(5000)
+
+
+def test_bench_s_default_arenas_are_tuning_arenas():
+    """A plain ``corral bench`` must not quietly rerun evaluation arenas."""
+    from corral.sim.scenario import TUNING_SEEDS, is_evaluation_seed
+    from corral.trees.cli import build_parser
+    args = build_parser().parse_args(["bench"])
+    arenas = range(args.seed, args.seed + args.count)
+    assert arenas.start in TUNING_SEEDS and arenas[-1] in TUNING_SEEDS
+    assert not any(is_evaluation_seed(seed) for seed in arenas)

@@ -7,14 +7,14 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from perception.calibrate import clear_of, hues_overlap
-from perception.geometry import project, robot_to_camera
-from perception.recording import write_db3
+from corral.perception.calibrate import clear_of, hues_overlap
+from corral.perception.geometry import project, robot_to_camera
+from corral.perception.recording import write_db3
+from tests.command import CORRAL
 from tests.synthetic import SCENES, frames, spec
 
 # (gain per B, G, R channel, added B, G, R): each a room where the 2019 thresholds fail
@@ -33,7 +33,7 @@ def _lit(bgr: np.ndarray, light) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
-    from trees.settings import load_settings
+    from corral.trees.settings import load_settings
     settings = load_settings()
     base = list(frames(settings, separate_depth=False))
     paths = {}
@@ -66,7 +66,7 @@ def _in_view(settings, scene) -> list[tuple[str, tuple[float, float]]]:
 
 
 def _perceive(path, *extra) -> list[dict]:
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag", str(path),
+    proc = subprocess.run([*CORRAL, "perceive", "--bag", str(path),
                            "--json", *extra], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     return [json.loads(line) for line in proc.stdout.splitlines()]
@@ -92,7 +92,7 @@ def test_calibration_finds_every_ball_the_defaults_miss(settings, recordings, li
     before = _score(settings, _perceive(path))
     assert before[0] > 0, f"the default thresholds already find every ball under {light}"
     overlay = tmp_path / "overlay.yaml"
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+    proc = subprocess.run([*CORRAL, "calibrate", "--bag", str(path),
                            "--out", str(overlay)], capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -109,13 +109,13 @@ def test_calibration_finds_every_ball_the_defaults_miss(settings, recordings, li
 def _ranges(overlay) -> dict:
     import yaml
 
-    from perception.detector import HsvRange
+    from corral.perception.detector import HsvRange
     data = yaml.safe_load(overlay.read_text())["detector"]
     return {c: HsvRange(**data[c]) for c in ("blue", "red", "green")}
 
 
 def test_hue_ranges_that_overlap_are_told_and_narrowed():
-    from perception.detector import HsvRange
+    from corral.perception.detector import HsvRange
     blue = HsvRange(91, 12, 100, 255, 60, 255)  # wraps through red: the bad fit
     red = HsvRange(169, 8, 134, 255, 106, 255)
     assert hues_overlap(blue, red) and hues_overlap(red, blue)
@@ -133,7 +133,7 @@ def test_calibration_fits_the_mounting_from_the_floor(settings, tmp_path, off):
     write_db3(path, frames(settings, separate_depth=False, mount=off_mounting(settings, *off)),
               spec(settings, False, "bgr8"))
     overlay = tmp_path / "overlay.yaml"
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+    proc = subprocess.run([*CORRAL, "calibrate", "--bag", str(path),
                            "--out", str(overlay)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "configured 18.00°" in proc.stdout  # fitted against configured
@@ -143,7 +143,7 @@ def test_calibration_fits_the_mounting_from_the_floor(settings, tmp_path, off):
     assert abs(camera["pitch_deg"] - (18.0 + pitch)) <= 0.5
     assert abs(camera["roll_deg"] - roll) <= 0.5
     assert abs(camera["mount_height_m"] - (0.30 + height)) <= 0.01
-    seen = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag", str(path)],
+    seen = subprocess.run([*CORRAL, "perceive", "--bag", str(path)],
                           capture_output=True, text=True, timeout=120)
     floor = [ln for ln in seen.stdout.splitlines() if ln.startswith("floor (fitted)")]
     assert len(floor) == 1, seen.stdout
@@ -163,7 +163,7 @@ def test_too_little_floor_to_fit_the_mounting_is_one_line(settings, tmp_path):
         blind.append((bgr, depth))
     write_db3(path, blind, spec(settings, False, "bgr8"))
     overlay = tmp_path / "o.yaml"
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+    proc = subprocess.run([*CORRAL, "calibrate", "--bag", str(path),
                            "--out", str(overlay)], capture_output=True, text=True, timeout=120)
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("mounting")]
     assert len(lines) == 1 and "not fitted" in lines[0], proc.stdout + proc.stderr
@@ -177,7 +177,7 @@ def test_a_recording_without_balls_is_one_line(settings, tmp_path):
     path = tmp_path / "empty.db3"
     bgr, depth = next(frames(settings, separate_depth=False))
     write_db3(path, [(bgr, depth)] * 3, spec(settings, False, "bgr8"))
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(path),
+    proc = subprocess.run([*CORRAL, "calibrate", "--bag", str(path),
                            "--out", str(tmp_path / "o.yaml")], capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
@@ -187,6 +187,6 @@ def test_a_recording_without_balls_is_one_line(settings, tmp_path):
 def test_a_file_that_is_no_recording_is_one_line(tmp_path):
     bad = tmp_path / "notes.bag"
     bad.write_text("not a recording")
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate", "--bag", str(bad)],
+    proc = subprocess.run([*CORRAL, "calibrate", "--bag", str(bad)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and str(bad) in proc.stderr

@@ -5,18 +5,18 @@ from __future__ import annotations
 
 import socket
 import subprocess
-import sys
 import threading
 
 import pytest
 
-from perception.recording import write_db3
+from corral.perception.recording import write_db3
+from corral.transport.codec import FRAME_BYTES, STOP, decode
+from tests.command import CORRAL
 from tests.synthetic import frames, off_mounting, spec
-from transport.codec import FRAME_BYTES, STOP, decode
 
 
 def _check(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "trees.cli", "check", *args],
+    return subprocess.run([*CORRAL, "check", *args],
                           capture_output=True, text=True, timeout=120)
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import socket
 
+from corral.transport.client import MyRioClient
+from corral.transport.codec import FRAME_BYTES, STOP, MotionCommand, decode, recv_frame
 from tests.conftest import link_to
-from transport.client import MyRioClient
-from transport.codec import FRAME_BYTES, STOP, MotionCommand, decode, recv_frame
 
 
 def _accept(server: socket.socket) -> socket.socket:

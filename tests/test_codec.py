@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from transport.codec import FRAME_BYTES, STOP, MotionCommand, decode, encode, raw_values
+from corral.transport.codec import FRAME_BYTES, STOP, MotionCommand, decode, encode, raw_values
 
 unit = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False, width=32)
 

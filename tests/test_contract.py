@@ -7,11 +7,11 @@ import collections
 import py_trees
 import pytest
 
-from behaviours import blackboard as K
-from behaviours.base import Condition, MissionBehaviour
-from trees.calibrate_drive import drive_test_tree
-from trees.mission import command_filters, create_mission_tree
-from trees.runner import Runner
+from corral.behaviours import blackboard as K
+from corral.behaviours.base import Condition, MissionBehaviour
+from corral.trees.calibrate_drive import drive_test_tree
+from corral.trees.mission import command_filters, create_mission_tree
+from corral.trees.runner import Runner
 
 
 def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], set[str]]:
@@ -99,7 +99,7 @@ def test_the_contract_shows_in_py_trees_own_blackboard_display(settings):
 
 
 def test_corral_tree_shows_the_dodge_strategies_and_the_contract(capsys):
-    from trees.cli import main
+    from corral.trees.cli import main
     assert main(["tree"]) == 0
     tree = capsys.readouterr().out
     for name in ("Side open 1?", "Lane dodge 1", "Detour allowed 1?", "Detour 1",

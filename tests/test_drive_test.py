@@ -5,18 +5,18 @@ from __future__ import annotations
 
 import math
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours import blackboard as K
-from behaviours.algorithms.drive_fit import Move, displacement, fit_drive
-from behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
-from perception.geometry import Pose2
-from trees.calibrate_drive import run_in_sim, sim_scenario, sim_truth
-from trees.settings import load_settings
+from corral.behaviours import blackboard as K
+from corral.behaviours.algorithms.drive_fit import Move, displacement, fit_drive
+from corral.behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
+from corral.perception.geometry import Pose2
+from corral.trees.calibrate_drive import run_in_sim, sim_scenario, sim_truth
+from corral.trees.settings import load_settings
+from tests.command import CORRAL
 
 
 def synthetic(speeds, tau, dead, noise, rng, dt=1 / 30):
@@ -89,8 +89,8 @@ def test_see_greens_waits_then_fails_without_them(settings, board):
 
 
 def test_basket_pose_takes_the_pair_at_the_basket_s_spacing(settings):
-    from perception.geometry import to_frame
-    from perception.observation import Ball, Observation
+    from corral.perception.geometry import to_frame
+    from corral.perception.observation import Ball, Observation
     arena = settings.behaviours.arena
     pose = Pose2(1.6, 0.1, math.pi - 0.05)
     greens = [to_frame((arena.green_x_m, side * arena.green_half_spacing_m), pose.xy, pose.yaw)
@@ -131,7 +131,7 @@ def test_calibrate_drive_sim_measures_the_drawn_drive(settings, seed):
 
 def test_the_cli_writes_an_overlay_corral_loads(tmp_path):
     out = tmp_path / "drive.yaml"
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", "--sim",
+    proc = subprocess.run([*CORRAL, "calibrate-drive", "--sim",
                            "--seed", "4", "--perception", "model", "--out", str(out)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
@@ -146,7 +146,7 @@ def test_the_cli_writes_an_overlay_corral_loads(tmp_path):
     (["--sim", "--seed", "1400"], "seed 1400: an evaluation arena"),
 ])
 def test_calibrate_drive_mistakes_are_one_line(args, message):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", *args],
+    proc = subprocess.run([*CORRAL, "calibrate-drive", *args],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode != 0 and "Traceback" not in proc.stderr
     assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
@@ -160,9 +160,9 @@ def test_on_the_robot_without_the_green_balls_it_stops_and_writes_nothing(settin
     import socket
     import threading
 
-    from perception.recording import write_db3
+    from corral.perception.recording import write_db3
+    from corral.transport.codec import STOP, decode, recv_frame
     from tests.synthetic import frames, spec
-    from transport.codec import STOP, decode, recv_frame
 
     recording = tmp_path / "start.db3"
     write_db3(recording, frames(settings, False), spec(settings, False, "bgr8"))
@@ -176,7 +176,7 @@ def test_on_the_robot_without_the_green_balls_it_stops_and_writes_nothing(settin
         reader = threading.Thread(target=read, daemon=True)
         reader.start()
         out = tmp_path / "drive.yaml"
-        proc = subprocess.run([sys.executable, "-m", "trees.cli", "calibrate-drive", "--camera",
+        proc = subprocess.run([*CORRAL, "calibrate-drive", "--camera",
                                str(recording), "--myrio",
                                f"127.0.0.1:{listener.getsockname()[1]}", "--out", str(out)],
                               capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)

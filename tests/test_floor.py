@@ -10,15 +10,15 @@ import math
 import numpy as np
 import pytest
 
-from perception.detector import Detector
-from perception.floor import FloorTracker, configured, fit_plane
-from perception.frame import Frame
-from perception.geometry import deproject, floor_normal, mounting_from_floor, robot_to_camera
-from sim.camera import Gates, SimCamera
-from sim.faults import Faults
-from sim.render import FlatPatch
-from sim.scenario import Scenario, ScenarioBall
-from sim.world import World
+from corral.perception.detector import Detector
+from corral.perception.floor import FloorTracker, configured, fit_plane
+from corral.perception.frame import Frame
+from corral.perception.geometry import deproject, floor_normal, mounting_from_floor, robot_to_camera
+from corral.sim.camera import Gates, SimCamera
+from corral.sim.faults import Faults
+from corral.sim.render import FlatPatch
+from corral.sim.scenario import Scenario, ScenarioBall
+from corral.sim.world import World
 from tests.synthetic import SCENES, B, Scene, frames, off_mounting
 
 # camera off its configured mounting, each way, up to the goal's ±3° pitch, ±2° roll, ±2 cm
@@ -173,7 +173,7 @@ def test_model_mode_places_balls_on_the_floor_it_fits(settings, off):
 def test_the_chassis_pitches_while_braking_and_the_fit_follows_it(settings):
     cam, world, faults = _model_camera(settings, dict(chassis_pitch_deg_per_mps2=0.3),
                                        balls=(ScenarioBall("blue", 3.5, 0.2),))
-    from transport.codec import STOP, MotionCommand
+    from corral.transport.codec import STOP, MotionCommand
     for _ in range(45):  # full speed ahead
         world.step(MotionCommand(forward=1.0), 1 / 30)
     world.step(STOP, 1 / 30)  # full braking

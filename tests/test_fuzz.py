@@ -17,14 +17,14 @@ from hypothesis import HealthCheck, given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
-from perception.detector import BadFrame, Detector
-from perception.frame import Frame, Intrinsics
-from perception.observation import Observation
-from sim.scenario import ScenarioError, parse
-from transport.codec import FRAME_BYTES, MotionCommand, decode, encode
-from trees.commands_sim import load_statuses
-from trees.mission import create_mission_tree
-from trees.settings import Settings, SettingsError, load_settings
+from corral.perception.detector import BadFrame, Detector
+from corral.perception.frame import Frame, Intrinsics
+from corral.perception.observation import Observation
+from corral.sim.scenario import ScenarioError, parse
+from corral.transport.codec import FRAME_BYTES, MotionCommand, decode, encode
+from corral.trees.commands_sim import load_statuses
+from corral.trees.mission import create_mission_tree
+from corral.trees.settings import Settings, SettingsError, load_settings
 
 FUZZ = hsettings(max_examples=2000, derandomize=True, deadline=None, database=None,
                  suppress_health_check=list(HealthCheck))

@@ -6,10 +6,10 @@ import dataclasses
 import io
 import socket
 
-from sim.endpoint import MyRioEndpoint
-from transport.stub import serve
-from trees.cli import build_parser
-from trees.runlog import RunLog
+from corral.sim.endpoint import MyRioEndpoint
+from corral.transport.stub import serve
+from corral.trees.cli import build_parser
+from corral.trees.runlog import RunLog
 
 
 def test_the_simulated_myrio_listens_on_loopback_only(settings):

@@ -10,21 +10,21 @@ import math
 import multiprocessing
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import py_trees
 import pytest
 from py_trees.common import Status
 
-from behaviours import blackboard as K
-from perception.observation import Observation
-from sim.scenario import generate, load_scenario
+from corral.behaviours import blackboard as K
+from corral.perception.observation import Observation
+from corral.sim.scenario import generate, load_scenario
+from corral.transport.codec import STOP, MotionCommand
+from corral.trees.mission import command_filters, create_mission_tree
+from corral.trees.runner import MissionError, Runner
+from corral.trees.simulate import simulate
 from tests.behaviour_harness import balls
-from transport.codec import STOP, MotionCommand
-from trees.mission import command_filters, create_mission_tree
-from trees.runner import MissionError, Runner
-from trees.simulate import simulate
+from tests.command import CORRAL
 
 SCENARIOS = Path(__file__).parent / "scenarios"
 SURVEY_VIEW = dict(blue=[(2.6, 0.2), (3.1, -0.6), (3.6, 0.8)], red=[(3.0, 0.1)],
@@ -112,8 +112,8 @@ def test_no_command_written_means_stop(settings):
     mission would not show it)."""
     import py_trees
 
-    from behaviours.blackboard import COMMAND
-    from trees.runner import Runner
+    from corral.behaviours.blackboard import COMMAND
+    from corral.trees.runner import Runner
 
     class Quiet(py_trees.behaviour.Behaviour):
         def update(self) -> py_trees.common.Status:
@@ -131,7 +131,7 @@ def test_no_command_written_means_stop(settings):
 def test_a_behaviour_that_raises_stops_the_robot_with_the_tick(settings, monkeypatch):
     script = Script(settings)
     script.tick(settings.survey.frames + settings.confirm.frames + 2)
-    from behaviours import track_blue
+    from corral.behaviours import track_blue
 
     def boom(*_args, **_kw):
         raise ZeroDivisionError("bad target")
@@ -206,7 +206,7 @@ def _render_run(job: tuple[int, str]) -> dict:
     seed, world = job
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {seed % max(1, os.cpu_count() or 1)})
-    from trees.settings import load_settings
+    from corral.trees.settings import load_settings
     st = load_settings()
     st = dataclasses.replace(st, sim=dataclasses.replace(st.sim, world=world))
     return simulate(st, generate(seed)).summary
@@ -232,7 +232,7 @@ def test_rendered_missions_in_the_realistic_world_meet_the_goal():
 # -- the command line -----------------------------------------------------------------------
 
 def _corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "trees.cli", *args], capture_output=True,
+    return subprocess.run([*CORRAL, *args], capture_output=True,
                           text=True, timeout=300, cwd=cwd)
 
 

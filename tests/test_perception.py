@@ -6,18 +6,18 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from perception.detector import Detector
-from perception.geometry import project, robot_to_camera
-from perception.observation import Ball, Observation
-from perception.realsense import CameraError, RealSenseCamera, Recording
-from perception.recording import write_bag, write_db3
-from perception.survey import survey
+from corral.perception.detector import Detector
+from corral.perception.geometry import project, robot_to_camera
+from corral.perception.observation import Ball, Observation
+from corral.perception.realsense import CameraError, RealSenseCamera, Recording
+from corral.perception.recording import write_bag, write_db3
+from corral.perception.survey import survey
 from tests import synthetic
+from tests.command import CORRAL
 
 
 @pytest.fixture(scope="session")
@@ -136,7 +136,7 @@ def test_gates_drop_near_blue_and_far_balls(settings):
     pose = (0.45, 0.0, 0.0)
     balls = (synthetic.B("blue", 1.3, 0.0), synthetic.B("red", 2.2, 0.5))
     bgr, depth = color_r.render(pose, balls, rng)
-    from perception.frame import Frame
+    from corral.perception.frame import Frame
     frame = Frame(bgr, depth, settings.camera.intrinsics, 0.001, 0.0, 0)
     seen = Detector(settings.detector, settings.camera).detect(frame)
     assert len(seen.blue) == 1 and len(seen.red) == 1
@@ -150,7 +150,7 @@ def test_false_blob_without_matching_depth_is_dropped(settings, radius_px):
     """A blue patch on the floor 2 m ahead: far too large, or too small, for a ball there."""
     import cv2
 
-    from perception.frame import Frame
+    from corral.perception.frame import Frame
     color_r, _ = synthetic.renderers(settings)
     bgr, depth = color_r.render((0.45, 0.0, 0.0), (), np.random.default_rng(0))
     bgr = bgr.copy()
@@ -193,7 +193,7 @@ def test_missing_camera_is_one_line_error(settings):
 
 
 def test_perceive_json_lines(recordings):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag",
+    proc = subprocess.run([*CORRAL, "perceive", "--bag",
                            str(recordings["db3"]), "--json"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -205,7 +205,7 @@ def test_perceive_json_lines(recordings):
 
 
 def test_perceive_table_and_annotated_images(recordings, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "perceive", "--bag",
+    proc = subprocess.run([*CORRAL, "perceive", "--bag",
                            str(recordings["bag"]), "--out", str(tmp_path / "ann")],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -238,8 +238,8 @@ def test_survey_refuses_balls_that_jump(settings):
 def test_a_blob_that_is_not_on_the_floor_is_not_a_ball(settings):
     """A blue ball of a ball's size, round in depth, but 0.2 m above the floor (a toy on a
     shelf, something over the wall): only the floor-plane check drops it."""
-    from perception.frame import Frame
-    from sim.render import SceneBall
+    from corral.perception.frame import Frame
+    from corral.sim.render import SceneBall
     cam = settings.camera
     color_r, _ = synthetic.renderers(settings)
     bgr, depth = color_r.render((0.45, 0.0, 0.0), (SceneBall(2.95, 0.1, "blue", 0.236, 0.036),),

@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import settings as hsettings
 from hypothesis import strategies as st
 
-from behaviours.algorithms.order import (
+from corral.behaviours.algorithms.order import (
     CostModel,
     brute_force,
     dynamic_program,
@@ -20,7 +20,7 @@ from behaviours.algorithms.order import (
     make_plan,
     rough_angles,
 )
-from perception.observation import Ball, Observation
+from corral.perception.observation import Ball, Observation
 
 SCENARIOS = Path(__file__).parent / "scenarios"
 

@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from perception.detector import Detector
-from perception.frame import Intrinsics, Mounting
-from perception.realsense import CameraError, Recording, Replay, import_rs
-from perception.recording import BagStyle, StreamSpec, write_bag, write_db3
-from sim.render import Renderer
+from corral.perception.detector import Detector
+from corral.perception.frame import Intrinsics, Mounting
+from corral.perception.realsense import CameraError, Recording, Replay, import_rs
+from corral.perception.recording import BagStyle, StreamSpec, write_bag, write_db3
+from corral.sim.render import Renderer
 from tests import synthetic
 
 # D435-like intrinsics at each size the SDK offers

@@ -11,25 +11,25 @@ import re
 import socket
 import struct
 import subprocess
-import sys
 import threading
 from collections import Counter
 
 import pytest
 from mcap.reader import make_reader
 
-from behaviours import blackboard as K
-from perception.feed import FrameFeed
-from perception.frame import Frame
-from perception.geometry import Pose2
-from perception.realsense import CameraError
-from perception.recording import write_db3
+from corral.behaviours import blackboard as K
+from corral.perception.feed import FrameFeed
+from corral.perception.frame import Frame
+from corral.perception.geometry import Pose2
+from corral.perception.realsense import CameraError
+from corral.perception.recording import write_db3
+from corral.transport.client import MyRioClient
+from corral.transport.codec import FRAME_BYTES, FRAME_VALUES, STOP
+from corral.trees.robot import RobotLoop
 from tests import synthetic
+from tests.command import CORRAL
 from tests.conftest import link_to
 from tests.test_mission import Script
-from transport.client import MyRioClient
-from transport.codec import FRAME_BYTES, FRAME_VALUES, STOP
-from trees.robot import RobotLoop
 
 START_VIEW = 1  # synthetic.SCENES[1]: the start, three blue and two red balls ahead
 
@@ -203,7 +203,7 @@ def _frames_from(conn: socket.socket) -> list[tuple[float, ...]]:
 def test_corral_run_replays_a_recording_as_the_camera_to_a_tcp_peer(
         settings, start_recording, listener, tmp_path):
     port = listener.getsockname()[1]
-    proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "run", "--camera",
+    proc = subprocess.Popen([*CORRAL, "run", "--camera",
                              str(start_recording), "--myrio", f"127.0.0.1:{port}",
                              "--log", str(tmp_path / "ticks.jsonl")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -235,7 +235,7 @@ def test_corral_run_replays_a_recording_as_the_camera_to_a_tcp_peer(
 
 @pytest.mark.parametrize("value", ["nohost", "host:", ":4000", "h:99999", "h:port"])
 def test_run_myrio_address_errors_are_one_line(value):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "run", "--myrio", value],
+    proc = subprocess.run([*CORRAL, "run", "--myrio", value],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "--myrio: expected HOST:PORT" in proc.stderr and repr(value) in proc.stderr
@@ -244,13 +244,13 @@ def test_run_myrio_address_errors_are_one_line(value):
 def test_run_with_a_bad_recording_is_one_line(tmp_path):
     bad = tmp_path / "x.bag"
     bad.write_bytes(b"not a bag")
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "run", "--camera", str(bad)],
+    proc = subprocess.run([*CORRAL, "run", "--camera", str(bad)],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and str(bad) in proc.stderr
 
 
 def test_run_loop_without_a_recording_is_one_line():
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "run", "--loop"],
+    proc = subprocess.run([*CORRAL, "run", "--loop"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "--loop: goes with --camera" in proc.stderr

@@ -14,10 +14,11 @@ import pytest
 from mcap.reader import make_reader
 from websockets.sync.client import connect
 
-from perception.frame import Frame
-from sim.scenario import generate
-from trees.runlog import ArenaBall, RunLog, TickView
-from trees.simulate import simulate
+from corral.perception.frame import Frame
+from corral.sim.scenario import generate
+from corral.trees.runlog import ArenaBall, RunLog, TickView
+from corral.trees.simulate import simulate
+from tests.command import CORRAL
 
 SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/camera/calibration": "foxglove.CameraCalibration",
@@ -44,7 +45,7 @@ def _read(path: Path) -> tuple[dict[str, str], Counter, list[dict]]:
 @pytest.fixture(scope="module")
 def rendered_run(tmp_path_factory):
     """One rendered mission of a tuning arena, with its run.mcap."""
-    from trees.settings import load_settings
+    from corral.trees.settings import load_settings
     st = load_settings()
     out = tmp_path_factory.mktemp("run")
     result = simulate(st, generate(1), out)
@@ -70,7 +71,7 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
 def test_a_moment_of_the_file_makes_a_picture(rendered_run, tmp_path):
     """The snapshot tool reads the file back: the tree path of that moment, a camera image,
     and the picture itself."""
-    from trees.snapshot import moment, picture
+    from corral.trees.snapshot import moment, picture
     _, out = rendered_run
     m = moment(out / "run.mcap", 6.0)
     assert m["/tree"]["running"][0] == "Mission" and m["/camera/image"].format == "jpeg"
@@ -130,7 +131,7 @@ def test_live_view_serves_the_channels_over_foxglove_websocket(settings):
 
 
 def test_the_layout_in_docs_is_the_one_the_code_makes_and_names_logged_topics():
-    from trees.runlog import TOPICS, foxglove_layout
+    from corral.trees.runlog import TOPICS, foxglove_layout
     docs = Path(__file__).parents[1] / "docs" / "foxglove-layout.json"
     layout = json.loads(docs.read_text())
     assert layout == json.loads(foxglove_layout())
@@ -143,10 +144,9 @@ def test_the_layout_in_docs_is_the_one_the_code_makes_and_names_logged_topics():
 def test_corral_sim_live_serves_the_run_to_a_websocket_client(tmp_path):
     """`corral sim --live --real-time`: the run's channels arrive as it happens."""
     import subprocess
-    import sys
     overlay = tmp_path / "port.yaml"
     overlay.write_text("log:\n  live_port: 0\n")  # any free port; the CLI prints it
-    proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "sim", "--seed", "1",
+    proc = subprocess.Popen([*CORRAL, "sim", "--seed", "1",
                              "--perception", "model", "--live", "--real-time", "--config",
                              str(overlay), "--out", str(tmp_path / "run")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -172,14 +172,13 @@ def test_corral_sim_live_serves_the_run_to_a_websocket_client(tmp_path):
 
 def test_a_live_port_in_use_is_one_line(tmp_path):
     import subprocess
-    import sys
     with socket.socket() as taken:
         taken.bind(("127.0.0.1", 0))
         taken.listen(1)
         port = taken.getsockname()[1]
         overlay = tmp_path / "port.yaml"
         overlay.write_text(f"log:\n  live_port: {port}\n")
-        proc = subprocess.run([sys.executable, "-m", "trees.cli", "sim", "--perception",
+        proc = subprocess.run([*CORRAL, "sim", "--perception",
                                "model", "--live", "--config", str(overlay), "--out",
                                str(tmp_path / "run")], capture_output=True, text=True,
                               timeout=120)

@@ -13,12 +13,14 @@ import optuna
 import pytest
 import yaml
 
-from trees.settings import SettingsError, load_settings
-from trees.tune import Study, load_space, score, tuning_arenas
+from corral.sim.scenario import EVALUATION_BLOCKS
+from corral.trees.settings import SettingsError, load_settings
+from corral.trees.tune import Study, load_space, score, tuning_arenas
+from tests.command import CORRAL
 
 
 def _corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "trees.cli", *args], capture_output=True,
+    return subprocess.run([*CORRAL, *args], capture_output=True,
                           text=True, timeout=600, cwd=cwd)
 
 
@@ -36,10 +38,36 @@ def _without_paths(runs: dict) -> dict:
 
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    """A Ray head and a second worker node, each its own `ray start` process, one CPU each."""
-    from trees.distributed import local_cluster
-    with local_cluster(str(tmp_path_factory.mktemp("ray"))) as address:
-        yield address
+    """A Ray head and a second worker node, each its own `ray start` process, one CPU each,
+    with token authentication; HOME is a fresh folder, to see that nothing lands in ~/.ray."""
+    from corral.trees.distributed import local_cluster
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("HOME", str(tmp_path_factory.mktemp("home")))
+        with local_cluster(str(tmp_path_factory.mktemp("ray"))) as address:
+            yield address
+
+
+def test_the_local_cluster_has_a_token_of_its_own_not_the_user_s(cluster):
+    token = Path(os.environ["RAY_AUTH_TOKEN_PATH"])
+    assert os.environ["RAY_AUTH_MODE"] == "token"
+    assert len(token.read_text().strip()) >= 32 and token.stat().st_mode & 0o077 == 0
+    assert not (Path(os.environ["HOME"]) / ".ray").exists()
+
+
+@pytest.mark.parametrize(("token", "says"), [
+    ({}, "the cluster wants a token and this machine has none"),
+    ({"RAY_AUTH_TOKEN": "0" * 64}, "the cluster refused this machine's token"),
+])
+def test_a_token_missing_or_wrong_is_one_line_saying_where_it_goes(cluster, tmp_path, token,
+                                                                    says):
+    env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_AUTH_TOKEN")}
+    proc = subprocess.run([*CORRAL, "bench", "--count", "1", "--perception", "model",
+                           "--ray", cluster], capture_output=True, text=True, timeout=300,
+                          env=env | {"HOME": str(tmp_path)} | token)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.startswith(f"corral: error: --ray {cluster}: {says}")
+    assert "~/.ray/auth_token" in proc.stderr and "RAY_AUTH_TOKEN_PATH" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_bench_on_a_two_node_cluster_gives_the_process_pool_s_runs(cluster, tmp_path):
@@ -62,6 +90,21 @@ def test_bench_on_a_two_node_cluster_gives_the_process_pool_s_runs(cluster, tmp_
                                if line.startswith("|")]
 
 
+def test_bench_on_a_local_ray_leaves_the_user_s_ray_folder_alone(tmp_path):
+    """`--ray` alone starts a Ray for the run with a token of its own, not ~/.ray's."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_AUTH")}
+    common = [*CORRAL, "bench", "--count", "2", "--perception", "model", "--jobs", "2"]
+    on_ray = subprocess.run([*common, "--ray", "--out", str(tmp_path / "ray")],
+                            capture_output=True, text=True, timeout=600,
+                            env=env | {"HOME": str(tmp_path)})
+    assert on_ray.returncode == 0, on_ray.stderr
+    assert not (tmp_path / ".ray").exists()
+    pool = _corral(*common[len(CORRAL):], "--out", str(tmp_path / "pool"))
+    assert pool.returncode == 0, pool.stderr
+    assert _without_paths(json.loads((tmp_path / "ray" / "runs.json").read_text())) == \
+        _without_paths(json.loads((tmp_path / "pool" / "runs.json").read_text()))
+
+
 def dies_once(marker: str) -> str:
     """A task whose first worker dies (the process exits); the retry finds the marker."""
     path = Path(marker)
@@ -72,7 +115,7 @@ def dies_once(marker: str) -> str:
 
 
 def test_a_task_whose_worker_dies_is_retried_not_lost(cluster, tmp_path):
-    from trees.distributed import ray_map
+    from corral.trees.distributed import ray_map
     counts: list[int] = []
     marker = tmp_path / "marker"
     out = ray_map(dies_once, [str(marker)], cluster, counts.append)
@@ -150,7 +193,8 @@ def load_space_from(data: dict) -> list:
 def test_tune_refuses_evaluation_arenas():
     with pytest.raises(SettingsError, match="not all tuning arenas"):
         tuning_arenas(990, 20)
-    proc = _corral("tune", "--space", "docs/tune-space.yaml", "--seed", "1600",
+    proc = _corral("tune", "--space", "docs/tune-space.yaml", "--seed",
+                   str(EVALUATION_BLOCKS[0].start),
                    cwd=Path(__file__).resolve().parents[1])
     assert proc.returncode == 2 and "not all tuning arenas" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1

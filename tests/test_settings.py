@@ -5,13 +5,13 @@ from __future__ import annotations
 import dataclasses
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
 
-from trees.settings import SettingsError, default_path, load_settings
+from corral.trees.settings import SettingsError, default_path, load_settings
+from tests.command import CORRAL
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -81,7 +81,7 @@ def test_missing_file_is_one_line(tmp_path):
 
 def test_cli_prints_one_line_and_exits_nonzero(tmp_path):
     bad = _write(tmp_path, "myrio:\n  port: many\n")
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "myrio-stub", "--config", str(bad)],
+    proc = subprocess.run([*CORRAL, "myrio-stub", "--config", str(bad)],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 import yaml
 
-from perception.geometry import Pose2, project, robot_to_camera
-from sim.camera import Gates
-from sim.render import Renderer, RenderNoise, SceneBall
-from sim.robot import SimulatedRobot
-from sim.scenario import (
+from corral.perception.geometry import Pose2, project, robot_to_camera
+from corral.sim.camera import Gates
+from corral.sim.render import Renderer, RenderNoise, SceneBall
+from corral.sim.robot import SimulatedRobot
+from corral.sim.scenario import (
     MIN_FROM_START_M,
     MIN_SPACING_M,
     Scenario,
@@ -24,10 +24,10 @@ from sim.scenario import (
     load_scenario,
     parse,
 )
-from sim.world import World
+from corral.sim.world import World
+from corral.transport.client import MyRioClient
+from corral.transport.codec import MotionCommand
 from tests.conftest import link_to
-from transport.client import MyRioClient
-from transport.codec import MotionCommand
 
 GOOD = {
     "name": "t", "arena": {"length_m": 5.0, "width_m": 3.0},
@@ -271,7 +271,7 @@ def test_the_simulated_myrio_watchdog_stops_the_wheels_when_the_pc_dies(settings
     the last frame."""
     import socket
 
-    from transport.codec import STOP, encode
+    from corral.transport.codec import STOP, encode
     robot = _robot(settings)
     fmap = settings.myrio.frame
     pc = socket.create_connection(("127.0.0.1", robot.port), timeout=10)
@@ -298,8 +298,8 @@ def test_a_mission_out_of_time_ends_with_its_reason(settings):
     """The world ends a run at sim.time_limit_s and says so in the summary."""
     import dataclasses
 
-    from sim.scenario import generate
-    from trees.simulate import simulate
+    from corral.sim.scenario import generate
+    from corral.trees.simulate import simulate
     short = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, perception="model", time_limit_s=3.0))
     summary = simulate(short, generate(2)).summary

@@ -3,18 +3,18 @@
 from __future__ import annotations
 
 import subprocess
-import sys
 
 import pytest
 
+from corral.transport.client import MyRioClient
+from corral.transport.codec import MotionCommand
+from tests.command import CORRAL
 from tests.conftest import link_to
-from transport.client import MyRioClient
-from transport.codec import MotionCommand
 
 
 def test_stub_prints_frames_from_client(settings):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "4"],
+        [*CORRAL, "myrio-stub", "--port", "0", "--count", "4"],
         stdout=subprocess.PIPE, text=True)
     try:
         first = proc.stdout.readline()
@@ -42,7 +42,7 @@ def test_stub_prints_frames_from_client(settings):
 
 @pytest.mark.parametrize("value", ["99999", "-1", "port"])
 def test_a_bad_stub_port_is_one_line(value):
-    proc = subprocess.run([sys.executable, "-m", "trees.cli", "myrio-stub", "--port", value],
+    proc = subprocess.run([*CORRAL, "myrio-stub", "--port", value],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
     assert "--port: expected a port in 0-65535" in proc.stderr and repr(value) in proc.stderr
@@ -51,9 +51,9 @@ def test_a_bad_stub_port_is_one_line(value):
 def test_stub_warns_when_frames_stop_for_longer_than_the_watchdog(settings):
     import socket
 
-    from transport.codec import STOP, encode
+    from corral.transport.codec import STOP, encode
     proc = subprocess.Popen(
-        [sys.executable, "-m", "trees.cli", "myrio-stub", "--port", "0", "--count", "2"],
+        [*CORRAL, "myrio-stub", "--port", "0", "--count", "2"],
         stdout=subprocess.PIPE, text=True)
     try:
         port = int(proc.stdout.readline().rsplit(":", 1)[1])

@@ -7,14 +7,14 @@ from __future__ import annotations
 import os
 import socket
 import subprocess
-import sys
 import threading
 import time
 
 import pytest
 
-from transport.codec import FRAME_BYTES, STOP, decode, raw_values, recv_frame
-from trees.teleop import DeadMan, command_for
+from corral.transport.codec import FRAME_BYTES, STOP, decode, raw_values, recv_frame
+from corral.trees.teleop import DeadMan, command_for
+from tests.command import CORRAL
 
 
 class Frames:
@@ -64,7 +64,7 @@ def test_teleop_in_a_terminal_drives_each_axis_and_stops_by_itself(settings, lis
     frames = Frames(listener)
     port = listener.getsockname()[1]
     master, slave = os.openpty()
-    proc = subprocess.Popen([sys.executable, "-m", "trees.cli", "teleop", "--myrio",
+    proc = subprocess.Popen([*CORRAL, "teleop", "--myrio",
                              f"127.0.0.1:{port}", "--speed", "0.4"],
                             stdin=slave, stdout=slave, stderr=slave, close_fds=True)
     os.close(slave)
@@ -116,8 +116,8 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
 
     import websockets.sync.client as ws_client
 
-    from transport.codec import STOP, MotionCommand
-    from trees.teleop import DEAD_MAN_S, DeadMan, TeleopPanel, serve_panel
+    from corral.transport.codec import STOP, MotionCommand
+    from corral.trees.teleop import DEAD_MAN_S, DeadMan, TeleopPanel, serve_panel
 
     now = [100.0]
     dead_man = DeadMan()
@@ -141,7 +141,7 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
 
 
 def test_a_malformed_twist_is_ignored():
-    from trees.teleop import twist_command
+    from corral.trees.teleop import twist_command
     assert twist_command(b"not json", 0.3) is None
     assert twist_command(b'{"linear": {"x": "nan"}}', 0.3) is None
     assert twist_command(b'{"linear": {"x": -2}, "angular": {"z": 0.1}}', 0.3).forward == -0.3

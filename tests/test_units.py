@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours import blackboard as K
-from behaviours.algorithms.fixes import GainLearner, fit_pose
-from behaviours.algorithms.lanes import LEFT, RIGHT, SHUT, choose_side, detour, lane_dodge
-from behaviours.align_goal import AtBasket
-from behaviours.avoid_red import TurnBack
-from behaviours.dodge import (
+from corral.behaviours import blackboard as K
+from corral.behaviours.algorithms.fixes import GainLearner, fit_pose
+from corral.behaviours.algorithms.lanes import LEFT, RIGHT, SHUT, choose_side, detour, lane_dodge
+from corral.behaviours.align_goal import AtBasket
+from corral.behaviours.avoid_red import TurnBack
+from corral.behaviours.dodge import (
     BackOut,
     Detour,
     DetourAllowed,
@@ -23,11 +23,11 @@ from behaviours.dodge import (
     LaneDodge,
     SideOpen,
 )
-from behaviours.filters import KeepOffRed, SlowNearRed
-from behaviours.memory import RememberRed
-from perception.geometry import Pose2, from_frame, to_frame
+from corral.behaviours.filters import KeepOffRed, SlowNearRed
+from corral.behaviours.memory import RememberRed
+from corral.perception.geometry import Pose2, from_frame, to_frame
+from corral.transport.codec import MotionCommand
 from tests.behaviour_harness import Board
-from transport.codec import MotionCommand
 
 INF = {LEFT: math.inf, RIGHT: math.inf}
 
@@ -300,7 +300,7 @@ def test_pose2_compose_and_inverse_agree_with_the_frame_helpers():
 # -- what Confirm balls confirms ------------------------------------------------------------
 
 def _frame(k, blue=()):
-    from perception.observation import Observation
+    from corral.perception.observation import Observation
     from tests.behaviour_harness import balls
     return Observation(k / 30, balls(blue), frame=k)
 
@@ -312,7 +312,7 @@ def _frame(k, blue=()):
     ([True, False, False, True], False),  # two misses in a row: the track was dropped
 ])
 def test_confirm_counts_matched_frames_with_one_miss_allowed(settings, sightings, confirmed):
-    from perception.confirm import Confirmer
+    from corral.perception.confirm import Confirmer
     confirm = Confirmer(settings.confirm)
     out = None
     for k, seen in enumerate(sightings):

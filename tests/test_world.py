@@ -11,11 +11,11 @@ import cv2
 import numpy as np
 import pytest
 
-from sim.faults import Faults
-from sim.scenario import generate
-from sim.trajectory import BELIEVED_BGR
-from transport.codec import MotionCommand
-from trees.simulate import simulate
+from corral.sim.faults import Faults
+from corral.sim.scenario import generate
+from corral.sim.trajectory import BELIEVED_BGR
+from corral.transport.codec import MotionCommand
+from corral.trees.simulate import simulate
 
 # each fault alone, at its realistic size (the stall and drop rates a little larger)
 FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_bias=1.15),
@@ -47,7 +47,7 @@ def _run(job: tuple[str, int]) -> bool:
     name, seed = job
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {seed % max(1, os.cpu_count() or 1)})
-    from trees.settings import load_settings
+    from corral.trees.settings import load_settings
     return simulate(with_fault(load_settings(), **FAULTS[name]), generate(seed)).summary[
         "success"]
 
@@ -109,9 +109,9 @@ def test_the_realistic_profile_draws_its_faults_from_the_seed(settings):
 def test_the_perception_model_drops_what_is_not_on_the_floor(settings):
     """A red thing over the far wall, in view: the floor-plane check drops it in the model
     as the detector would in an image; without the check it would be a red ball."""
-    from sim.camera import Gates, SimCamera
-    from sim.faults import Distractor
-    from sim.world import World
+    from corral.sim.camera import Gates, SimCamera
+    from corral.sim.faults import Distractor
+    from corral.sim.world import World
     sim = dataclasses.replace(settings.sim, world="realistic")
     sc = dataclasses.replace(generate(3), balls=())
     world = World(sc, sim)
@@ -141,8 +141,8 @@ def test_late_frames_arrive_in_order_after_the_runs_latency_stamped_at_capture(s
 
 
 def test_the_render_mode_camera_delivers_frames_late_and_stamped_at_capture(settings):
-    from sim.camera import Gates, SimCamera
-    from sim.world import World
+    from corral.sim.camera import Gates, SimCamera
+    from corral.sim.world import World
     sc = generate(3)
     profile = dataclasses.replace(settings.sim.worlds.ideal, camera_latency_min_s=0.07,
                                   camera_latency_max_s=0.07)

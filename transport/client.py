@@ -14,7 +14,7 @@ import socket
 import threading
 from dataclasses import dataclass, field
 
-from transport.codec import STOP, FrameMap, MotionCommand, encode
+from corral.transport.codec import STOP, FrameMap, MotionCommand, encode
 
 log = logging.getLogger(__name__)
 

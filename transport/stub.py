@@ -6,7 +6,7 @@ import select
 import socket
 from typing import TextIO
 
-from transport.codec import FrameMap, decode, recv_frame
+from corral.transport.codec import FrameMap, decode, recv_frame
 
 
 def format_frame(n: int, data: bytes, fmap: FrameMap) -> str:

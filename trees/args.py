@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from transport.client import LinkSettings
-from trees.settings import Settings, SettingsError, load_settings
+from corral.transport.client import LinkSettings
+from corral.trees.settings import Settings, SettingsError, load_settings
 
 
 def settings_from(args: argparse.Namespace) -> Settings:

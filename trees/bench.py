@@ -22,11 +22,11 @@ from typing import Any, TextIO
 import cv2
 import numpy as np
 
-from behaviours.base import STAGES
-from sim.oracle import envelope, honest_bound, nearest_first, order_time
-from sim.scenario import Scenario, generate, load_scenario
-from trees.distributed import LOCAL, ray_map
-from trees.settings import Settings
+from corral.behaviours.base import STAGES
+from corral.sim.oracle import envelope, honest_bound, nearest_first, order_time
+from corral.sim.scenario import Scenario, generate, load_scenario
+from corral.trees.distributed import LOCAL, ray_map
+from corral.trees.settings import Settings
 
 
 def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -86,7 +86,7 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, A
     settings, scenario, out, slot = args
     if slot is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
-    from trees.simulate import simulate
+    from corral.trees.simulate import simulate
 
     result = simulate(settings, scenario, Path(out) if out else None)
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
@@ -283,7 +283,7 @@ def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
     if folder:
         files = sorted(Path(folder).glob("*.yaml"))
         if not files:
-            from sim.scenario import ScenarioError
+            from corral.sim.scenario import ScenarioError
             raise ScenarioError(f"{folder}: no scenario files (*.yaml) in this folder")
         return [load_scenario(f) for f in files]
     return [generate(seed + k) for k in range(count)]

@@ -36,17 +36,17 @@ from py_trees.common import ParallelPolicy
 from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
-from behaviours.algorithms.drive_fit import DriveFit, FitError, fit_drive
-from behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
-from behaviours.config import DriveCalibration
-from behaviours.drive_test import MeasurePose, MoveDone, ReturnToStart, SeeGreens, TimedMove
-from behaviours.memory import ConfirmBalls
-from behaviours.safety import SafeToMove, Stop
-from sim.faults import Faults
-from sim.scenario import Scenario, generate
-from trees.runner import Runner
-from trees.settings import Settings
-from trees.simulate import SimPerceive, Timing, sim_link
+from corral.behaviours.algorithms.drive_fit import DriveFit, FitError, fit_drive
+from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
+from corral.behaviours.config import DriveCalibration
+from corral.behaviours.drive_test import MeasurePose, MoveDone, ReturnToStart, SeeGreens, TimedMove
+from corral.behaviours.memory import ConfirmBalls
+from corral.behaviours.safety import SafeToMove, Stop
+from corral.sim.faults import Faults
+from corral.sim.scenario import Scenario, generate
+from corral.trees.runner import Runner
+from corral.trees.settings import Settings
+from corral.trees.simulate import SimPerceive, Timing, sim_link
 
 
 class DriveTestError(RuntimeError):

@@ -15,13 +15,13 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Literal
 
-from perception.calibrate import fit_mounting
-from perception.detector import Detector
-from perception.frame import Frame
-from perception.observation import COLORS
-from perception.realsense import StreamInfo
-from transport.codec import STOP, encode
-from trees.settings import Settings
+from corral.perception.calibrate import fit_mounting
+from corral.perception.detector import Detector
+from corral.perception.frame import Frame
+from corral.perception.observation import COLORS
+from corral.perception.realsense import StreamInfo
+from corral.transport.codec import STOP, encode
+from corral.trees.settings import Settings
 
 Level = Literal["ok", "warn", "fail"]
 MOUNT_TOLERANCE_DEG, MOUNT_TOLERANCE_M = 1.0, 0.01  # beyond these the mounting fails

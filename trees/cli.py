@@ -11,11 +11,11 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
-from perception.calibrate import CalibrationError
-from perception.realsense import CameraError
-from sim.scenario import ScenarioError
-from trees.calibrate_drive import DriveTestError
-from trees.commands_robot import (
+from corral.perception.calibrate import CalibrationError
+from corral.perception.realsense import CameraError
+from corral.sim.scenario import ScenarioError
+from corral.trees.calibrate_drive import DriveTestError
+from corral.trees.commands_robot import (
     cmd_calibrate,
     cmd_calibrate_drive,
     cmd_check,
@@ -24,12 +24,12 @@ from trees.commands_robot import (
     cmd_run,
     cmd_teleop,
 )
-from trees.commands_sim import cmd_bench, cmd_sim, cmd_tree
-from trees.commands_tune import add_parser as add_tune_parser
-from trees.distributed import LOCAL
-from trees.runlog import LiveViewError
-from trees.runner import MissionError
-from trees.settings import SettingsError
+from corral.trees.commands_sim import cmd_bench, cmd_sim, cmd_tree
+from corral.trees.commands_tune import add_parser as add_tune_parser
+from corral.trees.distributed import LOCAL
+from corral.trees.runlog import LiveViewError
+from corral.trees.runner import MissionError
+from corral.trees.settings import SettingsError
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
                                             CalibrationError, LiveViewError, MissionError,
@@ -148,9 +148,9 @@ def build_parser() -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=1600,
-                   help="first arena seed (default 1600: the evaluation block 1600-1799, "
-                        "for reported figures; tune on seeds below 1000)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="first arena seed (default 0: tuning arenas are seeds below 1000; "
+                        "reported figures name an unspent evaluation block, e.g. 4000)")
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
                    help="default model: the fast geometric perception")

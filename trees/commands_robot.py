@@ -10,14 +10,14 @@ import math
 import sys
 from pathlib import Path
 
-from perception.realsense import CameraError
-from trees.args import link_from, live_host, port_number, settings_from, with_overrides
-from trees.settings import Settings, SettingsError
+from corral.perception.realsense import CameraError
+from corral.trees.args import link_from, live_host, port_number, settings_from, with_overrides
+from corral.trees.settings import Settings, SettingsError
 
 
 def cmd_myrio_stub(args: argparse.Namespace) -> int:
     """``corral myrio-stub``."""
-    from transport.stub import serve
+    from corral.transport.stub import serve
 
     fmap = settings_from(args).myrio.frame
     serve(args.host, port_number("--port", args.port, any_port=True), fmap, sys.stdout,
@@ -31,9 +31,9 @@ def cmd_perceive(args: argparse.Namespace) -> int:
 
     import cv2
 
-    from perception.annotate import annotate
-    from perception.detector import Detector
-    from perception.realsense import Recording
+    from corral.perception.annotate import annotate
+    from corral.perception.detector import Detector
+    from corral.perception.realsense import Recording
 
     settings = settings_from(args)
     detector = Detector(settings.detector, settings.camera)
@@ -82,8 +82,14 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     """``corral calibrate``."""
     import cv2
 
-    from perception.calibrate import calibrate, counts, masks_picture, overlay_yaml, per_frame
-    from perception.realsense import Recording
+    from corral.perception.calibrate import (
+        calibrate,
+        counts,
+        masks_picture,
+        overlay_yaml,
+        per_frame,
+    )
+    from corral.perception.realsense import Recording
 
     settings = settings_from(args)
     out = Path(args.out)
@@ -122,8 +128,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 def cmd_check(args: argparse.Namespace) -> int:
     """``corral check``."""
-    from perception.realsense import RealSenseCamera, Recording
-    from trees.check import Line, camera_lines, first_frames, link_line
+    from corral.perception.realsense import RealSenseCamera, Recording
+    from corral.trees.check import Line, camera_lines, first_frames, link_line
 
     settings = settings_from(args)
     link = link_from(settings, args)
@@ -148,9 +154,9 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 def cmd_teleop(args: argparse.Namespace) -> int:
     """``corral teleop``."""
-    from transport.client import MyRioClient
-    from trees import teleop
-    from trees.mission import command_filters
+    from corral.transport.client import MyRioClient
+    from corral.trees import teleop
+    from corral.trees.mission import command_filters
 
     settings = settings_from(args)
     if not 0.0 < args.speed <= 1.0:
@@ -179,11 +185,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     import signal
     import time
 
-    from perception.feed import FrameFeed
-    from perception.realsense import RealSenseCamera, Replay
-    from transport.client import MyRioClient
-    from trees.robot import RobotLoop
-    from trees.runlog import RunLog
+    from corral.perception.feed import FrameFeed
+    from corral.perception.realsense import RealSenseCamera, Replay
+    from corral.transport.client import MyRioClient
+    from corral.trees.robot import RobotLoop
+    from corral.trees.runlog import RunLog
 
     settings = settings_from(args)
     if args.loop and not args.camera:
@@ -242,7 +248,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_calibrate_drive(args: argparse.Namespace) -> int:
     """``corral calibrate-drive``."""
-    from trees import calibrate_drive as drive_test
+    from corral.trees import calibrate_drive as drive_test
 
     settings = with_overrides(settings_from(args), args)
     out = Path(args.out) if args.out else None
@@ -266,11 +272,11 @@ def cmd_calibrate_drive(args: argparse.Namespace) -> int:
 def _drive_test_on_robot(settings: Settings, args: argparse.Namespace) -> object:
     import time
 
-    from perception.feed import FrameFeed
-    from perception.realsense import RealSenseCamera, Replay
-    from transport.client import MyRioClient
-    from trees import calibrate_drive as drive_test
-    from trees.robot import RobotLoop
+    from corral.perception.feed import FrameFeed
+    from corral.perception.realsense import RealSenseCamera, Replay
+    from corral.transport.client import MyRioClient
+    from corral.trees import calibrate_drive as drive_test
+    from corral.trees.robot import RobotLoop
 
     link = link_from(settings, args)
     source: RealSenseCamera | Replay

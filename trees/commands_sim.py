@@ -6,17 +6,17 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from config import key_name
-from trees.args import live_host, settings_from, with_overrides
-from trees.settings import SettingsError
+from corral.config import key_name
+from corral.trees.args import live_host, settings_from, with_overrides
+from corral.trees.settings import SettingsError
 
 
 def cmd_sim(args: argparse.Namespace) -> int:
     """``corral sim``."""
     import json
 
-    from sim.scenario import generate, load_scenario
-    from trees.simulate import simulate
+    from corral.sim.scenario import generate, load_scenario
+    from corral.trees.simulate import simulate
 
     settings = with_overrides(settings_from(args), args)
     scenario = load_scenario(args.scenario) if args.scenario else generate(args.seed)
@@ -77,7 +77,7 @@ def load_statuses(root: Any, path: Path) -> None:
 
 def contract_text() -> str:
     """The blackboard contract as text: each key, its type, its writers and its readers."""
-    from behaviours.blackboard import KEYS
+    from corral.behaviours.blackboard import KEYS
 
     lines = []
     for key in sorted(KEYS, key=lambda k: k.name):
@@ -92,7 +92,7 @@ def cmd_tree(args: argparse.Namespace) -> int:
     """``corral tree``."""
     import py_trees
 
-    from trees.mission import create_mission_tree
+    from corral.trees.mission import create_mission_tree
 
     root = create_mission_tree(settings_from(args))
     if args.blackboard:
@@ -115,7 +115,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     """``corral bench``."""
     import json
 
-    from trees.bench import run_bench, scenarios_from, stats, table, write_outputs
+    from corral.trees.bench import run_bench, scenarios_from, stats, table, write_outputs
 
     settings = with_overrides(settings_from(args), args)
     if args.count < 1 or args.jobs < 1:

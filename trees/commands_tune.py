@@ -10,9 +10,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from config import read_yaml
-from trees.distributed import LOCAL, connected
-from trees.settings import SettingsError
+from corral.config import read_yaml
+from corral.trees.distributed import LOCAL, connected
+from corral.trees.settings import SettingsError
 
 
 def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
@@ -85,7 +85,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if importlib.util.find_spec("optuna") is None:
         raise SettingsError("tune: Optuna is not installed; install the scale extra: "
                             "pip install -e '.[scale]'")
-    from trees.tune import Study, evaluate, load_space, report, search, tuning_arenas
+    from corral.trees.tune import Study, evaluate, load_space, report, search, tuning_arenas
 
     if args.trials < 1 or args.chunks < 1 or args.jobs < 1 or not 0.0 <= args.floor <= 1.0:
         raise SettingsError("tune: --trials, --chunks and --jobs take a whole number of at "

@@ -35,20 +35,20 @@ from py_trees.common import ParallelPolicy
 from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
-from behaviours.align_goal import AlignToGoal, AtBasket
-from behaviours.avoid_red import avoid_red
-from behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
-from behaviours.localise import Localise
-from behaviours.memory import ConfirmBalls, RememberRed
-from behaviours.plan import BallDone, Plan, Survey
-from behaviours.progress import Unstick
-from behaviours.release import Release
-from behaviours.rotate import HOME, RotateRoughAngle
-from behaviours.safety import SafeToMove, Stop
-from behaviours.search import BackOff, SearchBlue, SearchGoal
-from behaviours.track_blue import TrackBlue
-from trees.runner import CommandFilter
-from trees.settings import Settings
+from corral.behaviours.align_goal import AlignToGoal, AtBasket
+from corral.behaviours.avoid_red import avoid_red
+from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
+from corral.behaviours.localise import Localise
+from corral.behaviours.memory import ConfirmBalls, RememberRed
+from corral.behaviours.plan import BallDone, Plan, Survey
+from corral.behaviours.progress import Unstick
+from corral.behaviours.release import Release
+from corral.behaviours.rotate import HOME, RotateRoughAngle
+from corral.behaviours.safety import SafeToMove, Stop
+from corral.behaviours.search import BackOff, SearchBlue, SearchGoal
+from corral.behaviours.track_blue import TrackBlue
+from corral.trees.runner import CommandFilter
+from corral.trees.settings import Settings
 
 
 def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour:

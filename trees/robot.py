@@ -26,16 +26,16 @@ from typing import TextIO
 
 import py_trees
 
-from perception.detector import BadFrame, Detector
-from perception.feed import FrameFeed
-from perception.observation import Observation
-from perception.realsense import CameraError
-from transport.client import MyRioClient
-from transport.codec import STOP, MotionCommand
-from trees.mission import command_filters, create_mission_tree
-from trees.runlog import ArenaBall, RunLog, tick_view
-from trees.runner import CommandFilter, Runner
-from trees.settings import Settings
+from corral.perception.detector import BadFrame, Detector
+from corral.perception.feed import FrameFeed
+from corral.perception.observation import Observation
+from corral.perception.realsense import CameraError
+from corral.transport.client import MyRioClient
+from corral.transport.codec import STOP, MotionCommand
+from corral.trees.mission import command_filters, create_mission_tree
+from corral.trees.runlog import ArenaBall, RunLog, tick_view
+from corral.trees.runner import CommandFilter, Runner
+from corral.trees.settings import Settings
 
 log = logging.getLogger(__name__)
 

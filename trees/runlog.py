@@ -66,11 +66,16 @@ from foxglove.messages import (
     Vector3,
 )
 
-from behaviours.blackboard import CLOCK, LINK_HEALTHY, OBSERVATION, POSE, SENT
-from perception.frame import CameraSettings, Frame
-from perception.geometry import camera_rotation, project, quaternion_from_matrix, robot_to_camera
-from perception.observation import COLORS, Observation
-from trees.runner import Runner
+from corral.behaviours.blackboard import CLOCK, LINK_HEALTHY, OBSERVATION, POSE, SENT
+from corral.perception.frame import CameraSettings, Frame
+from corral.perception.geometry import (
+    camera_rotation,
+    project,
+    quaternion_from_matrix,
+    robot_to_camera,
+)
+from corral.perception.observation import COLORS, Observation
+from corral.trees.runner import Runner
 
 BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}

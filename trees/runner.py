@@ -18,7 +18,7 @@ from typing import Protocol, TextIO
 import py_trees
 from py_trees.common import Access, Status
 
-from behaviours.blackboard import (
+from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
     INITIAL,
@@ -28,8 +28,8 @@ from behaviours.blackboard import (
     SENT,
     WANTED,
 )
-from perception.observation import Observation
-from transport.codec import STOP, MotionCommand
+from corral.perception.observation import Observation
+from corral.transport.codec import STOP, MotionCommand
 
 
 class MissionError(RuntimeError):

@@ -17,16 +17,16 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from behaviours.algorithms.order import PlannerSettings
-from behaviours.config import BehaviourSettings, DriveTestSettings
-from config import key_name, read_yaml
-from perception.confirm import ConfirmSettings
-from perception.detector import DetectorSettings
-from perception.frame import CameraSettings
-from perception.survey import SurveySettings
-from sim.config import SimSettings
-from transport.client import LinkSettings
-from trees.runlog import LogSettings
+from corral.behaviours.algorithms.order import PlannerSettings
+from corral.behaviours.config import BehaviourSettings, DriveTestSettings
+from corral.config import key_name, read_yaml
+from corral.perception.confirm import ConfirmSettings
+from corral.perception.detector import DetectorSettings
+from corral.perception.frame import CameraSettings
+from corral.perception.survey import SurveySettings
+from corral.sim.config import SimSettings
+from corral.transport.client import LinkSettings
+from corral.trees.runlog import LogSettings
 
 
 class SettingsError(ValueError):
@@ -66,7 +66,7 @@ class Settings:
 
 def default_path() -> Path:
     """The path of ``config/default.yaml``."""
-    return Path(str(resources.files("config").joinpath("default.yaml")))
+    return Path(str(resources.files("corral.config").joinpath("default.yaml")))
 
 
 def _read(path: Path) -> dict[str, Any]:

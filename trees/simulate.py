@@ -13,20 +13,20 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from behaviours.blackboard import PLAN, POSE
-from perception.detector import Detector
-from perception.geometry import Pose2
-from perception.observation import Observation
-from sim.camera import Gates
-from sim.robot import SimulatedRobot
-from sim.scenario import Scenario
-from sim.trajectory import draw_trajectory
-from transport.client import MyRioClient
-from transport.codec import MotionCommand
-from trees.mission import command_filters, create_mission_tree
-from trees.runlog import ArenaBall, RunLog, tick_view
-from trees.runner import Runner
-from trees.settings import Settings
+from corral.behaviours.blackboard import PLAN, POSE
+from corral.perception.detector import Detector
+from corral.perception.geometry import Pose2
+from corral.perception.observation import Observation
+from corral.sim.camera import Gates
+from corral.sim.robot import SimulatedRobot
+from corral.sim.scenario import Scenario
+from corral.sim.trajectory import draw_trajectory
+from corral.transport.client import MyRioClient
+from corral.transport.codec import MotionCommand
+from corral.trees.mission import command_filters, create_mission_tree
+from corral.trees.runlog import ArenaBall, RunLog, tick_view
+from corral.trees.runner import Runner
+from corral.trees.settings import Settings
 
 
 @dataclasses.dataclass

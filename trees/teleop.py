@@ -26,11 +26,11 @@ from typing import TextIO
 import foxglove
 from foxglove.websocket import Capability, Client, ClientChannel, ServerListener, WebSocketServer
 
-from behaviours.blackboard import INITIAL
-from transport.client import MyRioClient
-from transport.codec import STOP, FrameMap, MotionCommand, encode, raw_values
-from trees.runlog import LiveViewError
-from trees.runner import CommandFilter, apply_filters
+from corral.behaviours.blackboard import INITIAL
+from corral.transport.client import MyRioClient
+from corral.transport.codec import STOP, FrameMap, MotionCommand, encode, raw_values
+from corral.trees.runlog import LiveViewError
+from corral.trees.runner import CommandFilter, apply_filters
 
 DEAD_MAN_S = 0.3  # no key for this long: STOP
 NOTHING_SEEN = dict(INITIAL)  # what the filters read in teleop: no pose, no red balls

@@ -32,10 +32,10 @@ import cv2
 import numpy as np
 import yaml
 
-from config import read_yaml
-from sim.scenario import EVALUATION_SEEDS, Scenario, generate
-from trees.bench import missions, stats, table
-from trees.settings import Settings, SettingsError, load_settings
+from corral.config import read_yaml
+from corral.sim.scenario import TUNING_SEEDS, Scenario, generate
+from corral.trees.bench import missions, stats, table
+from corral.trees.settings import Settings, SettingsError, load_settings
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,11 +132,10 @@ def tuning_arenas(seed: int, count: int) -> list[Scenario]:
     """``count`` arenas from ``seed``, all tuning seeds; evaluation seeds are refused."""
     if count < 1:
         raise SettingsError("tune: --count takes a whole number of at least 1")
-    if seed < 0 or seed + count > EVALUATION_SEEDS.start:
+    if seed < TUNING_SEEDS.start or seed + count > TUNING_SEEDS.stop:
         raise SettingsError(f"tune: arenas {seed}-{seed + count - 1} are not all tuning "
-                            f"arenas: tune on seeds 0-{EVALUATION_SEEDS.start - 1} (evaluation "
-                            f"blocks {EVALUATION_SEEDS.start}-{EVALUATION_SEEDS.stop - 1} are "
-                            "for figures only)")
+                            f"arenas: tune on seeds {TUNING_SEEDS.start}-{TUNING_SEEDS.stop - 1} "
+                            "(evaluation blocks 1000-1999 and 4000-4999 are for figures only)")
     return [generate(seed + k) for k in range(count)]
 
 

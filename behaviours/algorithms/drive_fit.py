@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from perception.geometry import Pose2, wrap
+from corral.perception.geometry import Pose2, wrap
 
 AXES = ("forward", "left", "turn")
 

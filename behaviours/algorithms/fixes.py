@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import math
 
-from behaviours.config import LocaliseSettings
-from perception.geometry import Point, Pose2, rotate, wrap
+from corral.behaviours.config import LocaliseSettings
+from corral.perception.geometry import Point, Pose2, rotate, wrap
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)
 Pair = tuple[tuple[float, float], tuple[float, float], float]  # seen (robot), landmark, weight

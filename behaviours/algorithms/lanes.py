@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from behaviours.algorithms.walls import room, wall_gaps
-from behaviours.config import ArenaSettings, AvoidSettings
-from perception.geometry import Point, Pose2, grid_path, line_free
+from corral.behaviours.algorithms.walls import room, wall_gaps
+from corral.behaviours.config import ArenaSettings, AvoidSettings
+from corral.perception.geometry import Point, Pose2, grid_path, line_free
 
 LEFT, RIGHT, SHUT = 1.0, -1.0, 0.0  # the sides of a dodge; SHUT when neither is open
 

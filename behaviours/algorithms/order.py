@@ -33,8 +33,8 @@ from typing import Literal
 
 import numpy as np
 
-from perception.geometry import Point, bearing, distance, segment_offset, wrap
-from perception.observation import Observation
+from corral.perception.geometry import Point, bearing, distance, segment_offset, wrap
+from corral.perception.observation import Observation
 
 Mode = Literal["optimal", "occluded", "greedy"]
 

@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from behaviours.config import ArenaSettings
-from perception.geometry import Point, Pose2, rotate
+from corral.behaviours.config import ArenaSettings
+from corral.perception.geometry import Point, Pose2, rotate
 
 Wall = tuple[float, float, float]
 
