@@ -267,7 +267,13 @@ class DriveTestSettings:
     speeds: tuple[float, ...] = field(metadata={"range": (0.05, 1.0)})
     travel_m: float = field(metadata={"range": (0.05, 0.5)})
     turn_deg: float = field(metadata={"range": (3.0, 45.0)})
+    probe_m: float = field(metadata={"range": (0.02, 0.3)})
+    probe_deg: float = field(metadata={"range": (2.0, 30.0)})
     settle_s: float = field(metadata={"range": (0.3, 5.0)})
     rest_s: float = field(metadata={"range": (0.1, 2.0)})
     sim_start_x_m: float = field(metadata={"range": (0.8, 3.0)})
+    min_r2: float = field(metadata={"range": (0.0, 1.0)})
+    max_rmse_m: float = field(metadata={"range": (0.001, 1.0)})
+    max_rmse_deg: float = field(metadata={"range": (0.01, 45.0)})
+    max_noise_ratio: float = field(metadata={"range": (1.0, 100.0)})
 

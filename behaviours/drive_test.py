@@ -12,7 +12,7 @@ import statistics
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.drive_fit import Move
+from corral.behaviours.algorithms.drive_fit import Move, wiring_mistakes
 from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
@@ -135,7 +135,7 @@ class ReturnToStart(MissionBehaviour):
     after ``max_s``; while no fresh pose comes it holds still.
     """
 
-    reads = (DRIVE_POSES,)
+    reads = (DRIVE_POSES, DRIVE_MOVES)
 
     START_FRAMES = 15  # the start is the median of the first this many poses (at rest)
     RECENT_FRAMES = 8  # where the robot is: the median of the last this many poses
@@ -144,8 +144,11 @@ class ReturnToStart(MissionBehaviour):
     def __init__(self, name: str, drive: DriveCalibration, gain: float = 1.5,
                  max_command: float = 0.3, min_command: float = 0.08,
                  tolerance_m: float = 0.015, tolerance_deg: float = 1.5,
-                 max_s: float = 6.0) -> None:
+                 max_s: float = 6.0, trusted_after_s: float | None = None) -> None:
         super().__init__(name)
+        # While the probes run (``trusted_after_s``: their rest time), only an axis whose
+        # probes went the commanded way is driven: a reversed one would run away.
+        self.trusted_after_s = trusted_after_s
         self.cal, self.gain = drive, gain
         self.max_command, self.min_command = max_command, min_command
         self.tolerance_m, self.tolerance = tolerance_m, math.radians(tolerance_deg)
@@ -177,10 +180,11 @@ class ReturnToStart(MissionBehaviour):
         if math.hypot(ex, ey) > self.MAX_AWAY_M:
             self.feedback_message = f"{math.hypot(ex, ey):.2f} m from the start: a wrong pose"
             return Status.FAILURE
-        cal = self.cal
-        forward = self.command(ex, cal.forward_full_mps, self.tolerance_m)
-        left = self.command(ey, cal.lateral_full_mps, self.tolerance_m)
-        turn = self.command(eyaw, math.radians(cal.turn_full_deg_s), self.tolerance)
+        cal, trusted = self.cal, self.trusted()
+        forward = self.command(ex, cal.forward_full_mps, self.tolerance_m) * trusted["forward"]
+        left = self.command(ey, cal.lateral_full_mps, self.tolerance_m) * trusted["left"]
+        turn = self.command(eyaw, math.radians(cal.turn_full_deg_s),
+                            self.tolerance) * trusted["turn"]
         if late or forward == left == turn == 0.0:
             self.feedback_message = f"at the start ({ex:+.3f}, {ey:+.3f} m)"
             return Status.SUCCESS
@@ -188,6 +192,20 @@ class ReturnToStart(MissionBehaviour):
         self.feedback_message = f"back to the start: {ex:+.2f}, {ey:+.2f} m, " \
             f"{math.degrees(eyaw):+.1f}°"
         return Status.RUNNING
+
+
+    def trusted(self) -> dict[str, float]:
+        """1.0 for each axis this may drive; while probing, 0.0 for an axis not yet shown right."""
+        if self.trusted_after_s is None:
+            return dict.fromkeys(("forward", "left", "turn"), 1.0)
+        moves = [m for m in self.bb.get(DRIVE_MOVES) if m.probe]
+        full = {"forward": self.cal.forward_full_mps, "left": self.cal.lateral_full_mps,
+                "turn": math.radians(self.cal.turn_full_deg_s)}
+        wrong = {m.axis for m in wiring_mistakes(moves, list(self.bb.get(DRIVE_POSES)),
+                                                 self.trusted_after_s, full)}
+        probed = {m.axis for m in moves}
+        return {axis: float(axis in probed and axis not in wrong)
+                for axis in ("forward", "left", "turn")}
 
 
 class TimedMove(MissionBehaviour):
@@ -201,9 +219,10 @@ class TimedMove(MissionBehaviour):
     writes = (DRIVE_MOVES,)
 
     def __init__(self, name: str, axis: str, command: float, hold_s: float,
-                 settle_s: float) -> None:
+                 settle_s: float, probe: bool = False) -> None:
         super().__init__(name)
         self.axis, self.command, self.hold_s, self.settle_s = axis, command, hold_s, settle_s
+        self.probe = probe
         self.began = self.stopped = 0.0
 
     def initialise(self) -> None:
@@ -224,7 +243,37 @@ class TimedMove(MissionBehaviour):
             self.feedback_message = f"{self.name}: settling"
             return Status.RUNNING
         if self.command:  # holding still is no move to measure
-            move = Move(self.name, self.axis, self.command, self.began, self.stopped, self.now)
+            move = Move(self.name, self.axis, self.command, self.began, self.stopped, self.now,
+                        probe=self.probe)
             self.bb.set(DRIVE_MOVES, [*self.bb.get(DRIVE_MOVES), move])
         self.feedback_message = f"{self.name}: done"
+        return Status.SUCCESS
+
+
+class WiredAsConfigured(Condition):
+    """SUCCESS when every probe moved the way it was commanded; FAILURE names what did not.
+
+    A reversed sign or two swapped indices in ``myrio.frame`` make a move go the other way
+    or along another axis (:func:`wiring_mistakes`). Nothing is fitted then: the probes come
+    in pairs that cancel, so the robot is back near its start, and the tree stops there.
+    """
+
+    reads = (DRIVE_MOVES, DRIVE_POSES)
+
+    def __init__(self, drive: DriveCalibration, rest_s: float,
+                 name: str = "Wired as configured?") -> None:
+        super().__init__(name)
+        self.full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
+                     "turn": math.radians(drive.turn_full_deg_s)}
+        self.rest_s = rest_s
+
+    def update(self) -> Status:
+        """FAILURE when :func:`wiring_mistakes` finds any axis that moved wrong."""
+        mistakes = wiring_mistakes([m for m in self.bb.get(DRIVE_MOVES) if m.probe],
+                                   list(self.bb.get(DRIVE_POSES)), self.rest_s, self.full)
+        if mistakes:
+            self.feedback_message = "; ".join(f"{m.axis} moved along {m.moved} ({m.sign:+d})"
+                                              for m in mistakes)
+            return Status.FAILURE
+        self.feedback_message = "every axis moved the way it was commanded"
         return Status.SUCCESS

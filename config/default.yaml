@@ -263,9 +263,15 @@ drive_test:                   # corral calibrate-drive: scripted moves watched b
   speeds: [0.3, 0.6]          # each move is made at each of these commands, each way, fraction of full scale
   travel_m: 0.30              # a move forward, back, left or right is timed for this travel at the configured speed, m
   turn_deg: 10.0              # a turn each way is timed for this angle at the configured rate (both green balls stay in view), deg
+  probe_m: 0.08               # the first, short moves that check each axis's wiring: this far forward, back, left, right (a miswired one still keeps both green balls in view), m
+  probe_deg: 8.0              # ... and a turn each way this far, deg
   settle_s: 1.6               # STOP held after each move, so the wheels are still before the next, s
   rest_s: 0.8                 # the last this long of each wait is the pose at rest (medianed), s
   sim_start_x_m: 1.6          # --sim places the robot this far in front of the basket, facing it (on the robot: about as far), m
+  min_r2: 0.85                # a fit whose first-order model explains less of an axis's poses during the moves is refused (harsh world: 0.93-1.00), R² (fraction)
+  max_rmse_m: 0.08            # ... or misses the poses of forward or sideways moves by more than this (RMS; harsh world: up to 0.05), m
+  max_rmse_deg: 4.0           # ... or the headings of the turns by more than this (RMS; harsh world: up to 1.9), deg
+  max_noise_ratio: 4.0        # ... or by more than this many times the poses' own jitter at rest (simulated worlds: 0.9-1.6; a stall mid-move: 10), ratio
 
 log:                          # run.mcap (corral sim/bench --out/run) and the live view (--live), for Foxglove
   mcap: true                  # write run.mcap beside the other files of a run, bool
@@ -296,6 +302,7 @@ sim:                          # the embedded world: `corral sim` and every missi
   model_pixel_noise: 0.5      # perception model: image position noise of a ball, px
   command_timeout_s: 2.0      # each step waits this long (wall time) for the controller's frame; none: the last command holds, s
   myrio_watchdog_s: 0.25      # the myRIO's watchdog: no frame for this long (simulated time) and the wheels stop (0: none), s
+  miswiring: none             # the simulated robot wired unlike myrio.frame: none, forward_sign/left_sign/turn_sign reversed, or forward_left/forward_turn/left_turn swapped (for calibrate-drive's checks)
   worlds:                     # the world profiles; each run draws its own faults from its seed
     ideal:                    # the perfect robot: it does exactly what its calibration says
       gain_bias: 1.0          # every drive gain is this times its draw (a calibration corner: 0.85, 1.15), factor

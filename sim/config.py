@@ -75,6 +75,8 @@ class SimSettings:
     model_pixel_noise: float = field(metadata={"range": (0.0, 10.0)})
     command_timeout_s: float = field(metadata={"range": (0.01, 60.0)})
     myrio_watchdog_s: float = field(metadata={"range": (0.0, 60.0)})
+    miswiring: Literal["none", "forward_sign", "left_sign", "turn_sign", "forward_left",
+                       "forward_turn", "left_turn"]
     worlds: WorldProfiles
 
     @property

@@ -7,6 +7,7 @@ two sides.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 from corral.perception.frame import CameraSettings, Frame
@@ -20,6 +21,21 @@ from corral.sim.world import World
 from corral.transport.codec import FrameMap
 
 
+def miswired(fmap: FrameMap, mistake: str) -> FrameMap:
+    """How the simulated robot is really wired, given the controller's ``fmap``.
+
+    ``mistake`` (``sim.miswiring``) is ``none``, a reversed sign (``turn_sign``), or two
+    swapped indices (``forward_left``): the bring-up mistakes calibrate-drive must catch.
+    """
+    if mistake == "none":
+        return fmap
+    if mistake.endswith("_sign"):
+        return dataclasses.replace(fmap, **{mistake: -getattr(fmap, mistake)})
+    a, b = mistake.split("_")
+    return dataclasses.replace(fmap, **{f"{a}_index": getattr(fmap, f"{b}_index"),
+                                        f"{b}_index": getattr(fmap, f"{a}_index")})
+
+
 class SimulatedRobot:
     """The world, its camera and its myRIO endpoint, stepped in lock-step with the ticks."""
     def __init__(self, scenario: Scenario, sim: SimSettings, camera: CameraSettings,
@@ -31,7 +47,8 @@ class SimulatedRobot:
         self.world = World(scenario, sim, faults=faults)
         self.camera = SimCamera(self.world, camera, sim, gates, seed=scenario.seed,
                                 faults=faults)
-        self.endpoint = MyRioEndpoint(fmap, sim.command_timeout_s, sim.myrio_watchdog_s)
+        self.endpoint = MyRioEndpoint(miswired(fmap, sim.miswiring), sim.command_timeout_s,
+                                      sim.myrio_watchdog_s)
         self.dt = 1.0 / camera.fps
         self.steps = 0
 

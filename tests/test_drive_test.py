@@ -11,17 +11,36 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.algorithms.drive_fit import Move, displacement, fit_drive
+from corral.behaviours.algorithms.drive_fit import (
+    Mistake,
+    Move,
+    dead_band,
+    displacement,
+    fit_drive,
+    wiring_mistakes,
+)
 from corral.behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
 from corral.perception.geometry import Pose2
-from corral.trees.calibrate_drive import run_in_sim, sim_scenario, sim_truth
+from corral.trees.calibrate_drive import (
+    DriveTestError,
+    poor_axes,
+    run_in_sim,
+    sim_scenario,
+    sim_truth,
+    wiring_lines,
+)
 from corral.trees.settings import load_settings
 from tests.command import CORRAL
 
 
-def synthetic(speeds, tau, dead, noise, rng, dt=1 / 30):
+def synthetic(speeds, tau, dead, noise, rng, dt=1 / 30, mix=None, stall=None):
     """Moves and poses of a first-order drive with ``speeds`` (forward m/s, left m/s, turn
-    rad/s at full scale), time constant ``tau`` and dead time ``dead``, seen with noise."""
+    rad/s at full scale), time constant ``tau`` and dead time ``dead``, seen with noise.
+
+    ``mix[i][j]``: the share of a command on axis i that drives axis j (the identity by
+    default: a miswired frame or a misaligned roller otherwise). ``stall``: (move, from, to)
+    seconds into that move during which the wheels do not turn."""
+    mix = np.eye(3) if mix is None else np.array(mix, dtype=float)
     moves, samples = [], []
     t, pose, vel = 0.0, Pose2(1.6, 0.0, math.pi), np.zeros(3)
     plan = [(axis, sign * c) for axis in ("forward", "left", "turn") for c in (0.3, 0.6)
@@ -32,9 +51,11 @@ def synthetic(speeds, tau, dead, noise, rng, dt=1 / 30):
         moves.append(Move(f"m{k}", axis, command, began, stopped, settled))
         while t < settled:
             on = began + dead <= t < stopped + dead
+            if stall is not None and stall[0] == k and stall[1] <= t - began < stall[2]:
+                on = False
             target = np.zeros(3)
             target["forward left turn".split().index(axis)] = command if on else 0.0
-            vel += (1 - math.exp(-dt / tau)) * (target * np.array(speeds) - vel)
+            vel += (1 - math.exp(-dt / tau)) * (target @ mix * np.array(speeds) - vel)
             pose = pose.compose(Pose2(vel[0] * dt, vel[1] * dt, vel[2] * dt))
             t += dt
             seen = Pose2(*(np.array(pose) + rng.normal(0.0, noise, 3) * (0.01, 0.01, 0.005)))
@@ -53,6 +74,93 @@ def test_the_fit_recovers_a_known_drive():
     assert fit.response_time_s == pytest.approx(0.2, rel=0.1)
     assert fit.dead_time_s == pytest.approx(0.04, abs=0.02)
     assert fit.forward.uncertainty < 0.01 and not fit.skipped
+
+
+SPEEDS = (0.43, 0.57, math.radians(104.0))
+FULL = {"forward": 0.43, "left": 0.57, "turn": math.radians(104.0)}
+
+
+def test_a_clean_fit_is_graded_well_on_every_axis(settings):
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.3,
+                               rng=np.random.default_rng(2))
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    for axis in (fit.forward, fit.left, fit.turn):
+        assert axis.r2 > 0.99
+    assert fit.forward.rmse < 0.01 and fit.turn.rmse < 0.5  # m, deg
+    assert poor_axes(fit, settings.drive_test) == []
+
+
+def test_a_stall_mid_move_is_refused_by_the_quality_thresholds(settings):
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.3,
+                               rng=np.random.default_rng(2), stall=(2, 0.6, 1.4))
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    poor = poor_axes(fit, settings.drive_test)
+    assert len(poor) == 1 and poor[0].startswith("forward R² ")
+    assert fit.left.r2 > 0.99 and fit.turn.r2 > 0.99  # the other axes stay good
+
+
+def test_a_wrong_pose_mid_move_does_not_spoil_the_grade(settings):
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.3,
+                               rng=np.random.default_rng(2))
+    middle = next(k for k, (t, _) in enumerate(samples) if t > moves[4].began + 0.5)
+    samples[middle] = (samples[middle][0], Pose2(0.3, 1.2, 0.0))  # the wrong green pair
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    assert poor_axes(fit, settings.drive_test) == []
+
+
+def test_the_dead_time_is_never_negative_and_says_what_it_was():
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.0, noise=0.1,
+                               rng=np.random.default_rng(3))
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    early = [(t - 0.06, p) for t, p in samples]  # stamps 60 ms early: motion before command
+    shifted = fit_drive(moves, early, rest_s=0.8)
+    assert shifted.dead_time_s == 0.0
+    assert shifted.raw_dead_time_s == pytest.approx(fit.raw_dead_time_s - 0.06, abs=0.011)
+    assert shifted.raw_dead_time_s < 0
+
+
+def test_a_forward_command_that_drifts_sideways_shows_in_the_coupling():
+    mix = [[1.0, 0.06, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.1,
+                               rng=np.random.default_rng(4), mix=mix)
+    fit = fit_drive(moves, samples, rest_s=0.8)
+    # the sideways drift, as a share of what the same command sideways would give
+    assert fit.coupling[0][1] == pytest.approx(0.06, abs=0.01)
+    assert fit.coupling[0][0] == pytest.approx(1.0, abs=0.02)
+    assert abs(fit.coupling[1][0]) < 0.01 and abs(fit.coupling[2][1]) < 0.01
+
+
+@pytest.mark.parametrize(("mix", "mistakes"), [
+    ([[-1, 0, 0], [0, 1, 0], [0, 0, 1]], [Mistake("forward", "forward", -1)]),
+    ([[1, 0, 0], [0, -1, 0], [0, 0, 1]], [Mistake("left", "left", -1)]),
+    ([[1, 0, 0], [0, 1, 0], [0, 0, -1]], [Mistake("turn", "turn", -1)]),
+    ([[0, 1, 0], [1, 0, 0], [0, 0, 1]], [Mistake("forward", "left", 1),
+                                         Mistake("left", "forward", 1)]),
+    ([[0, 0, 0], [0, 1, 0], [0, 0, 1]], [Mistake("forward", "none", 0)]),
+    (None, []),
+])
+def test_wiring_mistakes_name_the_axis_and_where_it_went(mix, mistakes):
+    moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.3,
+                               rng=np.random.default_rng(5), mix=mix)
+    probes = [m for m in moves if abs(m.command) == 0.3]
+    assert wiring_mistakes(probes, samples, 0.8, FULL) == mistakes
+
+
+def test_the_wiring_lines_name_the_key_and_its_fix(settings):
+    fmap = settings.myrio.frame
+    (line,) = wiring_lines([Mistake("turn", "turn", -1)], fmap)
+    assert line == ("turn: the robot turned clockwise for a counter-clockwise command; set "
+                    f"myrio.frame.turn_sign: {-fmap.turn_sign}")
+    (line,) = wiring_lines([Mistake("forward", "left", -1)], fmap)
+    assert line.startswith("forward: the robot moved right for a forward command; ")
+    assert f"myrio.frame.forward_index ({fmap.forward_index})" in line and "swap" in line
+
+
+def test_the_dead_band_is_the_command_when_the_ramp_starts_moving():
+    command = np.linspace(0.0, 0.2, 201)
+    travel = np.where(command > 0.08, (command - 0.08) * 2.0, 0.0)
+    assert dead_band(command, travel, planned_m=0.3) == pytest.approx(0.08 + 0.0075, abs=0.002)
+    assert dead_band(command, np.zeros_like(command), planned_m=0.3) is None
 
 
 def test_displacement_is_measured_in_the_axes_the_move_began_in():
@@ -111,6 +219,34 @@ def test_return_to_start_refuses_to_chase_a_pose_far_from_the_start(settings, bo
     board.set(K.DRIVE_POSES, start + [(board.now + k / 30, Pose2(0.5, 1.0, math.pi))
                                       for k in range(9)])
     assert board.tick(back)[0] == Status.FAILURE  # 1.5 m off: a wrong pose, not a drift
+
+
+@pytest.mark.parametrize(("miswiring", "says"), [
+    ("forward_sign", ["forward: the robot drove backward for a forward command; set "
+                      "myrio.frame.forward_sign: -1"]),
+    ("left_sign", ["left: the robot moved right for a leftward command; set "
+                   "myrio.frame.left_sign: 1"]),
+    ("turn_sign", ["turn: the robot turned clockwise for a counter-clockwise command; set "
+                   "myrio.frame.turn_sign: 1"]),
+    ("forward_left", ["forward: the robot moved right", "left: the robot drove backward"]),
+    ("left_turn", ["left: the robot turned counter-clockwise for a leftward command; "
+                   "myrio.frame.left_index (0) and myrio.frame.turn_index (4) look swapped",
+                   "turn: the robot moved left for a counter-clockwise command; "
+                   "myrio.frame.turn_index (4) and myrio.frame.left_index (0) look swapped"]),
+    ("forward_turn", ["forward: the robot turned clockwise", "turn: the robot drove backward"]),
+])
+def test_calibrate_drive_sim_catches_a_miswired_robot(settings, miswiring, says):
+    """A reversed sign or two swapped indices: one line per axis naming the fix, no fit."""
+    import dataclasses
+    wrong = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, world="realistic", perception="model", miswiring=miswiring))
+    with pytest.raises(DriveTestError) as err:
+        run_in_sim(wrong, 3)
+    lines = str(err.value).removeprefix("calibrate-drive: ").splitlines()
+    assert len(lines) == len(says)
+    for line, start in zip(lines, says, strict=True):
+        assert line.startswith(start)
+    assert lines[-1].endswith("; nothing written")
 
 
 @pytest.mark.parametrize("seed", [3, 8])

@@ -8,11 +8,20 @@
         │       made again once it lets go: the moves done stay done, on the blackboard)
         └── Moves (Sequence, memory)
             ├── See both green balls (a few seconds, else the calibration fails)
-            └── for each move (forward, back, left, right at each speed, then a turn each
-                way at each): done? else back to the start, hold still, make the move
+            ├── Probes: short turns left and right, moves forward, back, left, right at
+            │       the first speed: done? else back to the start on the axes probed
+            │       right, hold still, make the probe (each pair cancels)
+            ├── Wired as configured? (every probe went the way it was commanded, else the
+            │       calibration stops: a reversed sign or swapped indices, one line an axis)
+            └── for each move (each way at each speed, axis by axis): done? else back
+                    to the start, hold still, make the move
 
-Each move returns to where it began, so the robot stays within about ``travel_m`` of its
-start. The fit (behaviours/algorithms/drive_fit.py) gives ``behaviours.drive``.
+Going back to the start on an axis not yet probed would drive a miswired axis the wrong
+way: the probes come first, the turn's first so that the heading is held after them;
+they are too short for a miswired one to lose the green balls, and the fit leaves them out. Each
+move returns to where it began, so the robot stays within about ``travel_m`` of its start.
+The fit (behaviours/algorithms/drive_fit.py) gives ``behaviours.drive``, graded by R² and
+RMSE per axis, and refused below the thresholds.
 """
 
 from __future__ import annotations
@@ -32,18 +41,32 @@ from pathlib import Path
 from typing import TextIO
 
 import py_trees
-from py_trees.common import ParallelPolicy
+from py_trees.common import ParallelPolicy, Status
 from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
-from corral.behaviours.algorithms.drive_fit import DriveFit, FitError, fit_drive
+from corral.behaviours.algorithms.drive_fit import (
+    DriveFit,
+    FitError,
+    Mistake,
+    fit_drive,
+    wiring_mistakes,
+)
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
-from corral.behaviours.config import DriveCalibration
-from corral.behaviours.drive_test import MeasurePose, MoveDone, ReturnToStart, SeeGreens, TimedMove
+from corral.behaviours.config import DriveCalibration, DriveTestSettings
+from corral.behaviours.drive_test import (
+    MeasurePose,
+    MoveDone,
+    ReturnToStart,
+    SeeGreens,
+    TimedMove,
+    WiredAsConfigured,
+)
 from corral.behaviours.memory import ConfirmBalls
 from corral.behaviours.safety import SafeToMove, Stop
 from corral.sim.faults import Faults
 from corral.sim.scenario import Scenario, generate
+from corral.transport.codec import FrameMap
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
 from corral.trees.simulate import SimPerceive, Timing, sim_link
@@ -53,20 +76,30 @@ class DriveTestError(RuntimeError):
     """The calibration could not finish; the message is one line, and nothing is written."""
 
 
-def planned_moves(settings: Settings) -> list[tuple[str, str, float, float]]:
-    """(name, axis, command, hold s) of each move, in order: each way, at each speed."""
+def planned_moves(settings: Settings, probes: bool = False
+                  ) -> list[tuple[str, str, float, float]]:
+    """(name, axis, command, hold s) of each move, in order: each way, at each speed.
+
+    With ``probes``, the short probes instead: each way on each axis at the first speed,
+    the turn's first (so that the heading can be held while the others are probed), each
+    short enough that a miswired one keeps both green balls in view.
+    """
     test, drive = settings.drive_test, settings.behaviours.drive
     full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
             "turn": drive.turn_full_deg_s}
-    amount = {"forward": test.travel_m, "left": test.travel_m, "turn": test.turn_deg}
+    amount = {"forward": test.probe_m, "left": test.probe_m, "turn": test.probe_deg} \
+        if probes else {"forward": test.travel_m, "left": test.travel_m, "turn": test.turn_deg}
     words = {"forward": ("forward", "back"), "left": ("left", "right"),
              "turn": ("turn left", "turn right")}
+    axes, speeds = (("turn", "forward", "left"), test.speeds[:1]) if probes else \
+        (("forward", "left", "turn"), test.speeds)
     out = []
-    for axis in ("forward", "left", "turn"):
-        for speed in test.speeds:
+    for axis in axes:
+        for speed in speeds:
             hold = amount[axis] / (full[axis] * speed)
             for word, sign in zip(words[axis], (1.0, -1.0), strict=True):
-                out.append((f"{word} at {speed:.2f}", axis, sign * speed, hold))
+                name = f"{'probe ' if probes else ''}{word} at {speed:.2f}"
+                out.append((name, axis, sign * speed, hold))
     return out
 
 
@@ -76,16 +109,23 @@ def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     safe = SafeToMove(parts.safety)
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
-    def step(name: str, axis: str, command: float, hold: float) -> py_trees.behaviour.Behaviour:
+    def step(name: str, axis: str, command: float, hold: float,
+             probe: bool = False) -> py_trees.behaviour.Behaviour:
+        back = ReturnToStart(f"Back to the start: {name}", parts.drive,
+                             trusted_after_s=test.rest_s if probe else None)
         return Selector(name, memory=False, children=[
             MoveDone(name),
             Sequence(f"Make {name}", memory=True, children=[
-                ReturnToStart(f"Back to the start: {name}", parts.drive),
+                back,
                 TimedMove(f"Hold still: {name}", "forward", 0.0, 0.0, test.settle_s),
-                TimedMove(name, axis, command, hold, test.settle_s)])])
-    moves = Sequence("Moves", memory=True, children=[
-        SeeGreens(parts.arena), *(step(*move) for move in planned_moves(settings))])
-    safely = Selector("Safely", memory=False, children=[guard, moves])
+                TimedMove(name, axis, command, hold, test.settle_s, probe=probe)])])
+    tree = Sequence("Moves", memory=True, children=[
+        SeeGreens(parts.arena),
+        Sequence("Probes", memory=True, children=[
+            step(*move, probe=True) for move in planned_moves(settings, probes=True)]),
+        WiredAsConfigured(parts.drive, test.rest_s),
+        *(step(*move) for move in planned_moves(settings))])
+    safely = Selector("Safely", memory=False, children=[guard, tree])
     return Parallel("Calibrate drive", policy=ParallelPolicy.SuccessOnSelected(
         [safely], synchronise=False), children=[
             ConfirmBalls(settings.confirm, parts.drive), MeasurePose(parts.arena), safely])
@@ -101,20 +141,81 @@ class DriveTest:
     true_farthest_m: float | None = None  # in the simulator: how far the body really went
 
 
-def _fit(runner: Runner, rest_s: float) -> DriveFit:
+def _fit(runner: Runner, test: DriveTestSettings) -> DriveFit:
     try:
-        return fit_drive(list(runner.watch.get(DRIVE_MOVES)), list(runner.watch.get(DRIVE_POSES)),
-                         rest_s)
+        fit = fit_drive(list(runner.watch.get(DRIVE_MOVES)), list(runner.watch.get(DRIVE_POSES)),
+                        test.rest_s)
     except FitError as exc:
         raise DriveTestError(f"calibrate-drive: {exc}; nothing written") from None
+    poor = poor_axes(fit, test)
+    if poor:
+        raise DriveTestError(f"calibrate-drive: the fitted drive does not explain the moves: "
+                             f"{'; '.join(poor)} (a stall, a slipping wheel or a wrong pose "
+                             "mid-move?); nothing written")
+    return fit
 
 
-def failed_because(runner: Runner) -> str:
-    """Why the calibration's tree failed, in the words of the behaviour that failed."""
+def poor_axes(fit: DriveFit, test: DriveTestSettings) -> list[str]:
+    """Each axis whose fit is below the thresholds (``drive_test.min_r2``, ``max_rmse_*``).
+
+    The RMSE may be at most ``max_noise_ratio`` times the poses' jitter at rest: the model's
+    misses beyond the camera's own are the drive not doing what the model says (a stall,
+    a slipping wheel), whatever the camera's noise.
+    """
+    poor = []
+    for label, axis, limit, unit in (("forward", fit.forward, test.max_rmse_m, "m"),
+                                     ("sideways", fit.left, test.max_rmse_m, "m"),
+                                     ("turn", fit.turn, test.max_rmse_deg, "deg")):
+        limit = min(limit, test.max_noise_ratio * axis.rest_noise) if axis.rest_noise else limit
+        if axis.r2 < test.min_r2 or axis.rmse > limit:
+            poor.append(f"{label} R² {axis.r2:.2f} (at least {test.min_r2:.2f}), RMSE "
+                        f"{axis.rmse:.3f} {unit} (at most {limit:.3f} {unit}: "
+                        f"{test.max_noise_ratio:g} × the jitter at rest, capped)")
+    return poor
+
+
+WENT = {("forward", -1): "drove backward", ("left", -1): "moved right",
+        ("turn", -1): "turned clockwise", ("forward", 1): "drove forward",
+        ("left", 1): "moved left", ("turn", 1): "turned counter-clockwise"}
+ASKED = {"forward": "a forward", "left": "a leftward", "turn": "a counter-clockwise"}
+
+
+def wiring_lines(mistakes: list[Mistake], fmap: FrameMap) -> list[str]:
+    """One line per miswired axis: what the robot did, and the ``myrio.frame`` fix."""
+    lines = []
+    for m in mistakes:
+        index = f"myrio.frame.{m.axis}_index ({getattr(fmap, f'{m.axis}_index')})"
+        if m.moved == "none":
+            lines.append(f"{m.axis}: the robot did not move for {ASKED[m.axis]} command; "
+                         f"check {index} and the wheels' power")
+        elif m.moved == m.axis:
+            sign = getattr(fmap, f"{m.axis}_sign")
+            lines.append(f"{m.axis}: the robot {WENT[m.axis, -1]} for {ASKED[m.axis]} "
+                         f"command; set myrio.frame.{m.axis}_sign: {-sign}")
+        else:
+            other = f"myrio.frame.{m.moved}_index ({getattr(fmap, f'{m.moved}_index')})"
+            lines.append(f"{m.axis}: the robot {WENT[m.moved, m.sign]} for {ASKED[m.axis]} "
+                         f"command; {index} and {other} look swapped: swap them")
+    return lines
+
+
+def failed_because(runner: Runner, settings: Settings) -> str:
+    """Why the calibration's tree failed, in the words of the behaviour that failed.
+
+    A wiring mistake is one line per axis, each naming the ``myrio.frame`` key to fix.
+    """
     for node in runner.root.iterate():
-        if isinstance(node, SeeGreens) and node.status == py_trees.common.Status.FAILURE:
+        if isinstance(node, WiredAsConfigured) and node.status == Status.FAILURE:
+            drive = settings.behaviours.drive
+            full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
+                    "turn": math.radians(drive.turn_full_deg_s)}
+            mistakes = wiring_mistakes(list(runner.watch.get(DRIVE_MOVES)),
+                                       list(runner.watch.get(DRIVE_POSES)),
+                                       settings.drive_test.rest_s, full)
+            return "\n".join(wiring_lines(mistakes, settings.myrio.frame))
+        if isinstance(node, SeeGreens) and node.status == Status.FAILURE:
             return "both green balls must be in view, about 1.6 m ahead"
-        if isinstance(node, ReturnToStart) and node.status == py_trees.common.Status.FAILURE:
+        if isinstance(node, ReturnToStart) and node.status == Status.FAILURE:
             return f"a pose from the green balls is wrong ({node.feedback_message})"
     return "the moves failed"
 
@@ -149,12 +250,15 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
             status = runner.tick()
             farthest = max(farthest, math.dist(robot.world.pose[:2], scenario.start[:2]))
             if status.name == "FAILURE":
-                raise DriveTestError(f"calibrate-drive: {failed_because(runner)}; nothing "
-                                     "written")
-            if status.name == "SUCCESS" or robot.world.time > limit:
+                raise DriveTestError(f"calibrate-drive: {failed_because(runner, settings)}; "
+                                     "nothing written")
+            if status.name == "SUCCESS":
                 break
+            if robot.world.time > limit:
+                raise DriveTestError(f"calibrate-drive: the moves did not finish within "
+                                     f"{limit:.0f} s of simulated time; nothing written")
             robot.advance()
-        return DriveTest(_fit(runner, settings.drive_test.rest_s), sim_truth(settings, scenario),
+        return DriveTest(_fit(runner, settings.drive_test), sim_truth(settings, scenario),
                          robot.world.time, farthest)
 
 
@@ -167,12 +271,12 @@ def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
     started = time.monotonic()
     outcome = loop.run()  # type: ignore[attr-defined]
     if outcome.status == "FAILURE":
-        raise DriveTestError(f"calibrate-drive: {failed_because(loop.runner)}; the robot "  # type: ignore[attr-defined]
-                             "was stopped, nothing written")
+        why = failed_because(loop.runner, settings)  # type: ignore[attr-defined]
+        raise DriveTestError(f"calibrate-drive: {why}; the robot was stopped, nothing written")
     if outcome.status != "SUCCESS":
         raise DriveTestError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
                              "stopped, nothing written")
-    return DriveTest(_fit(loop.runner, settings.drive_test.rest_s),  # type: ignore[attr-defined]
+    return DriveTest(_fit(loop.runner, settings.drive_test),  # type: ignore[attr-defined]
                      None, time.monotonic() - started)
 
 
@@ -188,15 +292,27 @@ def report(test: DriveTest, configured: DriveCalibration) -> list[str]:
             ("response time", "s", fit.response_time_s, fit.response_uncertainty_s,
              configured.response_time_s, truth and truth.response_time_s)]
     lines = []
-    for label, unit, value, spread, was, real in rows:
+    quality = [fit.forward, fit.left, fit.turn, None]
+    for (label, unit, value, spread, was, real), axis in zip(rows, quality, strict=True):
         line = f"{label:24s} {value:7.3f} ± {spread:.3f} {unit:5s} (configured {was:.3f}"
         if real:
             line += f"; true {real:.3f}, off {100 * (value / real - 1):+.1f} %"
-        lines.append(line + ")")
+        line += ")"
+        if axis is not None:
+            line += f"  R² {axis.r2:.3f}, RMSE {axis.rmse:.3f} {'deg' if unit == 'deg/s' else 'm'}"
+        lines.append(line)
     went = f"{fit.farthest_m:.2f} m" if test.true_farthest_m is None else \
         f"{fit.farthest_m:.2f} m (truly {test.true_farthest_m:.2f} m)"
-    lines.append(f"the command's dead time {1000 * fit.dead_time_s:.0f} ms; at rest the robot "
-                 f"was at most {went} from its start")
+    dead = f"{1000 * fit.dead_time_s:.0f} ms"
+    if fit.raw_dead_time_s < 0:
+        dead += (f" (the best fit was {1000 * fit.raw_dead_time_s:.0f} ms, before the command: "
+                 "taken as 0; the frames' stamps may be late)")
+    lines.append(f"the command's dead time {dead}; at rest the robot was at most {went} from "
+                 "its start")
+    if fit.coupling:
+        cells = ["  ".join(f"{v:+.3f}" for v in row) for row in fit.coupling]
+        lines.append("cross-coupling, travel per unit commanded (rows: forward, left, turn "
+                     "commanded; columns: forward, left, turn went): " + " | ".join(cells))
     if fit.skipped:
         lines.append(f"not measured (both green balls not seen enough at rest): "
                      f"{', '.join(fit.skipped)}")

@@ -11,11 +11,17 @@ simple and robust:
 - moves each way cancel a constant bias, such as a yaw drift while moving.
 
 The time constant (and the command's dead time) is then fitted to the poses during the
-moves, with the speed known.
+moves, with the speed known, and graded as WPILib's SysId grades its fits: R² and RMSE of
+the fitted model against the poses measured during the moves, for each axis.
+
+Before any of that, each axis's first moves are checked for direction
+(:func:`wiring_mistakes`): a reversed sign or two swapped indices in the frame map make
+the robot move the other way, or along another axis, and no speed is fitted from that.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import statistics
 from dataclasses import dataclass
@@ -41,6 +47,7 @@ class Move:
     began: float
     stopped: float
     settled: float
+    probe: bool = False  # a short probe of the wiring: judged for direction, not fitted
 
     @property
     def hold_s(self) -> float:
@@ -48,13 +55,38 @@ class Move:
         return self.stopped - self.began
 
 
+MIN_TRAVEL = 0.3  # a move shorter than this share of its planned travel on every axis: no move
+OUTLIER_SIGMAS = 5.0  # a pose this many robust deviations off the model is a wrong frame
+REST_MOTION = 0.05  # the dead band's ramp: moving once this share of the planned travel is done
+
+
 @dataclass(frozen=True)
 class AxisFit:
-    """One axis's full-scale speed (m/s, or deg/s for the turn), its uncertainty, and moves."""
+    """One axis's full-scale speed (m/s, or deg/s for the turn), its uncertainty, and moves.
+
+    ``r2`` and ``rmse`` grade the fitted first-order model against the poses during the
+    moves (RMSE in m, or deg for the turn).
+    """
 
     speed: float
     uncertainty: float
     moves: int
+    r2: float = 1.0
+    rmse: float = 0.0
+    rest_noise: float = 0.0  # RMS jitter of the poses at rest before the moves (as rmse)
+
+
+@dataclass(frozen=True)
+class Mistake:
+    """An axis that did not move as commanded: the likely wiring mistake in the frame map.
+
+    ``moved`` is the axis the robot mostly moved along (``"none"`` when it barely moved) and
+    ``sign`` whether along (+1) or against (-1) the command's direction on that axis.
+    """
+
+    axis: str
+    moved: str
+    sign: int
 
 
 @dataclass(frozen=True)
@@ -69,6 +101,10 @@ class DriveFit:
     dead_time_s: float
     farthest_m: float  # the farthest a pose at rest was from the first, m
     skipped: tuple[str, ...] = ()  # moves not measured: too few frames at rest
+    raw_dead_time_s: float = 0.0  # the best dead time before the floor at 0, s
+    # travel along each axis (rows: forward, left, turn commanded; columns: forward, left,
+    # turn), as a share of what the same command on that axis gives (the diagonal about 1)
+    coupling: tuple[tuple[float, float, float], ...] = ()
 
 
 class FitError(ValueError):
@@ -96,6 +132,58 @@ def displacement(before: Pose2, after: Pose2, axis: str) -> float:
     """How far ``after`` lies from ``before`` along ``axis`` of ``before``: m, or rad."""
     step = before.inverse().compose(after)
     return {"forward": step.x, "left": step.y, "turn": wrap(step.yaw)}[axis]
+
+
+def travel_shares(move: Move, samples: list[tuple[float, Pose2]], rest_s: float,
+                  full: dict[str, float]) -> dict[str, float] | None:
+    """Each axis's travel in ``move`` as a share of what the move's command gives on it.
+
+    Signed along the command (+1: the way it was commanded), and normalised by what the
+    move's command and hold would give on that axis at its full-scale speed (``full``: m/s,
+    and rad/s for the turn). None when the poses at rest are too few.
+    """
+    before = _rest_pose(samples, move.began - rest_s, move.began)
+    after = _rest_pose(samples, move.settled - rest_s, move.settled)
+    if before is None or after is None:
+        return None
+    planned = abs(move.command) * move.hold_s
+    sign = math.copysign(1.0, move.command)
+    return {axis: sign * displacement(before, after, axis) / (full[axis] * planned)
+            for axis in AXES}
+
+
+def wiring_mistakes(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: float,
+                    full: dict[str, float]) -> list[Mistake]:
+    """The axes whose moves went the other way, along another axis, or nowhere.
+
+    Each axis's moves (both ways) are averaged as shares of their planned travel: the axis
+    with the largest share is where the robot really went. It must be the commanded axis,
+    with a positive share. Axes with no measured move are not judged.
+    """
+    mistakes = []
+    for axis in AXES:
+        shares = [s for m in moves if m.axis == axis
+                  if (s := travel_shares(m, samples, rest_s, full)) is not None]
+        if not shares:
+            continue
+        mean = {a: statistics.fmean(s[a] for s in shares) for a in AXES}
+        moved = max(AXES, key=lambda a: abs(mean[a]))
+        if abs(mean[moved]) < MIN_TRAVEL:
+            mistakes.append(Mistake(axis, "none", 0))
+        elif moved != axis or mean[moved] < 0:
+            mistakes.append(Mistake(axis, moved, 1 if mean[moved] > 0 else -1))
+    return mistakes
+
+
+def dead_band(command: np.ndarray, travel: np.ndarray, planned_m: float) -> float | None:
+    """The smallest command that moved the robot, from a slow ramp (None: it never moved).
+
+    ``command`` and ``travel`` are the ramp's samples in time order (travel along the ramp's
+    axis from its start, lagged by the response already); moving is travel beyond
+    ``REST_MOTION`` of ``planned_m``. The command then is the dead band's upper edge.
+    """
+    moving = np.nonzero(np.abs(travel) > REST_MOTION * planned_m)[0]
+    return None if len(moving) == 0 else float(abs(command[moving[0]]))
 
 
 def _shape(t: np.ndarray, hold: float, tau: np.ndarray | float) -> np.ndarray:
@@ -131,10 +219,12 @@ def fit_drive(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: flo
     Raises:
         FitError: a move without enough poses at rest, or an axis with no move.
     """
+    moves = [m for m in moves if not m.probe]
     taus = np.arange(0.01, 0.6001, 0.005) if taus is None else taus
     dead_times = np.arange(-0.05, 0.2501, 0.005) if dead_times is None else dead_times
     speeds: dict[str, list[float]] = {axis: [] for axis in AXES}
     courses = []  # (times since the command began, travel, settled travel, hold, noise)
+    course_moves = []  # the move of each course
     rests = []
     skipped = []
     for move in moves:
@@ -153,15 +243,73 @@ def fit_drive(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: flo
         courses.append((np.array([t - move.began for t, _ in window]),
                         np.array([displacement(before, p, move.axis) for _, p in window]),
                         travel, move.hold_s, noise))
+        course_moves.append(move)
     short = [axis for axis in AXES if len(speeds[axis]) < 2]
     if short:
         raise FitError(f"fewer than two moves measured on {', '.join(short)} (both green "
                        "balls must stay in view)")
-    tau, dead, tau_spread = _fit_response(courses, taus, dead_times)
+    tau, raw_dead, tau_spread = _fit_response(courses, taus, dead_times)
+    dead = max(0.0, raw_dead)  # a command cannot act before it is sent
     farthest = max(math.dist(rests[0].xy, p.xy) for p in rests)
-    return DriveFit(_axis_fit(speeds["forward"]), _axis_fit(speeds["left"]),
-                    _axis_fit([abs(v) for v in speeds["turn"]]), tau, tau_spread, dead,
-                    farthest, tuple(skipped))
+    axes = {}
+    for axis in AXES:
+        fitted = _axis_fit(speeds[axis])
+        scale = math.degrees(1.0) if axis == "turn" else 1.0
+        mine = [(c, m.command) for c, m in zip(courses, course_moves, strict=True)
+                if m.axis == axis]
+        r2, rmse = fit_quality(mine, fitted.speed / scale, tau, dead)
+        jitter = math.sqrt(statistics.median(c[4] for c, _ in mine)) if mine else 0.0
+        axes[axis] = dataclasses.replace(fitted, r2=r2, rmse=scale * rmse,
+                                         rest_noise=scale * jitter)
+    full = {"forward": axes["forward"].speed, "left": axes["left"].speed,
+            "turn": math.radians(axes["turn"].speed)}
+    return DriveFit(axes["forward"], axes["left"], axes["turn"], tau, tau_spread, dead,
+                    farthest, tuple(skipped), raw_dead, coupling(moves, samples, rest_s, full))
+
+
+def fit_quality(courses: list[tuple[tuple[np.ndarray, np.ndarray, float, float, float], float]],
+                speed: float, tau: float, dead: float) -> tuple[float, float]:
+    """(R², RMSE) of the fitted first-order model against the measured travel of ``courses``.
+
+    Each course comes with its command; the model is ``speed`` × command × the unit travel
+    of a drive with time constant ``tau`` and dead time ``dead``. RMSE is in the course's
+    unit (m, or rad).
+    """
+    measured, modelled = [], []
+    for (t, travel, _, hold, _), command in courses:
+        measured.append(travel)
+        modelled.append(speed * command * _shape(t - dead, hold, tau))
+    if not measured:
+        return 0.0, math.inf
+    y, f = np.concatenate(measured), np.concatenate(modelled)
+    # A frame whose green balls were matched wrong is one pose far off: it says nothing of
+    # the drive. Poses beyond OUTLIER_SIGMAS robust deviations are left out; a stall or a
+    # wrong speed moves whole stretches of poses, which stay in.
+    r = y - f
+    sigma = 1.4826 * float(np.median(np.abs(r - np.median(r))))
+    keep = np.abs(r - np.median(r)) <= OUTLIER_SIGMAS * sigma + 1e-9
+    y, r = y[keep], r[keep]
+    residual = float(np.sum(r ** 2))
+    total = float(np.sum((y - np.mean(y)) ** 2))
+    return (1.0 - residual / total if total > 0 else 0.0), math.sqrt(residual / len(y))
+
+
+def coupling(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: float,
+             full: dict[str, float]) -> tuple[tuple[float, float, float], ...]:
+    """The travel along every axis for a command on each (3 × 3, :func:`travel_shares`).
+
+    Rows are the commanded axis, columns where the robot went, each a share of what the
+    same command on that axis gives at the fitted speeds ``full``: the diagonal is about 1,
+    and off it a forward command that also drifts sideways or turns (a misaligned roller)
+    shows.
+    """
+    rows = []
+    for axis in AXES:
+        shares = [s for m in moves if m.axis == axis
+                  if (s := travel_shares(m, samples, rest_s, full)) is not None]
+        rows.append(tuple(statistics.fmean(s[a] for s in shares) if shares else 0.0
+                          for a in AXES))
+    return tuple(rows)
 
 
 def _fit_response(courses: list[tuple[np.ndarray, np.ndarray, float, float, float]],
