@@ -219,10 +219,10 @@ class TimedMove(MissionBehaviour):
     writes = (DRIVE_MOVES,)
 
     def __init__(self, name: str, axis: str, command: float, hold_s: float,
-                 settle_s: float, probe: bool = False) -> None:
+                 settle_s: float, kind: str = "move") -> None:
         super().__init__(name)
         self.axis, self.command, self.hold_s, self.settle_s = axis, command, hold_s, settle_s
-        self.probe = probe
+        self.kind = kind  # a ramp rises from 0 to ``command`` over the hold
         self.began = self.stopped = 0.0
 
     def initialise(self) -> None:
@@ -233,7 +233,8 @@ class TimedMove(MissionBehaviour):
         """Holds the command, then STOP, then records the move."""
         elapsed = self.now - self.began
         if elapsed < self.hold_s:
-            self.drive(**{self.axis: self.command})
+            share = elapsed / self.hold_s if self.kind == "ramp" else 1.0
+            self.drive(**{self.axis: self.command * share})
             self.feedback_message = f"{self.name}: {self.command:+.2f} {self.axis}"
             return Status.RUNNING
         if not self.stopped:
@@ -244,7 +245,7 @@ class TimedMove(MissionBehaviour):
             return Status.RUNNING
         if self.command:  # holding still is no move to measure
             move = Move(self.name, self.axis, self.command, self.began, self.stopped, self.now,
-                        probe=self.probe)
+                        kind=self.kind)
             self.bb.set(DRIVE_MOVES, [*self.bb.get(DRIVE_MOVES), move])
         self.feedback_message = f"{self.name}: done"
         return Status.SUCCESS

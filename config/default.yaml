@@ -265,13 +265,18 @@ drive_test:                   # corral calibrate-drive: scripted moves watched b
   turn_deg: 10.0              # a turn each way is timed for this angle at the configured rate (both green balls stay in view), deg
   probe_m: 0.08               # the first, short moves that check each axis's wiring: this far forward, back, left, right (a miswired one still keeps both green balls in view), m
   probe_deg: 8.0              # ... and a turn each way this far, deg
+  ramp_command: 0.2           # the last move: the forward command rises from 0 to this, slowly, to find the dead band, fraction
+  ramp_s: 4.0                 # ... over this long, s
   settle_s: 1.6               # STOP held after each move, so the wheels are still before the next, s
   rest_s: 0.8                 # the last this long of each wait is the pose at rest (medianed), s
   sim_start_x_m: 1.6          # --sim places the robot this far in front of the basket, facing it (on the robot: about as far), m
+  sim_limit_s: 600.0          # --sim: moves not done by then are refused, as on the robot (they take about 150), simulated s
   min_r2: 0.85                # a fit whose first-order model explains less of an axis's poses during the moves is refused (harsh world: 0.93-1.00), R² (fraction)
   max_rmse_m: 0.08            # ... or misses the poses of forward or sideways moves by more than this (RMS; harsh world: up to 0.05), m
   max_rmse_deg: 4.0           # ... or the headings of the turns by more than this (RMS; harsh world: up to 1.9), deg
   max_noise_ratio: 4.0        # ... or by more than this many times the poses' own jitter at rest (simulated worlds: 0.9-1.6; a stall mid-move: 10), ratio
+  rmse_floor_m: 0.01          # ... though a miss this small is always accepted (a camera with next to no jitter), m
+  rmse_floor_deg: 0.5         # ... and a turn's this small, deg
 
 log:                          # run.mcap (corral sim/bench --out/run) and the live view (--live), for Foxglove
   mcap: true                  # write run.mcap beside the other files of a run, bool

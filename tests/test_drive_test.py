@@ -156,11 +156,12 @@ def test_the_wiring_lines_name_the_key_and_its_fix(settings):
     assert f"myrio.frame.forward_index ({fmap.forward_index})" in line and "swap" in line
 
 
-def test_the_dead_band_is_the_command_when_the_ramp_starts_moving():
-    command = np.linspace(0.0, 0.2, 201)
-    travel = np.where(command > 0.08, (command - 0.08) * 2.0, 0.0)
-    assert dead_band(command, travel, planned_m=0.3) == pytest.approx(0.08 + 0.0075, abs=0.002)
-    assert dead_band(command, np.zeros_like(command), planned_m=0.3) is None
+def test_the_dead_band_is_the_command_below_which_the_ramp_did_not_move():
+    command = np.linspace(0.0, 0.2, 201)  # 0.2 over 4 s at 0.5 m/s: 5 m per unit command²
+    travel = np.where(command > 0.06, 5.0 * (command ** 2 - 0.06 ** 2), 0.0)
+    travel += np.random.default_rng(0).normal(0.0, 0.001, travel.shape)
+    assert dead_band(command, travel, 0.005, 5.0) == pytest.approx(0.06, abs=0.005)
+    assert dead_band(command, np.zeros_like(command), 0.005, 5.0) is None
 
 
 def test_displacement_is_measured_in_the_axes_the_move_began_in():
@@ -247,6 +248,27 @@ def test_calibrate_drive_sim_catches_a_miswired_robot(settings, miswiring, says)
     for line, start in zip(lines, says, strict=True):
         assert line.startswith(start)
     assert lines[-1].endswith("; nothing written")
+
+
+def test_calibrate_drive_sim_refuses_moves_that_reach_the_time_limit(settings):
+    import dataclasses
+    short = dataclasses.replace(settings, sim=dataclasses.replace(settings.sim,
+                                                                 perception="model"),
+                                drive_test=dataclasses.replace(settings.drive_test,
+                                                               sim_limit_s=20.0))
+    with pytest.raises(DriveTestError, match="did not finish within 20 s .*nothing written"):
+        run_in_sim(short, 3)
+
+
+def test_calibrate_drive_sim_measures_the_dead_band_and_grades_the_fit(settings):
+    import dataclasses
+    harsh = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, world="harsh", perception="model"))
+    test = run_in_sim(harsh, 3)
+    assert test.fit.dead_band == pytest.approx(settings.sim.worlds.harsh.dead_band, abs=0.015)
+    assert poor_axes(test.fit, settings.drive_test) == []
+    assert min(a.r2 for a in (test.fit.forward, test.fit.left, test.fit.turn)) > 0.9
+    assert test.fit.dead_time_s >= 0.0
 
 
 @pytest.mark.parametrize("seed", [3, 8])

@@ -13,8 +13,9 @@
             │       right, hold still, make the probe (each pair cancels)
             ├── Wired as configured? (every probe went the way it was commanded, else the
             │       calibration stops: a reversed sign or swapped indices, one line an axis)
-            └── for each move (each way at each speed, axis by axis): done? else back
-                    to the start, hold still, make the move
+            ├── for each move (each way at each speed, axis by axis): done? else back
+            │       to the start, hold still, make the move
+            └── Ramp forward: the command rising slowly from 0 (the dead band)
 
 Going back to the start on an axis not yet probed would drive a miswired axis the wrong
 way: the probes come first, the turn's first so that the heading is held after them;
@@ -110,21 +111,22 @@ def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
     def step(name: str, axis: str, command: float, hold: float,
-             probe: bool = False) -> py_trees.behaviour.Behaviour:
+             kind: str = "move") -> py_trees.behaviour.Behaviour:
         back = ReturnToStart(f"Back to the start: {name}", parts.drive,
-                             trusted_after_s=test.rest_s if probe else None)
+                             trusted_after_s=test.rest_s if kind == "probe" else None)
         return Selector(name, memory=False, children=[
             MoveDone(name),
             Sequence(f"Make {name}", memory=True, children=[
                 back,
                 TimedMove(f"Hold still: {name}", "forward", 0.0, 0.0, test.settle_s),
-                TimedMove(name, axis, command, hold, test.settle_s, probe=probe)])])
+                TimedMove(name, axis, command, hold, test.settle_s, kind=kind)])])
     tree = Sequence("Moves", memory=True, children=[
         SeeGreens(parts.arena),
         Sequence("Probes", memory=True, children=[
-            step(*move, probe=True) for move in planned_moves(settings, probes=True)]),
+            step(*move, kind="probe") for move in planned_moves(settings, probes=True)]),
         WiredAsConfigured(parts.drive, test.rest_s),
-        *(step(*move) for move in planned_moves(settings))])
+        *(step(*move) for move in planned_moves(settings)),
+        step("ramp forward", "forward", test.ramp_command, test.ramp_s, kind="ramp")])
     safely = Selector("Safely", memory=False, children=[guard, tree])
     return Parallel("Calibrate drive", policy=ParallelPolicy.SuccessOnSelected(
         [safely], synchronise=False), children=[
@@ -139,6 +141,7 @@ class DriveTest:
     truth: DriveCalibration | None = None
     sim_time_s: float = 0.0
     true_farthest_m: float | None = None  # in the simulator: how far the body really went
+    true_dead_band: float | None = None  # in the simulator: the world's dead band
 
 
 def _fit(runner: Runner, test: DriveTestSettings) -> DriveFit:
@@ -163,14 +166,16 @@ def poor_axes(fit: DriveFit, test: DriveTestSettings) -> list[str]:
     a slipping wheel), whatever the camera's noise.
     """
     poor = []
-    for label, axis, limit, unit in (("forward", fit.forward, test.max_rmse_m, "m"),
-                                     ("sideways", fit.left, test.max_rmse_m, "m"),
-                                     ("turn", fit.turn, test.max_rmse_deg, "deg")):
-        limit = min(limit, test.max_noise_ratio * axis.rest_noise) if axis.rest_noise else limit
+    for label, axis, limit, floor, unit in (
+            ("forward", fit.forward, test.max_rmse_m, test.rmse_floor_m, "m"),
+            ("sideways", fit.left, test.max_rmse_m, test.rmse_floor_m, "m"),
+            ("turn", fit.turn, test.max_rmse_deg, test.rmse_floor_deg, "deg")):
+        limit = min(limit, max(floor, test.max_noise_ratio * axis.rest_noise))
         if axis.r2 < test.min_r2 or axis.rmse > limit:
             poor.append(f"{label} R² {axis.r2:.2f} (at least {test.min_r2:.2f}), RMSE "
                         f"{axis.rmse:.3f} {unit} (at most {limit:.3f} {unit}: "
-                        f"{test.max_noise_ratio:g} × the jitter at rest, capped)")
+                        f"{test.max_noise_ratio:g} × the jitter at rest, within "
+                        f"{floor:g}-{test.max_rmse_m if unit == 'm' else test.max_rmse_deg:g})")
     return poor
 
 
@@ -244,7 +249,7 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
         perceive = SimPerceive(settings, robot, None, Timing())
         runner = Runner(drive_test_tree(settings), clock=lambda: robot.world.time,
                         perceive=perceive, send=client.send, link_healthy=lambda: client.healthy)
-        limit = 600.0  # simulated seconds: far more than the moves take
+        limit = settings.drive_test.sim_limit_s
         farthest = 0.0
         while True:
             status = runner.tick()
@@ -258,8 +263,9 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
                 raise DriveTestError(f"calibrate-drive: the moves did not finish within "
                                      f"{limit:.0f} s of simulated time; nothing written")
             robot.advance()
+        band = 0.0 if settings.sim.world == "ideal" else settings.sim.profile.dead_band
         return DriveTest(_fit(runner, settings.drive_test), sim_truth(settings, scenario),
-                         robot.world.time, farthest)
+                         robot.world.time, farthest, band)
 
 
 def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
@@ -309,6 +315,11 @@ def report(test: DriveTest, configured: DriveCalibration) -> list[str]:
                  "taken as 0; the frames' stamps may be late)")
     lines.append(f"the command's dead time {dead}; at rest the robot was at most {went} from "
                  "its start")
+    if fit.dead_band is not None:
+        true_band = "" if test.true_dead_band is None else f" (true {test.true_dead_band:.3f})"
+        lines.append(f"dead band: the robot first moved at a forward command of "
+                     f"{fit.dead_band:.3f}{true_band}; reported only, the controller does not "
+                     "use it")
     if fit.coupling:
         cells = ["  ".join(f"{v:+.3f}" for v in row) for row in fit.coupling]
         lines.append("cross-coupling, travel per unit commanded (rows: forward, left, turn "

@@ -47,7 +47,13 @@ class Move:
     began: float
     stopped: float
     settled: float
-    probe: bool = False  # a short probe of the wiring: judged for direction, not fitted
+    kind: str = "move"  # "probe": a short check of the wiring, judged for direction only;
+    # "ramp": the command rising from 0 to ``command`` over the hold, for the dead band
+
+    @property
+    def probe(self) -> bool:
+        """Whether this is a probe of the wiring (not fitted)."""
+        return self.kind == "probe"
 
     @property
     def hold_s(self) -> float:
@@ -102,6 +108,7 @@ class DriveFit:
     farthest_m: float  # the farthest a pose at rest was from the first, m
     skipped: tuple[str, ...] = ()  # moves not measured: too few frames at rest
     raw_dead_time_s: float = 0.0  # the best dead time before the floor at 0, s
+    dead_band: float | None = None  # the smallest command that moved the robot (the ramp)
     # travel along each axis (rows: forward, left, turn commanded; columns: forward, left,
     # turn), as a share of what the same command on that axis gives (the diagonal about 1)
     coupling: tuple[tuple[float, float, float], ...] = ()
@@ -175,15 +182,22 @@ def wiring_mistakes(moves: list[Move], samples: list[tuple[float, Pose2]], rest_
     return mistakes
 
 
-def dead_band(command: np.ndarray, travel: np.ndarray, planned_m: float) -> float | None:
+def dead_band(command: np.ndarray, travel: np.ndarray, threshold: float,
+              travel_per_command2: float) -> float | None:
     """The smallest command that moved the robot, from a slow ramp (None: it never moved).
 
-    ``command`` and ``travel`` are the ramp's samples in time order (travel along the ramp's
-    axis from its start, lagged by the response already); moving is travel beyond
-    ``REST_MOTION`` of ``planned_m``. The command then is the dead band's upper edge.
+    ``command`` and ``travel`` are the ramp's samples in time order: the command the wheels
+    acted on at each, and the travel along the ramp's axis from its start. Commands below
+    the dead band give nothing and those above it their full speed, so from where the
+    robot left rest the travel is ``travel_per_command2`` × (command² - band²): each sample
+    past ``threshold`` (and staying past it) gives the band, and their median is taken.
     """
-    moving = np.nonzero(np.abs(travel) > REST_MOTION * planned_m)[0]
-    return None if len(moving) == 0 else float(abs(command[moving[0]]))
+    beyond = np.abs(travel) > threshold
+    staying = np.flip(np.minimum.accumulate(np.flip(beyond)))  # past it, and for good
+    if not staying.any():
+        return None
+    band2 = command[staying] ** 2 - np.abs(travel[staying]) / travel_per_command2
+    return float(math.sqrt(max(0.0, float(np.median(band2)))))
 
 
 def _shape(t: np.ndarray, hold: float, tau: np.ndarray | float) -> np.ndarray:
@@ -219,7 +233,8 @@ def fit_drive(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: flo
     Raises:
         FitError: a move without enough poses at rest, or an axis with no move.
     """
-    moves = [m for m in moves if not m.probe]
+    ramps = [m for m in moves if m.kind == "ramp"]
+    moves = [m for m in moves if m.kind == "move"]
     taus = np.arange(0.01, 0.6001, 0.005) if taus is None else taus
     dead_times = np.arange(-0.05, 0.2501, 0.005) if dead_times is None else dead_times
     speeds: dict[str, list[float]] = {axis: [] for axis in AXES}
@@ -263,8 +278,35 @@ def fit_drive(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: flo
                                          rest_noise=scale * jitter)
     full = {"forward": axes["forward"].speed, "left": axes["left"].speed,
             "turn": math.radians(axes["turn"].speed)}
+    band = ramp_dead_band(ramps[0], samples, rest_s, full, tau + dead) if ramps else None
     return DriveFit(axes["forward"], axes["left"], axes["turn"], tau, tau_spread, dead,
-                    farthest, tuple(skipped), raw_dead, coupling(moves, samples, rest_s, full))
+                    farthest, tuple(skipped), raw_dead_time_s=raw_dead, dead_band=band,
+                    coupling=coupling(moves, samples, rest_s, full))
+
+
+def ramp_dead_band(ramp: Move, samples: list[tuple[float, Pose2]], rest_s: float,
+                   full: dict[str, float], lag_s: float) -> float | None:
+    """The dead band from a slow ramp of the command on ``ramp.axis`` (None: not measured).
+
+    Each pose is paired with the command the wheels were acting on then: the ramp's, ``lag_s``
+    (the dead time and the time constant) earlier. Motion begins where the travel leaves
+    the poses' jitter at rest by four deviations, or ``REST_MOTION`` of the ramp's travel.
+    """
+    before = _rest_pose(samples, ramp.began - rest_s, ramp.began)
+    if before is None:
+        return None
+    still = [displacement(before, p, ramp.axis) for t, p in samples
+             if ramp.began - rest_s <= t <= ramp.began]
+    during = [(t, p) for t, p in samples if ramp.began <= t <= ramp.stopped]
+    if len(still) < 3 or not during:
+        return None
+    t = np.array([t for t, _ in during])
+    command = ramp.command * np.clip((t - ramp.began - lag_s) / ramp.hold_s, 0.0, 1.0)
+    travel = np.array([displacement(before, p, ramp.axis) for _, p in during])
+    planned = full[ramp.axis] * abs(ramp.command) * ramp.hold_s / 2
+    per_command2 = full[ramp.axis] * ramp.hold_s / (2 * abs(ramp.command))  # ∫ c dt = c²/2r
+    return dead_band(np.abs(command), travel,
+                     max(REST_MOTION * planned, 4 * statistics.pstdev(still)), per_command2)
 
 
 def fit_quality(courses: list[tuple[tuple[np.ndarray, np.ndarray, float, float, float], float]],
