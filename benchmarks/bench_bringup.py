@@ -1,10 +1,12 @@
 """The bring-up tools against their goals, in real time on this machine.
 
 - ``corral teleop`` in a pseudo-terminal against a TCP listener that timestamps each
-  frame: each key held for a moment (the terminal's auto-repeat, every 50 ms), then let
-  go. Measured: the time from the last key press to the first STOP frame (goal ≤ 0.4 s),
-  the frame rate on the wire (goal ≥ 20 Hz), each key moving only its own index, and the
-  first and last frames STOP.
+  frame. Each key is held as a real terminal repeats it: one press, the autorepeat delay
+  (0.5 s, as GNOME and macOS, and 0.66 s, as X11), then a repeat every 33 ms (30 Hz) for
+  1.5 s; then let go. Then each key is tapped once. Measured: STOP frames while a key is
+  held (goal 0), the time from the last repeat to the first STOP frame (goal ≤ 0.4 s),
+  from a single tap to STOP (goal ≤ 0.8 s), the frame rate on the wire (goal ≥ 20 Hz),
+  each key moving only its own index, and the first and last frames STOP.
 - ``corral check`` with nothing listening at the myRIO's address: the time until it
   prints its failing link line (goal ≤ 5 s).
 
@@ -52,24 +54,33 @@ def teleop() -> None:
     threading.Thread(target=lambda: _drain(master), daemon=True).start()
     while not frames:
         time.sleep(0.01)
-    delays, wrong = [], 0
+    time.sleep(1.0)  # teleop asks the terminal about the kitty protocol first (0.3 s here)
+    delays, taps, wrong, held_stops = {0.5: [], 0.66: []}, [], 0, {0.5: 0, 0.66: 0}
     index = {"forward": fmap.forward_index, "left": fmap.left_index, "turn": fmap.turn_index}
     sign = {"forward": fmap.forward_sign, "left": fmap.left_sign, "turn": fmap.turn_sign}
-    for key, axis, direction in KEYS:
-        for _ in range(10):  # held: the terminal repeats the key every 50 ms
-            last_press = time.monotonic()
-            os.write(master, key.encode())
-            time.sleep(0.05)
-        time.sleep(0.6)  # let go
-        after = [(t, d) for t, d in frames if t >= last_press]
-        stop_at = next(t for t, d in after if decode(d, fmap) == STOP)
-        delays.append(stop_at - last_press)
-        moving = [raw_values(d) for t, d in frames if last_press - 0.5 <= t <= last_press
-                  and decode(d, fmap) != STOP]
-        for raw in moving:
-            ok = abs(raw[index[axis]] - 0.4 * direction * sign[axis]) < 1e-6 and all(
-                v == 0.0 for i, v in enumerate(raw) if i != index[axis])
-            wrong += not ok
+    for delay in (0.5, 0.66):
+        for key, axis, direction in KEYS:
+            first = _press(master, key)
+            time.sleep(delay)  # the terminal's autorepeat delay
+            repeats_end = time.monotonic() + 1.5
+            while time.monotonic() < repeats_end:  # then a repeat every 33 ms
+                last_press = _press(master, key)
+                time.sleep(1 / 30)
+            time.sleep(0.9)  # let go
+            held = [d for t, d in frames if first + 0.05 <= t <= last_press]
+            held_stops[delay] += sum(decode(d, fmap) == STOP for d in held)
+            stop_at = next(t for t, d in frames if t >= last_press and decode(d, fmap) == STOP)
+            delays[delay].append(stop_at - last_press)
+            for raw in (raw_values(d) for d in held if decode(d, fmap) != STOP):
+                ok = abs(raw[index[axis]] - 0.4 * direction * sign[axis]) < 1e-6 and all(
+                    v == 0.0 for i, v in enumerate(raw) if i != index[axis])
+                wrong += not ok
+    for key, _, _ in KEYS:  # a single tap each
+        tapped = _press(master, key)
+        time.sleep(1.2)
+        moved = [t for t, d in frames if t >= tapped and decode(d, fmap) != STOP]
+        taps.append(next(t for t, d in frames if moved and t > moved[0]
+                         and decode(d, fmap) == STOP) - tapped)
     os.write(master, b"\x1b")
     proc.wait(timeout=30)
     reader.join(10)
@@ -78,11 +89,24 @@ def teleop() -> None:
     gaps = [b[0] - a[0] for a, b in zip(frames, frames[1:], strict=False)]
     print(f"teleop: {len(frames)} frames in {span:.2f} s = {len(frames) / span:.1f} Hz "
           f"(goal ≥ 20 Hz); longest gap {1000 * max(gaps):.0f} ms")
-    print(f"teleop: last key → first STOP: median {1000 * statistics.median(delays):.0f} ms, "
-          f"max {1000 * max(delays):.0f} ms over {len(delays)} keys (goal ≤ 400 ms)")
+    for delay in (0.5, 0.66):
+        print(f"teleop, a held key with a {delay:g} s autorepeat delay, then 30 Hz: STOP frames "
+              f"while held {held_stops[delay]} (goal 0); last repeat → first STOP: median "
+              f"{1000 * statistics.median(delays[delay]):.0f} ms, max "
+              f"{1000 * max(delays[delay]):.0f} ms over {len(delays[delay])} keys "
+              "(goal ≤ 400 ms)")
+    print(f"teleop: a single tap → first STOP: median {1000 * statistics.median(taps):.0f} ms, "
+          f"max {1000 * max(taps):.0f} ms over {len(taps)} keys (goal ≤ 800 ms)")
     print(f"teleop: frames moving another index or with the wrong sign: {wrong}; first frame "
           f"STOP: {decode(frames[0][1], fmap) == STOP}; last frame STOP: "
           f"{decode(frames[-1][1], fmap) == STOP}")
+
+
+def _press(master: int, key: str) -> float:
+    """Types ``key`` into the terminal; when."""
+    at = time.monotonic()
+    os.write(master, key.encode())
+    return at
 
 
 def _drain(fd: int) -> None:

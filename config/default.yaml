@@ -259,6 +259,11 @@ run:                          # the robot's tick loop (corral run)
   camera_wait_s: 0.2          # longest single wait for a camera frame on its thread, s
   camera_lost_s: 1.0          # silent this long: ask whether the camera is still connected, s
 
+teleop:                       # corral teleop: the dead man's switch
+  repeat_delay_s: 0.72        # a key's first press holds its command this long: past the terminal's autorepeat delay (X11 660 ms, GNOME and macOS about 500 ms), s
+  repeat_timeout_s: 0.15      # once the key repeats (every 30-40 ms), STOP this long after the last repeat, s
+  panel_timeout_s: 0.3        # Foxglove's Teleop panel (publishing at 5 Hz or more): STOP this long after its last message, s
+
 drive_test:                   # corral calibrate-drive: scripted moves watched by the camera, from in front of the basket
   speeds: [0.3, 0.6]          # each move is made at each of these commands, each way, fraction of full scale
   travel_m: 0.30              # a move forward, back, left or right is timed for this travel at the configured speed, m

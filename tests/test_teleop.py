@@ -13,7 +13,7 @@ import time
 import pytest
 
 from corral.transport.codec import FRAME_BYTES, STOP, decode, raw_values, recv_frame
-from corral.trees.teleop import DeadMan, command_for
+from corral.trees.teleop import DeadMan, KeyReader, command_for, kitty_supported
 from tests.command import CORRAL
 
 
@@ -49,13 +49,75 @@ class Frames:
                 assert self.cond.wait(30), "no such frame came"
 
 
-def test_keys_map_to_commands_and_the_dead_man_lets_go():
+def test_keys_map_to_commands():
     assert command_for("w", 0.3).forward == 0.3 and command_for("e", 0.3).turn == -0.3
     assert command_for("a", 0.5).left == 0.5 and command_for(" ", 0.3) == STOP
     assert command_for("x", 0.3) is None
-    dead = DeadMan(hold_s=0.3)
-    dead.key(command_for("w", 0.3), now=10.0)
-    assert dead.now(10.29).forward == 0.3 and dead.now(10.31) == STOP
+
+
+TICK_S = 1 / 40  # run.tick_hz
+
+
+def _held(settings, delay_s, repeat_s=1 / 30, held_s=2.0, events=None):
+    """A key held as a terminal repeats it: one press, ``delay_s``, then a repeat every
+    ``repeat_s`` until ``held_s``; the dead man's command sampled at every tick after, on a
+    clock the test drives. (press times, ticks as (time, command))."""
+    dead = DeadMan.of(settings.teleop)
+    w = command_for("w", 0.3)
+    presses = [0.0] + [delay_s + k * repeat_s for k in range(int((held_s - delay_s) / repeat_s))]
+    ticks, k = [], 0
+    for n in range(int((held_s + 1.5) / TICK_S)):
+        now = n * TICK_S
+        while k < len(presses) and presses[k] <= now:
+            dead.key(w, presses[k], "press" if events is None else events(k))
+            k += 1
+        ticks.append((now, dead.now(now)))
+    return presses, ticks
+
+
+@pytest.mark.parametrize("delay_s", [0.5, 0.66])
+def test_a_held_key_never_stops_and_stops_soon_after_its_last_repeat(settings, delay_s):
+    """The issue's goal: a 0.5 s or 0.66 s autorepeat delay, then 30 Hz repeats: no STOP
+    while held; STOP within 0.4 s of the last repeat."""
+    presses, ticks = _held(settings, delay_s)
+    assert all(cmd != STOP for t, cmd in ticks if t <= presses[-1])
+    stopped = next(t for t, cmd in ticks if t > presses[-1] and cmd == STOP)
+    assert stopped - presses[-1] <= 0.4
+
+
+def test_a_single_tap_stops_within_the_autorepeat_allowance(settings):
+    presses, ticks = _held(settings, delay_s=10.0, held_s=0.0)  # one press, no repeat
+    assert presses == [0.0]
+    stopped = next(t for t, cmd in ticks if cmd == STOP)
+    assert settings.teleop.repeat_delay_s <= stopped <= 0.8
+
+
+def test_a_release_stops_at_once_and_a_repeat_event_keeps_it_going(settings):
+    dead = DeadMan.of(settings.teleop)
+    w, a = command_for("w", 0.3), command_for("a", 0.3)
+    dead.key(w, 0.0, "press")
+    dead.key(w, 0.5, "repeat")
+    assert dead.now(0.6) == w and dead.now(0.5 + settings.teleop.repeat_timeout_s + 0.01) == STOP
+    dead.key(w, 1.0, "press")
+    dead.key(a, 1.1, "release")  # another key's release leaves the held one alone
+    assert dead.now(1.2) == w
+    dead.key(w, 1.3, "release")
+    assert dead.now(1.3) == STOP
+
+
+def test_the_key_reader_takes_plain_bytes_and_kitty_events():
+    assert KeyReader().feed(b"wq ") == [("w", "press"), ("q", "press"), (" ", "press")]
+    kitty = KeyReader(kitty=True)
+    assert kitty.feed(b"\x1b[119u\x1b[119;1:2u\x1b[1") == [("w", "press"), ("w", "repeat")]
+    assert kitty.feed(b"19;1:3u") == [("w", "release")]  # a sequence split across reads
+    assert kitty.feed(b"\x1b[27u\x1b[99;5u") == [("\x1b", "press"), ("\x03", "press")]
+    assert kitty.feed(b"\x1b[A") == []  # an arrow key: not a driving key
+
+
+def test_the_kitty_protocol_is_used_only_where_the_terminal_answers_it():
+    assert kitty_supported(b"\x1b[?0u\x1b[?62;22c")
+    assert not kitty_supported(b"\x1b[?62;22c")  # device attributes only
+    assert not kitty_supported(b"")
 
 
 @pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs a pseudo-terminal")
@@ -117,10 +179,11 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
     import websockets.sync.client as ws_client
 
     from corral.transport.codec import STOP, MotionCommand
-    from corral.trees.teleop import DEAD_MAN_S, DeadMan, TeleopPanel, serve_panel
+    from corral.trees.settings import load_settings
+    from corral.trees.teleop import DeadMan, TeleopPanel, serve_panel
 
     now = [100.0]
-    dead_man = DeadMan()
+    dead_man = DeadMan.of(load_settings().teleop)
     listener = TeleopPanel(dead_man, 0.5, clock=lambda: now[0])
     server = serve_panel(dead_man, 0.5, "127.0.0.1", 0, listener)
     try:
@@ -137,7 +200,8 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
     finally:
         server.stop()
     assert dead_man.now(100.0) == MotionCommand(forward=0.5, turn=-0.2)  # limited to --speed
-    assert dead_man.now(100.0 + DEAD_MAN_S + 0.01) == STOP
+    assert dead_man.now(100.0 + dead_man.panel_hold_s - 0.01) != STOP
+    assert dead_man.now(100.0 + dead_man.panel_hold_s + 0.01) == STOP
 
 
 def test_a_malformed_twist_is_ignored():

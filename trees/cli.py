@@ -214,8 +214,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("teleop", help="drive the robot by hand from this terminal",
                        description="w/s forward/back, a/d left/right, q/e turn left "
                                    "(counter-clockwise)/right, space STOP, Esc or Ctrl-C "
-                                   "quits. Hold a key to move; 0.3 s after the last key "
-                                   "press it sends STOP (a dead man's switch). Frames go at "
+                                   "quits. Hold a key to move; it sends STOP when the key is "
+                                   "let go: on release where the terminal reports it (kitty "
+                                   "keyboard protocol), else teleop.repeat_timeout_s after "
+                                   "the key's last repeat, or teleop.repeat_delay_s after a "
+                                   "single press (a dead man's switch). Frames go at "
                                    "run.tick_hz the whole time, STOP first and last, and the "
                                    "status line shows the command and the raw frame values.")
     _add_myrio(p)

@@ -168,12 +168,11 @@ def cmd_teleop(args: argparse.Namespace) -> int:
     link = link_from(settings, args)
     panel = (live_host(args), settings.log.live_port) if args.live else None
     print(f"teleop: myRIO at {link.host}:{link.port}, speed {args.speed:g}, frames at "
-          f"{settings.run.tick_hz:g} Hz; STOP {teleop.DEAD_MAN_S:g} s after the last key",
-          flush=True)
+          f"{settings.run.tick_hz:g} Hz; STOP when a key is let go", flush=True)
     client = MyRioClient(link).start()
     try:
-        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed, panel=panel,
-                          filters=command_filters(settings))
+        sent = teleop.run(client, link.frame, settings.run.tick_hz, args.speed,
+                          settings.teleop, panel=panel, filters=command_filters(settings))
     finally:
         client.close()  # STOP last
     print(f"teleop: {sent} frames sent; the last was STOP", flush=True)

@@ -27,6 +27,7 @@ from corral.perception.survey import SurveySettings
 from corral.sim.config import SimSettings
 from corral.transport.client import LinkSettings
 from corral.trees.runlog import LogSettings
+from corral.trees.teleop import TeleopSettings
 
 
 class SettingsError(ValueError):
@@ -60,6 +61,7 @@ class Settings:
     sim: SimSettings
     run: RunSettings
     log: LogSettings
+    teleop: TeleopSettings
     drive_test: DriveTestSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
