@@ -13,7 +13,8 @@ world's response time.
      time the other way), uncalibrated;
    - *calibrated*: the calibration run from *off*, its overlay applied.
 
-   Goal: *calibrated* within 1 point of success and 3 % of mean time of *right*.
+   Goal: *calibrated* within 1 point of success and 1.5 % of mean time of *right*; the
+   mean is also compared on the arenas all three won, where only the drive differs.
 
     python benchmarks/bench_drive.py --seed 0 --count 20
     python benchmarks/bench_drive.py --seed 0 --count 100 --missions
@@ -85,7 +86,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0, help="first arena seed (default 0)")
     parser.add_argument("--count", type=int, default=20, help="arenas (default 20)")
-    parser.add_argument("--world", default="realistic", choices=("ideal", "realistic", "harsh"))
+    parser.add_argument("--world", default="realistic",
+                        choices=("ideal", "realistic", "harsh", "varied"))
     parser.add_argument("--missions", action="store_true",
                         help="also run the three missions per arena (goal 2)")
     parser.add_argument("--perception", default="render", choices=("render", "model"),
@@ -128,7 +130,19 @@ def main() -> int:
             / len(rows)
         print(f"calibrated against right: success {gap:+.1f} points (goal within 1), mean "
               f"time {100 * (statistics.fmean(cal) / statistics.fmean(right) - 1):+.1f} % "
-              "(goal within 3 %)")
+              "(goal within 1.5 %)")
+        # Means over different sets of successes differ by which hard arenas each one won:
+        # the same arenas, all three won, compare the drives alone.
+        both = [r for r in rows if all(r[name][0] for name in ("right", "off", "calibrated"))]
+        paired = {name: statistics.fmean(r[name][1] for r in both)
+                  for name in ("right", "off", "calibrated")}
+        print(f"on the {len(both)} arenas all three won: right {paired['right']:.2f} s, off "
+              f"{paired['off']:.2f} s ({100 * (paired['off'] / paired['right'] - 1):+.1f} %), "
+              f"calibrated {paired['calibrated']:.2f} s "
+              f"({100 * (paired['calibrated'] / paired['right'] - 1):+.1f} %)")
+        worst = sorted(both, key=lambda r: abs(r["calibrated"][1] - r["right"][1]))[-3:]
+        print("largest calibrated - right differences: " + ", ".join(
+            f"arena {r['seed']} {r['calibrated'][1] - r['right'][1]:+.1f} s" for r in worst))
     return 0
 
 

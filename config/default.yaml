@@ -293,7 +293,7 @@ log:                          # run.mcap (corral sim/bench --out/run) and the li
 
 sim:                          # the embedded world: `corral sim` and every mission test
   perception: render          # render: images through the real detector; model: geometric, no images
-  world: realistic            # how the robot and camera err: ideal, realistic or harsh (sim.worlds)
+  world: realistic            # how the robot and camera err: ideal, realistic, harsh, or varied (a new robot each run) (sim.worlds)
   time_limit_s: 120.0         # a mission not done by then fails, simulated s
   forward_full_mps: 0.5       # forward speed at command 1.0, m/s
   lateral_full_mps: 0.5       # sideways speed at command 1.0, m/s
@@ -337,6 +337,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_max_s: 0.0  # ... and at most this long, drawn per run, s
       camera_latency_jitter_s: 0.0  # ... give or take this much per frame, s
       exposure_s: 0.0         # render mode: the colour image integrates the motion over this exposure (motion blur), s
+      response_time_s: 0.0    # the wheels' first-order time constant in this world (0: sim.response_time_s), s
     realistic:                # a real omni-wheel robot on a real floor (the default)
       gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
@@ -360,6 +361,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_max_s: 0.08  # s
       camera_latency_jitter_s: 0.008  # s
       exposure_s: 0.010       # s
+      response_time_s: 0.0    # s
     harsh:                    # a tired battery, a dusty floor, a busy room
       gain_bias: 1.0          # factor
       gain_spread: 0.25       # fraction
@@ -383,3 +385,53 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_max_s: 0.12  # s
       camera_latency_jitter_s: 0.015  # s
       exposure_s: 0.025       # s
+      response_time_s: 0.0    # s
+    varied:                   # a family of robots, none of them tuned on: each run draws every fault between low and high, from its seed
+      low:                    # the mildest of each (units as above)
+        gain_bias: 0.85
+        gain_spread: 0.0
+        slip: 0.0
+        yaw_drift_deg_s: 0.0
+        latency_max_s: 0.0
+        dead_band: 0.0
+        range_noise_per_m: 0.0
+        miss: 0.0
+        false_blobs: 0.0
+        distractors: 0
+        frame_drop: 0.0
+        stalls_per_min: 0.0
+        stall_max_s: 0.2
+        roll: 1.0
+        mount_pitch_deg: 0.0
+        mount_roll_deg: 0.0
+        mount_height_m: 0.0
+        chassis_pitch_deg_per_mps2: 0.0
+        camera_latency_min_s: 0.03
+        camera_latency_max_s: 0.05
+        camera_latency_jitter_s: 0.0
+        exposure_s: 0.0
+        response_time_s: 0.10
+      high:                   # the worst of each
+        gain_bias: 1.15
+        gain_spread: 0.15
+        slip: 0.10
+        yaw_drift_deg_s: 3.0
+        latency_max_s: 0.12
+        dead_band: 0.08
+        range_noise_per_m: 0.008
+        miss: 0.12
+        false_blobs: 0.8
+        distractors: 4
+        frame_drop: 0.08
+        stalls_per_min: 4.0
+        stall_max_s: 0.6
+        roll: 4.0
+        mount_pitch_deg: 3.0
+        mount_roll_deg: 2.0
+        mount_height_m: 0.02
+        chassis_pitch_deg_per_mps2: 0.6
+        camera_latency_min_s: 0.10
+        camera_latency_max_s: 0.15
+        camera_latency_jitter_s: 0.02
+        exposure_s: 0.025
+        response_time_s: 0.35

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Literal
+
+import numpy as np
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,34 @@ class WorldProfile:
     camera_latency_max_s: float = field(metadata={"range": (0.0, 1.0)})
     camera_latency_jitter_s: float = field(metadata={"range": (0.0, 0.5)})
     exposure_s: float = field(metadata={"range": (0.0, 0.1)})
+    response_time_s: float = field(metadata={"range": (0.0, 2.0)})  # 0: sim.response_time_s
+
+
+@dataclass(frozen=True)
+class WorldRange:
+    """Config key ``sim.worlds.varied``: a family of robots, one drawn for each run.
+
+    Every fault of a run's profile is drawn uniformly between ``low`` and ``high`` from the
+    run's seed: the drive's bias, spread and response, the camera's latency and mounting,
+    the misses and false blobs... Tuned against such a family, a controller meets a real
+    robot as one more member of it, not as a stranger.
+    """
+
+    low: WorldProfile
+    high: WorldProfile
+
+    def draw(self, seed: int) -> WorldProfile:
+        """The profile of the run with ``seed`` (the same every time)."""
+        rng = np.random.default_rng([seed, 17])  # apart from every other draw of the run
+        values: dict[str, float | int] = {}
+        for f in fields(WorldProfile):
+            low, high = getattr(self.low, f.name), getattr(self.high, f.name)
+            values[f.name] = int(rng.integers(low, high + 1)) if f.type == "int" \
+                else float(rng.uniform(low, high))
+        # the latency's range as drawn must stay a range
+        values["camera_latency_max_s"] = max(values["camera_latency_min_s"],
+                                             values["camera_latency_max_s"])
+        return WorldProfile(**values)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)
@@ -44,6 +74,7 @@ class WorldProfiles:
     ideal: WorldProfile
     realistic: WorldProfile
     harsh: WorldProfile
+    varied: WorldRange
 
 
 @dataclass(frozen=True)
@@ -56,7 +87,7 @@ class SimSettings:
     """
 
     perception: Literal["render", "model"]
-    world: Literal["ideal", "realistic", "harsh"]
+    world: Literal["ideal", "realistic", "harsh", "varied"]
     time_limit_s: float = field(metadata={"range": (1.0, 3600.0)})
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
@@ -79,7 +110,16 @@ class SimSettings:
                        "forward_turn", "left_turn"]
     worlds: WorldProfiles
 
-    @property
-    def profile(self) -> WorldProfile:
-        """The faults of the world chosen in ``sim.world``."""
+    def profile_for(self, seed: int) -> WorldProfile:
+        """The faults of the world chosen in ``sim.world``, for the run with ``seed``.
+
+        One profile for each named world; in ``varied`` each run draws its own.
+        """
+        if self.world == "varied":
+            return self.worlds.varied.draw(seed)
         return getattr(self.worlds, self.world)
+
+    def response_s(self, profile: WorldProfile | None) -> float:
+        """The wheels' time constant: the profile's, where it sets one, s."""
+        return profile.response_time_s if profile is not None and profile.response_time_s \
+            else self.response_time_s

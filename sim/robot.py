@@ -42,7 +42,8 @@ class SimulatedRobot:
                  fmap: FrameMap, gates: Gates) -> None:
         self.scenario, self.sim = scenario, sim
         faults = None if sim.world == "ideal" else Faults(
-            sim.profile, scenario.seed, (scenario.length, scenario.width), sim.wall_height_m)
+            sim.profile_for(scenario.seed), scenario.seed, (scenario.length, scenario.width),
+            sim.wall_height_m)
         self.faults = faults
         self.world = World(scenario, sim, faults=faults)
         self.camera = SimCamera(self.world, camera, sim, gates, seed=scenario.seed,

@@ -100,7 +100,8 @@ class World:
                   math.radians(cmd.turn * sim.turn_full_deg_s))
         if self.faults is not None:
             target = self.faults.velocity(target)
-        k = 1.0 if sim.response_time_s == 0 else 1.0 - math.exp(-dt / sim.response_time_s)
+        tau = sim.response_s(self.faults.p if self.faults is not None else None)
+        k = 1.0 if tau == 0 else 1.0 - math.exp(-dt / tau)
         before = self.vel[0]
         self.vel = [v + k * (t - v) for v, t in zip(self.vel, target, strict=True)]
         if self.faults is not None and dt > 0:

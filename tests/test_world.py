@@ -106,6 +106,37 @@ def test_the_realistic_profile_draws_its_faults_from_the_seed(settings):
     assert 0.9 < sum(frames) / len(frames) < 1.0  # drops and stalls, not too many
 
 
+def test_the_varied_world_draws_a_whole_robot_for_each_run_within_its_ranges(settings):
+    from dataclasses import fields
+
+    from corral.sim.config import WorldProfile
+    varied = dataclasses.replace(settings.sim, world="varied")
+    low, high = settings.sim.worlds.varied.low, settings.sim.worlds.varied.high
+    draws = [varied.profile_for(seed) for seed in range(40)]
+    assert varied.profile_for(7) == varied.profile_for(7)  # the same run, the same robot
+    for f in fields(WorldProfile):
+        values = [getattr(d, f.name) for d in draws]
+        assert all(getattr(low, f.name) <= v <= getattr(high, f.name) for v in values), f.name
+        if getattr(low, f.name) < getattr(high, f.name):
+            assert len(set(values)) > 1, f.name  # each run draws it anew
+    biases = [d.gain_bias for d in draws]
+    assert min(biases) < 0.9 and max(biases) > 1.1  # the issue's 0.85-1.15
+    assert max(d.response_time_s for d in draws) > 0.3  # slow wheels among them
+    # the world follows its drawn response time; the named worlds keep sim.response_time_s
+    assert varied.response_s(draws[0]) == draws[0].response_time_s
+    assert settings.sim.response_s(settings.sim.profile_for(0)) == settings.sim.response_time_s
+    f = Faults(draws[3], 3, (5.0, 3.0), 0.25)
+    assert not f.ideal and all(abs(g / draws[3].gain_bias - 1) <= draws[3].gain_spread + 1e-9
+                               for g in f.gains)
+
+
+def test_a_mission_runs_in_the_varied_world(settings):
+    varied = dataclasses.replace(settings, sim=dataclasses.replace(
+        settings.sim, world="varied", perception="model"))
+    result = simulate(varied, generate(5))
+    assert result.summary["world"] == "varied" and result.summary["ticks"] > 100
+
+
 def test_the_perception_model_drops_what_is_not_on_the_floor(settings):
     """A red thing over the far wall, in view: the floor-plane check drops it in the model
     as the detector would in an image; without the check it would be a red ball."""

@@ -236,10 +236,12 @@ def sim_truth(settings: Settings, scenario: Scenario) -> DriveCalibration:
     """The simulated robot's true drive: the world's, times the gains its seed draws."""
     sim = settings.sim
     faults = None if sim.world == "ideal" else Faults(
-        sim.profile, scenario.seed, (scenario.length, scenario.width), sim.wall_height_m)
+        sim.profile_for(scenario.seed), scenario.seed, (scenario.length, scenario.width),
+        sim.wall_height_m)
     gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
     return DriveCalibration(sim.forward_full_mps * gains[0], sim.lateral_full_mps * gains[1],
-                            sim.turn_full_deg_s * gains[2], sim.response_time_s)
+                            sim.turn_full_deg_s * gains[2],
+                            sim.response_s(faults.p if faults is not None else None))
 
 
 def run_in_sim(settings: Settings, seed: int) -> DriveTest:
@@ -263,7 +265,8 @@ def run_in_sim(settings: Settings, seed: int) -> DriveTest:
                 raise DriveTestError(f"calibrate-drive: the moves did not finish within "
                                      f"{limit:.0f} s of simulated time; nothing written")
             robot.advance()
-        band = 0.0 if settings.sim.world == "ideal" else settings.sim.profile.dead_band
+        band = 0.0 if settings.sim.world == "ideal" else \
+            settings.sim.profile_for(scenario.seed).dead_band
         return DriveTest(_fit(runner, settings.drive_test), sim_truth(settings, scenario),
                          robot.world.time, farthest, band)
 

@@ -122,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy"), help="override planner.mode")
     p.add_argument("--perception", choices=("render", "model"),
                    help="render: images + detector (default); model: geometric, much faster")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
                    help="how the simulated robot and camera err (default sim.world: "
                         "realistic); ideal is the perfect robot")
     p.add_argument("--out", metavar="DIR",
@@ -154,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
                    help="default model: the fast geometric perception")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
                    help="how the simulated robot and camera err (default sim.world: "
                         "realistic)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -252,7 +252,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1,
                    help="with --sim: the arena, and so the simulated drive's drawn gains "
                         "(default 1)")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh"),
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
                    help="with --sim: how the simulated robot errs (default sim.world)")
     p.add_argument("--perception", choices=("render", "model"),
                    help="with --sim: rendered frames through the detector, or the model "

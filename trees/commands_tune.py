@@ -53,7 +53,10 @@ def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
                         "from SEED (the next evaluation block), once")
     p.add_argument("--evaluate-count", type=int, default=200)
     p.add_argument("--perception", choices=("render", "model"), default="model")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh"))
+    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
+                   default="varied",
+                   help="the world the trials run in (default varied: a new robot each "
+                        "arena, so that what is tuned holds on robots it was not tuned on)")
     p.add_argument("--jobs", type=int, default=2, help="missions at once (default 2)")
     p.add_argument("--pool", action="store_true",
                    help="the process pool even when Ray is installed")
@@ -92,8 +95,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
                             "least 1, --floor a fraction in [0, 1]")
     space = load_space(Path(args.space), args.config)
     arenas = tuning_arenas(args.seed, args.count)
-    base = {"sim": {"perception": args.perception, **({"world": args.world}
-                                                        if args.world else {})}}
+    base = {"sim": {"perception": args.perception, "world": args.world}}
     ray = args.ray if args.ray is not None else \
         None if args.pool or importlib.util.find_spec("ray") is None else LOCAL
     out = Path(args.out)
