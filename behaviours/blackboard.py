@@ -128,8 +128,8 @@ KEYS: tuple[Key, ...] = (
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
         " side that did and when, whether it backed out"),
-    Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "ReturnToStart", "TimedMove",
-                                                      "WiredAsConfigured"),
+    Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "MovesBegun", "ReturnToStart",
+                                                      "TimedMove", "WiredAsConfigured"),
         "corral calibrate-drive: the scripted moves made so far, with their times"),
     Key(DRIVE_POSES, "list[tuple[float, Pose2]]", ("MeasurePose",),
         ("MeasurePose", "ReturnToStart", "WiredAsConfigured"),

@@ -126,6 +126,25 @@ class MoveDone(Condition):
         return Status.SUCCESS if done else Status.FAILURE
 
 
+class MovesBegun(Condition):
+    """SUCCESS once a move is recorded: the start is known, the green balls were seen.
+
+    After the safety guard has held the robot, the moves go on from where they stopped,
+    wherever a probe left it, without asking again for both green balls at once.
+    """
+
+    reads = (DRIVE_MOVES,)
+
+    def __init__(self, name: str = "Moves begun?") -> None:
+        super().__init__(name)
+
+    def update(self) -> Status:
+        """SUCCESS when ``/calibration/moves`` holds any move."""
+        done = len(self.bb.get(DRIVE_MOVES))
+        self.feedback_message = f"{done} moves done"
+        return Status.SUCCESS if done else Status.FAILURE
+
+
 class ReturnToStart(MissionBehaviour):
     """RUNNING while driving back to where the calibration began, by the green balls' pose.
 

@@ -188,6 +188,16 @@ def test_timed_move_holds_then_stops_then_records(settings, board):
     assert board.tick(MoveDone("right at 0.30"))[0] == Status.FAILURE
 
 
+def test_once_the_moves_have_begun_the_green_balls_are_not_asked_for_again(board):
+    """After the safety guard held the robot mid-probe (a turn may leave one green ball out
+    of view), the moves go on: only the very start needs both green balls at once."""
+    from corral.behaviours.drive_test import MovesBegun
+    assert board.tick(MovesBegun())[0] == Status.FAILURE
+    board.set(K.DRIVE_MOVES, [Move("probe turn left at 0.30", "turn", 0.3, 1.0, 1.5, 3.0,
+                                   kind="probe")])
+    assert board.tick(MovesBegun())[0] == Status.SUCCESS
+
+
 def test_see_greens_waits_then_fails_without_them(settings, board):
     see = SeeGreens(settings.behaviours.arena, wait_s=0.2)
     board.set(K.RAW_OBSERVATION, None)

@@ -7,7 +7,8 @@
         ├── Safety guard: fresh observation and link up, else Stop (a move cut short is
         │       made again once it lets go: the moves done stay done, on the blackboard)
         └── Moves (Sequence, memory)
-            ├── See both green balls (a few seconds, else the calibration fails)
+            ├── Moves begun? else see both green balls (a few seconds, else the
+            │       calibration fails)
             ├── Probes: short turns left and right, moves forward, back, left, right at
             │       the first speed: done? else back to the start on the axes probed
             │       right, hold still, make the probe (each pair cancels)
@@ -58,6 +59,7 @@ from corral.behaviours.config import DriveCalibration, DriveTestSettings
 from corral.behaviours.drive_test import (
     MeasurePose,
     MoveDone,
+    MovesBegun,
     ReturnToStart,
     SeeGreens,
     TimedMove,
@@ -121,7 +123,8 @@ def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                 TimedMove(f"Hold still: {name}", "forward", 0.0, 0.0, test.settle_s),
                 TimedMove(name, axis, command, hold, test.settle_s, kind=kind)])])
     tree = Sequence("Moves", memory=True, children=[
-        SeeGreens(parts.arena),
+        Selector("Green balls seen", memory=False, children=[MovesBegun(),
+                                                               SeeGreens(parts.arena)]),
         Sequence("Probes", memory=True, children=[
             step(*move, kind="probe") for move in planned_moves(settings, probes=True)]),
         WiredAsConfigured(parts.drive, test.rest_s),
