@@ -388,50 +388,50 @@ sim:                          # the embedded world: `corral sim` and every missi
       response_time_s: 0.0    # s
     varied:                   # a family of robots, none of them tuned on: each run draws every fault between low and high, from its seed
       low:                    # the mildest of each (units as above)
-        gain_bias: 0.85
-        gain_spread: 0.0
-        slip: 0.0
-        yaw_drift_deg_s: 0.0
-        latency_max_s: 0.0
-        dead_band: 0.0
-        range_noise_per_m: 0.0
-        miss: 0.0
-        false_blobs: 0.0
-        distractors: 0
-        frame_drop: 0.0
-        stalls_per_min: 0.0
-        stall_max_s: 0.2
-        roll: 1.0
-        mount_pitch_deg: 0.0
-        mount_roll_deg: 0.0
-        mount_height_m: 0.0
-        chassis_pitch_deg_per_mps2: 0.0
-        camera_latency_min_s: 0.03
-        camera_latency_max_s: 0.05
-        camera_latency_jitter_s: 0.0
-        exposure_s: 0.0
-        response_time_s: 0.10
+        gain_bias: 0.85           # factor
+        gain_spread: 0.0          # fraction
+        slip: 0.0                 # fraction
+        yaw_drift_deg_s: 0.0      # deg/s
+        latency_max_s: 0.0        # s
+        dead_band: 0.0            # fraction
+        range_noise_per_m: 0.0    # m/m
+        miss: 0.0                 # fraction
+        false_blobs: 0.0          # count
+        distractors: 0            # count
+        frame_drop: 0.0           # fraction
+        stalls_per_min: 0.0       # 1/min
+        stall_max_s: 0.2          # s
+        roll: 1.0                 # factor
+        mount_pitch_deg: 0.0      # deg
+        mount_roll_deg: 0.0       # deg
+        mount_height_m: 0.0       # m
+        chassis_pitch_deg_per_mps2: 0.0  # deg/(m/s²)
+        camera_latency_min_s: 0.03  # s
+        camera_latency_max_s: 0.05  # s
+        camera_latency_jitter_s: 0.0  # s
+        exposure_s: 0.0           # s
+        response_time_s: 0.10     # s
       high:                   # the worst of each
-        gain_bias: 1.15
-        gain_spread: 0.15
-        slip: 0.10
-        yaw_drift_deg_s: 3.0
-        latency_max_s: 0.12
-        dead_band: 0.08
-        range_noise_per_m: 0.008
-        miss: 0.12
-        false_blobs: 0.8
-        distractors: 4
-        frame_drop: 0.08
-        stalls_per_min: 4.0
-        stall_max_s: 0.6
-        roll: 4.0
-        mount_pitch_deg: 3.0
-        mount_roll_deg: 2.0
-        mount_height_m: 0.02
-        chassis_pitch_deg_per_mps2: 0.6
-        camera_latency_min_s: 0.10
-        camera_latency_max_s: 0.15
-        camera_latency_jitter_s: 0.02
-        exposure_s: 0.025
-        response_time_s: 0.35
+        gain_bias: 1.15           # factor
+        gain_spread: 0.15         # fraction
+        slip: 0.10                # fraction
+        yaw_drift_deg_s: 3.0      # deg/s
+        latency_max_s: 0.12       # s
+        dead_band: 0.08           # fraction
+        range_noise_per_m: 0.008  # m/m
+        miss: 0.12                # fraction
+        false_blobs: 0.8          # count
+        distractors: 4            # count
+        frame_drop: 0.08          # fraction
+        stalls_per_min: 4.0       # 1/min
+        stall_max_s: 0.6          # s
+        roll: 4.0                 # factor
+        mount_pitch_deg: 3.0      # deg
+        mount_roll_deg: 2.0       # deg
+        mount_height_m: 0.02      # m
+        chassis_pitch_deg_per_mps2: 0.6  # deg/(m/s²)
+        camera_latency_min_s: 0.10  # s
+        camera_latency_max_s: 0.15  # s
+        camera_latency_jitter_s: 0.02  # s
+        exposure_s: 0.025         # s
+        response_time_s: 0.35     # s
