@@ -20,6 +20,11 @@ class DriveCalibration:
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
     response_time_s: float = field(metadata={"range": (0.0, 2.0)})
 
+    def full_speeds(self) -> dict[str, float]:
+        """Each axis's speed at full scale, SI: forward and left m/s, turn rad/s."""
+        return {"forward": self.forward_full_mps, "left": self.lateral_full_mps,
+                "turn": math.radians(self.turn_full_deg_s)}
+
     def turn_rate(self, speed: float) -> float:
         """rad/s at a turn command of ``speed``."""
         return abs(speed) * math.radians(self.turn_full_deg_s)

@@ -218,10 +218,8 @@ class ReturnToStart(MissionBehaviour):
         if self.trusted_after_s is None:
             return dict.fromkeys(("forward", "left", "turn"), 1.0)
         moves = [m for m in self.bb.get(DRIVE_MOVES) if m.probe]
-        full = {"forward": self.cal.forward_full_mps, "left": self.cal.lateral_full_mps,
-                "turn": math.radians(self.cal.turn_full_deg_s)}
         wrong = {m.axis for m in wiring_mistakes(moves, list(self.bb.get(DRIVE_POSES)),
-                                                 self.trusted_after_s, full)}
+                                                 self.trusted_after_s, self.cal.full_speeds())}
         probed = {m.axis for m in moves}
         return {axis: float(axis in probed and axis not in wrong)
                 for axis in ("forward", "left", "turn")}
@@ -283,8 +281,7 @@ class WiredAsConfigured(Condition):
     def __init__(self, drive: DriveCalibration, rest_s: float,
                  name: str = "Wired as configured?") -> None:
         super().__init__(name)
-        self.full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
-                     "turn": math.radians(drive.turn_full_deg_s)}
+        self.full = drive.full_speeds()
         self.rest_s = rest_s
 
     def update(self) -> Status:

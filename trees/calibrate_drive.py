@@ -214,12 +214,10 @@ def failed_because(runner: Runner, settings: Settings) -> str:
     """
     for node in runner.root.iterate():
         if isinstance(node, WiredAsConfigured) and node.status == Status.FAILURE:
-            drive = settings.behaviours.drive
-            full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
-                    "turn": math.radians(drive.turn_full_deg_s)}
-            mistakes = wiring_mistakes(list(runner.watch.get(DRIVE_MOVES)),
-                                       list(runner.watch.get(DRIVE_POSES)),
-                                       settings.drive_test.rest_s, full)
+            probes = [m for m in runner.watch.get(DRIVE_MOVES) if m.probe]
+            mistakes = wiring_mistakes(probes, list(runner.watch.get(DRIVE_POSES)),
+                                       settings.drive_test.rest_s,
+                                       settings.behaviours.drive.full_speeds())
             return "\n".join(wiring_lines(mistakes, settings.myrio.frame))
         if isinstance(node, SeeGreens) and node.status == Status.FAILURE:
             return "both green balls must be in view, about 1.6 m ahead"
