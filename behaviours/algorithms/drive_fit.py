@@ -159,6 +159,18 @@ def travel_shares(move: Move, samples: list[tuple[float, Pose2]], rest_s: float,
             for axis in AXES}
 
 
+def mean_shares(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: float,
+                full: dict[str, float]) -> dict[str, dict[str, float] | None]:
+    """For each commanded axis, the mean :func:`travel_shares` of its moves (None: none)."""
+    out: dict[str, dict[str, float] | None] = {}
+    for axis in AXES:
+        shares = [s for m in moves if m.axis == axis
+                  if (s := travel_shares(m, samples, rest_s, full)) is not None]
+        out[axis] = {a: statistics.fmean(s[a] for s in shares) for a in AXES} \
+            if shares else None
+    return out
+
+
 def wiring_mistakes(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: float,
                     full: dict[str, float]) -> list[Mistake]:
     """The axes whose moves went the other way, along another axis, or nowhere.
@@ -168,12 +180,9 @@ def wiring_mistakes(moves: list[Move], samples: list[tuple[float, Pose2]], rest_
     with a positive share. Axes with no measured move are not judged.
     """
     mistakes = []
-    for axis in AXES:
-        shares = [s for m in moves if m.axis == axis
-                  if (s := travel_shares(m, samples, rest_s, full)) is not None]
-        if not shares:
+    for axis, mean in mean_shares(moves, samples, rest_s, full).items():
+        if mean is None:
             continue
-        mean = {a: statistics.fmean(s[a] for s in shares) for a in AXES}
         moved = max(AXES, key=lambda a: abs(mean[a]))
         if abs(mean[moved]) < MIN_TRAVEL:
             mistakes.append(Mistake(axis, "none", 0))
@@ -345,13 +354,9 @@ def coupling(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: floa
     and off it a forward command that also drifts sideways or turns (a misaligned roller)
     shows.
     """
-    rows = []
-    for axis in AXES:
-        shares = [s for m in moves if m.axis == axis
-                  if (s := travel_shares(m, samples, rest_s, full)) is not None]
-        rows.append(tuple(statistics.fmean(s[a] for s in shares) if shares else 0.0
-                          for a in AXES))
-    return tuple(rows)
+    means = mean_shares(moves, samples, rest_s, full)
+    return tuple(tuple(0.0 if means[axis] is None else means[axis][a] for a in AXES)
+                 for axis in AXES)
 
 
 def _fit_response(courses: list[tuple[np.ndarray, np.ndarray, float, float, float]],
