@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from corral.behaviours.algorithms.order import Plan
+from corral.behaviours.algorithms.pickups import Held
+from corral.behaviours.algorithms.routes import Route
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
 
@@ -55,6 +57,9 @@ FINAL_LEFT = "/mission/final_left"
 LIFTED_AT = "/mission/lifted_at"
 PUSH_LEFT = "/mission/push_left"
 DODGES = "/mission/dodges"
+ROUTE = "/mission/route"
+HELD = "/mission/held"
+MISSING = "/mission/missing"
 DRIVE_MOVES = "/calibration/moves"
 DRIVE_POSES = "/calibration/poses"
 
@@ -69,15 +74,17 @@ KEYS: tuple[Key, ...] = (
         "frames looked at before planning"),
     Key(SURVEY, Observation, ("Survey",), ("Localise", "Plan"),
         "the multi-frame average that Plan uses"),
-    Key(PLAN, Plan, ("Plan",), ("BackOff", "BallDone", "Localise", "Plan", "RotateRoughAngle",
-                                "SearchBlue", "SearchGoal", "TrackBlue"),
+    Key(PLAN, Plan, ("Plan",), ("BackOff", "BallDone", "FollowRoute", "Localise", "Plan",
+                                "ProgressGuard", "RotateRoughAngle", "SearchBlue", "SearchGoal",
+                                "TrackBlue", "WatchPickups"),
         "visiting order, rough angles, mode, predicted cost"),
     Key(COLLECTED, int, ("TrackBlue",), ("BallDone", "TrackBlue"),
         "planned stages whose ball was taken in"),
     Key(SKIPPED, int, ("SearchBlue", "Unstick"), ("BallDone", "SearchBlue", "TrackBlue", "Unstick"),
         "stages given up after a full search or after being stuck too often"),
     Key(TAKEN, "tuple[int, ...]", ("TrackBlue",),
-        ("BackOff", "Localise", "RotateRoughAngle", "SearchBlue", "SearchGoal", "TrackBlue"),
+        ("BackOff", "FollowRoute", "Localise", "ProgressGuard", "RotateRoughAngle", "SearchBlue",
+         "SearchGoal", "TrackBlue", "WatchPickups"),
         "the plan's targets taken in so far (by where the mouth was), whatever the stage"),
     Key(HEADING_CORRECTION, float, ("RotateRoughAngle", "SearchBlue", "SearchGoal", "TurnBack"),
         ("RotateRoughAngle", "SearchBlue", "SearchGoal", "TurnBack"),
@@ -85,12 +92,13 @@ KEYS: tuple[Key, ...] = (
     Key(TURN_DONE, "dict[str, tuple[float, float]]", ("RotateRoughAngle",), ("RotateRoughAngle",),
         "each rough turn's (target heading rad, seconds still allowed), by behaviour name,"
         " so a paused turn resumes"),
-    Key(PUSHING, bool, ("TrackBlue",), ("RedInPath",),
+    Key(PUSHING, bool, ("TrackBlue",), ("FollowRoute", "RedInPath"),
         "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None",
-        ("AlignToGoal", "BackOff", "BackOut", "Detour", "LaneDodge", "Release",
-         "ReturnToStart", "RotateRoughAngle", "Runner", "SearchBlue", "SearchGoal", "SeeGreens",
-         "Stop", "Survey", "TimedMove", "TrackBlue", "TurnBack", "Unstick"), ("Runner",),
+        ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "Detour", "FollowRoute", "LaneDodge",
+         "ProgressGuard", "Release", "ReturnToStart", "RotateRoughAngle", "Runner", "SearchBlue",
+         "SearchFromVantage", "SearchGoal", "SeeGreens", "Stop", "Survey", "TimedMove", "TrackBlue",
+         "TurnBack", "Unstick"), ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
     Key(SENT, MotionCommand, ("Runner",),
         ("AlignToGoal", "ConfirmBalls", "Localise", "RedInPath", "Release", "TrackBlue"),
@@ -100,17 +108,18 @@ KEYS: tuple[Key, ...] = (
     Key(LINK_HEALTHY, bool, ("Runner",), ("SafeToMove",),
         "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", ("RememberRed",),
-        ("BackOut", "Detour", "KeepOffRed", "LaneDodge", "RedInPath", "RotateRoughAngle",
-         "SideOpen", "SlowNearRed", "TurnBack", "Unstick"),
+        ("BackOut", "Detour", "FollowRoute", "KeepOffRed", "LaneDodge", "ProgressGuard",
+         "RedInPath", "RotateRoughAngle", "SearchFromVantage", "SideOpen", "SlowNearRed",
+         "TurnBack", "Unstick"),
         "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone "
         "(one seen in few frames only for a second)"),
     Key(POSE, "Pose2 | None", ("Localise",),
-        ("AlignToGoal", "BackOff", "Detour", "KeepOffWalls", "LaneDodge", "Localise",
-         "RememberRed", "RotateRoughAngle", "SearchBlue", "SearchGoal", "SideOpen", "TrackBlue",
-         "Unstick"),
+        ("AlignToGoal", "BackOff", "CheckPickup", "Detour", "FollowRoute", "KeepOffWalls",
+         "LaneDodge", "Localise", "ProgressGuard", "RememberRed", "RotateRoughAngle", "SearchBlue",
+         "SearchFromVantage", "SearchGoal", "SideOpen", "TrackBlue", "Unstick", "WatchPickups"),
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
     Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", ("Localise",),
-        ("Localise", "RememberRed"),
+        ("FollowRoute", "Localise", "ProgressGuard", "RememberRed", "SearchFromVantage"),
         "balls that stand still at known world places: the survey's (red ones refined by"
         " later fixes) and the green ones"),
     Key(PUSH_LEFT, "float | None", ("TrackBlue",), ("TrackBlue",),
@@ -128,6 +137,17 @@ KEYS: tuple[Key, ...] = (
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
         " side that did and when, whether it backed out"),
+    Key(ROUTE, Route, ("FollowRoute", "ProgressGuard"), ("FollowRoute", "ProgressGuard"),
+        "the leg being driven: its waypoints still ahead (world frame), its target, how often"
+        " it was planned, and where the progress guard saw it stall"),
+    Key(HELD, "tuple[Held, ...]", ("CheckPickup", "TrackBlue", "WatchPickups"),
+        ("AllHeld", "CheckPickup", "TrackBlue", "WatchPickups"),
+        "each ball believed held: where (world frame, m) and when it was taken in, and"
+        " whether the camera saw it go in; one seen on the floor there soon after is not"),
+    Key(MISSING, "tuple[tuple[float, float], ...]", ("WatchPickups",),
+        ("FollowRoute", "ProgressGuard", "WatchPickups"),
+        "blue balls on the floor that must still be fetched (a missed pick-up), where last"
+        " seen (world frame, m)"),
     Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "MovesBegun", "ReturnToStart",
                                                       "TimedMove", "WiredAsConfigured"),
         "corral calibrate-drive: the scripted moves made so far, with their times"),
@@ -142,8 +162,10 @@ INITIAL: dict[str, object] = {
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
-    FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, DRIVE_MOVES: [],
+    FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
+    HELD: (), MISSING: (), DRIVE_MOVES: [],
     DRIVE_POSES: [],
 }
 
-__all__ = ["EVERY", "KEYS", "INITIAL", "Key", "MotionCommand", "Observation", "Plan"]
+__all__ = ["EVERY", "KEYS", "INITIAL", "Held", "Key", "MotionCommand", "Observation", "Plan",
+           "Route"]

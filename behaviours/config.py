@@ -121,6 +121,8 @@ class TrackSettings:
     line_up_s: float = field(metadata={"range": (0.0, 10.0)})
     line_up_band_m: float = field(metadata={"range": (0.0, 0.5)})
     taken_m: float = field(metadata={"range": (0.0, 2.0)})
+    sure_within_m: float = field(metadata={"range": (0.0, 3.0)})
+    sure_band_m: float = field(metadata={"range": (0.0, 0.5)})
 
 
 @dataclass(frozen=True)
@@ -182,6 +184,48 @@ class ProgressSettings:
     reverse: float = field(metadata={"range": (0.0, 1.0)})
     recover_s: float = field(metadata={"range": (0.0, 10.0)})
     max_recoveries: int = field(metadata={"range": (0, 100)})
+
+
+@dataclass(frozen=True)
+class RouteSettings:
+    """Config key ``behaviours.route``: the route planner, its follower and progress guard."""
+
+    grid_m: float = field(metadata={"range": (0.01, 0.5)})
+    red_clear_m: float = field(metadata={"range": (0.0, 2.0)})
+    wall_clear_m: float = field(metadata={"range": (0.0, 1.0)})
+    pass_m: float = field(metadata={"range": (0.0, 2.0)})
+    hysteresis_m: float = field(metadata={"range": (0.0, 1.0)})
+    blocked_m: float = field(metadata={"range": (0.0, 2.0)})
+    approach_m: float = field(metadata={"range": (0.0, 3.0)})
+    fetch_approach_m: float = field(metadata={"range": (0.3, 3.0)})
+    waypoint_m: float = field(metadata={"range": (0.01, 1.0)})
+    jump_m: float = field(metadata={"range": (0.01, 2.0)})
+    target_moved_m: float = field(metadata={"range": (0.01, 2.0)})
+    speed: float = field(metadata={"range": (0.05, 1.0)})
+    turn_gain: float = field(metadata={"range": (0.0, 10.0)})
+    max_turn: float = field(metadata={"range": (0.0, 1.0)})
+    guard_window_s: float = field(metadata={"range": (0.5, 60.0)})
+    guard_progress_m: float = field(metadata={"range": (0.01, 2.0)})
+    guard_far_m: float = field(metadata={"range": (0.0, 5.0)})
+    guard_keep_out_m: float = field(metadata={"range": (0.0, 2.0)})
+    guard_ahead_m: float = field(metadata={"range": (0.0, 2.0)})
+
+
+@dataclass(frozen=True)
+class FetchSettings:
+    """Config key ``behaviours.fetch``: balls not held at the end of the plan."""
+    vantage: tuple[tuple[float, float], ...] = field(metadata={"range": (-50.0, 50.0)})
+    look_deg: float = field(metadata={"range": (10.0, 720.0)})
+    give_up_s: float = field(metadata={"range": (0.0, 600.0)})
+    lost_m: float = field(metadata={"range": (0.05, 2.0)})
+    recheck_s: float = field(metadata={"range": (0.0, 60.0)})
+    plan_match_m: float = field(metadata={"range": (0.0, 2.0)})
+    match_m: float = field(metadata={"range": (0.01, 2.0)})
+    unseen_frames: int = field(metadata={"range": (1, 100)})
+    look_margin_m: float = field(metadata={"range": (0.0, 2.0)})
+    look_frames: int = field(metadata={"range": (1, 100)})
+    check_s: float = field(metadata={"range": (0.0, 20.0)})
+    check_speed: float = field(metadata={"range": (0.05, 1.0)})
 
 
 @dataclass(frozen=True)
@@ -260,6 +304,8 @@ class BehaviourSettings:
     track: TrackSettings
     avoid: AvoidSettings
     progress: ProgressSettings
+    route: RouteSettings
+    fetch: FetchSettings
     search: SearchSettings
     align: AlignSettings
     release: ReleaseSettings

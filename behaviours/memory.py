@@ -51,6 +51,12 @@ def since_capture(obs: Observation, motion: Pose2) -> Observation:
                                green=moved(obs.green))
 
 
+def in_view(memory: MemorySettings, p: Point) -> bool:
+    """True when the camera sees the floor at robot-frame point ``p``."""
+    return memory.visible_from_m <= p[0] <= memory.visible_to_m and \
+        abs(math.atan2(p[1], p[0])) <= math.radians(memory.half_fov_deg)
+
+
 class RememberRed(MissionBehaviour):
     """Always SUCCESS; writes ``/perception/red_memory``."""
 
@@ -64,12 +70,6 @@ class RememberRed(MissionBehaviour):
         self.last_frame: int | None = None
         # remembered red balls: where (world frame), in how many frames seen, when last seen
         self.world: list[tuple[Point, int, float]] = []
-
-    def visible(self, x: float, y: float) -> bool:
-        """True when the camera sees the floor at robot-frame (x, y)."""
-        memory = self.memory
-        return memory.visible_from_m <= x <= memory.visible_to_m and \
-            abs(math.atan2(y, x)) <= math.radians(memory.half_fov_deg)
 
     def surveyed(self, pose: Pose2) -> list[Point]:
         """The survey's red balls where ``pose`` puts them, near enough to matter."""
@@ -92,12 +92,12 @@ class RememberRed(MissionBehaviour):
                 near = [n for p, n, _ in here if math.dist(p, ball.xy) <= memory.match_m]
                 seen.append((ball.xy, max(near, default=0) + 1, now))
             kept = [(p, n, t) for p, n, t in here
-                    if not self.visible(*p) and math.hypot(*p) <= memory.forget_m
+                    if not in_view(memory, p) and math.hypot(*p) <= memory.forget_m
                     and (n >= memory.trust_frames or now - t <= memory.doubt_s)
                     and all(math.dist(p, q) > memory.match_m for q, _, _ in seen)]
             known = seen + kept
             filled = [(p, memory.trust_frames, now) for p in self.surveyed(pose)
-                      if not self.visible(*p)
+                      if not in_view(memory, p)
                       and all(math.dist(p, q) > memory.landmark_match_m for q, _, _ in known)]
             self.world = [(pose.apply(p), n, t) for p, n, t in known + filled]
         here_now = [pose.relative(p) for p, _, _ in self.world]

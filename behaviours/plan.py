@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.order import PlannerSettings, make_plan
+from corral.behaviours.algorithms.order import PlannerSettings, Routed, make_plan
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
 from corral.perception.geometry import Point, Pose2, from_frame
@@ -44,7 +44,7 @@ class Survey(MissionBehaviour):
 
 
 class Plan(MissionBehaviour):
-    """Plans once from the survey and writes ``/plan``."""
+    """Plans once from the survey and writes ``/plan``; ``routed`` costs the legs it routes."""
 
     stage = "survey"
 
@@ -52,14 +52,15 @@ class Plan(MissionBehaviour):
     reads = (SURVEY, PLAN)
     writes = (PLAN,)
 
-    def __init__(self, planner: PlannerSettings, name: str = "Plan") -> None:
+    def __init__(self, planner: PlannerSettings, routed: Routed | None = None,
+                 name: str = "Plan") -> None:
         super().__init__(name)
-        self.planner = planner
+        self.planner, self.routed = planner, routed
 
     def update(self) -> Status:
         """Plans once from the survey."""
         if self.bb.get(PLAN) is None:
-            self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.planner))
+            self.bb.set(PLAN, make_plan(self.bb.get(SURVEY), self.planner, self.routed))
         self.feedback_message = self.bb.get(PLAN).mode
         return Status.SUCCESS
 

@@ -10,10 +10,12 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.base import MissionBehaviour, Odometry, clamp
 from corral.behaviours.blackboard import (
     COLLECTED,
     DRIVE_GAINS,
+    HELD,
     PLAN,
     POSE,
     PUSH_LEFT,
@@ -72,8 +74,8 @@ class TrackBlue(MissionBehaviour):
     older than the current Observation: it keeps none.
     """
 
-    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN)
-    writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN)
+    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN, HELD)
+    writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
                  start: Pose2 = IDENTITY) -> None:
@@ -82,6 +84,7 @@ class TrackBlue(MissionBehaviour):
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
+        self.last_seen: Point | None = None  # ... and where the camera saw it last
         self.lining_since: float | None = None
         self.odometry = Odometry(drive)
 
@@ -90,7 +93,7 @@ class TrackBlue(MissionBehaviour):
         left = self.bb.get(PUSH_LEFT)  # a push halted by the guard goes on where it stopped
         self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
-        self.pushed = None
+        self.pushed = self.last_seen = None
         self.lining_since: float | None = None  # when lining up before the push began
 
     @property
@@ -114,6 +117,20 @@ class TrackBlue(MissionBehaviour):
         if near and min(near)[0] <= self.track.taken_m:
             self.bb.set(TAKEN, (*taken, min(near)[1]))
 
+    def hold(self) -> None:
+        """Counts the pushed ball held, where the mouth took it in (WatchPickups checks it).
+
+        The pick-up is seen (``sure``) when the camera last saw the ball in front of the
+        mouth, within ``sure_band_m`` of its middle, just before it left the view;
+        a ball lost from view farther off or aside may have been brushed away.
+        """
+        pose, track, last = self.bb.get(POSE), self.track, self.last_seen
+        if pose is not None:
+            place = from_frame((track.mouth_x_m, 0.0), pose[:2], pose[2])
+            sure = last is not None and last[0] <= track.sure_within_m and \
+                abs(last[1]) <= track.sure_band_m
+            self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now)))
+
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre.
 
@@ -128,7 +145,8 @@ class TrackBlue(MissionBehaviour):
         seen = [b for b in self.obs.blue if b.x <= track.near_m
                 and math.dist(b.xy, self.pushed) <= track.lock_m]
         if seen:  # only the ball being pushed: one farther on would pull the mouth off it
-            self.pushed = min(seen, key=lambda b: math.dist(b.xy, self.pushed)).xy
+            self.pushed = self.last_seen = min(seen, key=lambda b: math.dist(b.xy,
+                                                                           self.pushed)).xy
         return clamp(track.lateral_gain_per_m * self.pushed[1], track.max_lateral)
 
     def choose(self) -> Ball | None:
@@ -165,6 +183,7 @@ class TrackBlue(MissionBehaviour):
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
                 self.mark_taken()
+                self.hold()
                 self.bb.set(PUSHING, False)
                 self.bb.set(PUSH_LEFT, None)
                 self.push_until = None
@@ -198,6 +217,7 @@ class TrackBlue(MissionBehaviour):
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
+            self.last_seen = ball.xy
             self.drive(forward=track.push_speed)
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING

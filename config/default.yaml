@@ -76,6 +76,7 @@ planner:                      # the route cost model (this robot as the behaviou
   dodge_switch_s: 0.3         # time lost per motion switch (the wheels' response and latency), s
   dodge_overhead_s: 1.0       # fixed overhead per dodge (the turn back), s
   red_safe_range_m: 0.30      # a red ball nearer than this to a leg forces a dodge, m
+  route_speed_mps: 0.36       # mean speed on a leg driven as a route round the red balls (behaviours.route: its wheel command at the calibrated speeds), m/s
   pickup_halfwidth_m: 0.10    # a blue ball this near a leg is collected on the way, m
   small_angle_deg: 5.0        # rough turns smaller than this become 0, deg
   first_nudge_deg: 5.0        # first turn is nudged this far away from the neighbouring ball, deg
@@ -166,6 +167,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     line_up_s: 1.0            # lining up for longer than this near the ball ..., s
     line_up_band_m: 0.085     # ... pushes with the ball this near the centreline (the mouth takes 0.10), m
     taken_m: 0.40             # a surveyed ball this near the mouth when a push ends is the one taken in, m
+    sure_within_m: 0.75       # a pick-up is seen when the pushed ball was last seen this near (it left the view ahead of the roller) ..., m
+    sure_band_m: 0.07         # ... and this near the mouth's middle (the mouth takes 0.10), m
   avoid:                      # AvoidRed
     band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
@@ -215,6 +218,39 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     reverse: 0.3              # the recovery steps out (back, else back and aside, else aside) at this command, fraction
     recover_s: 1.0            # ... for this long, s
     max_recoveries: 2         # after this many for one ball, it is given up, count
+  route:                      # FollowRoute and the progress guard: legs planned around the red balls remembered
+    grid_m: 0.05              # the route's grid of the arena has cells this big, m
+    red_clear_m: 0.34         # a route keeps the robot's centre this far from a red ball's centre (half the body's diagonal, a ball's radius, a margin), m
+    wall_clear_m: 0.40        # ... and this far from the walls (half the diagonal, the wall margin, room for the pose's error), m
+    pass_m: 0.30              # a leg whose straight line passes every red ball this far needs no route: the reflexes drive it, m
+    hysteresis_m: 0.08        # ... and a route being followed is left only when it passes them this much farther, m
+    blocked_m: 0.28           # a red ball this near a leg of the route being followed blocks it: plan again, m
+    approach_m: 0.55          # a route ends this near its ball (TrackBlue takes over); home, align.handoff_m from the green balls, m
+    fetch_approach_m: 1.1     # fetching a ball not held, the route ends this near where it was seen (the camera sees from 0.55 m), m
+    waypoint_m: 0.12          # a waypoint this near is reached, m
+    jump_m: 0.20              # the pose jumping this far in one tick (a landmark fix): plan again, m
+    target_moved_m: 0.25      # the target moving this far since the route was planned (a ball that rolled): plan again, m
+    speed: 0.6                # largest wheel command on a route, fraction
+    turn_gain: 1.2            # turn command per rad of the target's bearing, so the camera keeps it in view, 1/rad
+    max_turn: 0.4             # ... at most, fraction
+    guard_window_s: 4.0       # progress guard: a leg that gets no nearer its goal in this long ..., s
+    guard_progress_m: 0.25    # ... by this much ..., m
+    guard_far_m: 0.9          # ... while the goal is farther than this (near it, lining up and squaring up take time), m
+    guard_keep_out_m: 0.30    # ... is routed anew, keeping this far from where it stalled, m
+    guard_ahead_m: 0.45       # ... that place being this far toward the goal from where the leg stood, m
+  fetch:                      # Every ball held: balls not held when the plan is done are fetched before going home
+    vantage: [[1.6, 0.0], [3.0, 0.8], [3.0, -0.8], [4.2, 0.0]]  # places a lost ball is looked for from, nearest first (world x, y), m
+    look_deg: 360.0           # at each, the robot turns this far, deg
+    give_up_s: 45.0           # fetching gives up and goes home after this long, s
+    lost_m: 0.70              # a blue ball seen this near where a ball was taken in (the camera sees from 0.55 m ahead of the centre) ..., m
+    recheck_s: 6.0            # ... within this long after: that pick-up was missed (the ball is on the floor), s
+    plan_match_m: 0.30        # ... unless it is this near another planned ball not yet taken in, m
+    match_m: 0.40             # a ball on the floor seen again this near where it was known has moved there, m
+    unseen_frames: 8          # a ball on the floor where the camera looks and does not see it for this many frames is not there, count
+    look_margin_m: 0.05       # a pick-up the camera did not see go in is looked at: back off until its place is this far inside the view ..., m
+    look_frames: 4            # ... and watch this many frames (a ball there is confirmed in two), count
+    check_s: 2.5              # ... for at most this long, s
+    check_speed: 0.6          # ... backing off at this command, fraction
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball, m
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m

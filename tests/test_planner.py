@@ -148,3 +148,26 @@ def test_twelve_balls_use_the_dynamic_program(ps):
     model = CostModel(blue, [], ps)
     assert plan.cost_s == pytest.approx(dynamic_program(model)[0])
     assert model.route([b for b in plan.order])[2] == model.full
+
+
+def test_a_leg_the_red_balls_block_costs_its_route_not_a_dodge(settings):
+    """The order is costed on the legs as the mission drives them: a leg behind a red screen
+    costs its route round the screen, the same either way; a clear leg its straight line."""
+    from corral.behaviours.algorithms.routes import routed_length, survey_routes
+    b, ps = settings.behaviours, settings.planner
+    routed = survey_routes(b.arena, b.route, b.arena.start)
+    screen = [(2.0, -0.6), (2.0, 0.0), (2.0, 0.6)]  # survey frame: 2.45 m along the arena
+    blue = [(3.0, 0.0), (1.0, 1.0)]
+    model = CostModel(blue, screen, ps, routed=routed)
+    start = b.arena.start
+    length = routed_length(start.apply((0.0, 0.0)), start.apply(blue[0]),
+                           [start.apply(r) for r in screen], b.arena, b.route)
+    assert length is not None and length > 3.0
+    home = model.n
+    assert model.leg[home, 0] == pytest.approx(length / ps.route_speed_mps, rel=0.02)  # either way
+    assert model.leg[0, home] == model.leg[home, 0] and model.dodges[home, 0] == 0
+    assert model.leg[home, 1] == pytest.approx(math.hypot(1.0, 1.0) / ps.straight_speed_mps)
+    plain = CostModel(blue, screen, ps)
+    assert plain.dodges[home, 0] > 0  # without routes: the reflexes' dodges
+    plan = make_plan(_obs(blue, screen), ps, routed)
+    assert plan.cost_s == pytest.approx(model.route(list(plan.order))[0])

@@ -31,19 +31,25 @@ mission resumes where it stopped.
 from __future__ import annotations
 
 import py_trees
+from py_trees.behaviours import Success
 from py_trees.common import ParallelPolicy
 from py_trees.composites import Parallel, Selector, Sequence
-from py_trees.decorators import Inverter
+from py_trees.decorators import Inverter, SuccessIsRunning
 
+from corral.behaviours.algorithms.routes import survey_routes
 from corral.behaviours.align_goal import AlignToGoal, AtBasket
 from corral.behaviours.avoid_red import avoid_red
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
+from corral.behaviours.held import AllHeld, CheckPickup, SearchFromVantage, WatchPickups
 from corral.behaviours.localise import Localise
 from corral.behaviours.memory import ConfirmBalls, RememberRed
 from corral.behaviours.plan import BallDone, Plan, Survey
 from corral.behaviours.progress import Unstick
 from corral.behaviours.release import Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
+from corral.behaviours.route import FETCH as FETCH_LEG
+from corral.behaviours.route import HOME as HOME_LEG
+from corral.behaviours.route import FollowRoute, ProgressGuard
 from corral.behaviours.safety import SafeToMove, Stop
 from corral.behaviours.search import BackOff, SearchBlue, SearchGoal
 from corral.behaviours.track_blue import TrackBlue
@@ -51,14 +57,23 @@ from corral.trees.runner import CommandFilter
 from corral.trees.settings import Settings
 
 
+def leg(leg: int | str, settings: Settings) -> list[py_trees.behaviour.Behaviour]:
+    """The first children of a leg's approach: Unstick, the progress guard, the route."""
+    p = settings.behaviours
+    tag = leg if isinstance(leg, str) else f"{leg + 1}"
+    return [Unstick(p.progress, tag=tag, index=leg if isinstance(leg, int) else None,
+                    drive=p.drive, arena=p.arena, clear_m=p.avoid.keep_off_m),
+            ProgressGuard(leg, p.route, p.arena, p.align, p.fetch),
+            FollowRoute(leg, p.route, p.drive, p.arena, p.align, p.fetch),
+            avoid_red(p.avoid, p.drive, p.arena, corridor_m=p.track.corridor_m, tag=tag,
+                      goal_reach_m=p.align.handoff_m if leg == HOME_LEG else None)]
+
+
 def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour:
     """The subtree of one planned ball: done already, or turn toward it, then approach it."""
     parts, tag = settings.behaviours, f"{index + 1}"
     approach = Selector(f"Approach ball {tag}", memory=False, children=[
-        Unstick(parts.progress, tag=tag, index=index, drive=parts.drive, arena=parts.arena,
-                clear_m=parts.avoid.keep_off_m),
-        avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
-                  tag=tag),
+        *leg(index, settings),
         TrackBlue(index, parts.track, parts.drive, start=parts.arena.start),
         BackOff(index, parts.search, start=parts.arena.start),
         SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
@@ -69,6 +84,17 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
             approach])])
 
 
+def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
+    """Every ball held, or fetch the rest: a route to a missing one, else vantage points."""
+    p, n = settings.behaviours, settings.planner.expected_blue
+    fetch = Selector("Fetch the rest", memory=False, children=[
+        *leg(FETCH_LEG, settings), TrackBlue(n, p.track, p.drive, start=p.arena.start),
+        SearchFromVantage(p.fetch, p.search, p.route, p.drive, p.arena)])
+    return Selector("Every ball held", memory=False, children=[
+        AllHeld(n), SuccessIsRunning("Until all held", fetch),
+        Success("Go home without the rest")])
+
+
 def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     """The mission's tree, built from the settings (see the drawing above)."""
     parts = settings.behaviours
@@ -76,11 +102,7 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
     home = Selector("Approach the basket", memory=False, children=[
-        AtBasket(),
-        Unstick(parts.progress, tag="home", index=None, drive=parts.drive, arena=parts.arena,
-                clear_m=parts.avoid.keep_off_m),
-        avoid_red(parts.avoid, parts.drive, parts.arena, corridor_m=parts.track.corridor_m,
-                  tag="home", goal_reach_m=parts.align.handoff_m),
+        AtBasket(), *leg(HOME_LEG, settings),
         AlignToGoal(parts.align, parts.drive, parts.arena),
         BackOff(None, parts.search, start=parts.arena.start,
                 basket=(parts.arena.green_x_m, 0.0)),
@@ -88,8 +110,12 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
-            Survey(settings.survey), Plan(settings.planner)]),
-        *(collect_ball(i, settings) for i in range(settings.planner.expected_blue)),
+            Survey(settings.survey), Plan(settings.planner, survey_routes(
+                parts.arena, parts.route, parts.arena.start))]),
+        *(step for i in range(settings.planner.expected_blue) for step in (
+            collect_ball(i, settings),
+            CheckPickup(parts.fetch, parts.memory, f"Check pick-up {i + 1}"))),
+        fetch_the_rest(settings),
         RotateRoughAngle(HOME, parts.rotate, parts.drive, basket=basket),
         home,
         Release(parts.release)])
@@ -98,7 +124,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                                                                         synchronise=False),
                     children=[ConfirmBalls(settings.confirm, parts.drive),
                               Localise(parts.localise, parts.arena, parts.drive),
-                              RememberRed(parts.memory), safely])
+                              RememberRed(parts.memory),
+                              WatchPickups(parts.fetch, parts.memory, parts.arena.start), safely])
 
 
 def command_filters(settings: Settings) -> list[CommandFilter]:

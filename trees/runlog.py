@@ -15,6 +15,7 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
 - ``/health`` (JSON): link, observation age, frames;
+- ``/mission`` (JSON): where each ball held was taken in, the balls missing, the route;
 - ``/camera/floor`` (JSON): the floor fitted in depth (the camera's pitch, roll, height and
   where they came from); the ``robot`` → ``camera`` transform follows it.
 Images are encoded on a worker thread so the tick loop does not wait for JPEG; on the
@@ -121,6 +122,7 @@ class TickView:
     link_healthy: bool
     balls: Sequence[ArenaBall]  # simulator: the truth; robot: the known green balls
     true_pose: tuple[float, float, float] | None = None
+    mission: dict[str, Any] = field(default_factory=dict)  # held, missing, the route
 
 
 def tick_view(runner: Runner, balls: Sequence[ArenaBall],
@@ -134,7 +136,8 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
                     running=[n.name for n in nodes], doing=nodes[-1].feedback_message,
                     statuses=runner.snapshot(), link_healthy=bool(runner.watch.get(LINK_HEALTHY)),
                     balls=balls, true_pose=None if true_pose is None else (
-                        float(true_pose[0]), float(true_pose[1]), float(true_pose[2])))
+                        float(true_pose[0]), float(true_pose[1]), float(true_pose[2])),
+                    mission=runner.mission_state())
 
 
 def _stamp(now: float) -> Timestamp:
@@ -207,6 +210,9 @@ class RunLog:
         self.health = _json_channel("/health", "corral.Health", {
             "link_healthy": {"type": "boolean"}, "observation_age_s": {"type": "number"},
             "frames": {"type": "integer"}, "images_dropped": {"type": "integer"}}, ctx)
+        self.mission = _json_channel("/mission", "corral.Mission", {
+            "held": {"type": "array"}, "missing": {"type": "array"},
+            "route": {"type": "object"}}, ctx)
         self.floor = _json_channel("/camera/floor", "corral.Floor", {
             "pitch_deg": {"type": "number"}, "roll_deg": {"type": "number"},
             "height_m": {"type": "number"}, "source": {"type": "string"},
@@ -302,6 +308,8 @@ class RunLog:
                           "filtered_by": list(v.filtered_by)}, log_time=ns)
         self.tree.log({"running": list(v.running), "doing": v.doing, "statuses": v.statuses},
                       log_time=ns)
+        if v.mission:
+            self.mission.log(v.mission, log_time=ns)
         age = None if obs is None else round(v.now - obs.arrival, 4)
         self.health.log({"link_healthy": v.link_healthy, "observation_age_s": age,
                          "frames": self.frames, "images_dropped": self.images_dropped},

@@ -21,10 +21,13 @@ from py_trees.common import Access, Status
 from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
+    HELD,
     INITIAL,
     KEYS,
     LINK_HEALTHY,
+    MISSING,
     RAW_OBSERVATION,
+    ROUTE,
     SENT,
     WANTED,
 )
@@ -123,6 +126,18 @@ class Runner:
         """
         return str(getattr(self.running_nodes()[-1], "stage", "other"))
 
+    def mission_state(self) -> dict[str, object]:
+        """What the mission holds and drives, as the logs show it (world frame, m)."""
+        def places(points: object) -> list[list[float]]:
+            return [[round(x, 3), round(y, 3)] for x, y in points]  # type: ignore[attr-defined]
+        route = self.watch.get(ROUTE)
+        held = [{"at": round(h.at, 3), "place": places([h.place])[0], "sure": h.sure}
+                for h in self.watch.get(HELD)]
+        return {"held": held, "missing": places(self.watch.get(MISSING)),
+                "route": {"leg": route.leg, "points": places(route.points),
+                          "replans": route.replans, "forced": route.forced,
+                          "stalls": route.stalls}}
+
     def running_path(self) -> list[str]:
         """Names from the root down the RUNNING behaviours to the deepest one."""
         return [node.name for node in self.running_nodes()]
@@ -159,7 +174,7 @@ class Runner:
                 "doing": nodes[-1].feedback_message,
                 "observation": obs.summary() if obs is not None else None,
                 "command": [round(v, 4) for v in cmd.values()],
-                "filtered": changed_by}) + "\n")
+                "filtered": changed_by, "mission": self.mission_state()}) + "\n")
         self.ticks += 1
         return self.root.status
 

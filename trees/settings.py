@@ -132,9 +132,12 @@ def _convert(tp: Any, meta: typing.Mapping[str, Any], value: Any) -> Any:
             raise ValueError
         return value
     if origin is tuple:
-        elem = typing.get_args(tp)[0]
+        args = typing.get_args(tp)
+        elem = args[0]
         if not isinstance(value, list) or not value:
             raise TypeError
+        if Ellipsis not in args and len(value) != len(args):
+            raise ValueError  # a fixed-length tuple: a point is [x, y]
         return tuple(_convert(elem, meta, v) for v in value)
     value = _scalar(tp, value)
     if tp is bool:

@@ -17,7 +17,11 @@ Changes to the 2019 model, and why:
   instead of being thrown out. The leg home does not count: the robot homes on the basket
   there, not on balls;
 - the dodge's extra distance is computed from how far the ball is from the leg, not a
-  fixed penalty, so a ball that barely grazes a leg costs less than one on it.
+  fixed penalty, so a ball that barely grazes a leg costs less than one on it;
+- a leg whose straight way the red balls block is driven as a route around them
+  (behaviours.algorithms.routes): given ``routed`` (the mission's), such a leg costs its
+  route's length at ``route_speed_mps`` instead of dodges, so the order and the driving
+  agree.
 
 The exact search is brute force over every order for small N and a dynamic program over
 (collected set, last stop, previous stop) for larger N: the previous stop is what the turn
@@ -28,6 +32,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -53,6 +58,7 @@ class PlannerSettings:
     dodge_switch_s: float = field(metadata={"range": (0.0, 10.0)})
     dodge_overhead_s: float = field(metadata={"range": (0.0, 30.0)})
     red_safe_range_m: float = field(metadata={"range": (0.0, 2.0)})
+    route_speed_mps: float = field(metadata={"range": (0.01, 5.0)})
     pickup_halfwidth_m: float = field(metadata={"range": (0.0, 0.5)})
     small_angle_deg: float = field(metadata={"range": (0.0, 45.0)})
     first_nudge_deg: float = field(metadata={"range": (0.0, 45.0)})
@@ -95,11 +101,16 @@ class Plan:
         return len(self.order) + self.unseen
 
 
+Routed = Callable[[Point, Point, list[Point]], "float | None"]
+"""The length of the route a leg a→b needs around the red balls, m; None: straight is clear."""
+
+
 class CostModel:
     """Leg costs, headings and on-the-way pick-ups between the start (node N) and N balls."""
 
     def __init__(self, blue: list[Point], red: list[Point], planner: PlannerSettings,
-                 start: Point = (0.0, 0.0), yaw0: float = 0.0) -> None:
+                 start: Point = (0.0, 0.0), yaw0: float = 0.0,
+                 routed: Routed | None = None) -> None:
         self.planner = planner
         self.n = n = len(blue)
         self.pts = pts = [*blue, start]
@@ -109,10 +120,17 @@ class CostModel:
         self.dodges = np.zeros((n + 1, n + 1), dtype=int)
         self.head = np.zeros((n + 1, n + 1))
         self.onway = np.zeros((n + 1, n + 1), dtype=np.int64)
-        for a, b in itertools.permutations(range(n + 1), 2):
+        self.routes: dict[tuple[int, int], float] = {}  # the routed legs' lengths, m
+        for a, b in sorted(itertools.permutations(range(n + 1), 2), key=lambda ab: ab[0] > ab[1]):
             self.head[a, b] = bearing(pts[a], pts[b])
+            length = None if routed is None or a > b else routed(pts[a], pts[b], red)
+            if a > b and routed is not None:
+                length = self.routes.get((b, a))
             cost, dodges = distance(pts[a], pts[b]) / planner.straight_speed_mps, 0
-            for r in red:
+            if length is not None:
+                self.routes[a, b] = length
+                cost = length / planner.route_speed_mps
+            for r in red if length is None else ():
                 extra = self.dodge_cost(r, pts[a], pts[b])
                 if extra is not None:
                     cost, dodges = cost + extra, dodges + 1
@@ -296,8 +314,11 @@ def rough_angles(model: CostModel, stops: list[int], others: list[Point]) -> tup
     return tuple(angles)
 
 
-def make_plan(obs: Observation, planner: PlannerSettings) -> Plan:
-    """Plan from a survey taken at the start pose (robot frame: start at origin, facing +x)."""
+def make_plan(obs: Observation, planner: PlannerSettings, routed: Routed | None = None) -> Plan:
+    """Plan from a survey taken at the start pose (robot frame: start at origin, facing +x).
+
+    ``routed``: the route lengths of legs the red balls block (see :class:`CostModel`).
+    """
     blue = [b.xy for b in obs.blue]
     red = [b.xy for b in obs.red]
     hidden = obs.blue_hidden_behind
@@ -308,7 +329,7 @@ def make_plan(obs: Observation, planner: PlannerSettings) -> Plan:
         behind = (front[0] * (reach + planner.hidden_gap_m) / reach,
                   front[1] * (reach + planner.hidden_gap_m) / reach)
         points, index = [*blue, behind], [*range(len(blue)), -1]
-        model = CostModel(points, red, planner)
+        model = CostModel(points, red, planner, routed=routed)
         rest = [k for k in range(len(blue)) if k != hidden]
         stops = min(([hidden, len(blue), *p] for p in itertools.permutations(rest)),
                     key=lambda st: model.route(st)[0])
@@ -316,7 +337,7 @@ def make_plan(obs: Observation, planner: PlannerSettings) -> Plan:
         full = len(blue) >= planner.expected_blue
         mode = "optimal" if planner.mode == "optimal" and full else "greedy"
         points, index = blue, list(range(len(blue)))
-        model = CostModel(points, red, planner)
+        model = CostModel(points, red, planner, routed=routed)
         stops = best_order(model) if mode == "optimal" else greedy_order(model)
     cost, dodges, got = model.route(stops)
     others = list(points)  # the tracker could mistake another blue ball for the target

@@ -1,0 +1,223 @@
+"""Knowing which balls it holds: WatchPickups, AllHeld, and the vantage-point search.
+
+A push that ends counts its ball held (TrackBlue adds where the mouth took it in to
+``/mission/held``). WatchPickups checks that: a blue ball seen on the floor near that place
+soon after was not taken in, so it leaves ``/mission/held`` for ``/mission/missing``,
+where it is kept where it is seen (a ball that rolled) and dropped once the camera looks
+at its place and does not see it. Home waits for AllHeld; before that the rest is
+fetched: a route to a missing ball, else SearchFromVantage, which looks from places that
+cover the arena instead of spinning in one, and gives up after ``give_up_s``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from corral.behaviours.algorithms.pickups import Held
+from corral.behaviours.algorithms.routes import clearance_grid, plan_route
+from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.blackboard import HELD, LANDMARKS, MISSING, PLAN, POSE, RED_MEMORY, TAKEN
+from corral.behaviours.config import (
+    ArenaSettings,
+    DriveCalibration,
+    FetchSettings,
+    MemorySettings,
+    RouteSettings,
+    SearchSettings,
+)
+from corral.behaviours.memory import in_view
+from corral.behaviours.route import remembered_reds
+from corral.perception.geometry import Point, Pose2, distance, from_frame
+
+
+class WatchPickups(MissionBehaviour):
+    """Always SUCCESS; on each new frame, checks recent pick-ups and the balls missing."""
+
+    commands = False  # gathers data: never moves the robot
+    reads = (HELD, MISSING, POSE, PLAN, TAKEN)
+    writes = (HELD, MISSING)
+
+    def __init__(self, fetch: FetchSettings, memory: MemorySettings, start: Pose2,
+                 name: str = "Watch pick-ups") -> None:
+        super().__init__(name)
+        self.fetch, self.memory, self.start = fetch, memory, start
+        self.unseen: dict[Point, int] = {}  # frames a missing ball's place was looked at
+        self.last_frame: int | None = None
+        self.last_at = -math.inf  # the newest pick-up already checked against the missing
+
+    def planned_left(self) -> list[Point]:
+        """The planned balls not yet taken in, world frame (another ball, not a missed one)."""
+        plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
+        return [] if plan is None else [from_frame(t, self.start[:2], self.start[2])
+                                        for k, t in enumerate(plan.targets) if k not in taken]
+
+    def update(self) -> Status:
+        """Refutes pick-ups seen on the floor; keeps the missing balls where they are seen."""
+        pose, obs, fetch, now = self.bb.get(POSE), self.obs, self.fetch, self.now
+        if pose is None or obs is None or obs.frame == self.last_frame:
+            return Status.SUCCESS
+        self.last_frame = obs.frame
+        held, missing = list(self.bb.get(HELD)), list(self.bb.get(MISSING))
+        seen = [pose.apply(b.xy) for b in obs.blue]
+        others = self.planned_left()
+        floor = [q for q in seen if all(distance(q, o) > fetch.plan_match_m for o in others)]
+        for h in [h for h in held if now - h.at <= fetch.recheck_s]:
+            q = min(floor, key=lambda q: distance(h.place, q), default=None)
+            if q is not None and distance(h.place, q) <= fetch.lost_m:
+                held.remove(h)
+                missing.append(q)
+        fresh = [h.place for h in held if h.at > self.last_at]  # pushed in since the last frame
+        self.last_at = max([self.last_at, *(h.at for h in held)])
+        missing = [m for m in missing if all(distance(m, p) > fetch.lost_m for p in fresh)]
+        kept = []
+        for m in missing:  # moved to where it is seen, or dropped once looked for in vain
+            q = min(seen, key=lambda q: distance(m, q), default=None)
+            if q is not None and distance(m, q) <= fetch.match_m:
+                self.unseen[q] = 0
+                kept.append(q)
+                continue
+            self.unseen[m] = self.unseen.get(m, 0) + in_view(self.memory, pose.relative(m))
+            if self.unseen[m] < fetch.unseen_frames:
+                kept.append(m)
+        self.bb.set(HELD, tuple(held))
+        self.bb.set(MISSING, tuple(kept))
+        self.feedback_message = f"{len(held)} held, {len(kept)} missing"
+        return Status.SUCCESS
+
+
+class CheckPickup(MissionBehaviour):
+    """RUNNING while backing off to look where an unsure pick-up was made; else SUCCESS.
+
+    A pick-up the camera did not see go in (``Held.sure`` false) is looked at: the robot
+    backs straight off until the place is ``look_margin_m`` inside the view, and watches
+    ``look_frames`` frames. WatchPickups takes a ball seen there out of ``/mission/held``;
+    none seen, the pick-up is sure. After ``check_s`` it counts as sure either way.
+    """
+
+    stage = "search"
+
+    reads = (HELD, POSE)
+    writes = (HELD,)
+
+    def __init__(self, fetch: FetchSettings, memory: MemorySettings, name: str) -> None:
+        super().__init__(name)
+        self.fetch, self.memory = fetch, memory
+        self.checking: Held | None = None
+        self.began, self.frames, self.last_frame = 0.0, 0, -1
+
+    def confirm(self, h: Held) -> None:
+        """Marks ``h`` sure."""
+        self.bb.set(HELD, tuple(Held(x.place, True, x.at) if x == h else x
+                                for x in self.bb.get(HELD)))
+
+    def update(self) -> Status:
+        """Backs off to look at the newest unsure pick-up; SUCCESS once it is settled."""
+        pose, fetch, now = self.bb.get(POSE), self.fetch, self.now
+        unsure = [h for h in self.bb.get(HELD) if not h.sure]
+        if not unsure or pose is None:
+            self.feedback_message = "every pick-up seen"
+            return Status.SUCCESS
+        h = unsure[-1]
+        if h != self.checking:
+            self.checking, self.began, self.frames = h, now, 0
+        rel = pose.relative(h.place)
+        looking = in_view(self.memory, rel) and \
+            rel[0] >= self.memory.visible_from_m + fetch.look_margin_m
+        if looking and self.obs is not None and self.obs.frame != self.last_frame:
+            self.frames += 1
+        self.last_frame = -1 if self.obs is None else self.obs.frame
+        if self.frames >= fetch.look_frames or now - self.began > fetch.check_s:
+            self.confirm(h)
+            self.feedback_message = "not on the floor: held"
+            return Status.SUCCESS
+        self.drive(forward=0.0 if looking else -fetch.check_speed)
+        self.feedback_message = "looking at the pick-up" if looking else \
+            "backing off to look at the pick-up"
+        return Status.RUNNING
+
+
+class AllHeld(Condition):
+    """SUCCESS when every expected ball is held."""
+
+    reads = (HELD,)
+
+    def __init__(self, expected: int, name: str = "Every ball held?") -> None:
+        super().__init__(name)
+        self.expected = expected
+
+    def update(self) -> Status:
+        """SUCCESS when ``/mission/held`` has every ball."""
+        held = len(self.bb.get(HELD))
+        self.feedback_message = f"{held} of {self.expected} held"
+        return Status.SUCCESS if held >= self.expected else Status.FAILURE
+
+
+class SearchFromVantage(MissionBehaviour):
+    """RUNNING while driving to a vantage point or turning there; FAILURE once given up.
+
+    The vantage points are taken nearest first; at each the robot turns ``look_deg``. The
+    branches before it (tracking a blue ball seen) take over as soon as one shows. After
+    the last point, or ``give_up_s`` from its first tick, FAILURE: it goes home without.
+    """
+
+    stage = "search"
+
+    reads = (POSE, RED_MEMORY, LANDMARKS)
+
+    def __init__(self, fetch: FetchSettings, search: SearchSettings, route: RouteSettings,
+                 drive: DriveCalibration, arena: ArenaSettings) -> None:
+        super().__init__("SearchFromVantage")
+        self.fetch, self.search, self.route, self.cal, self.arena = \
+            fetch, search, route, drive, arena
+        self.began: float | None = None
+        self.left: list[Point] = []
+        self.points: tuple[Point, ...] = ()
+        self.turned, self.last = 0.0, 0.0
+
+    def next_point(self, here: Point) -> None:
+        """Plans the way to the nearest vantage point not yet looked from."""
+        self.left.sort(key=lambda p: distance(p, here))
+        goal = self.left[0]
+        reds = remembered_reds(Pose2(*self.bb.get(POSE)), self.bb.get(RED_MEMORY),
+                               self.bb.get(LANDMARKS), self.fetch.match_m)
+        grid = clearance_grid(reds, self.arena, self.route)
+        self.points = plan_route(here, goal, self.route.waypoint_m, grid) or (here, goal)
+        self.turned = 0.0
+
+    def update(self) -> Status:
+        """Drives to the next vantage point, then turns there; FAILURE once given up."""
+        pose, now, cfg = self.bb.get(POSE), self.now, self.route
+        if self.began is None:
+            self.began, self.left, self.last = now, list(self.fetch.vantage), now
+            if pose is not None:
+                self.next_point(pose.xy)
+        dt, self.last = now - self.last, now
+        if not self.left or now - self.began > self.fetch.give_up_s:
+            self.drive()
+            self.feedback_message = f"given up after {now - self.began:.0f} s"
+            return Status.FAILURE
+        if pose is None:
+            self.drive()
+            return Status.RUNNING
+        self.points = tuple(p for p in self.points if distance(pose.xy, p) > cfg.waypoint_m)
+        if self.points:
+            ahead = pose.relative(self.points[0])
+            forward, left = self.cal.toward(*ahead, cfg.speed)
+            turn = clamp(cfg.turn_gain * math.atan2(ahead[1], ahead[0]), cfg.max_turn)
+            self.drive(forward=forward, left=left, turn=turn)
+            self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
+            return Status.RUNNING
+        self.turned += self.cal.turn_rate(self.search.turn_speed) * min(dt, 0.5)
+        if self.turned >= math.radians(self.fetch.look_deg):
+            self.left.pop(0)
+            if self.left:
+                self.next_point(pose.xy)
+            self.drive()
+            self.feedback_message = "looked: on to the next"
+            return Status.RUNNING
+        self.drive(turn=self.search.turn_speed)
+        self.feedback_message = f"looking from ({self.left[0][0]:.1f}, " \
+            f"{self.left[0][1]:+.1f}): {math.degrees(self.turned):.0f}°"
+        return Status.RUNNING

@@ -1,0 +1,223 @@
+"""FollowRoute and ProgressGuard: each leg driven as a route around the red balls remembered.
+
+A leg goes to a planned ball, home to the basket, or to a ball that must be fetched. Its
+target is where the pose puts it (a ball seen near there refines it: one that rolled is
+re-planned at its new place). When the straight way passes every red ball by ``pass_m``
+the reflexes (TrackBlue, AlignToGoal, AvoidRed) drive it as tuned; else FollowRoute plans
+a route on the clearance grid (behaviours.algorithms.routes), commits to it, and plans
+again only when a red ball blocks it, the pose jumps, or the target moves. ProgressGuard
+watches every leg: one that gets no nearer its goal for ``guard_window_s`` (a dodge that
+livelocks between two red balls) is routed anew around the place it stalled at.
+"""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from corral.behaviours.algorithms.routes import (
+    Route,
+    clearance_grid,
+    path_blocked,
+    plan_route,
+    short_of,
+    straight_clear,
+)
+from corral.behaviours.base import MissionBehaviour, clamp
+from corral.behaviours.blackboard import (
+    LANDMARKS,
+    MISSING,
+    PLAN,
+    POSE,
+    PUSHING,
+    RED_MEMORY,
+    ROUTE,
+    TAKEN,
+)
+from corral.behaviours.config import (
+    AlignSettings,
+    ArenaSettings,
+    DriveCalibration,
+    FetchSettings,
+    RouteSettings,
+)
+from corral.behaviours.plan import planned_target
+from corral.perception.geometry import Point, Pose2, distance
+
+HOME, FETCH = "home", "fetch"
+PAUSED_S = 1.0  # the guard not ticked this long (a halt, another branch): its watch restarts
+
+
+def remembered_reds(pose: Pose2, near: tuple[Point, ...],
+                    landmarks: tuple[tuple[str, float, float], ...], match_m: float
+                    ) -> list[Point]:
+    """The red balls remembered near (robot frame) and the survey's, in the world frame."""
+    here = [pose.apply(p) for p in near]
+    surveyed = [(x, y) for colour, x, y in landmarks if colour == "red"]
+    return here + [p for p in surveyed if all(distance(p, q) > match_m for q in here)]
+
+
+class Leg(MissionBehaviour):
+    """What the route's behaviours share: the leg's target and the red balls, world frame."""
+
+    reads = (POSE, RED_MEMORY, LANDMARKS, PLAN, TAKEN, MISSING, ROUTE)
+    writes = (ROUTE,)
+
+    def __init__(self, name: str, leg: int | str, route: RouteSettings, arena: ArenaSettings,
+                 align: AlignSettings, fetch: FetchSettings) -> None:
+        super().__init__(name)
+        self.leg, self.route, self.arena, self.fetch = leg, route, arena, fetch
+        self.tag = leg if isinstance(leg, str) else str(leg + 1)
+        self.reach = {HOME: align.handoff_m, FETCH: route.fetch_approach_m}.get(
+            self.tag, route.approach_m)
+
+    @property
+    def stage(self) -> str:  # type: ignore[override]
+        """The stage whose time a tick of this leg counts to."""
+        return {HOME: "home", FETCH: "search"}.get(self.tag, "approach")
+
+    def target(self, pose: Pose2) -> Point | None:
+        """Where the leg goes, world frame: the ball (refined by a sighting), or the basket."""
+        if self.leg == HOME:
+            return (self.arena.green_x_m, 0.0)
+        if self.leg == FETCH:
+            known = self.bb.get(MISSING)
+            known_at = min(known, key=lambda p: distance(p, pose.xy), default=None)
+        else:
+            known_at = planned_target(self.bb.get(PLAN), int(self.leg), self.arena.start,
+                                      self.bb.get(TAKEN))
+        seen = [pose.apply(b.xy) for b in (self.obs.blue if self.obs is not None else ())]
+        if known_at is None:
+            return None
+        near = [p for p in seen if distance(p, known_at) <= self.fetch.match_m]
+        return min(near, key=lambda p: distance(p, known_at), default=known_at)
+
+    def reds(self, pose: Pose2) -> list[Point]:
+        """The red balls remembered near, and the survey's, world frame."""
+        return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
+                               self.fetch.match_m)
+
+    def current(self) -> Route:
+        """This leg's route so far (a route of another leg is not this one's)."""
+        route = self.bb.get(ROUTE)
+        return route if route.leg == self.tag else Route(self.tag)
+
+
+class FollowRoute(Leg):
+    """RUNNING while driving a route's waypoints; FAILURE when the leg needs no route.
+
+    FAILURE (the reflexes act) during a push, when the target is within reach, the straight
+    way is clear (by ``hysteresis_m`` more once following: no flapping; not after a stall,
+    nor when fetching: then the route is driven to its end), or no route exists. While
+    RUNNING it moves holonomically toward the next waypoint and turns to face the target,
+    so the camera sees it; the route is kept until it is blocked.
+    """
+
+    def __init__(self, leg: int | str, route: RouteSettings, drive: DriveCalibration,
+                 arena: ArenaSettings, align: AlignSettings, fetch: FetchSettings) -> None:
+        super().__init__(f"FollowRoute {leg if isinstance(leg, str) else leg + 1}", leg,
+                         route, arena, align, fetch)
+        self.cal = drive
+        self.last: Point | None = None
+
+    reads = (*Leg.reads, PUSHING)
+
+    def why_plan(self, r: Route, here: Point, target: Point, reds: list[Point]) -> str | None:
+        """Why the route must be planned (again) now, or None to keep it."""
+        if not r.points:
+            return "planned"
+        if r.target is None or distance(r.target, target) > self.route.target_moved_m:
+            return "target moved"
+        if self.last is not None and distance(self.last, here) > self.route.jump_m:
+            return "pose jumped"
+        if path_blocked((here, *r.points), reds, self.route.blocked_m):
+            return "blocked"
+        return None
+
+    def update(self) -> Status:
+        """Plans when it must, then drives to the next waypoint facing the target."""
+        pose, cfg = self.bb.get(POSE), self.route
+        target = None if pose is None else self.target(pose)
+        if pose is None or target is None:
+            self.feedback_message = "no target"
+            return Status.FAILURE
+        here, r, reds = pose.xy, self.current(), self.reds(pose)
+        committed = r.forced or self.tag == FETCH
+        there = distance(here, target) <= self.reach + cfg.waypoint_m
+        margin = cfg.pass_m + (cfg.hysteresis_m if r.points else 0.0)  # no flapping
+        if self.bb.get(PUSHING):
+            self.feedback_message = "pushing"
+            return Status.FAILURE
+        if there or (not committed and straight_clear(
+                here, short_of(here, target, self.reach), reds, margin)):
+            self.bb.set(ROUTE, Route(self.tag, keep_out=r.keep_out, stalls=r.stalls))
+            self.feedback_message = "there" if there else "straight way clear"
+            return Status.FAILURE
+        why, self.last = self.why_plan(r, here, target, reds), here
+        if why is not None:
+            grid = clearance_grid(reds, self.arena, cfg, r.keep_out)
+            points = plan_route(here, target, self.reach, grid)
+            if points is None:
+                self.bb.set(ROUTE, Route(self.tag, keep_out=r.keep_out, stalls=r.stalls))
+                self.feedback_message = "no route"
+                return Status.FAILURE
+            r = Route(self.tag, points, target, r.replans + 1, r.forced, r.keep_out, r.stalls)
+        points = r.points
+        while points and distance(here, points[0]) <= cfg.waypoint_m:
+            points = points[1:]
+        self.bb.set(ROUTE, Route(r.leg, points, r.target, r.replans, r.forced, r.keep_out,
+                                 r.stalls))
+        if not points:
+            self.feedback_message = "route's end"
+            return Status.FAILURE
+        ahead, facing = pose.relative(points[0]), pose.relative(target)
+        forward, left = self.cal.toward(*ahead, cfg.speed)
+        self.drive(forward=forward, left=left,
+                   turn=clamp(cfg.turn_gain * math.atan2(facing[1], facing[0]), cfg.max_turn))
+        self.feedback_message = f"{why or 'route'}: to ({points[0][0]:.2f}, " \
+            f"{points[0][1]:+.2f}), {len(points)} left, plan {r.replans}"
+        return Status.RUNNING
+
+
+class ProgressGuard(Leg):
+    """FAILURE while the leg gets nearer its goal; RUNNING for one tick when it stalls.
+
+    A leg farther than ``guard_far_m`` from its goal that gets no ``guard_progress_m``
+    nearer in ``guard_window_s`` (the reflexes stepping from one red ball's lane into the
+    next one's) has stalled: the route is forced (followed to its end, whatever the
+    straight way looks like) and keeps ``guard_keep_out_m`` off the place ahead where it
+    stalled. That tick it stops, so the tick log and ``run.mcap`` show it ran.
+    """
+
+    def __init__(self, leg: int | str, route: RouteSettings, arena: ArenaSettings,
+                 align: AlignSettings, fetch: FetchSettings) -> None:
+        super().__init__(f"Progress guard {leg if isinstance(leg, str) else leg + 1}", leg,
+                         route, arena, align, fetch)
+        self.anchor: tuple[float, float] | None = None  # (when, how far from the goal)
+        self.last = -math.inf
+
+    def update(self) -> Status:
+        """Watches the distance to the goal; forces a new route when it stalls."""
+        pose, cfg, now = self.bb.get(POSE), self.route, self.now
+        target = None if pose is None else self.target(pose)
+        paused, self.last = now - self.last > PAUSED_S, now
+        if pose is None or target is None:
+            self.anchor = None
+            return Status.FAILURE
+        d = distance(pose.xy, target)
+        if d <= max(cfg.guard_far_m, self.reach) or paused or self.anchor is None or \
+                d < self.anchor[1] - cfg.guard_progress_m:
+            self.anchor = (now, d)
+            return Status.FAILURE
+        if now - self.anchor[0] < cfg.guard_window_s:
+            return Status.FAILURE
+        self.anchor = (now, d)
+        r = self.current()
+        place = short_of(pose.xy, target, max(0.0, d - cfg.guard_ahead_m))
+        self.bb.set(ROUTE, Route(self.tag, (), target, r.replans, True,
+                                 (*r.keep_out, place)[-3:], r.stalls + 1))
+        self.drive()
+        self.feedback_message = f"no progress in {cfg.guard_window_s:.0f} s: a new route " \
+            f"round ({place[0]:.2f}, {place[1]:+.2f}), stall {r.stalls + 1}"
+        return Status.RUNNING
