@@ -204,6 +204,8 @@ class RouteSettings:
     speed: float = field(metadata={"range": (0.05, 1.0)})
     turn_gain: float = field(metadata={"range": (0.0, 10.0)})
     max_turn: float = field(metadata={"range": (0.0, 1.0)})
+    face_deg: float = field(metadata={"range": (1.0, 90.0)})
+    face_from_m: float = field(metadata={"range": (0.0, 3.0)})
     guard_window_s: float = field(metadata={"range": (0.5, 60.0)})
     guard_progress_m: float = field(metadata={"range": (0.01, 2.0)})
     guard_far_m: float = field(metadata={"range": (0.0, 5.0)})
@@ -216,6 +218,7 @@ class FetchSettings:
     """Config key ``behaviours.fetch``: balls not held at the end of the plan."""
     vantage: tuple[tuple[float, float], ...] = field(metadata={"range": (-50.0, 50.0)})
     look_deg: float = field(metadata={"range": (10.0, 720.0)})
+    turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     give_up_s: float = field(metadata={"range": (0.0, 600.0)})
     lost_m: float = field(metadata={"range": (0.05, 2.0)})
     recheck_s: float = field(metadata={"range": (0.0, 60.0)})

@@ -1,8 +1,9 @@
 """Knowing which balls it holds: WatchPickups, AllHeld, and the vantage-point search.
 
 A push that ends counts its ball held (TrackBlue adds where the mouth took it in to
-``/mission/held``). WatchPickups checks that: a blue ball seen on the floor near that place
-soon after was not taken in, so it leaves ``/mission/held`` for ``/mission/missing``,
+``/mission/held``, and whether the camera saw it go in). WatchPickups checks one it did
+not see: a blue ball seen on the floor near that place soon after was not taken in, so it
+leaves ``/mission/held`` for ``/mission/missing``,
 where it is kept where it is seen (a ball that rolled) and dropped once the camera looks
 at its place and does not see it. Home waits for AllHeld; before that the rest is
 fetched: a route to a missing ball, else SearchFromVantage, which looks from places that
@@ -25,7 +26,6 @@ from corral.behaviours.config import (
     FetchSettings,
     MemorySettings,
     RouteSettings,
-    SearchSettings,
 )
 from corral.behaviours.memory import in_view
 from corral.behaviours.route import remembered_reds
@@ -33,7 +33,12 @@ from corral.perception.geometry import Point, Pose2, distance, from_frame
 
 
 class WatchPickups(MissionBehaviour):
-    """Always SUCCESS; on each new frame, checks recent pick-ups and the balls missing."""
+    """Always SUCCESS; on each new frame, checks recent unsure pick-ups and the balls missing.
+
+    A pick-up seen (``sure``) is not undone by a ball seen near it: measured on tuning
+    arenas 0-199 (varied), all 9 such refutations were wrong (another ball, or a pose
+    error), and each cost a vantage search.
+    """
 
     commands = False  # gathers data: never moves the robot
     reads = (HELD, MISSING, POSE, PLAN, TAKEN)
@@ -63,7 +68,7 @@ class WatchPickups(MissionBehaviour):
         seen = [pose.apply(b.xy) for b in obs.blue]
         others = self.planned_left()
         floor = [q for q in seen if all(distance(q, o) > fetch.plan_match_m for o in others)]
-        for h in [h for h in held if now - h.at <= fetch.recheck_s]:
+        for h in [h for h in held if not h.sure and now - h.at <= fetch.recheck_s]:
             q = min(floor, key=lambda q: distance(h.place, q), default=None)
             if q is not None and distance(h.place, q) <= fetch.lost_m:
                 held.remove(h)
@@ -138,6 +143,17 @@ class CheckPickup(MissionBehaviour):
         return Status.RUNNING
 
 
+class BlueInView(Condition):
+    """SUCCESS when a blue ball is in view: fetching, the reflexes act only then."""
+
+    def __init__(self, name: str = "Blue ball in view?") -> None:
+        super().__init__(name)
+
+    def update(self) -> Status:
+        """SUCCESS when this tick's Observation shows a blue ball."""
+        return Status.SUCCESS if self.obs is not None and self.obs.blue else Status.FAILURE
+
+
 class AllHeld(Condition):
     """SUCCESS when every expected ball is held."""
 
@@ -166,11 +182,10 @@ class SearchFromVantage(MissionBehaviour):
 
     reads = (POSE, RED_MEMORY, LANDMARKS)
 
-    def __init__(self, fetch: FetchSettings, search: SearchSettings, route: RouteSettings,
-                 drive: DriveCalibration, arena: ArenaSettings) -> None:
+    def __init__(self, fetch: FetchSettings, route: RouteSettings, drive: DriveCalibration,
+                 arena: ArenaSettings) -> None:
         super().__init__("SearchFromVantage")
-        self.fetch, self.search, self.route, self.cal, self.arena = \
-            fetch, search, route, drive, arena
+        self.fetch, self.route, self.cal, self.arena = fetch, route, drive, arena
         self.began: float | None = None
         self.left: list[Point] = []
         self.points: tuple[Point, ...] = ()
@@ -209,7 +224,7 @@ class SearchFromVantage(MissionBehaviour):
             self.drive(forward=forward, left=left, turn=turn)
             self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
             return Status.RUNNING
-        self.turned += self.cal.turn_rate(self.search.turn_speed) * min(dt, 0.5)
+        self.turned += self.cal.turn_rate(self.fetch.turn_speed) * min(dt, 0.5)
         if self.turned >= math.radians(self.fetch.look_deg):
             self.left.pop(0)
             if self.left:
@@ -217,7 +232,7 @@ class SearchFromVantage(MissionBehaviour):
             self.drive()
             self.feedback_message = "looked: on to the next"
             return Status.RUNNING
-        self.drive(turn=self.search.turn_speed)
+        self.drive(turn=self.fetch.turn_speed)
         self.feedback_message = f"looking from ({self.left[0][0]:.1f}, " \
             f"{self.left[0][1]:+.1f}): {math.degrees(self.turned):.0f}°"
         return Status.RUNNING

@@ -123,6 +123,17 @@ class FollowRoute(Leg):
 
     reads = (*Leg.reads, PUSHING)
 
+    def face(self, pose: Pose2, target: Point) -> bool:
+        """Turns on the spot to a target the camera could see but does not face; True then."""
+        rel = pose.relative(target)
+        bearing = math.atan2(rel[1], rel[0])
+        if math.hypot(*rel) < self.route.face_from_m or \
+                abs(bearing) <= math.radians(self.route.face_deg):
+            return False
+        self.drive(turn=math.copysign(self.route.max_turn, bearing))
+        self.feedback_message = f"facing the target: {math.degrees(bearing):+.0f}°"
+        return True
+
     def why_plan(self, r: Route, here: Point, target: Point, reds: list[Point]) -> str | None:
         """Why the route must be planned (again) now, or None to keep it."""
         if not r.points:
@@ -153,7 +164,7 @@ class FollowRoute(Leg):
                 here, short_of(here, target, self.reach), reds, margin)):
             self.bb.set(ROUTE, Route(self.tag, keep_out=r.keep_out, stalls=r.stalls))
             self.feedback_message = "there" if there else "straight way clear"
-            return Status.FAILURE
+            return Status.RUNNING if there and self.face(pose, target) else Status.FAILURE
         why, self.last = self.why_plan(r, here, target, reds), here
         if why is not None:
             grid = clearance_grid(reds, self.arena, cfg, r.keep_out)
@@ -170,7 +181,7 @@ class FollowRoute(Leg):
                                  r.stalls))
         if not points:
             self.feedback_message = "route's end"
-            return Status.FAILURE
+            return Status.RUNNING if self.face(pose, target) else Status.FAILURE
         ahead, facing = pose.relative(points[0]), pose.relative(target)
         forward, left = self.cal.toward(*ahead, cfg.speed)
         self.drive(forward=forward, left=left,

@@ -76,7 +76,7 @@ planner:                      # the route cost model (this robot as the behaviou
   dodge_switch_s: 0.3         # time lost per motion switch (the wheels' response and latency), s
   dodge_overhead_s: 1.0       # fixed overhead per dodge (the turn back), s
   red_safe_range_m: 0.30      # a red ball nearer than this to a leg forces a dodge, m
-  route_speed_mps: 0.36       # mean speed on a leg driven as a route round the red balls (behaviours.route: its wheel command at the calibrated speeds), m/s
+  route_speed_mps: 0.42       # mean speed on a leg driven as a route round the red balls (behaviours.route: its wheel command at the calibrated speeds), m/s
   pickup_halfwidth_m: 0.10    # a blue ball this near a leg is collected on the way, m
   small_angle_deg: 5.0        # rough turns smaller than this become 0, deg
   first_nudge_deg: 5.0        # first turn is nudged this far away from the neighbouring ball, deg
@@ -230,9 +230,11 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     waypoint_m: 0.12          # a waypoint this near is reached, m
     jump_m: 0.20              # the pose jumping this far in one tick (a landmark fix): plan again, m
     target_moved_m: 0.25      # the target moving this far since the route was planned (a ball that rolled): plan again, m
-    speed: 0.6                # largest wheel command on a route, fraction
+    speed: 0.9                # largest wheel command on a route, fraction
     turn_gain: 1.2            # turn command per rad of the target's bearing, so the camera keeps it in view, 1/rad
     max_turn: 0.4             # ... at most, fraction
+    face_deg: 25.0            # at a route's end a target this far off the heading is turned to first (the camera sees 43° either side) ..., deg
+    face_from_m: 0.5          # ... when it is this far or farther (nearer, the camera cannot see it anyway), m
     guard_window_s: 4.0       # progress guard: a leg that gets no nearer its goal in this long ..., s
     guard_progress_m: 0.25    # ... by this much ..., m
     guard_far_m: 0.9          # ... while the goal is farther than this (near it, lining up and squaring up take time), m
@@ -240,10 +242,11 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     guard_ahead_m: 0.45       # ... that place being this far toward the goal from where the leg stood, m
   fetch:                      # Every ball held: balls not held when the plan is done are fetched before going home
     vantage: [[1.6, 0.0], [3.0, 0.8], [3.0, -0.8], [4.2, 0.0]]  # places a lost ball is looked for from, nearest first (world x, y), m
-    look_deg: 360.0           # at each, the robot turns this far, deg
-    give_up_s: 45.0           # fetching gives up and goes home after this long, s
+    look_deg: 360.0           # at each, the robot turns this far ..., deg
+    turn_speed: 0.6           # ... at this command, fraction
+    give_up_s: 25.0           # fetching gives up and goes home after this long (a ball the roller took in unseen may not exist on the floor), s
     lost_m: 0.70              # a blue ball seen this near where a ball was taken in (the camera sees from 0.55 m ahead of the centre) ..., m
-    recheck_s: 6.0            # ... within this long after: that pick-up was missed (the ball is on the floor), s
+    recheck_s: 6.0            # ... within this long after a pick-up the camera did not see go in: it was missed (the ball is on the floor), s
     plan_match_m: 0.30        # ... unless it is this near another planned ball not yet taken in, m
     match_m: 0.40             # a ball on the floor seen again this near where it was known has moved there, m
     unseen_frames: 8          # a ball on the floor where the camera looks and does not see it for this many frames is not there, count

@@ -15,9 +15,7 @@ from corral.trees.simulate import simulate
 
 HARD = Path(__file__).parent / "scenarios" / "hard"
 GOAL_S = 45.0  # the goal for each hard arena
-MISSES = {  # (layout, perception) still over the goal: why, as measured
-    ("red_screen", "render"): "54.3 s: the lane dodges home step into the next red's lane",
-}
+MISSES: dict[tuple[str, str], str] = {}  # (layout, perception) still over the goal: why
 
 
 def _cases() -> list:

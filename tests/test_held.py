@@ -52,8 +52,8 @@ def test_a_pick_up_seen_stays_held(b, board):
     assert board.get(K.HELD) == (Held((0.61, 0.0), True, 0.0),) and board.get(K.MISSING) == ()
 
 
-def test_a_ball_seen_on_the_floor_after_its_push_was_not_taken_in(b, board):
-    board.set(K.HELD, (Held((0.61, 0.0), True, 0.0),))
+def test_a_ball_seen_on_the_floor_after_an_unsure_push_was_not_taken_in(b, board):
+    board.set(K.HELD, (Held((0.61, 0.0), False, 0.0),))
     watch = _watch(b)
     _frames(board, watch, n=3)
     _frames(board, watch, blue=[(0.6, 0.1)])  # rolled on: at 1.05 m, 0.45 m from 0.61
@@ -61,21 +61,28 @@ def test_a_ball_seen_on_the_floor_after_its_push_was_not_taken_in(b, board):
     assert distance(board.get(K.MISSING)[0], (1.05, 0.1)) < 1e-9
 
 
-def test_a_ball_seen_long_after_its_pick_up_does_not_undo_it(b, board):
+def test_a_pick_up_seen_is_not_undone_by_a_ball_near_it(b, board):
     board.set(K.HELD, (Held((0.61, 0.0), True, 0.0),))
+    watch = _watch(b)
+    _frames(board, watch, blue=[(0.6, 0.1)])
+    assert board.get(K.HELD) == (Held((0.61, 0.0), True, 0.0),) and board.get(K.MISSING) == ()
+
+
+def test_a_ball_seen_long_after_its_pick_up_does_not_undo_it(b, board):
+    board.set(K.HELD, (Held((0.61, 0.0), False, 0.0),))
     watch = _watch(b)
     _frames(board, watch, n=int((b.fetch.recheck_s + 1) / board.dt))
     _frames(board, watch, blue=[(0.6, 0.1)])
-    assert board.get(K.HELD) == (Held((0.61, 0.0), True, 0.0),)
+    assert board.get(K.HELD) == (Held((0.61, 0.0), False, 0.0),)
 
 
 def test_another_planned_ball_near_the_pick_up_is_not_the_missed_one(b, board):
     board.plan(targets=((0.6, 0.1), (3, 1), (3, -1)))  # survey frame: the start is (0.45, 0)
     board.set(K.TAKEN, (1,))
-    board.set(K.HELD, (Held((0.61, 0.0), True, 0.0),))
+    board.set(K.HELD, (Held((0.61, 0.0), False, 0.0),))
     watch = _watch(b)
     _frames(board, watch, blue=[(0.6, 0.1)])
-    assert board.get(K.HELD) == (Held((0.61, 0.0), True, 0.0),)
+    assert board.get(K.HELD) == (Held((0.61, 0.0), False, 0.0),)
 
 
 def test_a_missing_ball_is_kept_where_it_is_seen_and_dropped_when_not_there(b, board):
@@ -114,14 +121,14 @@ def test_with_a_ball_missing_it_goes_back_for_it(settings):
     board.set(K.HELD, _held((2.0, 0.5), (3.0, -0.5)))
     board.set(K.MISSING, ((2.0, -1.0),))
     tree = fetch_the_rest(settings)
-    before = distance((4.0, 0.0), (2.0, -1.0))
-    for _ in range(int(2.5 / board.dt)):
+    for _ in range(int(10 / board.dt)):
         assert board.tick(tree)[0] == Status.RUNNING
-        assert tree.tip().name == "FollowRoute fetch"
+        if tree.tip().name != "FollowRoute fetch":
+            break
     pose = board.get(K.POSE)
-    assert distance(pose[:2], (2.0, -1.0)) < before - 0.5
+    assert distance(pose[:2], (2.0, -1.0)) <= b.route.fetch_approach_m + 2 * b.route.waypoint_m
     facing = math.atan2(-1.0 - pose[1], 2.0 - pose[0])
-    assert abs(math.remainder(facing - pose[2], 2 * math.pi)) < 1.5  # from 2.7 rad off
+    assert abs(math.remainder(facing - pose[2], 2 * math.pi)) < 0.5  # it looks at the place
 
 
 def test_all_held_it_goes_home(settings, board):
@@ -130,7 +137,7 @@ def test_all_held_it_goes_home(settings, board):
 
 
 def _search(b) -> SearchFromVantage:
-    return SearchFromVantage(b.fetch, b.search, b.route, b.drive, b.arena)
+    return SearchFromVantage(b.fetch, b.route, b.drive, b.arena)
 
 
 def test_the_search_looks_from_each_vantage_point_nearest_first(b):
@@ -150,7 +157,7 @@ def test_the_search_looks_from_each_vantage_point_nearest_first(b):
                 turned_at.append(board.get(K.POSE)[:2])
             assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0  # turning on the spot
     assert visits[0] == (4.2, 0.0)  # the nearest
-    assert len(visits) >= 3 and len(set(visits)) == len(visits)
+    assert len(visits) >= 3 and len(set(visits)) == len(visits)  # in give_up_s
     assert all(distance(p, q) <= 2 * b.route.waypoint_m + b.route.grid_m
                for p, q in zip(visits, turned_at, strict=True))
 

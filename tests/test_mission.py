@@ -67,7 +67,7 @@ def test_tree_has_the_mission_shape(settings):
     for name in ("Remember red balls", "Safety guard", "Stop", "Run", "Survey, then Plan",
                  "Rotate to ball 1", "AvoidRed 1", "TrackBlue 1", "SearchBlue 1",
                  "Ball 3", "Rotate home", "AvoidRed home", "AlignToGoal", "SearchGoal",
-                 "Release"):
+                 "Release", "FollowRoute 1", "Progress guard home", "Every ball held"):
         assert name in text, name
     names = [n.name for n in root.iterate()]
     assert len(names) == len(set(names))  # unique: tree.json snapshots key on them
@@ -149,9 +149,25 @@ def test_tick_log_lines(settings):
     lines = [json.loads(x) for x in script.log.getvalue().splitlines()]
     assert [x["tick"] for x in lines] == list(range(len(lines)))
     last = lines[-1]
-    assert set(last) == {"tick", "t", "running", "observation", "command", "filtered", "doing"}
+    assert set(last) == {"tick", "t", "running", "observation", "command", "filtered", "doing",
+                         "mission"}
     assert last["running"][0] == "Mission" and len(last["command"]) == 5
     assert len(last["observation"]["blue"]) == 3
+    assert last["mission"]["held"] == [] and last["mission"]["missing"] == []
+    assert set(last["mission"]["route"]) == {"leg", "points", "replans", "forced", "stalls"}
+
+
+def test_the_logs_carry_what_is_held(settings, tmp_path):
+    """A whole mission: the tick log's last line and run.mcap's /mission hold every pick-up."""
+    from mcap.reader import make_reader
+    result = simulate(_model(settings), generate(3), tmp_path)
+    assert result.summary["success"]
+    last = json.loads((tmp_path / "ticks.jsonl").read_text().splitlines()[-1])
+    assert len(last["mission"]["held"]) == 3
+    with open(tmp_path / "run.mcap", "rb") as f:
+        held = [json.loads(m.data)["held"] for _, ch, m in make_reader(f).iter_messages()
+                if ch.topic == "/mission"]
+    assert held and len(held[-1]) == 3 and all(h["sure"] in (True, False) for h in held[-1])
 
 
 # -- whole missions in the embedded world ---------------------------------------------------
@@ -272,6 +288,10 @@ def test_sim_bad_scenario_is_one_line(tmp_path):
 def test_tree_prints_dot_and_statuses(tmp_path):
     proc = _corral("tree")
     assert proc.returncode == 0 and "TrackBlue 1" in proc.stdout
+    for leg in ("1", "2", "3", "home", "fetch"):  # every leg: routed, and watched for progress
+        assert f"FollowRoute {leg}" in proc.stdout and f"Progress guard {leg}" in proc.stdout
+    for step in ("Watch pick-ups", "Check pick-up 3", "Every ball held?", "SearchFromVantage"):
+        assert step in proc.stdout
     assert _corral("tree", "--ascii").stdout.count("Ball") >= 3
     dot = tmp_path / "tree.dot"
     assert _corral("tree", "--dot", str(dot)).returncode == 0

@@ -27,7 +27,7 @@ SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/tf": "foxglove.FrameTransforms", "/pose/believed": "foxglove.PoseInFrame",
            "/pose/true": "foxglove.PoseInFrame", "/tree": "corral.Tree",
            "/command": "corral.Command", "/health": "corral.Health",
-           "/camera/floor": "corral.Floor"}
+           "/camera/floor": "corral.Floor", "/mission": "corral.Mission"}
 
 
 def _read(path: Path) -> tuple[dict[str, str], Counter, list[dict]]:
@@ -58,7 +58,7 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
     assert schemas == SCHEMAS  # no depth channel: off by default
     ticks = result.runner.ticks
     for topic in ("/tree", "/command", "/health", "/tf", "/detections", "/arena",
-                  "/camera/detections", "/pose/true"):
+                  "/camera/detections", "/pose/true", "/mission"):
         assert counts[topic] == ticks, topic
     assert counts["/pose/believed"] == ticks  # Localise writes a pose from the first tick
     frames = result.robot.camera.delivered  # the frames that reached the controller

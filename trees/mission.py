@@ -40,7 +40,13 @@ from corral.behaviours.algorithms.routes import survey_routes
 from corral.behaviours.align_goal import AlignToGoal, AtBasket
 from corral.behaviours.avoid_red import avoid_red
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
-from corral.behaviours.held import AllHeld, CheckPickup, SearchFromVantage, WatchPickups
+from corral.behaviours.held import (
+    AllHeld,
+    BlueInView,
+    CheckPickup,
+    SearchFromVantage,
+    WatchPickups,
+)
 from corral.behaviours.localise import Localise
 from corral.behaviours.memory import ConfirmBalls, RememberRed
 from corral.behaviours.plan import BallDone, Plan, Survey
@@ -87,9 +93,12 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
 def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     """Every ball held, or fetch the rest: a route to a missing one, else vantage points."""
     p, n = settings.behaviours, settings.planner.expected_blue
+    *watch, avoid = leg(FETCH_LEG, settings)  # the vantage search drives its own routes
+    seen = Sequence("A blue ball seen", memory=False, children=[BlueInView(), Selector(
+        "Reach it", memory=False, children=[
+            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start)])])
     fetch = Selector("Fetch the rest", memory=False, children=[
-        *leg(FETCH_LEG, settings), TrackBlue(n, p.track, p.drive, start=p.arena.start),
-        SearchFromVantage(p.fetch, p.search, p.route, p.drive, p.arena)])
+        *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena)])
     return Selector("Every ball held", memory=False, children=[
         AllHeld(n), SuccessIsRunning("Until all held", fetch),
         Success("Go home without the rest")])
