@@ -45,9 +45,11 @@ class DriveCalibration:
     def toward(self, dx: float, dy: float, largest: float) -> tuple[float, float]:
         """The (forward, left) command that moves the body along (dx, dy).
 
-        As calibrated, with its larger part ``largest``.
+        As calibrated, with its larger part ``largest``; none for no motion.
         """
         f, left = dx / self.forward_full_mps, dy / self.lateral_full_mps
+        if f == left == 0.0:
+            return 0.0, 0.0  # already there
         scale = largest / max(abs(f), abs(left))
         return f * scale, left * scale
 

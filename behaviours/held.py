@@ -17,8 +17,8 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.algorithms.routes import clearance_grid, plan_route
-from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.algorithms.routes import clearance_grid, path_blocked, plan_route
+from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import HELD, LANDMARKS, MISSING, PLAN, POSE, RED_MEMORY, TAKEN
 from corral.behaviours.config import (
     ArenaSettings,
@@ -28,7 +28,7 @@ from corral.behaviours.config import (
     RouteSettings,
 )
 from corral.behaviours.memory import in_view
-from corral.behaviours.route import remembered_reds
+from corral.behaviours.route import remembered_reds, steer
 from corral.perception.geometry import Point, Pose2, distance, from_frame
 
 
@@ -191,14 +191,21 @@ class SearchFromVantage(MissionBehaviour):
         self.points: tuple[Point, ...] = ()
         self.turned, self.last = 0.0, 0.0
 
-    def next_point(self, here: Point) -> None:
-        """Plans the way to the nearest vantage point not yet looked from."""
-        self.left.sort(key=lambda p: distance(p, here))
-        goal = self.left[0]
-        reds = remembered_reds(Pose2(*self.bb.get(POSE)), self.bb.get(RED_MEMORY),
-                               self.bb.get(LANDMARKS), self.fetch.match_m)
-        grid = clearance_grid(reds, self.arena, self.route)
-        self.points = plan_route(here, goal, self.route.waypoint_m, grid) or (here, goal)
+    def reds(self, pose: Pose2) -> list[Point]:
+        """The red balls remembered, world frame."""
+        return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
+                               self.fetch.match_m)
+
+    def plan(self, pose: Pose2) -> None:
+        """Plans the way to the first vantage point not yet looked from."""
+        grid = clearance_grid(self.reds(pose), self.arena, self.route)
+        self.points = (plan_route(pose.xy, self.left[0], self.route.waypoint_m, grid) or
+                       (pose.xy, self.left[0]))[1:]  # the first is where it stands
+
+    def next_point(self, pose: Pose2) -> None:
+        """Takes the nearest vantage point not yet looked from, and plans the way there."""
+        self.left.sort(key=lambda p: distance(p, pose.xy))
+        self.plan(pose)
         self.turned = 0.0
 
     def update(self) -> Status:
@@ -207,7 +214,7 @@ class SearchFromVantage(MissionBehaviour):
         if self.began is None:
             self.began, self.left, self.last = now, list(self.fetch.vantage), now
             if pose is not None:
-                self.next_point(pose.xy)
+                self.next_point(pose)
         dt, self.last = now - self.last, now
         if not self.left or now - self.began > self.fetch.give_up_s:
             self.drive()
@@ -216,11 +223,12 @@ class SearchFromVantage(MissionBehaviour):
         if pose is None:
             self.drive()
             return Status.RUNNING
-        self.points = tuple(p for p in self.points if distance(pose.xy, p) > cfg.waypoint_m)
+        while self.points and distance(pose.xy, self.points[0]) <= cfg.waypoint_m:
+            self.points = self.points[1:]
+        if self.points and path_blocked((pose.xy, *self.points), self.reds(pose), cfg.blocked_m):
+            self.plan(pose)  # a red ball seen on the way: round it
         if self.points:
-            ahead = pose.relative(self.points[0])
-            forward, left = self.cal.toward(*ahead, cfg.speed)
-            turn = clamp(cfg.turn_gain * math.atan2(ahead[1], ahead[0]), cfg.max_turn)
+            forward, left, turn = steer(self.cal, cfg, pose, self.points[0], self.points[0])
             self.drive(forward=forward, left=left, turn=turn)
             self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
             return Status.RUNNING
@@ -228,7 +236,7 @@ class SearchFromVantage(MissionBehaviour):
         if self.turned >= math.radians(self.fetch.look_deg):
             self.left.pop(0)
             if self.left:
-                self.next_point(pose.xy)
+                self.next_point(pose)
             self.drive()
             self.feedback_message = "looked: on to the next"
             return Status.RUNNING

@@ -58,6 +58,23 @@ def remembered_reds(pose: Pose2, near: tuple[Point, ...],
     return here + [p for p in surveyed if all(distance(p, q) > match_m for q in here)]
 
 
+def steer(cal: DriveCalibration, route: RouteSettings, pose: Pose2, waypoint: Point,
+          face: Point) -> tuple[float, float, float]:
+    """The (forward, left, turn) command toward ``waypoint`` while turning to ``face``.
+
+    Holonomic: the translation goes straight at the waypoint whatever the heading, at
+    ``speed``, unless the waypoint is also what it faces: then it slows with the cosine of
+    the waypoint's bearing, turning first, so the camera looks where it goes.
+    """
+    ahead, facing = pose.relative(waypoint), pose.relative(face)
+    forward, left = cal.toward(*ahead, route.speed)
+    if face == waypoint:
+        k = max(0.0, math.cos(math.atan2(ahead[1], ahead[0])))
+        forward, left = k * forward, k * left
+    turn = clamp(route.turn_gain * math.atan2(facing[1], facing[0]), route.max_turn)
+    return forward, left, turn
+
+
 class Leg(MissionBehaviour):
     """What the route's behaviours share: the leg's target and the red balls, world frame."""
 
@@ -182,10 +199,8 @@ class FollowRoute(Leg):
         if not points:
             self.feedback_message = "route's end"
             return Status.RUNNING if self.face(pose, target) else Status.FAILURE
-        ahead, facing = pose.relative(points[0]), pose.relative(target)
-        forward, left = self.cal.toward(*ahead, cfg.speed)
-        self.drive(forward=forward, left=left,
-                   turn=clamp(cfg.turn_gain * math.atan2(facing[1], facing[0]), cfg.max_turn))
+        forward, left, turn = steer(self.cal, cfg, pose, points[0], target)
+        self.drive(forward=forward, left=left, turn=turn)
         self.feedback_message = f"{why or 'route'}: to ({points[0][0]:.2f}, " \
             f"{points[0][1]:+.2f}), {len(points)} left, plan {r.replans}"
         return Status.RUNNING

@@ -220,14 +220,14 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     max_recoveries: 2         # after this many for one ball, it is given up, count
   route:                      # FollowRoute and the progress guard: legs planned around the red balls remembered
     grid_m: 0.05              # the route's grid of the arena has cells this big, m
-    red_clear_m: 0.34         # a route keeps the robot's centre this far from a red ball's centre (half the body's diagonal, a ball's radius, a margin), m
+    red_clear_m: 0.37         # a route keeps the robot's centre this far from a red ball's centre (half the body's diagonal, a ball's radius, a margin), m
     wall_clear_m: 0.40        # ... and this far from the walls (half the diagonal, the wall margin, room for the pose's error), m
     pass_m: 0.30              # a leg whose straight line passes every red ball this far needs no route: the reflexes drive it, m
     hysteresis_m: 0.08        # ... and a route being followed is left only when it passes them this much farther, m
-    blocked_m: 0.28           # a red ball this near a leg of the route being followed blocks it: plan again, m
+    blocked_m: 0.33           # a red ball this near a leg of the route being followed blocks it (the body's half diagonal and a ball's radius are 0.29): plan again, m
     approach_m: 0.55          # a route ends this near its ball (TrackBlue takes over); home, align.handoff_m from the green balls, m
     fetch_approach_m: 1.1     # fetching a ball not held, the route ends this near where it was seen (the camera sees from 0.55 m), m
-    waypoint_m: 0.12          # a waypoint this near is reached, m
+    waypoint_m: 0.08          # a waypoint this near is reached, m
     jump_m: 0.20              # the pose jumping this far in one tick (a landmark fix): plan again, m
     target_moved_m: 0.25      # the target moving this far since the route was planned (a ball that rolled): plan again, m
     speed: 0.9                # largest wheel command on a route, fraction

@@ -118,7 +118,7 @@ def test_the_route_is_driven_round_the_screen_and_planned_once(b):
     assert status == Status.FAILURE and follow.feedback_message in ("there", "route's end",
                                                                     "straight way clear")
     assert board.get(K.ROUTE).replans <= 1  # committed: never planned again
-    assert min(distance(p, r) for p in trail for r in SCREEN) >= b.route.blocked_m
+    assert min(distance(p, r) for p in trail for r in SCREEN) >= b.route.pass_m  # corners cut
     basket = (b.arena.green_x_m, 0.0)  # where it hands over, the way on is clear
     assert straight_clear(trail[-1], short_of(trail[-1], basket, b.align.handoff_m), SCREEN,
                           b.route.pass_m)
