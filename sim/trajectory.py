@@ -99,6 +99,8 @@ def _draw_paths(canvas: _Canvas, world: World, believed: Sequence[tuple[float, f
     cv2.arrowedLine(img, px(x, y), tip, (0, 0, 0), 2, cv2.LINE_AA, tipLength=0.35)
 
 
+STALL_BGR = (160, 40, 160)  # where the progress guard saw a leg stall
+
 EVENT_MARKERS = {"touch": ((0, 0, 230), cv2.MARKER_TILTED_CROSS, 16),
                  "wall": ((0, 140, 255), cv2.MARKER_TRIANGLE_UP, 16),
                  "release": ((0, 160, 0), cv2.MARKER_STAR, 20),
@@ -125,7 +127,8 @@ def _draw_legend(canvas: _Canvas, title: str, with_believed: bool) -> None:
              *([("believed path (the robot's own pose)", BELIEVED_BGR)] if with_believed
                else []),
              ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
-             ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0))]
+             ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0)),
+             ("progress guard, new route round: diamond", STALL_BGR)]
     u, v = 10, y0 + 24
     for text, color in items:
         width = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.4, 1)[0][0]
@@ -137,12 +140,18 @@ def _draw_legend(canvas: _Canvas, title: str, with_believed: bool) -> None:
 
 def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
                     path: str | Path,
-                    believed: Sequence[tuple[float, float]] = ()) -> None:
-    """Draws the run from above and writes it to ``path``."""
+                    believed: Sequence[tuple[float, float]] = (),
+                    stalls: Sequence[tuple[float, float]] = ()) -> None:
+    """Draws the run from above and writes it to ``path``.
+
+    ``stalls``: where the progress guard saw a leg stall (its next route kept off them).
+    """
     canvas = _Canvas(world, legend=70)
     _draw_arena(canvas, world)
     _draw_plan(canvas, world.scenario.start[:2], planned)
     _draw_paths(canvas, world, believed)
     _draw_events(canvas, world)
+    for x, y in stalls:
+        cv2.drawMarker(canvas.img, canvas.px(x, y), STALL_BGR, cv2.MARKER_DIAMOND, 18, 2)
     _draw_legend(canvas, title, len(believed) > 1)
     cv2.imwrite(str(path), canvas.img)

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from corral.behaviours.blackboard import PLAN, POSE
+from corral.behaviours.blackboard import PLAN, POSE, ROUTE
 from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
@@ -118,7 +118,8 @@ def _ending(robot: SimulatedRobot, runner: Runner, status: str) -> str | None:
 
 
 def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str,
-                   believed: list[tuple[float, float]]) -> None:
+                   believed: list[tuple[float, float]],
+                   stalls: list[tuple[float, float]]) -> None:
     """summary.json, tree.json and trajectory.png in ``out``."""
     summary, runner = result.summary, result.runner
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
@@ -129,7 +130,8 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str
     mode = plan.mode if plan else "no plan"
     title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
              f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
-    draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed)
+    draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed,
+                    stalls)
 
 
 @contextlib.contextmanager
@@ -165,8 +167,9 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     runlog = _open_runlog(settings, scenario, out, live, live_host)  # a port in use: first
     try:
         with sim_link(settings, scenario) as (robot, client):
+            stalls: list[tuple[float, float]] = []  # where the progress guard saw legs stall
             runner, reason, believed, stages = _run(settings, scenario, robot, client, runlog,
-                                                    timing, out, real_time)
+                                                    timing, out, real_time, stalls)
     finally:
         if runlog is not None:
             runlog.close()
@@ -174,13 +177,14 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
                        robot, timing, stages)
     if out is not None:
-        _write_outputs(out, result, scenario, reason, believed)
+        _write_outputs(out, result, scenario, reason, believed, stalls)
     return result
 
 
 def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: MyRioClient,
-         runlog: RunLog | None, timing: Timing, out: Path | None,
-         real_time: bool) -> tuple[Runner, str, list[tuple[float, float]], dict[str, float]]:
+         runlog: RunLog | None, timing: Timing, out: Path | None, real_time: bool,
+         stalls: list[tuple[float, float]]
+         ) -> tuple[Runner, str, list[tuple[float, float]], dict[str, float]]:
     """The mission's tick loop in lock-step with the world.
 
     It gives the runner, why the run ended, the believed poses and the seconds per stage.
@@ -206,6 +210,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
             pose = runner.watch.get(POSE)
             if pose is not None:
                 believed.append((pose[0], pose[1]))
+            stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)
                                     for b in robot.world.balls)]
