@@ -227,7 +227,7 @@ class FetchSettings:
     plan_match_m: float = field(metadata={"range": (0.0, 2.0)})
     match_m: float = field(metadata={"range": (0.01, 2.0)})
     unseen_frames: int = field(metadata={"range": (1, 100)})
-    look_margin_m: float = field(metadata={"range": (0.0, 2.0)})
+    look_from_m: float = field(metadata={"range": (0.0, 3.0)})
     look_frames: int = field(metadata={"range": (1, 100)})
     check_s: float = field(metadata={"range": (0.0, 20.0)})
     check_speed: float = field(metadata={"range": (0.05, 1.0)})

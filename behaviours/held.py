@@ -96,9 +96,10 @@ class CheckPickup(MissionBehaviour):
     """RUNNING while backing off to look where an unsure pick-up was made; else SUCCESS.
 
     A pick-up the camera did not see go in (``Held.sure`` false) is looked at: the robot
-    backs straight off until the place is ``look_margin_m`` inside the view, and watches
-    ``look_frames`` frames. WatchPickups takes a ball seen there out of ``/mission/held``;
-    none seen, the pick-up is sure. After ``check_s`` it counts as sure either way.
+    backs straight off until the place is ``look_from_m`` ahead (where the camera sees a
+    ball on the floor), and watches ``look_frames`` frames. WatchPickups takes a ball seen
+    there out of ``/mission/held``; none seen, the pick-up is sure. After ``check_s`` it
+    counts as sure either way.
     """
 
     stage = "search"
@@ -128,8 +129,8 @@ class CheckPickup(MissionBehaviour):
         if h != self.checking:
             self.checking, self.began, self.frames = h, now, 0
         rel = pose.relative(h.place)
-        looking = in_view(self.memory, rel) and \
-            rel[0] >= self.memory.visible_from_m + fetch.look_margin_m
+        looking = rel[0] >= fetch.look_from_m and \
+            abs(math.atan2(rel[1], rel[0])) <= math.radians(self.memory.half_fov_deg)
         if looking and self.obs is not None and self.obs.frame != self.last_frame:
             self.frames += 1
         self.last_frame = -1 if self.obs is None else self.obs.frame

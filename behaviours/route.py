@@ -124,11 +124,12 @@ class Leg(MissionBehaviour):
 class FollowRoute(Leg):
     """RUNNING while driving a route's waypoints; FAILURE when the leg needs no route.
 
-    FAILURE (the reflexes act) during a push, when the target is within reach, the straight
-    way is clear (by ``hysteresis_m`` more once following: no flapping; not after a stall,
-    nor when fetching: then the route is driven to its end), or no route exists. While
-    RUNNING it moves holonomically toward the next waypoint and turns to face the target,
-    so the camera sees it; the route is kept until it is blocked.
+    FAILURE (the reflexes act) during a push, and from the moment it hands the leg over:
+    the target is within reach (faced first), the straight way is clear (by
+    ``hysteresis_m`` more once following; not after a stall, nor when fetching: then the
+    route is driven to its end), or no route exists. While RUNNING it moves holonomically
+    toward the next waypoint and turns to face the target, so the camera sees it; the
+    route is kept until it is blocked.
     """
 
     def __init__(self, leg: int | str, route: RouteSettings, drive: DriveCalibration,
@@ -163,42 +164,52 @@ class FollowRoute(Leg):
             return "blocked"
         return None
 
+    def hand_over(self, r: Route, target: Point, why: str, pose: Pose2) -> Status:
+        """Leaves the leg to the reflexes (after facing a target in reach), for good.
+
+        A leg handed over is not routed again unless the progress guard forces it or its
+        target moves: the reflexes and the route do not take turns (each one's moves
+        change what the other sees), and a red ball the map did not have is the dodges'.
+        """
+        facing = why == "there" and self.face(pose, target)  # handed once it faces it
+        self.bb.set(ROUTE, Route(self.tag, (), target, r.replans, r.forced and facing,
+                                 r.keep_out, r.stalls, handed=not facing))
+        if not facing:
+            self.feedback_message = why
+        return Status.RUNNING if facing else Status.FAILURE
+
     def update(self) -> Status:
         """Plans when it must, then drives to the next waypoint facing the target."""
         pose, cfg = self.bb.get(POSE), self.route
         target = None if pose is None else self.target(pose)
-        if pose is None or target is None:
-            self.feedback_message = "no target"
+        if pose is None or target is None or self.bb.get(PUSHING):
+            self.feedback_message = "pushing" if target is not None else "no target"
             return Status.FAILURE
         here, r, reds = pose.xy, self.current(), self.reds(pose)
-        committed = r.forced or self.tag == FETCH
-        there = distance(here, target) <= self.reach + cfg.waypoint_m
-        margin = cfg.pass_m + (cfg.hysteresis_m if r.points else 0.0)  # no flapping
-        if self.bb.get(PUSHING):
-            self.feedback_message = "pushing"
+        moved = r.target is None or distance(r.target, target) > cfg.target_moved_m
+        if r.handed and not r.forced and not moved:
+            self.feedback_message = "the reflexes drive this leg"
             return Status.FAILURE
-        if there or (not committed and straight_clear(
-                here, short_of(here, target, self.reach), reds, margin)):
-            self.bb.set(ROUTE, Route(self.tag, keep_out=r.keep_out, stalls=r.stalls))
-            self.feedback_message = "there" if there else "straight way clear"
-            return Status.RUNNING if there and self.face(pose, target) else Status.FAILURE
+        margin = cfg.pass_m + (cfg.hysteresis_m if r.points else 0.0)  # no flapping
+        if distance(here, target) <= self.reach + cfg.waypoint_m:
+            return self.hand_over(r, target, "there", pose)
+        if not (r.forced or self.tag == FETCH) and straight_clear(
+                here, short_of(here, target, self.reach), reds, margin):
+            return self.hand_over(r, target, "straight way clear", pose)
         why, self.last = self.why_plan(r, here, target, reds), here
         if why is not None:
-            grid = clearance_grid(reds, self.arena, cfg, r.keep_out)
-            points = plan_route(here, target, self.reach, grid)
+            points = plan_route(here, target, self.reach,
+                                clearance_grid(reds, self.arena, cfg, r.keep_out))
             if points is None:
-                self.bb.set(ROUTE, Route(self.tag, keep_out=r.keep_out, stalls=r.stalls))
-                self.feedback_message = "no route"
-                return Status.FAILURE
+                return self.hand_over(r, target, "no route", pose)
             r = Route(self.tag, points, target, r.replans + 1, r.forced, r.keep_out, r.stalls)
         points = r.points
         while points and distance(here, points[0]) <= cfg.waypoint_m:
             points = points[1:]
-        self.bb.set(ROUTE, Route(r.leg, points, r.target, r.replans, r.forced, r.keep_out,
-                                 r.stalls))
+        r = Route(r.leg, points, r.target, r.replans, r.forced, r.keep_out, r.stalls)
+        self.bb.set(ROUTE, r)
         if not points:
-            self.feedback_message = "route's end"
-            return Status.RUNNING if self.face(pose, target) else Status.FAILURE
+            return self.hand_over(r, target, "there", pose)
         forward, left, turn = steer(self.cal, cfg, pose, points[0], target)
         self.drive(forward=forward, left=left, turn=turn)
         self.feedback_message = f"{why or 'route'}: to ({points[0][0]:.2f}, " \

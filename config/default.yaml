@@ -233,7 +233,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     speed: 0.9                # largest wheel command on a route, fraction
     turn_gain: 1.2            # turn command per rad of the target's bearing, so the camera keeps it in view, 1/rad
     max_turn: 0.4             # ... at most, fraction
-    face_deg: 25.0            # at a route's end a target this far off the heading is turned to first (the camera sees 43° either side) ..., deg
+    face_deg: 15.0            # at a route's end a target this far off the heading is turned to first (well inside memory.half_fov_deg, where a ball not seen counts as not there) ..., deg
     face_from_m: 0.5          # ... when it is this far or farther (nearer, the camera cannot see it anyway), m
     guard_window_s: 4.0       # progress guard: a leg that gets no nearer its goal in this long ..., s
     guard_progress_m: 0.25    # ... by this much ..., m
@@ -250,7 +250,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     plan_match_m: 0.30        # ... unless it is this near another planned ball not yet taken in, m
     match_m: 0.40             # a ball on the floor seen again this near where it was known has moved there, m
     unseen_frames: 8          # a ball on the floor where the camera looks and does not see it for this many frames is not there, count
-    look_margin_m: 0.05       # a pick-up the camera did not see go in is looked at: back off until its place is this far inside the view ..., m
+    look_from_m: 0.62         # a pick-up the camera did not see go in is looked at: back off until its place is this far ahead (a ball there is in the image: TrackBlue sees them to 0.55 m) ..., m
     look_frames: 4            # ... and watch this many frames (a ball there is confirmed in two), count
     check_s: 2.5              # ... for at most this long, s
     check_speed: 0.6          # ... backing off at this command, fraction

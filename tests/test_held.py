@@ -231,3 +231,25 @@ def test_an_unsure_pick_up_seen_on_the_floor_is_missing(b):
         if board.tick(check)[0] != Status.RUNNING:
             break
     assert board.get(K.HELD) == () and len(board.get(K.MISSING)) == 1
+
+
+def test_the_search_goes_round_a_red_ball_it_meets_on_the_way(b):
+    """A red ball seen on the straight way between two vantage points: planned round,
+    never met, and the search goes on to the next point."""
+    import dataclasses
+
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (3.0, 0.8, 0.0))  # at the first point: next, (4.2, 0.0)
+    search = SearchFromVantage(dataclasses.replace(b.fetch, give_up_s=60.0), b.route,
+                               b.drive, b.arena)
+    red = (3.6, 0.4)  # half way between them
+    trail = []
+    look_s = b.fetch.look_deg / (b.fetch.turn_speed * b.drive.turn_full_deg_s)
+    for _ in range(int(20 / board.dt)):  # it looks first, then sets off; the red one is
+        late = board.now > look_s + 0.5  # seen only once it is on its way
+        board.set(K.LANDMARKS, (("red", *red),) if late else ())
+        assert board.tick(search)[0] == Status.RUNNING
+        trail.append(board.get(K.POSE)[:2])
+    assert min(distance(p, red) for p in trail) >= b.route.pass_m
+    assert min(distance(p, (4.2, 0.0)) for p in trail) <= 2 * b.route.waypoint_m

@@ -154,7 +154,8 @@ def test_tick_log_lines(settings):
     assert last["running"][0] == "Mission" and len(last["command"]) == 5
     assert len(last["observation"]["blue"]) == 3
     assert last["mission"]["held"] == [] and last["mission"]["missing"] == []
-    assert set(last["mission"]["route"]) == {"leg", "points", "replans", "forced", "stalls"}
+    assert set(last["mission"]["route"]) == {"leg", "points", "replans", "forced", "stalls",
+                                             "handed"}
 
 
 def test_the_logs_carry_what_is_held(settings, tmp_path):

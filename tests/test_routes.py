@@ -105,7 +105,7 @@ def test_a_clear_straight_way_is_left_to_the_reflexes(b, board):
     assert follow.feedback_message == "straight way clear"
 
 
-def test_the_route_is_driven_round_the_screen_and_planned_once(b):
+def test_the_route_is_driven_round_the_screen_and_kept(b):
     from tests.behaviour_harness import Board
     board = Board(drive=b.drive)
     follow = _home_leg(b, board, (3.8, 0.0, math.pi))
@@ -117,7 +117,8 @@ def test_the_route_is_driven_round_the_screen_and_planned_once(b):
             break
     assert status == Status.FAILURE and follow.feedback_message in ("there", "route's end",
                                                                     "straight way clear")
-    assert board.get(K.ROUTE).replans <= 1  # committed: never planned again
+    assert board.get(K.ROUTE).replans <= 2  # committed: planned again only where the body,
+    # cutting a corner, came within blocked_m of a red ball: not every tick
     assert min(distance(p, r) for p in trail for r in SCREEN) >= b.route.pass_m  # corners cut
     basket = (b.arena.green_x_m, 0.0)  # where it hands over, the way on is clear
     assert straight_clear(trail[-1], short_of(trail[-1], basket, b.align.handoff_m), SCREEN,
@@ -215,3 +216,14 @@ def test_the_guard_breaks_a_livelock(b):
         board.tick(tree.root)
     basket = (b.arena.green_x_m, 0.0)
     assert distance(board.get(K.POSE)[:2], basket) < start - 1.5  # ... the route did
+
+
+def test_a_leg_handed_to_the_reflexes_stays_theirs_until_the_guard_forces_it(b, board):
+    follow = _home_leg(b, board, (3.8, 0.0, math.pi), reds=[(3.0, 1.2)])
+    assert board.tick(follow)[0] == Status.FAILURE and board.get(K.ROUTE).handed
+    board.set(K.LANDMARKS, surveyed(SCREEN))  # the reflexes' moves, or a ball seen late
+    assert board.tick(follow)[0] == Status.FAILURE  # ... do not take the leg back
+    assert follow.feedback_message == "the reflexes drive this leg"
+    route = board.get(K.ROUTE)
+    board.set(K.ROUTE, Route(route.leg, (), route.target, route.replans, True, (), 1, True))
+    assert board.tick(follow)[0] == Status.RUNNING  # a stall: the guard forced a route

@@ -136,7 +136,7 @@ class Runner:
         return {"held": held, "missing": places(self.watch.get(MISSING)),
                 "route": {"leg": route.leg, "points": places(route.points),
                           "replans": route.replans, "forced": route.forced,
-                          "stalls": route.stalls}}
+                          "stalls": route.stalls, "handed": route.handed}}
 
     def running_path(self) -> list[str]:
         """Names from the root down the RUNNING behaviours to the deepest one."""

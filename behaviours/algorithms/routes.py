@@ -37,6 +37,7 @@ class Route:
     forced: bool = False  # the progress guard saw the leg stall: follow the route to its end
     keep_out: tuple[Point, ...] = ()  # where the leg stalled, kept clear by the next route
     stalls: int = 0  # how often the progress guard fired on this leg
+    handed: bool = False  # left to the reflexes (until the guard forces it or the target moves)
 
 
 @dataclass(frozen=True)
