@@ -165,15 +165,19 @@ def test_tune_a_study_writes_the_best_overlay_and_resumes(tmp_path):
 def test_tune_prunes_a_trial_clearly_worse_after_part_of_its_arenas():
     """The real study and pruner: after a good trial, one crawling at a tenth of the speed
     is stopped after its first chunk of arenas, not run on all of them."""
-    space = load_space_from(SPACE | {"behaviours.track.far_speed": {"low": 0.1, "high": 1.0}})
+    crawl = {"low": 0.1, "high": 1.0}  # the reflexes' speed, and the routes'
+    space = load_space_from(SPACE | {"behaviours.track.far_speed": crawl,
+                                     "behaviours.track.medium_speed": crawl,
+                                     "behaviours.route.speed": crawl})
     study_def = Study(space, tuning_arenas(0, 2), None, {"sim": {"perception": "model"}},
                       chunks=2, jobs=2)
     study = optuna.create_study(pruner=optuna.pruners.MedianPruner(n_startup_trials=1,
                                                                    n_warmup_steps=0))
-    study.enqueue_trial({"behaviours.track.far_m": 1.0, "behaviours.rotate.translate": "home",
-                         "behaviours.track.far_speed": 1.0})
-    study.enqueue_trial({"behaviours.track.far_m": 1.0, "behaviours.rotate.translate": "home",
-                         "behaviours.track.far_speed": 0.1})
+    for speed in (1.0, 0.1):
+        study.enqueue_trial({"behaviours.track.far_m": 1.0, "behaviours.rotate.translate": "home",
+                             **{k: speed for k in ("behaviours.track.far_speed",
+                                                   "behaviours.track.medium_speed",
+                                                   "behaviours.route.speed")}})
     study.optimize(study_def.objective_of, n_trials=2)
     good, slow = study.trials
     assert good.state == optuna.trial.TrialState.COMPLETE and good.user_attrs["runs"] == 2
