@@ -132,14 +132,14 @@ class FollowRoute(Leg):
     route is kept until it is blocked.
     """
 
+    reads = (*Leg.reads, PUSHING)
+
     def __init__(self, leg: int | str, route: RouteSettings, drive: DriveCalibration,
                  arena: ArenaSettings, align: AlignSettings, fetch: FetchSettings) -> None:
         super().__init__(f"FollowRoute {leg if isinstance(leg, str) else leg + 1}", leg,
                          route, arena, align, fetch)
         self.cal = drive
         self.last: Point | None = None
-
-    reads = (*Leg.reads, PUSHING)
 
     def face(self, pose: Pose2, target: Point) -> bool:
         """Turns on the spot to a target the camera could see but does not face; True then."""

@@ -150,8 +150,8 @@ def test_bench_three_arenas_end_to_end(tmp_path):
 def test_the_suite_never_runs_evaluation_arenas():
     """The protocol: evaluation seeds (1000-1999, spent, and 4000-4999, every block) are
     refused while tests run, in this process and in every process it starts."""
-    from corral.sim.scenario import EVALUATION_BLOCKS, ScenarioError, generate
-    spent = range(1000, 2000)
+    from corral.sim.scenario import EVALUATION_BLOCKS, EVALUATION_SEEDS, ScenarioError, generate
+    spent = EVALUATION_SEEDS[0]  # 1000-1999
     for seed in (spent.start, spent.start + 399, spent.stop - 1,
                  *(seed for block in EVALUATION_BLOCKS for seed in (block.start, block[-1]))):
         with pytest.raises(ScenarioError, match="evaluation arena"):

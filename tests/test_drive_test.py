@@ -21,6 +21,7 @@ from corral.behaviours.algorithms.drive_fit import (
 )
 from corral.behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
 from corral.perception.geometry import Pose2
+from corral.sim.scenario import EVALUATION_SEEDS
 from corral.trees.calibrate_drive import (
     DriveTestError,
     poor_axes,
@@ -309,9 +310,12 @@ def test_the_cli_writes_an_overlay_corral_loads(tmp_path):
     assert 0.3 < drive.forward_full_mps < 0.7
 
 
+SPENT = EVALUATION_SEEDS[0].start + 400  # a spent evaluation arena: refused
+
+
 @pytest.mark.parametrize(("args", "message"), [
     (["--sim", "--out", "/no/such/folder/x.yaml"], "--out /no/such/folder/x.yaml: no such folder"),
-    (["--sim", "--seed", "1400"], "seed 1400: an evaluation arena"),
+    (["--sim", "--seed", str(SPENT)], f"seed {SPENT}: an evaluation arena"),
 ])
 def test_calibrate_drive_mistakes_are_one_line(args, message):
     proc = subprocess.run([*CORRAL, "calibrate-drive", *args],
