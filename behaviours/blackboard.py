@@ -53,6 +53,7 @@ RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
+YAW_DRIFT = "/mission/yaw_drift"
 FINAL_LEFT = "/mission/final_left"
 LIFTED_AT = "/mission/lifted_at"
 PUSH_LEFT = "/mission/push_left"
@@ -133,6 +134,9 @@ KEYS: tuple[Key, ...] = (
         ("AlignToGoal", "RotateRoughAngle", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
+    Key(YAW_DRIFT, float, ("Localise",), (),
+        "the yaw drift while moving that Localise learned, rad/s: no decision reads it; the"
+        " logs carry it for corral fit-world"),
     Key(DODGES, "dict[str, DodgeMemory]", ("BackOut", "Detour", "LaneDodge"),
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
@@ -161,7 +165,7 @@ INITIAL: dict[str, object] = {
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None,
-    OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0),
+    OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), MISSING: (), DRIVE_MOVES: [],
     DRIVE_POSES: [],

@@ -35,6 +35,7 @@ from corral.behaviours.blackboard import (
     SENT,
     SURVEY,
     TAKEN,
+    YAW_DRIFT,
 )
 from corral.behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
 from corral.perception.geometry import Pose2, from_frame, wrap
@@ -50,7 +51,7 @@ class Localise(MissionBehaviour):
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
-    writes = (POSE, LANDMARKS, DRIVE_GAINS)
+    writes = (POSE, LANDMARKS, DRIVE_GAINS, YAW_DRIFT)
 
     def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
@@ -109,6 +110,7 @@ class Localise(MissionBehaviour):
             pose = self.correct(pose, obs)
         self.bb.set(POSE, pose)
         self.bb.set(DRIVE_GAINS, self.learner.gains)
+        self.bb.set(YAW_DRIFT, self.learner.drift)
         return Status.SUCCESS
 
     def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:

@@ -15,6 +15,7 @@ from corral.perception.calibrate import CalibrationError
 from corral.perception.realsense import CameraError
 from corral.sim.scenario import ScenarioError
 from corral.trees.calibrate_drive import DriveTestError
+from corral.trees.commands_logs import add_parsers as add_log_parsers
 from corral.trees.commands_robot import (
     cmd_calibrate,
     cmd_calibrate_drive,
@@ -167,6 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bench)
 
     add_tune_parser(sub, _add_ray, _add_config)
+    add_log_parsers(sub)
 
     p = sub.add_parser("tree", help="print the mission tree",
                        description="Prints the mission tree; with --status, the statuses of a "

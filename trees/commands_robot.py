@@ -189,6 +189,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from corral.transport.client import MyRioClient
     from corral.trees.robot import RobotLoop
     from corral.trees.runlog import RunLog
+    from corral.trees.ticklog import run_record
 
     settings = settings_from(args)
     if args.loop and not args.camera:
@@ -203,7 +204,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     runlog = None if mcap is None and not args.live else RunLog(
         settings.log, settings.camera, (arena.length_m, arena.width_m), mcap,
         live=args.live, ball_diameter_m=settings.detector.ball_diameter_m, never_wait=True,
-        live_host=host)
+        live_host=host, run=run_record(settings, "robot"))
     if runlog is not None and runlog.port is not None:
         print(f"live view: ws://{host}:{runlog.port} (Foxglove: Open connection)", flush=True)
     source: RealSenseCamera | Replay

@@ -17,7 +17,11 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/health`` (JSON): link, observation age, frames;
 - ``/mission`` (JSON): where each ball held was taken in, the balls missing, the route;
 - ``/camera/floor`` (JSON): the floor fitted in depth (the camera's pitch, roll, height and
-  where they came from); the ``robot`` → ``camera`` transform follows it.
+  where they came from); the ``robot`` → ``camera`` transform follows it;
+- ``/tick`` (JSON, schema corral.tick/1, trees.ticklog): everything the tree read each tick
+  and what it did, exact, for ``corral replay`` and ``corral fit-world``;
+- ``/run`` (JSON, schema corral.run/1), once at the start: the settings the run had, where
+  it ran (``sim`` or ``robot``) and which channels only the simulator writes.
 Images are encoded on a worker thread so the tick loop does not wait for JPEG; on the
 robot (``never_wait``) an image the worker has no room for is dropped and counted.
 """
@@ -77,12 +81,13 @@ from corral.perception.geometry import (
 )
 from corral.perception.observation import COLORS, Observation
 from corral.trees.runner import Runner
+from corral.trees.ticklog import SIM_ONLY
 
 BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}
 TOPICS = ("/camera/image", "/camera/calibration", "/camera/depth", "/camera/detections",
           "/detections", "/arena", "/tf", "/pose/believed", "/pose/true", "/tree", "/command",
-          "/health", "/camera/floor")
+          "/health", "/camera/floor", "/tick", "/run")
 
 
 @dataclass(frozen=True)
@@ -123,6 +128,7 @@ class TickView:
     balls: Sequence[ArenaBall]  # simulator: the truth; robot: the known green balls
     true_pose: tuple[float, float, float] | None = None
     mission: dict[str, Any] = field(default_factory=dict)  # held, missing, the route
+    record: dict[str, Any] = field(default_factory=dict)  # the tick's record (trees.ticklog)
 
 
 def tick_view(runner: Runner, balls: Sequence[ArenaBall],
@@ -137,7 +143,7 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
                     statuses=runner.snapshot(), link_healthy=bool(runner.watch.get(LINK_HEALTHY)),
                     balls=balls, true_pose=None if true_pose is None else (
                         float(true_pose[0]), float(true_pose[1]), float(true_pose[2])),
-                    mission=runner.mission_state())
+                    mission=runner.mission_state(), record=runner.record)
 
 
 def _stamp(now: float) -> Timestamp:
@@ -175,7 +181,8 @@ class RunLog:
     def __init__(self, settings: LogSettings, camera: CameraSettings, arena: tuple[float, float],
                  mcap_path: Path | None = None, live: bool = False,
                  ball_diameter_m: float = 0.072, never_wait: bool = False,
-                 live_host: str = "127.0.0.1") -> None:
+                 live_host: str = "127.0.0.1", run: dict[str, Any] | None = None) -> None:
+        """``run``: the ``/run`` record (trees.ticklog.run_record), written first."""
         self.settings, self.camera, self.live_host = settings, camera, live_host
         self.ball_d = ball_diameter_m
         self.context = Context()
@@ -217,6 +224,15 @@ class RunLog:
             "pitch_deg": {"type": "number"}, "roll_deg": {"type": "number"},
             "height_m": {"type": "number"}, "source": {"type": "string"},
             "inliers": {"type": "integer"}}, ctx)
+        self.ticks = _json_channel("/tick", "corral.Tick", {
+            "schema": {"type": "string"}, "clock": {"type": "number"},
+            "observation": {"type": ["object", "null"]}, "command": {"type": "array"},
+            "transitions": {"type": "array"}}, ctx)
+        self.run = _json_channel("/run", "corral.Run", {
+            "schema": {"type": "string"}, "origin": {"type": "string"},
+            "settings": {"type": "object"}, "sim_only": {"type": "array"}}, ctx)
+        if run is not None:
+            self.run.log(run, log_time=0)
         self.frames = 0
         self.never_wait = never_wait  # on the robot: an image the encoder has no room for
         self.images_dropped = 0       # is dropped, rather than hold up the tick loop
@@ -316,6 +332,8 @@ class RunLog:
                         log_time=ns)
         if obs is not None and obs.floor is not None:
             self.floor.log(obs.floor.summary(), log_time=ns)
+        if v.record:
+            self.ticks.log(v.record, log_time=ns)
 
     def _transforms(self, v: TickView, ns: int, ts: Timestamp) -> None:
         m, rotation = self.camera.mounting, self.mount_rotation

@@ -3,7 +3,8 @@
 Each tick: set ``/clock/now``, perceive, write the Observation and the link state, clear
 ``/command``, tick the tree, pass ``/command`` through the command filters in their order
 (never STOP: a STOP reaches the wheels unchanged), send it (or STOP when no behaviour wrote
-one), and log one JSON line. An exception in a behaviour sends STOP and ends the run.
+one), and make the tick's record (trees.ticklog: everything the tree read, and what it did),
+written as one JSON line. An exception in a behaviour sends STOP and ends the run.
 How often ticks come is the caller's: lock-step with the simulated world, or at a fixed
 rate on the robot (``trees.robot``).
 """
@@ -21,18 +22,23 @@ from py_trees.common import Access, Status
 from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
+    DRIVE_GAINS,
     HELD,
     INITIAL,
     KEYS,
     LINK_HEALTHY,
     MISSING,
+    OBSERVATION,
+    POSE,
     RAW_OBSERVATION,
     ROUTE,
     SENT,
     WANTED,
+    YAW_DRIFT,
 )
 from corral.perception.observation import Observation
 from corral.transport.codec import STOP, MotionCommand
+from corral.trees.ticklog import TICK_SCHEMA, command_json, confirmed_json, observation_json
 
 
 class MissionError(RuntimeError):
@@ -78,6 +84,18 @@ def apply_filters(filters: Sequence[CommandFilter], cmd: MotionCommand,
     return cmd, changed_by
 
 
+def node_paths(root: py_trees.behaviour.Behaviour) -> list[str]:
+    """Each node's path from the root ("Mission/Safely/Run/..."), in ``root.iterate()`` order."""
+    paths: dict[int, str] = {}
+
+    def walk(node: py_trees.behaviour.Behaviour, path: str) -> None:
+        paths[id(node)] = path
+        for child in node.children:
+            walk(child, f"{path}/{child.name}")
+    walk(root, root.name)
+    return [paths[id(node)] for node in root.iterate()]
+
+
 class Runner:
     """Ticks the tree, filters its command and sends it; owns the clock."""
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
@@ -94,6 +112,10 @@ class Runner:
         self.tick_times = tick_times
         self.ticks = 0
         self.nodes = list(root.iterate())  # the tree's shape never changes during a run
+        self.paths = node_paths(root)
+        self.statuses = [node.status for node in self.nodes]
+        self.record: dict[str, object] = {}  # the last tick's, as logged
+        self.last_obs: Observation | None = None
         self.last_filtered: list[str] = []  # the filters that changed the last command
         self.bb = py_trees.blackboard.Client(name="Runner")
         for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, WANTED):
@@ -167,16 +189,37 @@ class Runner:
         self.send(cmd)
         self.bb.set(SENT, cmd)
         self.bb.set(WANTED, wanted)
+        self.record = self.make_record(now, obs, wanted, cmd)
         if self.log is not None:
-            nodes = self.running_nodes()
-            self.log.write(json.dumps({
-                "tick": self.ticks, "t": round(now, 4), "running": [n.name for n in nodes],
-                "doing": nodes[-1].feedback_message,
-                "observation": obs.summary() if obs is not None else None,
-                "command": [round(v, 4) for v in cmd.values()],
-                "filtered": changed_by, "mission": self.mission_state()}) + "\n")
+            self.log.write(json.dumps(self.record) + "\n")
         self.ticks += 1
         return self.root.status
+
+    def transitions(self) -> list[list[str]]:
+        """Each node whose status this tick changed: [its path, from, to]."""
+        out = []
+        for i, node in enumerate(self.nodes):
+            if node.status != self.statuses[i]:
+                out.append([self.paths[i], self.statuses[i].name, node.status.name])
+                self.statuses[i] = node.status
+        return out
+
+    def make_record(self, now: float, obs: Observation | None, wanted: MotionCommand,
+                    cmd: MotionCommand) -> dict[str, object]:
+        """The tick as the logs carry it (schema corral.tick/1, docs/contracts.md)."""
+        nodes = self.running_nodes()
+        fresh, self.last_obs = obs is not self.last_obs, obs
+        pose = self.watch.get(POSE)
+        return {
+            "schema": TICK_SCHEMA, "tick": self.ticks, "t": round(now, 4), "clock": now,
+            "link": bool(self.watch.get(LINK_HEALTHY)), "observation": observation_json(obs),
+            "fresh": fresh, "wanted": command_json(wanted), "command": command_json(cmd),
+            "filtered": self.last_filtered, "running": [n.name for n in nodes],
+            "doing": nodes[-1].feedback_message, "transitions": self.transitions(),
+            "confirmed": confirmed_json(self.watch.get(OBSERVATION)),
+            "pose": None if pose is None else [float(v) for v in pose],
+            "gains": list(self.watch.get(DRIVE_GAINS)), "drift": self.watch.get(YAW_DRIFT),
+            "mission": self.mission_state()}
 
     def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:
         """``cmd`` through every filter in order, and the names of those that changed it.

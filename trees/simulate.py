@@ -27,6 +27,7 @@ from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
+from corral.trees.ticklog import run_record
 
 
 @dataclasses.dataclass
@@ -61,7 +62,8 @@ def _open_runlog(settings: Settings, scenario: Scenario, out: Path | None,
     mcap = None if out is None or not settings.log.mcap else _fresh(out / "run.mcap")
     runlog = None if mcap is None and not live else RunLog(
         settings.log, settings.camera, (scenario.length, scenario.width), mcap, live=live,
-        ball_diameter_m=settings.detector.ball_diameter_m, live_host=live_host)
+        ball_diameter_m=settings.detector.ball_diameter_m, live_host=live_host,
+        run=run_record(settings, "sim", scenario.name))
     if runlog is not None and runlog.port is not None:
         print(f"live view: ws://{live_host}:{runlog.port} (Foxglove: Open connection, "
               "Foxglove WebSocket)", flush=True)
