@@ -83,11 +83,12 @@ def run(job: tuple[int, str, bool, str]) -> dict:
 
 
 def main() -> int:
+    from corral.trees.args import WORLDS
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0, help="first arena seed (default 0)")
     parser.add_argument("--count", type=int, default=20, help="arenas (default 20)")
-    parser.add_argument("--world", default="realistic",
-                        choices=("ideal", "realistic", "harsh", "varied"))
+    parser.add_argument("--world", default="realistic", choices=WORLDS)
     parser.add_argument("--missions", action="store_true",
                         help="also run the three missions per arena (goal 2)")
     parser.add_argument("--perception", default="render", choices=("render", "model"),

@@ -332,7 +332,7 @@ log:                          # run.mcap (corral sim/bench --out/run) and the li
 
 sim:                          # the embedded world: `corral sim` and every mission test
   perception: render          # render: images through the real detector; model: geometric, no images
-  world: realistic            # how the robot and camera err: ideal, realistic, harsh, or varied (a new robot each run) (sim.worlds)
+  world: realistic            # how the robot and camera err: ideal, realistic, harsh, fitted (corral fit-world's), or varied (a new robot each run) (sim.worlds)
   time_limit_s: 120.0         # a mission not done by then fails, simulated s
   forward_full_mps: 0.5       # forward speed at command 1.0, m/s
   lateral_full_mps: 0.5       # sideways speed at command 1.0, m/s
@@ -377,6 +377,12 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_jitter_s: 0.0  # ... give or take this much per frame, s
       exposure_s: 0.0         # render mode: the colour image integrates the motion over this exposure (motion blur), s
       response_time_s: 0.0    # the wheels' first-order time constant in this world (0: sim.response_time_s), s
+      gain_forward: 1.0       # every forward gain is also this times (a robot whose wheels differ per axis; corral fit-world fits it), factor
+      gain_lateral: 1.0       # ... every sideways gain, factor
+      gain_turn: 1.0          # ... every turn gain, factor
+      mount_pitch_offset_deg: 0.0  # the camera's real pitch is off its configured one by this, on top of the drawn error (a bracket bent one way), deg
+      mount_roll_offset_deg: 0.0  # ... its roll, deg
+      mount_height_offset_m: 0.0  # ... its height, m
     realistic:                # a real omni-wheel robot on a real floor (the default)
       gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
@@ -401,6 +407,12 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_jitter_s: 0.008  # s
       exposure_s: 0.010       # s
       response_time_s: 0.0    # s
+      gain_forward: 1.0       # factor
+      gain_lateral: 1.0       # factor
+      gain_turn: 1.0          # factor
+      mount_pitch_offset_deg: 0.0  # deg
+      mount_roll_offset_deg: 0.0  # deg
+      mount_height_offset_m: 0.0  # m
     harsh:                    # a tired battery, a dusty floor, a busy room
       gain_bias: 1.0          # factor
       gain_spread: 0.25       # fraction
@@ -425,6 +437,42 @@ sim:                          # the embedded world: `corral sim` and every missi
       camera_latency_jitter_s: 0.015  # s
       exposure_s: 0.025       # s
       response_time_s: 0.0    # s
+      gain_forward: 1.0       # factor
+      gain_lateral: 1.0       # factor
+      gain_turn: 1.0          # factor
+      mount_pitch_offset_deg: 0.0  # deg
+      mount_roll_offset_deg: 0.0  # deg
+      mount_height_offset_m: 0.0  # m
+    fitted:                   # a world fitted to a real robot's logs: corral fit-world --out writes over it (until then, the realistic robot)
+      gain_bias: 1.0          # factor
+      gain_spread: 0.15       # fraction
+      slip: 0.05              # fraction
+      yaw_drift_deg_s: 1.5    # deg/s
+      latency_max_s: 0.06     # s
+      dead_band: 0.03         # fraction
+      range_noise_per_m: 0.004  # m/m
+      miss: 0.05              # fraction
+      false_blobs: 0.3        # count
+      distractors: 2          # count
+      frame_drop: 0.03        # fraction
+      stalls_per_min: 2.0     # 1/min
+      stall_max_s: 0.5        # s
+      roll: 2.0               # factor
+      mount_pitch_deg: 1.5    # deg
+      mount_roll_deg: 1.0     # deg
+      mount_height_m: 0.01    # m
+      chassis_pitch_deg_per_mps2: 0.3  # deg/(m/s²)
+      camera_latency_min_s: 0.04  # s
+      camera_latency_max_s: 0.08  # s
+      camera_latency_jitter_s: 0.008  # s
+      exposure_s: 0.010       # s
+      response_time_s: 0.0    # s
+      gain_forward: 1.0       # factor
+      gain_lateral: 1.0       # factor
+      gain_turn: 1.0          # factor
+      mount_pitch_offset_deg: 0.0  # deg
+      mount_roll_offset_deg: 0.0  # deg
+      mount_height_offset_m: 0.0  # m
     varied:                   # a family of robots, none of them tuned on: each run draws every fault between low and high, from its seed
       low:                    # the mildest of each (units as above)
         gain_bias: 0.85           # factor
@@ -450,6 +498,12 @@ sim:                          # the embedded world: `corral sim` and every missi
         camera_latency_jitter_s: 0.0  # s
         exposure_s: 0.0           # s
         response_time_s: 0.10     # s
+        gain_forward: 1.0         # factor
+        gain_lateral: 1.0         # factor
+        gain_turn: 1.0            # factor
+        mount_pitch_offset_deg: 0.0  # deg
+        mount_roll_offset_deg: 0.0  # deg
+        mount_height_offset_m: 0.0  # m
       high:                   # the worst of each
         gain_bias: 1.15           # factor
         gain_spread: 0.15         # fraction
@@ -474,3 +528,9 @@ sim:                          # the embedded world: `corral sim` and every missi
         camera_latency_jitter_s: 0.02  # s
         exposure_s: 0.025         # s
         response_time_s: 0.35     # s
+        gain_forward: 1.0         # factor
+        gain_lateral: 1.0         # factor
+        gain_turn: 1.0            # factor
+        mount_pitch_offset_deg: 0.0  # deg
+        mount_roll_offset_deg: 0.0  # deg
+        mount_height_offset_m: 0.0  # m

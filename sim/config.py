@@ -39,6 +39,12 @@ class WorldProfile:
     camera_latency_jitter_s: float = field(metadata={"range": (0.0, 0.5)})
     exposure_s: float = field(metadata={"range": (0.0, 0.1)})
     response_time_s: float = field(metadata={"range": (0.0, 2.0)})  # 0: sim.response_time_s
+    gain_forward: float = field(default=1.0, metadata={"range": (0.1, 3.0)})
+    gain_lateral: float = field(default=1.0, metadata={"range": (0.1, 3.0)})
+    gain_turn: float = field(default=1.0, metadata={"range": (0.1, 3.0)})
+    mount_pitch_offset_deg: float = field(default=0.0, metadata={"range": (-20.0, 20.0)})
+    mount_roll_offset_deg: float = field(default=0.0, metadata={"range": (-20.0, 20.0)})
+    mount_height_offset_m: float = field(default=0.0, metadata={"range": (-0.2, 0.2)})
 
 
 @dataclass(frozen=True)
@@ -74,6 +80,7 @@ class WorldProfiles:
     ideal: WorldProfile
     realistic: WorldProfile
     harsh: WorldProfile
+    fitted: WorldProfile  # corral fit-world's overlay writes it
     varied: WorldRange
 
 
@@ -87,7 +94,7 @@ class SimSettings:
     """
 
     perception: Literal["render", "model"]
-    world: Literal["ideal", "realistic", "harsh", "varied"]
+    world: Literal["ideal", "realistic", "harsh", "fitted", "varied"]
     time_limit_s: float = field(metadata={"range": (1.0, 3600.0)})
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})

@@ -43,11 +43,13 @@ class Faults:
                  wall_height_m: float) -> None:
         self.p = p
         self.ideal = p == dataclasses.replace(
-            WorldProfile(*(0 for _ in range(len(p.__dataclass_fields__)))), gain_bias=1.0)
+            WorldProfile(*(0 for _ in range(len(p.__dataclass_fields__)))), gain_bias=1.0,
+            gain_forward=1.0, gain_lateral=1.0, gain_turn=1.0)
         rng = np.random.default_rng([seed, 7])  # apart from the camera's own noise
         self.rng = rng
-        self.gains = tuple(float(g) * p.gain_bias
-                           for g in 1.0 + rng.uniform(-p.gain_spread, p.gain_spread, 3))
+        axes = (p.gain_forward, p.gain_lateral, p.gain_turn)
+        self.gains = tuple(float(g) * p.gain_bias * axis for g, axis in zip(
+            1.0 + rng.uniform(-p.gain_spread, p.gain_spread, 3), axes, strict=True))
         self.drift = math.radians(float(rng.uniform(-p.yaw_drift_deg_s, p.yaw_drift_deg_s)))
         self.latency_s = float(rng.uniform(0.0, p.latency_max_s))
         self._pending: deque[tuple[float, MotionCommand]] = deque()
@@ -58,9 +60,12 @@ class Faults:
                                  for _ in range(p.distractors))
         camera = np.random.default_rng([seed, 11])  # apart, so the faults above stay as drawn
         self.camera_rng = camera
-        self.mount_error = (math.radians(float(camera.uniform(-1, 1)) * p.mount_pitch_deg),
-                            math.radians(float(camera.uniform(-1, 1)) * p.mount_roll_deg),
-                            float(camera.uniform(-1, 1)) * p.mount_height_m)
+        self.mount_error = (
+            math.radians(float(camera.uniform(-1, 1)) * p.mount_pitch_deg
+                         + p.mount_pitch_offset_deg),
+            math.radians(float(camera.uniform(-1, 1)) * p.mount_roll_deg
+                         + p.mount_roll_offset_deg),
+            float(camera.uniform(-1, 1)) * p.mount_height_m + p.mount_height_offset_m)
         self.camera_latency_s = float(camera.uniform(p.camera_latency_min_s,
                                                      p.camera_latency_max_s))
         self._last_delivery = -math.inf
@@ -152,3 +157,26 @@ class Faults:
             return (0.0, 0.0)
         sigma = self.p.range_noise_per_m * rng_m
         return (float(self.rng.normal(0, sigma)), float(self.rng.normal(0, sigma)))
+
+
+def delivered(latency_s: float, jitter_s: float, drop: float, fps: float,
+              u_drop: np.ndarray, u_jitter: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The frames of a whole run as the simulator delivers them: (which arrive, their age, s).
+
+    What :meth:`Faults.frame_comes` (drops only, no stalls), :meth:`Faults.delivery` and the
+    camera's feed (the newest frame arrived by a tick wins) do frame by frame, at once:
+    frames captured at each tick ``1 / fps`` apart, ``u_drop`` and ``u_jitter`` the
+    uniforms of [0, 1) drawn for each. ``corral fit-world`` asks it which latency, jitter
+    and drop make a log's arrivals.
+    """
+    dt = 1.0 / fps
+    k = np.arange(len(u_drop))
+    came = u_drop >= drop
+    due = k * dt + np.maximum(0.0, latency_s + jitter_s * (2.0 * u_jitter - 1.0))
+    due = np.maximum.accumulate(np.where(came, due, -np.inf))  # frames keep their order
+    tick = np.ceil(due / dt - 1e-6)  # the first tick at or after it arrives
+    idx = np.flatnonzero(came)
+    last = np.ones(len(idx), dtype=bool)
+    last[:-1] = tick[idx[1:]] != tick[idx[:-1]]  # overtaken in its tick: never seen
+    arrived = idx[last]
+    return arrived, tick[arrived] * dt - arrived * dt

@@ -12,10 +12,44 @@ import sys
 from corral.transport.client import LinkSettings
 from corral.trees.settings import Settings, SettingsError, load_settings
 
+WORLDS = ("ideal", "realistic", "harsh", "fitted", "varied")  # sim.worlds, by name
+WORLD_HELP = ("how the simulated robot and camera err: " + ", ".join(WORLDS) +
+              " (sim.worlds), or a world file that corral fit-world wrote")
+
+
+def world_overlay(world: str) -> tuple[str, dict[str, object] | None]:
+    """``--world``'s world name and, for a world file (corral fit-world), its overlay.
+
+    A one-line SettingsError for anything else.
+    """
+    from pathlib import Path
+
+    from corral.config import read_yaml
+
+    if world in WORLDS:
+        return world, None
+    path = Path(world)
+    if not path.is_file():
+        raise SettingsError(f"--world: expected one of {', '.join(WORLDS)} or a world file "
+                            f"written by corral fit-world, got {world!r}")
+    data = read_yaml(path, SettingsError)
+    fitted = data.get("sim", {}).get("worlds", {}).get("fitted") \
+        if isinstance(data, dict) and isinstance(data.get("sim"), dict) \
+        and isinstance(data["sim"].get("worlds"), dict) else None
+    if not isinstance(fitted, dict):
+        raise SettingsError(f"{path}: sim.worlds.fitted: missing (expected a world file "
+                            "written by corral fit-world)")
+    return "fitted", data
+
 
 def settings_from(args: argparse.Namespace) -> Settings:
-    """The settings: config/default.yaml with the ``--config`` overlay, if any."""
-    return load_settings(getattr(args, "config", None))
+    """The settings: config/default.yaml with the ``--config`` overlay, if any.
+
+    A ``--world`` world file is laid over both.
+    """
+    world = getattr(args, "world", None)
+    overlay = world_overlay(world)[1] if world else None
+    return load_settings(getattr(args, "config", None), overlay, world or "overlay")
 
 
 def with_overrides(settings: Settings, args: argparse.Namespace) -> Settings:
@@ -28,7 +62,8 @@ def with_overrides(settings: Settings, args: argparse.Namespace) -> Settings:
     if getattr(args, "perception", None):
         settings = replace(settings, sim=replace(settings.sim, perception=args.perception))
     if getattr(args, "world", None):
-        settings = replace(settings, sim=replace(settings.sim, world=args.world))
+        world = world_overlay(args.world)[0]
+        settings = replace(settings, sim=replace(settings.sim, world=world))
     return settings
 
 

@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from corral.perception.calibrate import CalibrationError
 from corral.perception.realsense import CameraError
 from corral.sim.scenario import ScenarioError
+from corral.trees.args import WORLD_HELP
 from corral.trees.calibrate_drive import DriveTestError
 from corral.trees.commands_logs import add_parsers as add_log_parsers
 from corral.trees.commands_robot import (
@@ -123,9 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy"), help="override planner.mode")
     p.add_argument("--perception", choices=("render", "model"),
                    help="render: images + detector (default); model: geometric, much faster")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
-                   help="how the simulated robot and camera err (default sim.world: "
-                        "realistic); ideal is the perfect robot")
+    p.add_argument("--world", metavar="WORLD",
+                   help=WORLD_HELP + " (default sim.world: realistic); ideal is the perfect "
+                        "robot")
     p.add_argument("--out", metavar="DIR",
                    help="where summary.json, ticks.jsonl, tree.json, trajectory.png and "
                         "run.mcap (open it in Foxglove) go (default runs/<scenario>)")
@@ -155,9 +156,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
     p.add_argument("--perception", choices=("render", "model"), default="model",
                    help="default model: the fast geometric perception")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
-                   help="how the simulated robot and camera err (default sim.world: "
-                        "realistic)")
+    p.add_argument("--world", metavar="WORLD",
+                   help=WORLD_HELP + " (default sim.world: realistic)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="worker processes (default: one per core)")
     p.add_argument("--out", metavar="DIR",
@@ -254,8 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1,
                    help="with --sim: the arena, and so the simulated drive's drawn gains "
                         "(default 1)")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
-                   help="with --sim: how the simulated robot errs (default sim.world)")
+    p.add_argument("--world", metavar="WORLD",
+                   help="with --sim: " + WORLD_HELP + " (default sim.world)")
     p.add_argument("--perception", choices=("render", "model"),
                    help="with --sim: rendered frames through the detector, or the model "
                         "(default sim.perception)")

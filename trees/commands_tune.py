@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from corral.config import read_yaml
+from corral.trees.args import WORLDS, world_overlay
 from corral.trees.distributed import LOCAL, connected
 from corral.trees.settings import SettingsError
 
@@ -53,10 +54,10 @@ def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
                         "from SEED (the next evaluation block), once")
     p.add_argument("--evaluate-count", type=int, default=200)
     p.add_argument("--perception", choices=("render", "model"), default="model")
-    p.add_argument("--world", choices=("ideal", "realistic", "harsh", "varied"),
-                   default="varied",
-                   help="the world the trials run in (default varied: a new robot each "
-                        "arena, so that what is tuned holds on robots it was not tuned on)")
+    p.add_argument("--world", metavar="WORLD", default="varied",
+                   help="the world the trials run in: " + ", ".join(WORLDS) + " or a world "
+                        "file from corral fit-world (default varied: a new robot each arena, "
+                        "so that what is tuned holds on robots it was not tuned on)")
     p.add_argument("--jobs", type=int, default=2, help="missions at once (default 2)")
     p.add_argument("--pool", action="store_true",
                    help="the process pool even when Ray is installed")
@@ -88,14 +89,23 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if importlib.util.find_spec("optuna") is None:
         raise SettingsError("tune: Optuna is not installed; install the scale extra: "
                             "pip install -e '.[scale]'")
-    from corral.trees.tune import Study, evaluate, load_space, report, search, tuning_arenas
+    from corral.trees.tune import (
+        Study,
+        evaluate,
+        load_space,
+        merged,
+        report,
+        search,
+        tuning_arenas,
+    )
 
     if args.trials < 1 or args.chunks < 1 or args.jobs < 1 or not 0.0 <= args.floor <= 1.0:
         raise SettingsError("tune: --trials, --chunks and --jobs take a whole number of at "
                             "least 1, --floor a fraction in [0, 1]")
     space = load_space(Path(args.space), args.config)
     arenas = tuning_arenas(args.seed, args.count)
-    base = {"sim": {"perception": args.perception, "world": args.world}}
+    world, fitted = world_overlay(args.world)
+    base = merged(fitted or {}, {"sim": {"perception": args.perception, "world": world}})
     ray = args.ray if args.ray is not None else \
         None if args.pool or importlib.util.find_spec("ray") is None else LOCAL
     out = Path(args.out)

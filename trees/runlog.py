@@ -81,7 +81,6 @@ from corral.perception.geometry import (
 )
 from corral.perception.observation import COLORS, Observation
 from corral.trees.runner import Runner
-from corral.trees.ticklog import SIM_ONLY
 
 BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}

@@ -1,0 +1,494 @@
+"""``corral fit-world``: a world profile estimated from runs' logs, each value with its ±.
+
+Only what a real robot's log holds is read: run.mcap's ``/tick`` (the Observations as the
+tree got them, the commands sent, the controller's own pose) and ``/run`` (the camera's
+and the drive's configured settings; never ``sim``). The simulator's truth (``/pose/true``,
+``/arena``) is never opened. What is fitted, and how:
+
+- the camera: latency, its jitter and the drop rate are the values for which the
+  simulator's own frame pipeline (``sim.faults.delivered``) delivers frames as the log
+  shows them (their age on arrival, and how many arrive); stalls are the long gaps;
+- detection: a confirmed ball well in view with no detection near it is a miss; a
+  detection that no detection of its colour in the frames around it confirms (world frame,
+  by the controller's pose) is a false blob;
+- range noise: the jitter of still balls' positions while the robot stands still;
+- the drive: the motion that pairs of frames show (two or more red or green balls seen in
+  both: visual odometry by ``fit_pose``) against the motion the commands imply at the
+  calibration: the gain per axis, and a yaw drift while moving per run;
+- the mounting: the floor fit's pitch, roll and height against the configured ones.
+
+Everything else (slip, dead band, command latency, contact) stays as in the base world.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import statistics
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from corral.behaviours.algorithms.fixes import fit_pose
+from corral.behaviours.base import Odometry
+from corral.behaviours.config import DriveCalibration
+from corral.perception.geometry import from_frame
+from corral.perception.observation import COLORS
+from corral.sim.config import WorldProfile
+from corral.sim.faults import delivered
+from corral.transport.codec import MotionCommand
+from corral.trees.replay import LogError, RunData
+
+STALL_FRAMES = 6  # a gap of this many frame times or more is a stall, not drops
+MISS_RADIUS_M = 0.25  # a confirmed ball with a detection of its colour this near was seen
+FALSE_RADIUS_M = 0.15  # a detection with one of its colour this near in a frame around it is real
+FALSE_FRAMES = 4  # ... in this many frames either side
+IN_VIEW_M = (0.6, 2.2)  # a confirmed ball counts for misses between these ranges
+EDGE_DEG = 10.0  # ... and this far inside the image's edges
+ODO_WINDOW_S = 1.5  # frames paired for visual odometry are at least this far apart
+ODO_MATCH_M = 0.35  # a still ball is the same in both frames when this near where predicted
+TURN_SIGMA_RAD = 0.02  # how far a pair of frames' turn is off, for weighing far balls less
+NEEDED = ("observation", "fresh", "command", "pose", "confirmed")  # the /tick fields it reads
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """One fitted value with its ± (one standard error) and how much data it rests on."""
+
+    value: float
+    pm: float
+    n: int
+
+
+@dataclass
+class Fit:
+    """What the logs gave, by WorldProfile field, and the profile it makes over ``base``."""
+
+    logs: int
+    estimates: dict[str, Estimate]
+    profile: WorldProfile
+    turned_gains: tuple[float, float, float]  # Localise's own learned gains, for comparison
+
+
+def _mean_pm(values: list[float]) -> Estimate:
+    """The mean, its standard error across runs (0 for one run), and the count."""
+    pm = statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else 0.0
+    return Estimate(statistics.fmean(values), pm, len(values))
+
+
+def _fresh(run: RunData) -> list[dict[str, Any]]:
+    """The ticks that brought a new Observation."""
+    return [r for r in run.ticks if r["fresh"] and r["observation"] is not None]
+
+
+def check(run: RunData) -> None:
+    """LogError when ``run`` lacks what the fit reads."""
+    missing = [k for k in NEEDED if k not in run.ticks[0]]
+    if missing:
+        raise LogError(f"{run.path}: /tick lacks {', '.join(missing)}: the fit needs "
+                       f"{', '.join(NEEDED)}")
+    if len(_fresh(run)) < 30:
+        raise LogError(f"{run.path}: only {len(_fresh(run))} camera frames: the fit needs 30 "
+                       "or more")
+    for key in ("camera", "behaviours"):
+        if key not in run.run.get("settings", {}):
+            raise LogError(f"{run.path}: /run lacks settings.{key}, which the fit needs")
+
+
+# -- the camera ---------------------------------------------------------------------------
+class _Pipeline:
+    """The simulator's frame pipeline with common random numbers, for a smooth search."""
+
+    def __init__(self, fps: float, frames: int = 8000) -> None:
+        rng = np.random.default_rng(5)
+        self.fps, self.u_drop, self.u_jit = fps, rng.random(frames), rng.random(frames)
+
+    def stats(self, latency: float, jitter: float, drop: float) -> tuple[float, float, float]:
+        """Mean and spread of the arrivals' age (s), and the fraction of frames that arrive."""
+        arrived, age = delivered(latency, jitter, drop, self.fps, self.u_drop, self.u_jit)
+        return float(age.mean()), float(age.std()), len(arrived) / len(self.u_drop)
+
+
+def _solve(f: Any, target: float, lo: float, hi: float) -> float:
+    """Where the non-decreasing ``f`` reaches ``target`` in [lo, hi], by bisection."""
+    for _ in range(18):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if f(mid) < target else (lo, mid)
+    return (lo + hi) / 2
+
+
+def _camera_run(run: RunData) -> dict[str, float]:
+    """One run's camera: latency, jitter, drop (fitted through the pipeline), and stalls."""
+    fps = float(run.run["settings"]["camera"]["fps"])
+    obs = [r["observation"] for r in _fresh(run)]
+    stamps = np.array([o["stamp"] for o in obs])
+    age = np.array([o["received"] - o["stamp"] if o["received"] is not None else 0.0
+                    for o in obs])
+    gaps = np.rint(np.diff(stamps) * fps).astype(int)
+    stalls = gaps[gaps >= STALL_FRAMES]
+    slots = int(gaps[gaps < STALL_FRAMES].sum()) + 1
+    seen = (float(age.mean()), float(age.std()), (len(gaps) - len(stalls) + 1) / slots)
+    pipe = _Pipeline(fps)
+    best: tuple[float, float, float, float] = (math.inf, 0.0, 0.0, 0.0)
+    for jitter in np.arange(0.0, 0.0501, 0.0025):
+        latency, drop = max(0.0, seen[0] - 0.5 / fps), max(0.0, 1.0 - seen[2])
+        for _ in range(2):  # the latency that gives the mean age, the drop that gives the count
+            latency = _solve(lambda v, j=jitter, d=drop: pipe.stats(v, j, d)[0], seen[0],
+                             0.0, 0.5)
+            drop = _solve(lambda v, j=jitter, lat=latency: -pipe.stats(lat, j, v)[2],
+                          -seen[2], 0.0, 0.9)
+        got = pipe.stats(latency, float(jitter), drop)
+        miss = ((got[0] - seen[0]) / 0.002) ** 2 + ((got[1] - seen[1]) / 0.002) ** 2 + \
+            ((got[2] - seen[2]) / 0.005) ** 2
+        if miss < best[0]:
+            best = (miss, latency, float(jitter), drop)
+    dt = 1.0 / fps
+    minutes = (stamps[-1] - stamps[0]) / 60.0
+    return {"latency": best[1], "jitter": best[2], "drop": best[3],
+            "stalls_per_min": len(stalls) / max(minutes, 1e-9),
+            "stall_s": float(((stalls - 1) * dt).max()) if len(stalls) else 0.0}
+
+
+def fit_camera(runs: list[RunData]) -> dict[str, Estimate]:
+    """The camera's latency range and jitter, the drop rate and the stalls."""
+    per = [_camera_run(r) for r in runs]
+    lat = _mean_pm([p["latency"] for p in per])
+    spread = math.sqrt(3.0) * (statistics.stdev(p["latency"] for p in per)
+                               if len(per) > 1 else 0.0)
+    stall_s = max(p["stall_s"] for p in per)
+    return {
+        "camera_latency_min_s": Estimate(max(0.0, lat.value - spread), lat.pm, lat.n),
+        "camera_latency_max_s": Estimate(lat.value + spread, lat.pm, lat.n),
+        "camera_latency_mean_s": lat,
+        "camera_latency_jitter_s": _mean_pm([p["jitter"] for p in per]),
+        "frame_drop": _mean_pm([p["drop"] for p in per]),
+        "stalls_per_min": _mean_pm([p["stalls_per_min"] for p in per]),
+        "stall_max_s": Estimate(stall_s, 1.0 / runs[0].run["settings"]["camera"]["fps"],
+                                len(per)),
+    }
+
+
+# -- detection ----------------------------------------------------------------------------
+def _world(pose: list[float], x: float, y: float) -> tuple[float, float]:
+    return from_frame((x, y), (pose[0], pose[1]), pose[2])
+
+
+def _detection_run(run: RunData) -> tuple[int, int, int, int]:
+    """(confirmed balls in view, of them missed, frames, false blobs) in one run."""
+    cam = run.run["settings"]["camera"]
+    half = math.atan(cam["width"] / 2.0 / cam["fx"]) - math.radians(EDGE_DEG)
+    ticks = [r for r in _fresh(run) if r["confirmed"] is not None and r["pose"] is not None]
+    seen = [{c: [_world(r["pose"], d["x"], d["y"]) for d in r["observation"][c]]
+             for c in COLORS} for r in ticks]
+    expected = missed = false = 0
+    for k, r in enumerate(ticks):
+        obs, confirmed = r["observation"], r["confirmed"]
+        balls = [(c, x, y, math.hypot(x, y), math.atan2(y, x)) for c in COLORS
+                 for x, y in confirmed[c]]
+        for c, x, y, rng, bearing in balls:
+            if not (IN_VIEW_M[0] <= rng <= IN_VIEW_M[1] and abs(bearing) < half):
+                continue
+            if any(r2 < rng - 0.02 and abs(b2 - bearing) < 2 * math.atan(0.06 / r2)
+                   for _, x2, y2, r2, b2 in balls if (x2, y2) != (x, y)):
+                continue  # behind another ball
+            expected += 1
+            missed += not any(math.hypot(d["x"] - x, d["y"] - y) < MISS_RADIUS_M
+                              for d in obs[c])
+        around = [j for j in range(max(0, k - FALSE_FRAMES),
+                                   min(len(ticks), k + FALSE_FRAMES + 1)) if j != k]
+        for c in COLORS:
+            for p in seen[k][c]:
+                false += not any(math.dist(p, q) < FALSE_RADIUS_M for j in around
+                                 for q in seen[j][c])
+    return expected, missed, len(ticks), false
+
+
+def fit_detection(runs: list[RunData]) -> dict[str, Estimate]:
+    """The miss rate and the false blobs per frame, each the mean over runs."""
+    per = [_detection_run(r) for r in runs]
+    miss = [m / e for e, m, _, _ in per if e]
+    if not miss:
+        raise LogError(f"{runs[0].path}: no confirmed ball was ever well in view: the fit "
+                       "cannot tell misses")
+    return {"miss": _mean_pm(miss), "false_blobs": _mean_pm([f / n for _, _, n, f in per])}
+
+
+def _jitter_run(run: RunData) -> list[tuple[float, float]]:
+    """(range m, squared change m²) of still balls between frames one frame time apart.
+
+    The robot's motion between them (at calibration, a few mm) is taken out; what is left
+    is twice each frame's position noise, per axis.
+    """
+    clock, steps = _odometry(run)
+    fps = float(run.run["settings"]["camera"]["fps"])
+    ticks = _fresh(run)
+    out = []
+    for ra, rb in zip(ticks, ticks[1:], strict=False):
+        a, b = ra["observation"], rb["observation"]
+        if not 0 < b["stamp"] - a["stamp"] < 1.5 / fps:
+            continue
+        ka, kb = (int(np.searchsorted(clock, t, side="right")) for t in (a["stamp"], b["stamp"]))
+        dx, dy, dyaw = (float(v) for v in steps[ka:kb, :3].sum(axis=0))
+        for c, x, y in _still_balls(b):
+            px, py = from_frame((x, y), (dx, dy), dyaw)
+            near = [(math.hypot(x2 - px, y2 - py), x2, y2, math.hypot(x2, y2))
+                    for c2, x2, y2 in _still_balls(a) if c2 == c]
+            if near and min(near)[0] < 0.1:
+                d, _, _, rng = min(near)
+                out.append((rng, d * d / 2.0))
+    return out
+
+
+def fit_range_noise(runs: list[RunData]) -> dict[str, Estimate]:
+    """Position jitter per metre of range (per axis), from still balls frame to frame."""
+    per = []
+    for run in runs:
+        rows = [(r, v) for r, v in _jitter_run(run) if r > 0.3]
+        if rows:
+            r2 = np.array([r * r for r, _ in rows])
+            v = np.array([v for _, v in rows])
+            chi2_median = 2 * math.log(2)  # of a squared 2-D distance in units of its σ²
+            per.append(math.sqrt(max(0.0, float(np.median(v / r2)) / chi2_median)))
+    if not per:
+        return {}
+    return {"range_noise_per_m": _mean_pm(per)}
+
+
+# -- the drive ----------------------------------------------------------------------------
+def _odometry(run: RunData) -> tuple[np.ndarray, np.ndarray]:
+    """Each tick's clock, and the motion since the last as Localise dead-reckons it.
+
+    The motion at calibration: forward m, left m, turn rad, and the seconds of it moving.
+    """
+    drive = DriveCalibration(**run.run["settings"]["behaviours"]["drive"])
+    odo, sent = Odometry(drive), MotionCommand()
+    clock, steps = [], []
+    for r in run.ticks:
+        now = float(r["clock"])
+        last = odo.last
+        dx, dy, dyaw = odo(now, sent)
+        moving = 0.0 if last is None or not any(sent.values()[:3]) else now - last
+        clock.append(now)
+        steps.append((dx, dy, dyaw, moving))
+        sent = MotionCommand(*r["command"])
+    return np.array(clock), np.array(steps)
+
+
+def _still_balls(obs: dict[str, Any]) -> list[tuple[str, float, float]]:
+    return [(c, d["x"], d["y"]) for c in ("red", "green") for d in obs[c]]
+
+
+def _windows(run: RunData) -> list[tuple[float, float, int, int, tuple[float, float, float]]]:
+    """Frame pairs with two or more still balls seen in both.
+
+    Each as (t_a, t_b, tick_a, tick_b, the motion from a to b that the balls show: x, y in
+    frame a, m, and turn, rad; the pairs of ball positions).
+    """
+    clock, steps = _odometry(run)
+    ticks = [(i, r) for i, r in enumerate(run.ticks) if r["fresh"]
+             and r["observation"] is not None]
+    out = []
+    j = 0
+    for _, ra in ticks:
+        ta = ra["observation"]["stamp"]
+        while j < len(ticks) and ticks[j][1]["observation"]["stamp"] < ta + ODO_WINDOW_S:
+            j += 1
+        if j >= len(ticks):
+            break
+        ib, rb = ticks[j]
+        tb = rb["observation"]["stamp"]
+        ka, kb = (int(np.searchsorted(clock, t, side="right")) for t in (ta, tb))
+        turn = float(steps[ka:kb, 2].sum())
+        fwd = float(steps[ka:kb, 0].sum())
+        pairs = []
+        guess = (fwd, 0.0, turn)
+        for c, x, y in _still_balls(rb["observation"]):
+            px, py = from_frame((x, y), guess[:2], guess[2])
+            near = [(math.hypot(x2 - px, y2 - py), x2, y2)
+                    for c2, x2, y2 in _still_balls(ra["observation"]) if c2 == c]
+            if near and min(near)[0] < ODO_MATCH_M:
+                _, x2, y2 = min(near)
+                pairs.append(((x, y), (x2, y2), 1.0))
+        if len(pairs) >= 2 and max(math.dist(p[1], q[1]) for p in pairs for q in pairs) >= 0.3:
+            pose = fit_pose(pairs, turn, 0.3)
+            out.append((ta, tb, ka, kb, (pose[0], pose[1], pose[2]), pairs))
+    return out
+
+
+def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Least squares, then again without rows off by more than 3 robust sigmas.
+
+    With the standard errors of the second fit.
+    """
+    x = np.linalg.lstsq(a, b, rcond=None)[0]
+    res = b - a @ x
+    sigma = 1.4826 * float(np.median(np.abs(res))) + 1e-12
+    keep = np.abs(res) <= 3 * sigma
+    x = np.linalg.lstsq(a[keep], b[keep], rcond=None)[0]
+    res = b[keep] - a[keep] @ x
+    dof = max(1, int(keep.sum()) - a.shape[1])
+    cov = np.linalg.pinv(a[keep].T @ a[keep]) * float(res @ res) / dof
+    return x, np.sqrt(np.diag(cov))
+
+
+Windows = list[tuple[np.ndarray, list[Any]]]  # per run: its odometry steps, its frame pairs
+
+
+def _turns(per: Windows) -> tuple[float, np.ndarray, int]:
+    """The turn gain (pooled) and each run's yaw drift while moving, rad/s; and the pairs."""
+    rows, rhs = [], []
+    for i, (steps, wins) in enumerate(per):
+        for _, _, ka, kb, seen, _ in wins:
+            row = [float(steps[ka:kb, 2].sum())] + [0.0] * len(per)
+            row[1 + i] = float(steps[ka:kb, 3].sum())
+            rows.append(row)
+            rhs.append(seen[2])
+    x = _robust_lstsq(np.array(rows), np.array(rhs))[0]
+    return float(x[0]), x[1:], len(rhs)
+
+
+def _travel(per: Windows, turn_gain: float, drifts: np.ndarray) -> np.ndarray:
+    """The forward and lateral gains (pooled) that carry the commands onto the pairs' motion."""
+    rows, rhs = [], []
+    for i, (steps, wins) in enumerate(per):
+        for _, _, ka, kb, seen, pairs in wins:
+            f, lat = np.zeros(2), np.zeros(2)
+            heading = 0.0
+            window = steps[ka:kb]
+            told = turn_gain * window[:, 2] + drifts[i] * window[:, 3]
+            # the turn as the balls show it, spread over the window as the commands turned
+            # (the rest over the time moving): heading errors would leak forward into lateral
+            moving_s = float(window[:, 3].sum())
+            told += (seen[2] - float(told.sum())) * (window[:, 3] / moving_s if moving_s > 0
+                                                     else 1.0 / len(window))
+            for (dx, dy, _, _), step in zip(window, told, strict=True):
+                mid = heading + step / 2
+                f += (math.cos(mid) * dx, math.sin(mid) * dx)
+                lat += (-math.sin(mid) * dy, math.cos(mid) * dy)
+                heading += step
+            # a turn misjudged by δ moves far balls sideways by range × δ: far pairs weigh less
+            reach = statistics.fmean(math.hypot(*p[1]) for p in pairs)
+            w = 1.0 / math.hypot(0.01, reach * TURN_SIGMA_RAD)
+            rows += [[f[0] * w, lat[0] * w], [f[1] * w, lat[1] * w]]
+            rhs += [seen[0] * w, seen[1] * w]
+    return _robust_lstsq(np.array(rows), np.array(rhs))[0]
+
+
+def _drive(per: Windows) -> np.ndarray:
+    """(forward, lateral, turn) gains, then each run's drift, rad/s."""
+    turn_gain, drifts, _ = _turns(per)
+    return np.concatenate([_travel(per, turn_gain, drifts), [turn_gain], drifts])
+
+
+def fit_drive(runs: list[RunData]) -> dict[str, Estimate]:
+    """The gain per axis (one robot: pooled over runs) and the yaw drift while moving.
+
+    The ± of the gains is the jackknife's over runs (frame pairs of one run are not
+    independent); the drift's bound is from the spread of the runs' drifts.
+    """
+    per = [(_odometry(r)[1], _windows(r)) for r in runs]
+    pairs = sum(len(w) for _, w in per)
+    if pairs < 10:
+        raise LogError(f"{runs[0].path}: fewer than 10 stretches with two still balls in view: "
+                       "the drive cannot be fitted")
+    full = _drive(per)
+    n = len(per)
+    if n > 1:
+        rest = np.array([_drive(per[:i] + per[i + 1:])[:3] for i in range(n)])
+        pm = np.sqrt((n - 1) / n * ((rest - rest.mean(axis=0)) ** 2).sum(axis=0))
+    else:
+        pm = np.zeros(3)
+    drifts = np.degrees(full[3:])
+    bound = math.sqrt(3.0 * float(np.mean(drifts ** 2)))  # a drift drawn in ±Y: E[d²] = Y²/3
+    return {"gain_forward": Estimate(float(full[0]), float(pm[0]), pairs),
+            "gain_lateral": Estimate(float(full[1]), float(pm[1]), pairs),
+            "gain_turn": Estimate(float(full[2]), float(pm[2]), pairs),
+            "yaw_drift_deg_s": Estimate(bound, bound / math.sqrt(2 * n), n)}
+
+
+# -- the mounting -------------------------------------------------------------------------
+def fit_mounting(runs: list[RunData]) -> dict[str, Estimate]:
+    """The floor fit's pitch, roll and height against the configured mounting, per run."""
+    per: dict[str, list[float]] = {"pitch": [], "roll": [], "height": []}
+    for run in runs:
+        cam = run.run["settings"]["camera"]
+        floors = [r["observation"]["floor"] for r in _fresh(run)
+                  if r["observation"]["floor"] is not None
+                  and r["observation"]["floor"]["source"] == "fitted"]
+        if len(floors) < 5:
+            continue
+        per["pitch"].append(math.degrees(statistics.median(f["pitch_rad"] for f in floors))
+                            - cam["pitch_deg"])
+        per["roll"].append(math.degrees(statistics.median(f["roll_rad"] for f in floors))
+                           - cam["roll_deg"])
+        per["height"].append(statistics.median(f["height_m"] for f in floors)
+                             - cam["mount_height_m"])
+    if not per["pitch"]:
+        return {}
+    out = {}
+    for name, unit in (("pitch", "deg"), ("roll", "deg"), ("height", "m")):
+        values = per[name]
+        out[f"mount_{name}_offset_{unit}"] = _mean_pm(values)
+        spread = math.sqrt(3.0) * statistics.stdev(values) if len(values) > 1 else 0.0
+        out[f"mount_{name}_{unit}"] = Estimate(spread, 0.0, len(values))
+    return out
+
+
+# -- the whole fit --------------------------------------------------------------------------
+FITTED = ("camera_latency_min_s", "camera_latency_max_s", "camera_latency_jitter_s",
+          "frame_drop", "stalls_per_min", "stall_max_s", "miss", "false_blobs",
+          "gain_forward", "gain_lateral", "gain_turn", "yaw_drift_deg_s",
+          "mount_pitch_offset_deg", "mount_roll_offset_deg", "mount_height_offset_m",
+          "mount_pitch_deg", "mount_roll_deg", "mount_height_m", "range_noise_per_m")
+
+
+def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
+    """The world the logs show, over ``base`` for what they cannot show.
+
+    The range noise fitted is all the jitter seen (the simulator's perception model adds
+    about 0.0007 m/m of its own, well inside its ±).
+    """
+    for run in runs:
+        check(run)
+    est = {**fit_camera(runs), **fit_detection(runs), **fit_drive(runs), **fit_mounting(runs),
+           **fit_range_noise(runs)}
+    values: dict[str, Any] = {"gain_bias": 1.0, "gain_spread": 0.0}
+    for name in FITTED:
+        if name in est:
+            meta = next(f for f in dataclasses.fields(WorldProfile) if f.name == name).metadata
+            lo, hi = meta["range"]
+            values[name] = min(hi, max(lo, est[name].value))
+    learned = np.array([r.ticks[-1].get("gains", (1.0, 1.0, 1.0)) for r in runs])
+    return Fit(len(runs), est, dataclasses.replace(base, **values),
+               tuple(float(g) for g in learned.mean(axis=0)))  # type: ignore[arg-type]
+
+
+def overlay(fit: Fit) -> dict[str, Any]:
+    """The --config overlay of the fitted world (``--world FILE`` or ``--world fitted``)."""
+    profile = {k: (round(v, 6) if isinstance(v, float) else v)
+               for k, v in dataclasses.asdict(fit.profile).items()}
+    return {"sim": {"world": "fitted", "worlds": {"fitted": profile}}}
+
+
+UNITS = {"s": "s", "deg": "deg", "m": "m", "per_m": "m/m", "min": "1/min"}
+
+
+def table(fit: Fit, base_name: str, base: WorldProfile) -> str:
+    """The fitted values beside the base world's, one line each."""
+    lines = [f"{'key':28} {'fitted':>10} {'±':>8} {base_name:>10}  (from {fit.logs} logs)"]
+    for name in FITTED:
+        if name not in fit.estimates:
+            continue
+        e = fit.estimates[name]
+        lines.append(f"{name:28} {e.value:10.4f} {e.pm:8.4f} {getattr(base, name):10.4f}")
+    mean = fit.estimates["camera_latency_mean_s"]
+    lines.append(f"{'camera latency (mean)':28} {mean.value:10.4f} {mean.pm:8.4f} "
+                 f"{(base.camera_latency_min_s + base.camera_latency_max_s) / 2:10.4f}")
+    g = fit.turned_gains
+    lines.append(f"Localise's own learned gains (forward, lateral, turn): "
+                 f"{g[0]:.3f}, {g[1]:.3f}, {g[2]:.3f}")
+    kept = [f.name for f in dataclasses.fields(WorldProfile)
+            if f.name not in FITTED and f.name not in ("gain_bias", "gain_spread")]
+    lines.append(f"kept from {base_name}: {', '.join(kept)}")
+    return "\n".join(lines)
