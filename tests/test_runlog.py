@@ -27,7 +27,8 @@ SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/tf": "foxglove.FrameTransforms", "/pose/believed": "foxglove.PoseInFrame",
            "/pose/true": "foxglove.PoseInFrame", "/tree": "corral.Tree",
            "/command": "corral.Command", "/health": "corral.Health",
-           "/camera/floor": "corral.Floor", "/mission": "corral.Mission"}
+           "/camera/floor": "corral.Floor", "/mission": "corral.Mission",
+           "/tick": "corral.Tick", "/run": "corral.Run"}
 
 
 def _read(path: Path) -> tuple[dict[str, str], Counter, list[dict]]:
@@ -58,8 +59,9 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
     assert schemas == SCHEMAS  # no depth channel: off by default
     ticks = result.runner.ticks
     for topic in ("/tree", "/command", "/health", "/tf", "/detections", "/arena",
-                  "/camera/detections", "/pose/true", "/mission"):
+                  "/camera/detections", "/pose/true", "/mission", "/tick"):
         assert counts[topic] == ticks, topic
+    assert counts["/run"] == 1
     assert counts["/pose/believed"] == ticks  # Localise writes a pose from the first tick
     frames = result.robot.camera.delivered  # the frames that reached the controller
     assert counts["/camera/image"] == counts["/camera/calibration"] == frames > 0

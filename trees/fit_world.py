@@ -48,7 +48,7 @@ IN_VIEW_M = (0.6, 2.2)  # a confirmed ball counts for misses between these range
 EDGE_DEG = 10.0  # ... and this far inside the image's edges
 ODO_WINDOW_S = 1.5  # frames paired for visual odometry are at least this far apart
 ODO_MATCH_M = 0.35  # a still ball is the same in both frames when this near where predicted
-TURN_SIGMA_RAD = 0.02  # how far a pair of frames' turn is off, for weighing far balls less
+DEAD_BANDS = tuple(np.arange(0.0, 0.1001, 0.01).round(3))  # the drive's dead bands tried
 NEEDED = ("observation", "fresh", "command", "pose", "confirmed")  # the /tick fields it reads
 
 
@@ -230,10 +230,10 @@ def _jitter_run(run: RunData) -> list[tuple[float, float]]:
             continue
         ka, kb = (int(np.searchsorted(clock, t, side="right")) for t in (a["stamp"], b["stamp"]))
         dx, dy, dyaw = (float(v) for v in steps[ka:kb, :3].sum(axis=0))
-        for c, x, y in _still_balls(b):
+        for c, x, y in _still_balls(rb):
             px, py = from_frame((x, y), (dx, dy), dyaw)
             near = [(math.hypot(x2 - px, y2 - py), x2, y2, math.hypot(x2, y2))
-                    for c2, x2, y2 in _still_balls(a) if c2 == c]
+                    for c2, x2, y2 in _still_balls(ra) if c2 == c]
             if near and min(near)[0] < 0.1:
                 d, _, _, rng = min(near)
                 out.append((rng, d * d / 2.0))
@@ -256,10 +256,11 @@ def fit_range_noise(runs: list[RunData]) -> dict[str, Estimate]:
 
 
 # -- the drive ----------------------------------------------------------------------------
-def _odometry(run: RunData) -> tuple[np.ndarray, np.ndarray]:
+def _odometry(run: RunData, dead_band: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Each tick's clock, and the motion since the last as Localise dead-reckons it.
 
-    The motion at calibration: forward m, left m, turn rad, and the seconds of it moving.
+    The motion at calibration: forward m, left m, turn rad, and the seconds of it moving;
+    a command smaller than ``dead_band`` moves nothing.
     """
     drive = DriveCalibration(**run.run["settings"]["behaviours"]["drive"])
     odo, sent = Odometry(drive), MotionCommand()
@@ -271,12 +272,18 @@ def _odometry(run: RunData) -> tuple[np.ndarray, np.ndarray]:
         moving = 0.0 if last is None or not any(sent.values()[:3]) else now - last
         clock.append(now)
         steps.append((dx, dy, dyaw, moving))
-        sent = MotionCommand(*r["command"])
+        fwd, left, turn, roller, lift = (0.0 if abs(v) < dead_band else v
+                                         for v in r["command"])
+        sent = MotionCommand(fwd, left, turn, r["command"][3], r["command"][4])
     return np.array(clock), np.array(steps)
 
 
-def _still_balls(obs: dict[str, Any]) -> list[tuple[str, float, float]]:
-    return [(c, d["x"], d["y"]) for c in ("red", "green") for d in obs[c]]
+def _still_balls(record: dict[str, Any]) -> list[tuple[str, float, float]]:
+    """The red and green balls detected in a tick's frame that a track confirms (no blob)."""
+    obs, confirmed = record["observation"], record["confirmed"] or {}
+    return [(c, d["x"], d["y"]) for c in ("red", "green") for d in obs[c]
+            if any(math.hypot(d["x"] - x, d["y"] - y) < FALSE_RADIUS_M
+                   for x, y in confirmed.get(c, ()))]
 
 
 def _windows(run: RunData) -> list[tuple[float, float, int, int, tuple[float, float, float]]]:
@@ -303,10 +310,10 @@ def _windows(run: RunData) -> list[tuple[float, float, int, int, tuple[float, fl
         fwd = float(steps[ka:kb, 0].sum())
         pairs = []
         guess = (fwd, 0.0, turn)
-        for c, x, y in _still_balls(rb["observation"]):
+        for c, x, y in _still_balls(rb):
             px, py = from_frame((x, y), guess[:2], guess[2])
             near = [(math.hypot(x2 - px, y2 - py), x2, y2)
-                    for c2, x2, y2 in _still_balls(ra["observation"]) if c2 == c]
+                    for c2, x2, y2 in _still_balls(ra) if c2 == c]
             if near and min(near)[0] < ODO_MATCH_M:
                 _, x2, y2 = min(near)
                 pairs.append(((x, y), (x2, y2), 1.0))
@@ -316,10 +323,10 @@ def _windows(run: RunData) -> list[tuple[float, float, int, int, tuple[float, fl
     return out
 
 
-def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
     """Least squares, then again without rows off by more than 3 robust sigmas.
 
-    With the standard errors of the second fit.
+    With the second fit's residuals' RMS.
     """
     x = np.linalg.lstsq(a, b, rcond=None)[0]
     res = b - a @ x
@@ -327,29 +334,45 @@ def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     keep = np.abs(res) <= 3 * sigma
     x = np.linalg.lstsq(a[keep], b[keep], rcond=None)[0]
     res = b[keep] - a[keep] @ x
-    dof = max(1, int(keep.sum()) - a.shape[1])
-    cov = np.linalg.pinv(a[keep].T @ a[keep]) * float(res @ res) / dof
-    return x, np.sqrt(np.diag(cov))
+    return x, float(np.sqrt(np.mean(res ** 2)))
 
 
 Windows = list[tuple[np.ndarray, list[Any]]]  # per run: its odometry steps, its frame pairs
 
 
-def _turns(per: Windows) -> tuple[float, np.ndarray, int]:
-    """The turn gain (pooled) and each run's yaw drift while moving, rad/s; and the pairs."""
+def _sigmas(pairs: list[Any], noise_per_m: float) -> tuple[float, float, float]:
+    """How far off a frame pair's motion is, from its balls: along, across (m), turn (rad).
+
+    Balls far away and close together fix the turn poorly, and a turn misjudged by δ
+    moves them sideways by their range × δ.
+    """
+    reach = statistics.fmean(math.hypot(*p[1]) for p in pairs)
+    spread = max(math.dist(p[1], q[1]) for p in pairs for q in pairs)
+    pos = math.hypot(0.003, noise_per_m * reach) * math.sqrt(2.0)  # both frames' noise
+    turn = pos / spread
+    return pos, math.hypot(pos, reach * turn), turn
+
+
+def _turns(per: Windows, noise_per_m: float) -> tuple[float, np.ndarray, float]:
+    """The turn gain (pooled), each run's yaw drift while moving (rad/s), the residual."""
     rows, rhs = [], []
     for i, (steps, wins) in enumerate(per):
-        for _, _, ka, kb, seen, _ in wins:
-            row = [float(steps[ka:kb, 2].sum())] + [0.0] * len(per)
-            row[1 + i] = float(steps[ka:kb, 3].sum())
+        for _, _, ka, kb, seen, pairs in wins:
+            w = 1.0 / _sigmas(pairs, noise_per_m)[2]
+            row = [float(steps[ka:kb, 2].sum()) * w] + [0.0] * len(per)
+            row[1 + i] = float(steps[ka:kb, 3].sum()) * w
             rows.append(row)
-            rhs.append(seen[2])
-    x = _robust_lstsq(np.array(rows), np.array(rhs))[0]
-    return float(x[0]), x[1:], len(rhs)
+            rhs.append(seen[2] * w)
+    x, rms = _robust_lstsq(np.array(rows), np.array(rhs))
+    return float(x[0]), x[1:], rms
 
 
-def _travel(per: Windows, turn_gain: float, drifts: np.ndarray) -> np.ndarray:
-    """The forward and lateral gains (pooled) that carry the commands onto the pairs' motion."""
+def _travel(per: Windows, turn_gain: float, drifts: np.ndarray,
+            noise_per_m: float) -> tuple[np.ndarray, float]:
+    """The forward and lateral gains (pooled) that carry the commands onto the pairs' motion.
+
+    With the residual, weighted m.
+    """
     rows, rhs = [], []
     for i, (steps, wins) in enumerate(per):
         for _, _, ka, kb, seen, pairs in wins:
@@ -367,35 +390,40 @@ def _travel(per: Windows, turn_gain: float, drifts: np.ndarray) -> np.ndarray:
                 f += (math.cos(mid) * dx, math.sin(mid) * dx)
                 lat += (-math.sin(mid) * dy, math.cos(mid) * dy)
                 heading += step
-            # a turn misjudged by δ moves far balls sideways by range × δ: far pairs weigh less
-            reach = statistics.fmean(math.hypot(*p[1]) for p in pairs)
-            w = 1.0 / math.hypot(0.01, reach * TURN_SIGMA_RAD)
-            rows += [[f[0] * w, lat[0] * w], [f[1] * w, lat[1] * w]]
-            rhs += [seen[0] * w, seen[1] * w]
-    return _robust_lstsq(np.array(rows), np.array(rhs))[0]
+            along, across, _ = _sigmas(pairs, noise_per_m)
+            rows += [[f[0] / along, lat[0] / along], [f[1] / across, lat[1] / across]]
+            rhs += [seen[0] / along, seen[1] / across]
+    return _robust_lstsq(np.array(rows), np.array(rhs))
 
 
-def _drive(per: Windows) -> np.ndarray:
-    """(forward, lateral, turn) gains, then each run's drift, rad/s."""
-    turn_gain, drifts, _ = _turns(per)
-    return np.concatenate([_travel(per, turn_gain, drifts), [turn_gain], drifts])
+def _drive(per: Windows, noise_per_m: float) -> tuple[np.ndarray, tuple[float, float]]:
+    """(forward, lateral, turn) gains, then each run's drift, rad/s; the two residuals."""
+    turn_gain, drifts, turn_rms = _turns(per, noise_per_m)
+    travel, travel_rms = _travel(per, turn_gain, drifts, noise_per_m)
+    return np.concatenate([travel, [turn_gain], drifts]), (turn_rms, travel_rms)
 
 
-def fit_drive(runs: list[RunData]) -> dict[str, Estimate]:
+def fit_drive(runs: list[RunData], noise_per_m: float = 0.006) -> dict[str, Estimate]:
     """The gain per axis (one robot: pooled over runs) and the yaw drift while moving.
 
     The ± of the gains is the jackknife's over runs (frame pairs of one run are not
     independent); the drift's bound is from the spread of the runs' drifts.
     """
-    per = [(_odometry(r)[1], _windows(r)) for r in runs]
-    pairs = sum(len(w) for _, w in per)
+    wins = [_windows(r) for r in runs]
+    pairs = sum(len(w) for w in wins)
     if pairs < 10:
         raise LogError(f"{runs[0].path}: fewer than 10 stretches with two still balls in view: "
                        "the drive cannot be fitted")
-    full = _drive(per)
+    fits = {}
+    for band in DEAD_BANDS:  # the dead band whose odometry the balls' motion fits best
+        per = [(_odometry(r, band)[1], w) for r, w in zip(runs, wins, strict=True)]
+        fits[band] = (per, *_drive(per, noise_per_m))
+    base = fits[0.0][2]
+    band = min(fits, key=lambda d: fits[d][2][0] / base[0] + fits[d][2][1] / base[1])
+    per, full, _ = fits[band]
     n = len(per)
     if n > 1:
-        rest = np.array([_drive(per[:i] + per[i + 1:])[:3] for i in range(n)])
+        rest = np.array([_drive(per[:i] + per[i + 1:], noise_per_m)[0][:3] for i in range(n)])
         pm = np.sqrt((n - 1) / n * ((rest - rest.mean(axis=0)) ** 2).sum(axis=0))
     else:
         pm = np.zeros(3)
@@ -404,7 +432,8 @@ def fit_drive(runs: list[RunData]) -> dict[str, Estimate]:
     return {"gain_forward": Estimate(float(full[0]), float(pm[0]), pairs),
             "gain_lateral": Estimate(float(full[1]), float(pm[1]), pairs),
             "gain_turn": Estimate(float(full[2]), float(pm[2]), pairs),
-            "yaw_drift_deg_s": Estimate(bound, bound / math.sqrt(2 * n), n)}
+            "yaw_drift_deg_s": Estimate(bound, bound / math.sqrt(2 * n), n),
+            "dead_band": Estimate(band, DEAD_BANDS[1] - DEAD_BANDS[0], pairs)}
 
 
 # -- the mounting -------------------------------------------------------------------------
@@ -438,7 +467,7 @@ def fit_mounting(runs: list[RunData]) -> dict[str, Estimate]:
 # -- the whole fit --------------------------------------------------------------------------
 FITTED = ("camera_latency_min_s", "camera_latency_max_s", "camera_latency_jitter_s",
           "frame_drop", "stalls_per_min", "stall_max_s", "miss", "false_blobs",
-          "gain_forward", "gain_lateral", "gain_turn", "yaw_drift_deg_s",
+          "gain_forward", "gain_lateral", "gain_turn", "yaw_drift_deg_s", "dead_band",
           "mount_pitch_offset_deg", "mount_roll_offset_deg", "mount_height_offset_m",
           "mount_pitch_deg", "mount_roll_deg", "mount_height_m", "range_noise_per_m")
 
@@ -451,8 +480,10 @@ def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
     """
     for run in runs:
         check(run)
-    est = {**fit_camera(runs), **fit_detection(runs), **fit_drive(runs), **fit_mounting(runs),
-           **fit_range_noise(runs)}
+    noise = fit_range_noise(runs)
+    jitter = noise["range_noise_per_m"].value if noise else 0.006
+    est = {**fit_camera(runs), **fit_detection(runs), **fit_drive(runs, jitter),
+           **fit_mounting(runs), **noise}
     values: dict[str, Any] = {"gain_bias": 1.0, "gain_spread": 0.0}
     for name in FITTED:
         if name in est:

@@ -108,6 +108,43 @@ def read_run(path: str | Path, topics: tuple[str, ...] = ("/run", "/tick")) -> R
     return RunData(path, run, ticks, _topics(path))
 
 
+def without_sim_only(src: Path, dst: Path) -> None:
+    """A copy of the log ``src`` without the channels only the simulator writes.
+
+    What a real robot's log of the same run would hold: ``/run`` names them.
+    """
+    import json
+
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+
+    sim_only = set(read_run(src).run.get("sim_only", ()))
+    with src.open("rb") as f, dst.open("wb") as g:
+        reader, writer = make_reader(f), Writer(g)
+        writer.start()
+        schemas: dict[int, int] = {}
+        channels: dict[int, int] = {}
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.topic in sim_only:
+                continue
+            if schema is not None and schema.id not in schemas:
+                schemas[schema.id] = writer.register_schema(schema.name, schema.encoding,
+                                                            schema.data)
+            if channel.id not in channels:
+                channels[channel.id] = writer.register_channel(
+                    channel.topic, channel.message_encoding,
+                    schemas.get(channel.schema_id, 0), channel.metadata)
+            data = message.data
+            if channel.topic == "/run":  # nor the simulator's own settings
+                run = json.loads(data)
+                run["settings"].pop("sim", None)
+                run["sim_only"] = []
+                data = json.dumps(run).encode()
+            writer.add_message(channels[channel.id], message.log_time, data,
+                               message.publish_time)
+        writer.finish()
+
+
 @dataclass
 class Divergence:
     """The first tick whose command differs, with what each side's nodes did there."""
