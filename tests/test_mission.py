@@ -149,8 +149,9 @@ def test_tick_log_lines(settings):
     lines = [json.loads(x) for x in script.log.getvalue().splitlines()]
     assert [x["tick"] for x in lines] == list(range(len(lines)))
     last = lines[-1]
-    assert set(last) == {"tick", "t", "running", "observation", "command", "filtered", "doing",
-                         "mission"}
+    assert set(last) == {"schema", "tick", "t", "clock", "link", "observation", "fresh",
+                         "wanted", "command", "filtered", "running", "doing", "transitions",
+                         "confirmed", "pose", "gains", "drift", "mission"}  # docs/contracts.md
     assert last["running"][0] == "Mission" and len(last["command"]) == 5
     assert len(last["observation"]["blue"]) == 3
     assert last["mission"]["held"] == [] and last["mission"]["missing"] == []

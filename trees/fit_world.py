@@ -48,7 +48,7 @@ IN_VIEW_M = (0.6, 2.2)  # a confirmed ball counts for misses between these range
 EDGE_DEG = 10.0  # ... and this far inside the image's edges
 ODO_WINDOW_S = 1.5  # frames paired for visual odometry are at least this far apart
 ODO_MATCH_M = 0.35  # a still ball is the same in both frames when this near where predicted
-DEAD_BANDS = tuple(np.arange(0.0, 0.1001, 0.01).round(3))  # the drive's dead bands tried
+DEAD_BANDS = tuple(round(0.01 * k, 2) for k in range(11))  # the drive's dead bands tried
 NEEDED = ("observation", "fresh", "command", "pose", "confirmed")  # the /tick fields it reads
 
 
@@ -489,7 +489,7 @@ def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
         if name in est:
             meta = next(f for f in dataclasses.fields(WorldProfile) if f.name == name).metadata
             lo, hi = meta["range"]
-            values[name] = min(hi, max(lo, est[name].value))
+            values[name] = min(hi, max(lo, float(est[name].value)))
     learned = np.array([r.ticks[-1].get("gains", (1.0, 1.0, 1.0)) for r in runs])
     return Fit(len(runs), est, dataclasses.replace(base, **values),
                tuple(float(g) for g in learned.mean(axis=0)))  # type: ignore[arg-type]
