@@ -231,6 +231,12 @@ def test_corral_run_replays_a_recording_as_the_camera_to_a_tcp_peer(
             counts[channel.topic] += 1
     assert counts["/tree"] == counts["/command"] == ticks > 0
     assert counts["/camera/image"] >= taken > 0  # frames that failed detection are logged too
+    # the robot's log replays to the bit: its wall clock and late frames are in the records
+    done = subprocess.run([*CORRAL, "replay", str(tmp_path / "run.mcap")], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f"robot run of the robot, {ticks} ticks logged" in done.stdout
+    assert f"{ticks} of {ticks} commands the same to the bit" in done.stdout
 
 
 @pytest.mark.parametrize("value", ["nohost", "host:", ":4000", "h:99999", "h:port"])
