@@ -105,13 +105,17 @@ def test_status_changes_are_logged_by_path_from_and_to():
     root = py_trees.composites.Sequence("Root", memory=False, children=[Flip("A"), Flip("B")])
     assert sorted(node_paths(root)) == ["Root", "Root/A", "Root/B"]
     runner = Runner(root, clock=lambda: 0.0, perceive=lambda: None, send=lambda c: None,
-                    link_healthy=lambda: True)
+                    link_healthy=lambda: True, records=True)
     runner.tick()
     assert sorted(runner.record["transitions"]) == [["Root", "INVALID", "RUNNING"],
                                                     ["Root/A", "INVALID", "RUNNING"]]
     runner.tick()
     assert ["Root/A", "RUNNING", "SUCCESS"] in runner.record["transitions"]
     assert ["Root/B", "INVALID", "RUNNING"] in runner.record["transitions"]
+    quiet = Runner(py_trees.behaviours.Running("R"), clock=lambda: 0.0, perceive=lambda: None,
+                   send=lambda c: None, link_healthy=lambda: True)
+    quiet.tick()
+    assert quiet.record == {}  # no log, no records: a bench's missions make none
 
 
 @pytest.mark.parametrize("name", ["model", "render"])

@@ -219,7 +219,7 @@ def replay(data: RunData, settings: Settings, at: float | None = None,
     inputs, sent = _Inputs(), list[MotionCommand]()
     runner = Runner(create_mission_tree(settings), clock=inputs.clock,
                     perceive=inputs.perceive, send=sent.append, link_healthy=inputs.link,
-                    filters=command_filters(settings))
+                    filters=command_filters(settings), records=True)
     same, first, last = 0, None, None
     logged = {path: "INVALID" for path in runner.paths}  # each node's status in the log
     for record in data.ticks:

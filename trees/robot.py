@@ -96,7 +96,8 @@ class RobotLoop:
         self.runner = Runner(create_mission_tree(settings) if root is None else root,
                              clock=clock, perceive=self.perceive, send=send,
                              link_healthy=lambda: client.healthy, log=log_file,
-                             filters=command_filters(settings) if filters is None else filters)
+                             filters=command_filters(settings) if filters is None else filters,
+                             records=log_file is not None or runlog is not None)
 
     def perceive(self) -> Observation | None:
         """The newest Observation; a new one only when a new frame came."""

@@ -103,8 +103,10 @@ class Runner:
                  send: Callable[[MotionCommand], None],
                  link_healthy: Callable[[], bool], log: TextIO | None = None,
                  tick_times: list[float] | None = None,
-                 filters: Sequence[CommandFilter] = ()) -> None:
+                 filters: Sequence[CommandFilter] = (), records: bool | None = None) -> None:
+        """``records``: make each tick's record (default: when there is a ``log``)."""
         self.root = root
+        self.records = log is not None if records is None else records
         self.filters = tuple(filters)
         self.clock, self.perceive, self.send, self.link_healthy = clock, perceive, send, \
             link_healthy
@@ -189,7 +191,8 @@ class Runner:
         self.send(cmd)
         self.bb.set(SENT, cmd)
         self.bb.set(WANTED, wanted)
-        self.record = self.make_record(now, obs, wanted, cmd)
+        if self.records:  # a bench's thousands of missions need none
+            self.record = self.make_record(now, obs, wanted, cmd)
         if self.log is not None:
             self.log.write(json.dumps(self.record) + "\n")
         self.ticks += 1

@@ -201,7 +201,8 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
     log = open(out / "ticks.jsonl", "w") if out is not None else None  # noqa: SIM115
     runner = Runner(create_mission_tree(settings), clock=lambda: robot.world.time,
                     perceive=perceive, send=send, link_healthy=lambda: client.healthy,
-                    log=log, tick_times=timing.tree, filters=command_filters(settings))
+                    log=log, tick_times=timing.tree, filters=command_filters(settings),
+                    records=log is not None or runlog is not None)
     believed: list[tuple[float, float]] = []  # the controller's own pose, for the picture
     pace = time.perf_counter()
     greens = [ArenaBall("green", x, y) for x, y in scenario.green]
