@@ -240,6 +240,7 @@ def history_picture(study: Any, path: Path) -> None:
         return
     lo = min(values)  # failures (far above) sit on the top edge, so the rest can be read
     hi = min(max(values), lo + 2.0 * (statistics.median(values) - lo) + 1.0)
+    hi = max(hi, lo + 1.0)  # one trial, or all alike: a scale of a second still
     n = max(1, len(study.trials) - 1)
 
     def at(number: int, value: float) -> tuple[int, int]:
