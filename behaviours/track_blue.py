@@ -1,7 +1,10 @@
-"""TrackBlue: drive onto a blue ball with sideways corrections, then push it in.
+"""TrackBlue: drive onto a blue ball, turning to face it and correcting sideways; push it in.
 
-TrackBlue: drive onto the blue ball nearest the image centre, sideways corrections only,
-so the heading stays the planned one; then a forced push takes it in.
+The ball to line up with is the nearest in the corridor ahead, else the most central
+(``pick_target``). Far off, the robot curves toward it (a turn in proportion to its
+bearing) while sideways corrections close the offset; close in, it stops turning and lines
+up sideways only; then a forced push takes it in, the pushed ball dead-reckoned once it is
+too near to be seen.
 """
 
 from __future__ import annotations
@@ -70,8 +73,9 @@ class TrackBlue(MissionBehaviour):
     Lining up near the ball that has not centred it within ``band_near_m`` after
     ``line_up_s`` (a red ball beside it that the filters keep the body off) pushes once it
     is within ``line_up_band_m``, still inside the mouth.
-    FAILURE when this tick's Observation shows no blue ball. It never steers by a position
-    older than the current Observation: it keeps none.
+    FAILURE when this tick's Observation shows no blue ball. Before the push it steers only
+    by the current Observation; during the push it keeps the pushed ball, dead-reckoned from
+    the commands sent once the camera no longer sees it.
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN, HELD)
