@@ -317,8 +317,8 @@ class BehaviourSettings:
 
 
 @dataclass(frozen=True)
-class DriveTestSettings:
-    """Config key ``drive_test``: the scripted moves of ``corral calibrate-drive``."""
+class CalibrateDriveSettings:
+    """Config key ``calibrate_drive``: the scripted moves of ``corral calibrate-drive``."""
 
     speeds: tuple[float, ...] = field(metadata={"range": (0.05, 1.0)})
     travel_m: float = field(metadata={"range": (0.05, 0.5)})

@@ -47,7 +47,7 @@ def with_drive(settings, drive):  # noqa: ANN001, ANN201
 
 def run(job: tuple[int, str, bool, str]) -> dict:
     from corral.sim.scenario import generate
-    from corral.trees.calibrate_drive import DriveTestError, run_in_sim, sim_truth
+    from corral.trees.calibrate_drive import CalibrateDriveError, run_in_sim, sim_truth
     from corral.trees.settings import load_settings
     from corral.trees.simulate import simulate
     seed, world, missions, perception = job
@@ -62,7 +62,7 @@ def run(job: tuple[int, str, bool, str]) -> dict:
     # goal 1 as a user runs it (from the default drive); goal 2 from the drive 20 % off
     try:
         test = run_in_sim(with_drive(base, off) if missions else base, seed)
-    except DriveTestError as exc:
+    except CalibrateDriveError as exc:
         return {"seed": seed, "failed": str(exc)}
     fit = test.fit
     measured = dataclasses.replace(truth, forward_full_mps=fit.forward.speed,

@@ -303,7 +303,7 @@ teleop:                       # corral teleop: the dead man's switch
   repeat_timeout_s: 0.15      # once the key repeats (every 30-40 ms), STOP this long after the last repeat, s
   panel_timeout_s: 0.3        # Foxglove's Teleop panel (publishing at 5 Hz or more): STOP this long after its last message, s
 
-drive_test:                   # corral calibrate-drive: scripted moves watched by the camera, from in front of the basket
+calibrate_drive:                   # corral calibrate-drive: scripted moves watched by the camera, from in front of the basket
   speeds: [0.3, 0.6]          # each move is made at each of these commands, each way, fraction of full scale
   travel_m: 0.30              # a move forward, back, left or right is timed for this travel at the configured speed, m
   turn_deg: 10.0              # a turn each way is timed for this angle at the configured rate (both green balls stay in view), deg

@@ -9,7 +9,7 @@ import pytest
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.base import Condition, MissionBehaviour
-from corral.trees.calibrate_drive import drive_test_tree
+from corral.trees.calibrate_drive import calibrate_drive_tree
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner
 
@@ -22,7 +22,7 @@ def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], 
                     link_healthy=lambda: True, filters=filters)
     writers, readers = collections.defaultdict(set), collections.defaultdict(set)
     behaviours = set()
-    calibration = drive_test_tree(settings)  # corral calibrate-drive's tree shares the board
+    calibration = calibrate_drive_tree(settings)  # corral calibrate-drive's tree shares the board
     for node in [*root.iterate(), *calibration.iterate()]:
         if isinstance(node, MissionBehaviour):
             behaviours.add(type(node).__name__)

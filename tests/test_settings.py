@@ -86,3 +86,15 @@ def test_cli_prints_one_line_and_exits_nonzero(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0
     assert "myrio.port: expected an integer" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_the_old_drive_test_key_still_works_for_one_release_with_a_warning(tmp_path, capsys):
+    old = tmp_path / "old.yaml"
+    old.write_text("drive_test:\n  min_r2: 0.9\n")
+    assert load_settings(old).calibrate_drive.min_r2 == 0.9
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "old.yaml: drive_test: renamed calibrate_drive" in err[0]
+    both = tmp_path / "both.yaml"
+    both.write_text("drive_test:\n  min_r2: 0.9\ncalibrate_drive:\n  min_r2: 0.8\n")
+    with pytest.raises(SettingsError, match="both are given"):
+        load_settings(both)

@@ -22,7 +22,7 @@ Going back to the start on an axis not yet probed would drive a miswired axis th
 way: the probes come first, the turn's first so that the heading is held after them;
 they are too short for a miswired one to lose the green balls, and the fit leaves them out. Each
 move returns to where it began, so the robot stays within about ``travel_m`` of its start.
-The fit (behaviours/algorithms/drive_fit.py) gives ``behaviours.drive``, graded by R² and
+The fit (behaviours/algorithms/calibrate_drive.py) gives ``behaviours.drive``, graded by R² and
 RMSE per axis, and refused below the thresholds.
 """
 
@@ -47,7 +47,7 @@ from py_trees.common import ParallelPolicy, Status
 from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import Inverter
 
-from corral.behaviours.algorithms.drive_fit import (
+from corral.behaviours.algorithms.calibrate_drive import (
     DriveFit,
     FitError,
     Mistake,
@@ -55,8 +55,7 @@ from corral.behaviours.algorithms.drive_fit import (
     wiring_mistakes,
 )
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES
-from corral.behaviours.config import DriveCalibration, DriveTestSettings
-from corral.behaviours.drive_test import (
+from corral.behaviours.calibrate_drive import (
     MeasurePose,
     MoveDone,
     MovesBegun,
@@ -65,6 +64,7 @@ from corral.behaviours.drive_test import (
     TimedMove,
     WiredAsConfigured,
 )
+from corral.behaviours.config import CalibrateDriveSettings, DriveCalibration
 from corral.behaviours.memory import ConfirmBalls
 from corral.behaviours.safety import SafeToMove, Stop
 from corral.sim.faults import Faults
@@ -75,7 +75,7 @@ from corral.trees.settings import Settings
 from corral.trees.simulate import SimPerceive, Timing, sim_link
 
 
-class DriveTestError(RuntimeError):
+class CalibrateDriveError(RuntimeError):
     """The calibration could not finish; the message is one line, and nothing is written."""
 
 
@@ -87,7 +87,7 @@ def planned_moves(settings: Settings, probes: bool = False
     the turn's first (so that the heading can be held while the others are probed), each
     short enough that a miswired one keeps both green balls in view.
     """
-    test, drive = settings.drive_test, settings.behaviours.drive
+    test, drive = settings.calibrate_drive, settings.behaviours.drive
     full = {"forward": drive.forward_full_mps, "left": drive.lateral_full_mps,
             "turn": drive.turn_full_deg_s}
     amount = {"forward": test.probe_m, "left": test.probe_m, "turn": test.probe_deg} \
@@ -106,9 +106,9 @@ def planned_moves(settings: Settings, probes: bool = False
     return out
 
 
-def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
+def calibrate_drive_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     """The calibration's tree (see the drawing above)."""
-    parts, test = settings.behaviours, settings.drive_test
+    parts, test = settings.behaviours, settings.calibrate_drive
     safe = SafeToMove(parts.safety)
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
@@ -137,7 +137,7 @@ def drive_test_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
 
 
 @dataclass(frozen=True)
-class DriveTest:
+class CalibrateDriveRun:
     """One calibration's outcome: the fit, and in the simulator the truth beside it."""
 
     fit: DriveFit
@@ -147,22 +147,22 @@ class DriveTest:
     true_dead_band: float | None = None  # in the simulator: the world's dead band
 
 
-def _fit(runner: Runner, test: DriveTestSettings) -> DriveFit:
+def _fit(runner: Runner, test: CalibrateDriveSettings) -> DriveFit:
     try:
         fit = fit_drive(list(runner.watch.get(DRIVE_MOVES)), list(runner.watch.get(DRIVE_POSES)),
                         test.rest_s)
     except FitError as exc:
-        raise DriveTestError(f"calibrate-drive: {exc}; nothing written") from None
+        raise CalibrateDriveError(f"calibrate-drive: {exc}; nothing written") from None
     poor = poor_axes(fit, test)
     if poor:
-        raise DriveTestError(f"calibrate-drive: the fitted drive does not explain the moves: "
-                             f"{'; '.join(poor)} (a stall, a slipping wheel or a wrong pose "
-                             "mid-move?); nothing written")
+        raise CalibrateDriveError(f"calibrate-drive: the fitted drive does not explain the moves: "
+                                  f"{'; '.join(poor)} (a stall, a slipping wheel or a wrong pose "
+                                  "mid-move?); nothing written")
     return fit
 
 
-def poor_axes(fit: DriveFit, test: DriveTestSettings) -> list[str]:
-    """Each axis whose fit is below the thresholds (``drive_test.min_r2``, ``max_rmse_*``).
+def poor_axes(fit: DriveFit, test: CalibrateDriveSettings) -> list[str]:
+    """Each axis whose fit is below the thresholds (``calibrate_drive.min_r2``, ``max_rmse_*``).
 
     The RMSE may be at most ``max_noise_ratio`` times the poses' jitter at rest: the model's
     misses beyond the camera's own are the drive not doing what the model says (a stall,
@@ -216,7 +216,7 @@ def failed_because(runner: Runner, settings: Settings) -> str:
         if isinstance(node, WiredAsConfigured) and node.status == Status.FAILURE:
             probes = [m for m in runner.watch.get(DRIVE_MOVES) if m.probe]
             mistakes = wiring_mistakes(probes, list(runner.watch.get(DRIVE_POSES)),
-                                       settings.drive_test.rest_s,
+                                       settings.calibrate_drive.rest_s,
                                        settings.behaviours.drive.full_speeds())
             return "\n".join(wiring_lines(mistakes, settings.myrio.frame))
         if isinstance(node, SeeGreens) and node.status == Status.FAILURE:
@@ -230,7 +230,7 @@ def sim_scenario(settings: Settings, seed: int) -> Scenario:
     """Arena ``seed`` with the robot placed in front of the basket, facing it."""
     arena = generate(seed)
     return dataclasses.replace(arena, name=f"{arena.name}-drive-test",
-                               start=(settings.drive_test.sim_start_x_m, 0.0, math.pi))
+                               start=(settings.calibrate_drive.sim_start_x_m, 0.0, math.pi))
 
 
 def sim_truth(settings: Settings, scenario: Scenario) -> DriveCalibration:
@@ -245,52 +245,52 @@ def sim_truth(settings: Settings, scenario: Scenario) -> DriveCalibration:
                             sim.response_s(faults.p if faults is not None else None))
 
 
-def run_in_sim(settings: Settings, seed: int) -> DriveTest:
+def run_in_sim(settings: Settings, seed: int) -> CalibrateDriveRun:
     """The calibration on the simulated robot of arena ``seed`` (its drive as drawn)."""
     scenario = sim_scenario(settings, seed)
     with sim_link(settings, scenario) as (robot, client):
         perceive = SimPerceive(settings, robot, None, Timing())
-        runner = Runner(drive_test_tree(settings), clock=lambda: robot.world.time,
+        runner = Runner(calibrate_drive_tree(settings), clock=lambda: robot.world.time,
                         perceive=perceive, send=client.send, link_healthy=lambda: client.healthy)
-        limit = settings.drive_test.sim_limit_s
+        limit = settings.calibrate_drive.sim_limit_s
         farthest = 0.0
         while True:
             status = runner.tick()
             farthest = max(farthest, math.dist(robot.world.pose[:2], scenario.start[:2]))
             if status.name == "FAILURE":
-                raise DriveTestError(f"calibrate-drive: {failed_because(runner, settings)}; "
-                                     "nothing written")
+                raise CalibrateDriveError(f"calibrate-drive: {failed_because(runner, settings)}; "
+                                          "nothing written")
             if status.name == "SUCCESS":
                 break
             if robot.world.time > limit:
-                raise DriveTestError(f"calibrate-drive: the moves did not finish within "
-                                     f"{limit:.0f} s of simulated time; nothing written")
+                raise CalibrateDriveError(f"calibrate-drive: the moves did not finish within "
+                                          f"{limit:.0f} s of simulated time; nothing written")
             robot.advance()
         band = 0.0 if settings.sim.world == "ideal" else \
             settings.sim.profile_for(scenario.seed).dead_band
-        return DriveTest(_fit(runner, settings.drive_test), sim_truth(settings, scenario),
-                         robot.world.time, farthest, band)
+        return CalibrateDriveRun(_fit(runner, settings.calibrate_drive),
+                                 sim_truth(settings, scenario), robot.world.time, farthest, band)
 
 
 def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
-                 stop_requested: Callable[[], bool]) -> DriveTest:
+                 stop_requested: Callable[[], bool]) -> CalibrateDriveRun:
     """The calibration on the robot: ``loop_factory(root=..., until=...)`` is its RobotLoop."""
     def until(runner: Runner) -> str | None:
         return "a key was pressed" if stop_requested() else None
-    loop = loop_factory(root=drive_test_tree(settings), until=until)
+    loop = loop_factory(root=calibrate_drive_tree(settings), until=until)
     started = time.monotonic()
     outcome = loop.run()  # type: ignore[attr-defined]
     if outcome.status == "FAILURE":
         why = failed_because(loop.runner, settings)  # type: ignore[attr-defined]
-        raise DriveTestError(f"calibrate-drive: {why}; the robot was stopped, nothing written")
+        raise CalibrateDriveError(f"calibrate-drive: {why}; the robot was stopped, nothing written")
     if outcome.status != "SUCCESS":
-        raise DriveTestError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
-                             "stopped, nothing written")
-    return DriveTest(_fit(loop.runner, settings.drive_test),  # type: ignore[attr-defined]
-                     None, time.monotonic() - started)
+        raise CalibrateDriveError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
+                                  "stopped, nothing written")
+    return CalibrateDriveRun(_fit(loop.runner, settings.calibrate_drive),  # type: ignore[attr-defined]
+                             None, time.monotonic() - started)
 
 
-def report(test: DriveTest, configured: DriveCalibration) -> list[str]:
+def report(test: CalibrateDriveRun, configured: DriveCalibration) -> list[str]:
     """The measured drive against the configured one (and the truth, in the simulator)."""
     fit, truth = test.fit, test.truth
     rows = [("forward at full scale", "m/s", fit.forward.speed, fit.forward.uncertainty,
@@ -349,7 +349,7 @@ def write_overlay(path: Path, fit: DriveFit) -> None:
     try:
         path.write_text(overlay(fit))
     except OSError as exc:
-        raise DriveTestError(f"calibrate-drive: --out {path}: {exc.strerror}") from None
+        raise CalibrateDriveError(f"calibrate-drive: --out {path}: {exc.strerror}") from None
 
 
 @contextlib.contextmanager

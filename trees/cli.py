@@ -15,7 +15,7 @@ from corral.perception.calibrate import CalibrationError
 from corral.perception.realsense import CameraError
 from corral.sim.scenario import ScenarioError
 from corral.trees.args import WORLD_HELP
-from corral.trees.calibrate_drive import DriveTestError
+from corral.trees.calibrate_drive import CalibrateDriveError
 from corral.trees.commands_logs import add_parsers as add_log_parsers
 from corral.trees.commands_robot import (
     cmd_calibrate,
@@ -35,7 +35,7 @@ from corral.trees.settings import SettingsError
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
                                             CalibrationError, LiveViewError, MissionError,
-                                            DriveTestError)
+                                            CalibrateDriveError)
 
 
 def _add_myrio(p: argparse.ArgumentParser) -> None:
@@ -250,7 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="write the measured behaviours.drive here")
     p.add_argument("--sim", action="store_true",
                    help="the same sequence on the embedded world's robot, placed "
-                        "drive_test.sim_start_x_m in front of the basket")
+                        "calibrate_drive.sim_start_x_m in front of the basket")
     p.add_argument("--seed", type=int, default=1,
                    help="with --sim: the arena, and so the simulated drive's drawn gains "
                         "(default 1)")

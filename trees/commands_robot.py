@@ -248,7 +248,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_calibrate_drive(args: argparse.Namespace) -> int:
     """``corral calibrate-drive``."""
-    from corral.trees import calibrate_drive as drive_test
+    from corral.trees import calibrate_drive
 
     settings = with_overrides(settings_from(args), args)
     out = Path(args.out) if args.out else None
@@ -257,25 +257,25 @@ def cmd_calibrate_drive(args: argparse.Namespace) -> int:
     configured = settings.behaviours.drive
     if args.sim:
         print(f"calibrate-drive: simulated robot of arena {args.seed}, {settings.sim.world} "
-              f"world, {settings.drive_test.sim_start_x_m:g} m in front of the basket",
+              f"world, {settings.calibrate_drive.sim_start_x_m:g} m in front of the basket",
               flush=True)
-        test = drive_test.run_in_sim(settings, args.seed)
+        test = calibrate_drive.run_in_sim(settings, args.seed)
     else:
-        test = _drive_test_on_robot(settings, args)
-    print("\n".join(drive_test.report(test, configured)))
+        test = _calibrate_drive_on_robot(settings, args)
+    print("\n".join(calibrate_drive.report(test, configured)))
     if out is not None:
-        drive_test.write_overlay(out, test.fit)
+        calibrate_drive.write_overlay(out, test.fit)
         print(f"wrote {out} (use it with --config)")
     return 0
 
 
-def _drive_test_on_robot(settings: Settings, args: argparse.Namespace) -> object:
+def _calibrate_drive_on_robot(settings: Settings, args: argparse.Namespace) -> object:
     import time
 
     from corral.perception.feed import FrameFeed
     from corral.perception.realsense import RealSenseCamera, Replay
     from corral.transport.client import MyRioClient
-    from corral.trees import calibrate_drive as drive_test
+    from corral.trees import calibrate_drive
     from corral.trees.robot import RobotLoop
 
     link = link_from(settings, args)
@@ -292,8 +292,8 @@ def _drive_test_on_robot(settings: Settings, args: argparse.Namespace) -> object
     client = MyRioClient(link).start()
     feed = FrameFeed(source.frames(), time.monotonic).start()
     try:
-        with drive_test.any_key_stops(sys.stdin) as pressed:
-            return drive_test.run_on_robot(
+        with calibrate_drive.any_key_stops(sys.stdin) as pressed:
+            return calibrate_drive.run_on_robot(
                 settings, lambda **kw: RobotLoop(settings, feed, client, filters=(), **kw),
                 pressed)
     finally:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import functools
+import sys
 import types
 import typing
 from dataclasses import dataclass
@@ -18,7 +19,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from corral.behaviours.algorithms.order import PlannerSettings
-from corral.behaviours.config import BehaviourSettings, DriveTestSettings
+from corral.behaviours.config import BehaviourSettings, CalibrateDriveSettings
 from corral.config import key_name, read_yaml
 from corral.perception.confirm import ConfirmSettings
 from corral.perception.detector import DetectorSettings
@@ -62,7 +63,7 @@ class Settings:
     run: RunSettings
     log: LogSettings
     teleop: TeleopSettings
-    drive_test: DriveTestSettings
+    calibrate_drive: CalibrateDriveSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 
@@ -77,6 +78,22 @@ def _read(path: Path) -> dict[str, Any]:
         return {}
     if not isinstance(data, dict):
         raise SettingsError(f"{path}: expected a mapping of settings, got {type(data).__name__}")
+    return data
+
+
+RENAMED = {"drive_test": "calibrate_drive"}  # old top-level key → new; the old goes next release
+
+
+def _renamed(data: dict[str, Any], path: Path) -> dict[str, Any]:
+    """``data`` with each renamed key under its new name, and a one-line warning for each."""
+    for old, new in RENAMED.items():
+        if old in data:
+            if new in data:
+                raise SettingsError(f"{path}: {old}: renamed {new}, and both are given "
+                                    f"(keep {new})")
+            print(f"warning: {path}: {old}: renamed {new}; the old name works until the next "
+                  "release", file=sys.stderr)
+            data = {new if k == old else k: v for k, v in data.items()}
     return data
 
 
@@ -201,11 +218,11 @@ def load_settings(user_file: str | Path | None = None, extra: dict[str, Any] | N
     blame = base_path
     if user_file is not None:
         blame = Path(user_file)
-        _overlay(merged, _read(blame), blame)
+        _overlay(merged, _renamed(_read(blame), blame), blame)
         source = f"{base_path} + {blame}"
     if extra:
         blame = Path(extra_source)
-        _overlay(merged, copy.deepcopy(extra), blame)
+        _overlay(merged, _renamed(copy.deepcopy(extra), blame), blame)
         source = f"{source} + {blame}"
     merged["source"] = source
     return build(Settings, merged, blame)

@@ -11,7 +11,7 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.algorithms.drive_fit import (
+from corral.behaviours.algorithms.calibrate_drive import (
     Mistake,
     Move,
     dead_band,
@@ -19,11 +19,17 @@ from corral.behaviours.algorithms.drive_fit import (
     fit_drive,
     wiring_mistakes,
 )
-from corral.behaviours.drive_test import MoveDone, ReturnToStart, SeeGreens, TimedMove, basket_pose
+from corral.behaviours.calibrate_drive import (
+    MoveDone,
+    ReturnToStart,
+    SeeGreens,
+    TimedMove,
+    basket_pose,
+)
 from corral.perception.geometry import Pose2
 from corral.sim.scenario import EVALUATION_SEEDS
 from corral.trees.calibrate_drive import (
-    DriveTestError,
+    CalibrateDriveError,
     poor_axes,
     run_in_sim,
     sim_scenario,
@@ -88,14 +94,14 @@ def test_a_clean_fit_is_graded_well_on_every_axis(settings):
     for axis in (fit.forward, fit.left, fit.turn):
         assert axis.r2 > 0.99
     assert fit.forward.rmse < 0.01 and fit.turn.rmse < 0.5  # m, deg
-    assert poor_axes(fit, settings.drive_test) == []
+    assert poor_axes(fit, settings.calibrate_drive) == []
 
 
 def test_a_stall_mid_move_is_refused_by_the_quality_thresholds(settings):
     moves, samples = synthetic(SPEEDS, tau=0.2, dead=0.04, noise=0.3,
                                rng=np.random.default_rng(2), stall=(2, 0.6, 1.4))
     fit = fit_drive(moves, samples, rest_s=0.8)
-    poor = poor_axes(fit, settings.drive_test)
+    poor = poor_axes(fit, settings.calibrate_drive)
     assert len(poor) == 1 and poor[0].startswith("forward R² ")
     assert fit.left.r2 > 0.99 and fit.turn.r2 > 0.99  # the other axes stay good
 
@@ -106,7 +112,7 @@ def test_a_wrong_pose_mid_move_does_not_spoil_the_grade(settings):
     middle = next(k for k, (t, _) in enumerate(samples) if t > moves[4].began + 0.5)
     samples[middle] = (samples[middle][0], Pose2(0.3, 1.2, 0.0))  # the wrong green pair
     fit = fit_drive(moves, samples, rest_s=0.8)
-    assert poor_axes(fit, settings.drive_test) == []
+    assert poor_axes(fit, settings.calibrate_drive) == []
 
 
 def test_the_dead_time_is_never_negative_and_says_what_it_was():
@@ -192,7 +198,7 @@ def test_timed_move_holds_then_stops_then_records(settings, board):
 def test_once_the_moves_have_begun_the_green_balls_are_not_asked_for_again(board):
     """After the safety guard held the robot mid-probe (a turn may leave one green ball out
     of view), the moves go on: only the very start needs both green balls at once."""
-    from corral.behaviours.drive_test import MovesBegun
+    from corral.behaviours.calibrate_drive import MovesBegun
     assert board.tick(MovesBegun())[0] == Status.FAILURE
     board.set(K.DRIVE_MOVES, [Move("probe turn left at 0.30", "turn", 0.3, 1.0, 1.5, 3.0,
                                    kind="probe")])
@@ -252,7 +258,7 @@ def test_calibrate_drive_sim_catches_a_miswired_robot(settings, miswiring, says)
     import dataclasses
     wrong = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, world="realistic", perception="model", miswiring=miswiring))
-    with pytest.raises(DriveTestError) as err:
+    with pytest.raises(CalibrateDriveError) as err:
         run_in_sim(wrong, 3)
     lines = str(err.value).removeprefix("calibrate-drive: ").splitlines()
     assert len(lines) == len(says)
@@ -265,9 +271,9 @@ def test_calibrate_drive_sim_refuses_moves_that_reach_the_time_limit(settings):
     import dataclasses
     short = dataclasses.replace(settings, sim=dataclasses.replace(settings.sim,
                                                                  perception="model"),
-                                drive_test=dataclasses.replace(settings.drive_test,
-                                                               sim_limit_s=20.0))
-    with pytest.raises(DriveTestError, match="did not finish within 20 s .*nothing written"):
+                                calibrate_drive=dataclasses.replace(settings.calibrate_drive,
+                                                                    sim_limit_s=20.0))
+    with pytest.raises(CalibrateDriveError, match="did not finish within 20 s .*nothing written"):
         run_in_sim(short, 3)
 
 
@@ -277,7 +283,7 @@ def test_calibrate_drive_sim_measures_the_dead_band_and_grades_the_fit(settings)
         settings.sim, world="harsh", perception="model"))
     test = run_in_sim(harsh, 3)
     assert test.fit.dead_band == pytest.approx(settings.sim.worlds.harsh.dead_band, abs=0.015)
-    assert poor_axes(test.fit, settings.drive_test) == []
+    assert poor_axes(test.fit, settings.calibrate_drive) == []
     assert min(a.r2 for a in (test.fit.forward, test.fit.left, test.fit.turn)) > 0.9
     assert test.fit.dead_time_s >= 0.0
 

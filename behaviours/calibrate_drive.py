@@ -2,7 +2,7 @@
 
 ``corral calibrate-drive`` (trees/calibrate_drive.py) runs them in a tree of their own: a
 check that both green balls are in view, then each TimedMove in turn, while MeasurePose
-writes down every frame's pose. The fit (behaviours/algorithms/drive_fit.py) reads both.
+writes down every frame's pose. The fit (behaviours/algorithms/calibrate_drive.py) reads both.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import statistics
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.drive_fit import Move, wiring_mistakes
+from corral.behaviours.algorithms.calibrate_drive import Move, wiring_mistakes
 from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
