@@ -13,7 +13,7 @@ from py_trees.common import Status
 
 from corral.behaviours.base import Condition, MissionBehaviour, clamp
 from corral.behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
-from corral.behaviours.config import AlignSettings, ArenaSettings, DriveCalibration
+from corral.behaviours.settings import AlignSettings, ArenaSettings, DriveCalibration
 from corral.perception.geometry import to_frame
 
 

@@ -17,11 +17,11 @@ from py_trees.composites import Selector, Sequence
 from py_trees.decorators import SuccessIsFailure
 
 from corral.behaviours.algorithms.lanes import nearest_in
+from corral.behaviours.algorithms.targets import pick_target, target_bearing
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
-from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
 from corral.behaviours.dodge import BackOut, Detour, DetourAllowed, LaneDodge, SideOpen
-from corral.behaviours.track_blue import pick_target, target_bearing
+from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
 
 
 class RedInPath(Condition):

@@ -13,7 +13,7 @@ import py_trees
 from py_trees.common import Access
 
 from corral.behaviours.blackboard import CLOCK, COMMAND, OBSERVATION
-from corral.behaviours.config import DriveCalibration
+from corral.behaviours.settings import DriveCalibration
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
 

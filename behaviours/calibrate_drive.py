@@ -16,7 +16,7 @@ from corral.behaviours.algorithms.calibrate_drive import Move, wiring_mistakes
 from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
-from corral.behaviours.config import ArenaSettings, DriveCalibration
+from corral.behaviours.settings import ArenaSettings, DriveCalibration
 from corral.perception.geometry import Pose2, wrap
 from corral.perception.observation import Observation
 

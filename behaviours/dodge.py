@@ -18,10 +18,10 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.lanes import SHUT, detour, lane_dodge, lane_free
+from corral.behaviours.algorithms.targets import target_point
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DODGES, POSE, RED_MEMORY
-from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
-from corral.behaviours.track_blue import target_point
+from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
 from corral.perception.geometry import Point, Pose2
 
 

@@ -14,7 +14,7 @@ from corral.behaviours.algorithms.lanes import nearest_in
 from corral.behaviours.algorithms.walls import corners, gap, walls
 from corral.behaviours.base import clamp
 from corral.behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
-from corral.behaviours.config import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
 from corral.perception.geometry import Point, Pose2, nearest_on_box
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand

@@ -20,15 +20,15 @@ from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import clearance_grid, path_blocked, plan_route
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import HELD, LANDMARKS, MISSING, PLAN, POSE, RED_MEMORY, TAKEN
-from corral.behaviours.config import (
+from corral.behaviours.memory import in_view
+from corral.behaviours.route import remembered_reds, steer
+from corral.behaviours.settings import (
     ArenaSettings,
     DriveCalibration,
     FetchSettings,
     MemorySettings,
     RouteSettings,
 )
-from corral.behaviours.memory import in_view
-from corral.behaviours.route import remembered_reds, steer
 from corral.perception.geometry import Point, Pose2, distance, from_frame
 
 

@@ -37,7 +37,7 @@ from corral.behaviours.blackboard import (
     TAKEN,
     YAW_DRIFT,
 )
-from corral.behaviours.config import ArenaSettings, DriveCalibration, LocaliseSettings
+from corral.behaviours.settings import ArenaSettings, DriveCalibration, LocaliseSettings
 from corral.perception.geometry import Pose2, from_frame, wrap
 from corral.perception.observation import COLORS, Observation
 

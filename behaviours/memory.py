@@ -29,7 +29,7 @@ from corral.behaviours.blackboard import (
     RED_MEMORY,
     SENT,
 )
-from corral.behaviours.config import DriveCalibration, MemorySettings
+from corral.behaviours.settings import DriveCalibration, MemorySettings
 from corral.perception.confirm import Confirmer, ConfirmSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2
 from corral.perception.observation import Ball, Observation

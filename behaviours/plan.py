@@ -5,8 +5,8 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.order import PlannerSettings, Routed, make_plan
-from corral.behaviours.base import Condition, MissionBehaviour
-from corral.behaviours.blackboard import COLLECTED, PLAN, SKIPPED, SURVEY, SURVEY_FRAMES
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import PLAN, SURVEY, SURVEY_FRAMES
 from corral.perception.geometry import Point, Pose2, from_frame
 from corral.perception.survey import SurveySettings, survey
 
@@ -73,22 +73,6 @@ def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
     """
     return plan is None or stage >= plan.stages or \
         collected + skipped >= plan.balls_after(stage)
-
-
-class BallDone(Condition):
-    """SUCCESS when stage ``index`` needs no more work (see :func:`stage_done`)."""
-
-    reads = (PLAN, COLLECTED, SKIPPED)
-
-    def __init__(self, index: int) -> None:
-        super().__init__(f"Ball {index + 1} done?")
-        self.index = index
-
-    def update(self) -> Status:
-        """SUCCESS when this stage needs no more work."""
-        done = stage_done(self.bb.get(PLAN), self.index, self.bb.get(COLLECTED),
-                          self.bb.get(SKIPPED))
-        return Status.SUCCESS if done else Status.FAILURE
 
 
 def planned_target(plan: object, stage: int, start: Pose2,

@@ -7,7 +7,7 @@ from py_trees.common import Status
 from corral.behaviours.align_goal import lift_up, lifted_for
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import LIFTED_AT, SENT
-from corral.behaviours.config import ReleaseSettings
+from corral.behaviours.settings import ReleaseSettings
 
 
 class Release(MissionBehaviour):

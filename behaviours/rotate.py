@@ -16,8 +16,8 @@ from corral.behaviours.blackboard import (
     TAKEN,
     TURN_DONE,
 )
-from corral.behaviours.config import DriveCalibration, RotateSettings
 from corral.behaviours.plan import planned_target
+from corral.behaviours.settings import DriveCalibration, RotateSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 
 HOME = -1

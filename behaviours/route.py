@@ -35,14 +35,14 @@ from corral.behaviours.blackboard import (
     ROUTE,
     TAKEN,
 )
-from corral.behaviours.config import (
+from corral.behaviours.plan import planned_target
+from corral.behaviours.settings import (
     AlignSettings,
     ArenaSettings,
     DriveCalibration,
     FetchSettings,
     RouteSettings,
 )
-from corral.behaviours.plan import planned_target
 from corral.perception.geometry import Point, Pose2, distance
 
 HOME, FETCH = "home", "fetch"

@@ -7,7 +7,7 @@ from py_trees.common import Status
 
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import LINK_HEALTHY
-from corral.behaviours.config import SafetySettings
+from corral.behaviours.settings import SafetySettings
 
 
 class SafeToMove(Condition):

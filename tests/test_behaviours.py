@@ -12,8 +12,9 @@ from py_trees.common import Status
 from corral.behaviours import blackboard as K
 from corral.behaviours.align_goal import AlignToGoal
 from corral.behaviours.avoid_red import RedInPath, avoid_red
+from corral.behaviours.ball_done import BallDone
 from corral.behaviours.memory import RememberRed
-from corral.behaviours.plan import BallDone, Plan, Survey
+from corral.behaviours.plan import Plan, Survey
 from corral.behaviours.release import Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
 from corral.behaviours.safety import SafeToMove, Stop
@@ -736,7 +737,7 @@ def test_search_blue_turns_toward_the_believed_ball_then_gives_up(b, board):
 def test_back_off_steps_away_from_a_ball_too_near_to_be_seen(b):
     """Stage 2's ball is believed half a metre ahead, under the camera's view: BackOff
     reverses straight away from it until it is back_within_m away, then hands over."""
-    from corral.behaviours.search import BackOff
+    from corral.behaviours.back_off import BackOff
     from tests.behaviour_harness import Board
     board = Board(drive=b.drive)
     board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
@@ -753,7 +754,7 @@ def test_back_off_steps_away_from_a_ball_too_near_to_be_seen(b):
 
 def test_back_off_gives_up_when_the_robot_does_not_get_away(b, board):
     """A wall behind (the pose does not move): after back_max_s the search takes over."""
-    from corral.behaviours.search import BackOff
+    from corral.behaviours.back_off import BackOff
     board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
     board.set(K.POSE, (2.95, 1.0, 0.0))
     back = BackOff(1, b.search, (0.45, 0.0, 0.0))
@@ -1107,7 +1108,7 @@ def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
 # -- unstick --------------------------------------------------------------------------------
 
 def _unstick(b, index):
-    from corral.behaviours.progress import Unstick
+    from corral.behaviours.unstick import Unstick
     return Unstick(b.progress, tag="1", index=index, drive=b.drive, arena=b.arena,
                    clear_m=b.avoid.keep_off_m)
 

@@ -39,6 +39,8 @@ from py_trees.decorators import Inverter, SuccessIsRunning
 from corral.behaviours.algorithms.routes import survey_routes
 from corral.behaviours.align_goal import AlignToGoal, AtBasket
 from corral.behaviours.avoid_red import avoid_red
+from corral.behaviours.back_off import BackOff
+from corral.behaviours.ball_done import BallDone
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
 from corral.behaviours.held import (
     AllHeld,
@@ -49,16 +51,16 @@ from corral.behaviours.held import (
 )
 from corral.behaviours.localise import Localise
 from corral.behaviours.memory import ConfirmBalls, RememberRed
-from corral.behaviours.plan import BallDone, Plan, Survey
-from corral.behaviours.progress import Unstick
+from corral.behaviours.plan import Plan, Survey
 from corral.behaviours.release import Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
 from corral.behaviours.route import FETCH as FETCH_LEG
 from corral.behaviours.route import HOME as HOME_LEG
 from corral.behaviours.route import FollowRoute, ProgressGuard
 from corral.behaviours.safety import SafeToMove, Stop
-from corral.behaviours.search import BackOff, SearchBlue, SearchGoal
+from corral.behaviours.search import SearchBlue, SearchGoal
 from corral.behaviours.track_blue import TrackBlue
+from corral.behaviours.unstick import Unstick
 from corral.trees.runner import CommandFilter
 from corral.trees.settings import Settings
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from corral.behaviours.algorithms.order import PlannerSettings
-from corral.behaviours.config import BehaviourSettings, CalibrateDriveSettings
+from corral.behaviours.settings import BehaviourSettings, CalibrateDriveSettings
 from corral.config import key_name, read_yaml
 from corral.perception.confirm import ConfirmSettings
 from corral.perception.detector import DetectorSettings

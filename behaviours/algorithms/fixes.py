@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from corral.behaviours.config import LocaliseSettings
+from corral.behaviours.settings import LocaliseSettings
 from corral.perception.geometry import Point, Pose2, rotate, wrap
 
 Landmark = tuple[str, float, float]  # colour, world x, world y (m)

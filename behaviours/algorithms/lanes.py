@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from corral.behaviours.algorithms.walls import room, wall_gaps
-from corral.behaviours.config import ArenaSettings, AvoidSettings
+from corral.behaviours.settings import ArenaSettings, AvoidSettings
 from corral.perception.geometry import Point, Pose2, grid_path, line_free
 
 LEFT, RIGHT, SHUT = 1.0, -1.0, 0.0  # the sides of a dodge; SHUT when neither is open

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from corral.behaviours.config import ArenaSettings, RouteSettings
+from corral.behaviours.settings import ArenaSettings, RouteSettings
 from corral.perception.geometry import (
     Point,
     Pose2,

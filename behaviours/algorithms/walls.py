@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from corral.behaviours.config import ArenaSettings
+from corral.behaviours.settings import ArenaSettings
 from corral.perception.geometry import Point, Pose2, rotate
 
 Wall = tuple[float, float, float]
