@@ -197,6 +197,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     link = link_from(settings, args)
     print(f"settings: {settings.source}", flush=True)
     # the logs first: a bad path or a live-view port in use is one line before anything starts
+    if args.log:  # runs/3/ticks.jsonl: the run's own folder, made if new
+        Path(args.log).parent.mkdir(parents=True, exist_ok=True)
     log = open(args.log, "w") if args.log else None  # noqa: SIM115
     mcap = Path(args.log).parent / "run.mcap" if args.log and settings.log.mcap else None
     arena = settings.behaviours.arena
