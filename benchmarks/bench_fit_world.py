@@ -28,11 +28,10 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
+from corral.trees.args import world_overlay  # noqa: E402
 from corral.trees.bench import missions, stats  # noqa: E402
 from corral.trees.fit_world import fit_world  # noqa: E402
 from corral.trees.replay import read_run, without_sim_only  # noqa: E402
@@ -47,7 +46,8 @@ GOALS = {  # key: (what is compared, tolerance, relative?)
 
 def in_world(path: Path, perception: str):
     """The settings with the world file's world, and that world's profile."""
-    settings = load_settings(None, yaml.safe_load(path.read_text()), path)
+    _, overlay = world_overlay(str(path))  # checked as --world checks it
+    settings = load_settings(None, overlay, path)
     settings = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, perception=perception))
     return settings, settings.sim.worlds.fitted

@@ -168,7 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bench)
 
     add_tune_parser(sub, _add_ray, _add_config)
-    add_log_parsers(sub)
+    add_log_parsers(sub, _add_config)
 
     p = sub.add_parser("tree", help="print the mission tree",
                        description="Prints the mission tree; with --status, the statuses of a "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 
 from corral.trees.settings import SettingsError, load_settings
@@ -85,8 +86,9 @@ def cmd_fit_world(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_parsers(sub: argparse._SubParsersAction) -> None:
-    """The ``replay`` and ``fit-world`` subcommands."""
+def add_parsers(sub: argparse._SubParsersAction,
+                add_config: Callable[[argparse.ArgumentParser], None]) -> None:
+    """The ``replay`` and ``fit-world`` subcommands; ``add_config`` adds the usual --config."""
     p = sub.add_parser("replay", help="tick the mission tree again on a run's logged inputs",
                        description="Re-ticks the mission tree on what a run's run.mcap says "
                                    "the tree read each tick (the Observation, the clock, the "
@@ -121,6 +123,5 @@ def add_parsers(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--base", metavar="WORLD",
                    help="the world whose values stand for what the logs cannot show (slip, "
                         "dead band, contact...); default sim.world")
-    p.add_argument("--config", metavar="FILE",
-                   help="YAML overlaid on config/default.yaml (only the keys it changes)")
+    add_config(p)
     p.set_defaults(func=cmd_fit_world)

@@ -88,9 +88,9 @@ def check(run: RunData) -> None:
     if missing:
         raise LogError(f"{run.path}: /tick lacks {', '.join(missing)}: the fit needs "
                        f"{', '.join(NEEDED)}")
-    if len(_fresh(run)) < 30:
-        raise LogError(f"{run.path}: only {len(_fresh(run))} camera frames: the fit needs 30 "
-                       "or more")
+    frames = len(_fresh(run))
+    if frames < 30:
+        raise LogError(f"{run.path}: only {frames} camera frames: the fit needs 30 or more")
     for key in ("camera", "behaviours"):
         if key not in run.run.get("settings", {}):
             raise LogError(f"{run.path}: /run lacks settings.{key}, which the fit needs")
@@ -286,13 +286,15 @@ def _still_balls(record: dict[str, Any]) -> list[tuple[str, float, float]]:
                    for x, y in confirmed.get(c, ()))]
 
 
-def _windows(run: RunData) -> list[tuple[float, float, int, int, tuple[float, float, float]]]:
+def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]
+             ) -> list[tuple[float, float, int, int, tuple[float, float, float]]]:
     """Frame pairs with two or more still balls seen in both.
 
     Each as (t_a, t_b, tick_a, tick_b, the motion from a to b that the balls show: x, y in
-    frame a, m, and turn, rad; the pairs of ball positions).
+    frame a, m, and turn, rad; the pairs of ball positions). ``odometry`` is
+    :func:`_odometry`'s, with no dead band.
     """
-    clock, steps = _odometry(run)
+    clock, steps = odometry
     ticks = [(i, r) for i, r in enumerate(run.ticks) if r["fresh"]
              and r["observation"] is not None]
     out = []
@@ -409,14 +411,16 @@ def fit_drive(runs: list[RunData], noise_per_m: float = 0.006) -> dict[str, Esti
     The ± of the gains is the jackknife's over runs (frame pairs of one run are not
     independent); the drift's bound is from the spread of the runs' drifts.
     """
-    wins = [_windows(r) for r in runs]
+    plain = [_odometry(r) for r in runs]  # no dead band: the pairs, and the first trial
+    wins = [_windows(r, o) for r, o in zip(runs, plain, strict=True)]
     pairs = sum(len(w) for w in wins)
     if pairs < 10:
         raise LogError(f"{runs[0].path}: fewer than 10 stretches with two still balls in view: "
                        "the drive cannot be fitted")
     fits = {}
     for band in DEAD_BANDS:  # the dead band whose odometry the balls' motion fits best
-        per = [(_odometry(r, band)[1], w) for r, w in zip(runs, wins, strict=True)]
+        per = [((o if band == 0.0 else _odometry(r, band))[1], w)
+               for r, o, w in zip(runs, plain, wins, strict=True)]
         fits[band] = (per, *_drive(per, noise_per_m))
     base = fits[0.0][2]
     band = min(fits, key=lambda d: fits[d][2][0] / base[0] + fits[d][2][1] / base[1])

@@ -142,7 +142,8 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
                     statuses=runner.snapshot(), link_healthy=bool(runner.watch.get(LINK_HEALTHY)),
                     balls=balls, true_pose=None if true_pose is None else (
                         float(true_pose[0]), float(true_pose[1]), float(true_pose[2])),
-                    mission=runner.mission_state(), record=runner.record)
+                    mission=runner.record.get("mission") or runner.mission_state(),  # type: ignore[arg-type]
+                    record=runner.record)
 
 
 def _stamp(now: float) -> Timestamp:
