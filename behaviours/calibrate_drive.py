@@ -1,6 +1,6 @@
 """The drive calibration's behaviours: scripted moves, and the pose from the green balls.
 
-``corral calibrate-drive`` (trees/calibrate_drive.py) runs them in a tree of their own: a
+``corral calibrate-drive`` (trees/tools/calibrate_drive.py) runs them in a tree of their own: a
 check that both green balls are in view, then each TimedMove in turn, while MeasurePose
 writes down every frame's pose. The fit (behaviours/algorithms/calibrate_drive.py) reads both.
 """

@@ -47,9 +47,9 @@ def with_drive(settings, drive):  # noqa: ANN001, ANN201
 
 def run(job: tuple[int, str, bool, str]) -> dict:
     from corral.sim.scenario import generate
-    from corral.trees.calibrate_drive import CalibrateDriveError, run_in_sim, sim_truth
+    from corral.trees.run.simulate import simulate
     from corral.trees.settings import load_settings
-    from corral.trees.simulate import simulate
+    from corral.trees.tools.calibrate_drive import CalibrateDriveError, run_in_sim, sim_truth
     seed, world, missions, perception = job
     base = load_settings()
     base = dataclasses.replace(base, sim=dataclasses.replace(base.sim, world=world,
@@ -83,7 +83,7 @@ def run(job: tuple[int, str, bool, str]) -> dict:
 
 
 def main() -> int:
-    from corral.trees.args import WORLDS
+    from corral.trees.cli.options import WORLDS
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0, help="first arena seed (default 0)")

@@ -31,11 +31,11 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
-from corral.trees.args import world_overlay  # noqa: E402
-from corral.trees.bench import missions, stats  # noqa: E402
-from corral.trees.fit_world import fit_world  # noqa: E402
-from corral.trees.replay import read_run, without_sim_only  # noqa: E402
+from corral.trees.cli.options import world_overlay  # noqa: E402
+from corral.trees.logs.reader import read_run, without_sim_only  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
+from corral.trees.tools.bench import missions, stats  # noqa: E402
+from corral.trees.tools.fit_world import fit_world  # noqa: E402
 
 WORLDS = Path(__file__).resolve().parent / "worlds"
 GOALS = {  # key: (what is compared, tolerance, relative?)

@@ -20,8 +20,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
+from corral.trees.run.simulate import simulate  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
-from corral.trees.simulate import simulate  # noqa: E402
 
 
 def main() -> None:

@@ -27,8 +27,8 @@ def run(job: tuple[str, int]) -> tuple[str, int, bool, float]:
 
     import corral.sim.faults
     from corral.sim.scenario import generate
+    from corral.trees.run.simulate import simulate
     from corral.trees.settings import load_settings
-    from corral.trees.simulate import simulate
     name, seed = job
     pitch_deg, height_m = CONDITIONS[name]
     original = corral.sim.faults.Faults.__init__

@@ -22,9 +22,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
-from corral.trees.bench import missions  # noqa: E402
-from corral.trees.distributed import connected, local_cluster  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
+from corral.trees.tools.bench import missions  # noqa: E402
+from corral.trees.tools.distributed import connected, local_cluster  # noqa: E402
 
 
 def main() -> int:

@@ -25,9 +25,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
-from corral.trees.bench import missions  # noqa: E402
-from corral.trees.replay import read_run, replay  # noqa: E402
+from corral.trees.logs.reader import read_run  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
+from corral.trees.tools.bench import missions  # noqa: E402
+from corral.trees.tools.replay import replay  # noqa: E402
 
 WORLDS = ("realistic", "harsh", "varied")
 

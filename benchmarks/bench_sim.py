@@ -23,8 +23,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from corral.sim.scenario import generate  # noqa: E402
+from corral.trees.run.simulate import simulate  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
-from corral.trees.simulate import simulate  # noqa: E402
 
 
 def main() -> None:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from corral.trees.bench import stage_bars, stage_means  # noqa: E402
+from corral.trees.tools.bench import stage_bars, stage_means  # noqa: E402
 
 
 def runs_of(folder: Path) -> list[dict]:

@@ -1,5 +1,5 @@
 """Camera stalls and link drops on the robot side, in real time, through ``corral run``'s
-own loop (trees.robot.RobotLoop) with a recording as the camera (perception.realsense
+own loop (trees.run.robot.RobotLoop) with a recording as the camera (perception.realsense
 .Replay, as ``corral run --camera FILE --loop``) and the myRIO side a real TCP listener that
 timestamps every frame it receives.
 
@@ -36,7 +36,7 @@ from corral.perception.realsense import Replay  # noqa: E402
 from corral.perception.recording import StreamSpec, write_db3  # noqa: E402
 from corral.transport.client import MyRioClient  # noqa: E402
 from corral.transport.codec import FRAME_BYTES  # noqa: E402
-from corral.trees.robot import RobotLoop  # noqa: E402
+from corral.trees.run.robot import RobotLoop  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
 from tests import synthetic  # noqa: E402
 

@@ -14,8 +14,8 @@ import pytest
 from corral.behaviours.base import STAGES
 from corral.sim.oracle import around, envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, ScenarioBall, generate, load_scenario
-from corral.trees.bench import percentile, stats, wilson
-from corral.trees.simulate import simulate
+from corral.trees.run.simulate import simulate
+from corral.trees.tools.bench import percentile, stats, wilson
 from tests.command import CORRAL
 
 SCENARIOS = Path(__file__).parent / "scenarios"

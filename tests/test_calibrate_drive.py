@@ -28,7 +28,8 @@ from corral.behaviours.calibrate_drive import (
 )
 from corral.perception.geometry import Pose2
 from corral.sim.scenario import EVALUATION_SEEDS
-from corral.trees.calibrate_drive import (
+from corral.trees.settings import load_settings
+from corral.trees.tools.calibrate_drive import (
     CalibrateDriveError,
     poor_axes,
     run_in_sim,
@@ -36,7 +37,6 @@ from corral.trees.calibrate_drive import (
     sim_truth,
     wiring_lines,
 )
-from corral.trees.settings import load_settings
 from tests.command import CORRAL
 
 

@@ -9,9 +9,9 @@ import pytest
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.base import Condition, MissionBehaviour
-from corral.trees.calibrate_drive import calibrate_drive_tree
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner
+from corral.trees.tools.calibrate_drive import calibrate_drive_tree
 
 
 def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], set[str]]:

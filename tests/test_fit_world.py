@@ -1,4 +1,4 @@
-"""``corral fit-world`` (trees/fit_world.py): a known world back from its missions' logs.
+"""``corral fit-world`` (trees/tools/fit_world.py): a known world back from its missions' logs.
 
 Missions run in a world that is none of the named ones; the fit sees only their logs,
 stripped of every channel the simulator alone writes, and must give that world back.
@@ -17,10 +17,10 @@ import yaml
 
 from corral.sim.faults import Faults, delivered
 from corral.sim.scenario import generate
-from corral.trees.bench import missions
-from corral.trees.fit_world import fit_world
-from corral.trees.replay import LogError, read_run, without_sim_only
+from corral.trees.logs.reader import LogError, read_run, without_sim_only
 from corral.trees.settings import load_settings
+from corral.trees.tools.bench import missions
+from corral.trees.tools.fit_world import fit_world
 from tests.command import CORRAL
 
 TRUTH = dict(camera_latency_min_s=0.09, camera_latency_max_s=0.09, camera_latency_jitter_s=0.01,

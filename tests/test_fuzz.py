@@ -22,7 +22,7 @@ from corral.perception.frame import Frame, Intrinsics
 from corral.perception.observation import Observation
 from corral.sim.scenario import ScenarioError, parse
 from corral.transport.codec import FRAME_BYTES, MotionCommand, decode, encode
-from corral.trees.commands_sim import load_statuses
+from corral.trees.cli.tree import load_statuses
 from corral.trees.mission import create_mission_tree
 from corral.trees.settings import Settings, SettingsError, load_settings
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from corral.sim.scenario import load_scenario
-from corral.trees.simulate import simulate
+from corral.trees.run.simulate import simulate
 
 HARD = Path(__file__).parent / "scenarios" / "hard"
 GOAL_S = 45.0  # the goal for each hard arena

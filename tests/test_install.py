@@ -63,7 +63,7 @@ def test_corral_sim_succeeds_from_a_folder_outside_the_clone(installed, tmp_path
     summary = json.loads((tmp_path / "runs" / "seed-1" / "summary.json").read_text())
     assert summary["success"] is True and summary["blue_delivered"] == 3
     assert (tmp_path / "runs" / "seed-1" / "run.mcap").exists()
-    snapshot = subprocess.run([str(installed / "python"), "-m", "corral.trees.snapshot",
+    snapshot = subprocess.run([str(installed / "python"), "-m", "corral.trees.logs.snapshot",
                                "runs/seed-1/run.mcap", "--at", "5", "--out", "moment.png"],
                               capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert snapshot.returncode == 0, snapshot.stderr[-2000:]

@@ -9,7 +9,7 @@ import socket
 from corral.sim.endpoint import MyRioEndpoint
 from corral.transport.stub import serve
 from corral.trees.cli import build_parser
-from corral.trees.runlog import RunLog
+from corral.trees.logs.runlog import RunLog
 
 
 def test_the_simulated_myrio_listens_on_loopback_only(settings):

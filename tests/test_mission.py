@@ -21,8 +21,8 @@ from corral.perception.observation import Observation
 from corral.sim.scenario import generate, load_scenario
 from corral.transport.codec import STOP, MotionCommand
 from corral.trees.mission import command_filters, create_mission_tree
+from corral.trees.run.simulate import simulate
 from corral.trees.runner import MissionError, Runner
-from corral.trees.simulate import simulate
 from tests.behaviour_harness import balls
 from tests.command import CORRAL
 

@@ -1,4 +1,4 @@
-"""What the tree read, in the log (trees/ticklog.py), and ``corral replay`` (trees/replay.py).
+"""What the tree read, in the log (trees/logs/ticklog.py), and ``corral replay``.
 
 Simulated runs are logged, read back and re-ticked: to the bit with the settings they had,
 with the first difference reported under others; bad logs are one line each.
@@ -21,15 +21,16 @@ from py_trees.common import Status
 from corral.perception.floor import FloorEstimate
 from corral.perception.observation import Ball, Observation
 from corral.sim.scenario import generate
-from corral.trees.replay import LogError, read_run, replay, tree_at, without_sim_only
-from corral.trees.runner import Runner, node_paths
-from corral.trees.simulate import simulate
-from corral.trees.ticklog import (
+from corral.trees.logs.reader import LogError, read_run, without_sim_only
+from corral.trees.logs.ticklog import (
     RUN_SCHEMA,
     TICK_SCHEMA,
     observation_from_json,
     observation_json,
 )
+from corral.trees.run.simulate import simulate
+from corral.trees.runner import Runner, node_paths
+from corral.trees.tools.replay import replay, tree_at
 from tests.command import CORRAL
 
 floats = st.floats(-10, 10, allow_nan=False)

@@ -25,7 +25,7 @@ from corral.perception.realsense import CameraError
 from corral.perception.recording import write_db3
 from corral.transport.client import MyRioClient
 from corral.transport.codec import FRAME_BYTES, FRAME_VALUES, STOP
-from corral.trees.robot import RobotLoop
+from corral.trees.run.robot import RobotLoop
 from tests import synthetic
 from tests.command import CORRAL
 from tests.conftest import link_to

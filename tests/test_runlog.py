@@ -16,8 +16,8 @@ from websockets.sync.client import connect
 
 from corral.perception.frame import Frame
 from corral.sim.scenario import generate
-from corral.trees.runlog import ArenaBall, RunLog, TickView
-from corral.trees.simulate import simulate
+from corral.trees.logs.runlog import ArenaBall, RunLog, TickView
+from corral.trees.run.simulate import simulate
 from tests.command import CORRAL
 
 SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
@@ -73,7 +73,7 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
 def test_a_moment_of_the_file_makes_a_picture(rendered_run, tmp_path):
     """The snapshot tool reads the file back: the tree path of that moment, a camera image,
     and the picture itself."""
-    from corral.trees.snapshot import moment, picture
+    from corral.trees.logs.snapshot import moment, picture
     _, out = rendered_run
     m = moment(out / "run.mcap", 6.0)
     assert m["/tree"]["running"][0] == "Mission" and m["/camera/image"].format == "jpeg"
@@ -133,7 +133,7 @@ def test_live_view_serves_the_channels_over_foxglove_websocket(settings):
 
 
 def test_the_layout_in_docs_is_the_one_the_code_makes_and_names_logged_topics():
-    from corral.trees.runlog import TOPICS, foxglove_layout
+    from corral.trees.logs.runlog import TOPICS, foxglove_layout
     docs = Path(__file__).parents[1] / "docs" / "foxglove-layout.json"
     layout = json.loads(docs.read_text())
     assert layout == json.loads(foxglove_layout())

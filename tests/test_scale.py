@@ -15,7 +15,7 @@ import yaml
 
 from corral.sim.scenario import EVALUATION_BLOCKS
 from corral.trees.settings import SettingsError, load_settings
-from corral.trees.tune import Study, load_space, score, tuning_arenas
+from corral.trees.tools.tune import Study, load_space, score, tuning_arenas
 from tests.command import CORRAL
 
 
@@ -40,7 +40,7 @@ def _without_paths(runs: dict) -> dict:
 def cluster(tmp_path_factory):
     """A Ray head and a second worker node, each its own `ray start` process, one CPU each,
     with token authentication; HOME is a fresh folder, to see that nothing lands in ~/.ray."""
-    from corral.trees.distributed import local_cluster
+    from corral.trees.tools.distributed import local_cluster
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("HOME", str(tmp_path_factory.mktemp("home")))
         with local_cluster(str(tmp_path_factory.mktemp("ray"))) as address:
@@ -115,7 +115,7 @@ def dies_once(marker: str) -> str:
 
 
 def test_a_task_whose_worker_dies_is_retried_not_lost(cluster, tmp_path):
-    from corral.trees.distributed import ray_map
+    from corral.trees.tools.distributed import ray_map
     counts: list[int] = []
     marker = tmp_path / "marker"
     out = ray_map(dies_once, [str(marker)], cluster, counts.append)

@@ -299,7 +299,7 @@ def test_a_mission_out_of_time_ends_with_its_reason(settings):
     import dataclasses
 
     from corral.sim.scenario import generate
-    from corral.trees.simulate import simulate
+    from corral.trees.run.simulate import simulate
     short = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, perception="model", time_limit_s=3.0))
     summary = simulate(short, generate(2)).summary

@@ -13,7 +13,7 @@ import time
 import pytest
 
 from corral.transport.codec import FRAME_BYTES, STOP, decode, raw_values, recv_frame
-from corral.trees.teleop import DeadMan, KeyReader, command_for, kitty_supported
+from corral.trees.run.teleop import DeadMan, KeyReader, command_for, kitty_supported
 from tests.command import CORRAL
 
 
@@ -179,8 +179,8 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
     import websockets.sync.client as ws_client
 
     from corral.transport.codec import STOP, MotionCommand
+    from corral.trees.run.teleop import DeadMan, TeleopPanel, serve_panel
     from corral.trees.settings import load_settings
-    from corral.trees.teleop import DeadMan, TeleopPanel, serve_panel
 
     now = [100.0]
     dead_man = DeadMan.of(load_settings().teleop)
@@ -205,7 +205,7 @@ def test_foxglove_teleop_panel_drives_through_the_same_dead_man():
 
 
 def test_a_malformed_twist_is_ignored():
-    from corral.trees.teleop import twist_command
+    from corral.trees.run.teleop import twist_command
     assert twist_command(b"not json", 0.3) is None
     assert twist_command(b'{"linear": {"x": "nan"}}', 0.3) is None
     assert twist_command(b'{"linear": {"x": -2}, "angular": {"z": 0.1}}', 0.3).forward == -0.3

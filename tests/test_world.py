@@ -15,7 +15,7 @@ from corral.sim.faults import Faults
 from corral.sim.scenario import generate
 from corral.sim.trajectory import BELIEVED_BGR
 from corral.transport.codec import MotionCommand
-from corral.trees.simulate import simulate
+from corral.trees.run.simulate import simulate
 
 # each fault alone, at its realistic size (the stall and drop rates a little larger)
 FAULTS = {"drive gain low": dict(gain_bias=0.85), "drive gain high": dict(gain_bias=1.15),

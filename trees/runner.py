@@ -3,10 +3,10 @@
 Each tick: set ``/clock/now``, perceive, write the Observation and the link state, clear
 ``/command``, tick the tree, pass ``/command`` through the command filters in their order
 (never STOP: a STOP reaches the wheels unchanged), send it (or STOP when no behaviour wrote
-one), and make the tick's record (trees.ticklog: everything the tree read, and what it did),
+one), and make the tick's record (trees.logs.ticklog: everything the tree read, and what it did),
 written as one JSON line. An exception in a behaviour sends STOP and ends the run.
 How often ticks come is the caller's: lock-step with the simulated world, or at a fixed
-rate on the robot (``trees.robot``).
+rate on the robot (``trees.run.robot``).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from corral.behaviours.blackboard import (
 )
 from corral.perception.observation import Observation
 from corral.transport.codec import STOP, MotionCommand
-from corral.trees.ticklog import TICK_SCHEMA, command_json, confirmed_json, observation_json
+from corral.trees.logs.ticklog import TICK_SCHEMA, command_json, confirmed_json, observation_json
 
 
 class MissionError(RuntimeError):

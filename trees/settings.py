@@ -27,8 +27,8 @@ from corral.perception.frame import CameraSettings
 from corral.perception.survey import SurveySettings
 from corral.sim.config import SimSettings
 from corral.transport.client import LinkSettings
-from corral.trees.runlog import LogSettings
-from corral.trees.teleop import TeleopSettings
+from corral.trees.logs.runlog import LogSettings
+from corral.trees.run.teleop import TeleopSettings
 
 
 class SettingsError(ValueError):
@@ -39,7 +39,7 @@ class SettingsError(ValueError):
 class RunSettings:
     """The robot's tick loop and camera watch (config key ``run``).
 
-    The robot's tick loop and camera watch (config key ``run``; used by trees.robot,
+    The robot's tick loop and camera watch (config key ``run``; used by trees.run.robot,
     kept here because that module needs Settings itself).
     """
 

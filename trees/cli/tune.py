@@ -1,4 +1,4 @@
-"""``corral tune``: the command around trees/tune.py (Optuna, and Ray when it is there)."""
+"""``corral tune``: an Optuna search over config keys (trees/tools/tune.py), on tuning arenas."""
 
 from __future__ import annotations
 
@@ -11,12 +11,17 @@ from pathlib import Path
 from typing import Any
 
 from corral.config import read_yaml
-from corral.trees.args import WORLDS, world_overlay
-from corral.trees.distributed import LOCAL, connected
+from corral.trees.cli.options import (
+    WORLDS,
+    add_config,
+    add_ray,
+    world_overlay,
+)
 from corral.trees.settings import SettingsError
+from corral.trees.tools.distributed import LOCAL, connected
 
 
-def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
+def add_parser(sub: argparse._SubParsersAction) -> None:
     """``corral tune``'s options."""
     p = sub.add_parser("tune", help="search config keys with Optuna, on tuning arenas",
                        description="An Optuna study (TPE, median pruning) over the config "
@@ -63,33 +68,15 @@ def add_parser(sub: Any, add_ray: Any, add_config: Any) -> None:
                    help="the process pool even when Ray is installed")
     add_ray(p)
     add_config(p)
-    p.set_defaults(func=cmd_tune)
+    p.set_defaults(func=handle)
 
 
-def _short(key: str) -> str:
-    """A config key's last two parts: ``track.far_m`` for behaviours.track.far_m."""
-    return ".".join(key.split(".")[-2:])
-
-
-def _line(trial: Any) -> str:
-    """One trial as a progress line."""
-    values = ", ".join(f"{_short(k)}={v:.3g}" if isinstance(v, float) else f"{_short(k)}={v}"
-                       for k, v in trial.params.items())
-    state = trial.state.name.lower()
-    last = trial.value if trial.value is not None else \
-        trial.intermediate_values[max(trial.intermediate_values)] \
-        if trial.intermediate_values else math.nan
-    value = f"{last:.3f}" + (f" after {trial.user_attrs.get('runs', '?')} arenas"
-                             if state == "pruned" else "")
-    return f"trial {trial.number}: {state} {value}  ({values})"
-
-
-def cmd_tune(args: argparse.Namespace) -> int:
-    """``corral tune``."""
+def handle(args: argparse.Namespace) -> int:
+    """What ``corral tune`` does."""
     if importlib.util.find_spec("optuna") is None:
         raise SettingsError("tune: Optuna is not installed; install the scale extra: "
                             "pip install -e '.[scale]'")
-    from corral.trees.tune import (
+    from corral.trees.tools.tune import (
         Study,
         evaluate,
         load_space,
@@ -130,3 +117,21 @@ def cmd_tune(args: argparse.Namespace) -> int:
     print(f"best overlay: {out / 'best.yaml'}  report: {out / 'report.md'}  history: "
           f"{out / 'history.png'}")
     return 0
+
+
+def _short(key: str) -> str:
+    """A config key's last two parts: ``track.far_m`` for behaviours.track.far_m."""
+    return ".".join(key.split(".")[-2:])
+
+
+def _line(trial: Any) -> str:
+    """One trial as a progress line."""
+    values = ", ".join(f"{_short(k)}={v:.3g}" if isinstance(v, float) else f"{_short(k)}={v}"
+                       for k, v in trial.params.items())
+    state = trial.state.name.lower()
+    last = trial.value if trial.value is not None else \
+        trial.intermediate_values[max(trial.intermediate_values)] \
+        if trial.intermediate_values else math.nan
+    value = f"{last:.3f}" + (f" after {trial.user_attrs.get('runs', '?')} arenas"
+                             if state == "pruned" else "")
+    return f"trial {trial.number}: {state} {value}  ({values})"

@@ -70,9 +70,9 @@ from corral.behaviours.settings import CalibrateDriveSettings, DriveCalibration
 from corral.sim.faults import Faults
 from corral.sim.scenario import Scenario, generate
 from corral.transport.codec import FrameMap
+from corral.trees.run.simulate import SimPerceive, Timing, sim_link
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
-from corral.trees.simulate import SimPerceive, Timing, sim_link
 
 
 class CalibrateDriveError(RuntimeError):

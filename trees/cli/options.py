@@ -1,7 +1,8 @@
-"""What the command line's options mean: settings with overrides, ports and addresses.
+"""The options several commands share, and what they mean: settings, worlds, ports, addresses.
 
-Every ``--port`` and ``HOST:PORT`` is checked here, so a bad one is the same one line
-everywhere.
+A command's own options are declared in its module (trees/cli/<command>.py); these are
+declared once so that they read, and fail, the same in every command: every ``--port`` and
+``HOST:PORT`` is checked here, so a bad one is the same one line everywhere.
 """
 
 from __future__ import annotations
@@ -11,10 +12,39 @@ import sys
 
 from corral.transport.client import LinkSettings
 from corral.trees.settings import Settings, SettingsError, load_settings
+from corral.trees.tools.distributed import LOCAL
 
 WORLDS = ("ideal", "realistic", "harsh", "fitted", "varied")  # sim.worlds, by name
 WORLD_HELP = ("how the simulated robot and camera err: " + ", ".join(WORLDS) +
               " (sim.worlds), or a world file that corral fit-world wrote")
+
+
+def add_config(p: argparse.ArgumentParser) -> None:
+    """``--config FILE``: the user's overlay on config/default.yaml."""
+    p.add_argument("--config", metavar="FILE",
+                   help="YAML overlaid on config/default.yaml (only the keys it changes)")
+
+
+def add_myrio(p: argparse.ArgumentParser) -> None:
+    """``--myrio HOST:PORT``: the myRIO's address over the configured one."""
+    p.add_argument("--myrio", metavar="HOST:PORT", help="the myRIO's address (overrides "
+                   "myrio.host and myrio.port)")
+
+
+def add_live_host(p: argparse.ArgumentParser) -> None:
+    """``--live-host ADDRESS``: where ``--live`` serves, when not loopback."""
+    p.add_argument("--live-host", metavar="ADDRESS",
+                   help="with --live: serve on this address of the robot's PC instead of "
+                        "loopback, so a laptop on its network can watch (read-only; anyone "
+                        "on that network can)")
+
+
+def add_ray(p: argparse.ArgumentParser) -> None:
+    """``--ray [ADDRESS]``: the missions as Ray tasks (the optional scale extra)."""
+    p.add_argument("--ray", nargs="?", const=LOCAL, metavar="ADDRESS",
+                   help="run each mission as a Ray task: alone, on a Ray started here; "
+                        "ADDRESS: an existing cluster (auto inside one, HEAD:6379, or "
+                        "ray://HEAD:10001). Needs pip install -e '.[scale]'")
 
 
 def world_overlay(world: str) -> tuple[str, dict[str, object] | None]:

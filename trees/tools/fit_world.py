@@ -38,7 +38,7 @@ from corral.perception.observation import COLORS
 from corral.sim.config import WorldProfile
 from corral.sim.faults import delivered
 from corral.transport.codec import MotionCommand
-from corral.trees.replay import LogError, RunData
+from corral.trees.logs.reader import LogError, RunData
 
 STALL_FRAMES = 6  # a gap of this many frame times or more is a stall, not drops
 MISS_RADIUS_M = 0.25  # a confirmed ball with a detection of its colour this near was seen

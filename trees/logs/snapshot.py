@@ -5,7 +5,7 @@ arena from above (walls, balls, the true and the believed robot, what it detecte
 camera image with its detections, and the tree's running path with the command sent.
 
 For a README or an issue, where a person cannot open Foxglove:
-    python -m corral.trees.snapshot runs/seed-1/run.mcap --at 12 --out moment.png
+    python -m corral.trees.logs.snapshot runs/seed-1/run.mcap --at 12 --out moment.png
 """
 
 from __future__ import annotations
@@ -136,7 +136,7 @@ def picture(path: Path, at_s: float, length: float = 5.0, width: float = 3.0) ->
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m corral.trees.snapshot``."""
+    """``python -m corral.trees.logs.snapshot``."""
     ap = argparse.ArgumentParser(description="One moment of a run.mcap as a picture.")
     ap.add_argument("mcap", help="a run.mcap written by corral sim or corral run")
     ap.add_argument("--at", type=float, required=True, help="seconds into the run")

@@ -32,8 +32,8 @@ from corral.perception.observation import Observation
 from corral.perception.realsense import CameraError
 from corral.transport.client import MyRioClient
 from corral.transport.codec import STOP, MotionCommand
+from corral.trees.logs.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.mission import command_filters, create_mission_tree
-from corral.trees.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.runner import CommandFilter, Runner
 from corral.trees.settings import Settings
 

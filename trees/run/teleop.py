@@ -34,7 +34,7 @@ from foxglove.websocket import Capability, Client, ClientChannel, ServerListener
 from corral.behaviours.blackboard import INITIAL
 from corral.transport.client import MyRioClient
 from corral.transport.codec import STOP, FrameMap, MotionCommand, encode, raw_values
-from corral.trees.runlog import LiveViewError
+from corral.trees.logs.runlog import LiveViewError
 from corral.trees.runner import CommandFilter, apply_filters
 
 NOTHING_SEEN = dict(INITIAL)  # what the filters read in teleop: no pose, no red balls

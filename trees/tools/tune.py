@@ -34,8 +34,8 @@ import yaml
 
 from corral.config import read_yaml
 from corral.sim.scenario import TUNING_SEEDS, Scenario, generate
-from corral.trees.bench import missions, stats, table
 from corral.trees.settings import Settings, SettingsError, load_settings
+from corral.trees.tools.bench import missions, stats, table
 
 
 @dataclasses.dataclass(frozen=True)

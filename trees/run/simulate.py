@@ -23,11 +23,11 @@ from corral.sim.scenario import Scenario
 from corral.sim.trajectory import draw_trajectory
 from corral.transport.client import MyRioClient
 from corral.transport.codec import MotionCommand
+from corral.trees.logs.runlog import ArenaBall, RunLog, tick_view
+from corral.trees.logs.ticklog import run_record
 from corral.trees.mission import command_filters, create_mission_tree
-from corral.trees.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
-from corral.trees.ticklog import run_record
 
 
 @dataclasses.dataclass

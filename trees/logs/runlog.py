@@ -18,7 +18,7 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/mission`` (JSON): where each ball held was taken in, the balls missing, the route;
 - ``/camera/floor`` (JSON): the floor fitted in depth (the camera's pitch, roll, height and
   where they came from); the ``robot`` → ``camera`` transform follows it;
-- ``/tick`` (JSON, schema corral.tick/1, trees.ticklog): everything the tree read each tick
+- ``/tick`` (JSON, schema corral.tick/1, trees.logs.ticklog): everything the tree read each tick
   and what it did, exact, for ``corral replay`` and ``corral fit-world``;
 - ``/run`` (JSON, schema corral.run/1), once at the start: the settings the run had, where
   it ran (``sim`` or ``robot``) and which channels only the simulator writes.
@@ -127,7 +127,7 @@ class TickView:
     balls: Sequence[ArenaBall]  # simulator: the truth; robot: the known green balls
     true_pose: tuple[float, float, float] | None = None
     mission: dict[str, Any] = field(default_factory=dict)  # held, missing, the route
-    record: dict[str, Any] = field(default_factory=dict)  # the tick's record (trees.ticklog)
+    record: dict[str, Any] = field(default_factory=dict)  # the tick's record (trees.logs.ticklog)
 
 
 def tick_view(runner: Runner, balls: Sequence[ArenaBall],
@@ -182,7 +182,7 @@ class RunLog:
                  mcap_path: Path | None = None, live: bool = False,
                  ball_diameter_m: float = 0.072, never_wait: bool = False,
                  live_host: str = "127.0.0.1", run: dict[str, Any] | None = None) -> None:
-        """``run``: the ``/run`` record (trees.ticklog.run_record), written first."""
+        """``run``: the ``/run`` record (trees.logs.ticklog.run_record), written first."""
         self.settings, self.camera, self.live_host = settings, camera, live_host
         self.ball_d = ball_diameter_m
         self.context = Context()

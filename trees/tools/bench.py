@@ -25,8 +25,8 @@ import numpy as np
 from corral.behaviours.base import STAGES
 from corral.sim.oracle import envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, generate, load_scenario
-from corral.trees.distributed import LOCAL, ray_map
 from corral.trees.settings import Settings
+from corral.trees.tools.distributed import LOCAL, ray_map
 
 
 def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -86,7 +86,7 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, A
     settings, scenario, out, slot = args
     if slot is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
-    from corral.trees.simulate import simulate
+    from corral.trees.run.simulate import simulate
 
     result = simulate(settings, scenario, Path(out) if out else None)
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
