@@ -9,8 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from corral.behaviours.algorithms.calibrate_drive import Move
 from corral.perception.frame import Intrinsics, Mounting
-from corral.perception.geometry import to_frame
+from corral.perception.geometry import Pose2, to_frame
 from corral.perception.recording import StreamSpec
 from corral.sim.render import FlatPatch, Renderer, RenderNoise, SceneBall
 from corral.trees.settings import Settings
@@ -101,3 +102,36 @@ def spec(settings: Settings, separate_depth: bool, color_format: str) -> StreamS
 def with_detector(settings: Settings, **changes: object) -> Settings:
     return dataclasses.replace(settings, detector=dataclasses.replace(settings.detector,
                                                                       **changes))
+
+
+DRIVE_SPEEDS = (0.43, 0.57, math.radians(104.0))  # forward m/s, left m/s, turn rad/s at full scale
+
+
+def drive_moves(speeds, tau, dead, noise, rng, dt=1 / 30, mix=None, stall=None):
+    """Moves and poses of a first-order drive with ``speeds`` (forward m/s, left m/s, turn
+    rad/s at full scale), time constant ``tau`` and dead time ``dead``, seen with noise.
+
+    ``mix[i][j]``: the share of a command on axis i that drives axis j (the identity by
+    default: a miswired frame or a misaligned roller otherwise). ``stall``: (move, from, to)
+    seconds into that move during which the wheels do not turn."""
+    mix = np.eye(3) if mix is None else np.array(mix, dtype=float)
+    moves, samples = [], []
+    t, pose, vel = 0.0, Pose2(1.6, 0.0, math.pi), np.zeros(3)
+    plan = [(axis, sign * c) for axis in ("forward", "left", "turn") for c in (0.3, 0.6)
+            for sign in (1, -1)]
+    for k, (axis, command) in enumerate(plan):
+        hold = 0.6 / abs(command)
+        began, stopped, settled = t + 1.0, t + 1.0 + hold, t + 1.0 + hold + 1.6
+        moves.append(Move(f"m{k}", axis, command, began, stopped, settled))
+        while t < settled:
+            on = began + dead <= t < stopped + dead
+            if stall is not None and stall[0] == k and stall[1] <= t - began < stall[2]:
+                on = False
+            target = np.zeros(3)
+            target["forward left turn".split().index(axis)] = command if on else 0.0
+            vel += (1 - math.exp(-dt / tau)) * (target @ mix * np.array(speeds) - vel)
+            pose = pose.compose(Pose2(vel[0] * dt, vel[1] * dt, vel[2] * dt))
+            t += dt
+            seen = Pose2(*(np.array(pose) + rng.normal(0.0, noise, 3) * (0.01, 0.01, 0.005)))
+            samples.append((t, seen))
+    return moves, samples

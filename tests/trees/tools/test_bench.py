@@ -6,7 +6,6 @@ import dataclasses
 import json
 import math
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,8 +16,7 @@ from corral.sim.scenario import Scenario, ScenarioBall, generate, load_scenario
 from corral.trees.run.simulate import simulate
 from corral.trees.tools.bench import percentile, stats, wilson
 from tests.command import CORRAL
-
-SCENARIOS = Path(__file__).parent / "scenarios"
+from tests.files import SCENARIOS
 
 
 @pytest.mark.parametrize(("k", "n", "lo", "hi"), [

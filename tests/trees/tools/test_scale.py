@@ -17,6 +17,7 @@ from corral.sim.scenario import EVALUATION_BLOCKS
 from corral.trees.settings import SettingsError, load_settings
 from corral.trees.tools.tune import Study, load_space, score, tuning_arenas
 from tests.command import CORRAL
+from tests.files import ROOT
 
 
 def _corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
@@ -199,7 +200,7 @@ def test_tune_refuses_evaluation_arenas():
         tuning_arenas(990, 20)
     proc = _corral("tune", "--space", "docs/tune-space.yaml", "--seed",
                    str(EVALUATION_BLOCKS[0].start),
-                   cwd=Path(__file__).resolve().parents[1])
+                   cwd=ROOT)
     assert proc.returncode == 2 and "not all tuning arenas" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
 
@@ -207,7 +208,7 @@ def test_tune_refuses_evaluation_arenas():
 def test_tune_a_storage_it_cannot_open_is_one_line(tmp_path):
     proc = _corral("tune", "--space", "docs/tune-space.yaml", "--count", "2", "--pool",
                    "--storage", "nosuch://db", "--out", str(tmp_path),
-                   cwd=Path(__file__).resolve().parents[1])
+                   cwd=ROOT)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert proc.stderr.startswith("corral: error: --storage nosuch://db: cannot open")
 

@@ -29,7 +29,7 @@ from corral.trees.run.robot import RobotLoop
 from tests import synthetic
 from tests.command import CORRAL
 from tests.conftest import link_to
-from tests.test_mission import Script
+from tests.mission_harness import Script
 
 START_VIEW = 1  # synthetic.SCENES[1]: the start, three blue and two red balls ahead
 

@@ -19,6 +19,7 @@ from corral.sim.scenario import generate
 from corral.trees.logs.runlog import ArenaBall, RunLog, TickView
 from corral.trees.run.simulate import simulate
 from tests.command import CORRAL
+from tests.files import ROOT
 
 SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/camera/calibration": "foxglove.CameraCalibration",
@@ -134,7 +135,7 @@ def test_live_view_serves_the_channels_over_foxglove_websocket(settings):
 
 def test_the_layout_in_docs_is_the_one_the_code_makes_and_names_logged_topics():
     from corral.trees.logs.runlog import TOPICS, foxglove_layout
-    docs = Path(__file__).parents[1] / "docs" / "foxglove-layout.json"
+    docs = ROOT / "docs" / "foxglove-layout.json"
     layout = json.loads(docs.read_text())
     assert layout == json.loads(foxglove_layout())
     text = json.dumps(layout)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 
 import pytest
 import yaml
@@ -21,8 +20,7 @@ from corral.behaviours.algorithms.order import (
     rough_angles,
 )
 from corral.perception.observation import Ball, Observation
-
-SCENARIOS = Path(__file__).parent / "scenarios"
+from tests.files import SCENARIOS
 
 
 @pytest.fixture()

@@ -1,0 +1,94 @@
+"""AlignToGoal and AtBasket alone (behaviours/align_goal.py): squaring up, the final approach."""
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from py_trees.common import Status
+
+from corral.behaviours import blackboard as K
+from corral.behaviours.align_goal import AlignToGoal, AtBasket
+from corral.transport.codec import MotionCommand
+
+
+def test_align_fails_without_green(b, board):
+    assert board.tick(AlignToGoal(b.align, b.drive, b.arena))[0] == Status.FAILURE
+
+
+def test_align_far_heads_for_the_farther_green_ball(b, board):
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(2.0, 0.5), (2.4, -0.2)])
+    cmd = board.tick(align)[1]
+    assert cmd.forward == b.align.far_speed and cmd.turn < 0  # toward the right-hand one
+
+
+def test_align_squares_up_and_centres(b, board):
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(1.0, 0.4), (0.9, -0.2)])  # left ball farther, middle to the left
+    cmd = board.tick(align)[1]
+    assert cmd.turn < 0 and cmd.left > 0
+
+
+def test_align_final_approach_to_the_basket(b, board):
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])  # square, centred, close
+    status, cmd = board.tick(align)
+    assert status == Status.RUNNING and cmd == MotionCommand(forward=b.align.approach_speed)
+    board.see()  # the green balls have left the image: the approach is open loop
+    ticks = 1
+    while (status := board.tick(align)[0]) == Status.RUNNING:
+        ticks += 1
+    assert status == Status.SUCCESS
+    speed = b.align.approach_speed * b.drive.forward_full_mps
+    run_on = b.drive.response_time_s  # the wheels run on after the stop
+    assert ticks == pytest.approx(((0.7 - b.align.final_range_m) / speed - run_on) / board.dt,
+                                  abs=1.01)
+
+
+def test_align_final_approach_is_timed_from_the_green_balls_while_they_are_seen(b, board):
+    """A drive faster than its calibration: the green balls come nearer than the timer
+    expects; the approach stops by what is seen, not by the time set at the hand-off."""
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])
+    board.tick(align)
+    board.see(green=[(0.5, 0.3), (0.5, -0.3)])  # 0.2 m nearer, one tick later
+    status, ticks = board.tick(align)[0], 1
+    board.see()
+    while (status := board.tick(align)[0]) == Status.RUNNING:
+        ticks += 1
+    assert status == Status.SUCCESS
+    speed = b.align.approach_speed * b.drive.forward_full_mps
+    assert ticks == pytest.approx(((0.5 - b.align.final_range_m) / speed
+                                   - b.drive.response_time_s) / board.dt, abs=1.01)
+
+
+def test_align_with_one_green_ball_aims_beside_it(b, board):
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(1.0, 0.6)])  # the right-hand ball is out of view
+    cmd = board.tick(align)[1]
+    assert cmd.forward > 0 and cmd.turn > 0  # toward the basket's middle, 0.3 m right of it
+    board.see(green=[(1.0, 0.1)])
+    assert board.tick(align)[1].turn < 0
+
+
+def test_the_final_approach_lifts_the_module_for_its_last_seconds(b, board):
+    slower = dataclasses.replace(b.align, approach_speed=0.5)  # longer than the lift's lead
+    align = AlignToGoal(slower, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])
+    board.tick(align)
+    board.see()
+    cmds = []
+    while (status := board.tick(align))[0] == Status.RUNNING:
+        cmds.append(status[1])
+    lifted = [c for c in cmds if c.lift == 1.0]
+    assert lifted and cmds[-1].lift == 1.0 and cmds[0].lift == 0.0
+    assert len(lifted) == pytest.approx(b.align.lift_before_s / board.dt, abs=1.5)
+    assert board.get(K.LIFTED_AT) == pytest.approx(board.now - (len(lifted) + 1) * board.dt,
+                                                   abs=1.01 * board.dt)
+
+
+def test_at_basket_once_the_final_approach_is_driven(board):
+    at_basket = AtBasket()
+    for left, status in ((None, Status.FAILURE), (0.4, Status.FAILURE), (0.0, Status.SUCCESS)):
+        board.set(K.FINAL_LEFT, left)
+        assert board.tick(at_basket) == (status, MotionCommand())

@@ -1,0 +1,91 @@
+"""The command filters (behaviours/filters.py): KeepOffRed, KeepOffWalls, SlowNearRed."""
+from __future__ import annotations
+
+import pytest
+
+from corral.behaviours import blackboard as K
+from corral.behaviours.filters import KeepOffRed, SlowNearRed
+from corral.transport.codec import MotionCommand
+
+
+def test_keep_off_red_takes_out_only_the_motion_toward_a_ball_beside_the_body(b):
+    from corral.behaviours.filters import KeepOffRed
+    keep = KeepOffRed(b.avoid, b.arena)
+    beside = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + 0.05),)}  # at the left flank
+    out = keep(MotionCommand(forward=0.6, left=0.4, turn=0.2), beside)
+    assert out == MotionCommand(forward=0.6, left=0.0, turn=0.2)  # forward and turn stay
+    assert keep(MotionCommand(left=-0.4), beside) == MotionCommand(left=-0.4)  # away: kept
+    far = {K.RED_MEMORY: ((0.0, b.arena.body_width_m / 2 + b.avoid.keep_off_m + 0.01),)}
+    assert keep(MotionCommand(left=0.4), far) == MotionCommand(left=0.4)
+
+
+def test_keep_off_walls_takes_out_motion_toward_a_near_wall(b):
+    from corral.behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive)
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
+    cmd = keep(MotionCommand(forward=0.4, left=0.5, turn=0.1), {K.POSE: pose})
+    assert cmd.forward == pytest.approx(0.4) and cmd.turn == 0.1
+    assert cmd.left == pytest.approx(-b.arena.push_off)  # no longer toward it: eased away
+
+
+def test_keep_off_walls_leaves_room_for_the_run_on_at_speed(b):
+    """Outside the margin, but nearer than the body runs on at full speed toward the wall:
+    the motion toward it goes (no easing away: it is not inside the margin); at a crawl,
+    it stays."""
+    from corral.behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive)
+    run_on = b.drive.lateral_full_mps * (b.drive.response_time_s + b.arena.run_on_s)
+    gap = b.arena.wall_margin_m + run_on / 2
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - gap, 0.0)
+    fast = keep(MotionCommand(forward=0.5, left=1.0), {K.POSE: pose})
+    assert fast.left == pytest.approx(0.0) and fast.forward == pytest.approx(0.5)
+    slow = MotionCommand(forward=0.5, left=0.1)
+    assert keep(slow, {K.POSE: pose}) is slow
+    away = MotionCommand(forward=0.5, left=-1.0)
+    assert keep(away, {K.POSE: pose}) is away
+
+
+def test_keep_off_walls_trusts_a_ball_seen_beyond_the_believed_wall(b, board):
+    """The pose says a wall is just to the left, but a green ball stands 1 m to the left:
+    the pose is wrong, and the motion toward the goal the camera shows is left in."""
+    from corral.behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive)
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - 0.02, 0.0)
+    cmd = MotionCommand(forward=0.1, left=0.5)
+    board.see(green=[(0.3, 1.0)])
+    assert keep(cmd, {K.POSE: pose, K.OBSERVATION: board.get(K.OBSERVATION)}) is cmd
+    board.see(green=[(0.3, -1.0)])  # on the other side: the wall may well be there
+    assert keep(cmd, {K.POSE: pose, K.OBSERVATION: board.get(K.OBSERVATION)}).left < 0
+
+
+def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
+    from corral.behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive)
+    cmd = MotionCommand(forward=0.6, left=-0.3)
+    assert keep(cmd, {K.POSE: (2.5, 0.0, 1.0)}) is cmd
+
+
+@pytest.mark.parametrize(("red", "capped"), [
+    ((1.0, 0.1), True),    # ahead, near the path: capped
+    ((1.0, 0.5), False),   # beside the path
+    ((2.0, 0.0), False),   # too far ahead yet
+])
+def test_slow_near_red_caps_forward_speed_near_a_red_ball_ahead(b, red, capped):
+    slow = SlowNearRed(b.avoid)
+    fast = MotionCommand(forward=0.9, left=0.1)
+    out = slow(fast, {K.RED_MEMORY: (red,)})
+    assert out == (MotionCommand(forward=b.avoid.slow_forward, left=0.1) if capped else fast)
+    slower = MotionCommand(forward=b.avoid.slow_forward / 2)
+    assert slow(slower, {K.RED_MEMORY: (red,)}) == slower  # never speeds anything up
+
+
+def test_keep_off_red_leaves_turns_and_balls_inside_the_body_alone(b):
+    """What its docstring says it does not do, it does not: turns pass, and a ball whose
+    centre is inside the body box is skipped; the distance is to the centre."""
+    keep = KeepOffRed(b.avoid, b.arena)
+    beside = (b.arena.body_length_m / 2 + b.avoid.keep_off_m - 0.01, 0.0)  # 1 cm inside
+    turn_and_go = MotionCommand(forward=0.5, turn=0.4)
+    assert keep(turn_and_go, {K.RED_MEMORY: (beside,)}) == MotionCommand(turn=0.4)
+    assert keep(turn_and_go, {K.RED_MEMORY: ((0.1, 0.0),)}) == turn_and_go  # inside the box
+    just_out = (b.arena.body_length_m / 2 + b.avoid.keep_off_m + 0.01, 0.0)
+    assert keep(turn_and_go, {K.RED_MEMORY: (just_out,)}) == turn_and_go

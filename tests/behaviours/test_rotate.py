@@ -1,0 +1,135 @@
+"""RotateRoughAngle alone (behaviours/rotate.py): closed on the heading, resumed, home."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+from py_trees.common import Status
+
+from corral.behaviours import blackboard as K
+from corral.behaviours.rotate import HOME, RotateRoughAngle
+from corral.perception.geometry import wrap
+from tests.behaviour_harness import Board
+
+
+def _turn(board, rot):
+    ticks = []
+    while True:
+        status, cmd = board.tick(rot)
+        ticks.append(cmd)
+        if status == Status.SUCCESS:
+            return ticks
+
+
+@pytest.mark.parametrize("gain", [1.0, 0.8, 1.2])
+def test_rotate_ends_on_the_heading_whatever_the_drive_really_turns(b, gain):
+    """Closed on Localise's heading: a drive turning 20 % less or more than calibrated
+    still ends within the tolerance of the planned 45°."""
+    board = Board(drive=b.drive, gains=(1.0, 1.0, gain))
+    board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
+    ticks = _turn(board, RotateRoughAngle(0, b.rotate, b.drive))
+    assert all(c.turn > 0 for c in ticks if c.turn != 0)  # counter-clockwise
+    assert board.get(K.POSE)[2] == pytest.approx(math.radians(45),
+                                                 abs=math.radians(b.rotate.tolerance_deg))
+    full = math.radians(45) / (b.drive.turn_rate(b.rotate.speed) * gain) / board.dt
+    assert len(ticks) <= 1.5 * full + 10  # and without dawdling
+
+
+def test_rotate_adds_and_clears_heading_correction(b):
+    board = Board(drive=b.drive)
+    board.plan(angles=(0.0, 0.0, 0.0, 0.0))
+    board.set(K.HEADING_CORRECTION, -0.3)
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    status, cmd = board.tick(rot)
+    assert status == Status.RUNNING and cmd.turn == -b.rotate.speed
+    assert board.get(K.HEADING_CORRECTION) == 0.0
+    _turn(board, rot)
+    assert board.get(K.POSE)[2] == pytest.approx(-0.3, abs=math.radians(b.rotate.tolerance_deg))
+
+
+def test_a_halted_rotation_resumes_where_it_stopped(b):
+    board = Board(drive=b.drive)
+    board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    for _ in range(10):
+        board.tick(rot)
+    rot.stop(Status.INVALID)  # the safety guard halts it
+    board.now += 5.0  # paused for a while
+    _turn(board, rot)
+    # resumed toward the same end, not restarted with another 90°
+    assert board.get(K.POSE)[2] == pytest.approx(math.radians(90),
+                                                 abs=math.radians(b.rotate.tolerance_deg))
+    rot.stop(Status.INVALID)
+    status, cmd = board.tick(rot)  # a finished turn resumes as finished
+    assert status == Status.SUCCESS and cmd.turn == 0.0
+
+
+def test_rotate_home_faces_the_basket_from_the_pose_whatever_the_plan(b):
+    """A ball given up or an unseen one leaves the plan's last angle wrong; the turn home
+    faces the basket from where Localise puts the robot."""
+    board = Board(drive=b.drive)
+    board.plan(unseen=1)
+    board.set(K.POSE, (2.0, 1.0, 0.0))
+    _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    facing = math.atan2(0.0 - 1.0, 0.8 - 2.0)
+    assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
+
+
+def test_rotate_home_also_moves_toward_the_basket_once_it_is_not_behind(b):
+    """The omnidirectional turn home: the body moves straight toward the basket while it
+    turns, never backing toward it (the camera has not faced that way), and stops moving
+    translate_standoff_m from it; turning on the spot when told to."""
+    board = Board(drive=b.drive)
+    board.plan(unseen=1)  # its ball at (2, 0) lies on the way: no move while it is there
+    board.set(K.POSE, (3.0, 0.0, math.pi / 2))
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))[1]
+    assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0
+    board.set(K.TAKEN, (0, 1, 2))  # every planned ball is in
+    board.set(K.TURN_DONE, ())
+    board.set(K.POSE, (3.0, 0.0, 0.0))  # facing away from the basket at (0.8, 0)
+    ticks = _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert ticks[0].forward == 0.0 and ticks[0].left == 0.0  # the basket is behind: turn only
+    moving = [c for c in ticks if c.forward != 0.0 or c.left != 0.0]
+    assert moving and all(c.forward >= 0.0 for c in moving)  # never backwards
+    assert max(max(abs(c.forward), abs(c.left)) for c in moving) == \
+        pytest.approx(b.rotate.translate_speed)
+    assert board.get(K.POSE)[0] < 3.0 - 0.2  # it got nearer on the way round
+    board.set(K.POSE, (0.8 + b.rotate.translate_standoff_m - 0.1, 0.0, math.pi / 2))
+    board.set(K.TURN_DONE, ())
+    near = _turn(board, RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert all(c.forward == 0.0 and c.left == 0.0 for c in near)  # within the standoff
+    on_the_spot = dataclasses.replace(b.rotate, translate="none")
+    board.set(K.POSE, (3.0, 0.0, math.pi / 2))
+    board.set(K.TURN_DONE, ())
+    spot = _turn(board, RotateRoughAngle(HOME, on_the_spot, b.drive, basket=(0.8, 0.0)))
+    assert all(c.forward == 0.0 and c.left == 0.0 for c in spot)
+
+
+def test_rotate_home_does_not_move_toward_a_red_ball_on_the_way(b):
+    board = Board(drive=b.drive)
+    board.plan(unseen=1)
+    board.set(K.TAKEN, (0, 1, 2))
+    board.set(K.POSE, (3.0, 0.0, -math.pi / 2))  # the basket to the right, a red ball too
+    board.set(K.RED_MEMORY, ((0.1, -1.0),))  # robot frame: 1 m to the right, on the line
+    status, cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))
+    assert status == Status.RUNNING and cmd.turn < 0 and cmd.forward == cmd.left == 0.0
+    board.set(K.RED_MEMORY, ((0.1, 0.6),))  # behind its other side: free to move
+    board.set(K.TURN_DONE, ())
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, b.drive, basket=(0.8, 0.0)))[1]
+    assert cmd.left < 0 and cmd.turn < 0
+
+
+def test_rotate_to_a_later_ball_faces_where_the_survey_saw_it(b):
+    """After the first ball the robot is rarely where the plan put it: the turn faces the
+    surveyed ball from the pose, and a heading correction left by a dodge is not added."""
+    board = Board(drive=b.drive)
+    board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)), angles=(0.0, 1.2, 0.0, 0.0))
+    board.set(K.HEADING_CORRECTION, 0.4)
+    board.set(K.POSE, (2.2, 0.3, 0.5))
+    start = (0.45, 0.0, 0.0)
+    _turn(board, RotateRoughAngle(1, b.rotate, b.drive, start=start))
+    facing = math.atan2(1.0 - 0.3, 3.45 - 2.2)  # the ball at (3, 1) from the start, in world
+    assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
+    assert board.get(K.HEADING_CORRECTION) == 0.0
