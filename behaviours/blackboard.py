@@ -22,7 +22,7 @@ class Key:
     """One blackboard key: its name, its value's type, who writes and reads it, and why.
 
     ``writers`` and ``readers`` are class names (``Runner`` for the runner, the command
-    filters by theirs). ``tests/test_contract.py`` derives both from the access each
+    filters by theirs). ``tests/behaviours/test_blackboard.py`` derives both from the access each
     behaviour registers and fails when they differ from what is written here.
     """
 

@@ -1,7 +1,11 @@
-"""RememberRed: red balls stay known after they leave the camera's view.
+"""The data-gathering memories: ConfirmBalls (what the decisions see) and RememberRed.
 
-The camera sees the floor only from about 0.55 m ahead of the robot's centre, so a red ball
-next to the path vanishes just when it matters. The balls are remembered in the world
+ConfirmBalls passes on only balls matched in enough recent frames (perception.confirm), a
+late frame's moved by the body's motion since its capture.
+
+RememberRed: red balls stay known after they leave the camera's view. The camera sees the
+floor only from about 0.55 m ahead of the robot's centre, so a red ball next to the path
+vanishes just when it matters. The balls are remembered in the world
 frame, placed by Localise's pose when seen, and handed out where the pose puts them now:
 red balls do not move, and the pose is corrected by landmarks where the commands alone
 drift. Each frame drops those the camera would see but does not, and adds what it sees.

@@ -10,9 +10,16 @@ from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.held import AllHeld, CheckPickup, SearchFromVantage, WatchPickups
+from corral.behaviours.held import (
+    AllHeld,
+    BlueInView,
+    CheckPickup,
+    SearchFromVantage,
+    WatchPickups,
+)
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import distance
+from corral.transport.codec import STOP
 from corral.trees.mission import fetch_the_rest
 
 
@@ -253,3 +260,11 @@ def test_the_search_goes_round_a_red_ball_it_meets_on_the_way(b):
         trail.append(board.get(K.POSE)[:2])
     assert min(distance(p, red) for p in trail) >= b.route.pass_m
     assert min(distance(p, (4.2, 0.0)) for p in trail) <= 2 * b.route.waypoint_m
+
+
+def test_blue_in_view_is_a_condition_on_this_tick_s_observation(board):
+    in_view = BlueInView()
+    board.see(red=[(1.0, 0.0)])
+    assert board.tick(in_view) == (Status.FAILURE, STOP)
+    board.see(blue=[(1.0, 0.2)])
+    assert board.tick(in_view) == (Status.SUCCESS, STOP)  # it never commands

@@ -1,6 +1,6 @@
 # A second layout with the 2019 report's property (greedy pays three dodges, the plan one),
 # from the same search as report2019.yaml. Red balls crowd every blue one. Rendered, the controller
-# once touched a red ball here; tests/test_mission.py checks it succeeds in both worlds.
+# once touched a red ball here; tests/trees/test_mission.py checks it succeeds in both worlds.
 name: tight_reds
 arena: {length_m: 5.0, width_m: 3.0}
 start: {x_m: 0.45, y_m: 0.0, yaw_deg: 0.0}

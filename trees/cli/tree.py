@@ -24,7 +24,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--dot", metavar="FILE", help="write Graphviz dot text (no Graphviz needed)")
     p.add_argument("--blackboard", action="store_true",
                    help="print the blackboard contract: each key, its type, who writes and who "
-                        "reads it (tests/test_contract.py checks it against the tree)")
+                        "reads it (tests/behaviours/test_blackboard.py checks it against the tree)")
     add_config(p)
     p.set_defaults(func=handle)
 
