@@ -47,7 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral bench`` does."""
+    """Runs the missions in parallel and prints their table (or JSON); --out writes the pictures."""
     import json
 
     from corral.trees.tools.bench import run_bench, scenarios_from, stats, table, write_outputs

@@ -34,7 +34,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral calibrate`` does."""
+    """Fits the recording; writes the overlay and the masks picture, prints before and after."""
     import cv2
 
     from corral.perception.calibrate import (

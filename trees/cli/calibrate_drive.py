@@ -50,7 +50,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral calibrate-drive`` does."""
+    """Drives the moves (on the robot, or --sim) and prints the fit against the config."""
     from corral.trees.tools import calibrate_drive
 
     settings = with_overrides(settings_from(args), args)

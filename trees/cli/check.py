@@ -31,7 +31,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral check`` does."""
+    """Prints one line per check; exits 1 when any check fails, else 0."""
     from corral.perception.realsense import RealSenseCamera, Recording
     from corral.trees.tools.check import Line, camera_lines, first_frames, link_line
 

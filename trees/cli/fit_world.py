@@ -34,7 +34,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral fit-world`` does: the table, and the world file with --out."""
+    """Fits the logs and prints the fit beside the base world; --out writes the world file."""
     import time
 
     import yaml

@@ -25,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral myrio-stub`` does."""
+    """Listens like a myRIO and prints each frame, until --count frames or Ctrl-C."""
     from corral.transport.stub import serve
 
     fmap = settings_from(args).myrio.frame

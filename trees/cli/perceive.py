@@ -29,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral perceive`` does."""
+    """Prints (or writes as JSON, or annotated PNGs) what the detector finds in each frame."""
     import json
 
     import cv2

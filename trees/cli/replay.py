@@ -29,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral replay`` does: 0 when every command replayed is the logged one, 1 otherwise."""
+    """Replays the log; 0 when every command is the logged one to the bit, 1 otherwise."""
     from corral.trees.logs.reader import read_run
     from corral.trees.tools.replay import replay, tree_at
 

@@ -39,7 +39,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral run`` does."""
+    """Runs the mission on the robot until it ends or is stopped, and stops it; 1 on failure."""
     import signal
     import time
 

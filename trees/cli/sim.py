@@ -47,7 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral sim`` does."""
+    """Runs one mission in the embedded world and prints its summary; 0 when it succeeded."""
     import json
 
     from corral.sim.scenario import generate, load_scenario

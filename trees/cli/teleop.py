@@ -40,7 +40,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral teleop`` does."""
+    """Drives the robot from the keys until Esc or Ctrl-C; STOP first and last."""
     from corral.transport.client import MyRioClient
     from corral.trees.mission import command_filters
     from corral.trees.run import teleop

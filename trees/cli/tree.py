@@ -30,7 +30,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral tree`` does."""
+    """Prints the tree (with a run's statuses), writes its dot text, or prints the contract."""
     import py_trees
 
     from corral.trees.mission import create_mission_tree

@@ -72,7 +72,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    """What ``corral tune`` does."""
+    """Runs the Optuna study, writes best.yaml, report.md and history.png, prints the report."""
     if importlib.util.find_spec("optuna") is None:
         raise SettingsError("tune: Optuna is not installed; install the scale extra: "
                             "pip install -e '.[scale]'")
