@@ -14,12 +14,12 @@ from corral.perception.geometry import Pose2
 def test_the_corners_are_the_body_turned_with_the_pose(b):
     arena = b.arena
     hl, hw = arena.body_length_m / 2, arena.body_width_m / 2
-    square = sorted(corners(Pose2(1.0, 0.0, 0.0), arena))
-    assert square == pytest.approx(sorted([(1 - hl, -hw), (1 - hl, hw), (1 + hl, -hw),
-                                           (1 + hl, hw)]))
-    turned = sorted(corners(Pose2(1.0, 0.0, math.pi / 2), arena))
-    assert turned == pytest.approx(sorted([(1 - hw, -hl), (1 - hw, hl), (1 + hw, -hl),
-                                           (1 + hw, hl)]))
+    square = np.array(sorted(corners(Pose2(1.0, 0.0, 0.0), arena)))
+    assert square == pytest.approx(np.array([(1 - hl, -hw), (1 - hl, hw), (1 + hl, -hw),
+                                             (1 + hl, hw)]))
+    turned = np.array(sorted(corners(Pose2(1.0, 0.0, math.pi / 2), arena)))
+    assert turned == pytest.approx(np.array([(1 - hw, -hl), (1 - hw, hl), (1 + hw, -hl),
+                                             (1 + hw, hl)]))
 
 
 def test_each_wall_s_gap_is_the_nearest_corner_s_and_negative_beyond_it(b):
