@@ -31,7 +31,7 @@ from corral.trees.settings import SettingsError
 # The sources of the ``corral`` package, one folder each under its import name: in a regular
 # install ``site-packages/corral/``, in an editable one the checkout's top-level folders.
 PACKAGES = ("trees", "behaviours", "perception", "transport", "sim", "config")
-SOURCE = Path(__file__).resolve().parents[1]
+SOURCE = Path(__file__).resolve().parents[2]  # trees/tools/distributed.py: the package is 2 up
 IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc")
 TOKEN_HELP = ("print the head's token with `ray get-auth-token` there, and copy it to "
               "~/.ray/auth_token here or to a file RAY_AUTH_TOKEN_PATH names")
