@@ -1,4 +1,5 @@
 """AlignToGoal and AtBasket alone (behaviours/align_goal.py): squaring up, the final approach."""
+
 from __future__ import annotations
 
 import dataclasses

@@ -1,4 +1,5 @@
 """The avoid-red subtree (behaviours/avoid_red.py): RedInPath, the dodge it runs, TurnBack."""
+
 from __future__ import annotations
 
 import math

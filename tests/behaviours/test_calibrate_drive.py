@@ -11,9 +11,7 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.algorithms.calibrate_drive import (
-    Move,
-)
+from corral.behaviours.algorithms.calibrate_drive import Move
 from corral.behaviours.calibrate_drive import (
     MeasurePose,
     MoveDone,

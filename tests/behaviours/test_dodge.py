@@ -8,14 +8,7 @@ from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.lanes import RIGHT
-from corral.behaviours.dodge import (
-    BackOut,
-    Detour,
-    DetourAllowed,
-    DodgeMemory,
-    LaneDodge,
-    SideOpen,
-)
+from corral.behaviours.dodge import BackOut, Detour, DetourAllowed, DodgeMemory, LaneDodge, SideOpen
 from corral.transport.codec import MotionCommand
 from tests.behaviour_harness import Board
 

@@ -1,4 +1,5 @@
 """The command filters (behaviours/filters.py): KeepOffRed, KeepOffWalls, SlowNearRed."""
+
 from __future__ import annotations
 
 import pytest

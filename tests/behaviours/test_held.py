@@ -10,13 +10,7 @@ from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.held import (
-    AllHeld,
-    BlueInView,
-    CheckPickup,
-    SearchFromVantage,
-    WatchPickups,
-)
+from corral.behaviours.held import AllHeld, BlueInView, CheckPickup, SearchFromVantage, WatchPickups
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import distance
 from corral.transport.codec import STOP

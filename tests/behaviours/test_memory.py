@@ -1,5 +1,6 @@
 """ConfirmBalls and RememberRed alone (behaviours/memory.py), against a blackboard the test
 writes."""
+
 from __future__ import annotations
 
 import math

@@ -11,11 +11,7 @@ from py_trees.common import Status
 from py_trees.composites import Selector
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.algorithms.routes import (
-    Route,
-    short_of,
-    straight_clear,
-)
+from corral.behaviours.algorithms.routes import Route, short_of, straight_clear
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.route import HOME, FollowRoute, ProgressGuard
 from corral.perception.geometry import distance

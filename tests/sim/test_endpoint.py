@@ -10,9 +10,7 @@ import pytest
 
 from corral.sim.camera import Gates
 from corral.sim.robot import SimulatedRobot
-from corral.sim.scenario import (
-    generate,
-)
+from corral.sim.scenario import generate
 from corral.transport.client import MyRioClient
 from corral.transport.codec import MotionCommand
 from tests.conftest import link_to

@@ -5,10 +5,7 @@ from __future__ import annotations
 import math
 
 from corral.perception.geometry import Pose2
-from corral.sim.scenario import (
-    Scenario,
-    ScenarioBall,
-)
+from corral.sim.scenario import Scenario, ScenarioBall
 from corral.sim.world import World
 from corral.transport.codec import MotionCommand
 

@@ -12,9 +12,7 @@ import os
 import cv2
 import numpy as np
 
-from corral.sim.scenario import (
-    generate,
-)
+from corral.sim.scenario import generate
 from corral.transport.client import MyRioClient
 from corral.transport.codec import MotionCommand
 from corral.trees.run.simulate import simulate

@@ -8,10 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from corral.behaviours.algorithms.calibrate_drive import (
-    Mistake,
-    fit_drive,
-)
+from corral.behaviours.algorithms.calibrate_drive import Mistake, fit_drive
 from corral.perception.geometry import Pose2
 from corral.sim.scenario import EVALUATION_SEEDS
 from corral.trees.settings import load_settings
