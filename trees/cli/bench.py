@@ -6,13 +6,7 @@ import argparse
 import os
 from pathlib import Path
 
-from corral.trees.cli.options import (
-    WORLD_HELP,
-    add_config,
-    add_ray,
-    settings_from,
-    with_overrides,
-)
+from corral.trees.cli.options import WORLD_HELP, add_config, add_ray, settings_from, with_overrides
 from corral.trees.settings import SettingsError
 
 

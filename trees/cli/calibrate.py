@@ -5,10 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from corral.trees.cli.options import (
-    add_config,
-    settings_from,
-)
+from corral.trees.cli.options import add_config, settings_from
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -5,12 +5,7 @@ from __future__ import annotations
 import argparse
 
 from corral.perception.realsense import CameraError
-from corral.trees.cli.options import (
-    add_config,
-    add_myrio,
-    link_from,
-    settings_from,
-)
+from corral.trees.cli.options import add_config, add_myrio, link_from, settings_from
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

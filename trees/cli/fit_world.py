@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from corral.trees.cli.options import (
-    add_config,
-)
+from corral.trees.cli.options import add_config
 from corral.trees.settings import SettingsError, load_settings
 
 

@@ -5,11 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from corral.trees.cli.options import (
-    add_config,
-    port_number,
-    settings_from,
-)
+from corral.trees.cli.options import add_config, port_number, settings_from
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

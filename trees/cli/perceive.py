@@ -6,10 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
-from corral.trees.cli.options import (
-    add_config,
-    settings_from,
-)
+from corral.trees.cli.options import add_config, settings_from
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -7,10 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from corral.config import key_name
-from corral.trees.cli.options import (
-    add_config,
-    settings_from,
-)
+from corral.trees.cli.options import add_config, settings_from
 from corral.trees.settings import SettingsError
 
 

@@ -11,12 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from corral.config import read_yaml
-from corral.trees.cli.options import (
-    WORLDS,
-    add_config,
-    add_ray,
-    world_overlay,
-)
+from corral.trees.cli.options import WORLDS, add_config, add_ray, world_overlay
 from corral.trees.settings import SettingsError
 from corral.trees.tools.distributed import LOCAL, connected
 
