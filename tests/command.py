@@ -7,7 +7,8 @@ from pathlib import Path
 CORRAL = [sys.executable, "-m", "corral.trees.cli"]
 
 
-def corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    """``corral ARGS...`` run to its end, its output captured as text."""
-    return subprocess.run([*CORRAL, *args], capture_output=True, text=True, timeout=300,
+def corral(*args: str, cwd: Path | None = None,
+           timeout: float = 300) -> subprocess.CompletedProcess:
+    """``corral ARGS...`` run to its end (at most ``timeout`` s), its output captured as text."""
+    return subprocess.run([*CORRAL, *args], capture_output=True, text=True, timeout=timeout,
                           cwd=cwd)

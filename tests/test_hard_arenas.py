@@ -6,14 +6,14 @@ starts passing."""
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import pytest
 
 from corral.sim.scenario import load_scenario
 from corral.trees.run.simulate import simulate
+from tests.files import SCENARIOS
 
-HARD = Path(__file__).parent / "scenarios" / "hard"
+HARD = SCENARIOS / "hard"
 GOAL_S = 45.0  # the issue's goal for each hard arena
 MISSES: dict[tuple[str, str], str] = {}  # (layout, perception) still over the goal: why
 

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.files import ROOT
+
 LEFT_OUT = shutil.ignore_patterns(".git", "build", "*.egg-info", "runs", "out", "__pycache__",
                                   ".pytest_cache", ".ruff_cache", ".hypothesis")
 

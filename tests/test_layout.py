@@ -13,6 +13,7 @@ import pytest
 
 import corral.behaviours
 import corral.behaviours.algorithms
+import corral.trees.cli
 from corral.trees.cli import COMMANDS, build_parser
 from tests.files import TESTS
 
@@ -56,9 +57,8 @@ def test_every_pure_algorithm_has_its_own_test_file(module):
 
 
 def test_every_command_module_is_on_the_command_line():
-    cli = importlib.import_module("corral.trees.cli")
     listed = {c.__name__.rsplit(".", 1)[1] for c in COMMANDS}
-    assert listed == set(_modules(cli)) - {"options", "__main__"}
+    assert listed == set(_modules(corral.trees.cli)) - {"options", "__main__"}
 
 
 def test_each_command_s_handler_is_in_the_module_that_declares_its_parser():

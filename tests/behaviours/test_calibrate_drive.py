@@ -15,6 +15,7 @@ from corral.behaviours.algorithms.calibrate_drive import Move
 from corral.behaviours.calibrate_drive import (
     MeasurePose,
     MoveDone,
+    MovesBegun,
     ReturnToStart,
     SeeGreens,
     TimedMove,
@@ -22,7 +23,7 @@ from corral.behaviours.calibrate_drive import (
     basket_pose,
 )
 from corral.perception.geometry import Pose2, to_frame
-from corral.perception.observation import Ball, Observation
+from corral.perception.observation import Observation
 from tests.behaviour_harness import balls
 from tests.synthetic import DRIVE_SPEEDS, drive_moves
 
@@ -46,7 +47,6 @@ def test_timed_move_holds_then_stops_then_records(settings, board):
 def test_once_the_moves_have_begun_the_green_balls_are_not_asked_for_again(board):
     """After the safety guard held the robot mid-probe (a turn may leave one green ball out
     of view), the moves go on: only the very start needs both green balls at once."""
-    from corral.behaviours.calibrate_drive import MovesBegun
     assert board.tick(MovesBegun())[0] == Status.FAILURE
     board.set(K.DRIVE_MOVES, [Move("probe turn left at 0.30", "turn", 0.3, 1.0, 1.5, 3.0,
                                    kind="probe")])
@@ -62,15 +62,19 @@ def test_see_greens_waits_then_fails_without_them(settings, board):
     assert status == Status.FAILURE and board.now >= 0.2
 
 
+def _greens_from(pose: Pose2, arena, both: bool = True):
+    """The green balls as the camera at ``pose`` sees them (robot frame)."""
+    sides = (1, -1) if both else (1,)
+    return [to_frame((arena.green_x_m, side * arena.green_half_spacing_m), pose.xy, pose.yaw)
+            for side in sides]
+
+
 def test_basket_pose_takes_the_pair_at_the_basket_s_spacing(settings):
-    from corral.perception.observation import Observation
     arena = settings.behaviours.arena
     pose = Pose2(1.6, 0.1, math.pi - 0.05)
-    greens = [to_frame((arena.green_x_m, side * arena.green_half_spacing_m), pose.xy, pose.yaw)
-              for side in (1, -1)]
     over_the_wall = (2.4, 0.1)  # a green thing beyond the basket wall
-    balls = tuple(Ball(x, y, math.hypot(x, y), 10.0) for x, y in [*greens, over_the_wall])
-    found = basket_pose(Observation(0.0, (), (), balls), arena)
+    seen = balls([*_greens_from(pose, arena), over_the_wall])
+    found = basket_pose(Observation(0.0, (), (), seen), arena)
     assert found == pytest.approx(pose, abs=1e-9)
 
 
@@ -84,14 +88,6 @@ def test_return_to_start_refuses_to_chase_a_pose_far_from_the_start(settings, bo
     board.set(K.DRIVE_POSES, start + [(board.now + k / 30, Pose2(0.5, 1.0, math.pi))
                                       for k in range(9)])
     assert board.tick(back)[0] == Status.FAILURE  # 1.5 m off: a wrong pose, not a drift
-
-
-def _greens_from(pose: Pose2, arena, both: bool = True):
-    """The green balls as the camera at ``pose`` sees them (robot frame)."""
-    from corral.perception.geometry import to_frame
-    sides = (1, -1) if both else (1,)
-    return [to_frame((arena.green_x_m, side * arena.green_half_spacing_m), pose.xy, pose.yaw)
-            for side in sides]
 
 
 def test_measure_pose_records_each_new_frame_s_pose_once(settings, board):

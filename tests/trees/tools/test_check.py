@@ -11,13 +11,12 @@ import pytest
 
 from corral.perception.recording import write_db3
 from corral.transport.codec import FRAME_BYTES, STOP, decode
-from tests.command import CORRAL
+from tests.command import corral
 from tests.synthetic import frames, off_mounting, spec
 
 
 def _check(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([*CORRAL, "check", *args],
-                          capture_output=True, text=True, timeout=120)
+    return corral("check", *args, timeout=120)
 
 
 @pytest.fixture(scope="module")

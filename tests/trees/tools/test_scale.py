@@ -16,13 +16,12 @@ import yaml
 from corral.sim.scenario import EVALUATION_BLOCKS
 from corral.trees.settings import SettingsError, load_settings
 from corral.trees.tools.tune import Study, load_space, score, tuning_arenas
-from tests.command import CORRAL
+from tests.command import CORRAL, corral
 from tests.files import ROOT
 
 
 def _corral(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([*CORRAL, *args], capture_output=True,
-                          text=True, timeout=600, cwd=cwd)
+    return corral(*args, cwd=cwd, timeout=600)  # a Ray cluster starts slowly
 
 
 def _free_port() -> int:
