@@ -8,6 +8,7 @@ two sides.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 from corral.perception.frame import CameraSettings, Frame
@@ -39,7 +40,9 @@ def miswired(fmap: FrameMap, mistake: str) -> FrameMap:
 class SimulatedRobot:
     """The world, its camera and its myRIO endpoint, stepped in lock-step with the ticks."""
     def __init__(self, scenario: Scenario, sim: SimSettings, camera: CameraSettings,
-                 fmap: FrameMap, gates: Gates) -> None:
+                 fmap: FrameMap, gates: Gates,
+                 frames: Callable[[], bytes | None] | None = None) -> None:
+        """``frames``: the myRIO frames from an in-process mailbox instead of a loopback port."""
         self.scenario, self.sim = scenario, sim
         faults = None if sim.world == "ideal" else Faults(
             sim.profile_for(scenario.seed), scenario.seed, (scenario.length, scenario.width),
@@ -49,7 +52,7 @@ class SimulatedRobot:
         self.camera = SimCamera(self.world, camera, sim, gates, seed=scenario.seed,
                                 faults=faults)
         self.endpoint = MyRioEndpoint(miswired(fmap, sim.miswiring), sim.command_timeout_s,
-                                      sim.myrio_watchdog_s)
+                                      sim.myrio_watchdog_s, frames=frames)
         self.dt = 1.0 / camera.fps
         self.steps = 0
 
@@ -91,7 +94,11 @@ class SimulatedRobot:
         return None
 
     def summary(self, planner: str, ticks: int, reason: str) -> dict[str, Any]:
-        """The fixed summary object (docs/contracts.md)."""
+        """The fixed summary object (docs/contracts.md).
+
+        With ``profile``: the faults this run's robot and camera were drawn with (in
+        ``varied``, this seed's own), so the run can be made again from its summary.
+        """
         w = self.world
         delivered = w.count("blue", "delivered")
         red_collected = w.count("red", "carried") + w.count("red", "delivered")
@@ -102,7 +109,8 @@ class SimulatedRobot:
                 "blue_collected": delivered + w.count("blue", "carried"),
                 "blue_delivered": delivered, "red_collected": red_collected,
                 "red_touched": w.red_touched, "wall_hits": w.wall_hits, "ticks": ticks,
-                "planner": planner, "world": self.sim.world, "reason": reason}
+                "planner": planner, "world": self.sim.world, "reason": reason,
+                "profile": None if self.faults is None else dataclasses.asdict(self.faults.p)}
 
     def close(self) -> None:
         """Closes the simulated myRIO."""

@@ -41,6 +41,7 @@ class Event:
     y: float
     color: str = ""
     detail: str = ""
+    ball: int = -1  # the ball's index in the scenario (pickup, touch); -1: none
 
 
 @dataclass
@@ -160,14 +161,15 @@ class World:
         hl, hw = self.sim.body_length_m / 2, self.sim.body_width_m / 2
         mw, md, r = self.sim.mouth_width_m / 2, self.sim.mouth_depth_m, BALL_RADIUS_M
         down = cmd.lift < 0.5
-        for ball in self.balls:
+        for index, ball in enumerate(self.balls):
             if ball.state != "floor":
                 continue
             bx, by = body.relative((ball.x, ball.y))  # body frame
             in_channel = abs(by) <= mw and bx >= hl - md - r
             if down and in_channel and bx <= hl:
                 ball.state = "carried"
-                self.events.append(Event(self.time, "pickup", ball.x, ball.y, ball.color))
+                self.events.append(Event(self.time, "pickup", ball.x, ball.y, ball.color,
+                                         ball=index))
                 continue
             if down and in_channel:
                 continue  # in the opening, not yet taken in: the roller is open there
@@ -194,7 +196,8 @@ class World:
             ball.x, ball.y = self._on_floor(ball.x, ball.y)
             if not ball.touched:
                 ball.touched = True
-                self.events.append(Event(self.time, "touch", ball.x, ball.y, ball.color))
+                self.events.append(Event(self.time, "touch", ball.x, ball.y, ball.color,
+                                         ball=index))
 
     def _release(self, cmd: MotionCommand) -> None:
         carried = [b for b in self.balls if b.state == "carried"]

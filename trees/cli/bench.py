@@ -1,13 +1,22 @@
-"""``corral bench``: many simulated missions and their statistics (trees/tools/bench.py)."""
+"""``corral bench``: many simulated missions and their statistics (trees/tools/bench.py).
+
+``--failures DIR`` makes each failed run a folder that reproduces it
+(trees/tools/failures.py); ``--compare RUNS.json`` runs the arenas of an earlier bench again
+and pairs the runs (trees/tools/compare.py).
+"""
 
 from __future__ import annotations
 
 import argparse
 import os
 from pathlib import Path
+from typing import Any
 
 from corral.trees.cli.options import WORLD_HELP, add_config, add_ray, settings_from, with_overrides
 from corral.trees.settings import SettingsError
+
+DEFAULTS = {"count": 20, "seed": 0, "planner": "optimal", "perception": "model"}
+FROM_RUNS = ("count", "scenarios", "seed", "planner", "perception", "world")  # --compare's
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -15,18 +24,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="many missions: success rate and times, with pictures",
                        description="Runs many simulated missions in parallel and prints a "
                                    "table: success rate with its 95 % interval, mean/median/"
-                                   "p90 time, red touches, wall hits, failure reasons, and "
-                                   "the mean of time ÷ the honest bound (sim/oracle.py: a time "
-                                   "no run can beat) and, with --planner both, the planner's "
-                                   "gain against the bound's own best ÷ nearest-first.")
+                                   "p90 time, red touches, wall hits, why each failed run "
+                                   "failed (a post-mortem class, with the arenas), and the "
+                                   "mean of time ÷ the honest bound (sim/oracle.py: a time no "
+                                   "run can beat) and, with --planner both, the planner's gain "
+                                   "against the bound's own best ÷ nearest-first.")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--count", type=int, default=20, help="random arenas (default 20)")
+    where.add_argument("--count", type=int, help="random arenas (default 20)")
     where.add_argument("--scenarios", metavar="DIR", help="every *.yaml scenario in DIR")
-    p.add_argument("--seed", type=int, default=0,
-                   help="first arena seed (default 0: tuning arenas are seeds below 1000; "
-                        "reported figures name an unspent evaluation block, e.g. 4000)")
-    p.add_argument("--planner", choices=("optimal", "greedy", "both"), default="optimal")
-    p.add_argument("--perception", choices=("render", "model"), default="model",
+    p.add_argument("--seed", type=int,
+                   help="first arena seed (default 0: tuning arenas are seeds 0-999 and "
+                        "10000-19999; reported figures name an unspent evaluation block)")
+    p.add_argument("--planner", choices=("optimal", "greedy", "both"),
+                   help="default optimal")
+    p.add_argument("--perception", choices=("render", "model"),
                    help="default model: the fast geometric perception")
     p.add_argument("--world", metavar="WORLD",
                    help=WORLD_HELP + " (default sim.world: realistic)")
@@ -34,25 +45,111 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="worker processes (default: one per core)")
     p.add_argument("--out", metavar="DIR",
                    help="write runs.json, histogram.png, worst.png and each run's files")
+    p.add_argument("--failures", metavar="DIR",
+                   help="each failed run again into DIR/<planner>-<arena>/: scenario.yaml, "
+                        "world.yaml (its robot), run.mcap, trajectory.png, postmortem.md; "
+                        "corral sim --scenario DIR/.../scenario.yaml --world "
+                        "DIR/.../world.yaml makes it again to the bit")
+    p.add_argument("--compare", metavar="RUNS.json",
+                   help="run the arenas, world, perception and planners of an earlier bench's "
+                        "runs.json (its --out) with these settings, and pair the runs: the "
+                        "flips each way with their classes, McNemar's exact p, the paired "
+                        "time difference")
+    p.add_argument("--link", choices=("local", "tcp"), default="local",
+                   help="the controller's myRIO link: local (in-process, the same frames, "
+                        "default) or tcp (loopback, as corral sim); the same runs to the bit")
     p.add_argument("--json", action="store_true", help="print the statistics as JSON")
     add_ray(p)
     add_config(p)
     p.set_defaults(func=handle)
 
 
-def handle(args: argparse.Namespace) -> int:
-    """Runs the missions in parallel and prints their table (or JSON); --out writes the pictures."""
+def _overlay(args: argparse.Namespace) -> dict[str, Any]:
+    """The bench's settings as an overlay: its ``--config`` file, then a ``--world`` file."""
+    from corral.config import read_yaml
+    from corral.trees.cli.options import world_overlay
+    from corral.trees.tools.failures import _merged
+
+    data: dict[str, Any] = {}
+    if args.config:
+        read = read_yaml(Path(args.config), SettingsError)
+        data = read if isinstance(read, dict) else {}
+    if args.world:
+        data = _merged(data, world_overlay(args.world)[1] or {})
+    return data
+
+
+def _earlier(args: argparse.Namespace) -> dict[str, list[dict[str, Any]]]:
+    """``--compare``'s runs.json, checked; its arenas and world replace the options."""
     import json
 
-    from corral.trees.tools.bench import run_bench, scenarios_from, stats, table, write_outputs
+    given = [f"--{k}" for k in FROM_RUNS if getattr(args, k) is not None]
+    if given:
+        raise SettingsError(f"bench --compare: {given[0]} comes from {args.compare} "
+                            "(the same arenas, world, perception and planners); drop it")
+    path = Path(args.compare)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise SettingsError(f"{path}: expected a runs.json that corral bench --out wrote "
+                            f"({exc})") from None
+    runs = [r for rs in data.values() for r in rs] if isinstance(data, dict) else []
+    if not runs or not all(isinstance(r, dict) and "arena" in r and "perception" in r
+                           for r in runs):
+        raise SettingsError(f"{path}: expected a runs.json with each run's arena (written by "
+                            "corral bench --out since the post-mortems)")
+    if len({(r["world"], r["perception"]) for r in runs}) > 1:
+        raise SettingsError(f"{path}: its runs mix worlds or perceptions")
+    return data
+
+
+def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any]]] | None
+                 ) -> tuple[Any, list[Any], list[str]]:
+    """The settings, arenas and planners: the options', or those of ``--compare``'s runs."""
+    import dataclasses
+
+    from corral.trees.tools.bench import scenarios_from
+
+    if earlier is None:
+        for key, value in DEFAULTS.items():
+            if getattr(args, key) is None:
+                setattr(args, key, value)
+        if args.count is not None and args.count < 1:
+            raise SettingsError("bench: --count takes a whole number of at least 1")
+        settings = with_overrides(settings_from(args), args)
+        planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
+        return settings, scenarios_from(args.count, args.seed, args.scenarios), planners
+    from corral.sim.config import WorldProfile
+    from corral.trees.tools.failures import arena_of
 
     settings = with_overrides(settings_from(args), args)
-    if args.count < 1 or args.jobs < 1:
-        raise SettingsError("bench: --count and --jobs take a whole number of at least 1")
-    scenarios = scenarios_from(args.count, args.seed, args.scenarios)
-    planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
+    first = next(r for rs in earlier.values() for r in rs)
+    sim = dataclasses.replace(settings.sim, world=first["world"],
+                              perception=first["perception"])
+    if first["world"] == "fitted":  # a world file: its profile came with each run
+        sim = dataclasses.replace(sim, worlds=dataclasses.replace(
+            sim.worlds, fitted=WorldProfile(**first["profile"])))
+    planners = list(earlier)
+    return dataclasses.replace(settings, sim=sim), \
+        [arena_of(r) for r in earlier[planners[0]]], planners
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Runs the missions in parallel and prints their table (or JSON).
+
+    --out writes the pictures, --failures a folder per failed run, --compare the pairing.
+    """
+    import json
+
+    from corral.trees.tools.bench import run_bench, stats, table, write_outputs
+
+    earlier = _earlier(args) if args.compare else None
+    settings, scenarios, planners = _what_to_run(args, earlier)
+    if args.jobs < 1:
+        raise SettingsError("bench: --jobs takes a whole number of at least 1")
     out = Path(args.out) if args.out else None
-    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out, ray=args.ray)
+    runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out, ray=args.ray,
+                                link=args.link)
     if out is not None:
         write_outputs(runs_by_planner, out)
     if args.json:
@@ -64,4 +161,20 @@ def handle(args: argparse.Namespace) -> int:
         if out is not None:
             print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
                   f"stages: {out / 'stages.png'}  worst runs: {out / 'worst.png'}")
+    if earlier is not None:
+        from corral.trees.tools.compare import compare, report
+
+        for planner in planners:
+            text = report(compare(earlier[planner], runs_by_planner[planner]),
+                          f"{planner}, against {args.compare}")
+            print(text, end="")
+            if out is not None:
+                (out / f"compare-{planner}.md").write_text(text)
+    if args.failures:
+        from corral.trees.tools.failures import write_failures
+
+        folders = write_failures(runs_by_planner, settings, Path(args.failures), args.jobs,
+                                 _overlay(args), args.ray)
+        print(f"failures: {len(folders)} folders in {args.failures} "
+              "(each: postmortem.md says how to make it again)")
     return 0

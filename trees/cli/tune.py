@@ -31,7 +31,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="run until the study holds this many finished trials (default 50)")
     p.add_argument("--count", type=int, default=40, help="arenas per trial (default 40)")
     p.add_argument("--seed", type=int, default=0,
-                   help="first tuning arena (default 0; seed + count must stay below 1000)")
+                   help="first tuning arena (default 0; the arenas must lie in 0-999 or "
+                        "10000-19999)")
     p.add_argument("--chunks", type=int, default=4,
                    help="a trial reports after each of this many parts of its arenas, and "
                         "is pruned there when clearly worse (default 4)")

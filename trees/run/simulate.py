@@ -11,9 +11,9 @@ import json
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
-from corral.behaviours.blackboard import PLAN, POSE, ROUTE
+from corral.behaviours.blackboard import HELD, PLAN, POSE, RED_MEMORY, ROUTE
 from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
@@ -23,11 +23,13 @@ from corral.sim.scenario import Scenario
 from corral.sim.trajectory import draw_trajectory
 from corral.transport.client import MyRioClient
 from corral.transport.codec import MotionCommand
+from corral.transport.local import LocalLink
 from corral.trees.logs.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.logs.ticklog import run_record
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
+from corral.trees.tools.postmortem import PostMortem, TickTrace, post_mortem
 
 
 @dataclasses.dataclass
@@ -49,6 +51,8 @@ class SimResult:
     robot: SimulatedRobot
     timing: Timing
     stages: dict[str, float]  # simulated seconds that each stage ran (behaviours.base.STAGES)
+    trace: list[TickTrace] = dataclasses.field(default_factory=list)
+    failure: PostMortem | None = None  # why it failed (None: it succeeded)
 
 
 def _fresh(path: Path) -> Path:
@@ -119,11 +123,12 @@ def _ending(robot: SimulatedRobot, runner: Runner, status: str) -> str | None:
     return reason
 
 
-def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str,
+def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
                    believed: list[tuple[float, float]],
                    stalls: list[tuple[float, float]]) -> None:
     """summary.json, tree.json and trajectory.png in ``out``."""
     summary, runner = result.summary, result.runner
+    reason = summary["reason"]
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     (out / "tree.json").write_text(json.dumps(runner.snapshot(), indent=1) + "\n")
     plan = runner.watch.get(PLAN)
@@ -136,14 +141,29 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario, reason: str
                     stalls)
 
 
+Link = Literal["tcp", "local"]
+"""How the controller reaches the simulated myRIO: the real client over loopback TCP, or the
+in-process mailbox (transport/local.py) that benches use; both carry the same frames."""
+
+
 @contextlib.contextmanager
-def sim_link(settings: Settings, scenario: Scenario) -> Iterator[tuple[SimulatedRobot,
-                                                                          MyRioClient]]:
-    """The simulated robot and the real myRIO client, connected over loopback; closed after."""
+def sim_link(settings: Settings, scenario: Scenario, link: Link = "tcp"
+             ) -> Iterator[tuple[SimulatedRobot, MyRioClient | LocalLink]]:
+    """The simulated robot and the controller's myRIO link, connected; closed after.
+
+    ``tcp``: the real client over loopback, as on the robot; ``local``: the same frames
+    through an in-process mailbox, with no socket and no sender thread.
+    """
+    local = LocalLink(settings.myrio.frame) if link == "local" else None
     robot = SimulatedRobot(scenario, settings.sim, settings.camera, settings.myrio.frame,
-                           Gates.of(settings.detector))
-    link = dataclasses.replace(settings.myrio, host="127.0.0.1", port=robot.port)
-    client = MyRioClient(link).start()
+                           Gates.of(settings.detector),
+                           frames=local.take if local is not None else None)
+    client: MyRioClient | LocalLink
+    if local is not None:
+        client = local.start()
+    else:
+        client = MyRioClient(dataclasses.replace(settings.myrio, host="127.0.0.1",
+                                                 port=robot.port)).start()
     try:
         if not client.wait_connected(10.0):  # pragma: no cover - loopback always answers
             raise RuntimeError("the simulated myRIO did not accept the connection")
@@ -156,40 +176,48 @@ def sim_link(settings: Settings, scenario: Scenario) -> Iterator[tuple[Simulated
 
 def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
              live: bool = False, real_time: bool = False,
-             live_host: str = "127.0.0.1") -> SimResult:
+             live_host: str = "127.0.0.1", link: Link = "tcp") -> SimResult:
     """Runs one mission in the embedded world, and writes or serves its logs.
 
     With ``out``, summary.json, ticks.jsonl, tree.json, trajectory.png and run.mcap go
     there; with ``live``, the run.mcap channels are served on ``live_host`` (loopback by
     default; port ``log.live_port``) for Foxglove; ``real_time`` paces simulated time to
-    the wall clock, so a person can watch.
+    the wall clock, so a person can watch. ``link``: see :data:`Link` (benches: local).
     """
     timing = Timing()
     started = time.perf_counter()
     runlog = _open_runlog(settings, scenario, out, live, live_host)  # a port in use: first
     try:
-        with sim_link(settings, scenario) as (robot, client):
+        with sim_link(settings, scenario, link) as (robot, client):
             stalls: list[tuple[float, float]] = []  # where the progress guard saw legs stall
+            trace: list[TickTrace] = []
             runner, reason, believed, stages = _run(settings, scenario, robot, client, runlog,
-                                                    timing, out, real_time, stalls)
+                                                    timing, out, real_time, stalls, trace)
     finally:
         if runlog is not None:
             runlog.close()
     timing.wall_s = time.perf_counter() - started
-    result = SimResult(robot.summary(settings.planner.mode, runner.ticks, reason), runner,
-                       robot, timing, stages)
+    summary = robot.summary(settings.planner.mode, runner.ticks, reason)
+    failure = None if summary["success"] else post_mortem(
+        robot.world, trace, runner.root.status.name, stages, settings.sim.time_limit_s)
+    if failure is not None:  # why it failed, not how it ended
+        summary["reason"] = failure.line()
+    summary["failure"] = None if failure is None else failure.as_json()
+    result = SimResult(summary, runner, robot, timing, stages, trace, failure)
     if out is not None:
-        _write_outputs(out, result, scenario, reason, believed, stalls)
+        _write_outputs(out, result, scenario, believed, stalls)
     return result
 
 
-def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: MyRioClient,
+def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
+         client: MyRioClient | LocalLink,
          runlog: RunLog | None, timing: Timing, out: Path | None, real_time: bool,
-         stalls: list[tuple[float, float]]
+         stalls: list[tuple[float, float]], trace: list[TickTrace]
          ) -> tuple[Runner, str, list[tuple[float, float]], dict[str, float]]:
     """The mission's tick loop in lock-step with the world.
 
-    It gives the runner, why the run ended, the believed poses and the seconds per stage.
+    It gives the runner, how the run ended, the believed poses and the seconds per stage;
+    ``trace`` gets what the controller did and believed each tick, for the post-mortem.
     """
     perceive = SimPerceive(settings, robot, runlog, timing)
 
@@ -213,6 +241,13 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
             pose = runner.watch.get(POSE)
             if pose is not None:
                 believed.append((pose[0], pose[1]))
+            leaf = runner.running_nodes()[-1]
+            stage = str(getattr(leaf, "stage", "other"))
+            trace.append(TickTrace(
+                robot.world.time, leaf.name, leaf.feedback_message, stage,
+                None if pose is None else (pose[0], pose[1], pose[2]),
+                tuple(robot.world.pose), runner.watch.get(RED_MEMORY),  # type: ignore[arg-type]
+                tuple(runner.last_filtered), len(runner.watch.get(HELD))))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)
@@ -223,7 +258,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot, client: 
             reason = _ending(robot, runner, status.name)
             if reason is not None:
                 return runner, reason, believed, stages
-            stage, before = runner.stage(), robot.world.time
+            before = robot.world.time
             robot.advance()  # this tick's command runs until the next tick: its stage's time
             stages[stage] = stages.get(stage, 0.0) + robot.world.time - before
     finally:

@@ -65,8 +65,23 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "stuck_at_limit": sum(1 for r in runs if r["reason"].startswith("time limit")
                                   and r.get("still_at_end_s", 0.0) > 5.0),
             "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
-            "failures": dict(Counter(r["reason"] for r in runs if not r["success"])),
-            "stages_s": stage_means(runs)}
+            "failures": dict(Counter(failure_class(r) for r in runs if not r["success"])),
+            "failure_seeds": failure_seeds(runs), "stages_s": stage_means(runs)}
+
+
+def failure_class(run: dict[str, Any]) -> str:
+    """A failed run's post-mortem class (trees/tools/postmortem.py); its reason if it has none."""
+    failure = run.get("failure")
+    return str(failure["class"]) if failure else str(run["reason"])
+
+
+def failure_seeds(runs: list[dict[str, Any]]) -> dict[str, list[str]]:
+    """The failed runs' arenas under each post-mortem class, most frequent class first."""
+    by_class: dict[str, list[str]] = {}
+    for r in runs:
+        if not r["success"]:
+            by_class.setdefault(failure_class(r), []).append(r["scenario"])
+    return dict(sorted(by_class.items(), key=lambda kv: -len(kv[1])))
 
 
 def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
@@ -77,18 +92,18 @@ def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
             for k in names} if runs else {}
 
 
-def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, Any]:
+def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[str, Any]:
     """Runs one mission in a worker process; in the pool, pinned to one core.
 
     In the process pool the worker is pinned to one core (the tick loop's threads then hand
     over without crossing cores); a Ray task (slot None) leaves placement to Ray.
     """
-    settings, scenario, out, slot = args
+    settings, scenario, out, slot, link = args
     if slot is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
     from corral.trees.run.simulate import simulate
 
-    result = simulate(settings, scenario, Path(out) if out else None)
+    result = simulate(settings, scenario, Path(out) if out else None, link=link)  # type: ignore[arg-type]
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
     end_t, *end_pose = path[-1]
     moved_t = next((t for t, *pose in reversed(path)
@@ -97,7 +112,9 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None]) -> dict[str, A
     faults = result.robot.world.faults
     gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)  # this run's drive
     greedy = order_time(scenario, envelope(scenario, settings.sim, gains), nearest_first(scenario))
-    return {**result.summary, "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
+    return {**result.summary, "perception": settings.sim.perception,
+            "arena": scenario.to_yaml(),
+            "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
             "bound_nearest_first_s": round(greedy, 3),
             "still_at_end_s": round(end_t - moved_t, 3),
             "stages_s": {k: round(v, 3) for k, v in sorted(result.stages.items())}, "picture": (
@@ -118,22 +135,25 @@ def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) 
 
 
 def missions(work: list[tuple[Settings, Scenario, str | None]], jobs: int,
-             ray: str | None = None, stream: TextIO = sys.stderr) -> list[dict[str, Any]]:
+             ray: str | None = None, stream: TextIO = sys.stderr,
+             link: str = "local") -> list[dict[str, Any]]:
     """Each (settings, arena, run folder) as one mission, in ``work``'s order.
 
     In ``jobs`` processes of this machine, or as Ray tasks (``ray``: an address, or
-    ``LOCAL``); progress on ``stream`` as missions complete.
+    ``LOCAL``); progress on ``stream`` as missions complete. ``link``: the controller's
+    myRIO link, ``local`` (in-process, the benches' default) or ``tcp`` (loopback, as
+    ``corral sim``); both give the same runs to the bit.
     """
     started, tty = time.monotonic(), stream.isatty()
 
     def done(n: int) -> None:
         _progress(n, len(work), started, stream, tty)
     if ray is not None:
-        return ray_map(_job, [(*w, None) for w in work], None if ray == LOCAL else ray, done,
+        return ray_map(_job, [(*w, None, link) for w in work], None if ray == LOCAL else ray, done,
                        cpus=jobs)
     results: list[dict[str, Any]] = []
     with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
-        for r in pool.imap(_job, [(*w, k) for k, w in enumerate(work)]):
+        for r in pool.imap(_job, [(*w, k, link) for k, w in enumerate(work)]):
             results.append(r)
             done(len(results))
     return results
@@ -141,7 +161,7 @@ def missions(work: list[tuple[Settings, Scenario, str | None]], jobs: int,
 
 def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
               out: Path | None, stream: TextIO = sys.stderr,
-              ray: str | None = None) -> dict[str, list[dict[str, Any]]]:
+              ray: str | None = None, link: str = "local") -> dict[str, list[dict[str, Any]]]:
     """Runs every scenario with every planner, in ``jobs`` processes or on Ray."""
     work = []
     for planner in planners:
@@ -150,7 +170,7 @@ def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[str]
         for scenario in scenarios:
             run_dir = str(out / "runs" / f"{planner}-{scenario.name}") if out else None
             work.append((ps, scenario, run_dir))
-    results = missions(work, jobs, ray, stream)
+    results = missions(work, jobs, ray, stream, link)
     return {p: [r for r in results if r["planner"] == p] for p in planners}
 
 
@@ -187,8 +207,15 @@ def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
         lines.append(f"| s per mission: {stage} | " + " | ".join(
             f"{table_stats[c]['stages_s'].get(stage, 0.0):.2f}" for c in cols) + " |")
     for c in cols:
-        for reason, n in sorted(table_stats[c]["failures"].items(), key=lambda t: -t[1]):
-            lines.append(f"| failed ({c}): {reason} | {n} |" + " |" * (len(cols) - 1))
+        seeds = table_stats[c]["failure_seeds"]
+        if not seeds:
+            continue
+        lines += ["", f"| why it failed ({c}) | runs | arenas |", "|---|---|---|"]
+        for kind, names in seeds.items():
+            shown = ", ".join(n.removeprefix("seed-") for n in names[:12])
+            more = f" (+{len(names) - 12} more)" if len(names) > 12 else ""
+            lines.append(f"| {kind} | {len(names)} | {shown}{more} |")
+        lines.append(f"| every failure | {sum(len(n) for n in seeds.values())} | |")
     return "\n".join(lines) + "\n"
 
 

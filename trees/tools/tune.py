@@ -33,7 +33,7 @@ import numpy as np
 import yaml
 
 from corral.config import read_yaml
-from corral.sim.scenario import TUNING_SEEDS, Scenario, generate
+from corral.sim.scenario import TUNING_BLOCKS, Scenario, generate
 from corral.trees.settings import Settings, SettingsError, load_settings
 from corral.trees.tools.bench import missions, stats, table
 
@@ -132,10 +132,10 @@ def tuning_arenas(seed: int, count: int) -> list[Scenario]:
     """``count`` arenas from ``seed``, all tuning seeds; evaluation seeds are refused."""
     if count < 1:
         raise SettingsError("tune: --count takes a whole number of at least 1")
-    if seed < TUNING_SEEDS.start or seed + count > TUNING_SEEDS.stop:
+    if not any(seed in block and seed + count <= block.stop for block in TUNING_BLOCKS):
         raise SettingsError(f"tune: arenas {seed}-{seed + count - 1} are not all tuning "
-                            f"arenas: tune on seeds {TUNING_SEEDS.start}-{TUNING_SEEDS.stop - 1} "
-                            "(evaluation blocks 1000-1999 and 4000-4999 are for figures only)")
+                            "arenas: tune on seeds 0-999 or 10000-19999 (evaluation blocks "
+                            "1000-1999 and 4000-4999 are for figures only)")
     return [generate(seed + k) for k in range(count)]
 
 

@@ -14,8 +14,10 @@ def test_sim_json_is_exactly_the_fixed_summary(tmp_path):
     s = json.loads(proc.stdout)
     assert list(s) == ["scenario", "success", "time_s", "blue_collected", "blue_delivered",
                        "red_collected", "red_touched", "wall_hits", "ticks", "planner",
-                       "world", "reason"]
+                       "world", "reason", "profile", "failure"]  # the fixed ones first
     assert s["world"] == "realistic"  # the default world
+    assert s["failure"] is None if s["success"] else s["reason"].startswith(
+        s["failure"]["class"] + ": ")
     assert proc.returncode == (0 if s["success"] else 1)
     assert s["scenario"] == "seed-3" and s["planner"] == "optimal"
     assert isinstance(s["time_s"], float) and isinstance(s["ticks"], int)

@@ -53,7 +53,8 @@ def test_a_mission_out_of_time_ends_with_its_reason(settings):
     short = dataclasses.replace(settings, sim=dataclasses.replace(
         settings.sim, perception="model", time_limit_s=3.0))
     summary = simulate(short, generate(2)).summary
-    assert not summary["success"] and summary["reason"] == "time limit of 3 s reached"
+    assert not summary["success"] and summary["failure"]["class"] == "time limit"
+    assert summary["reason"].startswith("time limit: 2.5 s of 3 in approach; at the end ")
 
 
 def test_same_seed_same_summary(settings):

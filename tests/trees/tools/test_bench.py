@@ -14,7 +14,7 @@ from corral.behaviours.base import STAGES
 from corral.sim.oracle import around, envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, ScenarioBall, generate, load_scenario
 from corral.trees.run.simulate import simulate
-from corral.trees.tools.bench import percentile, stats, wilson
+from corral.trees.tools.bench import percentile, stats, table, wilson
 from tests.command import CORRAL
 from tests.files import SCENARIOS
 
@@ -33,15 +33,25 @@ def test_percentiles_match_numpy():
         assert percentile(values, q) == pytest.approx(float(np.percentile(values, q)))
 
 
-def test_stats_counts_and_failure_reasons():
+def test_stats_count_the_failures_by_their_post_mortem_class_with_the_arenas():
     runs = [{"success": True, "time_s": 30.0, "red_touched": 0, "red_collected": 0,
-             "wall_hits": 0, "reason": "ok", "bound_s": 20.0},
+             "wall_hits": 0, "reason": "ok", "bound_s": 20.0, "scenario": "seed-1"},
             {"success": False, "time_s": 60.0, "red_touched": 1, "red_collected": 0,
-             "wall_hits": 2, "reason": "touched", "bound_s": 30.0}]
+             "wall_hits": 2, "reason": "red touched: during X", "bound_s": 30.0,
+             "scenario": "seed-2", "failure": {"class": "red touched", "evidence": "x"}},
+            {"success": False, "time_s": 60.0, "red_touched": 0, "red_collected": 0,
+             "wall_hits": 1, "reason": "wall hit: during Y", "bound_s": 30.0,
+             "scenario": "seed-3", "failure": {"class": "wall hit", "evidence": "y"}},
+            {"success": False, "time_s": 60.0, "red_touched": 1, "red_collected": 0,
+             "wall_hits": 0, "reason": "red touched: during Z", "bound_s": 30.0,
+             "scenario": "seed-4", "failure": {"class": "red touched", "evidence": "z"}}]
     s = stats(runs)
-    assert s["success"] == 1 and s["mean_s"] == 45.0 and s["median_s"] == 45.0
-    assert s["mean_over_bound"] == pytest.approx((1.5 + 2.0) / 2)
-    assert s["failures"] == {"touched": 1} and s["wall_hits"] == 2
+    assert s["success"] == 1 and s["mean_s"] == 52.5 and s["median_s"] == 60.0
+    assert s["mean_over_bound"] == pytest.approx((1.5 + 2.0 * 3) / 4)
+    assert s["failures"] == {"red touched": 2, "wall hit": 1} and s["wall_hits"] == 3
+    assert s["failure_seeds"] == {"red touched": ["seed-2", "seed-4"], "wall hit": ["seed-3"]}
+    text = table({"optimal": runs})
+    assert "| red touched | 2 | 2, 4 |" in text and "| every failure | 3 | |" in text
 
 
 def test_shortest_path_around_a_disc():
@@ -166,9 +176,11 @@ def test_the_suite_never_runs_evaluation_arenas():
 
 def test_bench_s_default_arenas_are_tuning_arenas():
     """A plain ``corral bench`` must not quietly rerun evaluation arenas."""
-    from corral.sim.scenario import TUNING_SEEDS, is_evaluation_seed
+    from corral.sim.scenario import is_evaluation_seed, is_tuning_seed
     from corral.trees.cli import build_parser
+    from corral.trees.cli.bench import DEFAULTS
     args = build_parser().parse_args(["bench"])
-    arenas = range(args.seed, args.seed + args.count)
-    assert arenas.start in TUNING_SEEDS and arenas[-1] in TUNING_SEEDS
+    assert args.seed is None and args.count is None  # unset: DEFAULTS fill them
+    arenas = range(DEFAULTS["seed"], DEFAULTS["seed"] + DEFAULTS["count"])
+    assert is_tuning_seed(arenas.start) and is_tuning_seed(arenas[-1])
     assert not any(is_evaluation_seed(seed) for seed in arenas)

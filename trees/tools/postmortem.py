@@ -1,0 +1,208 @@
+"""Why a simulated run failed: one class from a fixed list, and one line of evidence.
+
+A post-mortem reads the simulator's truth (the world's events, the true pose) beside what
+the controller believed each tick (its pose, the red balls it remembered, the leaf that
+was driving). It explains a run and decides nothing, so it may read what no behaviour can.
+
+The classes, in the order they are tried (the first that holds is the run's):
+
+======================== ===========================================================
+``red collected``        a red ball went into the mouth
+``red touched``          the body touched a red ball (the node driving, or a filter)
+``wall hit``             the body hit a wall
+``gave up``              the tree returned FAILURE: which leaf, after what
+``time limit``           the time ran out: the stage where the time went
+``home short: not taken in``  a blue ball was pushed but never taken in
+``home short: lost after``    a blue ball was taken in, then dropped outside the basket
+``home short: not found``     a blue ball was never reached
+``other``                none of these (a defect of the post-mortem: it should not occur)
+======================== ===========================================================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from corral.perception.geometry import Pose2, nearest_on_box
+from corral.sim.scenario import BALL_RADIUS_M
+from corral.sim.world import Event, World
+
+CLASSES = ("red collected", "red touched", "wall hit", "gave up", "time limit",
+           "home short: not taken in", "home short: lost after", "home short: not found",
+           "other")
+"""Every class a post-mortem gives, in the order they are tried."""
+
+
+@dataclass(frozen=True)
+class TickTrace:
+    """What the controller was doing and believed at one tick (a few references, no copies).
+
+    ``true`` is the simulator's pose at the tick; the rest is the controller's own.
+    """
+
+    t: float
+    leaf: str  # the deepest RUNNING behaviour after the tick
+    doing: str  # its feedback message
+    stage: str
+    believed: tuple[float, float, float] | None  # /pose, world frame
+    true: tuple[float, float, float]
+    red_memory: tuple[tuple[float, float], ...]  # robot frame, as /memory/red holds it
+    filtered: tuple[str, ...]  # the command filters that changed this tick's command
+    held: int  # balls believed held
+
+
+@dataclass(frozen=True)
+class PostMortem:
+    """A failed run's class (one of CLASSES) and its one line of evidence."""
+
+    kind: str
+    evidence: str
+
+    def line(self) -> str:
+        """The summary's ``reason``: the class, then the evidence."""
+        return f"{self.kind}: {self.evidence}"
+
+    def as_json(self) -> dict[str, str]:
+        """The summary's ``failure`` object."""
+        return {"class": self.kind, "evidence": self.evidence}
+
+
+def _gap(pose: Sequence[float], point: tuple[float, float], half_length: float,
+         half_width: float) -> float:
+    """Clearance between the body at ``pose`` and a ball centred at ``point``, m."""
+    local = Pose2(*pose).relative(point)
+    near = nearest_on_box(local, half_length, half_width)
+    return math.dist(local, near) - BALL_RADIUS_M
+
+
+def _at(trace: Sequence[TickTrace], t: float) -> TickTrace:
+    """The tick whose command was running when the world stepped to ``t``."""
+    before = [k for k in trace if k.t < t - 1e-9]
+    return before[-1] if before else trace[0]
+
+
+def _pose_error(tick: TickTrace) -> str:
+    if tick.believed is None:
+        return "no pose"
+    return f"pose {math.dist(tick.believed[:2], tick.true[:2]):.2f} m wrong"
+
+
+def _driver(tick: TickTrace) -> str:
+    """Who drove: the leaf, and the filters that changed its command."""
+    return tick.leaf + (f" (changed by {', '.join(tick.filtered)})" if tick.filtered else "")
+
+
+def _red_touched(world: World, event: Event, trace: Sequence[TickTrace],
+                 half: tuple[float, float]) -> str:
+    tick = _at(trace, event.t)
+    truly = _gap(tick.true, (event.x, event.y), *half)
+    believed = "not remembered"
+    if tick.believed is not None:  # the remembered red ball nearest where this one truly is
+        here = Pose2(*tick.believed).relative((event.x, event.y))
+        near = min(tick.red_memory, key=lambda p: math.dist(p, here), default=None)
+        if near is not None and math.dist(near, here) < 0.5:
+            believed = f"believed {_gap((0.0, 0.0, 0.0), near, *half):.2f} m off it"
+    return (f"during {_driver(tick)} at {event.t:.1f} s: {believed}, truly {truly:.2f} m "
+            f"({_pose_error(tick)})")
+
+
+def _wall_hit(world: World, event: Event, trace: Sequence[TickTrace],
+              half: tuple[float, float]) -> str:
+    tick = _at(trace, event.t)
+    believed = "no pose"
+    if tick.believed is not None:
+        corners = [Pose2(*tick.believed).apply((u, v)) for u in (-half[0], half[0])
+                   for v in (-half[1], half[1])]
+        length, width = world.scenario.length, world.scenario.width / 2
+        gap = min(min(x, length - x, y + width, width - y) for x, y in corners)
+        believed = f"believed {gap:.2f} m from the wall"
+    return f"during {_driver(tick)} at {event.t:.1f} s: {believed} ({_pose_error(tick)})"
+
+
+def _short(world: World, trace: Sequence[TickTrace], half: tuple[float, float]
+           ) -> PostMortem | None:
+    """Why fewer than every blue ball went in: the first missing ball's story."""
+    events, believed = world.events, (trace[-1].held if trace else 0)
+    blue = [i for i, b in enumerate(world.balls) if b.color == "blue"]
+    for number, index in enumerate(blue, start=1):
+        ball = world.balls[index]
+        if ball.state == "delivered":
+            continue
+        tag = f"blue ball {number}"
+        picked = next((e for e in events if e.kind == "pickup" and e.ball == index), None)
+        if ball.state == "carried":
+            return PostMortem("home short: lost after",
+                              f"{tag} taken in at {picked.t if picked else 0.0:.1f} s and still "
+                              f"held at the end, not released into the basket; the robot "
+                              f"believed it held {believed}")
+        if picked is not None:
+            drop = next((e for e in events if e.kind == "drop" and e.t >= picked.t), None)
+            where = (f"dropped at ({drop.x:.2f}, {drop.y:.2f}) at {drop.t:.1f} s, outside the "
+                     "basket") if drop is not None else "lost"
+            return PostMortem("home short: lost after",
+                              f"{tag} taken in at {picked.t:.1f} s, {where}")
+        if ball.touched:
+            return PostMortem("home short: not taken in", _pushed(number, index, world, trace,
+                                                                  believed))
+        nearest = min((_gap(k.true, (ball.x, ball.y), *half) for k in trace), default=math.inf)
+        return PostMortem("home short: not found",
+                          f"{tag} at ({ball.x:.2f}, {ball.y:.2f}) never reached (nearest "
+                          f"{nearest:.2f} m); the robot believed it held {believed}")
+    return None
+
+
+def _pushed(number: int, index: int, world: World, trace: Sequence[TickTrace],
+            believed: int) -> str:
+    """A pushed ball left on the floor: where it lay when the push ended, and where it ended."""
+    ball = world.balls[index]
+    touch = next((e for e in world.events if e.kind == "touch" and e.ball == index), None)
+    when = touch.t if touch is not None else 0.0
+    pushes = [k for k in trace if k.stage == "push" and k.t >= when - 0.5]
+    ended = pushes[-1] if pushes else _at(trace, when + 1.0)
+    local = Pose2(*ended.true).relative((ball.x, ball.y))
+    ahead = local[0] - world.sim.body_length_m / 2 - BALL_RADIUS_M
+    return (f"blue ball {number} pushed at {when:.1f} s; the push ended at {ended.t:.1f} s "
+            f"with the ball at rest {100 * ahead:.0f} cm ahead of the mouth and "
+            f"{100 * local[1]:+.0f} cm aside (now), not taken in; the robot believed it held "
+            f"{believed}")
+
+
+def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
+                stages: dict[str, float], time_limit_s: float) -> PostMortem:
+    """The class and evidence of a failed run, from its world and the controller's trace.
+
+    ``status`` is the tree's last status; ``stages`` the seconds each stage ran.
+    """
+    half = (world.sim.body_length_m / 2, world.sim.body_width_m / 2)
+    events = world.events
+    red_in = next((e for e in events if e.kind == "pickup" and e.color == "red"), None)
+    if red_in is not None:
+        tick = _at(trace, red_in.t)
+        return PostMortem("red collected", f"during {_driver(tick)} at {red_in.t:.1f} s, at "
+                                           f"({red_in.x:.2f}, {red_in.y:.2f}) "
+                                           f"({_pose_error(tick)})")
+    touch = next((e for e in events if e.kind == "touch" and e.color == "red"), None)
+    if touch is not None:
+        return PostMortem("red touched", _red_touched(world, touch, trace, half))
+    wall = next((e for e in events if e.kind == "wall"), None)
+    if wall is not None:
+        hits = f"{world.wall_hits} hit{'s' if world.wall_hits > 1 else ''}, the first "
+        return PostMortem("wall hit", hits + _wall_hit(world, wall, trace, half))
+    delivered = world.count("blue", "delivered")
+    if status == "FAILURE":
+        last = trace[-2] if len(trace) > 1 else trace[-1]
+        return PostMortem("gave up", f"{last.leaf} failed at {last.t:.1f} s after "
+                                     f"'{last.doing}' ({delivered} of {world.blue_total} "
+                                     "delivered)")
+    if world.time >= time_limit_s - 1e-9:
+        stage, seconds = max(stages.items(), key=lambda kv: kv[1], default=("none", 0.0))
+        return PostMortem("time limit", f"{seconds:.1f} s of {time_limit_s:g} in {stage}; "
+                                        f"at the end {trace[-1].leaf}: '{trace[-1].doing}' "
+                                        f"({delivered} of {world.blue_total} delivered)")
+    short = _short(world, trace, half)
+    if short is not None:
+        return short
+    return PostMortem("other", f"{delivered} of {world.blue_total} delivered, "
+                               f"{world.wall_hits} wall hits, tree {status}")
