@@ -36,3 +36,12 @@ def key_name(key: object) -> str:
     if isinstance(key, str) and key and key.isprintable() and key.strip() == key:
         return key
     return repr(key)
+
+
+def merged(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
+    """``extra`` laid over ``base`` (nested mappings merged), as a new mapping."""
+    out = dict(base)
+    for key, value in extra.items():
+        out[key] = merged(out[key], value) if isinstance(value, dict) and \
+            isinstance(out.get(key), dict) else value
+    return out

@@ -174,7 +174,8 @@ def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
     """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
     if is_evaluation_seed(seed) and os.environ.get(TUNING_ONLY):
         raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999 and 4000-4999), and "
-                            f"{TUNING_ONLY} is set: tests and tuning use seeds 0-999 and 10000-19999")
+                            f"{TUNING_ONLY} is set: tests and tuning use seeds 0-999 and "
+                            "10000-19999")
     rng = random.Random(seed)
     length, width = 5.0, 3.0
     start = DEFAULT_START

@@ -1,22 +1,74 @@
 """The whole mission, on one screen.
 
-    Mission (Parallel: all four every tick)
-    ├── Confirm balls: only balls seen in enough recent frames reach the decisions
-    ├── Localise: dead reckoning from the known start, corrected by the landmarks seen
-    ├── Remember red balls (seen, kept by the pose in the blind zone, the survey's by pose)
-    └── Safely
-        ├── Safety guard: fresh observation and link up, else Stop (halts the run)
+Each line names a node as ``corral tree`` prints it (tests/trees/test_mission.py holds the
+two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` for a ball,
+``fetch`` or ``home``.
+
+    Mission (Parallel: every child every tick; done when Safely is)
+    ├── Confirm balls — only balls seen in enough recent frames reach the decisions
+    ├── Localise — dead reckoning from the known start, corrected by the landmarks seen
+    ├── Remember red balls — seen, kept by the pose in the blind zone, the survey's by pose
+    ├── Watch pick-ups — a ball seen on the floor where one was taken in is missing
+    └── Safely (Selector)
+        ├── Safety guard — fresh observation and link up, else Stop (halts the run)
+        │   ├── Unsafe? (Inverter)
+        │   │   └── Fresh observation, link up?
+        │   └── Stop
         └── Run (Sequence, memory)
             ├── Survey, then Plan
-            ├── Ball i, for each planned ball: done? else RotateRoughAngle(i), then
-            │       Unstick (wanted motion, no progress: step out a free way; given up after two),
-            │       AvoidRed (red ball in the path? dodge: a lane, else a detour, else back
-            │       out; then turn back), else TrackBlue,
-            │       else BackOff (too near to be seen), else SearchBlue
-            ├── RotateRoughAngle(home)
-            ├── at the basket? else Unstick, else AvoidRed when blocked, else AlignToGoal,
-            │       else BackOff (too near to see the green balls), else SearchGoal
+            │   ├── Survey
+            │   └── Plan
+            ├── Ball i (for each planned ball)
+            │   ├── Ball i done?
+            │   └── Collect ball i (Sequence, memory)
+            │       ├── Rotate to ball i
+            │       └── Approach ball i (Selector: the first child that runs drives)
+            │           ├── Unstick i — wanted motion, no progress: step out a free way
+            │           ├── Progress guard i — a leg that stalls is put on a route
+            │           ├── FollowRoute i — a route round the red balls it remembers
+            │           ├── AvoidRed i — a red ball in the path: dodge it (below)
+            │           ├── TrackBlue i — turn toward the ball and push it in
+            │           ├── Back off ball i — too near to be seen
+            │           └── SearchBlue i
+            ├── Check pick-up i (after each ball) — an unsure pick-up is looked at
+            ├── Every ball held
+            │   ├── Every ball held?
+            │   ├── Until all held (SuccessIsRunning)
+            │   │   └── Fetch the rest
+            │   │       ├── Unstick fetch
+            │   │       ├── Progress guard fetch
+            │   │       ├── FollowRoute fetch — a route to a ball known missing
+            │   │       ├── A blue ball seen
+            │   │       │   ├── Blue ball in view?
+            │   │       │   └── Reach it
+            │   │       │       ├── AvoidRed fetch
+            │   │       │       └── TrackBlue 4
+            │   │       └── SearchFromVantage — look again from vantage points
+            │   └── Go home without the rest
+            ├── Rotate home
+            ├── Approach the basket
+            │   ├── At the basket?
+            │   ├── Unstick home
+            │   ├── Progress guard home
+            │   ├── FollowRoute home
+            │   ├── AvoidRed home
+            │   ├── AlignToGoal — square up on the two green balls
+            │   ├── Back off the basket — too near to see the green balls
+            │   └── SearchGoal
             └── Release
+
+    AvoidRed <leg> (SuccessIsFailure: a dodge done lets the leg's next child drive)
+    └── Dodge red <leg>
+        ├── Red in path <leg>?
+        ├── Dodge <leg> (Selector: a lane, else a detour, else back out)
+        │   ├── Lane <leg>
+        │   │   ├── Side open <leg>?
+        │   │   └── Lane dodge <leg>
+        │   ├── Way round <leg>
+        │   │   ├── Detour allowed <leg>?
+        │   │   └── Detour <leg>
+        │   └── Back out <leg>
+        └── Turn back <leg>
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
     Slow near red balls: a red ball near the path ahead caps the forward command

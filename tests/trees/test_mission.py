@@ -88,3 +88,53 @@ def test_the_tight_reds_layout_rendered_in_the_realistic_world(settings):
 def test_the_tight_reds_layout_rendered_in_the_ideal_world(settings):
     s = _tight_reds(settings, "ideal")
     assert s["success"] and s["red_touched"] == 0, s
+
+
+def _drawn_edges(doc: str) -> set[tuple[str, str]]:
+    """(parent, child) names of the drawing in trees/mission.py's docstring, expanded.
+
+    ``i`` stands for balls 1-3 and ``<leg>`` for 1-3, fetch and home.
+    """
+    import re
+
+    def name(text: str) -> str:
+        return re.split(r" \(| — ", text)[0].strip()
+
+    edges: set[tuple[str, str]] = set()
+    stack: list[tuple[int, str]] = []
+    for line in doc.splitlines():
+        if "── " in line:
+            depth = line.index("── ")
+            node = name(line[depth + 3:])
+        elif line.startswith("    ") and line.strip() and line.strip()[0].isupper() \
+                and not line.startswith("     ") and ":" not in line.split("(")[0]:
+            depth, node = 0, name(line)  # a root: the mission, and AvoidRed drawn once
+        else:
+            continue
+        while stack and stack[-1][0] >= depth:
+            stack.pop()
+        if stack:
+            edges.add((stack[-1][1], node))
+        stack.append((depth, node))
+    expanded = set()
+    for parent, child in edges:
+        both = parent + "\n" + child
+        if "<leg>" in both:
+            expanded |= {(parent.replace("<leg>", leg), child.replace("<leg>", leg))
+                         for leg in ("1", "2", "3", "fetch", "home")}
+        elif re.search(r"\bi\b", both):
+            expanded |= {(re.sub(r"\bi\b", n, parent), re.sub(r"\bi\b", n, child))
+                         for n in ("1", "2", "3")}
+        else:
+            expanded.add((parent, child))
+    return expanded
+
+
+def test_the_drawing_at_the_top_of_mission_py_is_the_tree_corral_tree_prints(settings):
+    import corral.trees.mission as mission
+
+    root = create_mission_tree(settings)
+    built = {(node.name, child.name) for node in root.iterate() for child in node.children}
+    drawn = _drawn_edges(mission.__doc__)
+    assert drawn - built == set(), "drawn but not in the tree"
+    assert built - drawn == set(), "in the tree but not drawn"

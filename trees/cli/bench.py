@@ -49,7 +49,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="each failed run again into DIR/<planner>-<arena>/: scenario.yaml, "
                         "world.yaml (its robot), run.mcap, trajectory.png, postmortem.md; "
                         "corral sim --scenario DIR/.../scenario.yaml --world "
-                        "DIR/.../world.yaml makes it again to the bit")
+                        "DIR/.../world.yaml makes it again to the bit. DIR/runs.json gets "
+                        "every run, for --compare")
     p.add_argument("--compare", metavar="RUNS.json",
                    help="run the arenas, world, perception and planners of an earlier bench's "
                         "runs.json (its --out) with these settings, and pair the runs: the "
@@ -66,16 +67,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def _overlay(args: argparse.Namespace) -> dict[str, Any]:
     """The bench's settings as an overlay: its ``--config`` file, then a ``--world`` file."""
-    from corral.config import read_yaml
+    from corral.config import merged, read_yaml
     from corral.trees.cli.options import world_overlay
-    from corral.trees.tools.failures import _merged
 
     data: dict[str, Any] = {}
     if args.config:
         read = read_yaml(Path(args.config), SettingsError)
         data = read if isinstance(read, dict) else {}
     if args.world:
-        data = _merged(data, world_overlay(args.world)[1] or {})
+        data = merged(data, world_overlay(args.world)[1] or {})
     return data
 
 

@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from corral.config import read_yaml
+from corral.config import merged, read_yaml
 from corral.trees.cli.options import WORLDS, add_config, add_ray, world_overlay
 from corral.trees.settings import SettingsError
 from corral.trees.tools.distributed import LOCAL, connected
@@ -76,7 +76,6 @@ def handle(args: argparse.Namespace) -> int:
         Study,
         evaluate,
         load_space,
-        merged,
         report,
         search,
         tuning_arenas,

@@ -247,7 +247,8 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
                 robot.world.time, leaf.name, leaf.feedback_message, stage,
                 None if pose is None else (pose[0], pose[1], pose[2]),
                 tuple(robot.world.pose), runner.watch.get(RED_MEMORY),  # type: ignore[arg-type]
-                tuple(runner.last_filtered), len(runner.watch.get(HELD))))
+                tuple(runner.last_filtered), len(runner.watch.get(HELD)),
+                tuple((b.x, b.y) for b in robot.world.balls)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)

@@ -17,6 +17,7 @@ from typing import Any, TextIO
 
 import yaml
 
+from corral.config import merged
 from corral.sim.scenario import Scenario, parse
 from corral.trees.settings import Settings
 from corral.trees.tools.bench import failure_class, missions
@@ -31,14 +32,6 @@ def arena_of(run: dict[str, Any]) -> Scenario:
     return parse(yaml.safe_load(run["arena"]), f"run {run['scenario']}")
 
 
-def _merged(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    out = copy.deepcopy(base)
-    for key, value in over.items():
-        out[key] = _merged(out[key], value) if isinstance(value, dict) and \
-            isinstance(out.get(key), dict) else copy.deepcopy(value)
-    return out
-
-
 def world_file(run: dict[str, Any], settings: Settings,
                overlay: dict[str, Any] | None) -> dict[str, Any]:
     """A ``--world`` file for this run's robot: its drawn profile as ``sim.worlds.fitted``.
@@ -50,7 +43,7 @@ def world_file(run: dict[str, Any], settings: Settings,
         dataclasses.asdict(settings.sim.worlds.ideal)
     own = {"sim": {"perception": run["perception"], "worlds": {"fitted": profile}},
            "planner": {"mode": run["planner"]}}
-    return _merged(overlay or {}, own)
+    return merged(copy.deepcopy(overlay or {}), own)
 
 
 def reproduce_command(folder: Path, world: str) -> str:
@@ -67,9 +60,12 @@ def write_failures(runs_by_planner: dict[str, list[dict[str, Any]]], settings: S
                    ray: str | None = None, stream: TextIO = sys.stderr) -> list[Path]:
     """Runs every failed mission again with its logs into a folder of its own.
 
-    Returns the folders. A run that does not come out the same the second time is a
-    determinism bug: it raises.
+    Returns the folders. ``folder/runs.json`` gets every run of the bench (as ``--out``'s
+    does, without every run's logs), for a later ``--compare``. A run that does not come out
+    the same the second time is a determinism bug: it raises.
     """
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
     failed = [r for runs in runs_by_planner.values() for r in runs if not r["success"]]
     work = []
     for run in failed:

@@ -51,6 +51,7 @@ class TickTrace:
     red_memory: tuple[tuple[float, float], ...]  # robot frame, as /memory/red holds it
     filtered: tuple[str, ...]  # the command filters that changed this tick's command
     held: int  # balls believed held
+    balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
 
 
 @dataclass(frozen=True)
@@ -155,18 +156,29 @@ def _short(world: World, trace: Sequence[TickTrace], half: tuple[float, float]
 
 def _pushed(number: int, index: int, world: World, trace: Sequence[TickTrace],
             believed: int) -> str:
-    """A pushed ball left on the floor: where it lay when the push ended, and where it ended."""
-    ball = world.balls[index]
+    """A pushed ball left on the floor: where it lay as the push ended, the push's length."""
     touch = next((e for e in world.events if e.kind == "touch" and e.ball == index), None)
     when = touch.t if touch is not None else 0.0
-    pushes = [k for k in trace if k.stage == "push" and k.t >= when - 0.5]
-    ended = pushes[-1] if pushes else _at(trace, when + 1.0)
-    local = Pose2(*ended.true).relative((ball.x, ball.y))
+    at = trace.index(_at(trace, when))
+    if trace[at].stage != "push":
+        return (f"blue ball {number} brushed at {when:.1f} s during {_driver(trace[at])}, not "
+                f"a push; never taken in; the robot believed it held {believed}")
+    first = last = at
+    while first > 0 and trace[first - 1].stage == "push":
+        first -= 1
+    while last + 1 < len(trace) and trace[last + 1].stage == "push":
+        last += 1
+    start, end = trace[first], trace[last]
+    place = end.balls[index] if end.balls else (world.balls[index].x, world.balls[index].y)
+    local = Pose2(*end.true).relative(place)
     ahead = local[0] - world.sim.body_length_m / 2 - BALL_RADIUS_M
-    return (f"blue ball {number} pushed at {when:.1f} s; the push ended at {ended.t:.1f} s "
-            f"with the ball at rest {100 * ahead:.0f} cm ahead of the mouth and "
-            f"{100 * local[1]:+.0f} cm aside (now), not taken in; the robot believed it held "
-            f"{believed}")
+    moved = "no pose" if start.believed is None or end.believed is None else \
+        f"{math.dist(start.believed[:2], end.believed[:2]):.2f} m by its pose"
+    return (f"blue ball {number}: the push from {start.t:.1f} s ended at {end.t:.1f} s with "
+            f"it {100 * ahead:.0f} cm ahead of the mouth, {100 * local[1]:+.0f} cm aside (the "
+            f"mouth takes ±{50 * world.sim.mouth_width_m:.0f} cm; pushed {moved}, "
+            f"{math.dist(start.true[:2], end.true[:2]):.2f} m truly); the robot believed it "
+            f"held {believed}")
 
 
 def post_mortem(world: World, trace: Sequence[TickTrace], status: str,

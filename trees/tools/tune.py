@@ -32,7 +32,7 @@ import cv2
 import numpy as np
 import yaml
 
-from corral.config import read_yaml
+from corral.config import merged, read_yaml
 from corral.sim.scenario import TUNING_BLOCKS, Scenario, generate
 from corral.trees.settings import Settings, SettingsError, load_settings
 from corral.trees.tools.bench import missions, stats, table
@@ -104,15 +104,6 @@ def overlay(values: dict[str, Any]) -> dict[str, Any]:
         for part in parents:
             node = node.setdefault(part, {})
         node[leaf] = value
-    return out
-
-
-def merged(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
-    """``extra`` laid over ``base`` (nested mappings merged), as a new mapping."""
-    out = dict(base)
-    for key, value in extra.items():
-        out[key] = merged(out[key], value) if isinstance(value, dict) and \
-            isinstance(out.get(key), dict) else value
     return out
 
 
