@@ -91,3 +91,32 @@ def test_the_simulated_myrio_watchdog_stops_the_wheels_when_the_pc_dies(settings
     assert stopped_at - last_frame >= 0.25 - 1e-9  # it held the last command until then
     assert robot.world.vel[0] < 0.2 * settings.sim.forward_full_mps  # the wheels run down
     robot.close()
+
+
+def test_an_in_process_myrio_takes_the_same_frames_as_over_tcp_and_holds_the_last(settings):
+    """The bench's link (transport/local.py): the same commands drive the world to the same
+    pose as over TCP, and a step with no frame holds the last command, as over TCP."""
+    from corral.transport.local import LocalLink
+
+    script = [MotionCommand(forward=0.5)] * 20 + [MotionCommand(left=-0.3, turn=0.4)] * 15
+    tcp = simulated_robot(settings, world="realistic")
+    with MyRioClient(link_to(settings, tcp.port)) as client:
+        tcp.connected()
+        for cmd in script:
+            client.send(cmd)
+            tcp.advance()
+    tcp.close()
+    link = LocalLink(settings.myrio.frame)
+    sc = tcp.scenario
+    local = SimulatedRobot(sc, tcp.sim, settings.camera, settings.myrio.frame,
+                           Gates.of(settings.detector), frames=link.take)
+    link.start()
+    local.connected()
+    for cmd in script:
+        link.send(cmd)
+        local.advance()
+    assert local.world.pose == tcp.world.pose and local.endpoint.frames == len(script)
+    local.advance()  # no frame came: the last command holds
+    assert local.world.command == tcp.world.command and local.endpoint.missed == 1
+    with pytest.raises(RuntimeError, match="listens on no port"):
+        _ = local.port

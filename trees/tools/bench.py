@@ -92,15 +92,25 @@ def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
             for k in names} if runs else {}
 
 
-def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[str, Any]:
-    """Runs one mission in a worker process; in the pool, pinned to one core.
+def _worker_core() -> int:
+    """This pool worker's own core: worker k (from 1) on core k - 1, round the machine's cores.
 
-    In the process pool the worker is pinned to one core (the tick loop's threads then hand
-    over without crossing cores); a Ray task (slot None) leaves placement to Ray.
+    By the worker, not by the task: pinned by the task's index, two workers could share a
+    core while the other stood idle.
     """
-    settings, scenario, out, slot, link = args
-    if slot is not None and hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {slot % (os.cpu_count() or 1)})
+    identity = multiprocessing.current_process()._identity  # (k,) in a pool's k-th worker
+    return ((identity[0] - 1) if identity else 0) % (os.cpu_count() or 1)
+
+
+def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[str, Any]:
+    """Runs one mission in a worker process; in the pool, the worker pinned to its own core.
+
+    Pinned, the tick loop's threads (the TCP link's sender) hand over without crossing
+    cores; a Ray task (``pinned`` None) leaves placement to Ray.
+    """
+    settings, scenario, out, pinned, link = args
+    if pinned is not None and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {_worker_core()})
     from corral.trees.run.simulate import simulate
 
     result = simulate(settings, scenario, Path(out) if out else None, link=link)  # type: ignore[arg-type]

@@ -72,10 +72,10 @@ class PostMortem:
 
 def _gap(pose: Sequence[float], point: tuple[float, float], half_length: float,
          half_width: float) -> float:
-    """Clearance between the body at ``pose`` and a ball centred at ``point``, m."""
+    """Clearance between the body at ``pose`` and a ball centred at ``point``, m (0: touching)."""
     local = Pose2(*pose).relative(point)
     near = nearest_on_box(local, half_length, half_width)
-    return math.dist(local, near) - BALL_RADIUS_M
+    return max(0.0, math.dist(local, near) - BALL_RADIUS_M)
 
 
 def _at(trace: Sequence[TickTrace], t: float) -> TickTrace:
