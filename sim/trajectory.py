@@ -21,6 +21,7 @@ BGR = {"blue": (200, 90, 20), "red": (40, 40, 220), "green": (40, 170, 40)}
 PATH_BGR = (60, 60, 60)
 BELIEVED_BGR = (200, 60, 200)  # magenta, dashed
 PLAN_BGR = (150, 120, 210)
+WHY_BGR = (160, 0, 160)  # where it believed it was when it went wrong
 
 
 def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
@@ -118,17 +119,43 @@ def _draw_events(canvas: _Canvas, world: World) -> None:
             cv2.drawMarker(canvas.img, p, color, marker, size, 2)
 
 
-def _draw_legend(canvas: _Canvas, title: str, with_believed: bool) -> None:
+def _wrapped(text: str, width: int, scale: float) -> list[str]:
+    """``text`` in lines that fit ``width`` pixels at ``scale``."""
+    lines: list[str] = []
+    for word in text.split(" "):
+        line = f"{lines[-1]} {word}" if lines else word
+        if lines and cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0] <= width:
+            lines[-1] = line
+        else:
+            lines.append(word)
+    return lines
+
+
+def _draw_why(canvas: _Canvas, why: tuple[tuple[float, float], tuple[float, float] | None]
+              ) -> None:
+    """Where the run went wrong: a black ring where it truly was, magenta where it believed."""
+    true, believed = why
+    cv2.circle(canvas.img, canvas.px(*true), 16, (0, 0, 0), 2, cv2.LINE_AA)
+    if believed is not None:
+        cv2.line(canvas.img, canvas.px(*true), canvas.px(*believed), WHY_BGR, 1, cv2.LINE_AA)
+        cv2.circle(canvas.img, canvas.px(*believed), 16, WHY_BGR, 2, cv2.LINE_AA)
+
+
+def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bool) -> None:
     """The title and the legend, wrapped to the picture's width."""
     img, y0 = canvas.img, canvas.h + 18
-    _text(img, title, (10, y0), 0.5, (0, 0, 0), 1)
+    for k, line in enumerate(title):
+        _text(img, line, (10, y0 + 20 * k), 0.5, (0, 0, 0), 1)
+    y0 += 20 * (len(title) - 1)
     items = [("ball: hollow where it started, filled where it ended", (30, 30, 30)),
              ("planned order", PLAN_BGR), ("driven path (true)", PATH_BGR),
              *([("believed path (the robot's own pose)", BELIEVED_BGR)] if with_believed
                else []),
              ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0)),
-             ("progress guard, new route round: diamond", STALL_BGR)]
+             ("progress guard, new route round: diamond", STALL_BGR),
+             *([("why it failed: where it truly was (black ring), believed (magenta)",
+                 WHY_BGR)] if why else [])]
     u, v = 10, y0 + 24
     for text, color in items:
         width = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.4, 1)[0][0]
@@ -141,17 +168,24 @@ def _draw_legend(canvas: _Canvas, title: str, with_believed: bool) -> None:
 def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title: str,
                     path: str | Path,
                     believed: Sequence[tuple[float, float]] = (),
-                    stalls: Sequence[tuple[float, float]] = ()) -> None:
+                    stalls: Sequence[tuple[float, float]] = (),
+                    why: tuple[tuple[float, float], tuple[float, float] | None] | None = None
+                    ) -> None:
     """Draws the run from above and writes it to ``path``.
 
-    ``stalls``: where the progress guard saw a leg stall (its next route kept off them).
+    ``stalls``: where the progress guard saw a leg stall (its next route kept off them);
+    ``why``: where a failed run went wrong, truly and as the robot believed (post-mortem).
     """
-    canvas = _Canvas(world, legend=70)
+    width = int(world.scenario.length * PX_PER_M) + 2 * MARGIN - 20
+    lines = _wrapped(title, width, 0.5)
+    canvas = _Canvas(world, legend=70 + 20 * (len(lines) - 1) + (18 if why else 0))
     _draw_arena(canvas, world)
     _draw_plan(canvas, world.scenario.start[:2], planned)
     _draw_paths(canvas, world, believed)
     _draw_events(canvas, world)
     for x, y in stalls:
         cv2.drawMarker(canvas.img, canvas.px(x, y), STALL_BGR, cv2.MARKER_DIAMOND, 18, 2)
-    _draw_legend(canvas, title, len(believed) > 1)
+    if why is not None:
+        _draw_why(canvas, why)
+    _draw_legend(canvas, lines, len(believed) > 1, why is not None)
     cv2.imwrite(str(path), canvas.img)

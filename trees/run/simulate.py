@@ -137,8 +137,11 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
     mode = plan.mode if plan else "no plan"
     title = (f"{scenario.name}: {'SUCCESS' if summary['success'] else 'FAILED'} in "
              f"{summary['time_s']:.1f} s ({mode} plan) - {reason}")
+    failure = result.failure
+    why = None if failure is None or failure.true_at is None else (failure.true_at,
+                                                                    failure.believed_at)
     draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed,
-                    stalls)
+                    stalls, why)
 
 
 Link = Literal["tcp", "local"]

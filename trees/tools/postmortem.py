@@ -60,6 +60,8 @@ class PostMortem:
 
     kind: str
     evidence: str
+    true_at: tuple[float, float] | None = None  # where the robot truly was when it went wrong
+    believed_at: tuple[float, float] | None = None  # ... and where it believed it was
 
     def line(self) -> str:
         """The summary's ``reason``: the class, then the evidence."""
@@ -82,6 +84,13 @@ def _at(trace: Sequence[TickTrace], t: float) -> TickTrace:
     """The tick whose command was running when the world stepped to ``t``."""
     before = [k for k in trace if k.t < t - 1e-9]
     return before[-1] if before else trace[0]
+
+
+def _where(tick: TickTrace) -> dict[str, tuple[float, float] | None]:
+    """The PostMortem's places: the tick's true and believed positions."""
+    return {"true_at": (tick.true[0], tick.true[1]),
+            "believed_at": None if tick.believed is None else (tick.believed[0],
+                                                               tick.believed[1])}
 
 
 def _pose_error(tick: TickTrace) -> str:
@@ -194,25 +203,28 @@ def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
         tick = _at(trace, red_in.t)
         return PostMortem("red collected", f"during {_driver(tick)} at {red_in.t:.1f} s, at "
                                            f"({red_in.x:.2f}, {red_in.y:.2f}) "
-                                           f"({_pose_error(tick)})")
+                                           f"({_pose_error(tick)})", **_where(tick))
     touch = next((e for e in events if e.kind == "touch" and e.color == "red"), None)
     if touch is not None:
-        return PostMortem("red touched", _red_touched(world, touch, trace, half))
+        return PostMortem("red touched", _red_touched(world, touch, trace, half),
+                          **_where(_at(trace, touch.t)))
     wall = next((e for e in events if e.kind == "wall"), None)
     if wall is not None:
         hits = f"{world.wall_hits} hit{'s' if world.wall_hits > 1 else ''}, the first "
-        return PostMortem("wall hit", hits + _wall_hit(world, wall, trace, half))
+        return PostMortem("wall hit", hits + _wall_hit(world, wall, trace, half),
+                          **_where(_at(trace, wall.t)))
     delivered = world.count("blue", "delivered")
     if status == "FAILURE":
         last = trace[-2] if len(trace) > 1 else trace[-1]
         return PostMortem("gave up", f"{last.leaf} failed at {last.t:.1f} s after "
                                      f"'{last.doing}' ({delivered} of {world.blue_total} "
-                                     "delivered)")
+                                     "delivered)", **_where(last))
     if world.time >= time_limit_s - 1e-9:
         stage, seconds = max(stages.items(), key=lambda kv: kv[1], default=("none", 0.0))
         return PostMortem("time limit", f"{seconds:.1f} s of {time_limit_s:g} in {stage}; "
                                         f"at the end {trace[-1].leaf}: '{trace[-1].doing}' "
-                                        f"({delivered} of {world.blue_total} delivered)")
+                                        f"({delivered} of {world.blue_total} delivered)",
+                          **_where(trace[-1]))
     short = _short(world, trace, half)
     if short is not None:
         return short
