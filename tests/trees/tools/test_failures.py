@@ -37,7 +37,7 @@ def test_a_failed_run_s_folder_makes_the_same_run_again_through_corral_sim(tmp_p
     command = next(line for line in postmortem.splitlines() if "again, to the bit" in line)
     args = command.split("`")[1].split()
     assert args[:2] == ["corral", "sim"]
-    again = corral(*args[2:], "--json")
+    again = corral(*args[1:], "--json")
     assert again.returncode == 1, again.stderr  # it fails again
     summary = json.loads(again.stdout)
     assert {k: summary[k] for k in SAME_RUN} == {k: runs[0][k] for k in SAME_RUN}

@@ -1,0 +1,4 @@
+# a failure mined from tuning arenas (tests/test_failure_corpus.py)
+class: red touched
+evidence: 'during Back out 1 at 19.9 s: believed 0.04 m off it, truly 0.00 m (pose 0.04 m wrong)'
+mined: corral bench --count 2000 --seed 10000 --world varied --failures DIR (seed-10008, model perception, optimal planner)
