@@ -168,8 +168,9 @@ def handle(args: argparse.Namespace) -> int:
             text = report(compare(earlier[planner], runs_by_planner[planner]),
                           f"{planner}, against {args.compare}")
             print(text, end="")
-            if out is not None:
-                (out / f"compare-{planner}.md").write_text(text)
+            for folder in (f for f in (out, args.failures) if f is not None):
+                Path(folder).mkdir(parents=True, exist_ok=True)
+                (Path(folder) / f"compare-{planner}.md").write_text(text)
     if args.failures:
         from corral.trees.tools.failures import write_failures
 
