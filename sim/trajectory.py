@@ -29,13 +29,18 @@ def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
     cv2.putText(img, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, color, thick, cv2.LINE_AA)
 
 
+def _width(world: World) -> int:
+    """The picture's width in pixels: the arena's length and a margin each side."""
+    return int(world.scenario.length * PX_PER_M) + 2 * MARGIN
+
+
 class _Canvas:
     """The picture and the arena's world-to-pixel map."""
 
     def __init__(self, world: World, legend: int) -> None:
         scenario = world.scenario
         self.length, self.width = scenario.length, scenario.width
-        self.w = int(scenario.length * PX_PER_M) + 2 * MARGIN
+        self.w = _width(world)
         self.h = int(scenario.width * PX_PER_M) + 2 * MARGIN
         self.img = np.full((self.h + legend, self.w, 3), 255, np.uint8)
         self.r = max(3, int(BALL_RADIUS_M * PX_PER_M))
@@ -176,8 +181,7 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
     ``stalls``: where the progress guard saw a leg stall (its next route kept off them);
     ``why``: where a failed run went wrong, truly and as the robot believed (post-mortem).
     """
-    width = int(world.scenario.length * PX_PER_M) + 2 * MARGIN - 20
-    lines = _wrapped(title, width, 0.5)
+    lines = _wrapped(title, _width(world) - 20, 0.5)
     canvas = _Canvas(world, legend=70 + 20 * (len(lines) - 1) + (18 if why else 0))
     _draw_arena(canvas, world)
     _draw_plan(canvas, world.scenario.start[:2], planned)

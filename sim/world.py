@@ -127,14 +127,15 @@ class World:
         self._release(cmd)
         self.path.append((self.time, *self.pose))
 
-    def _corners(self, pose: Pose2) -> list[tuple[float, float]]:
+    def corners(self, pose: Pose2) -> list[tuple[float, float]]:
+        """The body's four corners at ``pose``, world frame."""
         hl, hw = self.sim.body_length_m / 2, self.sim.body_width_m / 2
         return [pose.apply((u, v)) for u in (-hl, hl) for v in (-hw, hw)]
 
     def _inside(self, pose: Pose2) -> bool:
         half = self.scenario.width / 2
         return all(0.0 <= cx <= self.scenario.length and -half <= cy <= half
-                   for cx, cy in self._corners(pose))
+                   for cx, cy in self.corners(pose))
 
     def _on_floor(self, x: float, y: float) -> tuple[float, float]:
         """(x, y) kept where a ball's centre can be: one radius inside every wall."""

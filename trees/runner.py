@@ -96,6 +96,11 @@ def node_paths(root: py_trees.behaviour.Behaviour) -> list[str]:
     return [paths[id(node)] for node in root.iterate()]
 
 
+def stage_of(node: py_trees.behaviour.Behaviour) -> str:
+    """The mission stage (behaviours.base.STAGES) a running ``node`` counts to; "other"."""
+    return str(getattr(node, "stage", "other"))
+
+
 class Runner:
     """Ticks the tree, filters its command and sends it; owns the clock."""
     def __init__(self, root: py_trees.behaviour.Behaviour, clock: Callable[[], float],
@@ -148,7 +153,7 @@ class Runner:
 
         "other" when that is no stage's (nothing running, a composite).
         """
-        return str(getattr(self.running_nodes()[-1], "stage", "other"))
+        return stage_of(self.running_nodes()[-1])
 
     def mission_state(self) -> dict[str, object]:
         """What the mission holds and drives, as the logs show it (world frame, m)."""

@@ -47,7 +47,7 @@ def test_a_wall_stops_the_body_and_counts_one_hit(settings):
     w = _world(settings, [], start=(4.3, 0.0, 0.0))
     _drive(w, MotionCommand(forward=0.5), 4.0)
     assert w.wall_hits == 1
-    assert max(cx for cx, _ in w._corners(Pose2(*w.pose))) <= 5.0
+    assert max(cx for cx, _ in w.corners(Pose2(*w.pose))) <= 5.0
     _drive(w, MotionCommand(forward=-0.5), 1.0)
     _drive(w, MotionCommand(forward=0.5), 3.0)
     assert w.wall_hits == 2

@@ -114,7 +114,7 @@ def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any
         for key, value in DEFAULTS.items():
             if getattr(args, key) is None:
                 setattr(args, key, value)
-        if args.count is not None and args.count < 1:
+        if args.count < 1:
             raise SettingsError("bench: --count takes a whole number of at least 1")
         settings = with_overrides(settings_from(args), args)
         planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]

@@ -27,7 +27,7 @@ from corral.transport.local import LocalLink
 from corral.trees.logs.runlog import ArenaBall, RunLog, tick_view
 from corral.trees.logs.ticklog import run_record
 from corral.trees.mission import command_filters, create_mission_tree
-from corral.trees.runner import Runner
+from corral.trees.runner import Runner, stage_of
 from corral.trees.settings import Settings
 from corral.trees.tools.postmortem import PostMortem, TickTrace, post_mortem
 
@@ -245,7 +245,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
             if pose is not None:
                 believed.append((pose[0], pose[1]))
             leaf = runner.running_nodes()[-1]
-            stage = str(getattr(leaf, "stage", "other"))
+            stage = stage_of(leaf)
             trace.append(TickTrace(
                 robot.world.time, leaf.name, leaf.feedback_message, stage,
                 None if pose is None else (pose[0], pose[1], pose[2]),

@@ -326,10 +326,15 @@ def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
     return [generate(seed + k) for k in range(count)]
 
 
-def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
-    """Writes runs.json, table.md, histogram.png, stages.png and worst.png to ``out``."""
+def write_runs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
+    """``out/runs.json``: every run's record, for a later ``corral bench --compare``."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
+
+
+def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
+    """Writes runs.json, table.md, histogram.png, stages.png and worst.png to ``out``."""
+    write_runs(runs_by_planner, out)
     histogram(runs_by_planner, out / "histogram.png")
     stage_bars({p: stage_means(runs) for p, runs in runs_by_planner.items()},
                out / "stages.png")

@@ -20,7 +20,7 @@ import yaml
 from corral.config import merged
 from corral.sim.scenario import Scenario, parse
 from corral.trees.settings import Settings
-from corral.trees.tools.bench import failure_class, missions
+from corral.trees.tools.bench import failure_class, missions, write_runs
 
 SAME_RUN = ("success", "time_s", "blue_collected", "blue_delivered", "red_collected",
             "red_touched", "wall_hits", "ticks", "reason", "failure", "profile")
@@ -64,8 +64,7 @@ def write_failures(runs_by_planner: dict[str, list[dict[str, Any]]], settings: S
     does, without every run's logs), for a later ``--compare``. A run that does not come out
     the same the second time is a determinism bug: it raises.
     """
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
+    write_runs(runs_by_planner, folder)
     failed = [r for runs in runs_by_planner.values() for r in runs if not r["success"]]
     work = []
     for run in failed:

@@ -80,10 +80,14 @@ def _gap(pose: Sequence[float], point: tuple[float, float], half_length: float,
     return max(0.0, math.dist(local, near) - BALL_RADIUS_M)
 
 
+def _index_at(trace: Sequence[TickTrace], t: float) -> int:
+    """The index of the tick whose command was running when the world stepped to ``t``."""
+    return max(0, sum(1 for k in trace if k.t < t - 1e-9) - 1)
+
+
 def _at(trace: Sequence[TickTrace], t: float) -> TickTrace:
     """The tick whose command was running when the world stepped to ``t``."""
-    before = [k for k in trace if k.t < t - 1e-9]
-    return before[-1] if before else trace[0]
+    return trace[_index_at(trace, t)]
 
 
 def _where(tick: TickTrace) -> dict[str, tuple[float, float] | None]:
@@ -104,8 +108,8 @@ def _driver(tick: TickTrace) -> str:
     return tick.leaf + (f" (changed by {', '.join(tick.filtered)})" if tick.filtered else "")
 
 
-def _red_touched(world: World, event: Event, trace: Sequence[TickTrace],
-                 half: tuple[float, float]) -> str:
+def _red_touched(event: Event, trace: Sequence[TickTrace], half: tuple[float, float]
+                 ) -> PostMortem:
     tick = _at(trace, event.t)
     truly = _gap(tick.true, (event.x, event.y), *half)
     believed = "not remembered"
@@ -114,21 +118,22 @@ def _red_touched(world: World, event: Event, trace: Sequence[TickTrace],
         near = min(tick.red_memory, key=lambda p: math.dist(p, here), default=None)
         if near is not None and math.dist(near, here) < 0.5:
             believed = f"believed {_gap((0.0, 0.0, 0.0), near, *half):.2f} m off it"
-    return (f"during {_driver(tick)} at {event.t:.1f} s: {believed}, truly {truly:.2f} m "
-            f"({_pose_error(tick)})")
+    return PostMortem("red touched", f"during {_driver(tick)} at {event.t:.1f} s: {believed}, "
+                                     f"truly {truly:.2f} m ({_pose_error(tick)})",
+                      **_where(tick))
 
 
-def _wall_hit(world: World, event: Event, trace: Sequence[TickTrace],
-              half: tuple[float, float]) -> str:
+def _wall_hit(world: World, event: Event, trace: Sequence[TickTrace]) -> PostMortem:
     tick = _at(trace, event.t)
     believed = "no pose"
     if tick.believed is not None:
-        corners = [Pose2(*tick.believed).apply((u, v)) for u in (-half[0], half[0])
-                   for v in (-half[1], half[1])]
         length, width = world.scenario.length, world.scenario.width / 2
-        gap = min(min(x, length - x, y + width, width - y) for x, y in corners)
+        gap = min(min(x, length - x, y + width, width - y)
+                  for x, y in world.corners(Pose2(*tick.believed)))
         believed = f"believed {gap:.2f} m from the wall"
-    return f"during {_driver(tick)} at {event.t:.1f} s: {believed} ({_pose_error(tick)})"
+    hits = f"{world.wall_hits} hit{'s' if world.wall_hits > 1 else ''}, the first "
+    return PostMortem("wall hit", f"{hits}during {_driver(tick)} at {event.t:.1f} s: "
+                                  f"{believed} ({_pose_error(tick)})", **_where(tick))
 
 
 def _short(world: World, trace: Sequence[TickTrace], half: tuple[float, float]
@@ -168,7 +173,7 @@ def _pushed(number: int, index: int, world: World, trace: Sequence[TickTrace],
     """A pushed ball left on the floor: where it lay as the push ended, the push's length."""
     touch = next((e for e in world.events if e.kind == "touch" and e.ball == index), None)
     when = touch.t if touch is not None else 0.0
-    at = trace.index(_at(trace, when))
+    at = _index_at(trace, when)
     if trace[at].stage != "push":
         return (f"blue ball {number} brushed at {when:.1f} s during {_driver(trace[at])}, not "
                 f"a push; never taken in; the robot believed it held {believed}")
@@ -206,13 +211,10 @@ def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
                                            f"({_pose_error(tick)})", **_where(tick))
     touch = next((e for e in events if e.kind == "touch" and e.color == "red"), None)
     if touch is not None:
-        return PostMortem("red touched", _red_touched(world, touch, trace, half),
-                          **_where(_at(trace, touch.t)))
+        return _red_touched(touch, trace, half)
     wall = next((e for e in events if e.kind == "wall"), None)
     if wall is not None:
-        hits = f"{world.wall_hits} hit{'s' if world.wall_hits > 1 else ''}, the first "
-        return PostMortem("wall hit", hits + _wall_hit(world, wall, trace, half),
-                          **_where(_at(trace, wall.t)))
+        return _wall_hit(world, wall, trace)
     delivered = world.count("blue", "delivered")
     if status == "FAILURE":
         last = trace[-2] if len(trace) > 1 else trace[-1]
