@@ -7,6 +7,7 @@ Observation, and writing the one command of the tick.
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import ClassVar
 
 import py_trees
@@ -30,9 +31,10 @@ def clamp(v: float, limit: float) -> float:
 class Odometry:
     """What the commands sent moved the body since the previous call, as calibrated.
 
-    The one dead-reckoning step of every behaviour that keeps things in the robot's frame. The
-    wheels follow a command with a first-order lag (``response_time_s``), so the body is taken
-    to move at the lagging speed, not the one asked for: a turn is still going on for a while
+    The one dead-reckoning step of every behaviour that keeps things in the robot's frame. A
+    command reaches the wheels ``latency_s`` after it is sent, less the dead band, and the
+    wheels follow it with a first-order lag (``response_time_s``), so the body is taken to
+    move at the lagging speed, not the one asked for: a turn is still going on for a while
     after its command stopped, and a sighting during it must not be read against a heading the
     body has not reached yet.
     """
@@ -43,6 +45,13 @@ class Odometry:
         self.cal = drive
         self.last = now
         self.speed = (0.0, 0.0, 0.0) if cmd is None else (cmd.forward, cmd.left, cmd.turn)
+        self.sent: deque[tuple[float, tuple[float, float, float]]] = deque()
+        self.acting = self.speed  # the command the wheels act on now
+
+    @staticmethod
+    def moving(cmd: MotionCommand) -> bool:
+        """True when ``cmd`` asks for motion."""
+        return bool(cmd.forward or cmd.left or cmd.turn)
 
     def __call__(self, now: float, cmd: MotionCommand,
                  gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -50,11 +59,16 @@ class Odometry:
         """The body's motion (forward m, left m, turn rad) since the last call, at ``gains``."""
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
-        tau = self.cal.response_time_s
+        cal = self.cal
+        self.sent.append((now, (cmd.forward, cmd.left, cmd.turn)))
+        while self.sent and self.sent[0][0] <= now - cal.latency_s + 1e-9:
+            self.acting = tuple(0.0 if abs(v) < cal.dead_band else v  # type: ignore[assignment]
+                                for v in self.sent.popleft()[1])
+        tau = cal.response_time_s
         k = 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
         self.speed = tuple(v + k * (c - v) for v, c in  # type: ignore[assignment]
-                           zip(self.speed, (cmd.forward, cmd.left, cmd.turn), strict=True))
-        return self.cal.motion(*self.speed, dt, gains)
+                           zip(self.speed, self.acting, strict=True))
+        return cal.motion(*self.speed, dt, gains)
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

@@ -51,6 +51,8 @@ WANTED = "/command/wanted"
 LINK_HEALTHY = "/link/healthy"
 RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
+POSE_COV = "/mission/pose_cov"
+GAINS_SIGMA = "/mission/drive_gains_sigma"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
 YAW_DRIFT = "/mission/yaw_drift"
@@ -119,6 +121,8 @@ KEYS: tuple[Key, ...] = (
          "LaneDodge", "Localise", "ProgressGuard", "RememberRed", "RotateRoughAngle", "SearchBlue",
          "SearchFromVantage", "SearchGoal", "SideOpen", "TrackBlue", "Unstick", "WatchPickups"),
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
+    Key(POSE_COV, "tuple[tuple[float, ...], ...]", ("Localise",), ("FollowRoute", "KeepOffWalls"),
+        "the pose's 3×3 covariance (x, y, yaw: m², m·rad, rad²), the pose filter's"),
     Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", ("Localise",),
         ("FollowRoute", "Localise", "ProgressGuard", "RememberRed", "SearchFromVantage"),
         "balls that stand still at known world places: the survey's (red ones refined by"
@@ -134,6 +138,9 @@ KEYS: tuple[Key, ...] = (
         ("AlignToGoal", "RotateRoughAngle", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
+    Key(GAINS_SIGMA, "tuple[float, float, float]", ("Localise",), ("TrackBlue",),
+        "how unsure the pose filter is of each drive gain (forward, lateral, turn), σ: the"
+        " push's account of a ball out of view holds to it"),
     Key(YAW_DRIFT, float, ("Localise",), (),
         "the yaw drift while moving that Localise learned, rad/s: no decision reads it; the"
         " logs carry it for corral fit-world"),
@@ -164,7 +171,7 @@ INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0, TAKEN: (),
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
-    CLOCK: 0.0, POSE: None,
+    CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), MISSING: (), DRIVE_MOVES: [],

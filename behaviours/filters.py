@@ -13,8 +13,13 @@ import math
 from corral.behaviours.algorithms.lanes import nearest_in
 from corral.behaviours.algorithms.walls import corners, gap, walls
 from corral.behaviours.base import clamp
-from corral.behaviours.blackboard import OBSERVATION, POSE, RED_MEMORY
-from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.blackboard import OBSERVATION, POSE, POSE_COV, RED_MEMORY
+from corral.behaviours.settings import (
+    ArenaSettings,
+    AvoidSettings,
+    DriveCalibration,
+    MarginSettings,
+)
 from corral.perception.geometry import Point, Pose2, nearest_on_box
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
@@ -89,15 +94,18 @@ class KeepOffWalls:
     The camera cannot see the walls, so this works from Localise's pose. A ball seen
     beyond a believed wall proves the pose wrong there, and that wall is not kept off.
     The margin a motion toward a wall must leave grows with its speed: the body runs on
-    for the wheels' response and the command's latency (``arena.run_on_s``) after the
-    motion is taken out, so at any speed it stops ``wall_margin_m`` off the wall.
+    for the command's latency and the wheels' response (``drive.lag_s``, plus
+    ``arena.run_on_s`` for the loop) after the motion is taken out, so at any speed it stops
+    ``wall_margin_m`` off the wall; and with the pose's σ toward the wall (``margins``).
     """
 
     name = "Keep off the walls"
-    reads = (POSE, OBSERVATION)
+    reads = (POSE, OBSERVATION, POSE_COV)
 
-    def __init__(self, arena: ArenaSettings, drive: DriveCalibration) -> None:
-        self.arena, self.cal = arena, drive
+    def __init__(self, arena: ArenaSettings, drive: DriveCalibration,
+                 margins: MarginSettings | None = None) -> None:
+        """``margins``: the gap widens with the pose's σ toward each wall (None: the base gap)."""
+        self.arena, self.cal, self.margins = arena, drive, margins
 
     def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
         """``cmd`` with the motion toward each near wall taken out, plus a push away."""
@@ -116,9 +124,11 @@ class KeepOffWalls:
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
             speed = -(forward * self.cal.forward_full_mps * bx +
                       left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
-            run_on = max(0.0, speed) * (self.cal.response_time_s + arena.run_on_s)
+            run_on = max(0.0, speed) * (self.cal.lag_s + arena.run_on_s)
             near = gap(wall, body)
-            if near >= arena.wall_margin_m + run_on:
+            margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(
+                values.get(POSE_COV), (nx, ny)))  # type: ignore[arg-type]
+            if near >= margin + run_on:
                 continue
             centre_gap = nx * pose.x + ny * pose.y - off
             if any(centre_gap + u * bx + v * by < -arena.seen_beyond_m for u, v in seen):
@@ -126,7 +136,7 @@ class KeepOffWalls:
             toward = forward * bx + left * by
             if toward < 0:  # take out the motion toward the wall
                 forward, left = forward - toward * bx, left - toward * by
-            if near < arena.wall_margin_m:  # inside the margin itself: ease away
+            if near < margin:  # inside the margin itself: ease away
                 forward, left = forward + arena.push_off * bx, left + arena.push_off * by
         if (forward, left) == (cmd.forward, cmd.left):
             return cmd

@@ -5,10 +5,10 @@ commands imply drifts. Landmarks stand still at known places: the two green ball
 basket (arena settings) and every ball of the survey, taken from the known start pose (red
 balls are never touched; blue ones until taken in). Each new frame, the balls seen are
 matched to landmarks of their colour near where the pose puts them; the pose that best
-explains the matches (a weighted 2-D fit: heading and position from two or more spread
-landmarks, position alone from one) pulls the estimate part of the way toward it. When
-nothing matches, the heading is searched; red landmarks are refined by what good fixes see;
-the drive's gains and its yaw drift while moving are learned between fixes.
+explains the matches (a weighted 2-D fit) is checked against the filter's own doubt, then
+each match corrects the filter (algorithms/pose_filter.py: an EKF that also holds the
+drive's gains and yaw drift, so they are learned from the same fixes). When nothing
+matches, the heading is searched; red landmarks are refined by what good fixes see.
 """
 
 from __future__ import annotations
@@ -17,48 +17,44 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.fixes import (
-    GainLearner,
-    Landmark,
-    Pair,
-    basket_pairs,
-    fit_pose,
-    spread,
-)
+from corral.behaviours.algorithms.fixes import Landmark, Pair, basket_pairs, fit_pose, spread
+from corral.behaviours.algorithms.pose_filter import PoseFilter
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     CLOCK,
     DRIVE_GAINS,
+    GAINS_SIGMA,
     LANDMARKS,
     PLAN,
     POSE,
+    POSE_COV,
     SENT,
     SURVEY,
     TAKEN,
     YAW_DRIFT,
 )
 from corral.behaviours.settings import ArenaSettings, DriveCalibration, LocaliseSettings
-from corral.perception.geometry import Pose2, from_frame, wrap
+from corral.perception.geometry import Pose2, from_frame
 from corral.perception.observation import COLORS, Observation
 
 
 class Localise(MissionBehaviour):
     """Always SUCCESS; writes the pose, the learned drive gains and the landmarks.
 
-    Always SUCCESS; writes ``/mission/pose``, the learned drive gains and, once the survey
-    is in, the landmarks.
+    Always SUCCESS; writes ``/mission/pose`` and its covariance, the learned drive gains
+    and, once the survey is in, the landmarks.
     """
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
-    writes = (POSE, LANDMARKS, DRIVE_GAINS, YAW_DRIFT)
+    writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT)
 
     def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
         super().__init__(name)
         self.localise, self.arena, self.odometry = localise, arena, Odometry(drive)
         self.last_frame: int | None = None
-        self.learner = GainLearner(localise)
+        self.filter = PoseFilter(self.start(), localise.noise())
         self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
 
     def start(self) -> Pose2:
@@ -90,27 +86,23 @@ class Localise(MissionBehaviour):
         return marks or self.greens()
 
     def update(self) -> Status:
-        """Dead-reckons the pose, then corrects it by a new frame's landmarks."""
-        now = self.bb.get(CLOCK)
-        x, y, yaw = self.bb.get(POSE) or self.start()
-        sent = self.bb.get(SENT)
+        """Predicts the pose from the commands sent, then corrects it by a new frame's landmarks."""
+        now, pose, sent = self.bb.get(CLOCK), self.bb.get(POSE), self.bb.get(SENT)
+        if pose is not None and tuple(pose) != self.filter.pose:
+            self.filter.place(Pose2(*pose))  # set from outside (a test, a restart)
         last = self.odometry.last
-        moving_s = 0.0 if last is None or not (sent.forward or sent.left or sent.turn) \
-            else now - last
-        odo = self.odometry(now, sent)  # at calibration: gains are learned
-        self.learner.step(*odo, yaw, moving_s)
-        gains = self.learner.gains
-        dx, dy = odo[0] * gains[0], odo[1] * gains[1]
-        dyaw = odo[2] * gains[2] + self.learner.drift * moving_s
-        mid_turn = Pose2(x, y, yaw + dyaw / 2)  # the body moved along its mid-turn heading
-        pose = Pose2(*mid_turn.apply((dx, dy)), yaw + dyaw)
+        dt = 0.0 if last is None else now - last
+        moving_s = dt if self.odometry.moving(sent) else 0.0
+        self.filter.predict(self.odometry(now, sent), moving_s, dt)  # at calibration
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
-            pose = self.correct(pose, obs)
-        self.bb.set(POSE, pose)
-        self.bb.set(DRIVE_GAINS, self.learner.gains)
-        self.bb.set(YAW_DRIFT, self.learner.drift)
+            self.correct(obs)
+        self.bb.set(POSE, self.filter.pose)
+        self.bb.set(POSE_COV, self.filter.cov)
+        self.bb.set(DRIVE_GAINS, self.filter.gains)
+        self.bb.set(GAINS_SIGMA, self.filter.gains_sigma)
+        self.bb.set(YAW_DRIFT, self.filter.drift)
         return Status.SUCCESS
 
     def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:
@@ -124,37 +116,33 @@ class Localise(MissionBehaviour):
         return basket_pairs(greens, self.arena.green_x_m, self.arena.green_half_spacing_m,
                             self.localise.pair_spacing_tolerance_m)
 
-    def correct(self, pose: Pose2,
-                obs: Observation) -> Pose2:
-        """The pose corrected by the largest set of matches that agree.
+    def correct(self, obs: Observation) -> None:
+        """Corrects the filter by the largest set of matches that agree.
 
         Match, then keep the largest set of matches that agree on one shift of the pose
-        (a false blob, a pushed ball or a wrong match does not), and fit to those. Both green
-        balls of the basket fix the pose alone.
+        (a false blob, a pushed ball or a wrong match does not), and update by each of
+        those. Both green balls of the basket are enough alone. When the set agrees on a pose
+        the filter holds impossible, the filter doubts itself first (``PoseFilter.doubt``).
         """
-        localise, marks = self.localise, self.landmarks()
-        pair = self.green_pair(obs, pose)
-        if pair:
-            inliers, k = pair, localise.pair_gain
-        else:
-            inliers, k = self.agreeing(self.matches(obs, pose, marks), pose), localise.gain
+        localise, marks, pose = self.localise, self.landmarks(), self.filter.pose
+        inliers = self.green_pair(obs, pose)
+        pair = bool(inliers)
+        if not pair:
+            inliers = self.agreeing(self.matches(obs, pose, marks), pose)
             if len(inliers) < localise.min_matches:
                 inliers = self.search_heading(obs, pose, marks)
         if len(inliers) < localise.min_matches:
-            return pose
+            return
         fix = fit_pose(inliers, pose[2], localise.min_spread_m)
-        if spread(inliers) >= localise.min_spread_m:
-            self.learner.good_fix(fix)
-        # far landmarks fix the heading poorly, and the position inherits range × that error
-        far = min(math.hypot(*p[0]) for p in inliers)
-        k *= min(1.0, (localise.full_gain_range_m / far) ** 2)
-        new = Pose2(pose[0] + k * (fix[0] - pose[0]), pose[1] + k * (fix[1] - pose[1]),
-                    pose[2] + k * wrap(fix[2] - pose[2]))
+        self.filter.doubt(Pose2(fix[0] - pose[0], fix[1] - pose[1], fix[2] - pose[2]),
+                          localise.doubt_gate)
+        for seen, mark, _ in inliers:
+            self.filter.update(seen, mark,
+                               localise.fix_inflation * localise.sigma_at(math.hypot(*seen)))
         if not pair and all(math.dist(from_frame(q, pose[:2], pose[2]),
-                                          from_frame(q, fix[:2], fix[2])) <= localise.agree_m
+                                      from_frame(q, fix[:2], fix[2])) <= localise.agree_m
                             for q, _, _ in inliers):
             self.refine(inliers, fix)  # only while the pose was right already
-        return new
 
     def refine(self, inliers: list[Pair], pose: Pose2) -> None:
         """Moves red landmarks that agreed with a fix toward where the fix puts them.
@@ -171,9 +159,9 @@ class Localise(MissionBehaviour):
                 continue
             if i not in self.mark_var:
                 far = math.dist(mark, start[:2])
-                self.mark_var[i] = (localise.sigma_m + localise.sigma_per_m2 * far * far) ** 2
+                self.mark_var[i] = localise.sigma_at(far) ** 2
             r = math.hypot(*seen)
-            var = (localise.sigma_m + localise.sigma_per_m2 * r * r) ** 2 + \
+            var = localise.sigma_at(r) ** 2 + \
                 localise.refine_pose_sigma_m ** 2
             k = self.mark_var[i] / (self.mark_var[i] + var)
             wx, wy = from_frame(seen, pose[:2], pose[2])
@@ -214,7 +202,7 @@ class Localise(MissionBehaviour):
                     continue
                 gate = localise.gate_m + localise.gate_per_m * b.range
                 if math.hypot(near[1] - wx, near[2] - wy) <= gate:
-                    sigma = localise.sigma_m + localise.sigma_per_m2 * b.range * b.range
+                    sigma = localise.sigma_at(b.range)
                     pairs.append((b.xy, (near[1], near[2]), 1.0 / (sigma * sigma)))
         return pairs
 

@@ -30,6 +30,7 @@ from corral.behaviours.blackboard import (
     MISSING,
     PLAN,
     POSE,
+    POSE_COV,
     PUSHING,
     RED_MEMORY,
     ROUTE,
@@ -41,6 +42,7 @@ from corral.behaviours.settings import (
     ArenaSettings,
     DriveCalibration,
     FetchSettings,
+    MarginSettings,
     RouteSettings,
 )
 from corral.perception.geometry import Point, Pose2, distance
@@ -132,13 +134,15 @@ class FollowRoute(Leg):
     route is kept until it is blocked.
     """
 
-    reads = (*Leg.reads, PUSHING)
+    reads = (*Leg.reads, PUSHING, POSE_COV)
 
     def __init__(self, leg: int | str, route: RouteSettings, drive: DriveCalibration,
-                 arena: ArenaSettings, align: AlignSettings, fetch: FetchSettings) -> None:
+                 arena: ArenaSettings, align: AlignSettings, fetch: FetchSettings,
+                 margins: MarginSettings | None = None) -> None:
+        """``margins``: the route's gaps widen with the pose's σ (None: the base gaps alone)."""
         super().__init__(f"FollowRoute {leg if isinstance(leg, str) else leg + 1}", leg,
                          route, arena, align, fetch)
-        self.cal = drive
+        self.cal, self.margins = drive, margins
         self.last: Point | None = None
 
     def face(self, pose: Pose2, target: Point) -> bool:
@@ -190,7 +194,8 @@ class FollowRoute(Leg):
         if r.handed and not r.forced and not moved:
             self.feedback_message = "the reflexes drive this leg"
             return Status.FAILURE
-        margin = cfg.pass_m + (cfg.hysteresis_m if r.points else 0.0)  # no flapping
+        extra = 0.0 if self.margins is None else self.margins.extra(self.bb.get(POSE_COV))
+        margin = cfg.pass_m + extra + (cfg.hysteresis_m if r.points else 0.0)  # no flapping
         if distance(here, target) <= self.reach + cfg.waypoint_m:
             return self.hand_over(r, target, "there", pose)
         if not (r.forced or self.tag == FETCH) and straight_clear(
@@ -199,7 +204,7 @@ class FollowRoute(Leg):
         why, self.last = self.why_plan(r, here, target, reds), here
         if why is not None:
             points = plan_route(here, target, self.reach,
-                                clearance_grid(reds, self.arena, cfg, r.keep_out))
+                                clearance_grid(reds, self.arena, cfg, r.keep_out, extra))
             if points is None:
                 return self.hand_over(r, target, "no route", pose)
             r = Route(self.tag, points, target, r.replans + 1, r.forced, r.keep_out, r.stalls)

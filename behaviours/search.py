@@ -1,7 +1,8 @@
 """SearchBlue and SearchGoal: find a target that is out of view.
 
 They turn toward the target's side until it shows up (BackOff, in back_off.py, first steps
-away from a ball believed too near for the camera to see).
+away from a ball believed too near for the camera to see). SearchBlue gives its ball up;
+SearchGoal never gives up: it moves to look from farther off.
 """
 
 from __future__ import annotations
@@ -104,16 +105,49 @@ class SearchBlue(Search):
 
 
 class SearchGoal(Search):
-    """Slows down after ``slow_after_deg`` without a green ball; FAILURE after a full search."""
+    """Turns for the green balls, slowing down; after a full turn, moves to look from afar.
 
-    def __init__(self, search: SearchSettings, drive: DriveCalibration) -> None:
+    Never FAILURE: a search that turned ``give_up_deg`` without a green ball (the pose is off,
+    or the balls are hidden from here) drives to the next vantage point in front of the
+    basket, facing it, where the green balls should be in view, and searches again there.
+    The mission goes on with what it holds; only a real fault ends it.
+    """
+
+    def __init__(self, search: SearchSettings, drive: DriveCalibration,
+                 basket: Point = (0.05, 0.0)) -> None:
+        """``basket``: the middle of the two green balls, world frame."""
         super().__init__("SearchGoal", search, drive, None)
+        self.basket, self.moves = basket, 0
+        self.vantage: Point | None = None  # where it is moving to look from, world frame
 
     def speed(self) -> float:
         """The turn command: slower once it has turned ``slow_after_deg``."""
         slow = self.turned >= math.radians(self.search.slow_after_deg)
         return self.search.slow_speed if slow else self.search.turn_speed
 
+    def move(self, pose: Pose2) -> bool:
+        """Drives toward the vantage point, turning to face the basket; False once there."""
+        search = self.search
+        rel = pose.relative(self.vantage)  # type: ignore[arg-type]
+        ahead = pose.relative(self.basket)
+        if math.hypot(*rel) <= search.vantage_reach_m:
+            return False
+        forward, left = self.cal.toward(rel[0], rel[1], search.vantage_speed)
+        turn = max(-search.turn_speed, min(search.turn_speed, math.atan2(ahead[1], ahead[0])))
+        self.drive(forward=forward, left=left, turn=turn)
+        self.feedback_message = f"to look from ({self.vantage[0]:.1f}, {self.vantage[1]:+.1f})"
+        return True
+
     def update(self) -> Status:
-        """Turns, slowing down; FAILURE after a full search (the tree tries again)."""
-        return Status.RUNNING if self.step() else Status.FAILURE
+        """Turns, slowing down; after a full search, moves to a vantage point and turns again."""
+        pose = self.bb.get(POSE)
+        if self.vantage is not None and pose is not None and self.move(Pose2(*pose)):
+            return Status.RUNNING
+        if self.vantage is not None:  # there: search again from here
+            self.vantage, self.turned, self.last = None, 0.0, self.now
+        if self.step():
+            return Status.RUNNING
+        ranges = self.search.vantage_m
+        self.vantage = (self.basket[0] + ranges[self.moves % len(ranges)], self.basket[1])
+        self.moves += 1
+        return Status.RUNNING

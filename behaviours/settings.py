@@ -9,16 +9,24 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from corral.perception.geometry import Pose2
+from corral.behaviours.algorithms.pose_filter import FilterNoise
+from corral.perception.geometry import Cov, Point, Pose2, sigma_max, sigma_toward
 
 
 @dataclass(frozen=True)
 class DriveCalibration:
-    """Config key ``behaviours.drive``: full-scale speeds and the wheels' response time."""
+    """Config key ``behaviours.drive``: full-scale speeds, the wheels' response and latency."""
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
     response_time_s: float = field(metadata={"range": (0.0, 2.0)})
+    latency_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    dead_band: float = field(default=0.0, metadata={"range": (0.0, 0.5)})
+
+    @property
+    def lag_s(self) -> float:
+        """How long a change of command takes to show in the body's speed: latency + response."""
+        return self.latency_s + self.response_time_s
 
     def full_speeds(self) -> dict[str, float]:
         """Each axis's speed at full scale, SI: forward and left m/s, turn rad/s."""
@@ -57,28 +65,60 @@ class DriveCalibration:
 @dataclass(frozen=True)
 class LocaliseSettings:
     """Config key ``behaviours.localise``."""
-    gain: float = field(metadata={"range": (0.0, 1.0)})
     gate_m: float = field(metadata={"range": (0.01, 3.0)})
     gate_per_m: float = field(metadata={"range": (0.0, 2.0)})
     max_range_m: float = field(metadata={"range": (0.3, 10.0)})
     min_spread_m: float = field(metadata={"range": (0.0, 5.0)})
     sigma_m: float = field(metadata={"range": (0.001, 1.0)})
     sigma_per_m2: float = field(metadata={"range": (0.0, 1.0)})
+    fix_inflation: float = field(metadata={"range": (1.0, 100.0)})
     agree_m: float = field(metadata={"range": (0.0, 2.0)})
     min_matches: int = field(metadata={"range": (1, 10)})
     search_deg: float = field(metadata={"range": (0.0, 180.0)})
     search_step_deg: float = field(metadata={"range": (0.1, 45.0)})
     search_min_matches: int = field(metadata={"range": (2, 20)})
-    full_gain_range_m: float = field(metadata={"range": (0.1, 10.0)})
     refine_pose_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
-    pair_gain: float = field(metadata={"range": (0.0, 1.0)})
     pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
-    learn_min_turn_deg: float = field(metadata={"range": (1.0, 360.0)})
-    learn_drift_s: float = field(metadata={"range": (0.1, 60.0)})
+    doubt_gate: float = field(metadata={"range": (1.0, 100.0)})
+    start_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
+    start_sigma_deg: float = field(metadata={"range": (0.0, 45.0)})
+    gain_sigma: float = field(metadata={"range": (0.0, 1.0)})
+    drift_sigma_deg_s: float = field(metadata={"range": (0.0, 45.0)})
+    walk_m2_per_m: float = field(metadata={"range": (0.0, 1.0)})
+    walk_rad2_per_rad: float = field(metadata={"range": (0.0, 1.0)})
+    walk_rad2_per_s: float = field(metadata={"range": (0.0, 1.0)})
+    gain_walk_per_s: float = field(metadata={"range": (0.0, 1.0)})
     drift_limit_deg_s: float = field(metadata={"range": (0.0, 45.0)})
-    learn_min_travel_m: float = field(metadata={"range": (0.05, 5.0)})
-    learn_memory: float = field(metadata={"range": (0.0, 1.0)})
     gain_limits: tuple[float, ...] = field(metadata={"range": (0.2, 5.0)})
+
+    def sigma_at(self, range_m: float) -> float:
+        """The detector's position noise of a ball seen at ``range_m``, m."""
+        return self.sigma_m + self.sigma_per_m2 * range_m * range_m
+
+    def noise(self) -> FilterNoise:
+        """What the pose filter assumes of the drive and the start."""
+        lo, hi = min(self.gain_limits), max(self.gain_limits)
+        return FilterNoise(self.start_sigma_m, self.start_sigma_deg, self.gain_sigma,
+                           self.drift_sigma_deg_s, self.walk_m2_per_m, self.walk_rad2_per_rad,
+                           self.walk_rad2_per_s, self.gain_walk_per_s, (lo, hi),
+                           self.drift_limit_deg_s)
+
+
+@dataclass(frozen=True)
+class MarginSettings:
+    """Config key ``behaviours.margins``: the gaps to walls and red balls grow with the pose's σ.
+
+    A base gap is for a robot that is where it believes; the robot is truly within k σ of
+    its pose (σ toward the thing kept off), so the gap is the base plus k σ, σ counted up to
+    a cap (beyond it the pose is lost, and a wider gap would only shut every way).
+    """
+    sigmas: float = field(metadata={"range": (0.0, 10.0)})
+    cap_m: float = field(metadata={"range": (0.0, 2.0)})
+
+    def extra(self, cov: Cov | None, direction: Point | None = None) -> float:
+        """K σ toward ``direction`` (world frame; None: the largest σ), m."""
+        sigma = sigma_max(cov) if direction is None else sigma_toward(cov, direction)
+        return self.sigmas * min(sigma, self.cap_m)
 
 
 @dataclass(frozen=True)
@@ -174,6 +214,9 @@ class SearchSettings:
     back_within_m: float = field(metadata={"range": (0.0, 3.0)})
     back_speed: float = field(metadata={"range": (0.05, 1.0)})
     back_max_s: float = field(metadata={"range": (0.0, 30.0)})
+    vantage_m: tuple[float, ...] = field(metadata={"range": (0.3, 4.5)})
+    vantage_speed: float = field(metadata={"range": (0.05, 1.0)})
+    vantage_reach_m: float = field(metadata={"range": (0.02, 1.0)})
 
 
 @dataclass(frozen=True)
@@ -303,6 +346,7 @@ class BehaviourSettings:
     drive: DriveCalibration
     arena: ArenaSettings
     localise: LocaliseSettings
+    margins: MarginSettings
     memory: MemorySettings
     safety: SafetySettings
     rotate: RotateSettings

@@ -19,6 +19,7 @@ from corral.behaviours.base import MissionBehaviour, Odometry, clamp
 from corral.behaviours.blackboard import (
     COLLECTED,
     DRIVE_GAINS,
+    GAINS_SIGMA,
     HELD,
     PLAN,
     POSE,
@@ -29,7 +30,7 @@ from corral.behaviours.blackboard import (
     TAKEN,
 )
 from corral.behaviours.plan import stage_done
-from corral.behaviours.settings import DriveCalibration, TrackSettings
+from corral.behaviours.settings import DriveCalibration, MarginSettings, TrackSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, to_frame
 from corral.perception.observation import Ball
 
@@ -47,13 +48,17 @@ class TrackBlue(MissionBehaviour):
     the commands sent once the camera no longer sees it.
     """
 
-    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, PUSH_LEFT, SENT, POSE, TAKEN, HELD)
+    reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
+             HELD)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
-                 start: Pose2 = IDENTITY) -> None:
+                 start: Pose2 = IDENTITY, margins: MarginSettings | None = None) -> None:
+        """``margins``: the push's account of the ball is held to k σ (None: to its mean)."""
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
+        self.margins = margins
+        self.blind = [0.0, 0.0, 0.0]  # |forward|, |left| m and |turn| rad since last seen
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
@@ -67,6 +72,7 @@ class TrackBlue(MissionBehaviour):
         self.push_until = None if left is None else self.now + left
         self.locked: tuple[float, float] | None = None
         self.pushed = self.last_seen = None
+        self.blind = [0.0, 0.0, 0.0]
         self.lining_since: float | None = None  # when lining up before the push began
 
     @property
@@ -101,8 +107,23 @@ class TrackBlue(MissionBehaviour):
         if pose is not None:
             place = from_frame((track.mouth_x_m, 0.0), pose[:2], pose[2])
             sure = last is not None and last[0] <= track.sure_within_m and \
-                abs(last[1]) <= track.sure_band_m
+                abs(last[1]) <= track.sure_band_m and self.pushed is not None and \
+                abs(self.pushed[1]) + self.doubt()[1] <= track.sure_band_m
             self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now)))
+
+    def doubt(self) -> tuple[float, float]:
+        """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
+
+        Each gain's σ (the pose filter's) times the motion made since the camera last saw
+        the ball: a weak or a lagging drive leaves the ball farther out than the commands say.
+        """
+        if self.margins is None:
+            return 0.0, 0.0
+        sf, sl, st = self.bb.get(GAINS_SIGMA) or (0.0, 0.0, 0.0)
+        ahead = self.pushed[0] if self.pushed is not None else 0.0
+        k = self.margins.sigmas
+        return (k * sf * self.blind[0],
+                k * math.hypot(sl * self.blind[1], st * self.blind[2] * ahead))
 
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre.
@@ -115,11 +136,14 @@ class TrackBlue(MissionBehaviour):
             return 0.0
         dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS))
         self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
+        self.blind = [self.blind[0] + abs(dx), self.blind[1] + abs(dy),
+                      self.blind[2] + abs(dyaw)]
         seen = [b for b in self.obs.blue if b.x <= track.near_m
                 and math.dist(b.xy, self.pushed) <= track.lock_m]
         if seen:  # only the ball being pushed: one farther on would pull the mouth off it
             self.pushed = self.last_seen = min(seen, key=lambda b: math.dist(b.xy,
                                                                            self.pushed)).xy
+            self.blind = [0.0, 0.0, 0.0]
         return clamp(track.lateral_gain_per_m * self.pushed[1], track.max_lateral)
 
     def choose(self) -> Ball | None:
@@ -151,7 +175,7 @@ class TrackBlue(MissionBehaviour):
         if self.push_until is not None:
             left = self.follow()  # also dead-reckons the pushed ball
             taken_in = self.pushed is not None and \
-                self.pushed[0] <= track.mouth_x_m - track.push_past_m
+                self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
             if taken_in or self.now >= self.push_until:
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
@@ -186,11 +210,11 @@ class TrackBlue(MissionBehaviour):
         if ball.x <= track.near_m and abs(ball.y) <= lined_up:
             distance = ball.x - track.mouth_x_m + track.push_past_m
             self.push_until = self.now + track.push_patience * self.push_time(distance) + \
-                self.cal.response_time_s
+                self.cal.lag_s
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
-            self.last_seen = ball.xy
+            self.last_seen, self.blind = ball.xy, [0.0, 0.0, 0.0]
             self.drive(forward=track.push_speed)
             self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING

@@ -89,6 +89,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     lateral_full_mps: 0.5     # sideways speed at command 1.0, m/s
     turn_full_deg_s: 90.0     # turn rate at command 1.0, deg/s
     response_time_s: 0.15     # the wheels reach a new command's speed with this first-order time constant, s (0: at once)
+    latency_s: 0.03           # a command reaches the wheels this long after it is sent (calibrate-drive's dead time), s
+    dead_band: 0.0            # commands smaller than this do not move the wheels (calibrate-drive measures it), fraction
   arena:                      # known before the start; KeepOffWalls uses the dead-reckoned pose
     length_m: 5.0             # arena length along x (world frame), m
     width_m: 3.0              # arena width along y, m
@@ -98,34 +100,40 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_length_m: 0.40       # the robot body along x, m
     body_width_m: 0.30        # the robot body along y, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
-    run_on_s: 0.1             # a motion toward a wall is taken out this long (the command's latency), plus the wheels' response, before the margin: the body runs on that far at its speed, s
+    run_on_s: 0.07            # a motion toward a wall is taken out this long, plus the drive's latency and response (drive.lag_s), before the margin: the body runs on that far at its speed (the loop's own delay, a margin), s
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
     seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
     green_x_m: 0.05           # the basket's green balls stand this far from its wall (world x), m
     green_half_spacing_m: 0.30  # ... and this far either side of its middle (world y), m
   localise:                   # Localise: the pose corrected by landmarks (green balls, the survey's balls)
-    gain: 0.3                 # share of the landmark fix applied per frame, fraction
     gate_m: 0.30              # a ball seen this near a landmark of its colour is that landmark, m
     gate_per_m: 0.15          # ... plus this per metre of range (heading drift), m/m
     max_range_m: 4.0          # balls seen farther than this are not used, m
     min_spread_m: 0.4         # landmarks this far apart also fix the heading, m
     sigma_m: 0.02             # position noise of a seen ball at the camera, m
     sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
+    fix_inflation: 2.0        # the pose filter takes a sighting as this many times noisier (frames in a row err alike: the mount, the floor), factor
     agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
     min_matches: 2            # fewer agreeing matches than this: no correction, count
     search_deg: 45.0          # none agreeing: the heading is searched this far either way ..., deg
     search_step_deg: 2.5      # ... in these steps, deg
     search_min_matches: 2     # ... for a turn under which this many spread matches agree, count
-    full_gain_range_m: 1.5    # landmarks this near fix at the full gain; farther, the gain falls with the square of the nearest one's range (heading noise), m
     refine_pose_sigma_m: 0.05 # a red landmark that agreed with a fix moves toward where the pose puts it, as if seen this much less exactly, m
-    pair_gain: 0.6            # share of a fix from both green balls applied (they fix it alone), fraction
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
-    learn_min_turn_deg: 45.0  # the turn gain is learned between fixes this much turning apart, deg
-    learn_drift_s: 4.0        # ... and the yaw drift while moving between fixes this long moving apart, s
+    doubt_gate: 4.0           # landmarks that agree on a pose farther than this from the filter's (in its σ) widen its covariance until it is this far: the pose was surely wrong, σ
+    start_sigma_m: 0.02       # the pose filter: the start's position is known this well, m
+    start_sigma_deg: 1.0      # ... and its heading, deg
+    gain_sigma: 0.12          # ... each drive gain (forward, lateral, turn) is 1 give or take this at the start, fraction
+    drift_sigma_deg_s: 1.5    # ... the yaw drift while moving is 0 give or take this, deg/s
+    walk_m2_per_m: 0.0004     # ... the position's variance grows this much per metre travelled (slip), m²/m
+    walk_rad2_per_rad: 0.0005 # ... the heading's variance this much per radian turned, rad²/rad
+    walk_rad2_per_s: 0.00005  # ... and this much per second moving, rad²/s
+    gain_walk_per_s: 0.00005  # ... each gain's variance this much per second (the battery, the floor), 1/s
     drift_limit_deg_s: 5.0    # the learned yaw drift stays within this either way, deg/s
-    learn_min_travel_m: 0.5   # the forward and lateral gains between fixes this far apart, m
-    learn_memory: 0.8         # weight left to older evidence at each learning step, fraction
     gain_limits: [0.6, 1.5]   # learned drive gains stay within these, factor
+  margins:                    # the gaps kept off the walls (KeepOffWalls, routes) and off red balls on a route grow with the pose's uncertainty
+    sigmas: 2.0               # each gap is its base plus this many σ of the pose toward the thing kept off, count
+    cap_m: 0.10               # ... σ counted up to this (beyond it the pose is lost, and wider gaps would shut every way), m
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg
@@ -206,10 +214,13 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     turn_speed: 0.35          # turn command while searching, fraction
     slow_speed: 0.15          # SearchGoal's turn command after slow_after_deg, fraction
     slow_after_deg: 270.0     # SearchGoal slows down after turning this far, deg
-    give_up_deg: 400.0        # a search turning this far without a find fails, deg
+    give_up_deg: 400.0        # a search turning this far without a find ends (SearchBlue gives its ball up; SearchGoal moves to a vantage point), deg
     back_within_m: 0.75       # a ball believed nearer than this is under the camera's view: back away first, m
     back_speed: 0.4           # ... at this command, fraction
     back_max_s: 2.0           # ... for at most this long per ball, s
+    vantage_m: [1.5, 2.5]     # SearchGoal, after a full turn with no green ball: it moves to this far in front of the basket (the next one each time), facing it, and searches again, m
+    vantage_speed: 0.3        # ... at this command, fraction
+    vantage_reach_m: 0.10     # ... until its pose is this near the point, m
   progress:                   # Unstick: wanted motion that moves the body nowhere ends in a recovery
     window_s: 3.0             # stuck after this long of wanted motion ..., s
     progress_m: 0.15          # ... in which the pose moved less than this (a back-and-forth too), m

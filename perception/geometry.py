@@ -243,3 +243,38 @@ def project(intr: Intrinsics, points_c: np.ndarray) -> np.ndarray:
     p = np.asarray(points_c, dtype=float)
     return np.stack([intr.fx * p[:, 0] / p[:, 2] + intr.cx, intr.fy * p[:, 1] / p[:, 2] + intr.cy],
                     axis=-1)
+
+
+Cov = tuple[tuple[float, ...], ...]  # a pose's covariance (x, y, yaw), row by row
+
+
+def sigma_toward(cov: Cov | None, direction: Point) -> float:
+    """The position's standard deviation along ``direction`` (any length; world frame), m.
+
+    How far, at one σ, the robot may truly be from its pose toward something it keeps off:
+    the margin to that thing grows by k times this. 0 without a covariance.
+    """
+    norm = math.hypot(*direction)
+    if cov is None or norm == 0.0:
+        return 0.0
+    ux, uy = direction[0] / norm, direction[1] / norm
+    var = ux * ux * cov[0][0] + 2 * ux * uy * cov[0][1] + uy * uy * cov[1][1]
+    return math.sqrt(max(0.0, var))
+
+
+def sigma_max(cov: Cov | None) -> float:
+    """The position's largest standard deviation in any direction (the ellipse's major axis), m."""
+    if cov is None:
+        return 0.0
+    a, b, d = cov[0][0], cov[0][1], cov[1][1]
+    return math.sqrt(max(0.0, (a + d) / 2 + math.sqrt(((a - d) / 2) ** 2 + b * b)))
+
+
+def within_sigmas(cov: Cov, error: Point, k: float) -> bool:
+    """True when the position ``error`` lies inside the covariance's k-σ ellipse."""
+    a, b, d = cov[0][0], cov[0][1], cov[1][1]
+    det = a * d - b * b
+    if det <= 0.0:
+        return error == (0.0, 0.0)
+    ex, ey = error
+    return (d * ex * ex - 2 * b * ex * ey + a * ey * ey) / det <= k * k

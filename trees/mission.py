@@ -124,7 +124,7 @@ def leg(leg: int | str, settings: Settings) -> list[py_trees.behaviour.Behaviour
     return [Unstick(p.progress, tag=tag, index=leg if isinstance(leg, int) else None,
                     drive=p.drive, arena=p.arena, clear_m=p.avoid.keep_off_m),
             ProgressGuard(leg, p.route, p.arena, p.align, p.fetch),
-            FollowRoute(leg, p.route, p.drive, p.arena, p.align, p.fetch),
+            FollowRoute(leg, p.route, p.drive, p.arena, p.align, p.fetch, p.margins),
             avoid_red(p.avoid, p.drive, p.arena, corridor_m=p.track.corridor_m, tag=tag,
                       goal_reach_m=p.align.handoff_m if leg == HOME_LEG else None)]
 
@@ -134,7 +134,8 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
     parts, tag = settings.behaviours, f"{index + 1}"
     approach = Selector(f"Approach ball {tag}", memory=False, children=[
         *leg(index, settings),
-        TrackBlue(index, parts.track, parts.drive, start=parts.arena.start),
+        TrackBlue(index, parts.track, parts.drive, start=parts.arena.start,
+                  margins=parts.margins),
         BackOff(index, parts.search, start=parts.arena.start),
         SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
     return Selector(f"Ball {tag}", memory=False, children=[
@@ -150,7 +151,7 @@ def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     *watch, avoid = leg(FETCH_LEG, settings)  # the vantage search drives its own routes
     seen = Sequence("A blue ball seen", memory=False, children=[BlueInView(), Selector(
         "Reach it", memory=False, children=[
-            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start)])])
+            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start, margins=p.margins)])])
     fetch = Selector("Fetch the rest", memory=False, children=[
         *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena)])
     return Selector("Every ball held", memory=False, children=[
@@ -169,7 +170,7 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         AlignToGoal(parts.align, parts.drive, parts.arena),
         BackOff(None, parts.search, start=parts.arena.start,
                 basket=(parts.arena.green_x_m, 0.0)),
-        SearchGoal(parts.search, parts.drive)])
+        SearchGoal(parts.search, parts.drive, basket=(parts.arena.green_x_m, 0.0))])
     basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
@@ -195,4 +196,4 @@ def command_filters(settings: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
     parts = settings.behaviours
     return [SlowNearRed(parts.avoid), KeepOffRed(parts.avoid, parts.arena),
-            KeepOffWalls(parts.arena, parts.drive)]
+            KeepOffWalls(parts.arena, parts.drive, parts.margins)]

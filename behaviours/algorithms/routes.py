@@ -64,11 +64,12 @@ class Grid:
 
 
 def clearance_grid(reds: Sequence[Point], arena: ArenaSettings, route: RouteSettings,
-                   keep_out: Sequence[Point] = ()) -> Grid:
+                   keep_out: Sequence[Point] = (), extra_m: float = 0.0) -> Grid:
     """The cells ``wall_clear_m`` off the walls, ``red_clear_m`` off every red ball.
 
     ``keep_out``: places a stalled leg could not get past (the progress guard's), kept
-    ``guard_keep_out_m`` clear too.
+    ``guard_keep_out_m`` clear too. ``extra_m`` widens the walls' and red balls' gaps (the
+    pose's uncertainty: MarginSettings).
     """
     g = route.grid_m
     nx, ny = max(1, round(arena.length_m / g)), max(1, round(arena.width_m / g))
@@ -76,8 +77,8 @@ def clearance_grid(reds: Sequence[Point], arena: ArenaSettings, route: RouteSett
     xs, ys = np.meshgrid((np.arange(nx) + 0.5) * g, y0 + (np.arange(ny) + 0.5) * g,
                          indexing="ij")
     walls = np.minimum(np.minimum(xs, arena.length_m - xs), np.minimum(ys - y0, -y0 - ys))
-    free = walls >= route.wall_clear_m
-    for (px, py), r in [*((p, route.red_clear_m) for p in reds),
+    free = walls >= route.wall_clear_m + extra_m
+    for (px, py), r in [*((p, route.red_clear_m + extra_m) for p in reds),
                         *((p, route.guard_keep_out_m) for p in keep_out)]:
         free &= np.hypot(xs - px, ys - py) >= r
     return Grid(free, g, y0)

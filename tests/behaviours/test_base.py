@@ -52,7 +52,7 @@ def test_a_condition_cannot_write_the_command(board):
 
 
 def test_odometry_follows_a_command_with_the_wheels_lag(b):
-    drive = dataclasses.replace(b.drive, response_time_s=0.2)
+    drive = dataclasses.replace(b.drive, response_time_s=0.2, latency_s=0.0)
     odo = Odometry(drive, now=0.0)
     cmd = MotionCommand(forward=1.0)
     first = odo(0.1, cmd)[0]  # the wheels have reached 1 - e^-0.5 of the speed
@@ -65,7 +65,7 @@ def test_odometry_follows_a_command_with_the_wheels_lag(b):
 
 
 def test_odometry_without_lag_moves_at_once_and_its_gains_scale_each_axis(b):
-    drive = dataclasses.replace(b.drive, response_time_s=0.0)
+    drive = dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0)
     odo = Odometry(drive, now=0.0)
     moved = odo(0.5, MotionCommand(forward=0.4, left=-0.2, turn=0.1), gains=(1.1, 0.9, 1.2))
     assert moved == pytest.approx(drive.motion(0.4, -0.2, 0.1, 0.5, (1.1, 0.9, 1.2)))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -14,8 +15,9 @@ from tests.behaviour_harness import Board
 
 
 def _localise(b):
+    """A Localise told its drive has no command latency (these tests' truth has none)."""
     from corral.behaviours.localise import Localise
-    return Localise(b.localise, b.arena, b.drive)
+    return Localise(b.localise, b.arena, dataclasses.replace(b.drive, latency_s=0.0))
 
 
 def _seen_from(pose, world_balls, frame):
@@ -57,18 +59,18 @@ def test_pose_error_falls_once_the_green_balls_come_into_view(b, board):
     board.set(K.POSE, (1.9, -0.1, math.pi + 0.1 + math.radians(12)))
     greens = [("green", b.arena.green_x_m, y) for y in (0.30, -0.30)]
     errors = []
-    for k in range(12):
+    for k in range(30):  # a second of frames
         board.set(K.OBSERVATION, _seen_from(truth, greens, k))
         board.tick(loc)
         errors.append(_error(board.get(K.POSE), truth))
-    assert errors[0][0] < 0.45
-    assert errors[-1][0] < 0.02 and errors[-1][1] < math.radians(1)
+    assert errors[0][0] < 0.3  # the filter doubted the pose it was told, and took the fix
+    assert errors[-1][0] < 0.04 and errors[-1][1] < math.radians(1.5)
     assert all(a[0] >= c[0] - 1e-9 for a, c in zip(errors, errors[1:], strict=False))
 
 
 def test_far_green_balls_correct_the_pose_less_than_near_ones(b, board):
-    """Two balls 0.6 m apart fix the heading poorly from 4 m, and the position inherits
-    range × that error: the same offset is corrected in smaller steps from afar."""
+    """A ball's noise grows with the square of its range (sigma_per_m2): the same offset is
+    corrected in smaller steps from 4 m than from 1.2 m."""
     greens = [("green", b.arena.green_x_m, y) for y in (0.30, -0.30)]
     steps = {}
     for x in (1.2, 4.0):
@@ -78,10 +80,7 @@ def test_far_green_balls_correct_the_pose_less_than_near_ones(b, board):
         board.set(K.OBSERVATION, _seen_from(truth, greens, 1))
         board.tick(loc)
         steps[x] = 0.1 - _error(board.get(K.POSE), truth)[0]
-    far = min(math.hypot(x, 0.3) for x in (4.0 - b.arena.green_x_m,))
-    ratio = (b.localise.full_gain_range_m / far) ** 2
-    assert steps[1.2] == pytest.approx(0.1 * b.localise.pair_gain, rel=0.05)
-    assert steps[4.0] == pytest.approx(steps[1.2] * ratio, rel=0.05)
+    assert 0.0 < steps[4.0] < 0.5 * steps[1.2]
 
 
 def test_a_false_blob_does_not_move_the_pose(b, board):

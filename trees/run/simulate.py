@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal
 
-from corral.behaviours.blackboard import HELD, PLAN, POSE, RED_MEMORY, ROUTE
+from corral.behaviours.blackboard import HELD, PLAN, POSE, POSE_COV, RED_MEMORY, ROUTE
 from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
@@ -29,7 +29,7 @@ from corral.trees.logs.ticklog import run_record
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner, stage_of
 from corral.trees.settings import Settings
-from corral.trees.tools.postmortem import PostMortem, TickTrace, post_mortem
+from corral.trees.tools.postmortem import PostMortem, TickTrace, pose_honesty, post_mortem
 
 
 @dataclasses.dataclass
@@ -206,6 +206,7 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     if failure is not None:  # why it failed, not how it ended
         summary["reason"] = failure.line()
     summary["failure"] = None if failure is None else failure.as_json()
+    summary["pose"] = pose_honesty(trace)
     result = SimResult(summary, runner, robot, timing, stages, trace, failure)
     if out is not None:
         _write_outputs(out, result, scenario, believed, stalls)
@@ -251,7 +252,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
                 None if pose is None else (pose[0], pose[1], pose[2]),
                 tuple(robot.world.pose), runner.watch.get(RED_MEMORY),  # type: ignore[arg-type]
                 tuple(runner.last_filtered), len(runner.watch.get(HELD)),
-                tuple((b.x, b.y) for b in robot.world.balls)))
+                tuple((b.x, b.y) for b in robot.world.balls), runner.watch.get(POSE_COV)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)

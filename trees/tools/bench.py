@@ -66,7 +66,18 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
                                   and r.get("still_at_end_s", 0.0) > 5.0),
             "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
             "failures": dict(Counter(failure_class(r) for r in runs if not r["success"])),
+            "pose_in_2sigma": pose_coverage(runs),
             "failure_seeds": failure_seeds(runs), "stages_s": stage_means(runs)}
+
+
+def pose_coverage(runs: list[dict[str, Any]]) -> float:
+    """The share of all ticks whose true position lay inside the pose's 2σ ellipse (NaN: none).
+
+    Weighted by ticks, so a long run counts for its length; 86.5 % is an honest Gaussian's.
+    """
+    told = [(r["pose"]["in_2sigma"], r["ticks"]) for r in runs if r.get("pose")]
+    ticks = sum(n for _, n in told)
+    return sum(share * n for share, n in told) / ticks if ticks else math.nan
 
 
 def failure_class(run: dict[str, Any]) -> str:
@@ -199,7 +210,8 @@ def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
             ("red touched", lambda s: f"{s['red_touched']}"),
             ("red collected", lambda s: f"{s['red_collected']}"),
             ("wall hits", lambda s: f"{s['wall_hits']}"),
-            ("time limit, standing still > 5 s", lambda s: f"{s['stuck_at_limit']}")]
+            ("time limit, standing still > 5 s", lambda s: f"{s['stuck_at_limit']}"),
+            ("pose inside its 2σ ellipse, ticks", lambda s: f"{100 * s['pose_in_2sigma']:.1f} %")]
     table_stats = {c: stats(runs_by_planner[c]) for c in cols}
     lines = ["| " + " | ".join(["", *cols]) + " |", "|" + "---|" * (len(cols) + 1)]
     for name, fmt in rows:

@@ -25,7 +25,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from corral.perception.geometry import Pose2, nearest_on_box
+from corral.perception.geometry import Pose2, nearest_on_box, sigma_max, within_sigmas
 from corral.sim.scenario import BALL_RADIUS_M
 from corral.sim.world import Event, World
 
@@ -52,6 +52,7 @@ class TickTrace:
     filtered: tuple[str, ...]  # the command filters that changed this tick's command
     held: int  # balls believed held
     balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
+    cov: tuple[tuple[float, ...], ...] | None = None  # /pose's covariance (x, y, yaw)
 
 
 @dataclass(frozen=True)
@@ -232,3 +233,22 @@ def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
         return short
     return PostMortem("other", f"{delivered} of {world.blue_total} delivered, "
                                f"{world.wall_hits} wall hits, tree {status}")
+
+
+def pose_honesty(trace: Sequence[TickTrace]) -> dict[str, float] | None:
+    """How honest the pose's covariance was over a run.
+
+    The share of ticks whose true position lay inside the 2σ ellipse (an honest Gaussian:
+    86.5 %), the median and largest σ, and the median error.
+    """
+    ticks = [t for t in trace if t.cov is not None and t.believed is not None]
+    if not ticks:
+        return None
+    inside = sum(within_sigmas(t.cov, (t.true[0] - t.believed[0], t.true[1] - t.believed[1]),
+                               2.0) for t in ticks)  # type: ignore[arg-type]
+    sigmas = sorted(sigma_max(t.cov) for t in ticks)
+    errors = sorted(math.dist(t.true[:2], t.believed[:2]) for t in ticks)  # type: ignore[index]
+    return {"in_2sigma": round(inside / len(ticks), 4),
+            "sigma_m_median": round(sigmas[len(sigmas) // 2], 4),
+            "sigma_m_max": round(sigmas[-1], 4),
+            "error_m_median": round(errors[len(errors) // 2], 4)}
