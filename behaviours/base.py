@@ -47,6 +47,8 @@ class Odometry:
         self.speed = (0.0, 0.0, 0.0) if cmd is None else (cmd.forward, cmd.left, cmd.turn)
         self.sent: deque[tuple[float, tuple[float, float, float]]] = deque()
         self.acting = self.speed  # the command the wheels act on now
+        self.dspeed = (0.0, 0.0, 0.0)  # d speed / d response time (command units per s)
+        self.per_lag = (0.0, 0.0, 0.0)  # d (the last step's motion) / d response time
 
     @staticmethod
     def moving(cmd: MotionCommand) -> bool:
@@ -54,9 +56,14 @@ class Odometry:
         return bool(cmd.forward or cmd.left or cmd.turn)
 
     def __call__(self, now: float, cmd: MotionCommand,
-                 gains: tuple[float, float, float] = (1.0, 1.0, 1.0)
-                 ) -> tuple[float, float, float]:
-        """The body's motion (forward m, left m, turn rad) since the last call, at ``gains``."""
+                 gains: tuple[float, float, float] = (1.0, 1.0, 1.0),
+                 response_s: float | None = None) -> tuple[float, float, float]:
+        """The body's motion (forward m, left m, turn rad) since the last call, at ``gains``.
+
+        ``response_s``: the wheels' response time (None: the calibrated one). ``per_lag``
+        then holds how this motion changes per second more of it (the pose filter learns
+        the response from that).
+        """
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
         cal = self.cal
@@ -64,10 +71,14 @@ class Odometry:
         while self.sent and self.sent[0][0] <= now - cal.latency_s + 1e-9:
             self.acting = tuple(0.0 if abs(v) < cal.dead_band else v  # type: ignore[assignment]
                                 for v in self.sent.popleft()[1])
-        tau = cal.response_time_s
-        k = 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
+        tau = cal.response_time_s if response_s is None else response_s
+        decay = 0.0 if tau <= 0.0 else math.exp(-dt / tau)
+        k, dk = 1.0 - decay, (0.0 if tau <= 0.0 else -decay * dt / (tau * tau))
+        self.dspeed = tuple(w * (1.0 - k) + (c - v) * dk for w, v, c in  # type: ignore[assignment]
+                            zip(self.dspeed, self.speed, self.acting, strict=True))
         self.speed = tuple(v + k * (c - v) for v, c in  # type: ignore[assignment]
                            zip(self.speed, self.acting, strict=True))
+        self.per_lag = cal.motion(*self.dspeed, dt, gains)
         return cal.motion(*self.speed, dt, gains)
 
 

@@ -13,7 +13,7 @@ import math
 from corral.behaviours.algorithms.lanes import nearest_in
 from corral.behaviours.algorithms.walls import corners, gap, walls
 from corral.behaviours.base import clamp
-from corral.behaviours.blackboard import OBSERVATION, POSE, POSE_COV, RED_MEMORY
+from corral.behaviours.blackboard import DRIVE_LAG, OBSERVATION, POSE, POSE_COV, RED_MEMORY
 from corral.behaviours.settings import (
     ArenaSettings,
     AvoidSettings,
@@ -100,7 +100,7 @@ class KeepOffWalls:
     """
 
     name = "Keep off the walls"
-    reads = (POSE, OBSERVATION, POSE_COV)
+    reads = (POSE, OBSERVATION, POSE_COV, DRIVE_LAG)
 
     def __init__(self, arena: ArenaSettings, drive: DriveCalibration,
                  margins: MarginSettings | None = None) -> None:
@@ -124,7 +124,8 @@ class KeepOffWalls:
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
             speed = -(forward * self.cal.forward_full_mps * bx +
                       left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
-            run_on = max(0.0, speed) * (self.cal.lag_s + arena.run_on_s)
+            lag = self.cal.lag_s + max(0.0, float(values.get(DRIVE_LAG) or 0.0))  # type: ignore[arg-type]
+            run_on = max(0.0, speed) * (lag + arena.run_on_s)
             near = gap(wall, body)
             margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(
                 values.get(POSE_COV), (nx, ny)))  # type: ignore[arg-type]

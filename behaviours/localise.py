@@ -23,6 +23,7 @@ from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     CLOCK,
     DRIVE_GAINS,
+    DRIVE_LAG,
     GAINS_SIGMA,
     LANDMARKS,
     PLAN,
@@ -47,7 +48,7 @@ class Localise(MissionBehaviour):
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
-    writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT)
+    writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT, DRIVE_LAG)
 
     def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
@@ -93,7 +94,9 @@ class Localise(MissionBehaviour):
         last = self.odometry.last
         dt = 0.0 if last is None else now - last
         moving_s = dt if self.odometry.moving(sent) else 0.0
-        self.filter.predict(self.odometry(now, sent), moving_s, dt)  # at calibration
+        cal = self.odometry.cal  # at gain 1; the response as calibrated plus as learned
+        odo = self.odometry(now, sent, response_s=max(0.0, cal.response_time_s + self.filter.lag))
+        self.filter.predict(odo, moving_s, dt, self.odometry.per_lag)
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
@@ -103,6 +106,7 @@ class Localise(MissionBehaviour):
         self.bb.set(DRIVE_GAINS, self.filter.gains)
         self.bb.set(GAINS_SIGMA, self.filter.gains_sigma)
         self.bb.set(YAW_DRIFT, self.filter.drift)
+        self.bb.set(DRIVE_LAG, self.filter.lag)
         return Status.SUCCESS
 
     def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:

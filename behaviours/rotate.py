@@ -9,6 +9,7 @@ from py_trees.common import Status
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     DRIVE_GAINS,
+    DRIVE_LAG,
     HEADING_CORRECTION,
     PLAN,
     POSE,
@@ -41,7 +42,7 @@ class RotateRoughAngle(MissionBehaviour):
 
     stage = "rough turns"
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY, DRIVE_LAG)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
@@ -50,11 +51,14 @@ class RotateRoughAngle(MissionBehaviour):
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
         self.index, self.rotate, self.basket, self.start = index, rotate, basket, start
         self.rate = drive.turn_rate(rotate.speed)
+        self.cal = drive
+        self.turning = 0.0  # the turn command sent last tick, fraction
         self.end, self.deadline = 0.0, 0.0
         self.aim: Point | None = None  # where the body moves toward while it turns, world
 
     def initialise(self) -> None:
         """Aims the turn, or resumes one a halt interrupted."""
+        self.turning = 0.0
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         self.aim = self.aim_point()
@@ -120,21 +124,37 @@ class RotateRoughAngle(MissionBehaviour):
         return [here.relative(p) for p in world
                 if self.aim is None or math.dist(p, self.aim) > 1e-6]
 
+    def coast(self) -> float:
+        """How far (rad) the body turns on after its turn command stops: rate × lag.
+
+        The command reaches the wheels after the latency, and they slow with their response
+        time (calibrated, plus what the pose filter learned): at the last command's rate, the
+        body turns on about rate × (latency + response).
+        """
+        lag = self.cal.lag_s + max(0.0, float(self.bb.get(DRIVE_LAG) or 0.0))
+        return self.cal.turn_rate(self.turning) * math.copysign(1.0, self.turning) * \
+            self.bb.get(DRIVE_GAINS)[2] * lag
+
     def update(self) -> Status:
-        """Turns until facing the aim or out of time."""
+        """Turns until the heading it will coast to faces the aim, or out of time."""
         remaining = wrap(self.end - self.bb.get(POSE)[2])
-        finished = abs(remaining) <= math.radians(self.rotate.tolerance_deg) or \
-            self.now >= self.deadline
+        ahead = remaining - self.coast()  # what is left once the body has coasted
+        tolerance = math.radians(self.rotate.tolerance_deg)
+        finished = abs(ahead) <= tolerance or self.now >= self.deadline
         done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
         done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)
         self.bb.set(TURN_DONE, done)
         if finished:
+            self.turning = 0.0
             self.feedback_message = "facing the aim" if self.now < self.deadline else "time up"
             return Status.SUCCESS
         gain = self.bb.get(DRIVE_GAINS)[2]
         step = self.rate * gain / 30.0  # slow down over the last frame's worth of turn
-        speed = self.rotate.speed * min(1.0, max(0.3, abs(remaining) / max(step * 3, 1e-6)))
+        speed = self.rotate.speed * min(1.0, max(0.3, abs(ahead) / max(step * 3, 1e-6)))
+        if ahead * remaining < 0:  # it would coast past the aim: let it coast
+            speed = 0.0
         forward, left = self.translation()
-        self.drive(forward=forward, left=left, turn=math.copysign(speed, remaining))
+        self.turning = math.copysign(speed, remaining)
+        self.drive(forward=forward, left=left, turn=self.turning)
         self.feedback_message = f"{math.degrees(remaining):+.0f}° to go"
         return Status.RUNNING

@@ -90,6 +90,8 @@ class LocaliseSettings:
     gain_walk_per_s: float = field(metadata={"range": (0.0, 1.0)})
     drift_limit_deg_s: float = field(metadata={"range": (0.0, 45.0)})
     gain_limits: tuple[float, ...] = field(metadata={"range": (0.2, 5.0)})
+    lag_sigma_s: float = field(metadata={"range": (0.0, 1.0)})
+    lag_limits: tuple[float, ...] = field(metadata={"range": (-1.0, 2.0)})
 
     def sigma_at(self, range_m: float) -> float:
         """The detector's position noise of a ball seen at ``range_m``, m."""
@@ -101,7 +103,8 @@ class LocaliseSettings:
         return FilterNoise(self.start_sigma_m, self.start_sigma_deg, self.gain_sigma,
                            self.drift_sigma_deg_s, self.walk_m2_per_m, self.walk_rad2_per_rad,
                            self.walk_rad2_per_s, self.gain_walk_per_s, (lo, hi),
-                           self.drift_limit_deg_s)
+                           self.drift_limit_deg_s, self.lag_sigma_s,
+                           (min(self.lag_limits), max(self.lag_limits)))
 
 
 @dataclass(frozen=True)

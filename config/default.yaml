@@ -131,6 +131,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     gain_walk_per_s: 0.00005  # ... each gain's variance this much per second (the battery, the floor), 1/s
     drift_limit_deg_s: 5.0    # the learned yaw drift stays within this either way, deg/s
     gain_limits: [0.6, 1.5]   # learned drive gains stay within these, factor
+    lag_sigma_s: 0.08         # the wheels' response time is the calibrated one give or take this at the start (the filter learns it), s
+    lag_limits: [-0.12, 0.5]  # ... and what it learns stays within these of the calibrated one, s
   margins:                    # the gaps kept off the walls (KeepOffWalls, routes) and off red balls on a route grow with the pose's uncertainty
     sigmas: 2.0               # each gap is its base plus this many σ of the pose toward the thing kept off, count
     cap_m: 0.10               # ... σ counted up to this (beyond it the pose is lost, and wider gaps would shut every way), m

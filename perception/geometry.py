@@ -278,3 +278,11 @@ def within_sigmas(cov: Cov, error: Point, k: float) -> bool:
         return error == (0.0, 0.0)
     ex, ey = error
     return (d * ex * ex - 2 * b * ex * ey + a * ey * ey) / det <= k * k
+
+
+def ellipse(cov: Cov, k: float) -> tuple[float, float, float]:
+    """The position's k-σ ellipse: its half axes (major, minor, m) and the major's angle (rad)."""
+    a, b, d = cov[0][0], cov[0][1], cov[1][1]
+    mid, half = (a + d) / 2, math.sqrt(((a - d) / 2) ** 2 + b * b)
+    return (k * math.sqrt(max(0.0, mid + half)), k * math.sqrt(max(0.0, mid - half)),
+            0.5 * math.atan2(2 * b, a - d))

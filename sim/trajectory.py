@@ -6,12 +6,14 @@ release happened.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from corral.perception.geometry import Cov, ellipse
 from corral.sim.scenario import BALL_RADIUS_M
 from corral.sim.world import World
 
@@ -22,6 +24,7 @@ PATH_BGR = (60, 60, 60)
 BELIEVED_BGR = (200, 60, 200)  # magenta, dashed
 PLAN_BGR = (150, 120, 210)
 WHY_BGR = (160, 0, 160)  # where it believed it was when it went wrong
+ELLIPSE_BGR = (0, 150, 255)  # the believed pose's 2σ ellipse, once a second
 
 
 def _text(img: np.ndarray, text: str, at: tuple[int, int], scale: float = 0.5,
@@ -146,7 +149,8 @@ def _draw_why(canvas: _Canvas, why: tuple[tuple[float, float], tuple[float, floa
         cv2.circle(canvas.img, canvas.px(*believed), 16, WHY_BGR, 2, cv2.LINE_AA)
 
 
-def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bool) -> None:
+def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bool,
+                 ellipses: bool = False) -> None:
     """The title and the legend, wrapped to the picture's width."""
     img, y0 = canvas.img, canvas.h + 18
     for k, line in enumerate(title):
@@ -156,6 +160,7 @@ def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bo
              ("planned order", PLAN_BGR), ("driven path (true)", PATH_BGR),
              *([("believed path (the robot's own pose)", BELIEVED_BGR)] if with_believed
                else []),
+             *([("its 2-sigma ellipse, once a second", ELLIPSE_BGR)] if ellipses else []),
              ("pick-up: ring", (30, 30, 30)), ("touch: x", (0, 0, 230)),
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0)),
              ("progress guard, new route round: diamond", STALL_BGR),
@@ -174,22 +179,28 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
                     path: str | Path,
                     believed: Sequence[tuple[float, float]] = (),
                     stalls: Sequence[tuple[float, float]] = (),
-                    why: tuple[tuple[float, float], tuple[float, float] | None] | None = None
-                    ) -> None:
+                    why: tuple[tuple[float, float], tuple[float, float] | None] | None = None,
+                    ellipses: Sequence[tuple[tuple[float, float], Cov]] = ()) -> None:
     """Draws the run from above and writes it to ``path``.
 
     ``stalls``: where the progress guard saw a leg stall (its next route kept off them);
-    ``why``: where a failed run went wrong, truly and as the robot believed (post-mortem).
+    ``why``: where a failed run went wrong, truly and as the robot believed (post-mortem);
+    ``ellipses``: believed places with their covariance, drawn as 2σ ellipses.
     """
     lines = _wrapped(title, _width(world) - 20, 0.5)
     canvas = _Canvas(world, legend=70 + 20 * (len(lines) - 1) + (18 if why else 0))
     _draw_arena(canvas, world)
     _draw_plan(canvas, world.scenario.start[:2], planned)
     _draw_paths(canvas, world, believed)
+    for centre, cov in ellipses:
+        major, minor, angle = ellipse(cov, 2.0)
+        cv2.ellipse(canvas.img, canvas.px(*centre),
+                    (max(1, round(major * PX_PER_M)), max(1, round(minor * PX_PER_M))),
+                    -math.degrees(angle), 0, 360, ELLIPSE_BGR, 1, cv2.LINE_AA)
     _draw_events(canvas, world)
     for x, y in stalls:
         cv2.drawMarker(canvas.img, canvas.px(x, y), STALL_BGR, cv2.MARKER_DIAMOND, 18, 2)
     if why is not None:
         _draw_why(canvas, why)
-    _draw_legend(canvas, lines, len(believed) > 1, why is not None)
+    _draw_legend(canvas, lines, len(believed) > 1, why is not None, bool(ellipses))
     cv2.imwrite(str(path), canvas.img)

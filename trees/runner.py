@@ -23,6 +23,7 @@ from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
     DRIVE_GAINS,
+    DRIVE_LAG,
     HELD,
     INITIAL,
     KEYS,
@@ -30,6 +31,7 @@ from corral.behaviours.blackboard import (
     MISSING,
     OBSERVATION,
     POSE,
+    POSE_COV,
     RAW_OBSERVATION,
     ROUTE,
     SENT,
@@ -217,7 +219,7 @@ class Runner:
         """The tick as the logs carry it (schema corral.tick/1, docs/contracts.md)."""
         nodes = self.running_nodes()
         fresh, self.last_obs = obs is not self.last_obs, obs
-        pose = self.watch.get(POSE)
+        pose, cov = self.watch.get(POSE), self.watch.get(POSE_COV)
         return {
             "schema": TICK_SCHEMA, "tick": self.ticks, "t": round(now, 4), "clock": now,
             "link": bool(self.watch.get(LINK_HEALTHY)), "observation": observation_json(obs),
@@ -226,7 +228,9 @@ class Runner:
             "doing": nodes[-1].feedback_message, "transitions": self.transitions(),
             "confirmed": confirmed_json(self.watch.get(OBSERVATION)),
             "pose": None if pose is None else [float(v) for v in pose],
+            "pose_cov": None if cov is None else [[float(v) for v in row] for row in cov],
             "gains": list(self.watch.get(DRIVE_GAINS)), "drift": self.watch.get(YAW_DRIFT),
+            "lag": self.watch.get(DRIVE_LAG),
             "mission": self.mission_state()}
 
     def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:

@@ -1,13 +1,18 @@
 """The pose as an extended Kalman filter: where the robot is, how sure, and how its drive errs.
 
 The state is the pose (x, y, yaw) and the drive's unknowns: the forward, lateral and turn
-gains against the calibration and a yaw drift while moving. Prediction runs the odometry (at
-calibration, gain 1) through the gains, so travel that the fixes show longer or shorter than
-the commands said teaches the gains through the filter's own correlations, and the lateral
-gain is learned like the others. A fix is a landmark seen at a robot-frame point, with the
-detector's noise growing with range.
+gains against the calibration, a yaw drift while moving, and how much later than
+calibrated the wheels answer (latency and response together). Prediction runs the odometry
+(at calibration, gain 1, through the calibrated latency and first-order response) through
+the gains, so travel that the fixes show longer or shorter than the commands said teaches
+the gains through the filter's own correlations, and the lateral gain is learned like the
+others. Wheels slower than calibrated leave the body behind the modelled one while the
+speed changes, and nothing once it settles: the response time is a state too (the odometry
+runs at the calibrated one plus it, and gives its own sensitivity to it), so a turn seen
+behind its model teaches a slower response, not a smaller turn gain. A fix is a landmark
+seen at a robot-frame point, with the detector's noise growing with range.
 
-numpy alone, not filterpy: the filter is seven states, one prediction and a point update;
+numpy alone, not filterpy: the filter is eight states, one prediction and a point update;
 what it needs beyond the algebra (gain limits, the consensus check that refuses to believe an
 overconfident pose, a landmark's Jacobian) is its own either way.
 """
@@ -21,7 +26,8 @@ import numpy as np
 
 from corral.perception.geometry import Point, Pose2, wrap
 
-X, Y, YAW, GF, GL, GT, DRIFT = range(7)
+X, Y, YAW, GF, GL, GT, DRIFT, LAG = range(8)
+N = 8
 
 
 @dataclass(frozen=True)
@@ -38,18 +44,20 @@ class FilterNoise:
     gain_walk_per_s: float  # each gain's variance grows this much per second, 1/s
     gain_limits: tuple[float, float]  # the gains stay within these, factor
     drift_limit_deg_s: float  # the drift stays within this either way, deg/s
+    lag_sigma_s: float  # the wheels' lag beyond the calibrated one: 0 give or take this, s
+    lag_limits: tuple[float, float]  # ... and it stays within these, s
 
 
 class PoseFilter:
-    """An EKF over (x, y, yaw, forward gain, lateral gain, turn gain, yaw drift)."""
+    """An EKF over (x, y, yaw, forward, lateral and turn gains, yaw drift, response error)."""
 
     def __init__(self, start: Pose2, noise: FilterNoise) -> None:
         self.noise = noise
-        self.x = np.array([*start, 1.0, 1.0, 1.0, 0.0])
+        self.x = np.array([*start, 1.0, 1.0, 1.0, 0.0, 0.0])
         self.P = np.diag([noise.start_sigma_m ** 2, noise.start_sigma_m ** 2,
                           math.radians(noise.start_sigma_deg) ** 2, noise.gain_sigma ** 2,
                           noise.gain_sigma ** 2, noise.gain_sigma ** 2,
-                          math.radians(noise.drift_sigma_deg_s) ** 2])
+                          math.radians(noise.drift_sigma_deg_s) ** 2, noise.lag_sigma_s ** 2])
 
     @property
     def pose(self) -> Pose2:
@@ -68,9 +76,16 @@ class PoseFilter:
                      for i in (GF, GL, GT))
 
     @property
+    def lag(self) -> float:
+        """How much slower than calibrated the wheels' response is, as learned, s."""
+        return float(self.x[LAG])
+
+    @property
     def drift(self) -> float:
         """The yaw drift while moving, rad/s."""
         return float(self.x[DRIFT])
+
+
 
     @property
     def cov(self) -> tuple[tuple[float, ...], ...]:
@@ -78,11 +93,16 @@ class PoseFilter:
         return tuple(tuple(float(v) for v in row) for row in self.P[:3, :3])
 
     def place(self, pose: Pose2) -> None:
-        """Moves the mean to ``pose`` (a pose set from outside: a test, a restart)."""
+        """Moves the mean to ``pose`` (set from outside: a test, a restart)."""
         self.x[:3] = pose
 
-    def predict(self, odo: tuple[float, float, float], moving_s: float, dt: float) -> None:
-        """One odometry step at gain 1 (forward m, left m, turn rad), ``moving_s`` s moving."""
+    def predict(self, odo: tuple[float, float, float], moving_s: float, dt: float,
+                per_lag: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """One odometry step at gain 1 (forward m, left m, turn rad), ``moving_s`` s moving.
+
+        ``per_lag``: how that step changes per second more of the wheels' response time (the
+        odometry's own sensitivity, ``Odometry.per_lag``), body frame at gain 1.
+        """
         n, x = self.noise, self.x
         df, dl, dth = odo
         gf, gl, gt, d = x[GF], x[GL], x[GT], x[DRIFT]
@@ -90,16 +110,19 @@ class PoseFilter:
         mid = x[YAW] + dyaw / 2
         c, s = math.cos(mid), math.sin(mid)
         dx, dy = c * gf * df - s * gl * dl, s * gf * df + c * gl * dl
-        F = np.eye(7)
+        F = np.eye(N)
         F[X, YAW], F[Y, YAW] = -dy, dx
         F[X, GF], F[X, GL], F[Y, GF], F[Y, GL] = c * df, -s * dl, s * df, c * dl
         F[X, GT], F[Y, GT] = -dy * dth / 2, dx * dth / 2
         F[X, DRIFT], F[Y, DRIFT] = -dy * moving_s / 2, dx * moving_s / 2
         F[YAW, GT], F[YAW, DRIFT] = dth, moving_s
+        F[X, LAG] = c * gf * per_lag[0] - s * gl * per_lag[1]
+        F[Y, LAG] = s * gf * per_lag[0] + c * gl * per_lag[1]
+        F[YAW, LAG] = gt * per_lag[2]
         x[X] += dx
         x[Y] += dy
         x[YAW] = wrap(x[YAW] + dyaw)
-        q = np.zeros(7)
+        q = np.zeros(N)
         q[X] = q[Y] = n.walk_m2_per_m * math.hypot(df, dl)
         q[YAW] = n.walk_rad2_per_rad * abs(dth) + n.walk_rad2_per_s * moving_s
         q[GF] = q[GL] = q[GT] = n.gain_walk_per_s * dt
@@ -112,7 +135,7 @@ class PoseFilter:
         c, s = math.cos(x[YAW]), math.sin(x[YAW])
         ex, ey = mark[0] - x[X], mark[1] - x[Y]
         h = np.array([c * ex + s * ey, -s * ex + c * ey])
-        H = np.zeros((2, 7))
+        H = np.zeros((2, N))
         H[0, X], H[0, Y], H[0, YAW] = -c, -s, h[1]
         H[1, X], H[1, Y], H[1, YAW] = s, -c, -h[0]
         S = H @ self.P @ H.T + np.eye(2) * sigma * sigma
@@ -128,7 +151,7 @@ class PoseFilter:
         r, H, S = self.innovation(seen, mark, sigma)
         K = self.P @ H.T @ np.linalg.inv(S)
         self.x += K @ r
-        IKH = np.eye(7) - K @ H
+        IKH = np.eye(N) - K @ H
         self.P = IKH @ self.P @ IKH.T + K @ (np.eye(2) * sigma * sigma) @ K.T  # Joseph form
         self.bound()
 
@@ -151,4 +174,5 @@ class PoseFilter:
         x[GF:GT + 1] = np.clip(x[GF:GT + 1], lo, hi)
         limit = math.radians(n.drift_limit_deg_s)
         x[DRIFT] = min(limit, max(-limit, x[DRIFT]))
+        x[LAG] = min(max(n.lag_limits), max(min(n.lag_limits), x[LAG]))
         x[YAW] = wrap(x[YAW])

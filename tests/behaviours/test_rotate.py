@@ -14,6 +14,11 @@ from corral.perception.geometry import wrap
 from tests.behaviour_harness import Board
 
 
+def _instant(b):
+    """The drive as the Board moves the body: at once (no latency, no response time)."""
+    return dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0)
+
+
 def _turn(board, rot):
     ticks = []
     while True:
@@ -29,7 +34,7 @@ def test_rotate_ends_on_the_heading_whatever_the_drive_really_turns(b, gain):
     still ends within the tolerance of the planned 45°."""
     board = Board(drive=b.drive, gains=(1.0, 1.0, gain))
     board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
-    ticks = _turn(board, RotateRoughAngle(0, b.rotate, b.drive))
+    ticks = _turn(board, RotateRoughAngle(0, b.rotate, _instant(b)))
     assert all(c.turn > 0 for c in ticks if c.turn != 0)  # counter-clockwise
     assert board.get(K.POSE)[2] == pytest.approx(math.radians(45),
                                                  abs=math.radians(b.rotate.tolerance_deg))

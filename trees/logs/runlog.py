@@ -12,6 +12,7 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/detections`` (SceneUpdate, frame ``robot``): the confirmed balls;
 - ``/arena`` (SceneUpdate, frame ``world``): walls and balls (simulator: the truth);
 - ``/tf`` (FrameTransforms), ``/pose/believed`` and, simulated, ``/pose/true`` (PoseInFrame);
+- ``/pose/uncertainty`` (SceneUpdate, frame ``world``): the believed pose's 2σ ellipse;
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
 - ``/health`` (JSON): link, observation age, frames;
@@ -56,6 +57,7 @@ from foxglove.messages import (
     Color,
     CompressedImage,
     CubePrimitive,
+    CylinderPrimitive,
     FrameTransform,
     FrameTransforms,
     ImageAnnotations,
@@ -71,10 +73,11 @@ from foxglove.messages import (
     Vector3,
 )
 
-from corral.behaviours.blackboard import CLOCK, LINK_HEALTHY, OBSERVATION, POSE, SENT
+from corral.behaviours.blackboard import CLOCK, LINK_HEALTHY, OBSERVATION, POSE, POSE_COV, SENT
 from corral.perception.frame import CameraSettings, Frame
 from corral.perception.geometry import (
     camera_rotation,
+    ellipse,
     project,
     quaternion_from_matrix,
     robot_to_camera,
@@ -85,8 +88,8 @@ from corral.trees.runner import Runner
 BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}
 TOPICS = ("/camera/image", "/camera/calibration", "/camera/depth", "/camera/detections",
-          "/detections", "/arena", "/tf", "/pose/believed", "/pose/true", "/tree", "/command",
-          "/health", "/camera/floor", "/tick", "/run")
+          "/detections", "/arena", "/tf", "/pose/believed", "/pose/true", "/pose/uncertainty",
+          "/tree", "/command", "/health", "/camera/floor", "/tick", "/run")
 
 
 @dataclass(frozen=True)
@@ -126,6 +129,7 @@ class TickView:
     link_healthy: bool
     balls: Sequence[ArenaBall]  # simulator: the truth; robot: the known green balls
     true_pose: tuple[float, float, float] | None = None
+    pose_cov: tuple[tuple[float, ...], ...] | None = None  # the believed pose's covariance
     mission: dict[str, Any] = field(default_factory=dict)  # held, missing, the route
     record: dict[str, Any] = field(default_factory=dict)  # the tick's record (trees.logs.ticklog)
 
@@ -142,6 +146,7 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
                     statuses=runner.snapshot(), link_healthy=bool(runner.watch.get(LINK_HEALTHY)),
                     balls=balls, true_pose=None if true_pose is None else (
                         float(true_pose[0]), float(true_pose[1]), float(true_pose[2])),
+                    pose_cov=runner.watch.get(POSE_COV),
                     mission=runner.record.get("mission") or runner.mission_state(),  # type: ignore[arg-type]
                     record=runner.record)
 
@@ -208,6 +213,7 @@ class RunLog:
         self.tf = FrameTransformsChannel("/tf", context=ctx)
         self.believed = PoseInFrameChannel("/pose/believed", context=ctx)
         self.true = PoseInFrameChannel("/pose/true", context=ctx)
+        self.uncertainty = SceneUpdateChannel("/pose/uncertainty", context=ctx)
         self.tree = _json_channel("/tree", "corral.Tree", {
             "running": {"type": "array"}, "doing": {"type": "string"},
             "statuses": {"type": "object"}}, ctx)
@@ -319,6 +325,7 @@ class RunLog:
                 for color, b in balls])]), log_time=ns)
         self._annotations(balls, ns, ts)
         self._arena(v.balls, ns, ts)
+        self._uncertainty(v, ns, ts)
         names = ("forward", "left", "turn", "roller", "lift")
         self.command.log({**dict(zip(names, v.command, strict=True)),
                           "filtered_by": list(v.filtered_by)}, log_time=ns)
@@ -375,6 +382,19 @@ class RunLog:
                     diameter=max(4.0, 2 * b.radius_px * k), thickness=2.0,
                     outline_color=_color(rgba), fill_color=_color((*rgba[:3], 0.0))))
         self.annotations.log(ImageAnnotations(circles=circles), log_time=ns)
+
+    def _uncertainty(self, v: TickView, ns: int, ts: Timestamp) -> None:
+        """The believed pose's 2σ ellipse on the floor: the robot is truly inside it, mostly."""
+        if v.pose is None or v.pose_cov is None:
+            return
+        major, minor, angle = ellipse(v.pose_cov, 2.0)
+        self.uncertainty.log(SceneUpdate(entities=[SceneEntity(
+            timestamp=ts, frame_id="world", id="pose_2sigma", cylinders=[CylinderPrimitive(
+                pose=Pose(position=Vector3(x=v.pose[0], y=v.pose[1], z=0.005),
+                          orientation=_yaw(angle)),
+                size=Vector3(x=2 * max(major, 0.005), y=2 * max(minor, 0.005), z=0.01),
+                bottom_scale=1.0, top_scale=1.0, color=_color((1.0, 0.6, 0.0, 0.35)))])]),
+            log_time=ns)
 
     def _arena(self, balls: Sequence[ArenaBall], ns: int, ts: Timestamp) -> None:
         """The walls and the balls on the floor, written every tick.

@@ -140,8 +140,10 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
     failure = result.failure
     why = None if failure is None or failure.true_at is None else (failure.true_at,
                                                                     failure.believed_at)
+    ellipses = [(t.believed[:2], t.cov) for t in result.trace[::30]  # one a second
+                if t.believed is not None and t.cov is not None]
     draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed,
-                    stalls, why)
+                    stalls, why, ellipses)
 
 
 Link = Literal["tcp", "local"]

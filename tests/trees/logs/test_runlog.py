@@ -26,7 +26,8 @@ SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/camera/detections": "foxglove.ImageAnnotations",
            "/detections": "foxglove.SceneUpdate", "/arena": "foxglove.SceneUpdate",
            "/tf": "foxglove.FrameTransforms", "/pose/believed": "foxglove.PoseInFrame",
-           "/pose/true": "foxglove.PoseInFrame", "/tree": "corral.Tree",
+           "/pose/true": "foxglove.PoseInFrame", "/pose/uncertainty": "foxglove.SceneUpdate",
+           "/tree": "corral.Tree",
            "/command": "corral.Command", "/health": "corral.Health",
            "/camera/floor": "corral.Floor", "/mission": "corral.Mission",
            "/tick": "corral.Tick", "/run": "corral.Run"}
@@ -63,7 +64,7 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
                   "/camera/detections", "/pose/true", "/mission", "/tick"):
         assert counts[topic] == ticks, topic
     assert counts["/run"] == 1
-    assert counts["/pose/believed"] == ticks  # Localise writes a pose from the first tick
+    assert counts["/pose/believed"] == counts["/pose/uncertainty"] == ticks  # from the first
     frames = result.robot.camera.delivered  # the frames that reached the controller
     assert counts["/camera/image"] == counts["/camera/calibration"] == frames > 0
     assert counts["/camera/floor"] >= 0.9 * ticks  # every tick once a frame came
