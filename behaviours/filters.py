@@ -52,7 +52,9 @@ class KeepOffRed:
     """Takes out the translation toward a red ball that is already near the body.
 
     "Near" is the ball's centre within ``keep_off_m`` of the body's outline (the margin
-    includes the ball's radius). What it does not do, on purpose:
+    includes the ball's radius), plus how far the body runs on toward it after the motion is
+    taken out (its speed toward the ball × the drive's latency and response). What it does
+    not do, on purpose:
 
     - turns pass unfiltered: the turning behaviours keep their own clearance
       (``sweep_clear_m``), and a turn held back would leave a search turning for ever;
@@ -64,22 +66,31 @@ class KeepOffRed:
     """
 
     name = "Keep off red balls"
-    reads = (RED_MEMORY,)
+    reads = (RED_MEMORY, DRIVE_LAG)
 
-    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings) -> None:
-        self.avoid = avoid
+    def __init__(self, avoid: AvoidSettings, arena: ArenaSettings,
+                 drive: DriveCalibration | None = None) -> None:
+        """``drive``: the gap grows by the run-on of its lag at the speed toward the ball."""
+        self.avoid, self.cal = avoid, drive
         self.half_length, self.half_width = arena.body_length_m / 2, arena.body_width_m / 2
 
     def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
         """``cmd`` less its translation toward each red ball near the outline."""
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         forward, left = cmd.forward, cmd.left
+        cal = self.cal
+        lag = 0.0 if cal is None else \
+            cal.lag_s + max(0.0, float(values.get(DRIVE_LAG) or 0.0))  # type: ignore[arg-type]
         for px, py in reds:
             qx, qy = nearest_on_box((px, py), self.half_length, self.half_width)
             distance = math.hypot(px - qx, py - qy)
-            if distance >= self.avoid.keep_off_m or distance == 0.0:
+            if distance == 0.0:
                 continue
             nx, ny = (px - qx) / distance, (py - qy) / distance  # from the body to the ball
+            speed = 0.0 if cal is None else \
+                forward * cal.forward_full_mps * nx + left * cal.lateral_full_mps * ny
+            if distance >= self.avoid.keep_off_m + max(0.0, speed) * lag:
+                continue  # the body would run on less than the gap after the motion stops
             toward = forward * nx + left * ny
             if toward > 0.0:
                 forward, left = forward - toward * nx, left - toward * ny

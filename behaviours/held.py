@@ -197,16 +197,25 @@ class SearchFromVantage(MissionBehaviour):
         return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
                                self.fetch.match_m)
 
-    def plan(self, pose: Pose2) -> None:
-        """Plans the way to the first vantage point not yet looked from."""
-        grid = clearance_grid(self.reds(pose), self.arena, self.route)
-        self.points = (plan_route(pose.xy, self.left[0], self.route.waypoint_m, grid) or
-                       (pose.xy, self.left[0]))[1:]  # the first is where it stands
+    def plan(self, pose: Pose2) -> bool:
+        """Plans the way to the first vantage point not yet looked from; False if there is none.
+
+        A vantage point within the route's clearance of a red ball is no place to turn (the
+        body's corners sweep it), and one no route reaches is not driven to straight.
+        """
+        reds = self.reds(pose)
+        if any(distance(r, self.left[0]) < self.route.red_clear_m for r in reds):
+            return False
+        route = plan_route(pose.xy, self.left[0], self.route.waypoint_m,
+                           clearance_grid(reds, self.arena, self.route))
+        self.points = () if route is None else route[1:]  # the first is where it stands
+        return route is not None
 
     def next_point(self, pose: Pose2) -> None:
-        """Takes the nearest vantage point not yet looked from, and plans the way there."""
+        """Takes the nearest vantage point not yet looked from that a route reaches."""
         self.left.sort(key=lambda p: distance(p, pose.xy))
-        self.plan(pose)
+        while self.left and not self.plan(pose):
+            self.left.pop(0)
         self.turned = 0.0
 
     def update(self) -> Status:
@@ -226,15 +235,21 @@ class SearchFromVantage(MissionBehaviour):
             return Status.RUNNING
         while self.points and distance(pose.xy, self.points[0]) <= cfg.waypoint_m:
             self.points = self.points[1:]
-        if self.points and path_blocked((pose.xy, *self.points), self.reds(pose), cfg.blocked_m):
-            self.plan(pose)  # a red ball seen on the way: round it
+        if self.points and path_blocked((pose.xy, *self.points), self.reds(pose), cfg.blocked_m) \
+                and not self.plan(pose):  # a red ball seen on the way: round it, or the next
+            self.left.pop(0)
+            if self.left:
+                self.next_point(pose)
+            self.drive()
+            return Status.RUNNING
         if self.points:
             forward, left, turn = steer(self.cal, cfg, pose, self.points[0], self.points[0])
             self.drive(forward=forward, left=left, turn=turn)
             self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
             return Status.RUNNING
         self.turned += self.cal.turn_rate(self.fetch.turn_speed) * min(dt, 0.5)
-        if self.turned >= math.radians(self.fetch.look_deg):
+        near = any(math.hypot(*r) < cfg.red_clear_m for r in self.bb.get(RED_MEMORY))
+        if self.turned >= math.radians(self.fetch.look_deg) or near:  # a red ball beside: on
             self.left.pop(0)
             if self.left:
                 self.next_point(pose)

@@ -4,8 +4,10 @@ Each case is a folder that ``corral bench --failures`` wrote and a person kept: 
 (scenario.yaml), the robot it failed on (world.yaml: the drawn profile, model perception)
 and case.yaml (the post-mortem's class and evidence when it was mined, and where it came
 from). Each runs through the whole tree. A case that still fails is a strict expected
-failure, so the suite notices the change that fixes it; one that fails must fail with the
-class it was mined for, or the post-mortem has changed its mind.
+failure, so the suite notices the change that fixes it; one that fails must fail as
+case.yaml says: as mined, or, once a change moved it, as its ``now`` records (a case fixed
+for its class that fails another way), or the post-mortem has changed its mind. A case
+whose case.yaml says ``fixed`` (by what) must succeed.
 """
 
 from __future__ import annotations
@@ -25,11 +27,14 @@ from corral.trees.tools.postmortem import CLASSES
 from tests.files import SCENARIOS
 
 CORPUS = SCENARIOS / "failures"
-FIXED: set[str] = set()  # cases a change has fixed: they must now succeed
 
 
 def _case(folder: Path) -> dict:
     return yaml.safe_load((folder / "case.yaml").read_text())
+
+
+FIXED = {p.name for p in CORPUS.iterdir() if p.is_dir() and _case(p).get("fixed")}
+"""Cases a change has fixed: they must now succeed."""
 
 
 @functools.cache
@@ -70,6 +75,7 @@ def test_a_mined_failure_that_still_fails_fails_as_it_was_mined(folder):
     """The same run, to the bit, as when it was mined: its class and evidence unchanged."""
     result, case = run_case(folder), _case(folder)
     if not result.summary["success"]:
+        assert folder.name not in FIXED
+        now = case.get("now", case)
         assert result.failure is not None
-        assert (result.failure.kind, result.failure.evidence) == (case["class"],
-                                                                  case["evidence"])
+        assert (result.failure.kind, result.failure.evidence) == (now["class"], now["evidence"])
