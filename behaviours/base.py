@@ -81,6 +81,24 @@ class Odometry:
         self.per_lag = cal.motion(*self.dspeed, dt, gains)
         return cal.motion(*self.speed, dt, gains)
 
+    def coast(self, gains: tuple[float, float, float] = (1.0, 1.0, 1.0),
+              response_s: float | None = None, dt: float = 1 / 30) -> tuple[float, float, float]:
+        """How far the body still moves (forward m, left m, turn rad) if STOP is sent from now.
+
+        The commands already on their way reach the wheels first, then the wheels slow down
+        with their response: where a lagging robot must stop commanding to end on its mark.
+        """
+        ghost = Odometry(self.cal, self.last or 0.0)
+        ghost.speed, ghost.acting, ghost.sent = self.speed, self.acting, deque(self.sent)
+        tau = self.cal.response_time_s if response_s is None else response_s
+        total = [0.0, 0.0, 0.0]
+        t = ghost.last or 0.0
+        for _ in range(int((self.cal.latency_s + 5 * tau) / dt) + 1):
+            t += dt
+            step = ghost(t, MotionCommand(), gains, response_s)
+            total = [a + b for a, b in zip(total, step, strict=True)]
+        return (total[0], total[1], total[2])
+
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):
     """A behaviour of the mission: reads the clock and the Observation.

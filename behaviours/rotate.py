@@ -6,7 +6,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     DRIVE_GAINS,
     DRIVE_LAG,
@@ -20,6 +20,7 @@ from corral.behaviours.blackboard import (
 from corral.behaviours.plan import planned_target
 from corral.behaviours.settings import DriveCalibration, RotateSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
+from corral.transport.codec import MotionCommand
 
 HOME = -1
 
@@ -53,12 +54,13 @@ class RotateRoughAngle(MissionBehaviour):
         self.rate = drive.turn_rate(rotate.speed)
         self.cal = drive
         self.turning = 0.0  # the turn command sent last tick, fraction
+        self.wheels = Odometry(drive)  # what its own commands have set the wheels doing
         self.end, self.deadline = 0.0, 0.0
         self.aim: Point | None = None  # where the body moves toward while it turns, world
 
     def initialise(self) -> None:
         """Aims the turn, or resumes one a halt interrupted."""
-        self.turning = 0.0
+        self.turning, self.wheels = 0.0, Odometry(self.cal, self.now)
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         self.aim = self.aim_point()
@@ -125,15 +127,15 @@ class RotateRoughAngle(MissionBehaviour):
                 if self.aim is None or math.dist(p, self.aim) > 1e-6]
 
     def coast(self) -> float:
-        """How far (rad) the body turns on after its turn command stops: rate × lag.
+        """How far (rad) the body turns on if its turn command stops now.
 
-        The command reaches the wheels after the latency, and they slow with their response
-        time (calibrated, plus what the pose filter learned): at the last command's rate, the
-        body turns on about rate × (latency + response).
+        The commands on their way reach the wheels after the latency, and the wheels slow
+        with their response time (calibrated, plus what the pose filter learned).
         """
-        lag = self.cal.lag_s + max(0.0, float(self.bb.get(DRIVE_LAG) or 0.0))
-        return self.cal.turn_rate(self.turning) * math.copysign(1.0, self.turning) * \
-            self.bb.get(DRIVE_GAINS)[2] * lag
+        response = self.cal.response_time_s + max(0.0, float(self.bb.get(DRIVE_LAG) or 0.0))
+        gains = self.bb.get(DRIVE_GAINS)
+        self.wheels(self.now, MotionCommand(turn=self.turning), gains, response)
+        return self.wheels.coast(gains, response)[2]
 
     def update(self) -> Status:
         """Turns until the heading it will coast to faces the aim, or out of time."""

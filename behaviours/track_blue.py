@@ -58,7 +58,7 @@ class TrackBlue(MissionBehaviour):
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
         self.margins = margins
-        self.blind = [0.0, 0.0, 0.0]  # |forward|, |left| m and |turn| rad since last seen
+        self.blind = [0.0, 0.0, 0.0]  # since last seen: |forward|, |left|, |turn| × range, m
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
         self.pushed: Point | None = None  # the pushed ball, dead-reckoned once out of view
@@ -115,15 +115,14 @@ class TrackBlue(MissionBehaviour):
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
 
         Each gain's σ (the pose filter's) times the motion made since the camera last saw
-        the ball: a weak or a lagging drive leaves the ball farther out than the commands say.
+        the ball (a turn by the ball's range then): a weak or a lagging drive leaves the
+        ball farther out, or aside, than the commands say.
         """
         if self.margins is None:
             return 0.0, 0.0
         sf, sl, st = self.bb.get(GAINS_SIGMA) or (0.0, 0.0, 0.0)
-        ahead = self.pushed[0] if self.pushed is not None else 0.0
         k = self.margins.sigmas
-        return (k * sf * self.blind[0],
-                k * math.hypot(sl * self.blind[1], st * self.blind[2] * ahead))
+        return (k * sf * self.blind[0], k * math.hypot(sl * self.blind[1], st * self.blind[2]))
 
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre.
@@ -137,7 +136,7 @@ class TrackBlue(MissionBehaviour):
         dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS))
         self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
         self.blind = [self.blind[0] + abs(dx), self.blind[1] + abs(dy),
-                      self.blind[2] + abs(dyaw)]
+                      self.blind[2] + abs(dyaw) * max(0.0, self.pushed[0])]
         seen = [b for b in self.obs.blue if b.x <= track.near_m
                 and math.dist(b.xy, self.pushed) <= track.lock_m]
         if seen:  # only the ball being pushed: one farther on would pull the mouth off it

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import py_trees
+import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
@@ -262,3 +263,31 @@ def test_blue_in_view_is_a_condition_on_this_tick_s_observation(board):
     assert board.tick(in_view) == (Status.FAILURE, STOP)
     board.see(blue=[(1.0, 0.2)])
     assert board.tick(in_view) == (Status.SUCCESS, STOP)  # it never commands
+
+
+@pytest.mark.parametrize("doubt", [0.02, 0.30])
+def test_a_push_the_filter_doubts_is_unsure_and_looked_at(b, doubt):
+    """The ball was seen centred to the edge of the view, but the turn before the push was
+    still dying out as the push went blind: with the turn gain doubted by 30 %, where that
+    motion put the ball is not sure to be in the mouth, so the pick-up is unsure and Check
+    pick-up backs off to look; with the gain known to 2 %, the pick-up is sure."""
+    from corral.behaviours.blackboard import GAINS_SIGMA
+    from corral.transport.codec import MotionCommand
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.plan()
+    board.set(GAINS_SIGMA, (0.02, 0.02, doubt))
+    track = TrackBlue(0, b.track, b.drive, start=b.arena.start, margins=b.margins)
+    board.set(K.SENT, MotionCommand(turn=0.6))  # the rough turn's last tick
+    board.see(blue=[(b.track.near_m - 0.05, 0.0)])
+    for _ in range(int(10 / board.dt)):
+        if board.tick(track)[0] != Status.RUNNING:
+            break
+        board.see()  # under the camera from the first push tick
+    held = board.get(K.HELD)
+    assert len(held) == 1 and held[0].sure == (doubt < 0.1)
+    if held[0].sure:
+        return
+    check = CheckPickup(b.fetch, b.memory, "Check pick-up 1")
+    status, cmd = board.tick(check)
+    assert status == Status.RUNNING and cmd.forward < 0  # backs off to look at the place

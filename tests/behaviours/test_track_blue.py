@@ -178,3 +178,33 @@ def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
     while (status := board.tick(track)[0]) == Status.RUNNING:
         pass
     assert status == Status.SUCCESS and board.get(K.COLLECTED) == 2
+
+
+@pytest.mark.parametrize("margins", [True, False], ids=["held-to-its-doubt", "to-its-mean"])
+def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b, margins):
+    """Wheels 15 % weak (not yet learned), 0.35 s response, 0.1 s latency (calibrated): the
+    push holds its dead-reckoned ball to k σ of the forward gain's doubt over the blind
+    travel, and ends with the ball truly ``push_past_m`` past the mouth's middle, as the push
+    means to; pushed by the mean alone, it stops short of that."""
+    from tests.behaviour_harness import Board
+
+    from corral.perception.geometry import to_frame
+    wheels = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
+    board = Board(drive=wheels, wheels=wheels, gains=(0.85, 1.0, 1.0))
+    board.plan()
+    board.set(K.GAINS_SIGMA, (0.12, 0.12, 0.12))  # the pose filter's doubt, early on
+    track = TrackBlue(0, b.track, wheels, margins=b.margins if margins else None)
+    ball = (0.45 + 0.58, 0.0)  # just inside the near band, ahead
+    status = Status.RUNNING
+    for _ in range(int(10 / board.dt)):
+        pose = board.get(K.POSE)
+        seen = to_frame(ball, pose[:2], pose[2])
+        board.see(blue=[seen] if seen[0] >= 0.55 else [])  # the camera's blind zone
+        status = board.tick(track)[0]
+        if status != Status.RUNNING or board.get(K.COLLECTED):
+            break
+    pose = board.get(K.POSE)  # where the push ended (what comes next may back off)
+    ahead = to_frame(ball, pose[:2], pose[2])[0]
+    assert board.get(K.COLLECTED) == 1
+    past = b.track.mouth_x_m - b.track.push_past_m  # where the push means the ball to be
+    assert (ahead <= past) == margins
