@@ -186,9 +186,8 @@ def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b
     push holds its dead-reckoned ball to k σ of the forward gain's doubt over the blind
     travel, and ends with the ball truly ``push_past_m`` past the mouth's middle, as the push
     means to; pushed by the mean alone, it stops short of that."""
-    from tests.behaviour_harness import Board
-
     from corral.perception.geometry import to_frame
+    from tests.behaviour_harness import Board
     wheels = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
     board = Board(drive=wheels, wheels=wheels, gains=(0.85, 1.0, 1.0))
     board.plan()
