@@ -117,6 +117,18 @@ class Leg(MissionBehaviour):
         return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
                                self.fetch.match_m)
 
+    def other_blues(self, target: Point) -> list[Point]:
+        """The planned blue balls not taken in, but the target: a route keeps off them too.
+
+        Brushed, a ball rolls away from where the plan and the landmarks have it.
+        """
+        plan, start = self.bb.get(PLAN), self.arena.start
+        if plan is None:
+            return []
+        taken = self.bb.get(TAKEN)
+        world = [start.apply(t) for k, t in enumerate(plan.targets) if k not in taken]
+        return [p for p in world if distance(p, target) > self.fetch.match_m]
+
     def current(self) -> Route:
         """This leg's route so far (a route of another leg is not this one's)."""
         route = self.bb.get(ROUTE)
@@ -204,7 +216,8 @@ class FollowRoute(Leg):
         why, self.last = self.why_plan(r, here, target, reds), here
         if why is not None:
             points = plan_route(here, target, self.reach,
-                                clearance_grid(reds, self.arena, cfg, r.keep_out, extra))
+                                clearance_grid(reds, self.arena, cfg,
+                                               (*r.keep_out, *self.other_blues(target)), extra))
             if points is None:
                 return self.hand_over(r, target, "no route", pose)
             r = Route(self.tag, points, target, r.replans + 1, r.forced, r.keep_out, r.stalls)

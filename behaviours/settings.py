@@ -125,6 +125,17 @@ class MarginSettings:
 
 
 @dataclass(frozen=True)
+class FixPoseSettings:
+    """Config key ``behaviours.fix_pose``: FixPose, looking for landmarks before guessing."""
+    lost_m: float = field(metadata={"range": (0.01, 5.0)})
+    found_m: float = field(metadata={"range": (0.01, 5.0)})
+    look_deg: float = field(metadata={"range": (10.0, 720.0)})
+    turn_speed: float = field(metadata={"range": (0.05, 1.0)})
+    again_factor: float = field(metadata={"range": (1.0, 10.0)})
+    clear_m: float = field(metadata={"range": (0.0, 2.0)})
+
+
+@dataclass(frozen=True)
 class SafetySettings:
     """Config key ``behaviours.safety``."""
     max_observation_age_s: float = field(metadata={"range": (0.01, 10.0)})
@@ -350,6 +361,7 @@ class BehaviourSettings:
     arena: ArenaSettings
     localise: LocaliseSettings
     margins: MarginSettings
+    fix_pose: FixPoseSettings
     memory: MemorySettings
     safety: SafetySettings
     rotate: RotateSettings

@@ -136,6 +136,13 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
   margins:                    # the gaps kept off the walls (KeepOffWalls, routes) and off red balls on a route grow with the pose's uncertainty
     sigmas: 2.0               # each gap is its base plus this many σ of the pose toward the thing kept off, count
     cap_m: 0.10               # ... σ counted up to this (beyond it the pose is lost, and wider gaps would shut every way), m
+  fix_pose:                   # FixPose: a leg whose pose is too unsure looks for landmarks first
+    lost_m: 0.15              # the pose's largest σ past this (a little over margins.cap_m: the gaps no longer cover it), m
+    found_m: 0.06             # ... it turns toward the basket until σ is under this, m
+    look_deg: 360.0           # ... or it has turned this far (then the leg goes on), deg
+    turn_speed: 0.35          # ... at this turn command, fraction
+    again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
+    clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg

@@ -23,6 +23,7 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             │   └── Collect ball i (Sequence, memory)
             │       ├── Rotate to ball i
             │       └── Approach ball i (Selector: the first child that runs drives)
+            │           ├── Fix the pose i — σ too large to pass safely: look for landmarks
             │           ├── Unstick i — wanted motion, no progress: step out a free way
             │           ├── Progress guard i — a leg that stalls is put on a route
             │           ├── FollowRoute i — a route round the red balls it remembers
@@ -48,13 +49,14 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             ├── Rotate home
             ├── Approach the basket
             │   ├── At the basket?
+            │   ├── Fix the pose home
             │   ├── Unstick home
             │   ├── Progress guard home
             │   ├── FollowRoute home
             │   ├── AvoidRed home
             │   ├── AlignToGoal — square up on the two green balls
             │   ├── Back off the basket — too near to see the green balls
-            │   └── SearchGoal
+            │   └── SearchGoal — never gives up: looks again from farther off
             └── Release
 
     AvoidRed <leg> (SuccessIsFailure: a dodge done lets the leg's next child drive)
@@ -94,6 +96,7 @@ from corral.behaviours.avoid_red import avoid_red
 from corral.behaviours.back_off import BackOff
 from corral.behaviours.ball_done import BallDone
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
+from corral.behaviours.fix_pose import FixPose
 from corral.behaviours.held import (
     AllHeld,
     BlueInView,
@@ -118,10 +121,12 @@ from corral.trees.settings import Settings
 
 
 def leg(leg: int | str, settings: Settings) -> list[py_trees.behaviour.Behaviour]:
-    """The first children of a leg's approach: Unstick, the progress guard, the route."""
+    """The first children of a leg's approach: FixPose, Unstick, the progress guard, the route."""
     p = settings.behaviours
     tag = leg if isinstance(leg, str) else f"{leg + 1}"
-    return [Unstick(p.progress, tag=tag, index=leg if isinstance(leg, int) else None,
+    return [FixPose(p.fix_pose, (p.arena.green_x_m, 0.0), tag,
+                    p.drive.turn_rate(p.fix_pose.turn_speed)),
+            Unstick(p.progress, tag=tag, index=leg if isinstance(leg, int) else None,
                     drive=p.drive, arena=p.arena, clear_m=p.avoid.keep_off_m),
             ProgressGuard(leg, p.route, p.arena, p.align, p.fetch),
             FollowRoute(leg, p.route, p.drive, p.arena, p.align, p.fetch, p.margins),

@@ -1,0 +1,63 @@
+"""FixPose: when the pose is too unsure to pass red balls and walls safely, look first.
+
+The gaps to red balls and walls grow with the pose's σ (MarginSettings), up to a cap;
+beyond it a wider gap would shut every way, and driving on would be guessing. So a leg
+whose pose is that unsure first turns on the spot toward the basket (its two green balls
+fix the pose alone) until a fix brings σ down, or it has turned ``look_deg``; then the leg
+goes on either way, and the pose must grow by ``again_factor`` before it looks again.
+"""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.blackboard import POSE, POSE_COV, PUSHING, RED_MEMORY
+from corral.behaviours.settings import FixPoseSettings
+from corral.perception.geometry import Point, Pose2, sigma_max
+
+
+class FixPose(MissionBehaviour):
+    """RUNNING while turning to find landmarks; FAILURE (the leg drives) when sure enough."""
+
+    stage = "search"
+    reads = (POSE, POSE_COV, RED_MEMORY, PUSHING)
+
+    def __init__(self, fix: FixPoseSettings, basket: Point, tag: str, turn_rate: float) -> None:
+        """``turn_rate``: rad/s at ``fix.turn_speed`` (the drive's calibration)."""
+        super().__init__(f"Fix the pose {tag}")
+        self.fix, self.basket, self.rate = fix, basket, turn_rate
+        self.turned, self.last = 0.0, 0.0
+        self.looking = False
+        self.looked_at: float | None = None  # σ when it last gave up looking, m
+
+    def needed(self, sigma: float) -> bool:
+        """True when σ is past the limit (and grown well past where it last gave up)."""
+        if sigma <= self.fix.lost_m:
+            self.looked_at = None
+            return False
+        return self.looked_at is None or sigma > self.looked_at * self.fix.again_factor
+
+    def update(self) -> Status:
+        """Turns toward the basket while σ is over ``found_m``; FAILURE when not needed."""
+        pose, sigma = self.bb.get(POSE), sigma_max(self.bb.get(POSE_COV))
+        near_red = any(math.hypot(*r) < self.fix.clear_m for r in self.bb.get(RED_MEMORY))
+        if pose is None or self.bb.get(PUSHING) or near_red or \
+                not (self.looking or self.needed(sigma)):
+            self.looking = False
+            return Status.FAILURE
+        if not self.looking:
+            self.looking, self.turned, self.last = True, 0.0, self.now
+        self.turned += self.rate * (self.now - self.last)
+        self.last = self.now
+        if sigma <= self.fix.found_m or self.turned >= math.radians(self.fix.look_deg):
+            if sigma > self.fix.found_m:
+                self.looked_at = sigma  # none in view: go on, and do not look again at once
+            self.looking = False
+            return Status.FAILURE
+        rel = Pose2(*pose).relative(self.basket)
+        self.drive(turn=math.copysign(self.fix.turn_speed, math.atan2(rel[1], rel[0])))
+        self.feedback_message = f"σ {sigma:.2f} m: looking for landmarks"
+        return Status.RUNNING
