@@ -2,9 +2,11 @@
 
 The gaps to red balls and walls grow with the pose's σ (MarginSettings), up to a cap;
 beyond it a wider gap would shut every way, and driving on would be guessing. So a leg
-whose pose is that unsure first turns on the spot toward the basket (its two green balls
-fix the pose alone) until a fix brings σ down, or it has turned ``look_deg``; then the leg
-goes on either way, and the pose must grow by ``again_factor`` before it looks again.
+whose pose is that unsure, with a red ball or a wall within ``near_m``, first turns on the
+spot toward the basket (its two green balls fix the pose alone) until a fix brings σ down,
+or it has turned ``look_deg``; then the leg goes on either way, and the pose must grow by
+``again_factor`` before it looks again. In the open, an unsure pose costs nothing yet: the
+leg drives on, and the landmarks it meets fix it.
 """
 
 from __future__ import annotations
@@ -15,8 +17,8 @@ from py_trees.common import Status
 
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import POSE, POSE_COV, PUSHING, RED_MEMORY
-from corral.behaviours.settings import FixPoseSettings
-from corral.perception.geometry import Point, Pose2, sigma_max
+from corral.behaviours.settings import ArenaSettings, FixPoseSettings
+from corral.perception.geometry import Pose2, sigma_max
 
 
 class FixPose(MissionBehaviour):
@@ -25,10 +27,12 @@ class FixPose(MissionBehaviour):
     stage = "search"
     reads = (POSE, POSE_COV, RED_MEMORY, PUSHING)
 
-    def __init__(self, fix: FixPoseSettings, basket: Point, tag: str, turn_rate: float) -> None:
+    def __init__(self, fix: FixPoseSettings, arena: ArenaSettings, tag: str,
+                 turn_rate: float) -> None:
         """``turn_rate``: rad/s at ``fix.turn_speed`` (the drive's calibration)."""
         super().__init__(f"Fix the pose {tag}")
-        self.fix, self.basket, self.rate = fix, basket, turn_rate
+        self.fix, self.arena, self.rate = fix, arena, turn_rate
+        self.basket = (arena.green_x_m, 0.0)
         self.turned, self.last = 0.0, 0.0
         self.looking = False
         self.looked_at: float | None = None  # σ when it last gave up looking, m
@@ -40,12 +44,19 @@ class FixPose(MissionBehaviour):
             return False
         return self.looked_at is None or sigma > self.looked_at * self.fix.again_factor
 
+    def near(self, pose: Pose2) -> bool:
+        """True with a red ball, or a wall by the pose, within ``near_m`` of the body."""
+        arena, reach = self.arena, self.fix.near_m + self.arena.body_length_m / 2
+        half = arena.width_m / 2
+        walls = min(pose.x, arena.length_m - pose.x, half - pose.y, half + pose.y)
+        return walls < reach or any(math.hypot(*r) < reach for r in self.bb.get(RED_MEMORY))
+
     def update(self) -> Status:
         """Turns toward the basket while σ is over ``found_m``; FAILURE when not needed."""
         pose, sigma = self.bb.get(POSE), sigma_max(self.bb.get(POSE_COV))
         near_red = any(math.hypot(*r) < self.fix.clear_m for r in self.bb.get(RED_MEMORY))
-        if pose is None or self.bb.get(PUSHING) or near_red or \
-                not (self.looking or self.needed(sigma)):
+        if pose is None or self.bb.get(PUSHING) or near_red or not (
+                self.looking or self.needed(sigma) and self.near(Pose2(*pose))):
             self.looking = False
             return Status.FAILURE
         if not self.looking:

@@ -133,6 +133,7 @@ class FixPoseSettings:
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     again_factor: float = field(metadata={"range": (1.0, 10.0)})
     clear_m: float = field(metadata={"range": (0.0, 2.0)})
+    near_m: float = field(metadata={"range": (0.0, 5.0)})
 
 
 @dataclass(frozen=True)

@@ -139,10 +139,11 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
   fix_pose:                   # FixPose: a leg whose pose is too unsure looks for landmarks first
     lost_m: 0.15              # the pose's largest σ past this (a little over margins.cap_m: the gaps no longer cover it), m
     found_m: 0.06             # ... it turns toward the basket until σ is under this, m
-    look_deg: 360.0           # ... or it has turned this far (then the leg goes on), deg
+    look_deg: 270.0           # ... or it has turned this far (then the leg goes on), deg
     turn_speed: 0.35          # ... at this turn command, fraction
     again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
     clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
+    near_m: 0.5               # it looks only with a red ball or a wall (by the pose) this near the body's front; in the open the leg drives on, m
   memory:                     # RememberRed: red balls kept after they leave the view
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg

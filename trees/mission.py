@@ -6,7 +6,8 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
 
     Mission (Parallel: every child every tick; done when Safely is)
     ├── Confirm balls — only balls seen in enough recent frames reach the decisions
-    ├── Localise — dead reckoning from the known start, corrected by the landmarks seen
+    ├── Localise — a pose filter: the commands through the wheels' lag, corrected by the
+    │   landmarks seen; the pose with its covariance, the drive's gains and response
     ├── Remember red balls — seen, kept by the pose in the blind zone, the survey's by pose
     ├── Watch pick-ups — a ball seen on the floor where one was taken in is missing
     └── Safely (Selector)
@@ -36,6 +37,7 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             │   ├── Every ball held?
             │   ├── Until all held (SuccessIsRunning)
             │   │   └── Fetch the rest
+            │   │       ├── Fix the pose fetch
             │   │       ├── Unstick fetch
             │   │       ├── Progress guard fetch
             │   │       ├── FollowRoute fetch — a route to a ball known missing
@@ -74,8 +76,10 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
 
     After the tree, in the runner's path to the wheels (never applied to STOP):
     Slow near red balls: a red ball near the path ahead caps the forward command
-    Keep off red balls: the motion toward a red ball beside the body is taken out
-    Keep off the walls: the motion toward a near wall is taken out of the command
+    Keep off red balls: the motion toward a red ball beside the body is taken out, with
+    room for the run-on of the wheels' lag
+    Keep off the walls: the motion toward a near wall is taken out of the command, with
+    room for the run-on and k σ of the pose toward the wall
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
 safety guard halts the run and later lets it go, finished steps pass at once and the
@@ -124,8 +128,7 @@ def leg(leg: int | str, settings: Settings) -> list[py_trees.behaviour.Behaviour
     """The first children of a leg's approach: FixPose, Unstick, the progress guard, the route."""
     p = settings.behaviours
     tag = leg if isinstance(leg, str) else f"{leg + 1}"
-    return [FixPose(p.fix_pose, (p.arena.green_x_m, 0.0), tag,
-                    p.drive.turn_rate(p.fix_pose.turn_speed)),
+    return [FixPose(p.fix_pose, p.arena, tag, p.drive.turn_rate(p.fix_pose.turn_speed)),
             Unstick(p.progress, tag=tag, index=leg if isinstance(leg, int) else None,
                     drive=p.drive, arena=p.arena, clear_m=p.avoid.keep_off_m),
             ProgressGuard(leg, p.route, p.arena, p.align, p.fetch),

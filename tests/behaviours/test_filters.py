@@ -146,3 +146,23 @@ def test_a_stop_before_a_red_ball_lands_short_of_it_on_slow_wheels(b):
     ball_radius = 0.0375
     assert gaps["calibrated"] > ball_radius + 0.02
     assert gaps["uncalibrated"] < ball_radius  # touched
+
+
+def test_the_wall_gap_widens_with_the_pose_s_sigma_toward_the_wall(b):
+    """The same place and command: sure of its pose, the body may close on the wall; unsure
+    (σ 5 cm toward it), the motion toward it is taken out 2σ sooner; unsure only along the
+    wall, nothing changes."""
+    from corral.behaviours.filters import KeepOffWalls
+    keep = KeepOffWalls(b.arena, b.drive, b.margins)
+    gap = b.arena.wall_margin_m + 0.05  # outside the base margin, a slow sideways creep
+    pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - gap, 0.0)
+    cmd = MotionCommand(left=0.05)
+    sure = ((1e-6, 0.0, 0.0), (0.0, 1e-6, 0.0), (0.0, 0.0, 1e-6))
+    across = ((1e-6, 0.0, 0.0), (0.0, 0.05 ** 2, 0.0), (0.0, 0.0, 1e-6))
+    along = ((0.05 ** 2, 0.0, 0.0), (0.0, 1e-6, 0.0), (0.0, 0.0, 1e-6))
+    assert keep(cmd, {K.POSE: pose, K.POSE_COV: sure}) is cmd
+    assert keep(cmd, {K.POSE: pose, K.POSE_COV: along}) is cmd
+    assert keep(cmd, {K.POSE: pose, K.POSE_COV: across}).left <= 0.0
+    assert b.margins.extra(across, (0.0, 1.0)) == pytest.approx(b.margins.sigmas * 0.05)
+    huge = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))  # lost: the cap holds
+    assert b.margins.extra(huge) == pytest.approx(b.margins.sigmas * b.margins.cap_m)

@@ -3,6 +3,8 @@ and the legs."""
 
 from __future__ import annotations
 
+import math
+
 from corral.behaviours.algorithms.routes import (
     clearance_grid,
     path_blocked,
@@ -70,3 +72,14 @@ def test_a_leg_is_straight_when_clear_and_longer_round_a_screen(b):
     assert round_it is not None and round_it > distance(a, t) + 0.3
     assert straight_clear(a, t, [(3.0, 1.2)], b.route.pass_m)
     assert not straight_clear(a, t, SCREEN, b.route.pass_m)
+
+
+def test_the_route_s_gaps_widen_with_the_pose_s_sigma(b):
+    """Cells free with a sure pose are shut when the pose is unsure by 2σ = 10 cm."""
+    sure = clearance_grid(SCREEN, b.arena, b.route)
+    unsure = clearance_grid(SCREEN, b.arena, b.route, extra_m=0.10)
+    assert (unsure.free <= sure.free).all() and unsure.free.sum() < sure.free.sum()
+    cx, cy = SCREEN[0]
+    for grid, clear in ((sure, b.route.red_clear_m), (unsure, b.route.red_clear_m + 0.10)):
+        free = [grid.centre((i, j)) for i, j in zip(*grid.free.nonzero(), strict=True)]
+        assert min(math.hypot(x - cx, y - cy) for x, y in free) >= clear

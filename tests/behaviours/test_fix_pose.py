@@ -1,0 +1,62 @@
+"""FixPose alone (behaviours/fix_pose.py): too unsure to pass safely, it looks first."""
+
+from __future__ import annotations
+
+import math
+
+from py_trees.common import Status
+
+from corral.behaviours import blackboard as K
+from corral.behaviours.fix_pose import FixPose
+
+
+def _cov(sigma):
+    return ((sigma * sigma, 0.0, 0.0), (0.0, sigma * sigma, 0.0), (0.0, 0.0, 1e-4))
+
+
+def _fix(b):
+    return FixPose(b.fix_pose, b.arena, "1", b.drive.turn_rate(b.fix_pose.turn_speed))
+
+
+def test_a_sure_pose_lets_the_leg_drive(b, board):
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m / 2))
+    assert board.tick(_fix(b))[0] == Status.FAILURE
+
+
+def test_an_unsure_pose_in_the_open_drives_on(b, board):
+    board.set(K.POSE, (2.5, 0.0, 0.0))  # nothing near to keep off
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    assert board.tick(_fix(b))[0] == Status.FAILURE
+
+
+def test_an_unsure_pose_turns_toward_the_basket_until_a_fix_brings_sigma_down(b, board):
+    board.set(K.POSE, (3.0, -1.0, 0.0))  # near the wall; the basket behind, on the left
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    fix = _fix(b)
+    status, cmd = board.tick(fix)
+    assert status == Status.RUNNING and cmd.turn == b.fix_pose.turn_speed
+    assert cmd.forward == cmd.left == 0.0
+    board.set(K.POSE_COV, _cov((b.fix_pose.lost_m + b.fix_pose.found_m) / 2))
+    assert board.tick(fix)[0] == Status.RUNNING  # under the limit, not yet found
+    board.set(K.POSE_COV, _cov(b.fix_pose.found_m / 2))  # the green balls came into view
+    assert board.tick(fix)[0] == Status.FAILURE
+
+
+def test_a_look_that_finds_nothing_ends_and_waits_for_the_pose_to_grow(b, board):
+    board.set(K.POSE, (4.5, 0.0, 0.0))  # near the end wall
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    fix = _fix(b)
+    ticks = 0
+    while board.tick(fix)[0] == Status.RUNNING:
+        ticks += 1
+    turned = ticks * board.dt * b.drive.turn_rate(b.fix_pose.turn_speed)
+    assert math.degrees(turned) >= b.fix_pose.look_deg - 5
+    assert board.tick(fix)[0] == Status.FAILURE  # the same doubt: the leg goes on
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2 * b.fix_pose.again_factor * 1.1))
+    assert board.tick(fix)[0] == Status.RUNNING  # grown: it looks again
+
+
+def test_it_never_turns_on_the_spot_beside_a_red_ball(b, board):
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    board.set(K.RED_MEMORY, ((0.1, 0.25),))
+    assert board.tick(_fix(b))[0] == Status.FAILURE
