@@ -137,9 +137,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sigmas: 2.0               # each gap is its base plus this many σ of the pose toward the thing kept off, count
     cap_m: 0.10               # ... σ counted up to this (beyond it the pose is lost, and wider gaps would shut every way), m
   fix_pose:                   # FixPose: a leg whose pose is too unsure looks for landmarks first
-    lost_m: 0.15              # the pose's largest σ past this (a little over margins.cap_m: the gaps no longer cover it), m
-    found_m: 0.06             # ... it turns toward the basket until σ is under this, m
-    look_deg: 270.0           # ... or it has turned this far (then the leg goes on), deg
+    lost_m: 0.20              # the pose's largest σ past this (twice margins.cap_m: the gaps cover half of it), m
+    found_m: 0.08             # ... it turns toward the basket until σ is under this, m
+    look_deg: 180.0           # ... or it has turned this far (then the leg goes on), deg
     turn_speed: 0.35          # ... at this turn command, fraction
     again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
     clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
