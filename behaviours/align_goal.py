@@ -11,15 +11,8 @@ import math
 import py_trees
 from py_trees.common import Status
 
-from corral.behaviours.base import Condition, MissionBehaviour, Odometry, clamp
-from corral.behaviours.blackboard import (
-    DRIVE_GAINS,
-    DRIVE_LAG,
-    FINAL_LEFT,
-    LIFTED_AT,
-    POSE,
-    SENT,
-)
+from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
 from corral.behaviours.settings import AlignSettings, ArenaSettings, DriveCalibration
 from corral.perception.geometry import to_frame
 
@@ -38,7 +31,7 @@ class AlignToGoal(MissionBehaviour):
     """
 
     stage = "home"
-    reads = (FINAL_LEFT, DRIVE_GAINS, POSE, SENT, LIFTED_AT, DRIVE_LAG)
+    reads = (FINAL_LEFT, DRIVE_GAINS, POSE, SENT, LIFTED_AT)
     writes = (FINAL_LEFT, LIFTED_AT)
 
     def __init__(self, align: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
@@ -46,30 +39,21 @@ class AlignToGoal(MissionBehaviour):
         super().__init__(name)
         self.align, self.cal, self.arena = align, drive, arena
         self.final_until: float | None = None
-        self.wheels = Odometry(drive)  # what the commands sent have set the wheels doing
 
     def initialise(self) -> None:
-        """Resumes a final approach that a halt interrupted; the wheels at the last command."""
-        self.wheels = Odometry(self.cal, self.now, self.bb.get(SENT))
+        """Resumes a final approach that a halt interrupted."""
         left = self.bb.get(FINAL_LEFT)
         self.final_until = None if left is None else self.now + left
 
     def final_time(self, ahead_m: float) -> float:
         """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead.
 
-        At the learned forward gain, less what the body still travels once it is told to stop
-        (the commands on their way, and the wheels' speed running down: ``Odometry.coast``).
-        From rest that is nothing (the start's lag and the stop's run-on cancel); at speed,
-        the run-on of latency + response.
+        When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
+        now: at the learned forward gain, less the wheels' run-on after the stop.
         """
-        align, cal, gains = self.align, self.cal, self.bb.get(DRIVE_GAINS)
-        speed = align.approach_speed * cal.forward_full_mps * gains[0]
-        coast = self.wheels.coast(gains, self.response())[0]
-        return self.now + max(0.0, ahead_m - align.final_range_m - coast) / speed
-
-    def response(self) -> float:
-        """The wheels' response time: calibrated, plus what the pose filter learned, s."""
-        return max(0.0, self.cal.response_time_s + float(self.bb.get(DRIVE_LAG) or 0.0))
+        align, cal = self.align, self.cal
+        speed = align.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return self.now + max(0.0, ahead_m - align.final_range_m) / speed - cal.response_time_s
 
     def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
         """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame).
@@ -89,7 +73,6 @@ class AlignToGoal(MissionBehaviour):
     def update(self) -> Status:
         """Heads for, squares up on, or drives the final approach to the green balls."""
         align = self.align
-        self.wheels(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS), self.response())
         greens = sorted(self.obs.green, key=lambda b: -b.y)  # left first
         distant = bool(greens) and sum(b.x for b in greens) / len(greens) > align.far_m
         self.stage = "home" if self.final_until is None and distant else "squaring up"

@@ -145,8 +145,7 @@ KEYS: tuple[Key, ...] = (
     Key(GAINS_SIGMA, "tuple[float, float, float]", ("Localise",), ("TrackBlue",),
         "how unsure the pose filter is of each drive gain (forward, lateral, turn), σ: the"
         " push's account of a ball out of view holds to it"),
-    Key(DRIVE_LAG, float, ("Localise",),
-        ("AlignToGoal", "KeepOffRed", "KeepOffWalls", "RotateRoughAngle"),
+    Key(DRIVE_LAG, float, ("Localise",), ("KeepOffRed", "KeepOffWalls", "RotateRoughAngle"),
         "how much later than calibrated (latency and response) the wheels answer, s: the"
         " pose filter learns it; braking for a wall begins that much sooner"),
     Key(YAW_DRIFT, float, ("Localise",), (),

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import pytest
 from py_trees.common import Status
@@ -42,40 +41,26 @@ def test_align_final_approach_to_the_basket(b, board):
         ticks += 1
     assert status == Status.SUCCESS
     speed = b.align.approach_speed * b.drive.forward_full_mps
-    # from rest: the wheels' lag at the start and their run-on after the stop cancel
-    assert ticks == pytest.approx((0.7 - b.align.final_range_m) / speed / board.dt, abs=1.01)
+    run_on = b.drive.response_time_s  # the wheels run on after the stop
+    assert ticks == pytest.approx(((0.7 - b.align.final_range_m) / speed - run_on) / board.dt,
+                                  abs=1.01)
 
 
-@pytest.mark.parametrize(("response", "latency"), [(0.15, 0.03), (0.35, 0.10)])
-def test_the_final_approach_ends_at_its_range_once_the_lagging_body_has_run_on(b, response,
-                                                                               latency):
-    """Wheels that lag (as calibrated), the approach begun at speed from 0.9 m, the green
-    balls seen until 0.55 m: once the body has run on to rest, they stand final_range_m
-    ahead, whatever the lag."""
-    from tests.behaviour_harness import Board
-
-    from corral.perception.geometry import to_frame
-    wheels = dataclasses.replace(b.drive, response_time_s=response, latency_s=latency)
-    board = Board(drive=wheels, wheels=wheels)
-    board.set(K.POSE, (0.95, 0.0, math.pi))  # facing the basket, its green balls 0.9 m ahead
-    greens = [(b.arena.green_x_m, y) for y in (0.3, -0.3)]
-    for _ in range(20):  # already at the approach speed, before the hand-off
-        board.move(MotionCommand(forward=b.align.approach_speed))
-        board.now += board.dt
-    board.set(K.SENT, MotionCommand(forward=b.align.approach_speed))
-    align = AlignToGoal(b.align, wheels, b.arena)
-    status = Status.RUNNING
-    while status == Status.RUNNING:
-        pose = board.get(K.POSE)
-        seen = [to_frame(g, pose[:2], pose[2]) for g in greens]
-        board.see(green=[p for p in seen if p[0] >= 0.55])
-        status = board.tick(align)[0]
-    for _ in range(60):  # two seconds of STOP: the body runs on to rest
-        board.move(MotionCommand())
-        board.now += board.dt
-    ahead = board.get(K.POSE)[0] - b.arena.green_x_m
+def test_align_final_approach_is_timed_from_the_green_balls_while_they_are_seen(b, board):
+    """A drive faster than its calibration: the green balls come nearer than the timer
+    expects; the approach stops by what is seen, not by the time set at the hand-off."""
+    align = AlignToGoal(b.align, b.drive, b.arena)
+    board.see(green=[(0.7, 0.3), (0.7, -0.3)])
+    board.tick(align)
+    board.see(green=[(0.5, 0.3), (0.5, -0.3)])  # 0.2 m nearer, one tick later
+    status, ticks = board.tick(align)[0], 1
+    board.see()
+    while (status := board.tick(align)[0]) == Status.RUNNING:
+        ticks += 1
     assert status == Status.SUCCESS
-    assert ahead == pytest.approx(b.align.final_range_m, abs=0.02)
+    speed = b.align.approach_speed * b.drive.forward_full_mps
+    assert ticks == pytest.approx(((0.5 - b.align.final_range_m) / speed
+                                   - b.drive.response_time_s) / board.dt, abs=1.01)
 
 
 def test_align_with_one_green_ball_aims_beside_it(b, board):
