@@ -322,8 +322,8 @@ def report(test: CalibrateDriveRun, configured: DriveCalibration) -> list[str]:
     if fit.dead_band is not None:
         true_band = "" if test.true_dead_band is None else f" (true {test.true_dead_band:.3f})"
         lines.append(f"dead band: the robot first moved at a forward command of "
-                     f"{fit.dead_band:.3f}{true_band}; reported only, the controller does not "
-                     "use it")
+                     f"{fit.dead_band:.3f}{true_band}; the overlay carries it (the odometry "
+                     "takes smaller commands as no motion)")
     if fit.coupling:
         cells = ["  ".join(f"{v:+.3f}" for v in row) for row in fit.coupling]
         lines.append("cross-coupling, travel per unit commanded (rows: forward, left, turn "
@@ -341,7 +341,9 @@ def overlay(fit: DriveFit) -> str:
             f"    forward_full_mps: {fit.forward.speed:.4f}\n"
             f"    lateral_full_mps: {fit.left.speed:.4f}\n"
             f"    turn_full_deg_s: {fit.turn.speed:.3f}\n"
-            f"    response_time_s: {fit.response_time_s:.3f}\n")
+            f"    response_time_s: {fit.response_time_s:.3f}\n"
+            f"    latency_s: {max(0.0, fit.dead_time_s):.3f}\n"
+            + ("" if fit.dead_band is None else f"    dead_band: {fit.dead_band:.3f}\n"))
 
 
 def write_overlay(path: Path, fit: DriveFit) -> None:

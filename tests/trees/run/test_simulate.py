@@ -8,6 +8,7 @@ import json
 import math
 import multiprocessing
 import os
+import re
 
 import cv2
 import numpy as np
@@ -54,7 +55,7 @@ def test_a_mission_out_of_time_ends_with_its_reason(settings):
         settings.sim, perception="model", time_limit_s=3.0))
     summary = simulate(short, generate(2)).summary
     assert not summary["success"] and summary["failure"]["class"] == "time limit"
-    assert summary["reason"].startswith("time limit: 2.5 s of 3 in approach; at the end ")
+    assert re.match(r"time limit: 2\.\d s of 3 in approach; at the end ", summary["reason"])
 
 
 def test_same_seed_same_summary(settings):

@@ -137,6 +137,7 @@ def test_the_cli_writes_an_overlay_corral_loads(tmp_path):
     drive = load_settings(out).behaviours.drive
     assert drive != load_settings().behaviours.drive
     assert 0.3 < drive.forward_full_mps < 0.7
+    assert "latency_s:" in out.read_text() and 0.0 <= drive.latency_s <= 0.3  # its dead time
 
 
 SPENT = EVALUATION_SEEDS[0].start + 400  # a spent evaluation arena: refused

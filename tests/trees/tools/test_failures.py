@@ -11,7 +11,8 @@ from corral.trees.tools.failures import SAME_RUN
 from tests.command import corral
 from tests.files import SCENARIOS
 
-CASE = min(p for p in (SCENARIOS / "failures").iterdir() if p.is_dir())  # a mined failure
+CASE = min(p for p in (SCENARIOS / "failures").iterdir()  # a mined failure, still failing
+           if p.is_dir() and not yaml.safe_load((p / "case.yaml").read_text()).get("fixed"))
 
 
 def test_a_failed_run_s_folder_makes_the_same_run_again_through_corral_sim(tmp_path):
