@@ -120,7 +120,7 @@ KEYS: tuple[Key, ...] = (
         "(one seen in few frames only for a second)"),
     Key(POSE, "Pose2 | None", ("Localise",),
         ("AlignToGoal", "BackOff", "CheckPickup", "Detour", "FixPose", "FollowRoute",
-         "KeepOffWalls", "LaneDodge", "Localise", "ProgressGuard", "RememberRed",
+         "KeepOffWalls", "LaneDodge", "Localise", "ProgressGuard", "Release", "RememberRed",
          "RotateRoughAngle", "SearchBlue", "SearchFromVantage", "SearchGoal", "SideOpen",
          "TrackBlue", "Unstick", "WatchPickups"),
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),

@@ -316,6 +316,8 @@ class ReleaseSettings:
     push_s: float = field(metadata={"range": (0.0, 10.0)})
     push_speed: float = field(metadata={"range": (0.0, 1.0)})
     reverse_s: float = field(metadata={"range": (0.0, 20.0)})
+    front_within_m: float = field(metadata={"range": (0.0, 2.0)})
+    reach_max_s: float = field(metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)

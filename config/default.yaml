@@ -294,6 +294,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     push_s: 0.4               # pushing in with the module up, the roller already reversing, s
     push_speed: 0.15          # forward command of the push-in, fraction
     reverse_s: 1.5            # roller reversed, from the moment the module is up, s
+    front_within_m: 0.22      # the roller reverses once the body's front is this near the basket wall by the pose (the mouth, 0.04 behind it, then inside the 0.30 the basket takes); until then it pushes in, m
+    reach_max_s: 1.5          # ... for at most this long, s
 
 myrio:                        # TCP link to the NI myRIO
   host: 172.16.0.1            # myRIO address (the PC is the TCP client)

@@ -190,7 +190,7 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         fetch_the_rest(settings),
         RotateRoughAngle(HOME, parts.rotate, parts.drive, basket=basket),
         home,
-        Release(parts.release)])
+        Release(parts.release, parts.arena)])
     safely = Selector("Safely", memory=False, children=[guard, run])
     return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
                                                                         synchronise=False),

@@ -42,3 +42,22 @@ def test_release_lifts_pushes_reverses(b, board):
     assert MotionCommand(lift=1.0, roller=1.0) in phases
     reversing = sum(1 for c in phases if c.roller == 1.0)
     assert reversing == pytest.approx(b.release.reverse_s / board.dt, abs=1.01)
+
+
+def test_release_pushes_in_to_the_basket_before_it_lets_the_balls_go(b):
+    """The final approach ended with the body short of the basket (slow wheels still
+    running on, or a keep-off that stopped it early): the release pushes in with the roller
+    still, and reverses it only once the front is, by the pose, at the basket wall."""
+    import dataclasses
+    import math
+
+    from tests.behaviour_harness import Board
+    board = Board(drive=dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0))
+    board.set(K.POSE, (0.5, 0.0, math.pi))  # the front 0.3 m from the basket wall
+    board.set(K.LIFTED_AT, board.now - b.release.lift_s)
+    board.set(K.SENT, MotionCommand(forward=1.0, lift=1.0))
+    release = Release(b.release, b.arena)
+    while (cmd := board.tick(release)[1]).roller == 0.0:
+        assert cmd.forward == b.release.push_speed and cmd.lift == 1.0
+    front = board.get(K.POSE)[0] - b.arena.body_length_m / 2
+    assert front <= b.release.front_within_m + 0.01  # let go at the basket, not short of it
