@@ -79,8 +79,7 @@ class KeepOffRed:
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         forward, left = cmd.forward, cmd.left
         cal = self.cal
-        lag = 0.0 if cal is None else \
-            cal.lag_s + max(0.0, float(values.get(DRIVE_LAG) or 0.0))  # type: ignore[arg-type]
+        lag = 0.0 if cal is None else cal.lag_with(values.get(DRIVE_LAG))
         for px, py in reds:
             qx, qy = nearest_on_box((px, py), self.half_length, self.half_width)
             distance = math.hypot(px - qx, py - qy)
@@ -135,7 +134,7 @@ class KeepOffWalls:
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
             speed = -(forward * self.cal.forward_full_mps * bx +
                       left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
-            lag = self.cal.lag_s + max(0.0, float(values.get(DRIVE_LAG) or 0.0))  # type: ignore[arg-type]
+            lag = self.cal.lag_with(values.get(DRIVE_LAG))
             run_on = max(0.0, speed) * (lag + arena.run_on_s)
             near = gap(wall, body)
             margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(

@@ -28,6 +28,13 @@ class DriveCalibration:
         """How long a change of command takes to show in the body's speed: latency + response."""
         return self.latency_s + self.response_time_s
 
+    def lag_with(self, learned: object) -> float:
+        """``lag_s`` plus the learned response error (``/mission/drive_lag``) when slower, s.
+
+        What a motion taken out now runs on for: the keep-off filters brake that soon.
+        """
+        return self.lag_s + max(0.0, float(learned or 0.0))  # type: ignore[arg-type]
+
     def full_speeds(self) -> dict[str, float]:
         """Each axis's speed at full scale, SI: forward and left m/s, turn rad/s."""
         return {"forward": self.forward_full_mps, "left": self.lateral_full_mps,
