@@ -8,9 +8,11 @@ and pairs the runs (trees/tools/compare.py).
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from corral.trees.cli.options import WORLD_HELP, add_config, add_ray, settings_from, with_overrides
 from corral.trees.settings import SettingsError
@@ -56,6 +58,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "runs.json (its --out) with these settings, and pair the runs: the "
                         "flips each way with their classes, McNemar's exact p, the paired "
                         "time difference")
+    p.add_argument("--allow-other-robots", action="store_true",
+                   help="with --compare: pair the runs even where the settings give an arena "
+                        "another robot than the earlier bench's (refused otherwise); the "
+                        "report then says how many pairs are unlike")
     p.add_argument("--link", choices=("local", "tcp"), default="local",
                    help="the controller's myRIO link: local (in-process, the same frames, "
                         "default) or tcp (loopback, as corral sim); the same runs to the bit")
@@ -81,8 +87,6 @@ def _overlay(args: argparse.Namespace) -> dict[str, Any]:
 
 def _earlier(args: argparse.Namespace) -> dict[str, list[dict[str, Any]]]:
     """``--compare``'s runs.json, checked; its arenas and world replace the options."""
-    import json
-
     given = [f"--{k}" for k in FROM_RUNS if getattr(args, k) is not None]
     if given:
         raise SettingsError(f"bench --compare: {given[0]} comes from {args.compare} "
@@ -134,48 +138,81 @@ def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any
         [arena_of(r) for r in earlier[planners[0]]], planners
 
 
+def _check_pairs(earlier: dict[str, list[dict[str, Any]]], settings: Any,
+                 scenarios: list[Any], args: argparse.Namespace) -> None:
+    """Refuses (one line, the first arena named) a rerun whose robot differs from the earlier's.
+
+    A ``--config`` that touches ``sim.`` draws each robot anew: the pair would be two robots.
+    """
+    from corral.trees.tools.bench import expected_profile, robot_settings
+
+    if args.allow_other_robots:
+        return
+    robot = robot_settings(settings.sim)
+    for run, scenario in zip(next(iter(earlier.values())), scenarios, strict=True):
+        differs = run.get("profile") != expected_profile(settings.sim, scenario)
+        if not differs and "robot" in run:
+            differs = json.loads(json.dumps(robot)) != run["robot"]
+        if differs:
+            raise SettingsError(f"bench --compare: arena {run['scenario']} would run on another "
+                                f"robot than in {args.compare} (the settings change "
+                                "sim.*); pass --allow-other-robots to pair them anyway")
+
+
 def handle(args: argparse.Namespace) -> int:
     """Runs the missions in parallel and prints their table (or JSON).
 
-    --out writes the pictures, --failures a folder per failed run, --compare the pairing.
+    The figures (runs.json, table.md, the table or JSON) are written and printed first; then
+    --compare's pairing, --failures' folders, and last the pictures, each of which can only
+    cost a warning line. With --json, stdout holds the JSON alone.
     """
-    import json
-
-    from corral.trees.tools.bench import run_bench, stats, table, write_outputs
+    from corral.trees.tools.bench import run_bench, stats, table, write_figures, write_pictures
 
     earlier = _earlier(args) if args.compare else None
     settings, scenarios, planners = _what_to_run(args, earlier)
     if args.jobs < 1:
         raise SettingsError("bench: --jobs takes a whole number of at least 1")
+    if earlier is not None:
+        _check_pairs(earlier, settings, scenarios, args)
+    notes = sys.stderr if args.json else sys.stdout  # every line that is not the JSON
     out = Path(args.out) if args.out else None
     runs_by_planner = run_bench(settings, scenarios, planners, args.jobs, out, ray=args.ray,
                                 link=args.link)
     if out is not None:
-        write_outputs(runs_by_planner, out)
+        write_figures(runs_by_planner, out)
     if args.json:
-        print(json.dumps({p: stats(runs) for p, runs in runs_by_planner.items()}))
+        print(json.dumps({p: stats(runs) for p, runs in runs_by_planner.items()}), flush=True)
     else:
         print(f"{len(scenarios)} arenas, {settings.sim.perception} perception, "
               f"{settings.sim.world} world")
-        print(table(runs_by_planner), end="")
-        if out is not None:
-            print(f"runs: {out / 'runs.json'}  histogram: {out / 'histogram.png'}  "
-                  f"stages: {out / 'stages.png'}  worst runs: {out / 'worst.png'}")
+        print(table(runs_by_planner), end="", flush=True)
     if earlier is not None:
-        from corral.trees.tools.compare import compare, report
-
-        for planner in planners:
-            text = report(compare(earlier[planner], runs_by_planner[planner]),
-                          f"{planner}, against {args.compare}")
-            print(text, end="")
-            for folder in (f for f in (out, args.failures) if f is not None):
-                Path(folder).mkdir(parents=True, exist_ok=True)
-                (Path(folder) / f"compare-{planner}.md").write_text(text)
+        _compare(args, earlier, runs_by_planner, out, notes)
     if args.failures:
         from corral.trees.tools.failures import write_failures
 
         folders = write_failures(runs_by_planner, settings, Path(args.failures), args.jobs,
                                  _overlay(args), args.ray)
         print(f"failures: {len(folders)} folders in {args.failures} "
-              "(each: postmortem.md says how to make it again)")
+              "(each: postmortem.md says how to make it again)", file=notes)
+    if out is not None:
+        drawn = write_pictures(runs_by_planner, out)
+        print(f"runs: {out / 'runs.json'}  table: {out / 'table.md'}  pictures: "
+              f"{', '.join(str(p) for p in drawn) or 'none'}", file=notes)
     return 0
+
+
+def _compare(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any]]],
+             runs_by_planner: dict[str, list[dict[str, Any]]], out: Path | None,
+             notes: TextIO) -> None:
+    """--compare's report per planner, printed to ``notes`` and written beside the figures."""
+    from corral.trees.tools.compare import compare, report, unlike_robots
+
+    for planner in earlier:
+        unlike = unlike_robots(earlier[planner], runs_by_planner[planner])
+        text = report(compare(earlier[planner], runs_by_planner[planner]),
+                      f"{planner}, against {args.compare}", unlike)
+        print(text, end="", file=notes)
+        for folder in (f for f in (out, args.failures) if f is not None):
+            Path(folder).mkdir(parents=True, exist_ok=True)
+            (Path(folder) / f"compare-{planner}.md").write_text(text)

@@ -23,6 +23,7 @@ import cv2
 import numpy as np
 
 from corral.behaviours.base import STAGES
+from corral.sim.config import SimSettings
 from corral.sim.oracle import envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, generate, load_scenario
 from corral.trees.settings import Settings
@@ -62,7 +63,8 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "red_touched": sum(r["red_touched"] for r in runs),
             "red_collected": sum(r["red_collected"] for r in runs),
             "wall_hits": sum(r["wall_hits"] for r in runs),
-            "stuck_at_limit": sum(1 for r in runs if r["reason"].startswith("time limit")
+            "stuck_at_limit": sum(1 for r in runs if not r["success"]
+                                  and failure_class(r) == "time limit"
                                   and r.get("still_at_end_s", 0.0) > 5.0),
             "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
             "failures": dict(Counter(failure_class(r) for r in runs if not r["success"])),
@@ -103,6 +105,21 @@ def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
             for k in names} if runs else {}
 
 
+def robot_settings(sim: SimSettings) -> dict[str, Any]:
+    """The simulated robot's own settings: two runs pair only if these agree.
+
+    ``sim`` less the world's name, the perception and the fault profiles (a run records its
+    drawn profile apart).
+    """
+    return {f.name: getattr(sim, f.name) for f in dataclasses.fields(sim)
+            if f.name not in ("perception", "world", "worlds")}
+
+
+def expected_profile(sim: SimSettings, scenario: Scenario) -> dict[str, Any] | None:
+    """The fault profile a run of ``scenario`` will be drawn with, as its summary records it."""
+    return None if sim.world == "ideal" else dataclasses.asdict(sim.profile_for(scenario.seed))
+
+
 def _worker_core() -> int:
     """This pool worker's own core: worker k (from 1) on core k - 1, round the machine's cores.
 
@@ -134,7 +151,7 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[s
     gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)  # this run's drive
     greedy = order_time(scenario, envelope(scenario, settings.sim, gains), nearest_first(scenario))
     return {**result.summary, "perception": settings.sim.perception,
-            "arena": scenario.to_yaml(),
+            "arena": scenario.to_yaml(), "robot": robot_settings(settings.sim),
             "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
             "bound_nearest_first_s": round(greedy, 3),
             "still_at_end_s": round(end_t - moved_t, 3),
@@ -312,19 +329,34 @@ def stage_bars(bars: dict[str, dict[str, float]], path: Path,
     cv2.imwrite(str(path), img)
 
 
+def tile(pictures: list[np.ndarray], columns: int = 2, width: int = 600) -> np.ndarray | None:
+    """Pictures of any sizes as one grid (None for no picture).
+
+    Each is scaled to ``width`` and padded white to its row's tallest; the last row is
+    filled with white.
+    """
+    scaled = [cv2.resize(t, (width, max(1, round(width * t.shape[0] / t.shape[1]))))
+              for t in pictures]
+    if not scaled:
+        return None
+    rows = []
+    for i in range(0, len(scaled), columns):
+        row = scaled[i:i + columns]
+        height = max(t.shape[0] for t in row)
+        row += [np.full((height, width, 3), 255, np.uint8)] * (columns - len(row))
+        rows.append(np.hstack([cv2.copyMakeBorder(t, 0, height - t.shape[0], 0, 0,
+                                                  cv2.BORDER_CONSTANT, value=(255, 255, 255))
+                               for t in row]))
+    return np.vstack(rows)
+
+
 def worst_grid(runs: list[dict[str, Any]], path: Path, count: int = 6) -> None:
     """The worst runs' trajectory pictures, failures first, then the slowest."""
     ranked = sorted((r for r in runs if r.get("picture")),
                     key=lambda r: (r["success"], -r["time_s"]))[:count]
-    tiles = [cv2.imread(r["picture"]) for r in ranked]
-    tiles = [cv2.resize(t, (600, int(600 * t.shape[0] / t.shape[1]))) for t in tiles
-             if t is not None]
-    if not tiles:
-        return
-    while len(tiles) % 2:
-        tiles.append(np.full_like(tiles[0], 255))
-    rows = [np.hstack(tiles[i:i + 2]) for i in range(0, len(tiles), 2)]
-    cv2.imwrite(str(path), np.vstack(rows))
+    grid = tile([t for t in (cv2.imread(r["picture"]) for r in ranked) if t is not None])
+    if grid is not None:
+        cv2.imwrite(str(path), grid)
 
 
 def scenarios_from(count: int, seed: int, folder: str | None) -> list[Scenario]:
@@ -344,11 +376,38 @@ def write_runs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> N
     (out / "runs.json").write_text(json.dumps(runs_by_planner, indent=1) + "\n")
 
 
-def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
-    """Writes runs.json, table.md, histogram.png, stages.png and worst.png to ``out``."""
+def write_figures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -> None:
+    """``out/runs.json`` and ``out/table.md``: the figures, written before any picture."""
     write_runs(runs_by_planner, out)
-    histogram(runs_by_planner, out / "histogram.png")
-    stage_bars({p: stage_means(runs) for p, runs in runs_by_planner.items()},
-               out / "stages.png")
-    worst_grid([r for runs in runs_by_planner.values() for r in runs], out / "worst.png")
     (out / "table.md").write_text(table(runs_by_planner))
+
+
+def write_pictures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
+                   stream: TextIO = sys.stderr) -> list[Path]:
+    """histogram.png, stages.png and worst.png in ``out``; the ones written.
+
+    A picture that fails costs one warning line on ``stream``, never the others or the
+    figures (written first, by ``write_figures``).
+    """
+    every = [r for runs in runs_by_planner.values() for r in runs]
+    drawings = {"histogram.png": lambda p: histogram(runs_by_planner, p),
+                "stages.png": lambda p: stage_bars(
+                    {k: stage_means(runs) for k, runs in runs_by_planner.items()}, p),
+                "worst.png": lambda p: worst_grid(every, p)}
+    written = []
+    for name, draw in drawings.items():
+        try:
+            draw(out / name)
+        except Exception as exc:  # noqa: BLE001 - a picture never costs the bench its figures
+            stream.write(f"bench: warning: {out / name} not drawn ({type(exc).__name__}: "
+                         f"{exc})\n")
+        else:
+            written.append(out / name)
+    return written
+
+
+def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
+                  stream: TextIO = sys.stderr) -> list[Path]:
+    """The figures (runs.json, table.md), then the pictures; the pictures written."""
+    write_figures(runs_by_planner, out)
+    return write_pictures(runs_by_planner, out, stream)

@@ -92,13 +92,37 @@ def compare(before: list[dict[str, Any]], after: list[dict[str, Any]]) -> Compar
                       sum(b["success"] for b, _ in pairs), sum(a["success"] for _, a in pairs))
 
 
-def report(c: Comparison, label: str = "") -> str:
-    """The printed comparison: success each way, the flips with their classes, p, time."""
+def unlike_robots(before: list[dict[str, Any]], after: list[dict[str, Any]]) -> int:
+    """How many pairs ran on two different robots (``robots_differ``)."""
+    old = {r["scenario"]: r for r in before}
+    return sum(1 for r in after if r["scenario"] in old and robots_differ(old[r["scenario"]], r))
+
+
+def robots_differ(before: dict[str, Any], after: dict[str, Any]) -> bool:
+    """Whether two runs' robots differ.
+
+    Their drawn profiles differ, or, where both runs recorded it, ``robot``: the simulated
+    robot's own settings (its speeds, body, response, camera noise).
+    """
+    if before.get("profile") != after.get("profile"):
+        return True
+    return "robot" in before and "robot" in after and before["robot"] != after["robot"]
+
+
+def report(c: Comparison, label: str = "", unlike: int = 0) -> str:
+    """The printed comparison: success each way, the flips with their classes, p, time.
+
+    ``unlike``: pairs whose two runs had different robots (allowed by the caller); said first.
+    """
     def listed(flips: list[tuple[str, str]]) -> str:
         return "; ".join(f"{name.removeprefix('seed-')} ({kind})" for name, kind in flips) \
             or "none"
     t = c.time
-    lines = [f"paired comparison{f' ({label})' if label else ''} on {c.pairs} arenas:",
+    lines = [f"paired comparison{f' ({label})' if label else ''} on {c.pairs} arenas:"]
+    if unlike:
+        lines.append(f"  NOT PAIRED LIKE WITH LIKE: {unlike} of {c.pairs} pairs ran on two "
+                     "different robots (--allow-other-robots); a flip may be the robot's")
+    lines += [
              f"  success before {c.before_success}, now {c.after_success} "
              f"({c.after_success - c.before_success:+d})",
              f"  fixed {len(c.fixed)}: {listed(c.fixed)}",

@@ -184,3 +184,55 @@ def test_bench_s_default_arenas_are_tuning_arenas():
     arenas = range(DEFAULTS["seed"], DEFAULTS["seed"] + DEFAULTS["count"])
     assert is_tuning_seed(arenas.start) and is_tuning_seed(arenas[-1])
     assert not any(is_evaluation_seed(seed) for seed in arenas)
+
+
+def test_pictures_of_different_sizes_tile():
+    """Trajectory pictures 443 and 455 rows high once crashed np.hstack after every mission."""
+    from corral.trees.tools.bench import tile
+    pictures = [np.zeros((443, 600, 3), np.uint8), np.zeros((455, 600, 3), np.uint8),
+                np.zeros((300, 900, 3), np.uint8)]
+    grid = tile(pictures)
+    assert grid is not None and grid.shape == (455 + 600 * 300 // 900, 1200, 3)
+    assert tile([]) is None
+
+
+def test_a_failing_picture_costs_one_warning_line_and_nothing_else(tmp_path, monkeypatch):
+    import io
+
+    from corral.trees.tools import bench
+    runs = {"optimal": [{"success": True, "time_s": 20.0, "red_touched": 0, "red_collected": 0,
+                         "wall_hits": 0, "reason": "ok", "bound_s": 10.0,
+                         "scenario": "seed-1", "ticks": 600, "picture": None}]}
+
+    def broken(*_args):
+        raise ValueError("all the input array dimensions except for the concatenation axis")
+    monkeypatch.setattr(bench, "histogram", broken)
+    stream = io.StringIO()
+    written = bench.write_outputs(runs, tmp_path, stream)
+    assert stream.getvalue().count("\n") == 1 and "histogram.png not drawn" in stream.getvalue()
+    assert (tmp_path / "runs.json").is_file() and (tmp_path / "table.md").is_file()
+    assert tmp_path / "stages.png" in written and tmp_path / "histogram.png" not in written
+
+
+def test_bench_out_with_pictures_of_different_sizes_writes_everything_and_json_alone(tmp_path):
+    """Two real runs on arenas of other shapes: their trajectory pictures differ in size."""
+    arenas = tmp_path / "arenas"
+    arenas.mkdir()
+    text = (SCENARIOS / "report2019.yaml").read_text()
+    (arenas / "long.yaml").write_text(text.replace("name: report2019", "name: long"))
+    (arenas / "square.yaml").write_text(
+        text.replace("name: report2019", "name: square")
+        .replace("{length_m: 5.0, width_m: 3.0}", "{length_m: 5.0, width_m: 4.5}"))
+    out = tmp_path / "out"
+    proc = subprocess.run([*CORRAL, "bench", "--scenarios", str(arenas), "--jobs", "2",
+                           "--out", str(out), "--json"], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert set(json.loads(proc.stdout)) == {"optimal"}  # stdout is the JSON alone
+    runs = json.loads((out / "runs.json").read_text())["optimal"]
+    import cv2
+    heights = {cv2.imread(r["picture"]).shape[0] for r in runs}
+    assert len(heights) == 2, heights  # the pictures do differ
+    for name in ("table.md", "histogram.png", "stages.png", "worst.png"):
+        assert (out / name).stat().st_size > 100, name
+    assert "warning" not in proc.stderr

@@ -93,3 +93,28 @@ def test_bench_compare_takes_its_arenas_from_the_runs_and_refuses_a_second_sourc
     assert "--world comes from" in proc.stderr
     proc = corral("bench", "--compare", str(tmp_path / "none.json"))
     assert proc.returncode == 2 and "none.json" in proc.stderr
+
+
+def test_bench_compare_refuses_a_pair_of_two_robots_unless_told_and_then_says_so(tmp_path):
+    """A --config that touches sim.* draws each arena's robot anew: the pair is two robots."""
+    first = tmp_path / "first"
+    proc = corral("bench", "--count", "2", "--seed", "10030", "--world", "varied", "--jobs",
+                  "2", "--failures", str(first))
+    assert proc.returncode == 0, proc.stderr
+    other = tmp_path / "other-robots.yaml"
+    other.write_text("sim:\n  worlds:\n    varied:\n      high:\n        gain_forward: 1.3\n")
+    refused = corral("bench", "--compare", str(first / "runs.json"), "--config", str(other),
+                     "--jobs", "2")
+    assert refused.returncode == 2 and refused.stderr.count("\n") == 1, refused.stderr
+    assert "arena seed-10030 would run on another robot" in refused.stderr
+    assert "bench: 1/" not in refused.stderr  # refused before any mission ran
+    body = tmp_path / "wider-body.yaml"
+    body.write_text("sim:\n  body_width_m: 0.32\n")  # the robot's own settings, not a profile
+    refused = corral("bench", "--compare", str(first / "runs.json"), "--config", str(body))
+    assert refused.returncode == 2 and "seed-10030" in refused.stderr
+    allowed = corral("bench", "--compare", str(first / "runs.json"), "--config", str(other),
+                     "--jobs", "2", "--allow-other-robots")
+    assert allowed.returncode == 0, allowed.stderr
+    assert "NOT PAIRED LIKE WITH LIKE: 2 of 2 pairs ran on two different robots" in allowed.stdout
+    same = corral("bench", "--compare", str(first / "runs.json"), "--jobs", "2")
+    assert same.returncode == 0 and "NOT PAIRED" not in same.stdout
