@@ -182,6 +182,9 @@ class Localise(MissionBehaviour):
         most matches agree, if at least ``search_min_matches`` spread ones do.
         """
         localise, best = self.localise, []
+        seen = sum(b.range <= localise.max_range_m for c in COLORS for b in getattr(obs, c))
+        if seen < localise.search_min_matches:
+            return best  # too few balls in range for any heading to gather enough
         steps = int(localise.search_deg / localise.search_step_deg)
         for k in sorted(range(-steps, steps + 1), key=abs)[1:]:
             turned = Pose2(pose[0], pose[1], pose[2] + math.radians(k * localise.search_step_deg))

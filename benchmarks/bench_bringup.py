@@ -26,6 +26,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from goals import Goals  # noqa: E402
+
 from corral.transport.codec import STOP, decode, raw_values, recv_frame  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
 from tests.command import CORRAL  # noqa: E402
@@ -34,7 +36,7 @@ KEYS = (("w", "forward", 1), ("s", "forward", -1), ("a", "left", 1), ("d", "left
         ("q", "turn", 1), ("e", "turn", -1))
 
 
-def teleop() -> None:
+def teleop(goals: Goals) -> None:
     fmap = load_settings().myrio.frame
     server = socket.create_server(("127.0.0.1", 0))
     frames: list[tuple[float, bytes]] = []
@@ -87,19 +89,25 @@ def teleop() -> None:
     os.close(master)
     span = frames[-1][0] - frames[0][0]
     gaps = [b[0] - a[0] for a, b in zip(frames, frames[1:], strict=False)]
-    print(f"teleop: {len(frames)} frames in {span:.2f} s = {len(frames) / span:.1f} Hz "
-          f"(goal ≥ 20 Hz); longest gap {1000 * max(gaps):.0f} ms")
+    rate = len(frames) / span
+    print(f"teleop: {len(frames)} frames in {span:.2f} s = {rate:.1f} Hz "
+          f"(goal ≥ 20 Hz: {goals.check(rate >= 20, 'teleop ≥ 20 Hz')}); longest gap "
+          f"{1000 * max(gaps):.0f} ms")
     for delay in (0.5, 0.66):
         print(f"teleop, a held key with a {delay:g} s autorepeat delay, then 30 Hz: STOP frames "
-              f"while held {held_stops[delay]} (goal 0); last repeat → first STOP: median "
+              f"while held {held_stops[delay]} (goal 0: "
+              f"{goals.check(held_stops[delay] == 0, f'no STOP while held ({delay:g} s)')}); "
+              f"last repeat → first STOP: median "
               f"{1000 * statistics.median(delays[delay]):.0f} ms, max "
               f"{1000 * max(delays[delay]):.0f} ms over {len(delays[delay])} keys "
-              "(goal ≤ 400 ms)")
+              f"(goal ≤ 400 ms: {goals.check(max(delays[delay]) <= 0.4, 'release ≤ 400 ms')})")
     print(f"teleop: a single tap → first STOP: median {1000 * statistics.median(taps):.0f} ms, "
-          f"max {1000 * max(taps):.0f} ms over {len(taps)} keys (goal ≤ 800 ms)")
-    print(f"teleop: frames moving another index or with the wrong sign: {wrong}; first frame "
-          f"STOP: {decode(frames[0][1], fmap) == STOP}; last frame STOP: "
-          f"{decode(frames[-1][1], fmap) == STOP}")
+          f"max {1000 * max(taps):.0f} ms over {len(taps)} keys (goal ≤ 800 ms: "
+          f"{goals.check(max(taps) <= 0.8, 'tap ≤ 800 ms')})")
+    ends = decode(frames[0][1], fmap) == STOP and decode(frames[-1][1], fmap) == STOP
+    print(f"teleop: frames moving another index or with the wrong sign: {wrong} "
+          f"({goals.check(wrong == 0, 'no wrong frame')}); first and last frame STOP: {ends} "
+          f"({goals.check(ends, 'first and last frame STOP')})")
 
 
 def _press(master: int, key: str) -> float:
@@ -117,7 +125,7 @@ def _drain(fd: int) -> None:
         pass
 
 
-def check_without_listener() -> None:
+def check_without_listener(goals: Goals) -> None:
     with socket.create_server(("127.0.0.1", 0)) as gone:
         port = gone.getsockname()[1]
     started = time.monotonic()
@@ -130,10 +138,13 @@ def check_without_listener() -> None:
             print(f"check: {line.strip()}")
             break
     proc.wait(timeout=60)
-    print(f"check: the failing link line after {seen:.2f} s (goal ≤ 5 s), exit "
-          f"{proc.returncode}")
+    met = seen is not None and seen <= 5.0 and proc.returncode != 0
+    print(f"check: the failing link line after {seen} s (goal ≤ 5 s, exit non-zero: "
+          f"{goals.check(met, 'check fails the link within 5 s')}), exit {proc.returncode}")
 
 
 if __name__ == "__main__":
-    teleop()
-    check_without_listener()
+    goals = Goals("bench_bringup")
+    teleop(goals)
+    check_without_listener(goals)
+    goals.exit()

@@ -30,6 +30,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from goals import Goals  # noqa: E402
 
 
 def scaled(drive, factor: float):  # noqa: ANN001, ANN201
@@ -101,7 +102,9 @@ def main() -> int:
             for s in range(args.seed, args.seed + args.count)]
     with multiprocessing.get_context("fork").Pool(args.jobs) as pool:
         every = pool.map(run, jobs)
+    goals = Goals("bench_drive")
     rows = [r for r in every if "failed" not in r]
+    goals.check(len(rows) == len(every), "every arena calibrated")
     for r in every:
         if "failed" in r:
             print(f"arena {r['seed']}: {r['failed']}")
@@ -113,10 +116,11 @@ def main() -> int:
         errs = [abs(r["errors"][k]) for r in rows]
         within = sum(e <= goal for e in errs)
         print(f"{name:14s} |error| median {100 * statistics.median(errs):5.2f} %, max "
-              f"{100 * max(errs):5.2f} %; within {100 * goal:.0f} %: {within} of {len(rows)}")
+              f"{100 * max(errs):5.2f} %; within {100 * goal:.0f} %: {within} of {len(rows)} "
+              f"({goals.check(within == len(rows), f'{name} within {100 * goal:.0f} %')})")
     far = max(r["farthest_m"] for r in rows)
     print(f"farthest the body went from its start (the world's truth): {far:.2f} m "
-          "(goal ≤ 0.6 m)")
+          f"(goal ≤ 0.6 m: {goals.check(far <= 0.6, 'farthest ≤ 0.6 m')})")
     print(f"moves not measured: {sum(r['skipped'] for r in rows)} of {12 * len(rows)}")
     if args.missions:
         for name in ("right", "off", "calibrated"):
@@ -129,9 +133,11 @@ def main() -> int:
         cal = [t for s, t in (r["calibrated"] for r in rows) if s]
         gap = 100 * (sum(r["calibrated"][0] for r in rows) - sum(r["right"][0] for r in rows)) \
             / len(rows)
-        print(f"calibrated against right: success {gap:+.1f} points (goal within 1), mean "
-              f"time {100 * (statistics.fmean(cal) / statistics.fmean(right) - 1):+.1f} % "
-              "(goal within 1.5 %)")
+        slower = 100 * (statistics.fmean(cal) / statistics.fmean(right) - 1)
+        print(f"calibrated against right: success {gap:+.1f} points (goal within 1: "
+              f"{goals.check(abs(gap) <= 1, 'success within 1 point')}), mean time "
+              f"{slower:+.1f} % (goal within 1.5 %: "
+              f"{goals.check(abs(slower) <= 1.5, 'time within 1.5 %')})")
         # Means over different sets of successes differ by which hard arenas each one won:
         # the same arenas, all three won, compare the drives alone.
         both = [r for r in rows if all(r[name][0] for name in ("right", "off", "calibrated"))]
@@ -144,6 +150,7 @@ def main() -> int:
         worst = sorted(both, key=lambda r: abs(r["calibrated"][1] - r["right"][1]))[-3:]
         print("largest calibrated - right differences: " + ", ".join(
             f"arena {r['seed']} {r['calibrated'][1] - r['right'][1]:+.1f} s" for r in worst))
+    goals.exit()
     return 0
 
 

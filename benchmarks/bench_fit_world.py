@@ -91,8 +91,10 @@ def main() -> int:
             runs = [read_run(Path(f"{tmp}/{k}/robot.mcap")) for k in range(args.logs)]
             fit = fit_world(runs, load_settings().sim.worlds.realistic)
             fit_s = time.perf_counter() - started
+        fast = fit_s <= 60.0 * args.logs / 10
+        all_met &= fast
         print(f"\n## {name} ({args.perception}): fitted from {args.logs} logs in {fit_s:.1f} s "
-              f"(goal ≤ 60 s for 10)")
+              f"(goal ≤ 60 s for 10: {'yes' if fast else 'NO'})")
         print(f"{'quantity':26} {'fitted':>9} {'true':>9} {'error':>9} {'goal':>7}  met")
         for key, (f, t, err) in compared(fit, truth).items():
             met = err <= GOALS[key]
@@ -118,7 +120,7 @@ def main() -> int:
               f"(goal within 5 %)")
         all_met &= abs(d_success) <= 3 and abs(d_time) <= 0.05
     print(f"\nevery goal met: {'yes' if all_met else 'no'}")
-    return 0
+    return 0 if all_met else 1
 
 
 if __name__ == "__main__":

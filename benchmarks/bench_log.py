@@ -19,6 +19,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from goals import Goals  # noqa: E402
+
 from corral.sim.scenario import generate  # noqa: E402
 from corral.trees.run.simulate import simulate  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
@@ -28,6 +30,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
     args = ap.parse_args()
+    goals = Goals("bench_log")
     base = load_settings()
     base = dataclasses.replace(base, sim=dataclasses.replace(base.sim, perception="render"))
     off = dataclasses.replace(base, log=dataclasses.replace(base.log, mcap=False))
@@ -46,10 +49,13 @@ def main() -> None:
     per_minute = size / 1e6 * 60 / sim_s
     print(f"{args.seeds} rendered missions, {sim_s:.1f} simulated s")
     print(f"wall time without run.mcap {walls['without']:.2f} s, with {walls['with']:.2f} s: "
-          f"logging costs {100 * cost:+.1f} %  (goal ≤ 10 %)")
+          f"logging costs {100 * cost:+.1f} %  (goal ≤ 10 %: "
+          f"{goals.check(cost <= 0.10, 'logging ≤ 10 %')})")
     print(f"run.mcap {size / 1e6:.1f} MB in all: {per_minute:.1f} MB per simulated minute, "
-          f"{2 * per_minute:.1f} MB for a 120 s mission (goal ≤ 20 MB); ticks.jsonl "
+          f"{2 * per_minute:.1f} MB for a 120 s mission (goal ≤ 20 MB: "
+          f"{goals.check(2 * per_minute <= 20, 'run.mcap ≤ 20 MB for 120 s')}); ticks.jsonl "
           f"{2 * jsonl / 1e6 * 60 / sim_s:.1f} MB for 120 s")
+    goals.exit()
 
 
 if __name__ == "__main__":

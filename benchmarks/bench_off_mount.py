@@ -25,6 +25,8 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from goals import Goals  # noqa: E402
+
 from corral.perception.geometry import project, robot_to_camera  # noqa: E402
 from corral.perception.recording import write_db3  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
@@ -93,11 +95,17 @@ def main() -> None:
                   f"found {f}, missed {m}, false {fp}, worst error {near * 100:.1f} cm "
                   f"(≤ 2 m) {far * 100:.1f} cm (≤ 4 m); calibrate off by {errs[0]:.2f}°, "
                   f"{errs[1]:.2f}°, {errs[2] * 100:.2f} cm", flush=True)
+    goals = Goals("bench_off_mount")
     print(f"{len(cases)} mountings: found {totals[0]}, missed {totals[1]}, false "
-          f"{totals[2]}; worst error {totals[3] * 100:.1f} cm within 2 m (goal 3), "
-          f"{totals[4] * 100:.1f} cm within 4 m (goal 6); corral calibrate worst: pitch "
-          f"{worst_fit[0]:.2f}°, roll {worst_fit[1]:.2f}° (goal 0.5), height "
-          f"{worst_fit[2] * 100:.2f} cm (goal 1)")
+          f"{totals[2]}; worst error {totals[3] * 100:.1f} cm within 2 m (goal 3: "
+          f"{goals.check(totals[3] <= 0.03, 'within 2 m ≤ 3 cm')}), "
+          f"{totals[4] * 100:.1f} cm within 4 m (goal 6: "
+          f"{goals.check(totals[4] <= 0.06, 'within 4 m ≤ 6 cm')}); corral calibrate worst: "
+          f"pitch {worst_fit[0]:.2f}°, roll {worst_fit[1]:.2f}° (goal 0.5: "
+          f"{goals.check(max(worst_fit[:2]) <= 0.5, 'pitch and roll ≤ 0.5°')}), height "
+          f"{worst_fit[2] * 100:.2f} cm (goal 1: "
+          f"{goals.check(worst_fit[2] <= 0.01, 'height ≤ 1 cm')})")
+    goals.exit()
 
 
 if __name__ == "__main__":

@@ -29,6 +29,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from goals import Goals  # noqa: E402
+
 from corral.perception.detector import Detector  # noqa: E402
 from corral.perception.frame import Frame, Intrinsics, Mounting  # noqa: E402
 from corral.perception.geometry import to_frame  # noqa: E402
@@ -129,22 +131,27 @@ def main() -> None:
                             errors[name].append(min(math.dist(ball.xy, xy) for c, xy in
                                                     truths[frame.number] if c == color))
             rec.close()
+    goals = Goals("bench_perception")
     mf, mr = statistics.median(t_fast), statistics.median(t_full)
     print(f"frames: {frames_seen} (1280×720 colour, 1280×720 depth from its own imager), "
           "CPU time of one thread")
     print(f"fast (half-res blobs, depth at blobs):     median {mf:6.2f} ms   "
-          f"p90 {np.percentile(t_fast, 90):6.2f} ms   goal ≤ 4 ms")
+          f"p90 {np.percentile(t_fast, 90):6.2f} ms   goal ≤ 4 ms: "
+          f"{goals.check(mf <= 4.0, 'fast ≤ 4 ms')}")
     print(f"straightforward (rs.align + full res):     median {mr:6.2f} ms   "
           f"p90 {np.percentile(t_full, 90):6.2f} ms")
-    print(f"ratio straightforward / fast:              {mr / mf:6.2f}×       goal ≥ 5×")
+    print(f"ratio straightforward / fast:              {mr / mf:6.2f}×       goal ≥ 5×: "
+          f"{goals.check(mr / mf >= 5.0, 'fast ≥ 5× straightforward')}")
     worst = max(d for _, d in diffs)
     near = max((d for r, d in diffs if r <= 2.5), default=0.0)
-    print(f"largest position difference, all balls:    {worst * 100:6.2f} cm      goal ≤ 1 cm")
+    print(f"largest position difference, all balls:    {worst * 100:6.2f} cm      goal ≤ 1 cm: "
+          f"{goals.check(worst <= 0.01, 'fast and straightforward within 1 cm')}")
     print(f"largest position difference, up to 2.5 m:  {near * 100:6.2f} cm")
     for name, errs in errors.items():
         med = statistics.median(errs) * 100
         print(f"error against the true pose, {name:>15}: median {med:5.2f} cm, "
               f"max {max(errs) * 100:5.2f} cm")
+    goals.exit()
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import random
 import statistics
 import time
 
+from goals import Goals  # noqa: E402
+
 from corral.behaviours.algorithms.order import make_plan
 from corral.perception.observation import Ball, Observation
 from corral.trees.settings import load_settings
@@ -25,6 +27,7 @@ def layout(n: int, rng: random.Random) -> Observation:
 
 
 def main() -> None:
+    goals = Goals("bench_planner")
     base = load_settings().planner
     rng = random.Random(12)
     print(f"{'N':>3} {'search':>12} {'median ms':>10} {'max ms':>8}")
@@ -38,7 +41,8 @@ def main() -> None:
             times.append((time.perf_counter() - t0) * 1e3)
         search = "brute force" if n <= s.brute_force_max else "DP"
         print(f"{n:>3} {search:>12} {statistics.median(times):>10.2f} {max(times):>8.2f}")
-    print("goal: N = 12 under 50 ms")
+    print(f"goal: N = 12 under 50 ms: {goals.check(max(times) < 50.0, 'N = 12 under 50 ms')}")
+    goals.exit()
 
 
 if __name__ == "__main__":

@@ -30,6 +30,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from goals import Goals  # noqa: E402
+
 from corral.perception.feed import FrameFeed  # noqa: E402
 from corral.perception.frame import Intrinsics  # noqa: E402
 from corral.perception.realsense import Replay  # noqa: E402
@@ -184,17 +186,23 @@ def main() -> None:
         stops = [t for t, is_stop in wire if first <= t < end and is_stop]
         if end - first > 0.1:
             rates.append(len(stops) / (end - first))
+    goals = Goals("bench_stall")
     ms = [1000 * x for x in latencies]
+    goals.check(len(ms) >= 50, "≥ 50 stalls measured")
     print(f"stalls measured (robot moving when the camera stopped): {len(ms)} of "
           f"{len(stalling.stalls) - 1}")
     print(f"camera stall → first STOP on the wire: median {statistics.median(ms):.0f} ms, "
-          f"p99 {p(ms, 0.99):.0f} ms, max {max(ms):.0f} ms (goal p99 ≤ 150 ms)")
+          f"p99 {p(ms, 0.99):.0f} ms, max {max(ms):.0f} ms (goal p99 ≤ 150 ms: "
+          f"{goals.check(p(ms, 0.99) <= 150, 'stall to STOP p99 ≤ 150 ms')})")
     print(f"STOP frames a second during a stall: min {min(rates):.1f}, median "
-          f"{statistics.median(rates):.1f} (goal ≥ 20)")
+          f"{statistics.median(rates):.1f} (goal, the median, ≥ 20: "
+          f"{goals.check(statistics.median(rates) >= 20, 'STOP ≥ 20 a second')})")
     print(f"link back → first motion frame: median {1000 * statistics.median(returns):.0f} ms, "
-          f"max {1000 * max(returns):.0f} ms over {len(returns)} returns (goal ≤ 1000 ms)")
+          f"max {1000 * max(returns):.0f} ms over {len(returns)} returns (goal ≤ 1000 ms: "
+          f"{goals.check(max(returns) <= 1.0, 'link back to motion ≤ 1 s')})")
     print(f"tick rate {settings.run.tick_hz:g} Hz, observation age limit "
           f"{1000 * settings.behaviours.safety.max_observation_age_s:.0f} ms")
+    goals.exit()
 
 
 if __name__ == "__main__":
