@@ -12,7 +12,14 @@ import py_trees
 from py_trees.common import Status
 
 from corral.behaviours.base import Condition, MissionBehaviour, clamp
-from corral.behaviours.blackboard import DRIVE_GAINS, FINAL_LEFT, LIFTED_AT, POSE, SENT
+from corral.behaviours.blackboard import (
+    DRIVE_GAINS,
+    FINAL_LEFT,
+    LIFTED_AT,
+    POSE,
+    RESPONSE_ERROR,
+    SENT,
+)
 from corral.behaviours.settings import AlignSettings, ArenaSettings, DriveCalibration
 from corral.perception.geometry import to_frame
 
@@ -31,7 +38,7 @@ class AlignToGoal(MissionBehaviour):
     """
 
     stage = "home"
-    reads = (FINAL_LEFT, DRIVE_GAINS, POSE, SENT, LIFTED_AT)
+    reads = (FINAL_LEFT, DRIVE_GAINS, POSE, SENT, LIFTED_AT, RESPONSE_ERROR)
     writes = (FINAL_LEFT, LIFTED_AT)
 
     def __init__(self, align: AlignSettings, drive: DriveCalibration, arena: ArenaSettings,
@@ -49,11 +56,12 @@ class AlignToGoal(MissionBehaviour):
         """When the final approach must stop, with the green balls' middle ``ahead_m`` ahead.
 
         When the final approach must stop, with the green balls' middle ``ahead_m`` ahead
-        now: at the learned forward gain, less the wheels' run-on after the stop.
+        now: at the learned forward gain, less the drive's run-on after the stop.
         """
         align, cal = self.align, self.cal
         speed = align.approach_speed * cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
-        return self.now + max(0.0, ahead_m - align.final_range_m) / speed - cal.response_time_s
+        return self.now + max(0.0, ahead_m - align.final_range_m) / speed - \
+            cal.run_on_s(self.bb.get(RESPONSE_ERROR))
 
     def middle_beside(self, seen: tuple[float, float]) -> tuple[float, float]:
         """Where the basket's middle is, given one green ball seen at ``seen`` (robot frame).

@@ -33,71 +33,115 @@ class Odometry:
 
     The one dead-reckoning step of every behaviour that keeps things in the robot's frame. A
     command reaches the wheels ``latency_s`` after it is sent, less the dead band, and the
-    wheels follow it with a first-order lag (``response_time_s``), so the body is taken to
-    move at the lagging speed, not the one asked for: a turn is still going on for a while
-    after its command stopped, and a sighting during it must not be read against a heading the
-    body has not reached yet.
+    wheels follow it with a first-order response (``response_time_s``), so the body is taken
+    to move at the responding speed, not the one asked for: a turn is still going on for a
+    while after its command stopped, and a sighting during it must not be read against a
+    heading the body has not reached yet. Each step's travel is the response integrated
+    over the step (not its end speed times the step), so it also says, at any response
+    time including 0, how the travel changes with the response: the pose filter learns the
+    response error from that.
     """
 
     def __init__(self, drive: DriveCalibration, now: float | None = None,
-                 cmd: MotionCommand | None = None) -> None:
-        """Started at ``now`` with the wheels at ``cmd``'s speed, or unstarted, at rest."""
+                 cmd: MotionCommand | None = None,
+                 speed: tuple[float, float, float] | None = None) -> None:
+        """Started at ``now`` with the wheels at ``speed`` (default: ``cmd``'s), or at rest.
+
+        ``cmd``: the command the wheels act on at the start (default: none, at rest).
+        """
         self.cal = drive
         self.last = now
-        self.speed = (0.0, 0.0, 0.0) if cmd is None else (cmd.forward, cmd.left, cmd.turn)
+        self.acting = (0.0, 0.0, 0.0) if cmd is None else (cmd.forward, cmd.left, cmd.turn)
+        self.speed = self.acting if speed is None else speed  # command units, the wheels'
         self.sent: deque[tuple[float, tuple[float, float, float]]] = deque()
-        self.acting = self.speed  # the command the wheels act on now
         self.dspeed = (0.0, 0.0, 0.0)  # d speed / d response time (command units per s)
-        self.per_lag = (0.0, 0.0, 0.0)  # d (the last step's motion) / d response time
+        self.per_response = (0.0, 0.0, 0.0)  # d (the last step's travel) / d response time
 
     @staticmethod
     def moving(cmd: MotionCommand) -> bool:
         """True when ``cmd`` asks for motion."""
         return bool(cmd.forward or cmd.left or cmd.turn)
 
+    @property
+    def acting_moves(self) -> bool:
+        """True when the command the wheels act on now (late, less the dead band) moves them."""
+        return any(self.acting)
+
     def __call__(self, now: float, cmd: MotionCommand,
                  gains: tuple[float, float, float] = (1.0, 1.0, 1.0),
                  response_s: float | None = None) -> tuple[float, float, float]:
         """The body's motion (forward m, left m, turn rad) since the last call, at ``gains``.
 
-        ``response_s``: the wheels' response time (None: the calibrated one). ``per_lag``
-        then holds how this motion changes per second more of it (the pose filter learns
-        the response from that).
+        ``cmd`` is the command sent at the last call (the runner's ``/command/sent``): the
+        one on the wire since then. It reaches the wheels ``latency_s`` after it was sent,
+        as the commands before it did. ``response_s``: the wheels' response time (None: the
+        calibrated one); ``per_response`` then holds how this motion changes per second
+        more of it.
         """
-        dt = 0.0 if self.last is None else now - self.last
+        sent_at = now if self.last is None else self.last
+        dt = now - sent_at
         self.last = now
         cal = self.cal
-        self.sent.append((now, (cmd.forward, cmd.left, cmd.turn)))
-        while self.sent and self.sent[0][0] <= now - cal.latency_s + 1e-9:
+        self.sent.append((sent_at, (cmd.forward, cmd.left, cmd.turn)))
+        while self.sent and self.sent[0][0] <= sent_at - cal.latency_s + 1e-9:
             self.acting = tuple(0.0 if abs(v) < cal.dead_band else v  # type: ignore[assignment]
                                 for v in self.sent.popleft()[1])
-        tau = cal.response_time_s if response_s is None else response_s
-        decay = 0.0 if tau <= 0.0 else math.exp(-dt / tau)
-        k, dk = 1.0 - decay, (0.0 if tau <= 0.0 else -decay * dt / (tau * tau))
-        self.dspeed = tuple(w * (1.0 - k) + (c - v) * dk for w, v, c in  # type: ignore[assignment]
-                            zip(self.dspeed, self.speed, self.acting, strict=True))
-        self.speed = tuple(v + k * (c - v) for v, c in  # type: ignore[assignment]
-                           zip(self.speed, self.acting, strict=True))
-        self.per_lag = cal.motion(*self.dspeed, dt, gains)
-        return cal.motion(*self.speed, dt, gains)
+        tau = cal.response_time_s if response_s is None else max(0.0, response_s)
+        mean, dmean, self.speed, self.dspeed = respond(self.speed, self.dspeed, self.acting,
+                                                       tau, dt)
+        self.per_response = cal.motion(*dmean, dt, gains)
+        return cal.motion(*mean, dt, gains)
 
     def coast(self, gains: tuple[float, float, float] = (1.0, 1.0, 1.0),
               response_s: float | None = None, dt: float = 1 / 30) -> tuple[float, float, float]:
-        """How far the body still moves (forward m, left m, turn rad) if STOP is sent from now.
+        """Where the body comes to rest if STOP is sent from now: (forward m, left m, turn rad).
+
+        In the body's frame now.
 
         The commands already on their way reach the wheels first, then the wheels slow down
-        with their response: where a lagging robot must stop commanding to end on its mark.
+        with their response: where a responding robot must stop commanding to end on its mark.
         """
         ghost = Odometry(self.cal, self.last or 0.0)
         ghost.speed, ghost.acting, ghost.sent = self.speed, self.acting, deque(self.sent)
         tau = self.cal.response_time_s if response_s is None else response_s
-        total = [0.0, 0.0, 0.0]
+        x = y = yaw = 0.0  # in the body's frame now: each step along the heading it is at
         t = ghost.last or 0.0
         for _ in range(int((self.cal.latency_s + 5 * tau) / dt) + 1):
             t += dt
-            step = ghost(t, MotionCommand(), gains, response_s)
-            total = [a + b for a, b in zip(total, step, strict=True)]
-        return (total[0], total[1], total[2])
+            df, dl, dth = ghost(t, MotionCommand(), gains, response_s)
+            mid = yaw + dth / 2
+            x += df * math.cos(mid) - dl * math.sin(mid)
+            y += df * math.sin(mid) + dl * math.cos(mid)
+            yaw += dth
+        return (x, y, yaw)
+
+
+Axes = tuple[float, float, float]
+
+
+def respond(speed: Axes, dspeed: Axes, acting: Axes, tau: float, dt: float
+            ) -> tuple[Axes, Axes, Axes, Axes]:
+    """A first-order response to ``acting`` over ``dt``, integrated exactly.
+
+    From ``speed`` (and its sensitivity ``dspeed`` to the response time ``tau``): the mean
+    speed over the step, its sensitivity to ``tau``, and the speed and sensitivity at the
+    step's end. Within the step the speed is c + (v - c) e^(-t/tau); at ``tau`` 0 the speed
+    jumps, and the mean still depends on ``tau`` by (v - c) for a command that changed.
+    """
+    if dt <= 0.0:
+        return speed, (0.0, 0.0, 0.0), speed, dspeed
+    decay = 0.0 if tau <= 0.0 else math.exp(-dt / tau)
+    share = 0.0 if tau <= 0.0 else tau * (1.0 - decay) / dt  # mean of e^(-t/tau) over dt
+    dshare = 1.0 / dt if tau <= 0.0 else (1.0 - decay) / dt - decay / tau  # d share / d tau
+    dend = 0.0 if tau <= 0.0 else decay * dt / (tau * tau)  # d decay / d tau
+    mean, dmean, end, dnext = [], [], [], []
+    for v, w, c in zip(speed, dspeed, acting, strict=True):
+        gap = v - c
+        mean.append(c + gap * share)
+        dmean.append(w * share + gap * dshare)
+        end.append(c + gap * decay)
+        dnext.append(w * decay + gap * dend)
+    return tuple(mean), tuple(dmean), tuple(end), tuple(dnext)  # type: ignore[return-value]
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

@@ -53,7 +53,8 @@ RED_MEMORY = "/perception/red_memory"
 POSE = "/mission/pose"
 POSE_COV = "/mission/pose_cov"
 GAINS_SIGMA = "/mission/drive_gains_sigma"
-DRIVE_LAG = "/mission/drive_lag"
+RESPONSE_ERROR = "/mission/response_error"
+WHEELS = "/mission/wheels"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
 YAW_DRIFT = "/mission/yaw_drift"
@@ -145,9 +146,15 @@ KEYS: tuple[Key, ...] = (
     Key(GAINS_SIGMA, "tuple[float, float, float]", ("Localise",), ("TrackBlue",),
         "how unsure the pose filter is of each drive gain (forward, lateral, turn), σ: the"
         " push's account of a ball out of view holds to it"),
-    Key(DRIVE_LAG, float, ("Localise",), ("KeepOffRed", "KeepOffWalls", "RotateRoughAngle"),
-        "how much later than calibrated (latency and response) the wheels answer, s: the"
-        " pose filter learns it; braking for a wall begins that much sooner"),
+    Key(RESPONSE_ERROR, float, ("Localise",),
+        ("AlignToGoal", "KeepOffRed", "KeepOffWalls", "RotateRoughAngle", "TrackBlue"),
+        "how much slower than calibrated the wheels respond, s: the pose filter learns it;"
+        " every brake and coast reads the drive's response and run-on through it"
+        " (DriveCalibration.response_s, run_on_s)"),
+    Key(WHEELS, "Odometry", ("Localise",), ("RotateRoughAngle",),
+        "the wheels as every command sent has set them (Localise's odometry: the commands"
+        " still on their way, the speed they are at): a coast that begins mid-motion starts"
+        " from what is in flight, not from rest"),
     Key(YAW_DRIFT, float, ("Localise",), (),
         "the yaw drift while moving that Localise learned, rad/s: no decision reads it; the"
         " logs carry it for corral fit-world"),
@@ -178,7 +185,7 @@ INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0, TAKEN: (),
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
-    CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None, DRIVE_LAG: 0.0,
+    CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None, RESPONSE_ERROR: 0.0, WHEELS: None,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), MISSING: (), DRIVE_MOVES: [],

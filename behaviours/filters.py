@@ -13,7 +13,7 @@ import math
 from corral.behaviours.algorithms.lanes import nearest_in
 from corral.behaviours.algorithms.walls import corners, gap, walls
 from corral.behaviours.base import clamp
-from corral.behaviours.blackboard import DRIVE_LAG, OBSERVATION, POSE, POSE_COV, RED_MEMORY
+from corral.behaviours.blackboard import OBSERVATION, POSE, POSE_COV, RED_MEMORY, RESPONSE_ERROR
 from corral.behaviours.settings import (
     ArenaSettings,
     AvoidSettings,
@@ -66,11 +66,11 @@ class KeepOffRed:
     """
 
     name = "Keep off red balls"
-    reads = (RED_MEMORY, DRIVE_LAG)
+    reads = (RED_MEMORY, RESPONSE_ERROR)
 
     def __init__(self, avoid: AvoidSettings, arena: ArenaSettings,
                  drive: DriveCalibration | None = None) -> None:
-        """``drive``: the gap grows by the run-on of its lag at the speed toward the ball."""
+        """``drive``: the gap grows by the drive's run-on at the speed toward the ball."""
         self.avoid, self.cal = avoid, drive
         self.half_length, self.half_width = arena.body_length_m / 2, arena.body_width_m / 2
 
@@ -79,7 +79,7 @@ class KeepOffRed:
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         forward, left = cmd.forward, cmd.left
         cal = self.cal
-        lag = 0.0 if cal is None else cal.lag_with(values.get(DRIVE_LAG))
+        run_on_s = 0.0 if cal is None else cal.run_on_s(values.get(RESPONSE_ERROR))
         for px, py in reds:
             qx, qy = nearest_on_box((px, py), self.half_length, self.half_width)
             distance = math.hypot(px - qx, py - qy)
@@ -88,7 +88,7 @@ class KeepOffRed:
             nx, ny = (px - qx) / distance, (py - qy) / distance  # from the body to the ball
             speed = 0.0 if cal is None else \
                 forward * cal.forward_full_mps * nx + left * cal.lateral_full_mps * ny
-            if distance >= self.avoid.keep_off_m + max(0.0, speed) * lag:
+            if distance >= self.avoid.keep_off_m + max(0.0, speed) * run_on_s:
                 continue  # the body would run on less than the gap after the motion stops
             toward = forward * nx + left * ny
             if toward > 0.0:
@@ -104,13 +104,13 @@ class KeepOffWalls:
     The camera cannot see the walls, so this works from Localise's pose. A ball seen
     beyond a believed wall proves the pose wrong there, and that wall is not kept off.
     The margin a motion toward a wall must leave grows with its speed: the body runs on
-    for the command's latency and the wheels' response (``drive.lag_s``, plus
-    ``arena.run_on_s`` for the loop) after the motion is taken out, so at any speed it stops
+    for the drive's run-on (``DriveCalibration.run_on_s``: the loop's delay, the latency and
+    the response in effect) after the motion is taken out, so at any speed it stops
     ``wall_margin_m`` off the wall; and with the pose's σ toward the wall (``margins``).
     """
 
     name = "Keep off the walls"
-    reads = (POSE, OBSERVATION, POSE_COV, DRIVE_LAG)
+    reads = (POSE, OBSERVATION, POSE_COV, RESPONSE_ERROR)
 
     def __init__(self, arena: ArenaSettings, drive: DriveCalibration,
                  margins: MarginSettings | None = None) -> None:
@@ -134,8 +134,7 @@ class KeepOffWalls:
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
             speed = -(forward * self.cal.forward_full_mps * bx +
                       left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
-            lag = self.cal.lag_with(values.get(DRIVE_LAG))
-            run_on = max(0.0, speed) * (lag + arena.run_on_s)
+            run_on = max(0.0, speed) * self.cal.run_on_s(values.get(RESPONSE_ERROR))
             near = gap(wall, body)
             margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(
                 values.get(POSE_COV), (nx, ny)))  # type: ignore[arg-type]

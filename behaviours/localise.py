@@ -23,15 +23,16 @@ from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     CLOCK,
     DRIVE_GAINS,
-    DRIVE_LAG,
     GAINS_SIGMA,
     LANDMARKS,
     PLAN,
     POSE,
     POSE_COV,
+    RESPONSE_ERROR,
     SENT,
     SURVEY,
     TAKEN,
+    WHEELS,
     YAW_DRIFT,
 )
 from corral.behaviours.settings import ArenaSettings, DriveCalibration, LocaliseSettings
@@ -48,14 +49,15 @@ class Localise(MissionBehaviour):
 
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
-    writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT, DRIVE_LAG)
+    writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT, RESPONSE_ERROR,
+              WHEELS)
 
     def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
         super().__init__(name)
         self.localise, self.arena, self.odometry = localise, arena, Odometry(drive)
         self.last_frame: int | None = None
-        self.filter = PoseFilter(self.start(), localise.noise())
+        self.filter = PoseFilter(self.start(), localise.noise(drive))
         self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
 
     def start(self) -> Pose2:
@@ -93,10 +95,10 @@ class Localise(MissionBehaviour):
             self.filter.place(Pose2(*pose))  # set from outside (a test, a restart)
         last = self.odometry.last
         dt = 0.0 if last is None else now - last
-        moving_s = dt if self.odometry.moving(sent) else 0.0
         cal = self.odometry.cal  # at gain 1; the response as calibrated plus as learned
-        odo = self.odometry(now, sent, response_s=max(0.0, cal.response_time_s + self.filter.lag))
-        self.filter.predict(odo, moving_s, dt, self.odometry.per_lag)
+        odo = self.odometry(now, sent, response_s=cal.response_s(self.filter.response_error))
+        moving_s = dt if self.odometry.acting_moves else 0.0  # what the wheels act on drifts
+        self.filter.predict(odo, moving_s, dt, self.odometry.per_response)
         obs = self.obs
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
@@ -106,7 +108,8 @@ class Localise(MissionBehaviour):
         self.bb.set(DRIVE_GAINS, self.filter.gains)
         self.bb.set(GAINS_SIGMA, self.filter.gains_sigma)
         self.bb.set(YAW_DRIFT, self.filter.drift)
-        self.bb.set(DRIVE_LAG, self.filter.lag)
+        self.bb.set(RESPONSE_ERROR, self.filter.response_error)
+        self.bb.set(WHEELS, self.odometry)
         return Status.SUCCESS
 
     def green_pair(self, obs: Observation, pose: Pose2) -> list[Pair]:

@@ -9,13 +9,14 @@ from py_trees.common import Status
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     DRIVE_GAINS,
-    DRIVE_LAG,
     HEADING_CORRECTION,
     PLAN,
     POSE,
     RED_MEMORY,
+    RESPONSE_ERROR,
     TAKEN,
     TURN_DONE,
+    WHEELS,
 )
 from corral.behaviours.plan import planned_target
 from corral.behaviours.settings import DriveCalibration, RotateSettings
@@ -23,6 +24,11 @@ from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_
 from corral.transport.codec import MotionCommand
 
 HOME = -1
+
+
+SLOWEST = 0.3
+"""The slowest a rough turn goes, near its end, as a share of ``rotate.speed``: it slows over
+the last three ticks' worth of turn, and ends within one tick of it."""
 
 
 class RotateRoughAngle(MissionBehaviour):
@@ -43,7 +49,8 @@ class RotateRoughAngle(MissionBehaviour):
 
     stage = "rough turns"
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY, DRIVE_LAG)
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY,
+             RESPONSE_ERROR, WHEELS)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
@@ -54,13 +61,15 @@ class RotateRoughAngle(MissionBehaviour):
         self.rate = drive.turn_rate(rotate.speed)
         self.cal = drive
         self.turning = 0.0  # the turn command sent last tick, fraction
-        self.wheels = Odometry(drive)  # what its own commands have set the wheels doing
+        self.wheels = Odometry(drive)  # its own commands' wheels, where Localise has none
+        self.ticked_at: float | None = None  # the clock at the last update
         self.end, self.deadline = 0.0, 0.0
         self.aim: Point | None = None  # where the body moves toward while it turns, world
 
     def initialise(self) -> None:
         """Aims the turn, or resumes one a halt interrupted."""
         self.turning, self.wheels = 0.0, Odometry(self.cal, self.now)
+        self.ticked_at: float | None = None  # the clock at the last update
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         self.aim = self.aim_point()
@@ -130,18 +139,31 @@ class RotateRoughAngle(MissionBehaviour):
         """How far (rad) the body turns on if its turn command stops now.
 
         The commands on their way reach the wheels after the latency, and the wheels slow
-        with their response time (calibrated, plus what the pose filter learned).
+        with their response in effect (calibrated, plus the error the pose filter learned).
+        From the wheels as Localise has them (``/mission/wheels``: what is in flight from
+        before this turn too); without Localise, from its own commands since it began.
         """
-        response = self.cal.response_time_s + max(0.0, float(self.bb.get(DRIVE_LAG) or 0.0))
+        response = self.cal.response_s(self.bb.get(RESPONSE_ERROR))
         gains = self.bb.get(DRIVE_GAINS)
-        self.wheels(self.now, MotionCommand(turn=self.turning), gains, response)
-        return self.wheels.coast(gains, response)[2]
+        wheels = self.bb.get(WHEELS)
+        if wheels is None:
+            wheels = self.wheels
+            wheels(self.now, MotionCommand(turn=self.turning), gains, response)
+        return wheels.coast(gains, response)[2]
 
     def update(self) -> Status:
-        """Turns until the heading it will coast to faces the aim, or out of time."""
+        """Turns until the heading it will coast to faces the aim, or out of time.
+
+        It ends within the tolerance, and no farther from the aim than one tick of its
+        slowest turn: ended at the tolerance's edge, any error of the wheels' model would
+        leave the heading outside it.
+        """
         remaining = wrap(self.end - self.bb.get(POSE)[2])
         ahead = remaining - self.coast()  # what is left once the body has coasted
-        tolerance = math.radians(self.rotate.tolerance_deg)
+        gain = self.bb.get(DRIVE_GAINS)[2]
+        tick = self.rate * gain * (0.0 if self.ticked_at is None else self.now - self.ticked_at)
+        self.ticked_at = self.now  # one tick's turn at full speed, rad (from the clock)
+        tolerance = min(math.radians(self.rotate.tolerance_deg), SLOWEST * tick)
         finished = abs(ahead) <= tolerance or self.now >= self.deadline
         done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
         done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)
@@ -150,9 +172,7 @@ class RotateRoughAngle(MissionBehaviour):
             self.turning = 0.0
             self.feedback_message = "facing the aim" if self.now < self.deadline else "time up"
             return Status.SUCCESS
-        gain = self.bb.get(DRIVE_GAINS)[2]
-        step = self.rate * gain / 30.0  # slow down over the last frame's worth of turn
-        speed = self.rotate.speed * min(1.0, max(0.3, abs(ahead) / max(step * 3, 1e-6)))
+        speed = self.rotate.speed * min(1.0, max(SLOWEST, abs(ahead) / max(tick * 3, 1e-6)))
         if ahead * remaining < 0:  # it would coast past the aim: let it coast
             speed = 0.0
         forward, left = self.translation()

@@ -15,25 +15,39 @@ from corral.perception.geometry import Cov, Point, Pose2, sigma_max, sigma_towar
 
 @dataclass(frozen=True)
 class DriveCalibration:
-    """Config key ``behaviours.drive``: full-scale speeds, the wheels' response and latency."""
+    """Config key ``behaviours.drive``: full-scale speeds, the wheels' response and latency.
+
+    With how well they are known (``gain_sigma``, ``response_sigma_s``: the pose filter's
+    priors), and the one account of how long the body runs on after a change of command.
+    Words: the *latency* is the dead time before the wheels act on a command; the
+    *response* is the wheels' first-order time constant, as calibrated plus the *response
+    error* the pose filter learns; the *run-on* is latency, response and the loop's own
+    delay together: how long the body goes on at its speed after STOP is sent.
+    """
     forward_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
     response_time_s: float = field(metadata={"range": (0.0, 2.0)})
     latency_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
     dead_band: float = field(default=0.0, metadata={"range": (0.0, 0.5)})
+    gain_sigma: float = field(default=0.12, metadata={"range": (0.0, 1.0)})
+    response_sigma_s: float = field(default=0.08, metadata={"range": (0.0, 1.0)})
+    loop_delay_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
 
-    @property
-    def lag_s(self) -> float:
-        """How long a change of command takes to show in the body's speed: latency + response."""
-        return self.latency_s + self.response_time_s
+    def response_s(self, error: object = 0.0) -> float:
+        """The wheels' response in effect: as calibrated plus the learned error, at least 0, s.
 
-    def lag_with(self, learned: object) -> float:
-        """``lag_s`` plus the learned response error (``/mission/drive_lag``) when slower, s.
-
-        What a motion taken out now runs on for: the keep-off filters brake that soon.
+        ``error``: ``/mission/response_error`` (None: not learned yet, 0).
         """
-        return self.lag_s + max(0.0, float(learned or 0.0))  # type: ignore[arg-type]
+        return max(0.0, self.response_time_s + float(error or 0.0))  # type: ignore[arg-type]
+
+    def run_on_s(self, error: object = 0.0) -> float:
+        """How long the body runs on at its speed after STOP is sent, s.
+
+        The loop's own delay, the latency, then the response in effect (``response_s``):
+        what a motion taken out now still travels for. Every brake uses this one account.
+        """
+        return self.loop_delay_s + self.latency_s + self.response_s(error)
 
     def full_speeds(self) -> dict[str, float]:
         """Each axis's speed at full scale, SI: forward and left m/s, turn rad/s."""
@@ -89,7 +103,6 @@ class LocaliseSettings:
     doubt_gate: float = field(metadata={"range": (1.0, 100.0)})
     start_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
     start_sigma_deg: float = field(metadata={"range": (0.0, 45.0)})
-    gain_sigma: float = field(metadata={"range": (0.0, 1.0)})
     drift_sigma_deg_s: float = field(metadata={"range": (0.0, 45.0)})
     walk_m2_per_m: float = field(metadata={"range": (0.0, 1.0)})
     walk_rad2_per_rad: float = field(metadata={"range": (0.0, 1.0)})
@@ -97,21 +110,33 @@ class LocaliseSettings:
     gain_walk_per_s: float = field(metadata={"range": (0.0, 1.0)})
     drift_limit_deg_s: float = field(metadata={"range": (0.0, 45.0)})
     gain_limits: tuple[float, ...] = field(metadata={"range": (0.2, 5.0)})
-    lag_sigma_s: float = field(metadata={"range": (0.0, 1.0)})
-    lag_limits: tuple[float, ...] = field(metadata={"range": (-1.0, 2.0)})
+    response_error_limits_s: tuple[float, ...] = field(metadata={"range": (-1.0, 2.0)})
+    drift_walk_deg_s: float = field(metadata={"range": (0.0, 10.0)})
+    response_walk_s: float = field(metadata={"range": (0.0, 1.0)})
 
     def sigma_at(self, range_m: float) -> float:
         """The detector's position noise of a ball seen at ``range_m``, m."""
         return self.sigma_m + self.sigma_per_m2 * range_m * range_m
 
-    def noise(self) -> FilterNoise:
-        """What the pose filter assumes of the drive and the start."""
+    def noise(self, drive: DriveCalibration) -> FilterNoise:
+        """What the pose filter assumes of the drive and the start.
+
+        The priors of the gains and of the response error are the calibration's own.
+        """
         lo, hi = min(self.gain_limits), max(self.gain_limits)
-        return FilterNoise(self.start_sigma_m, self.start_sigma_deg, self.gain_sigma,
-                           self.drift_sigma_deg_s, self.walk_m2_per_m, self.walk_rad2_per_rad,
-                           self.walk_rad2_per_s, self.gain_walk_per_s, (lo, hi),
-                           self.drift_limit_deg_s, self.lag_sigma_s,
-                           (min(self.lag_limits), max(self.lag_limits)))
+        return FilterNoise(start_sigma_m=self.start_sigma_m,
+                           start_sigma_deg=self.start_sigma_deg, gain_sigma=drive.gain_sigma,
+                           drift_sigma_deg_s=self.drift_sigma_deg_s,
+                           walk_m2_per_m=self.walk_m2_per_m,
+                           walk_rad2_per_rad=self.walk_rad2_per_rad,
+                           walk_rad2_per_s=self.walk_rad2_per_s,
+                           gain_walk_per_s=self.gain_walk_per_s, gain_limits=(lo, hi),
+                           drift_limit_deg_s=self.drift_limit_deg_s,
+                           response_sigma_s=drive.response_sigma_s,
+                           response_limits_s=(min(self.response_error_limits_s),
+                                              max(self.response_error_limits_s)),
+                           drift_walk_deg_s=self.drift_walk_deg_s,
+                           response_walk_s=self.response_walk_s)
 
 
 @dataclass(frozen=True)
@@ -352,7 +377,6 @@ class ArenaSettings:
     body_length_m: float = field(metadata={"range": (0.05, 2.0)})
     body_width_m: float = field(metadata={"range": (0.05, 2.0)})
     wall_margin_m: float = field(metadata={"range": (0.0, 1.0)})
-    run_on_s: float = field(metadata={"range": (0.0, 2.0)})
     push_off: float = field(metadata={"range": (0.0, 1.0)})
     seen_beyond_m: float = field(metadata={"range": (0.0, 5.0)})
     green_x_m: float = field(metadata={"range": (-1.0, 50.0)})

@@ -25,6 +25,7 @@ from corral.behaviours.blackboard import (
     POSE,
     PUSH_LEFT,
     PUSHING,
+    RESPONSE_ERROR,
     SENT,
     SKIPPED,
     TAKEN,
@@ -49,6 +50,7 @@ class TrackBlue(MissionBehaviour):
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
+             RESPONSE_ERROR,
              HELD)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
@@ -133,7 +135,8 @@ class TrackBlue(MissionBehaviour):
         track = self.track
         if self.pushed is None:
             return 0.0
-        dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS))
+        dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS),
+                                     self.cal.response_s(self.bb.get(RESPONSE_ERROR)))
         self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
         self.blind = [self.blind[0] + abs(dx), self.blind[1] + abs(dy),
                       self.blind[2] + abs(dyaw) * max(0.0, self.pushed[0])]
@@ -209,7 +212,7 @@ class TrackBlue(MissionBehaviour):
         if ball.x <= track.near_m and abs(ball.y) <= lined_up:
             distance = ball.x - track.mouth_x_m + track.push_past_m
             self.push_until = self.now + track.push_patience * self.push_time(distance) + \
-                self.cal.lag_s
+                self.cal.run_on_s(self.bb.get(RESPONSE_ERROR))
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))

@@ -91,6 +91,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     response_time_s: 0.15     # the wheels reach a new command's speed with this first-order time constant, s (0: at once)
     latency_s: 0.03           # a command reaches the wheels this long after it is sent (calibrate-drive's dead time), s
     dead_band: 0.0            # commands smaller than this do not move the wheels (calibrate-drive measures it), fraction
+    gain_sigma: 0.12          # how well the speeds above are known: each axis's gain is 1 give or take this (the pose filter's prior; calibrate-drive writes its fit's own), fraction
+    response_sigma_s: 0.08    # ... and the response time, give or take this (the filter learns the error), s
+    loop_delay_s: 0.07        # the controller's own delay from a frame to its command on the wire (a tick, the camera's latency): the run-on adds it to the latency and the response, s
   arena:                      # known before the start; KeepOffWalls uses the dead-reckoned pose
     length_m: 5.0             # arena length along x (world frame), m
     width_m: 3.0              # arena width along y, m
@@ -100,7 +103,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_length_m: 0.40       # the robot body along x, m
     body_width_m: 0.30        # the robot body along y, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
-    run_on_s: 0.07            # a motion toward a wall is taken out this long, plus the drive's latency and response (drive.lag_s), before the margin: the body runs on that far at its speed (the loop's own delay, a margin), s
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
     seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
     green_x_m: 0.05           # the basket's green balls stand this far from its wall (world x), m
@@ -123,7 +125,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     doubt_gate: 4.0           # landmarks that agree on a pose farther than this from the filter's (in its σ) widen its covariance until it is this far: the pose was surely wrong, σ
     start_sigma_m: 0.02       # the pose filter: the start's position is known this well, m
     start_sigma_deg: 1.0      # ... and its heading, deg
-    gain_sigma: 0.12          # ... each drive gain (forward, lateral, turn) is 1 give or take this at the start, fraction
     drift_sigma_deg_s: 1.5    # ... the yaw drift while moving is 0 give or take this, deg/s
     walk_m2_per_m: 0.0004     # ... the position's variance grows this much per metre travelled (slip), m²/m
     walk_rad2_per_rad: 0.0005 # ... the heading's variance this much per radian turned, rad²/rad
@@ -131,8 +132,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     gain_walk_per_s: 0.00005  # ... each gain's variance this much per second (the battery, the floor), 1/s
     drift_limit_deg_s: 5.0    # the learned yaw drift stays within this either way, deg/s
     gain_limits: [0.6, 1.5]   # learned drive gains stay within these, factor
-    lag_sigma_s: 0.08         # the wheels' response time is the calibrated one give or take this at the start (the filter learns it), s
-    lag_limits: [-0.12, 0.5]  # ... and what it learns stays within these of the calibrated one, s
+    response_error_limits_s: [-0.12, 0.5]  # the response error the filter learns stays within these of the calibrated response (its prior: drive.response_sigma_s), s
+    drift_walk_deg_s: 0.1     # the yaw drift's σ grows as this times the square root of the seconds moving (so it is never frozen by an early fix), deg/s per √s
+    response_walk_s: 0.005    # ... and the response error's as this times the square root of the seconds, s per √s
   margins:                    # the gaps kept off the walls (KeepOffWalls, routes) and off red balls on a route grow with the pose's uncertainty
     sigmas: 2.0               # each gap is its base plus this many σ of the pose toward the thing kept off, count
     cap_m: 0.10               # ... σ counted up to this (beyond it the pose is lost, and wider gaps would shut every way), m

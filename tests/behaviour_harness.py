@@ -13,7 +13,6 @@ from py_trees.common import Access
 
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.order import Plan
-from corral.behaviours.base import Odometry
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Ball, Observation
 from corral.transport.codec import STOP, MotionCommand
@@ -30,8 +29,9 @@ class Board:
 
     def __init__(self, dt: float = 1 / 30, drive=None,
                  gains: tuple[float, float, float] = (1.0, 1.0, 1.0), wheels=None) -> None:
-        """``wheels``: the true drive (a DriveCalibration) whose latency and response the
-        body follows; without, the body moves at once as ``drive`` says."""
+        """``wheels``: the simulator's own robot (a sim World, ``tests/sim_wheels.py``) whose
+        latency, dead band, gains and response the body follows; without, the body moves at
+        once as ``drive`` says, at ``gains``."""
         py_trees.blackboard.Blackboard.clear()
         self.client = py_trees.blackboard.Client(name="test")
         for key in (k.name for k in K.KEYS):
@@ -45,7 +45,9 @@ class Board:
         self.set(K.LINK_HEALTHY, True)
         self.set(K.POSE, (0.45, 0.0, 0.0))
         self.drive, self.gains = drive, gains
-        self.wheels = None if wheels is None else Odometry(wheels, now=0.0)
+        self.wheels = wheels
+        if wheels is not None:
+            self.set(K.POSE, tuple(wheels.pose))
 
     def set(self, key: str, value: object) -> None:
         if key == K.POSE and value is not None:
@@ -87,13 +89,13 @@ class Board:
         return behaviour.status, cmd
 
     def move(self, cmd: MotionCommand) -> None:
-        """The body moves one tick under ``cmd`` (the true wheels' lag, when given)."""
+        """The body moves one tick under ``cmd`` (in the simulator's world, when given)."""
         if self.wheels is not None:
-            dx, dy, dyaw = self.wheels(self.now + self.dt, cmd, self.gains)
+            self.wheels.step(cmd, self.dt)
+            self.set(K.POSE, tuple(self.wheels.pose))
         elif self.drive is not None:
             dx, dy, dyaw = self.drive.motion(cmd.forward, cmd.left, cmd.turn, self.dt,
                                              self.gains)
-        if self.wheels is not None or self.drive is not None:
             x, y, yaw = self.get(K.POSE)
             c, s = math.cos(yaw), math.sin(yaw)
             self.set(K.POSE, (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw))

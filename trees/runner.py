@@ -23,7 +23,6 @@ from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
     DRIVE_GAINS,
-    DRIVE_LAG,
     HELD,
     INITIAL,
     KEYS,
@@ -33,6 +32,7 @@ from corral.behaviours.blackboard import (
     POSE,
     POSE_COV,
     RAW_OBSERVATION,
+    RESPONSE_ERROR,
     ROUTE,
     SENT,
     WANTED,
@@ -230,7 +230,7 @@ class Runner:
             "pose": None if pose is None else [float(v) for v in pose],
             "pose_cov": None if cov is None else [[float(v) for v in row] for row in cov],
             "gains": list(self.watch.get(DRIVE_GAINS)), "drift": self.watch.get(YAW_DRIFT),
-            "lag": self.watch.get(DRIVE_LAG),
+            "response_error": self.watch.get(RESPONSE_ERROR),
             "mission": self.mission_state()}
 
     def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:

@@ -41,7 +41,7 @@ def test_align_final_approach_to_the_basket(b, board):
         ticks += 1
     assert status == Status.SUCCESS
     speed = b.align.approach_speed * b.drive.forward_full_mps
-    run_on = b.drive.response_time_s  # the wheels run on after the stop
+    run_on = b.drive.run_on_s()  # the body runs on after the stop: one account of it
     assert ticks == pytest.approx(((0.7 - b.align.final_range_m) / speed - run_on) / board.dt,
                                   abs=1.01)
 
@@ -60,7 +60,7 @@ def test_align_final_approach_is_timed_from_the_green_balls_while_they_are_seen(
     assert status == Status.SUCCESS
     speed = b.align.approach_speed * b.drive.forward_full_mps
     assert ticks == pytest.approx(((0.5 - b.align.final_range_m) / speed
-                                   - b.drive.response_time_s) / board.dt, abs=1.01)
+                                   - b.drive.run_on_s()) / board.dt, abs=1.01)
 
 
 def test_align_with_one_green_ball_aims_beside_it(b, board):

@@ -35,7 +35,7 @@ def test_keep_off_walls_leaves_room_for_the_run_on_at_speed(b):
     it stays."""
     from corral.behaviours.filters import KeepOffWalls
     keep = KeepOffWalls(b.arena, b.drive)
-    run_on = b.drive.lateral_full_mps * (b.drive.lag_s + b.arena.run_on_s)
+    run_on = b.drive.lateral_full_mps * b.drive.run_on_s()
     gap = b.arena.wall_margin_m + run_on / 2
     pose = (2.5, b.arena.width_m / 2 - b.arena.body_width_m / 2 - gap, 0.0)
     fast = keep(MotionCommand(forward=0.5, left=1.0), {K.POSE: pose})
@@ -92,10 +92,14 @@ def test_keep_off_red_leaves_turns_and_balls_inside_the_body_alone(b):
     assert keep(turn_and_go, {K.RED_MEMORY: (just_out,)}) == turn_and_go
 
 
-def _slow_wheels(b):
-    """Wheels of 0.35 s response and 0.10 s command latency, and that drive calibrated."""
+def _slow_wheels(b, settings, start):
+    """The simulator's robot on wheels of 0.35 s response and 0.10 s command latency, at
+    ``start``, and that drive as calibrated."""
     import dataclasses
-    return dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
+
+    from tests.sim_wheels import sim_wheels
+    return (sim_wheels(settings, response_s=0.35, latency_s=0.10, start=start),
+            dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10))
 
 
 def _drive_at(board, keep, cmd, values, ticks=90):
@@ -106,17 +110,18 @@ def _drive_at(board, keep, cmd, values, ticks=90):
     return board.get(K.POSE)
 
 
-def test_a_stop_before_a_wall_lands_short_of_it_on_slow_wheels(b):
+def test_a_stop_before_a_wall_lands_short_of_it_on_slow_wheels(b, settings):
     """Full speed at the end wall on 0.35 s wheels: told its drive, KeepOffWalls takes the
     motion out where the run-on ends short of the wall; told 0.15 s wheels, the body runs
     on nearer the wall (a wall hit, with the margin and wheels any slower)."""
     from corral.behaviours.filters import KeepOffWalls
     from tests.behaviour_harness import Board
-    wheels, front = _slow_wheels(b), b.arena.body_length_m / 2
+    front = b.arena.body_length_m / 2
     gaps = {}
-    for name, told in (("calibrated", wheels), ("uncalibrated", b.drive)):
+    for name in ("calibrated", "uncalibrated"):
+        wheels, calibrated = _slow_wheels(b, settings, (3.5, 0.0, 0.0))
+        told = calibrated if name == "calibrated" else b.drive
         board = Board(drive=told, wheels=wheels)
-        board.set(K.POSE, (3.5, 0.0, 0.0))
         x = _drive_at(board, KeepOffWalls(b.arena, told), MotionCommand(forward=1.0),
                       dict)[0]
         gaps[name] = b.arena.length_m - (x + front)
@@ -124,18 +129,19 @@ def test_a_stop_before_a_wall_lands_short_of_it_on_slow_wheels(b):
     assert gaps["uncalibrated"] < gaps["calibrated"] - 0.04
 
 
-def test_a_stop_before_a_red_ball_lands_short_of_it_on_slow_wheels(b):
+def test_a_stop_before_a_red_ball_lands_short_of_it_on_slow_wheels(b, settings):
     """Sideways at full speed toward a red ball beside the body on 0.35 s wheels: told its
     drive, KeepOffRed stops the body with the ball still off its flank; told nothing of the
     lag, the body runs on into it."""
     from corral.perception.geometry import to_frame
     from tests.behaviour_harness import Board
-    wheels, flank = _slow_wheels(b), b.arena.body_width_m / 2
+    flank = b.arena.body_width_m / 2
     red = (2.0, 0.6)
     gaps = {}
-    for name, told in (("calibrated", wheels), ("uncalibrated", None)):
-        board = Board(drive=wheels, wheels=wheels)
-        board.set(K.POSE, (2.0, 0.0, 0.0))
+    for name in ("calibrated", "uncalibrated"):
+        wheels, calibrated = _slow_wheels(b, settings, (2.0, 0.0, 0.0))
+        told = calibrated if name == "calibrated" else None
+        board = Board(drive=calibrated, wheels=wheels)
 
         def memory(board=board):
             pose = board.get(K.POSE)

@@ -173,3 +173,33 @@ def test_a_yaw_drift_while_moving_is_learned_and_kept_out_of_the_blind_heading(b
             _localise_tick(board, loc, truth, marks if leg < blind_from else [], frame)
             frame += 1
     assert math.degrees(_error(board.get(K.POSE), truth)[1]) < 1.0
+
+
+def test_the_response_is_learned_on_a_robot_calibrated_as_answering_at_once(b, settings):
+    """Calibrated with no response time (allowed), the simulator's robot answers in 0.15 s:
+    short legs with landmarks in view teach the filter most of the 0.15 s. Learned through
+    the odometry's sensitivity to the response, which an end-of-step model has none of at 0."""
+    from corral.behaviours.localise import Localise
+    from tests.sim_wheels import sim_wheels
+    drive = dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0)
+    loc = Localise(b.localise, b.arena, drive)
+    start = (b.arena.start_x_m, b.arena.start_y_m, 0.0)
+    world = sim_wheels(settings, response_s=0.15, start=start)
+    marks = [("red", 2.0, 1.0), ("red", 2.0, -1.0), ("red", 2.5, 0.2), ("blue", 1.6, 0.4),
+             ("red", 1.4, -0.5)]
+    board = Board()
+    board.set(K.POSE, None)
+    board.set(K.SURVEY, _seen_from(start, marks, 0))
+    legs = [MotionCommand(forward=0.6), MotionCommand(), MotionCommand(left=0.6),
+            MotionCommand(), MotionCommand(forward=-0.6), MotionCommand(),
+            MotionCommand(left=-0.6), MotionCommand()]
+    frame, sent = 1, MotionCommand()
+    for _ in range(4):
+        for cmd in legs:
+            for _ in range(12):  # 0.4 s a leg: the speed changes often
+                board.set(K.SENT, sent)
+                _localise_tick(board, loc, world.pose, marks, frame)
+                world.step(cmd, board.dt)
+                sent, frame = cmd, frame + 1
+    learned = board.get(K.RESPONSE_ERROR)
+    assert 0.08 <= learned <= 0.2, learned

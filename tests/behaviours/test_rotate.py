@@ -141,13 +141,15 @@ def test_rotate_to_a_later_ball_faces_where_the_survey_saw_it(b):
     assert board.get(K.HEADING_CORRECTION) == 0.0
 
 
-def test_a_turn_on_slow_wheels_stops_where_its_coast_ends_on_the_heading(b):
+def test_a_turn_on_slow_wheels_stops_where_its_coast_ends_on_the_heading(b, settings):
     """0.35 s wheels and 0.1 s of command latency: told them, the turn ends its command
     early and coasts onto the planned 90° (within the tolerance once still); told 0.15 s
     wheels, it coasts well past."""
-    wheels = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
+    from tests.sim_wheels import sim_wheels
+    calibrated = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
     final = {}
-    for name, told in (("calibrated", wheels), ("uncalibrated", b.drive)):
+    for name, told in (("calibrated", calibrated), ("uncalibrated", b.drive)):
+        wheels = sim_wheels(settings, response_s=0.35, latency_s=0.10)  # the world's robot
         board = Board(drive=told, wheels=wheels)
         board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
         _turn(board, RotateRoughAngle(0, b.rotate, told))

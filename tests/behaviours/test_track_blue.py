@@ -95,7 +95,7 @@ def test_track_blue_push_held_back_goes_on_until_the_ball_is_in(b, board):
         board.set(K.CLOCK, board.now)
         ticks += 1
     assert ticks == pytest.approx(b.track.push_patience * full
-                                  + b.drive.response_time_s / board.dt, abs=1.5)
+                                  + b.drive.run_on_s() / board.dt, abs=1.5)
 
 
 def test_track_blue_ball_lost_mid_track_fails_at_once(b, board):
@@ -181,18 +181,21 @@ def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
 
 
 @pytest.mark.parametrize("margins", [True, False], ids=["held-to-its-doubt", "to-its-mean"])
-def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b, margins):
+def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b, settings,
+                                                                               margins):
     """Wheels 15 % weak (not yet learned), 0.35 s response, 0.1 s latency (calibrated): the
     push holds its dead-reckoned ball to k σ of the forward gain's doubt over the blind
     travel, and ends with the ball truly ``push_past_m`` past the mouth's middle, as the push
     means to; pushed by the mean alone, it stops short of that."""
     from corral.perception.geometry import to_frame
     from tests.behaviour_harness import Board
-    wheels = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
-    board = Board(drive=wheels, wheels=wheels, gains=(0.85, 1.0, 1.0))
+    from tests.sim_wheels import sim_wheels
+    calibrated = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
+    board = Board(drive=calibrated, wheels=sim_wheels(settings, response_s=0.35, latency_s=0.10,
+                                                      gains=(0.85, 1.0, 1.0)))
     board.plan()
     board.set(K.GAINS_SIGMA, (0.12, 0.12, 0.12))  # the pose filter's doubt, early on
-    track = TrackBlue(0, b.track, wheels, margins=b.margins if margins else None)
+    track = TrackBlue(0, b.track, calibrated, margins=b.margins if margins else None)
     ball = (0.45 + 0.58, 0.0)  # just inside the near band, ahead
     status = Status.RUNNING
     for _ in range(int(10 / board.dt)):

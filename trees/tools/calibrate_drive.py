@@ -334,8 +334,22 @@ def report(test: CalibrateDriveRun, configured: DriveCalibration) -> list[str]:
     return lines
 
 
+GAIN_SIGMA_FLOOR = 0.03
+"""A calibrated gain is never known better than this (fraction): the battery and the floor
+change it after the moves, and the fit's own uncertainty does not see them."""
+RESPONSE_SIGMA_FLOOR_S = 0.02
+"""... nor a calibrated response time better than this, s."""
+
+
 def overlay(fit: DriveFit) -> str:
-    """The ``--config`` overlay with the measured ``behaviours.drive``."""
+    """The ``--config`` overlay with the measured ``behaviours.drive``.
+
+    With the fit's own uncertainty (``gain_sigma``, ``response_sigma_s``): the pose filter's
+    priors, so a calibrated robot starts sure of its drive and an uncalibrated one does not.
+    """
+    gain_sigma = max(GAIN_SIGMA_FLOOR, *(axis.uncertainty / axis.speed
+                                         for axis in (fit.forward, fit.left, fit.turn)))
+    response_sigma = max(RESPONSE_SIGMA_FLOOR_S, fit.response_uncertainty_s)
     return ("# corral calibrate-drive: the drive as the camera measured it\n"
             "behaviours:\n  drive:\n"
             f"    forward_full_mps: {fit.forward.speed:.4f}\n"
@@ -343,7 +357,9 @@ def overlay(fit: DriveFit) -> str:
             f"    turn_full_deg_s: {fit.turn.speed:.3f}\n"
             f"    response_time_s: {fit.response_time_s:.3f}\n"
             f"    latency_s: {max(0.0, fit.dead_time_s):.3f}\n"
-            + ("" if fit.dead_band is None else f"    dead_band: {fit.dead_band:.3f}\n"))
+            + ("" if fit.dead_band is None else f"    dead_band: {fit.dead_band:.3f}\n")
+            + f"    gain_sigma: {gain_sigma:.4f}\n"
+            f"    response_sigma_s: {response_sigma:.4f}\n")
 
 
 def write_overlay(path: Path, fit: DriveFit) -> None:

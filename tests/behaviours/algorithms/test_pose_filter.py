@@ -7,13 +7,21 @@ import math
 import numpy as np
 import pytest
 
-from corral.behaviours.algorithms.pose_filter import PoseFilter
+from corral.behaviours.algorithms.pose_filter import (
+    DRIFT,
+    GF,
+    RESPONSE,
+    YAW,
+    PoseFilter,
+    observe,
+    transition,
+)
 from corral.perception.geometry import Pose2, sigma_max, to_frame, within_sigmas
 
 
 @pytest.fixture
 def noise(b):
-    return b.localise.noise()
+    return b.localise.noise(b.drive)
 
 
 def _area(cov):
@@ -78,3 +86,69 @@ def test_landmarks_agreeing_far_off_an_overconfident_pose_make_it_doubt(noise):
     small = sigma_max(f.cov)
     f.doubt(Pose2(0.01, 0.0, 0.0), 4.0)  # within its doubt already: nothing changes
     assert sigma_max(f.cov) == small
+
+
+def _numeric_jacobian(f, x, eps=1e-7):
+    base = f(x)
+    columns = []
+    for i in range(len(x)):
+        moved = x.copy()
+        moved[i] += eps
+        columns.append((f(moved) - base) / eps)
+    return np.array(columns).T
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_prediction_s_jacobian_is_the_transition_s_own(seed):
+    """F against finite differences of the transition, the response error acting through
+    the odometry's own sensitivity (``per_response``), turn included: the response error
+    also turns the direction of the step, through the mid-step heading."""
+    rng = np.random.default_rng(seed)
+    x = np.array([*rng.uniform(-2, 2, 2), rng.uniform(-3, 3), *rng.uniform(0.7, 1.3, 3),
+                  rng.uniform(-0.05, 0.05), rng.uniform(-0.1, 0.2)])
+    odo = tuple(rng.uniform(-0.03, 0.03, 3))
+    per_response = tuple(rng.uniform(-0.2, 0.2, 3))
+    moving_s = 1 / 30
+
+    def step(state):
+        shift = state[RESPONSE] - x[RESPONSE]  # the odometry at that response error
+        at = tuple(o + p * shift for o, p in zip(odo, per_response, strict=True))
+        after = transition(state, at, moving_s, per_response)[0]
+        after[YAW] = x[YAW] + (after[YAW] - x[YAW] + math.pi) % (2 * math.pi) - math.pi
+        return after
+    _, F = transition(x, odo, moving_s, per_response)
+    assert F == pytest.approx(_numeric_jacobian(step, x), abs=1e-5)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_landmark_s_jacobian_is_the_view_s_own(seed):
+    rng = np.random.default_rng(seed)
+    x = np.array([*rng.uniform(0, 4, 2), rng.uniform(-3, 3), 1.0, 1.0, 1.0, 0.0, 0.0])
+    mark = tuple(rng.uniform(0, 5, 2))
+    _, H = observe(x, mark)
+    assert H == pytest.approx(_numeric_jacobian(lambda s: observe(s, mark)[0], x), abs=1e-5)
+
+
+def test_every_state_gets_process_noise_so_none_freezes(noise):
+    """A drift and a response error made sure by an early fix grow unsure again while the
+    robot moves: a wrong early fix can be unlearned."""
+    f = PoseFilter(Pose2(1.0, 0.0, 0.0), noise)
+    f.P[DRIFT, DRIFT], f.P[RESPONSE, RESPONSE] = 1e-10, 1e-10
+    for _ in range(300):  # ten seconds driving
+        f.predict((0.01, 0.0, 0.01), 1 / 30, 1 / 30)
+    assert f.P[DRIFT, DRIFT] == pytest.approx(math.radians(noise.drift_walk_deg_s) ** 2 * 10,
+                                              rel=0.05)
+    assert f.P[RESPONSE, RESPONSE] == pytest.approx(noise.response_walk_s ** 2 * 10, rel=0.05)
+    assert all(f.P[i, i] > 0 for i in range(8))
+
+
+def test_the_gains_and_response_priors_are_the_calibration_s_own(b):
+    """A drive calibrated to 3 % and 0.02 s starts the filter that sure; the default drive
+    (not calibrated: the spread of robots) starts it as unsure as that."""
+    import dataclasses
+    sure = dataclasses.replace(b.drive, gain_sigma=0.03, response_sigma_s=0.02)
+    f = PoseFilter(Pose2(1.0, 0.0, 0.0), b.localise.noise(sure))
+    assert f.gains_sigma == pytest.approx((0.03, 0.03, 0.03))
+    assert f.P[RESPONSE, RESPONSE] == pytest.approx(0.02 ** 2)
+    wide = PoseFilter(Pose2(1.0, 0.0, 0.0), b.localise.noise(b.drive))
+    assert wide.P[GF, GF] == pytest.approx(b.drive.gain_sigma ** 2)
