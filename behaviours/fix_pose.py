@@ -4,9 +4,9 @@ The gaps to red balls and walls grow with the pose's σ (MarginSettings), up to 
 beyond it a wider gap would shut every way, and driving on would be guessing. So a leg
 whose pose is that unsure, with a red ball or a wall within ``near_m``, first turns on the
 spot toward the basket (its two green balls fix the pose alone) until a fix brings σ down,
-or it has turned ``look_deg``; then the leg goes on either way, and the pose must grow by
-``again_factor`` before it looks again. In the open, an unsure pose costs nothing yet: the
-leg drives on, and the landmarks it meets fix it.
+or it has turned ``look_deg`` (the angle by the pose, not the time); then the leg goes on
+either way, and the pose must grow by ``again_factor`` before it looks again. In the open,
+an unsure pose costs nothing yet: the leg drives on, and the landmarks it meets fix it.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from py_trees.common import Status
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import POSE, POSE_COV, PUSHING, RED_MEMORY
 from corral.behaviours.settings import ArenaSettings, FixPoseSettings
-from corral.perception.geometry import Pose2, sigma_max
+from corral.perception.geometry import Pose2, sigma_max, wrap
 
 
 class FixPose(MissionBehaviour):
@@ -29,11 +29,15 @@ class FixPose(MissionBehaviour):
 
     def __init__(self, fix: FixPoseSettings, arena: ArenaSettings, tag: str,
                  turn_rate: float) -> None:
-        """``turn_rate``: rad/s at ``fix.turn_speed`` (the drive's calibration)."""
+        """``turn_rate``: rad/s at ``fix.turn_speed`` (the drive's calibration).
+
+        A look that has not turned ``look_deg`` in twice the time that takes is not turning
+        (the body is held), and ends.
+        """
         super().__init__(f"Fix the pose {tag}")
         self.fix, self.arena, self.rate = fix, arena, turn_rate
         self.basket = (arena.green_x_m, 0.0)
-        self.turned, self.last = 0.0, 0.0
+        self.turned, self.last, self.began = 0.0, 0.0, 0.0  # rad turned, last yaw, when
         self.looking = False
         self.looked_at: float | None = None  # σ when it last gave up looking, m
 
@@ -60,10 +64,12 @@ class FixPose(MissionBehaviour):
             self.looking = False
             return Status.FAILURE
         if not self.looking:
-            self.looking, self.turned, self.last = True, 0.0, self.now
-        self.turned += self.rate * (self.now - self.last)
-        self.last = self.now
-        if sigma <= self.fix.found_m or self.turned >= math.radians(self.fix.look_deg):
+            self.looking, self.turned, self.last, self.began = True, 0.0, pose[2], self.now
+        self.turned += abs(wrap(pose[2] - self.last))  # the angle turned, by the pose
+        self.last = pose[2]
+        look = math.radians(self.fix.look_deg)
+        stalled = self.now - self.began > 2.0 * look / self.rate  # twice its time: not turning
+        if sigma <= self.fix.found_m or self.turned >= look or stalled:
             if sigma > self.fix.found_m:
                 self.looked_at = sigma  # none in view: go on, and do not look again at once
             self.looking = False

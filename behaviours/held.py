@@ -17,11 +17,11 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.algorithms.routes import clearance_grid, path_blocked, plan_route
+from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import HELD, LANDMARKS, MISSING, PLAN, POSE, RED_MEMORY, TAKEN
 from corral.behaviours.memory import in_view
-from corral.behaviours.route import remembered_reds, steer
+from corral.behaviours.route import remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
     DriveCalibration,
@@ -203,12 +203,8 @@ class SearchFromVantage(MissionBehaviour):
         A vantage point within the route's clearance of a red ball is no place to turn (the
         body's corners sweep it), and one no route reaches is not driven to straight.
         """
-        reds = self.reds(pose)
-        if any(distance(r, self.left[0]) < self.route.red_clear_m for r in reds):
-            return False
-        route = plan_route(pose.xy, self.left[0], self.route.waypoint_m,
-                           clearance_grid(reds, self.arena, self.route))
-        self.points = () if route is None else route[1:]  # the first is where it stands
+        route = route_to_look(pose, self.left[0], self.reds(pose), self.arena, self.route)
+        self.points = () if route is None else route
         return route is not None
 
     def next_point(self, pose: Pose2) -> None:

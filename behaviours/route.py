@@ -60,6 +60,20 @@ def remembered_reds(pose: Pose2, near: tuple[Point, ...],
     return here + [p for p in surveyed if all(distance(p, q) > match_m for q in here)]
 
 
+def route_to_look(pose: Pose2, point: Point, reds: list[Point], arena: ArenaSettings,
+                  route: RouteSettings) -> tuple[Point, ...] | None:
+    """The waypoints to a point to look from (not where the body stands), or None.
+
+    None when a red ball is within the route's clearance of the point (turning there, the
+    body's corners sweep it) or no route reaches it: a point to look from is never driven
+    to straight.
+    """
+    if any(distance(r, point) < route.red_clear_m for r in reds):
+        return None
+    way = plan_route(pose.xy, point, route.waypoint_m, clearance_grid(reds, arena, route))
+    return None if way is None else tuple(way[1:])
+
+
 def steer(cal: DriveCalibration, route: RouteSettings, pose: Pose2, waypoint: Point,
           face: Point) -> tuple[float, float, float]:
     """The (forward, left, turn) command toward ``waypoint`` while turning to ``face``.

@@ -11,11 +11,26 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.blackboard import HEADING_CORRECTION, PLAN, POSE, SKIPPED, TAKEN
+from corral.behaviours.blackboard import (
+    HEADING_CORRECTION,
+    LANDMARKS,
+    PLAN,
+    POSE,
+    RED_MEMORY,
+    SKIPPED,
+    TAKEN,
+)
 from corral.behaviours.plan import planned_target
-from corral.behaviours.settings import DriveCalibration, SearchSettings
-from corral.perception.geometry import IDENTITY, Point, Pose2, to_frame
+from corral.behaviours.route import remembered_reds, route_to_look, steer
+from corral.behaviours.settings import (
+    ArenaSettings,
+    DriveCalibration,
+    RouteSettings,
+    SearchSettings,
+)
+from corral.perception.geometry import IDENTITY, Point, Pose2, distance, to_frame
 
 
 def believed(plan: object, stage: int, start: Pose2, pose: Pose2,
@@ -108,34 +123,72 @@ class SearchGoal(Search):
     """Turns for the green balls, slowing down; after a full turn, moves to look from afar.
 
     Never FAILURE: a search that turned ``give_up_deg`` without a green ball (the pose is off,
-    or the balls are hidden from here) drives to the next vantage point in front of the
-    basket, facing it, where the green balls should be in view, and searches again there.
-    The mission goes on with what it holds; only a real fault ends it.
+    or the balls are hidden from here) drives a route, round the red balls it remembers, to
+    the next vantage point in front of the basket where none is near, facing the basket,
+    where the green balls should be in view, and searches again there. The mission goes
+    on with what it holds; only a real fault ends it.
     """
 
-    def __init__(self, search: SearchSettings, drive: DriveCalibration,
-                 basket: Point = (0.05, 0.0)) -> None:
-        """``basket``: the middle of the two green balls, world frame."""
+    reads = (*Search.reads, RED_MEMORY, LANDMARKS)
+
+    def __init__(self, search: SearchSettings, drive: DriveCalibration, route: RouteSettings,
+                 arena: ArenaSettings, match_m: float, basket: Point = (0.05, 0.0)) -> None:
+        """The vantage points are in front of ``basket`` (world frame).
+
+        ``match_m``: a red ball seen this near a surveyed one is that one (``fetch.match_m``).
+        """
         super().__init__("SearchGoal", search, drive, None)
+        self.route, self.arena, self.match_m = route, arena, match_m
         self.basket, self.moves = basket, 0
         self.vantage: Point | None = None  # where it is moving to look from, world frame
+        self.points: tuple[Point, ...] = ()  # the route's waypoints still ahead
 
     def speed(self) -> float:
         """The turn command: slower once it has turned ``slow_after_deg``."""
         slow = self.turned >= math.radians(self.search.slow_after_deg)
         return self.search.slow_speed if slow else self.search.turn_speed
 
+    def reds(self, pose: Pose2) -> list[Point]:
+        """The red balls remembered, world frame."""
+        return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
+                               self.match_m)
+
+    def choose(self, pose: Pose2) -> None:
+        """The next vantage point whose route is clear of the red balls, and its route.
+
+        None (search again from here) when no vantage point is clear of them.
+        """
+        ranges = self.search.vantage_m
+        self.vantage = None
+        for k in range(len(ranges)):
+            point = (self.basket[0] + ranges[(self.moves + k) % len(ranges)], self.basket[1])
+            route = route_to_look(pose, point, self.reds(pose), self.arena, self.route)
+            if route is not None:
+                self.vantage, self.points = point, route
+                self.moves += k + 1
+                return
+        self.moves += 1
+
     def move(self, pose: Pose2) -> bool:
-        """Drives toward the vantage point, turning to face the basket; False once there."""
-        search = self.search
-        rel = pose.relative(self.vantage)  # type: ignore[arg-type]
-        ahead = pose.relative(self.basket)
-        if math.hypot(*rel) <= search.vantage_reach_m:
+        """Follows the route to the vantage point, facing the basket; False once there.
+
+        A red ball seen on the way plans the route again; with none clear, it stops moving
+        and searches from where it is.
+        """
+        route, vantage = self.route, self.vantage
+        if vantage is None or distance(pose.xy, vantage) <= self.search.vantage_reach_m:
             return False
-        forward, left = self.cal.toward(rel[0], rel[1], search.vantage_speed)
-        turn = max(-search.turn_speed, min(search.turn_speed, math.atan2(ahead[1], ahead[0])))
-        self.drive(forward=forward, left=left, turn=turn)
-        self.feedback_message = f"to look from ({self.vantage[0]:.1f}, {self.vantage[1]:+.1f})"
+        while len(self.points) > 1 and distance(pose.xy, self.points[0]) <= route.waypoint_m:
+            self.points = self.points[1:]
+        if path_blocked((pose.xy, *self.points), self.reds(pose), route.blocked_m):
+            way = route_to_look(pose, vantage, self.reds(pose), self.arena, route)
+            if way is None:
+                return False
+            self.points = way
+        forward, left, turn = steer(self.cal, route, pose, self.points[0], self.basket)
+        scale = self.search.vantage_speed / max(route.speed, 1e-9)
+        self.drive(forward=forward * scale, left=left * scale, turn=turn)
+        self.feedback_message = f"to look from ({vantage[0]:.1f}, {vantage[1]:+.1f})"
         return True
 
     def update(self) -> Status:
@@ -143,11 +196,13 @@ class SearchGoal(Search):
         pose = self.bb.get(POSE)
         if self.vantage is not None and pose is not None and self.move(Pose2(*pose)):
             return Status.RUNNING
-        if self.vantage is not None:  # there: search again from here
+        if self.vantage is not None:  # there (or no way on): search again from here
             self.vantage, self.turned, self.last = None, 0.0, self.now
         if self.step():
             return Status.RUNNING
-        ranges = self.search.vantage_m
-        self.vantage = (self.basket[0] + ranges[self.moves % len(ranges)], self.basket[1])
-        self.moves += 1
+        if pose is not None:
+            self.choose(Pose2(*pose))
+        self.turned, self.last = 0.0, self.now
+        self.feedback_message = "no green ball: to a vantage point" if self.vantage else \
+            "no green ball, no vantage point clear of red balls: searching again here"
         return Status.RUNNING

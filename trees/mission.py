@@ -178,7 +178,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         AlignToGoal(parts.align, parts.drive, parts.arena),
         BackOff(None, parts.search, start=parts.arena.start,
                 basket=(parts.arena.green_x_m, 0.0)),
-        SearchGoal(parts.search, parts.drive, basket=(parts.arena.green_x_m, 0.0))])
+        SearchGoal(parts.search, parts.drive, parts.route, parts.arena, parts.fetch.match_m,
+                   basket=(parts.arena.green_x_m, 0.0))])
     basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
@@ -42,15 +43,21 @@ def test_an_unsure_pose_turns_toward_the_basket_until_a_fix_brings_sigma_down(b,
     assert board.tick(fix)[0] == Status.FAILURE
 
 
-def test_a_look_that_finds_nothing_ends_and_waits_for_the_pose_to_grow(b, board):
+def test_a_look_that_finds_nothing_ends_and_waits_for_the_pose_to_grow(b):
+    """It ends once the pose has turned ``look_deg``, on a drive turning 40 % less than its
+    calibration: by the angle turned, not by the time the turn should have taken."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive, gains=(1.0, 1.0, 0.6))
     board.set(K.POSE, (4.5, 0.0, 0.0))  # near the end wall
     board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
     fix = _fix(b)
     ticks = 0
     while board.tick(fix)[0] == Status.RUNNING:
         ticks += 1
-    turned = ticks * board.dt * b.drive.turn_rate(b.fix_pose.turn_speed)
-    assert math.degrees(turned) >= b.fix_pose.look_deg - 5
+    turned = abs(board.get(K.POSE)[2])
+    assert math.degrees(turned) == pytest.approx(b.fix_pose.look_deg, abs=3.0)
+    timed = ticks * board.dt * b.drive.turn_rate(b.fix_pose.turn_speed)
+    assert math.degrees(timed) > b.fix_pose.look_deg / 0.6 - 5  # it took the slow turn's time
     assert board.tick(fix)[0] == Status.FAILURE  # the same doubt: the leg goes on
     board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2 * b.fix_pose.again_factor * 1.1))
     assert board.tick(fix)[0] == Status.RUNNING  # grown: it looks again
@@ -60,3 +67,15 @@ def test_it_never_turns_on_the_spot_beside_a_red_ball(b, board):
     board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
     board.set(K.RED_MEMORY, ((0.1, 0.25),))
     assert board.tick(_fix(b))[0] == Status.FAILURE
+
+
+def test_a_look_that_cannot_turn_ends_after_twice_its_time(b, board):
+    """The body held (the pose does not turn): the look ends all the same."""
+    board.set(K.POSE, (4.5, 0.0, 0.0))
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    fix = _fix(b)
+    ticks = 0
+    while board.tick(fix)[0] == Status.RUNNING:
+        ticks += 1
+    expected = 2 * math.radians(b.fix_pose.look_deg) / b.drive.turn_rate(b.fix_pose.turn_speed)
+    assert ticks * board.dt == pytest.approx(expected, abs=2 * board.dt)

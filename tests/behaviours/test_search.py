@@ -32,9 +32,14 @@ def _turn_ticks(b, board):
     return int((fast + slow) / board.dt) + 5
 
 
+def _search_goal(b):
+    return SearchGoal(b.search, b.drive, b.route, b.arena, b.fetch.match_m,
+                      basket=(b.arena.green_x_m, 0.0))
+
+
 def test_search_goal_slows_down_after_270_degrees(b, board):
     board.plan()
-    search = SearchGoal(b.search, b.drive)
+    search = _search_goal(b)
     speeds = []
     for _ in range(_turn_ticks(b, board)):
         status, cmd = board.tick(search)
@@ -50,7 +55,7 @@ def test_search_goal_that_finds_nothing_moves_to_look_from_in_front_of_the_baske
     facing the basket, and once there turns again."""
     board.plan()
     basket = (b.arena.green_x_m, 0.0)
-    search = SearchGoal(b.search, b.drive, basket=basket)
+    search = _search_goal(b)
     board.set(K.POSE, (0.6, 0.9, 0.0))  # near the basket, facing away from it
     for _ in range(_turn_ticks(b, board)):
         status, cmd = board.tick(search)
@@ -62,3 +67,50 @@ def test_search_goal_that_finds_nothing_moves_to_look_from_in_front_of_the_baske
     status, cmd = board.tick(search)
     assert status == Status.RUNNING and search.vantage is None and cmd.turn != 0.0
     assert cmd.forward == cmd.left == 0.0
+
+
+def _after_a_full_turn(b, board, search, pose):
+    board.plan()
+    board.set(K.POSE, pose)
+    for _ in range(_turn_ticks(b, board)):
+        board.tick(search)
+    return board.tick(search)
+
+
+def test_search_goal_turns_to_face_the_basket_by_the_route_s_gain_in_units(b, board):
+    """The basket 10° to the left as it moves: the turn command is the route's gain per
+    radian of that bearing (1/rad), not the bearing taken as a fraction of full scale."""
+    search = _search_goal(b)
+    status, cmd = _after_a_full_turn(b, board, search, (0.6, 0.9, 0.0))
+    board.set(K.POSE, (1.2, 0.0, math.pi - math.radians(10)))  # on the way, basket 10° left
+    pose = board.get(K.POSE)
+    rel = pose.relative(search.basket)
+    status, cmd = board.tick(search)
+    expected = min(b.route.max_turn, b.route.turn_gain * math.atan2(rel[1], rel[0]))
+    assert cmd.turn == pytest.approx(expected) and expected != pytest.approx(
+        math.atan2(rel[1], rel[0]))
+
+
+def test_search_goal_s_vantage_move_goes_round_a_red_ball_on_the_way(b, board):
+    """A red ball (surveyed) on the straight line to the first vantage point: the route's
+    first waypoint leaves the line by the clearance, and the command is not straight at
+    the point."""
+    red = (1.0, 0.0)
+    board.set(K.LANDMARKS, (("red", *red),))
+    search = _search_goal(b)
+    status, cmd = _after_a_full_turn(b, board, search, (0.5, 0.0, 0.0))
+    vantage = (b.arena.green_x_m + b.search.vantage_m[0], 0.0)
+    assert search.vantage == vantage and search.points
+    from corral.perception.geometry import segment_distance
+    corner = search.points[0]
+    assert segment_distance(red, (0.5, 0.0), corner) >= b.route.red_clear_m - 1e-6
+    assert abs(cmd.left) > 0.05  # it steps aside, not straight on into the ball
+
+
+def test_search_goal_skips_a_vantage_point_beside_a_red_ball(b, board):
+    """A red ball at the first vantage point: it goes to look from the second."""
+    first = (b.arena.green_x_m + b.search.vantage_m[0], 0.0)
+    board.set(K.LANDMARKS, (("red", first[0], first[1] + 0.1),))
+    search = _search_goal(b)
+    _after_a_full_turn(b, board, search, (0.6, 0.9, 0.0))
+    assert search.vantage == (b.arena.green_x_m + b.search.vantage_m[1], 0.0)
