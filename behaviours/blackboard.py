@@ -55,6 +55,7 @@ POSE_COV = "/mission/pose_cov"
 GAINS_SIGMA = "/mission/drive_gains_sigma"
 RESPONSE_ERROR = "/mission/response_error"
 WHEELS = "/mission/wheels"
+RELEASING = "/mission/releasing"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
 YAW_DRIFT = "/mission/yaw_drift"
@@ -115,8 +116,8 @@ KEYS: tuple[Key, ...] = (
         "the myRIO link's last send got through"),
     Key(RED_MEMORY, "tuple[tuple[float, float], ...]", ("RememberRed",),
         ("BackOut", "Detour", "FixPose", "FollowRoute", "KeepOffRed", "LaneDodge",
-         "ProgressGuard", "RedInPath", "RotateRoughAngle", "SearchFromVantage", "SideOpen",
-         "SlowNearRed", "TurnBack", "Unstick"),
+         "ProgressGuard", "RedInPath", "RotateRoughAngle", "SearchFromVantage", "SearchGoal",
+         "SideOpen", "SlowNearRed", "TurnBack", "Unstick"),
         "red balls (robot frame, m) seen, and kept by the pose in the camera's blind zone "
         "(one seen in few frames only for a second)"),
     Key(POSE, "Pose2 | None", ("Localise",),
@@ -129,7 +130,8 @@ KEYS: tuple[Key, ...] = (
         ("FixPose", "FollowRoute", "KeepOffWalls"),
         "the pose's 3×3 covariance (x, y, yaw: m², m·rad, rad²), the pose filter's"),
     Key(LANDMARKS, "tuple[tuple[str, float, float], ...]", ("Localise",),
-        ("FollowRoute", "Localise", "ProgressGuard", "RememberRed", "SearchFromVantage"),
+        ("FollowRoute", "Localise", "ProgressGuard", "RememberRed", "SearchFromVantage",
+         "SearchGoal"),
         "balls that stand still at known world places: the survey's (red ones refined by"
         " later fixes) and the green ones"),
     Key(PUSH_LEFT, "float | None", ("TrackBlue",), ("TrackBlue",),
@@ -155,6 +157,9 @@ KEYS: tuple[Key, ...] = (
         "the wheels as every command sent has set them (Localise's odometry: the commands"
         " still on their way, the speed they are at): a coast that begins mid-motion starts"
         " from what is in flight, not from rest"),
+    Key(RELEASING, bool, ("Release",), ("KeepOffWalls",),
+        "True while Release runs: the wall filter lets the body in to the basket wall as far"
+        " as Release pushes in (its front_within_m), whatever the pose's σ"),
     Key(YAW_DRIFT, float, ("Localise",), (),
         "the yaw drift while moving that Localise learned, rad/s: no decision reads it; the"
         " logs carry it for corral fit-world"),
@@ -185,7 +190,8 @@ INITIAL: dict[str, object] = {
     SURVEY_FRAMES: [], SURVEY: None, PLAN: None, COLLECTED: 0, SKIPPED: 0, TAKEN: (),
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
-    CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None, RESPONSE_ERROR: 0.0, WHEELS: None,
+    CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None, RESPONSE_ERROR: 0.0,
+    WHEELS: None, RELEASING: False,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), MISSING: (), DRIVE_MOVES: [],

@@ -11,21 +11,66 @@ import dataclasses
 import math
 
 from corral.behaviours.algorithms.lanes import nearest_in
+from corral.behaviours.algorithms.limits import Limit, allowed, box
 from corral.behaviours.algorithms.walls import corners, gap, walls
-from corral.behaviours.base import clamp
-from corral.behaviours.blackboard import OBSERVATION, POSE, POSE_COV, RED_MEMORY, RESPONSE_ERROR
+from corral.behaviours.blackboard import (
+    OBSERVATION,
+    POSE,
+    POSE_COV,
+    RED_MEMORY,
+    RELEASING,
+    RESPONSE_ERROR,
+)
 from corral.behaviours.settings import (
     ArenaSettings,
     AvoidSettings,
     DriveCalibration,
     MarginSettings,
+    ReleaseSettings,
 )
 from corral.perception.geometry import Point, Pose2, nearest_on_box
 from corral.perception.observation import Observation
-from corral.transport.codec import MotionCommand
+from corral.transport.codec import STOP, MotionCommand
+
+BASKET_WALL = 0  # the basket's wall, first of algorithms.walls.walls()
 
 
-class SlowNearRed:
+class LimitFilter:
+    """A filter that says what it keeps the body off as limits on the (forward, left) command.
+
+    The runner gathers every filter's limits and solves them together
+    (``algorithms/limits.py``), so no filter's correction carries the body into what another
+    keeps it off. Called alone, a filter keeps its own limits.
+    """
+
+    name = ""
+    reads: tuple[str, ...] = ()
+
+    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+        """The limits on ``cmd``'s (forward, left); ``values`` holds the keys in ``reads``."""
+        raise NotImplementedError
+
+    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+        """``cmd`` within this filter's limits alone."""
+        return within(cmd, self.limits(cmd, values))[0]
+
+
+def within(cmd: MotionCommand, limits: list[Limit]) -> tuple[MotionCommand, list[str]]:
+    """``cmd`` at the nearest (forward, left) that keeps ``limits``, and who it broke.
+
+    Each axis stays within full scale; the names are the filters whose limits the wanted
+    command broke. STOP passes untouched.
+    """
+    if not limits or cmd == STOP:
+        return cmd, []
+    (forward, left), broken = allowed((cmd.forward, cmd.left), [*limits, *box("full scale")])
+    if not broken:
+        return cmd, []
+    return dataclasses.replace(cmd, forward=forward, left=left), \
+        [name for name in broken if name != "full scale"]
+
+
+class SlowNearRed(LimitFilter):
     """Caps the forward speed near a red ball ahead of the path.
 
     A dodge that begins there then has room to clear the ball, whatever the drive's true
@@ -38,17 +83,16 @@ class SlowNearRed:
     def __init__(self, avoid: AvoidSettings) -> None:
         self.avoid = avoid
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
-        """``cmd`` with its forward speed capped at ``slow_forward`` near a red ball."""
+    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+        """The forward speed at most ``slow_forward`` near a red ball ahead."""
         avoid = self.avoid
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
-        if cmd.forward <= avoid.slow_forward or \
-                nearest_in(reds, avoid, avoid.slow_band_m, avoid.slow_within_m) is None:
-            return cmd
-        return dataclasses.replace(cmd, forward=avoid.slow_forward)
+        if nearest_in(reds, avoid, avoid.slow_band_m, avoid.slow_within_m) is None:
+            return []
+        return [Limit((1.0, 0.0), avoid.slow_forward, self.name)]
 
 
-class KeepOffRed:
+class KeepOffRed(LimitFilter):
     """Takes out the translation toward a red ball that is already near the body.
 
     "Near" is the ball's centre within ``keep_off_m`` of the body's outline (the margin
@@ -74,11 +118,10 @@ class KeepOffRed:
         self.avoid, self.cal = avoid, drive
         self.half_length, self.half_width = arena.body_length_m / 2, arena.body_width_m / 2
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
-        """``cmd`` less its translation toward each red ball near the outline."""
+    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+        """No translation toward each red ball near the outline (``keep_off_m`` plus run-on)."""
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
-        forward, left = cmd.forward, cmd.left
-        cal = self.cal
+        cal, out = self.cal, []
         run_on_s = 0.0 if cal is None else cal.run_on_s(values.get(RESPONSE_ERROR))
         for px, py in reds:
             qx, qy = nearest_on_box((px, py), self.half_length, self.half_width)
@@ -87,18 +130,14 @@ class KeepOffRed:
                 continue
             nx, ny = (px - qx) / distance, (py - qy) / distance  # from the body to the ball
             speed = 0.0 if cal is None else \
-                forward * cal.forward_full_mps * nx + left * cal.lateral_full_mps * ny
+                cmd.forward * cal.forward_full_mps * nx + cmd.left * cal.lateral_full_mps * ny
             if distance >= self.avoid.keep_off_m + max(0.0, speed) * run_on_s:
                 continue  # the body would run on less than the gap after the motion stops
-            toward = forward * nx + left * ny
-            if toward > 0.0:
-                forward, left = forward - toward * nx, left - toward * ny
-        if (forward, left) == (cmd.forward, cmd.left):
-            return cmd
-        return dataclasses.replace(cmd, forward=forward, left=left)
+            out.append(Limit((nx, ny), 0.0, self.name))
+        return out
 
 
-class KeepOffWalls:
+class KeepOffWalls(LimitFilter):
     """Takes out the motion toward a wall within the margin, and eases the body away.
 
     The camera cannot see the walls, so this works from Localise's pose. A ball seen
@@ -110,45 +149,57 @@ class KeepOffWalls:
     """
 
     name = "Keep off the walls"
-    reads = (POSE, OBSERVATION, POSE_COV, RESPONSE_ERROR)
+    reads = (POSE, OBSERVATION, POSE_COV, RESPONSE_ERROR, RELEASING)
 
     def __init__(self, arena: ArenaSettings, drive: DriveCalibration,
-                 margins: MarginSettings | None = None) -> None:
-        """``margins``: the gap widens with the pose's σ toward each wall (None: the base gap)."""
-        self.arena, self.cal, self.margins = arena, drive, margins
+                 margins: MarginSettings | None = None,
+                 release: ReleaseSettings | None = None) -> None:
+        """``margins``: the gap widens with the pose's σ toward each wall (None: the base gap).
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
-        """``cmd`` with the motion toward each near wall taken out, plus a push away."""
+        ``release``: while Release runs (``/mission/releasing``), the basket wall lets the
+        body in to where Release lets the balls go.
+        """
+        self.arena, self.cal, self.margins, self.release = arena, drive, margins, release
+
+    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+        """No motion toward each near wall; inside the margin, a push away (soft)."""
         pose = values[POSE]
         if pose is None:
-            return cmd
-        arena = self.arena
+            return []
+        arena, out = self.arena, []
         pose = Pose2(*pose)  # type: ignore[misc]
         body = corners(pose, arena)
         obs = values.get(OBSERVATION)
         seen = [] if not isinstance(obs, Observation) else [
             ball.xy for ball in (*obs.blue, *obs.red, *obs.green)]
-        forward, left = cmd.forward, cmd.left
-        for wall in walls(arena):
+        run_on_s = self.cal.run_on_s(values.get(RESPONSE_ERROR))
+        for k, wall in enumerate(walls(arena)):
             nx, ny, off = wall
             bx, by = Pose2(0.0, 0.0, pose.yaw).relative((nx, ny))  # the normal, body frame
-            speed = -(forward * self.cal.forward_full_mps * bx +
-                      left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
-            run_on = max(0.0, speed) * self.cal.run_on_s(values.get(RESPONSE_ERROR))
+            speed = -(cmd.forward * self.cal.forward_full_mps * bx +
+                      cmd.left * self.cal.lateral_full_mps * by)  # toward the wall, m/s
+            run_on = max(0.0, speed) * run_on_s
             near = gap(wall, body)
             margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(
                 values.get(POSE_COV), (nx, ny)))  # type: ignore[arg-type]
+            if k == BASKET_WALL and values.get(RELEASING) and self.release is not None:
+                margin = self.releasing(margin, run_on)
             if near >= margin + run_on:
                 continue
             centre_gap = nx * pose.x + ny * pose.y - off
             if any(centre_gap + u * bx + v * by < -arena.seen_beyond_m for u, v in seen):
                 continue  # a ball stands where the wall would be: the pose is wrong
-            toward = forward * bx + left * by
-            if toward < 0:  # take out the motion toward the wall
-                forward, left = forward - toward * bx, left - toward * by
-            if near < margin:  # inside the margin itself: ease away
-                forward, left = forward + arena.push_off * bx, left + arena.push_off * by
-        if (forward, left) == (cmd.forward, cmd.left):
-            return cmd
-        return MotionCommand(clamp(forward, 1.0), clamp(left, 1.0), cmd.turn, cmd.roller,
-                             cmd.lift)
+            out.append(Limit((-bx, -by), 0.0, self.name))  # no motion toward the wall
+            if near < margin:  # inside the margin itself: ease away, where there is room
+                out.append(Limit((-bx, -by), -arena.push_off, self.name, hard=False))
+        return out
+
+    def releasing(self, margin: float, run_on: float) -> float:
+        """The basket wall's margin while Release pushes in to it.
+
+        Release pushes in until the body's front is within ``front_within_m`` by the pose:
+        the wall must not take that motion out first, whatever σ adds; never below the
+        base margin.
+        """
+        reach = self.release.front_within_m - run_on - 0.01  # type: ignore[union-attr]
+        return min(margin, max(self.arena.wall_margin_m, reach))

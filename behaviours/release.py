@@ -6,7 +6,7 @@ from py_trees.common import Status
 
 from corral.behaviours.align_goal import lift_up, lifted_for
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.blackboard import LIFTED_AT, POSE, SENT
+from corral.behaviours.blackboard import LIFTED_AT, POSE, RELEASING, SENT
 from corral.behaviours.settings import ArenaSettings, ReleaseSettings
 from corral.perception.geometry import Pose2
 
@@ -24,7 +24,7 @@ class Release(MissionBehaviour):
 
     stage = "release"
     reads = (SENT, LIFTED_AT, POSE)
-    writes = (LIFTED_AT,)
+    writes = (LIFTED_AT, RELEASING)
 
     def __init__(self, release: ReleaseSettings, arena: ArenaSettings | None = None,
                  name: str = "Release") -> None:
@@ -35,8 +35,13 @@ class Release(MissionBehaviour):
         self.reached: float | None = None  # when the front was at the basket wall
 
     def initialise(self) -> None:
-        """Starts the release where the lift is."""
+        """Starts the release where the lift is; the wall filter lets it in to the basket."""
         self.lifted = self.reached = None
+        self.bb.set(RELEASING, True)
+
+    def terminate(self, new_status: Status) -> None:
+        """The basket wall is kept off as any wall again, however the release ends."""
+        self.bb.set(RELEASING, False)
 
     def at_wall(self) -> bool:
         """True when the body's front is, by the pose, within ``front_within_m`` of the wall."""

@@ -205,4 +205,4 @@ def command_filters(settings: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
     parts = settings.behaviours
     return [SlowNearRed(parts.avoid), KeepOffRed(parts.avoid, parts.arena, parts.drive),
-            KeepOffWalls(parts.arena, parts.drive, parts.margins)]
+            KeepOffWalls(parts.arena, parts.drive, parts.margins, parts.release)]

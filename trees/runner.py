@@ -19,6 +19,7 @@ from typing import Protocol, TextIO
 import py_trees
 from py_trees.common import Access, Status
 
+from corral.behaviours.algorithms.limits import Limit
 from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
@@ -38,6 +39,7 @@ from corral.behaviours.blackboard import (
     WANTED,
     YAW_DRIFT,
 )
+from corral.behaviours.filters import within
 from corral.perception.observation import Observation
 from corral.transport.codec import STOP, MotionCommand
 from corral.trees.logs.ticklog import TICK_SCHEMA, command_json, confirmed_json, observation_json
@@ -59,31 +61,30 @@ def _culprit(exc: BaseException) -> str:
 
 
 class CommandFilter(Protocol):
-    """Adjusts what the tree commanded (wall keep-out, speed limits), after the tree."""
+    """Adjusts what the tree commanded (wall keep-out, speed limits), after the tree.
+
+    It says so as limits on the command (behaviours/filters.py); the runner solves every
+    filter's limits together.
+    """
 
     name: str
     reads: tuple[str, ...]  # blackboard keys it needs
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
-        """``cmd`` adjusted; ``values`` holds the keys named in ``reads``."""
+    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+        """The limits on ``cmd``; ``values`` holds the keys named in ``reads``."""
         ...
 
 
 def apply_filters(filters: Sequence[CommandFilter], cmd: MotionCommand,
                   value: Callable[[str], object]) -> tuple[MotionCommand, list[str]]:
-    """``cmd`` through ``filters`` in order, and the names of those that changed it.
+    """``cmd`` kept within every filter's limits at once, and the names of those it broke.
 
     ``value`` gives a blackboard key's value. STOP passes through untouched.
     """
-    changed_by: list[str] = []
     if cmd == STOP:
-        return cmd, changed_by
-    for f in filters:
-        out = f(cmd, {key: value(key) for key in f.reads})
-        if out != cmd:
-            changed_by.append(f.name)
-        cmd = out
-    return cmd, changed_by
+        return cmd, []
+    limits = [lim for f in filters for lim in f.limits(cmd, {key: value(key) for key in f.reads})]
+    return within(cmd, limits)
 
 
 def node_paths(root: py_trees.behaviour.Behaviour) -> list[str]:
