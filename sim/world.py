@@ -60,6 +60,7 @@ class World:
     command: MotionCommand = STOP
     faults: Faults | None = None  # None: the ideal robot
     chassis_pitch: float = 0.0  # the body pitched nose-down by braking, rad
+    _places: tuple[tuple[float, float], ...] | None = None  # every ball's place, while unmoved
 
     ROLL_TIME_S = 0.3  # a rolling ball's speed decays with this time constant, s
     ROLL_MAX_MPS = 0.5  # a push sets a ball rolling at most this fast, m/s
@@ -78,6 +79,12 @@ class World:
     def red_touched(self) -> int:
         """How many red balls the body has touched."""
         return sum(1 for b in self.balls if b.color == "red" and b.touched)
+
+    def ball_places(self) -> tuple[tuple[float, float], ...]:
+        """Every ball's place, scenario order: the same tuple until a ball moves."""
+        if self._places is None:
+            self._places = tuple((b.x, b.y) for b in self.balls)
+        return self._places
 
     @property
     def blue_total(self) -> int:
@@ -150,6 +157,7 @@ class World:
                 continue
             ball.x += ball.vx * dt
             ball.y += ball.vy * dt
+            self._places = None
             ball.vx, ball.vy = ball.vx * decay, ball.vy * decay
             inside_x = r <= ball.x <= self.scenario.length - r
             inside_y = abs(ball.y) <= self.scenario.width / 2 - r
@@ -188,6 +196,7 @@ class World:
                 by = hw + r if side == "y+" else -hw - r if side == "y-" else by
             old = (ball.x, ball.y)
             ball.x, ball.y = body.apply((bx, by))
+            self._places = None
             roll = self.faults.p.roll if self.faults is not None else 0.0
             if roll > 0 and dt > 0:  # a brushed ball rolls on, a little
                 vx, vy = roll * (ball.x - old[0]) / dt, roll * (ball.y - old[1]) / dt
@@ -210,6 +219,7 @@ class World:
         yaw = self.pose[2]
         ahead = self.sim.body_length_m / 2 + BALL_RADIUS_M + 0.01
         delivered = 0
+        self._places = None
         for ball in carried:
             if at_basket:
                 ball.state, ball.x, ball.y = "delivered", mx, my

@@ -69,13 +69,13 @@ def test_a_mined_failure_now_succeeds(folder):
     assert result.summary["success"], result.summary["reason"]
 
 
-@pytest.mark.parametrize("folder", sorted(p for p in CORPUS.iterdir() if p.is_dir()),
-                         ids=lambda p: p.name)
+@pytest.mark.parametrize("folder", [p for p in sorted(CORPUS.iterdir())
+                                    if p.is_dir() and p.name not in FIXED], ids=lambda p: p.name)
 def test_a_mined_failure_that_still_fails_fails_as_it_was_mined(folder):
-    """The same run, to the bit, as when it was mined: its class and evidence unchanged."""
+    """The same run, to the bit, as when it was mined: its class and evidence unchanged (or
+    as ``now`` records, once a change moved it). One that succeeds must be marked fixed."""
     result, case = run_case(folder), _case(folder)
-    if not result.summary["success"]:
-        assert folder.name not in FIXED
-        now = case.get("now", case)
-        assert result.failure is not None
-        assert (result.failure.kind, result.failure.evidence) == (now["class"], now["evidence"])
+    assert not result.summary["success"], "it succeeds now: mark it fixed in its case.yaml"
+    now = case.get("now", case)
+    assert result.failure is not None
+    assert (result.failure.kind, result.failure.evidence) == (now["class"], now["evidence"])

@@ -126,7 +126,7 @@ class Runner:
         self.statuses = [node.status for node in self.nodes]
         self.record: dict[str, object] = {}  # the last tick's, as logged
         self.last_obs: Observation | None = None
-        self.last_filtered: list[str] = []  # the filters that changed the last command
+        self.last_filtered: tuple[str, ...] = ()  # the filters that changed the last command
         self.bb = py_trees.blackboard.Client(name="Runner")
         for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, WANTED):
             self.bb.register_key(key=key, access=Access.WRITE)
@@ -195,7 +195,7 @@ class Runner:
             self.tick_times.append(time.perf_counter() - started)
         wanted = self.bb.get(COMMAND) or STOP
         cmd, changed_by = self.filtered(wanted)
-        self.last_filtered = changed_by
+        self.last_filtered = tuple(changed_by)
         self.send(cmd)
         self.bb.set(SENT, cmd)
         self.bb.set(WANTED, wanted)

@@ -57,7 +57,13 @@ def test_release_pushes_in_to_the_basket_before_it_lets_the_balls_go(b):
     board.set(K.LIFTED_AT, board.now - b.release.lift_s)
     board.set(K.SENT, MotionCommand(forward=1.0, lift=1.0))
     release = Release(b.release, b.arena)
+    pushed = 0
     while (cmd := board.tick(release)[1]).roller == 0.0:
         assert cmd.forward == b.release.push_speed and cmd.lift == 1.0
+        pushed += 1
     front = board.get(K.POSE)[0] - b.arena.body_length_m / 2
-    assert front <= b.release.front_within_m + 0.01  # let go at the basket, not short of it
+    step = b.release.push_speed * b.drive.forward_full_mps * board.dt
+    # let go at the basket, not short of it: the front reached it, and that ended the push,
+    # not the push's time limit
+    assert b.release.front_within_m - 2 * step <= front <= b.release.front_within_m + 0.01
+    assert pushed * board.dt < b.release.reach_max_s - 0.2 and release.at_wall()

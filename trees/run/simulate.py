@@ -123,6 +123,15 @@ def _ending(robot: SimulatedRobot, runner: Runner, status: str) -> str | None:
     return reason
 
 
+def once_a_second(trace: list[TickTrace]) -> list[TickTrace]:
+    """The first tick of each second of the run, by the clock (whatever the tick rate)."""
+    out: list[TickTrace] = []
+    for tick in trace:
+        if not out or tick.t >= out[-1].t + 1.0 - 1e-9:
+            out.append(tick)
+    return out
+
+
 def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
                    believed: list[tuple[float, float]],
                    stalls: list[tuple[float, float]]) -> None:
@@ -140,7 +149,7 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
     failure = result.failure
     why = None if failure is None or failure.true_at is None else (failure.true_at,
                                                                     failure.believed_at)
-    ellipses = [(t.believed[:2], t.cov) for t in result.trace[::30]  # one a second
+    ellipses = [(t.believed[:2], t.cov) for t in once_a_second(result.trace)
                 if t.believed is not None and t.cov is not None]
     draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed,
                     stalls, why, ellipses)
@@ -249,12 +258,11 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
                 believed.append((pose[0], pose[1]))
             leaf = runner.running_nodes()[-1]
             stage = stage_of(leaf)
-            trace.append(TickTrace(
-                robot.world.time, leaf.name, leaf.feedback_message, stage,
-                None if pose is None else (pose[0], pose[1], pose[2]),
-                tuple(robot.world.pose), runner.watch.get(RED_MEMORY),  # type: ignore[arg-type]
-                tuple(runner.last_filtered), len(runner.watch.get(HELD)),
-                tuple((b.x, b.y) for b in robot.world.balls), runner.watch.get(POSE_COV)))
+            trace.append(TickTrace(  # references, no copies: a trace of every tick is cheap
+                robot.world.time, leaf.name, leaf.feedback_message, stage, pose,
+                robot.world.path[-1], runner.watch.get(RED_MEMORY), runner.last_filtered,
+                len(runner.watch.get(HELD)), robot.world.ball_places(),
+                runner.watch.get(POSE_COV)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)

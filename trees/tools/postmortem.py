@@ -37,9 +37,10 @@ CLASSES = ("red collected", "red touched", "wall hit", "gave up", "time limit",
 
 @dataclass(frozen=True)
 class TickTrace:
-    """What the controller was doing and believed at one tick (a few references, no copies).
+    """What the controller was doing and believed at one tick: references only, no copies.
 
-    ``true`` is the simulator's pose at the tick; the rest is the controller's own.
+    ``at`` is the simulator's path point at the tick (t, x, y, yaw); the rest is the
+    controller's own, as the blackboard and the runner hold it.
     """
 
     t: float
@@ -47,12 +48,17 @@ class TickTrace:
     doing: str  # its feedback message
     stage: str
     believed: tuple[float, float, float] | None  # /pose, world frame
-    true: tuple[float, float, float]
+    at: tuple[float, float, float, float]  # the world's path point: (t, x, y, yaw)
     red_memory: tuple[tuple[float, float], ...]  # robot frame, as /memory/red holds it
     filtered: tuple[str, ...]  # the command filters that changed this tick's command
     held: int  # balls believed held
     balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
     cov: tuple[tuple[float, ...], ...] | None = None  # /pose's covariance (x, y, yaw)
+
+    @property
+    def true(self) -> tuple[float, float, float]:
+        """The simulator's pose at the tick (x, y, yaw), world frame."""
+        return (self.at[1], self.at[2], self.at[3])
 
 
 @dataclass(frozen=True)

@@ -11,16 +11,17 @@ from corral.trees.tools.failures import SAME_RUN
 from tests.command import corral
 from tests.files import SCENARIOS
 
-CASE = min(p for p in (SCENARIOS / "failures").iterdir()  # a mined failure, still failing
-           if p.is_dir() and not yaml.safe_load((p / "case.yaml").read_text()).get("fixed"))
-
 
 def test_a_failed_run_s_folder_makes_the_same_run_again_through_corral_sim(tmp_path):
+    """A run made to fail (8 s of time is too little for any mission), on a drawn robot:
+    its folder's command makes it again to the bit, with the bench's own overlay."""
     arenas = tmp_path / "arenas"
     arenas.mkdir()
-    (arenas / "case.yaml").write_text((CASE / "scenario.yaml").read_text())
-    bench = corral("bench", "--scenarios", str(arenas), "--world", str(CASE / "world.yaml"),
-                   "--jobs", "1", "--failures", str(tmp_path / "failed"))
+    (arenas / "case.yaml").write_text((SCENARIOS / "report2019.yaml").read_text())
+    short = tmp_path / "short.yaml"
+    short.write_text("sim:\n  time_limit_s: 8.0\n")
+    bench = corral("bench", "--scenarios", str(arenas), "--world", "varied", "--config",
+                   str(short), "--jobs", "1", "--failures", str(tmp_path / "failed"))
     assert bench.returncode == 0, bench.stderr
     runs = json.loads((tmp_path / "failed" / "runs.json").read_text())["optimal"]
     assert len(runs) == 1 and not runs[0]["success"]

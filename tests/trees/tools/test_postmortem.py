@@ -23,7 +23,7 @@ def _world(settings) -> World:
 
 def _tick(t: float, true=(1.0, 0.0, 0.0), believed=(1.0, 0.0, 0.0), leaf="FollowRoute 1",
           stage="approach", red=(), filtered=(), held=0, balls=()) -> TickTrace:
-    return TickTrace(t, leaf, "doing", stage, believed, true, red, filtered, held, balls)
+    return TickTrace(t, leaf, "doing", stage, believed, (t, *true), red, filtered, held, balls)
 
 
 def test_a_red_touch_names_the_driver_and_how_far_it_believed_itself_from_it(settings):
