@@ -71,3 +71,18 @@ def test_each_command_s_handler_is_in_the_module_that_declares_its_parser():
         (name,) = declared
         assert sub.choices[name].get_default("func") is module.handle
     assert len(sub.choices) == len(COMMANDS)
+
+
+def test_the_readme_is_for_the_person_who_has_the_robot():
+    """At most 220 lines, and one table of the latest figures that names its block; the
+    history of versions and blocks lives in docs/evaluation.md."""
+    import re
+
+    from tests.files import ROOT
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 220
+    blocks = re.findall(r"^\| block (\d{4})-(\d{4})", text, flags=re.MULTILINE)
+    assert len(blocks) == 1, blocks  # the latest block's table, once
+    history = (ROOT / "docs" / "evaluation.md").read_text()
+    assert f"| {blocks[0][0]}-{blocks[0][1]} (spent)" in history
+    assert not re.search(r"^\| \d{4}-\d{4} \(spent\)", text, flags=re.MULTILINE)

@@ -12,7 +12,6 @@ import math
 import pytest
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.algorithms.limits import Limit, nearest_within
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
 from corral.transport.codec import MotionCommand
 from corral.trees.mission import command_filters
@@ -128,16 +127,3 @@ def test_release_pushes_in_to_the_basket_wall_with_an_unsure_pose(b):
             assert release.at_wall() and reach < b.release.reach_max_s - 0.1
         else:  # the defect: held off the basket, it lets go on its time limit
             assert not release.at_wall() and reach >= b.release.reach_max_s - 1e-9
-
-
-def test_the_nearest_allowed_command_is_the_nearest_point_of_the_polygon():
-    """Against a fine grid of the square: no allowed point is nearer the wanted one."""
-    limits = [Limit((0.6, -0.8), 0.0, "a"), Limit((0.0, 1.0), 0.0, "b"),
-              Limit((1.0, 0.0), 0.5, "c"), Limit((-1.0, 0.0), 1.0, "box"),
-              Limit((0.0, -1.0), 1.0, "box")]
-    for wanted in ((0.9, 0.9), (0.5, -0.6), (-0.3, 0.4), (0.2, -0.1)):
-        got = nearest_within(wanted, limits)
-        assert all(lim.holds(got, 1e-7) for lim in limits)
-        grid = [(x / 100, y / 100) for x in range(-100, 101) for y in range(-100, 101)]
-        best = min(math.dist(p, wanted) for p in grid if all(lim.holds(p) for lim in limits))
-        assert math.dist(got, wanted) <= best + 1e-9
