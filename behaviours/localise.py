@@ -59,6 +59,7 @@ class Localise(MissionBehaviour):
         self.last_frame: int | None = None
         self.filter = PoseFilter(self.start(), localise.noise(drive))
         self.mark_var: dict[int, float] = {}  # each red landmark's variance, m²
+        self.noise_scale = 1.0  # the fixes' noise as their innovations show it, factor
 
     def start(self) -> Pose2:
         """The known start pose, world frame."""
@@ -144,12 +145,26 @@ class Localise(MissionBehaviour):
         self.filter.doubt(Pose2(fix[0] - pose[0], fix[1] - pose[1], fix[2] - pose[2]),
                           localise.doubt_gate)
         for seen, mark, _ in inliers:
-            self.filter.update(seen, mark,
-                               localise.fix_inflation * localise.sigma_at(math.hypot(*seen)))
+            nis = self.filter.update(seen, mark, self.noise_scale * localise.fix_inflation *
+                                     localise.sigma_at(math.hypot(*seen)))
+            self.adapt(nis)
         if not pair and all(math.dist(from_frame(q, pose[:2], pose[2]),
                                       from_frame(q, fix[:2], fix[2])) <= localise.agree_m
                             for q, _, _ in inliers):
             self.refine(inliers, fix)  # only while the pose was right already
+
+    def adapt(self, nis: float) -> None:
+        """Moves the fixes' noise scale toward what their innovations show.
+
+        An honest filter's normalised innovation squared averages 2 (a point in 2-D):
+        smaller, the fixes are better than assumed (this robot's camera, its floor) and σ is
+        wider than the errors; larger, worse. Each fix moves the scale's square a share
+        ``noise_adapt`` of the way, within ``noise_scale_limits``.
+        """
+        localise = self.localise
+        lo, hi = min(localise.noise_scale_limits), max(localise.noise_scale_limits)
+        square = self.noise_scale ** 2 * (1.0 + localise.noise_adapt * (min(nis, 18.0) / 2 - 1))
+        self.noise_scale = min(hi, max(lo, math.sqrt(max(square, 0.0))))
 
     def refine(self, inliers: list[Pair], pose: Pose2) -> None:
         """Moves red landmarks that agreed with a fix toward where the fix puts them.

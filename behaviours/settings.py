@@ -93,6 +93,8 @@ class LocaliseSettings:
     sigma_m: float = field(metadata={"range": (0.001, 1.0)})
     sigma_per_m2: float = field(metadata={"range": (0.0, 1.0)})
     fix_inflation: float = field(metadata={"range": (1.0, 100.0)})
+    noise_adapt: float = field(metadata={"range": (0.0, 1.0)})
+    noise_scale_limits: tuple[float, ...] = field(metadata={"range": (0.05, 20.0)})
     agree_m: float = field(metadata={"range": (0.0, 2.0)})
     min_matches: int = field(metadata={"range": (1, 10)})
     search_deg: float = field(metadata={"range": (0.0, 180.0)})

@@ -115,6 +115,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sigma_m: 0.02             # position noise of a seen ball at the camera, m
     sigma_per_m2: 0.01        # ... growing with the square of its range, m/m²
     fix_inflation: 2.0        # the pose filter takes a sighting as this many times noisier (frames in a row err alike: the mount, the floor), factor
+    noise_adapt: 0.02         # ... and scales that noise toward what the fixes' innovations show (an honest filter's average 2): each fix moves its square this share of the way (0: fixed), fraction
+    noise_scale_limits: [0.55, 3.0]  # ... the scale stays within these (below, σ falls under the errors where frames err alike: a harsh camera), factor
     agree_m: 0.12             # matches whose pose shifts agree this well are kept together, m
     min_matches: 2            # fewer agreeing matches than this: no correction, count
     search_deg: 45.0          # none agreeing: the heading is searched this far either way ..., deg

@@ -179,14 +179,21 @@ class PoseFilter:
         r, _, S = self.innovation(seen, mark, sigma)
         return float(math.sqrt(r @ np.linalg.solve(S, r)))
 
-    def update(self, seen: Point, mark: Point, sigma: float) -> None:
-        """Corrects by the landmark ``mark`` (world) seen at robot-frame ``seen``, noise σ m."""
+    def update(self, seen: Point, mark: Point, sigma: float) -> float:
+        """Corrects by the landmark ``mark`` (world) seen at robot-frame ``seen``, noise σ m.
+
+        Returns the innovation's normalised square (r S⁻¹ r: 2 on average for an honest
+        filter), for whoever tunes the noise to what the fixes show.
+        """
         r, H, S = self.innovation(seen, mark, sigma)
-        K = self.P @ H.T @ np.linalg.inv(S)
+        S_inv = np.linalg.inv(S)
+        nis = float(r @ S_inv @ r)
+        K = self.P @ H.T @ S_inv
         self.x += K @ r
         IKH = np.eye(N) - K @ H
         self.P = IKH @ self.P @ IKH.T + K @ (np.eye(2) * sigma * sigma) @ K.T  # Joseph form
         self.bound()
+        return nis
 
     def doubt(self, shift: Pose2, gate: float) -> None:
         """Widens the pose's covariance so that a shift the landmarks agree on is within gate σ.

@@ -203,3 +203,15 @@ def test_the_response_is_learned_on_a_robot_calibrated_as_answering_at_once(b, s
                 sent, frame = cmd, frame + 1
     learned = board.get(K.RESPONSE_ERROR)
     assert 0.08 <= learned <= 0.2, learned
+
+
+def test_the_fixes_noise_follows_what_their_innovations_show(b):
+    """Innovations far smaller than the filter expects (a better camera than assumed) shrink
+    the fixes' noise scale to its lower limit; far larger, grow it to the upper; an honest
+    average (2 for a point) leaves it."""
+    lo, hi = min(b.localise.noise_scale_limits), max(b.localise.noise_scale_limits)
+    for nis, expected in ((0.2, lo), (12.0, hi), (2.0, 1.0)):
+        loc = _localise(b)
+        for _ in range(2000):
+            loc.adapt(nis)
+        assert loc.noise_scale == pytest.approx(expected), nis
