@@ -117,7 +117,7 @@ class TrackBlue(MissionBehaviour):
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
 
         Each gain's σ (the pose filter's) times the motion made since the camera last saw
-        the ball (a turn by the ball's range then): a weak or a lagging drive leaves the
+        the ball (a turn by the ball's range then): a weak or a slow-responding drive leaves the
         ball farther out, or aside, than the commands say.
         """
         if self.margins is None:

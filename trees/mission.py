@@ -6,8 +6,8 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
 
     Mission (Parallel: every child every tick; done when Safely is)
     ├── Confirm balls — only balls seen in enough recent frames reach the decisions
-    ├── Localise — a pose filter: the commands through the wheels' lag, corrected by the
-    │   landmarks seen; the pose with its covariance, the drive's gains and response
+    ├── Localise — a pose filter: the commands through latency and response, corrected by
+    │   the landmarks seen; the pose with its covariance, the drive's gains and response
     ├── Remember red balls — seen, kept by the pose in the blind zone, the survey's by pose
     ├── Watch pick-ups — a ball seen on the floor where one was taken in is missing
     └── Safely (Selector)
@@ -74,12 +74,13 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
         │   └── Back out <leg>
         └── Turn back <leg>
 
-    After the tree, in the runner's path to the wheels (never applied to STOP):
+    After the tree, in the runner's path to the wheels (never applied to STOP), each a
+    limit on the command, all kept at once:
     Slow near red balls: a red ball near the path ahead caps the forward command
-    Keep off red balls: the motion toward a red ball beside the body is taken out, with
-    room for the run-on of the wheels' lag
-    Keep off the walls: the motion toward a near wall is taken out of the command, with
-    room for the run-on and k σ of the pose toward the wall
+    Keep off red balls: no motion toward a red ball beside the body, with room for the
+    drive's run-on
+    Keep off the walls: no motion toward a near wall, with room for the run-on and k σ of
+    the pose toward the wall (the basket wall lets Release in)
 
 Progress lives on the blackboard (survey, plan, balls collected, turns made), so when the
 safety guard halts the run and later lets it go, finished steps pass at once and the
