@@ -36,7 +36,7 @@ from corral.behaviours.blackboard import (
     YAW_DRIFT,
 )
 from corral.behaviours.settings import ArenaSettings, DriveCalibration, LocaliseSettings
-from corral.perception.geometry import Pose2, from_frame
+from corral.perception.geometry import Point, Pose2, from_frame
 from corral.perception.observation import COLORS, Observation
 
 
@@ -134,6 +134,8 @@ class Localise(MissionBehaviour):
         """
         localise, marks, pose = self.localise, self.landmarks(), self.filter.pose
         inliers = self.green_pair(obs, pose)
+        if inliers and not self.believable(inliers):
+            inliers = []  # a false green blob at the spacing from a true one: match as any
         pair = bool(inliers)
         if not pair:
             inliers = self.agreeing(self.matches(obs, pose, marks), pose)
@@ -145,13 +147,28 @@ class Localise(MissionBehaviour):
         self.filter.doubt(Pose2(fix[0] - pose[0], fix[1] - pose[1], fix[2] - pose[2]),
                           localise.doubt_gate)
         for seen, mark, _ in inliers:
-            nis = self.filter.update(seen, mark, self.noise_scale * localise.fix_inflation *
-                                     localise.sigma_at(math.hypot(*seen)))
-            self.adapt(nis)
+            self.adapt(self.filter.update(seen, mark, self.noise(seen)))
         if not pair and all(math.dist(from_frame(q, pose[:2], pose[2]),
                                       from_frame(q, fix[:2], fix[2])) <= localise.agree_m
                             for q, _, _ in inliers):
             self.refine(inliers, fix)  # only while the pose was right already
+
+    def noise(self, seen: Point) -> float:
+        """A fix's noise for a ball seen at robot-frame ``seen``, m."""
+        localise = self.localise
+        return self.noise_scale * localise.fix_inflation * localise.sigma_at(math.hypot(*seen))
+
+    def believable(self, pairs: list[Pair]) -> bool:
+        """True when each ball of a green pair is within ``pair_gate`` σ of its landmark.
+
+        Two green balls at the basket's spacing fix the pose alone, but a false green blob
+        (a distractor beyond the wall) at that spacing from a true green ball makes a pair
+        too, and a close one would throw a sure pose a metre away. Far off where a sure
+        pose expects them, the pair is matched like any sighting instead.
+        """
+        gate = self.localise.pair_gate
+        return all(self.filter.distance(seen, mark, self.noise(seen)) <= gate
+                   for seen, mark, _ in pairs)
 
     def adapt(self, nis: float) -> None:
         """Moves the fixes' noise scale toward what their innovations show.

@@ -103,6 +103,7 @@ class LocaliseSettings:
     refine_pose_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
     pair_spacing_tolerance_m: float = field(metadata={"range": (0.0, 1.0)})
     doubt_gate: float = field(metadata={"range": (1.0, 100.0)})
+    pair_gate: float = field(metadata={"range": (1.0, 1000.0)})
     start_sigma_m: float = field(metadata={"range": (0.0, 1.0)})
     start_sigma_deg: float = field(metadata={"range": (0.0, 45.0)})
     drift_sigma_deg_s: float = field(metadata={"range": (0.0, 45.0)})

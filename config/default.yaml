@@ -125,6 +125,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     refine_pose_sigma_m: 0.05 # a red landmark that agreed with a fix moves toward where the pose puts it, as if seen this much less exactly, m
     pair_spacing_tolerance_m: 0.15  # two green balls this near their known spacing are the basket's, m
     doubt_gate: 4.0           # landmarks that agree on a pose farther than this from the filter's (in its σ) widen its covariance until it is this far: the pose was surely wrong, σ
+    pair_gate: 6.0            # two green balls at the basket's spacing fix the pose alone only if each is within this many σ of where the filter expects it (else a false green blob beside a true one throws a sure pose far off), σ
     start_sigma_m: 0.02       # the pose filter: the start's position is known this well, m
     start_sigma_deg: 1.0      # ... and its heading, deg
     drift_sigma_deg_s: 1.5    # ... the yaw drift while moving is 0 give or take this, deg/s
