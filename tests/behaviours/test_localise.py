@@ -215,3 +215,21 @@ def test_the_fixes_noise_follows_what_their_innovations_show(b):
         for _ in range(2000):
             loc.adapt(nis)
         assert loc.noise_scale == pytest.approx(expected), nis
+
+
+def test_a_false_green_blob_beside_a_true_one_does_not_throw_a_sure_pose(b, board):
+    """Squaring up 0.65 m from the basket, sure of the pose: one green ball in view and a
+    false green blob (a distractor beyond the wall) at the basket's spacing from it, farther
+    off. They make a pair at the spacing, but not where the pose expects the basket: the
+    pose stays."""
+    from corral.perception.observation import Ball
+    loc = _localise(b)
+    truth = (0.7, 0.0, math.pi)
+    board.set(K.POSE, truth)
+    left = to_frame((b.arena.green_x_m, -0.30), truth[:2], truth[2])  # on the robot's left
+    false = (left[0] + 0.55, left[1] + 0.24)  # 0.6 m from it, beyond the wall
+    greens = tuple(Ball(x, y, math.hypot(x, y), 10.0) for x, y in (left, false))
+    for frame in range(1, 10):
+        board.set(K.OBSERVATION, Observation(0.0, (), (), greens, frame=frame))
+        board.tick(loc)
+    assert _error(board.get(K.POSE), truth)[0] < 0.05
