@@ -160,11 +160,12 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[s
 
 
 def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) -> None:
+    """On a terminal one line, updated in place, with the time left; else a line a run."""
     rate = done / max(1e-9, time.monotonic() - started)
-    eta = (total - done) / rate if rate > 0 else 0.0
+    left = (total - done) / rate if rate > 0 else 0.0
     if tty:
         bar = "#" * int(30 * done / total)
-        stream.write(f"\r[{bar:<30}] {done}/{total}  {rate:.1f} runs/s  eta {eta:.0f} s")
+        stream.write(f"\r[{bar:<30}] {done}/{total}  {rate:.1f} runs/s  {left:.0f} s left ")
         if done == total:
             stream.write("\n")
     else:

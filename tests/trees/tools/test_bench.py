@@ -236,3 +236,22 @@ def test_bench_out_with_pictures_of_different_sizes_writes_everything_and_json_a
     for name in ("table.md", "histogram.png", "stages.png", "worst.png"):
         assert (out / name).stat().st_size > 100, name
     assert "warning" not in proc.stderr
+
+
+def test_progress_on_a_terminal_is_one_line_updated_in_place_with_the_time_left():
+    import io
+    import time
+
+    from corral.trees.tools.bench import _progress
+    stream = io.StringIO()
+    started = time.monotonic() - 10.0  # begun 10 s ago
+    _progress(5, 20, started, stream, tty=True)
+    _progress(6, 20, started, stream, tty=True)
+    text = stream.getvalue()
+    assert "\n" not in text and text.count("\r") == 2
+    assert "5/20" in text and " s left" in text
+    _progress(20, 20, started, stream, tty=True)
+    assert stream.getvalue().endswith("\n")
+    plain = io.StringIO()
+    _progress(5, 20, started, plain, tty=False)
+    assert plain.getvalue() == "bench: 5/20 runs done\n"
