@@ -134,7 +134,7 @@ class Localise(MissionBehaviour):
         """
         localise, marks, pose = self.localise, self.landmarks(), self.filter.pose
         inliers = self.green_pair(obs, pose)
-        if inliers and not self.believable(inliers):
+        if inliers and not self.believable(inliers) and self.matches(obs, pose, marks):
             inliers = []  # a false green blob at the spacing from a true one: match as any
         pair = bool(inliers)
         if not pair:
@@ -163,8 +163,10 @@ class Localise(MissionBehaviour):
 
         Two green balls at the basket's spacing fix the pose alone, but a false green blob
         (a distractor beyond the wall) at that spacing from a true green ball makes a pair
-        too, and a close one would throw a sure pose a metre away. Far off where a sure
-        pose expects them, the pair is matched like any sighting instead.
+        too, and a close one would throw a sure pose a metre away. Far off where the pose
+        expects them while other balls seen match their landmarks where it expects them,
+        the pair is matched like any sighting instead; with none matching (the pose is
+        lost), the pair is taken: it is the way back.
         """
         gate = self.localise.pair_gate
         return all(self.filter.distance(seen, mark, self.noise(seen)) <= gate
