@@ -57,11 +57,6 @@ class Odometry:
         self.dspeed = (0.0, 0.0, 0.0)  # d speed / d response time (command units per s)
         self.per_response = (0.0, 0.0, 0.0)  # d (the last step's travel) / d response time
 
-    @staticmethod
-    def moving(cmd: MotionCommand) -> bool:
-        """True when ``cmd`` asks for motion."""
-        return bool(cmd.forward or cmd.left or cmd.turn)
-
     @property
     def acting_moves(self) -> bool:
         """True when the command the wheels act on now (late, less the dead band) moves them."""
