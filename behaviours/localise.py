@@ -133,12 +133,15 @@ class Localise(MissionBehaviour):
         the filter holds impossible, the filter doubts itself first (``PoseFilter.doubt``).
         """
         localise, marks, pose = self.localise, self.landmarks(), self.filter.pose
-        inliers = self.green_pair(obs, pose)
-        if inliers and not self.believable(inliers) and self.matches(obs, pose, marks):
-            inliers = []  # a false green blob at the spacing from a true one: match as any
+        inliers, matched = self.green_pair(obs, pose), None
+        if inliers and not self.believable(inliers):
+            matched = self.matches(obs, pose, marks)
+            if matched:
+                inliers = []  # a false green blob at the spacing from a true one: match as any
         pair = bool(inliers)
         if not pair:
-            inliers = self.agreeing(self.matches(obs, pose, marks), pose)
+            matched = self.matches(obs, pose, marks) if matched is None else matched
+            inliers = self.agreeing(matched, pose)
             if len(inliers) < localise.min_matches:
                 inliers = self.search_heading(obs, pose, marks)
         if len(inliers) < localise.min_matches:

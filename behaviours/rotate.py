@@ -68,8 +68,7 @@ class RotateRoughAngle(MissionBehaviour):
 
     def initialise(self) -> None:
         """Aims the turn, or resumes one a halt interrupted."""
-        self.turning, self.wheels = 0.0, Odometry(self.cal, self.now)
-        self.ticked_at: float | None = None  # the clock at the last update
+        self.turning, self.wheels, self.ticked_at = 0.0, Odometry(self.cal, self.now), None
         done = dict(self.bb.get(TURN_DONE))
         yaw = self.bb.get(POSE)[2]
         self.aim = self.aim_point()

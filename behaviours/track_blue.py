@@ -50,8 +50,7 @@ class TrackBlue(MissionBehaviour):
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
-             RESPONSE_ERROR,
-             HELD)
+             RESPONSE_ERROR, HELD)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
@@ -117,8 +116,8 @@ class TrackBlue(MissionBehaviour):
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
 
         Each gain's σ (the pose filter's) times the motion made since the camera last saw
-        the ball (a turn by the ball's range then): a weak or a slow-responding drive leaves the
-        ball farther out, or aside, than the commands say.
+        the ball (a turn by the ball's range then): a weak or a slow-responding drive leaves
+        the ball farther out, or aside, than the commands say.
         """
         if self.margins is None:
             return 0.0, 0.0

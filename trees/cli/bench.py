@@ -145,15 +145,14 @@ def _check_pairs(earlier: dict[str, list[dict[str, Any]]], settings: Any,
     A ``--config`` that touches ``sim.`` draws each robot anew: the pair would be two robots.
     """
     from corral.trees.tools.bench import expected_profile, robot_settings
+    from corral.trees.tools.compare import robots_differ
 
     if args.allow_other_robots:
         return
-    robot = robot_settings(settings.sim)
+    robot = json.loads(json.dumps(robot_settings(settings.sim)))  # as runs.json holds it
     for run, scenario in zip(next(iter(earlier.values())), scenarios, strict=True):
-        differs = run.get("profile") != expected_profile(settings.sim, scenario)
-        if not differs and "robot" in run:
-            differs = json.loads(json.dumps(robot)) != run["robot"]
-        if differs:
+        if robots_differ(run, {"profile": expected_profile(settings.sim, scenario),
+                               "robot": robot}):
             raise SettingsError(f"bench --compare: arena {run['scenario']} would run on another "
                                 f"robot than in {args.compare} (the settings change "
                                 "sim.*); pass --allow-other-robots to pair them anyway")

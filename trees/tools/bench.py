@@ -405,10 +405,3 @@ def write_pictures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
         else:
             written.append(out / name)
     return written
-
-
-def write_outputs(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
-                  stream: TextIO = sys.stderr) -> list[Path]:
-    """The figures (runs.json, table.md), then the pictures; the pictures written."""
-    write_figures(runs_by_planner, out)
-    return write_pictures(runs_by_planner, out, stream)

@@ -208,7 +208,8 @@ def test_a_failing_picture_costs_one_warning_line_and_nothing_else(tmp_path, mon
         raise ValueError("all the input array dimensions except for the concatenation axis")
     monkeypatch.setattr(bench, "histogram", broken)
     stream = io.StringIO()
-    written = bench.write_outputs(runs, tmp_path, stream)
+    bench.write_figures(runs, tmp_path)
+    written = bench.write_pictures(runs, tmp_path, stream)
     assert stream.getvalue().count("\n") == 1 and "histogram.png not drawn" in stream.getvalue()
     assert (tmp_path / "runs.json").is_file() and (tmp_path / "table.md").is_file()
     assert tmp_path / "stages.png" in written and tmp_path / "histogram.png" not in written
