@@ -7,7 +7,7 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.blackboard import PLAN, POSE, TAKEN
+from corral.behaviours.blackboard import BALLS, PLAN, POSE, TAKEN
 from corral.behaviours.search import believed
 from corral.behaviours.settings import SearchSettings
 from corral.perception.geometry import Point, Pose2, to_frame
@@ -26,7 +26,7 @@ class BackOff(MissionBehaviour):
 
     stage = "search"
 
-    reads = (PLAN, POSE, TAKEN)
+    reads = (PLAN, POSE, TAKEN, BALLS)
 
     def __init__(self, index: int | None, search: SearchSettings, start: Pose2,
                  basket: Point = (0.0, 0.0)) -> None:
@@ -38,7 +38,8 @@ class BackOff(MissionBehaviour):
         """Where the target is believed to be, robot frame, or None."""
         if self.index is None:
             return to_frame(self.basket, pose[:2], pose[2])
-        return believed(self.bb.get(PLAN), self.index, self.start, pose, self.bb.get(TAKEN))
+        return believed(self.bb.get(PLAN), self.index, self.start, pose, self.bb.get(TAKEN),
+                        self.bb.get(BALLS))
 
     def initialise(self) -> None:
         """Starts counting the time spent backing off."""

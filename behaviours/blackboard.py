@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from corral.behaviours.algorithms.balls import BallEstimate
 from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import Route
@@ -66,6 +67,7 @@ DODGES = "/mission/dodges"
 ROUTE = "/mission/route"
 HELD = "/mission/held"
 MISSING = "/mission/missing"
+BALLS = "/mission/balls"
 DRIVE_MOVES = "/calibration/moves"
 DRIVE_POSES = "/calibration/poses"
 
@@ -178,6 +180,10 @@ KEYS: tuple[Key, ...] = (
         ("FollowRoute", "ProgressGuard", "WatchPickups"),
         "blue balls on the floor that must still be fetched (a missed pick-up), where last"
         " seen (world frame, m)"),
+    Key(BALLS, "tuple[BallEstimate, ...]", ("ModelBalls",), (),
+        "every ball the model holds (behaviours/algorithms/balls.py): where (world frame, m),"
+        " how it rolls, how sure (its 2×2 covariance, the pose's share in), resting, rolling"
+        " or taken in, whether the body moved it, and which planned ball it is"),
     Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "MovesBegun", "ReturnToStart",
                                                       "TimedMove", "WiredAsConfigured"),
         "corral calibrate-drive: the scripted moves made so far, with their times"),
@@ -194,9 +200,9 @@ INITIAL: dict[str, object] = {
     WHEELS: None, RELEASING: False,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
-    HELD: (), MISSING: (), DRIVE_MOVES: [],
+    HELD: (), MISSING: (), BALLS: (), DRIVE_MOVES: [],
     DRIVE_POSES: [],
 }
 
-__all__ = ["EVERY", "KEYS", "INITIAL", "Held", "Key", "MotionCommand", "Observation", "Plan",
-           "Route"]
+__all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Key", "MotionCommand",
+           "Observation", "Plan", "Route"]

@@ -16,16 +16,27 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import IN
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import Condition, MissionBehaviour
-from corral.behaviours.blackboard import HELD, LANDMARKS, MISSING, PLAN, POSE, RED_MEMORY, TAKEN
+from corral.behaviours.blackboard import (
+    BALLS,
+    HELD,
+    LANDMARKS,
+    MISSING,
+    PLAN,
+    POSE,
+    RED_MEMORY,
+    TAKEN,
+)
 from corral.behaviours.memory import in_view
-from corral.behaviours.route import remembered_reds, route_to_look, steer
+from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
     DriveCalibration,
     FetchSettings,
+    MarginSettings,
     MemorySettings,
     RouteSettings,
 )
@@ -41,7 +52,7 @@ class WatchPickups(MissionBehaviour):
     """
 
     commands = False  # gathers data: never moves the robot
-    reads = (HELD, MISSING, POSE, PLAN, TAKEN)
+    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS)
     writes = (HELD, MISSING)
 
     def __init__(self, fetch: FetchSettings, memory: MemorySettings, start: Pose2,
@@ -51,6 +62,7 @@ class WatchPickups(MissionBehaviour):
         self.unseen: dict[Point, int] = {}  # frames a missing ball's place was looked at
         self.last_frame: int | None = None
         self.last_at = -math.inf  # the newest pick-up already checked against the missing
+        self.modelled: tuple[Point, ...] = ()  # the model's balls added to the missing last
 
     def planned_left(self) -> list[Point]:
         """The planned balls not yet taken in, world frame (another ball, not a missed one)."""
@@ -64,7 +76,8 @@ class WatchPickups(MissionBehaviour):
         if pose is None or obs is None or obs.frame == self.last_frame:
             return Status.SUCCESS
         self.last_frame = obs.frame
-        held, missing = list(self.bb.get(HELD)), list(self.bb.get(MISSING))
+        held = list(self.bb.get(HELD))
+        missing = [m for m in self.bb.get(MISSING) if m not in self.modelled]
         seen = [pose.apply(b.xy) for b in obs.blue]
         others = self.planned_left()
         floor = [q for q in seen if all(distance(q, o) > fetch.plan_match_m for o in others)]
@@ -86,8 +99,13 @@ class WatchPickups(MissionBehaviour):
             self.unseen[m] = self.unseen.get(m, 0) + in_view(self.memory, pose.relative(m))
             if self.unseen[m] < fetch.unseen_frames:
                 kept.append(m)
+        self.modelled = tuple(  # the model's blue balls on the floor that no plan goes for
+            p for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
+            and b.frames >= self.memory.trust_frames
+            for p in (b.stop(),) if all(distance(p, o) > fetch.plan_match_m for o in others)
+            and all(distance(p, k) > fetch.match_m for k in kept))
         self.bb.set(HELD, tuple(held))
-        self.bb.set(MISSING, tuple(kept))
+        self.bb.set(MISSING, (*kept, *self.modelled))
         self.feedback_message = f"{len(held)} held, {len(kept)} missing"
         return Status.SUCCESS
 
@@ -181,12 +199,14 @@ class SearchFromVantage(MissionBehaviour):
 
     stage = "search"
 
-    reads = (POSE, RED_MEMORY, LANDMARKS)
+    reads = (POSE, RED_MEMORY, LANDMARKS, BALLS)
 
     def __init__(self, fetch: FetchSettings, route: RouteSettings, drive: DriveCalibration,
-                 arena: ArenaSettings) -> None:
+                 arena: ArenaSettings, margins: MarginSettings | None = None) -> None:
+        """``margins``: the blue balls' gaps on the way grow with the model's σ."""
         super().__init__("SearchFromVantage")
         self.fetch, self.route, self.cal, self.arena = fetch, route, drive, arena
+        self.margins = margins
         self.began: float | None = None
         self.left: list[Point] = []
         self.points: tuple[Point, ...] = ()
@@ -203,7 +223,8 @@ class SearchFromVantage(MissionBehaviour):
         A vantage point within the route's clearance of a red ball is no place to turn (the
         body's corners sweep it), and one no route reaches is not driven to straight.
         """
-        route = route_to_look(pose, self.left[0], self.reds(pose), self.arena, self.route)
+        route = route_to_look(pose, self.left[0], self.reds(pose), self.arena, self.route,
+                              blues_kept_off(self.bb.get(BALLS), self.route, self.margins))
         self.points = () if route is None else route
         return route is not None
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import IN, BallEstimate
 from corral.behaviours.algorithms.order import PlannerSettings, Routed, make_plan
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import PLAN, SURVEY, SURVEY_FRAMES
@@ -75,17 +76,21 @@ def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
         collected + skipped >= plan.balls_after(stage)
 
 
-def planned_target(plan: object, stage: int, start: Pose2,
-                   taken: tuple[int, ...] = ()) -> Point | None:
-    """Where stage ``stage``'s ball was seen in the survey, world frame, or None.
+def planned_target(plan: object, stage: int, start: Pose2, taken: tuple[int, ...] = (),
+                   balls: tuple[BallEstimate, ...] = ()) -> Point | None:
+    """Where stage ``stage``'s ball is, world frame, or None.
 
-    Where stage ``stage``'s ball was seen in the survey, in the world frame (the survey is
-    taken at the known ``start`` pose); if that ball was already taken in (the tracker met
-    another first), the next planned one not taken; None for a stage searched for after
-    the plan, or when every planned ball is in.
+    Where the ball model says it comes to rest (a ball the body brushed rolled on), else
+    where it was seen in the survey (taken at the known ``start`` pose); if that ball was
+    already taken in (the tracker met another first), the next planned one not taken;
+    None for a stage searched for after the plan, or when every planned ball is in.
     """
     if plan is None:
         return None
     n = len(plan.targets)  # an earlier stage that took another ball left its own one out
     left = [k for k in (*range(stage, n), *range(min(stage, n))) if k not in taken]
-    return from_frame(plan.targets[left[0]], start[:2], start[2]) if left else None
+    if not left:
+        return None
+    tracked = [b for b in balls if b.target == left[0] and b.state != IN]
+    return tracked[0].stop() if tracked else from_frame(plan.targets[left[0]], start[:2],
+                                                        start[2])

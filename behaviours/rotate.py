@@ -8,6 +8,7 @@ from py_trees.common import Status
 
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
+    BALLS,
     DRIVE_GAINS,
     HEADING_CORRECTION,
     PLAN,
@@ -49,7 +50,7 @@ class RotateRoughAngle(MissionBehaviour):
 
     stage = "rough turns"
 
-    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY,
+    reads = (PLAN, HEADING_CORRECTION, TURN_DONE, POSE, DRIVE_GAINS, TAKEN, RED_MEMORY, BALLS,
              RESPONSE_ERROR, WHEELS)
     writes = (HEADING_CORRECTION, TURN_DONE)
 
@@ -93,7 +94,8 @@ class RotateRoughAngle(MissionBehaviour):
         """The stop this turn faces, world frame: the basket, or the stage's surveyed ball."""
         if self.index == HOME:
             return self.basket
-        return planned_target(self.bb.get(PLAN), self.index, self.start, self.bb.get(TAKEN))
+        return planned_target(self.bb.get(PLAN), self.index, self.start, self.bb.get(TAKEN),
+                              self.bb.get(BALLS))
 
     def translation(self) -> tuple[float, float]:
         """The (forward, left) command that moves the body toward the aim as it turns.

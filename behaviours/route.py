@@ -16,6 +16,7 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import IN, BallEstimate
 from corral.behaviours.algorithms.routes import (
     Route,
     clearance_grid,
@@ -26,6 +27,7 @@ from corral.behaviours.algorithms.routes import (
 )
 from corral.behaviours.base import MissionBehaviour, clamp
 from corral.behaviours.blackboard import (
+    BALLS,
     LANDMARKS,
     MISSING,
     PLAN,
@@ -45,7 +47,7 @@ from corral.behaviours.settings import (
     MarginSettings,
     RouteSettings,
 )
-from corral.perception.geometry import Point, Pose2, distance
+from corral.perception.geometry import Point, Pose2, distance, sigma_max
 
 HOME, FETCH = "home", "fetch"
 PAUSED_S = 1.0  # the guard not ticked this long (a halt, another branch): its watch restarts
@@ -60,17 +62,37 @@ def remembered_reds(pose: Pose2, near: tuple[Point, ...],
     return here + [p for p in surveyed if all(distance(p, q) > match_m for q in here)]
 
 
+def blues_kept_off(balls: tuple[BallEstimate, ...], route: RouteSettings,
+                   margins: MarginSettings | None, spare: Point | None = None,
+                   spare_m: float = 0.0) -> list[tuple[Point, float]]:
+    """The model's blue balls on the floor that a route keeps off, each with its clearance.
+
+    Every one but the ball being gone for (within ``spare_m`` of ``spare``): brushed, a ball
+    rolls off where the plan has it. The clearance grows by k σ of the model's place.
+    """
+    out = []
+    for b in balls:
+        if b.colour != "blue" or b.state == IN or \
+                (spare is not None and distance(b.xy, spare) <= spare_m):
+            continue
+        extra = 0.0 if margins is None else margins.sigmas * min(sigma_max(b.cov), margins.cap_m)
+        out.append((b.xy, route.blue_clear_m + extra))
+    return out
+
+
 def route_to_look(pose: Pose2, point: Point, reds: list[Point], arena: ArenaSettings,
-                  route: RouteSettings) -> tuple[Point, ...] | None:
+                  route: RouteSettings, blues: list[tuple[Point, float]] | None = None
+                  ) -> tuple[Point, ...] | None:
     """The waypoints to a point to look from (not where the body stands), or None.
 
     None when a red ball is within the route's clearance of the point (turning there, the
     body's corners sweep it) or no route reaches it: a point to look from is never driven
-    to straight.
+    to straight. ``blues``: the blue balls kept off on the way (:func:`blues_kept_off`).
     """
     if any(distance(r, point) < route.red_clear_m for r in reds):
         return None
-    way = plan_route(pose.xy, point, route.waypoint_m, clearance_grid(reds, arena, route))
+    way = plan_route(pose.xy, point, route.waypoint_m,
+                     clearance_grid(reds, arena, route, balls=blues or ()))
     return None if way is None else tuple(way[1:])
 
 
@@ -94,7 +116,7 @@ def steer(cal: DriveCalibration, route: RouteSettings, pose: Pose2, waypoint: Po
 class Leg(MissionBehaviour):
     """What the route's behaviours share: the leg's target and the red balls, world frame."""
 
-    reads = (POSE, RED_MEMORY, LANDMARKS, PLAN, TAKEN, MISSING, ROUTE)
+    reads = (POSE, RED_MEMORY, LANDMARKS, PLAN, TAKEN, MISSING, ROUTE, BALLS)
     writes = (ROUTE,)
 
     def __init__(self, name: str, leg: int | str, route: RouteSettings, arena: ArenaSettings,
@@ -119,7 +141,7 @@ class Leg(MissionBehaviour):
             known_at = min(known, key=lambda p: distance(p, pose.xy), default=None)
         else:
             known_at = planned_target(self.bb.get(PLAN), int(self.leg), self.arena.start,
-                                      self.bb.get(TAKEN))
+                                      self.bb.get(TAKEN), self.bb.get(BALLS))
         seen = [pose.apply(b.xy) for b in (self.obs.blue if self.obs is not None else ())]
         if known_at is None:
             return None
@@ -131,17 +153,23 @@ class Leg(MissionBehaviour):
         return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
                                self.fetch.match_m)
 
-    def other_blues(self, target: Point) -> list[Point]:
-        """The planned blue balls not taken in, but the target: a route keeps off them too.
+    def other_blues(self, target: Point, margins: MarginSettings | None
+                    ) -> list[tuple[Point, float]]:
+        """The blue balls on the floor but the target, each with its clearance, kept off.
 
-        Brushed, a ball rolls away from where the plan and the landmarks have it.
+        The model's; without one, the planned balls not taken in. Brushed, a ball rolls
+        away from where the plan and the landmarks have it.
         """
+        balls = self.bb.get(BALLS)
+        if balls:
+            return blues_kept_off(balls, self.route, margins, target, self.fetch.match_m)
         plan, start = self.bb.get(PLAN), self.arena.start
         if plan is None:
             return []
         taken = self.bb.get(TAKEN)
         world = [start.apply(t) for k, t in enumerate(plan.targets) if k not in taken]
-        return [p for p in world if distance(p, target) > self.fetch.match_m]
+        return [(p, self.route.blue_clear_m) for p in world
+                if distance(p, target) > self.fetch.match_m]
 
     def current(self) -> Route:
         """This leg's route so far (a route of another leg is not this one's)."""
@@ -230,8 +258,8 @@ class FollowRoute(Leg):
         why, self.last = self.why_plan(r, here, target, reds), here
         if why is not None:
             points = plan_route(here, target, self.reach,
-                                clearance_grid(reds, self.arena, cfg,
-                                               (*r.keep_out, *self.other_blues(target)), extra))
+                                clearance_grid(reds, self.arena, cfg, r.keep_out, extra,
+                                               self.other_blues(target, self.margins)))
             if points is None:
                 return self.hand_over(r, target, "no route", pose)
             r = Route(self.tag, points, target, r.replans + 1, r.forced, r.keep_out, r.stalls)

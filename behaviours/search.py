@@ -11,9 +11,11 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import BallEstimate
 from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
+    BALLS,
     HEADING_CORRECTION,
     LANDMARKS,
     PLAN,
@@ -23,7 +25,7 @@ from corral.behaviours.blackboard import (
     TAKEN,
 )
 from corral.behaviours.plan import planned_target
-from corral.behaviours.route import remembered_reds, route_to_look, steer
+from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
     DriveCalibration,
@@ -34,13 +36,9 @@ from corral.perception.geometry import IDENTITY, Point, Pose2, distance, to_fram
 
 
 def believed(plan: object, stage: int, start: Pose2, pose: Pose2,
-             taken: tuple[int, ...]) -> Point | None:
-    """Where the pose puts stage ``stage``'s surveyed ball, robot frame.
-
-    Where the pose puts stage ``stage``'s surveyed ball (see :func:`planned_target`), in
-    the robot frame.
-    """
-    target = planned_target(plan, stage, start, taken)
+             taken: tuple[int, ...], balls: tuple[BallEstimate, ...] = ()) -> Point | None:
+    """Where the pose puts stage ``stage``'s ball (see :func:`planned_target`), robot frame."""
+    target = planned_target(plan, stage, start, taken, balls)
     return None if target is None else to_frame(target, pose[:2], pose[2])
 
 
@@ -53,7 +51,7 @@ class Search(MissionBehaviour):
 
     stage = "search"
 
-    reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN)
+    reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN, BALLS)
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, name: str, search: SearchSettings, drive: DriveCalibration,
@@ -72,7 +70,8 @@ class Search(MissionBehaviour):
         i = len(plan.order) if self.index is None else self.index
         angle = plan.angles[i] if plan is not None and i < len(plan.angles) else 0.0
         if self.index is not None and self.bb.get(POSE) is not None:
-            ball = believed(plan, i, self.start, self.bb.get(POSE), self.bb.get(TAKEN))
+            ball = believed(plan, i, self.start, self.bb.get(POSE), self.bb.get(TAKEN),
+                            self.bb.get(BALLS))
             angle = angle if ball is None else math.atan2(ball[1], ball[0])
         self.direction = -1.0 if angle < 0 else 1.0
         self.last = self.now
@@ -129,7 +128,7 @@ class SearchGoal(Search):
     on with what it holds; only a real fault ends it.
     """
 
-    reads = (*Search.reads, RED_MEMORY, LANDMARKS)
+    reads = (*Search.reads, RED_MEMORY, LANDMARKS)  # and the model's blue balls: BALLS
 
     def __init__(self, search: SearchSettings, drive: DriveCalibration, route: RouteSettings,
                  arena: ArenaSettings, match_m: float, basket: Point = (0.05, 0.0)) -> None:
@@ -162,7 +161,8 @@ class SearchGoal(Search):
         self.vantage = None
         for k in range(len(ranges)):
             point = (self.basket[0] + ranges[(self.moves + k) % len(ranges)], self.basket[1])
-            route = route_to_look(pose, point, self.reds(pose), self.arena, self.route)
+            route = route_to_look(pose, point, self.reds(pose), self.arena, self.route,
+                                  blues_kept_off(self.bb.get(BALLS), self.route, None))
             if route is not None:
                 self.vantage, self.points = point, route
                 self.moves += k + 1
@@ -181,7 +181,8 @@ class SearchGoal(Search):
         while len(self.points) > 1 and distance(pose.xy, self.points[0]) <= route.waypoint_m:
             self.points = self.points[1:]
         if path_blocked((pose.xy, *self.points), self.reds(pose), route.blocked_m):
-            way = route_to_look(pose, vantage, self.reds(pose), self.arena, route)
+            way = route_to_look(pose, vantage, self.reds(pose), self.arena, route,
+                                blues_kept_off(self.bb.get(BALLS), route, None))
             if way is None:
                 return False
             self.points = way

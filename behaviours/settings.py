@@ -215,6 +215,7 @@ class TrackSettings:
     taken_m: float = field(metadata={"range": (0.0, 2.0)})
     sure_within_m: float = field(metadata={"range": (0.0, 3.0)})
     sure_band_m: float = field(metadata={"range": (0.0, 0.5)})
+    repushes: int = field(metadata={"range": (0, 10)})
 
 
 @dataclass(frozen=True)
@@ -305,6 +306,7 @@ class RouteSettings:
     guard_progress_m: float = field(metadata={"range": (0.01, 2.0)})
     guard_far_m: float = field(metadata={"range": (0.0, 5.0)})
     guard_keep_out_m: float = field(metadata={"range": (0.0, 2.0)})
+    blue_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     guard_ahead_m: float = field(metadata={"range": (0.0, 2.0)})
 
 
@@ -356,6 +358,30 @@ class ReleaseSettings:
 
 
 @dataclass(frozen=True)
+class BallSettings:
+    """Config key ``behaviours.balls``: the ball model (behaviours/algorithms/balls.py)."""
+    radius_m: float = field(metadata={"range": (0.005, 0.5)})
+    mouth_half_width_m: float = field(metadata={"range": (0.005, 1.0)})
+    mouth_depth_m: float = field(metadata={"range": (0.0, 0.5)})
+    rest_walk_m2_s: float = field(metadata={"range": (0.0, 0.1)})
+    roll_accel_m2_s3: float = field(metadata={"range": (0.0, 100.0)})
+    rest_speed_sigma_mps: float = field(metadata={"range": (0.0001, 1.0)})
+    rest_mps: float = field(metadata={"range": (0.0, 1.0)})
+    roll_time_s: float = field(metadata={"range": (0.01, 10.0)})
+    roll_prior_weight: float = field(metadata={"range": (0.0, 1000.0)})
+    push_roll: float = field(metadata={"range": (0.0, 20.0)})
+    push_roll_sigma: float = field(metadata={"range": (0.0, 20.0)})
+    roll_max_mps: float = field(metadata={"range": (0.0, 5.0)})
+    contact_sigma_m: float = field(metadata={"range": (0.0, 0.5)})
+    frames_floor_m: float = field(metadata={"range": (0.0, 0.5)})
+    gate: float = field(metadata={"range": (0.5, 20.0)})
+    match_m: float = field(metadata={"range": (0.01, 1.0)})
+    miss_frames: int = field(metadata={"range": (1, 100)})
+    red_miss_frames: int = field(metadata={"range": (1, 100)})
+    in_sigmas: float = field(metadata={"range": (0.0, 10.0)})
+
+
+@dataclass(frozen=True)
 class MemorySettings:
     """Config key ``behaviours.memory``: RememberRed."""
     visible_from_m: float = field(metadata={"range": (0.0, 3.0)})
@@ -400,6 +426,7 @@ class BehaviourSettings:
     margins: MarginSettings
     fix_pose: FixPoseSettings
     memory: MemorySettings
+    balls: BallSettings
     safety: SafetySettings
     rotate: RotateSettings
     track: TrackSettings

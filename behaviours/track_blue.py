@@ -13,10 +13,12 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import IN, BallEstimate
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.targets import pick_target
 from corral.behaviours.base import MissionBehaviour, Odometry, clamp
 from corral.behaviours.blackboard import (
+    BALLS,
     COLLECTED,
     DRIVE_GAINS,
     GAINS_SIGMA,
@@ -31,8 +33,13 @@ from corral.behaviours.blackboard import (
     TAKEN,
 )
 from corral.behaviours.plan import stage_done
-from corral.behaviours.settings import DriveCalibration, MarginSettings, TrackSettings
-from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, to_frame
+from corral.behaviours.settings import (
+    BallSettings,
+    DriveCalibration,
+    MarginSettings,
+    TrackSettings,
+)
+from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, rotate, to_frame
 from corral.perception.observation import Ball
 
 
@@ -50,15 +57,23 @@ class TrackBlue(MissionBehaviour):
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
-             RESPONSE_ERROR, HELD)
+             RESPONSE_ERROR, HELD, BALLS)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
-                 start: Pose2 = IDENTITY, margins: MarginSettings | None = None) -> None:
-        """``margins``: the push's account of the ball is held to k σ (None: to its mean)."""
+                 start: Pose2 = IDENTITY, margins: MarginSettings | None = None,
+                 balls: BallSettings | None = None) -> None:
+        """``margins``: the push's account of the ball is held to k σ (None: to its mean).
+
+        ``balls``: the ball model's settings; with them the push follows the model's ball
+        and counts it held only when the model says the mouth took it in.
+        """
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
-        self.margins = margins
+        self.margins, self.balls = margins, balls
+        self.ball_id: int | None = None  # the pushed ball's track in the model
+        self.in_until: float | None = None  # the model's ball went in: push on until then
+        self.repushed = 0  # pushes of this stage that ended with the model's ball not in
         self.blind = [0.0, 0.0, 0.0]  # since last seen: |forward|, |left|, |turn| × range, m
         self.push_until: float | None = None
         self.locked: tuple[float, float] | None = None
@@ -75,6 +90,7 @@ class TrackBlue(MissionBehaviour):
         self.pushed = self.last_seen = None
         self.blind = [0.0, 0.0, 0.0]
         self.lining_since: float | None = None  # when lining up before the push began
+        self.in_until = None
 
     @property
     def stage(self) -> str:  # type: ignore[override]
@@ -97,20 +113,59 @@ class TrackBlue(MissionBehaviour):
         if near and min(near)[0] <= self.track.taken_m:
             self.bb.set(TAKEN, (*taken, min(near)[1]))
 
-    def hold(self) -> None:
+    def hold(self, ball: BallEstimate | None) -> None:
         """Counts the pushed ball held, where the mouth took it in (WatchPickups checks it).
 
-        The pick-up is seen (``sure``) when the camera last saw the ball in front of the
-        mouth, within ``sure_band_m`` of its middle, just before it left the view;
-        a ball lost from view farther off or aside may have been brushed away.
+        With the model's ball, the pick-up is seen (``sure``) when the model's account puts
+        it inside the mouth at its ``in_sigmas``. Without, when the camera last saw the ball
+        in front of the mouth, within ``sure_band_m`` of its middle, just before it left the
+        view; a ball lost from view farther off or aside may have been brushed away.
         """
         pose, track, last = self.bb.get(POSE), self.track, self.last_seen
-        if pose is not None:
-            place = from_frame((track.mouth_x_m, 0.0), pose[:2], pose[2])
+        if pose is None:
+            return
+        place = from_frame((track.mouth_x_m, 0.0), pose[:2], pose[2])
+        if ball is not None and self.balls is not None:
+            sure = ball.state == IN and ball.in_doubt_m <= self.balls.mouth_half_width_m
+        else:
             sure = last is not None and last[0] <= track.sure_within_m and \
                 abs(last[1]) <= track.sure_band_m and self.pushed is not None and \
                 abs(self.pushed[1]) + self.doubt()[1] <= track.sure_band_m
-            self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now)))
+        self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now)))
+
+    def model_ball(self) -> BallEstimate | None:
+        """The pushed ball as the model holds it now (None: no model, or it lost the ball)."""
+        if self.balls is None or self.ball_id is None:
+            return None
+        return next((b for b in self.bb.get(BALLS) if b.id == self.ball_id), None)
+
+    def find_in_model(self, ball: Ball) -> int | None:
+        """The model's track of ``ball`` (robot frame), the nearest blue one on the floor."""
+        pose = self.bb.get(POSE)
+        if self.balls is None or pose is None:
+            return None
+        at = from_frame(ball.xy, pose[:2], pose[2])
+        near = [(math.dist(b.xy, at), b.id) for b in self.bb.get(BALLS)
+                if b.colour == "blue" and b.state != IN]
+        near = [n for n in near if n[0] <= self.track.lock_m]
+        return min(near)[1] if near else None
+
+    def aim(self, ball: BallEstimate, pose: Pose2) -> float:
+        """Where across the mouth the model's ball will be when the mouth reaches it, m.
+
+        Its place now, plus the drift its roll adds by then (a ball rolling sideways is
+        met where it will be, not where it is).
+        """
+        rel = to_frame(ball.xy, pose[:2], pose[2])
+        self.pushed = rel
+        _, vy = rotate((ball.vx, ball.vy), -pose[2])
+        reach = max(0.0, rel[0] - self.track.mouth_x_m) / self.ground_speed()
+        tau = ball.roll_time_s
+        return rel[1] + vy * tau * (1.0 - math.exp(-reach / tau))
+
+    def ground_speed(self) -> float:
+        """The push's speed over the floor, m/s, at the learned gain."""
+        return self.track.push_speed * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
 
     def doubt(self) -> tuple[float, float]:
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
@@ -128,10 +183,14 @@ class TrackBlue(MissionBehaviour):
     def follow(self) -> float:
         """The sideways command that keeps the pushed ball on the mouth's centre.
 
-        Where it is seen while in view, then where the motion since puts it (a turn still
-        dying out, or a sideways drift, moves it off the mouth after the camera lost it).
+        The model's ball where it will be met, if the model holds it; else where it is
+        seen while in view, then where the motion since puts it (a turn still dying out, or
+        a sideways drift, moves it off the mouth after the camera lost it).
         """
-        track = self.track
+        track, ball, pose = self.track, self.model_ball(), self.bb.get(POSE)
+        if ball is not None and ball.state != IN and pose is not None:
+            return clamp(track.lateral_gain_per_m * self.aim(ball, Pose2(*pose)),
+                         track.max_lateral)
         if self.pushed is None:
             return 0.0
         dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS),
@@ -167,25 +226,35 @@ class TrackBlue(MissionBehaviour):
 
     def push_time(self, distance: float) -> float:
         """Seconds that ``distance`` of push takes at ``push_speed`` and the learned gain."""
-        speed = self.track.push_speed * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
-        return max(0.0, distance) / speed
+        return max(0.0, distance) / self.ground_speed()
 
     def update(self) -> Status:
         """Approaches the target ball with sideways corrections, then pushes it in."""
         track = self.track
         if self.push_until is not None:
             left = self.follow()  # also dead-reckons the pushed ball
-            taken_in = self.pushed is not None and \
-                self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
+            ball = self.model_ball()
+            if ball is None:
+                taken_in = self.pushed is not None and \
+                    self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
+            else:  # the model's account: in, then pushed on past the roller
+                if ball.state == IN and self.in_until is None:
+                    self.in_until = self.now + self.push_time(track.push_past_m)
+                taken_in = self.in_until is not None and self.now >= self.in_until
             if taken_in or self.now >= self.push_until:
+                self.bb.set(PUSHING, False)
+                self.bb.set(PUSH_LEFT, None)
+                self.push_until = self.in_until = None
+                self.drive()
+                if ball is not None and ball.state != IN and self.repushed < track.repushes:
+                    self.repushed += 1  # beside the mouth by the model: not held, again
+                    self.feedback_message = "the push ended with the ball not in"
+                    return Status.RUNNING
+                self.repushed = 0
                 collected = self.bb.get(COLLECTED) + 1
                 self.bb.set(COLLECTED, collected)
                 self.mark_taken()
-                self.hold()
-                self.bb.set(PUSHING, False)
-                self.bb.set(PUSH_LEFT, None)
-                self.push_until = None
-                self.drive()
+                self.hold(ball)
                 done = stage_done(self.bb.get(PLAN), self.index, collected,
                                   self.bb.get(SKIPPED))
                 return Status.SUCCESS if done else Status.RUNNING
@@ -215,6 +284,7 @@ class TrackBlue(MissionBehaviour):
             self.bb.set(PUSHING, True)
             self.bb.set(PUSH_LEFT, self.push_until - self.now)
             self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
+            self.ball_id = self.find_in_model(ball)
             self.last_seen, self.blind = ball.xy, [0.0, 0.0, 0.0]
             self.drive(forward=track.push_speed)
             self.feedback_message = f"push {distance:.2f} m"

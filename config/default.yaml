@@ -158,6 +158,26 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     landmark_match_m: 0.30    # a surveyed red ball, placed by the pose, is added unless one seen or remembered is this near, m
     trust_frames: 5           # a red ball seen in fewer frames than this ..., count
     doubt_s: 1.0              # ... is forgotten this long after it was last seen (a false blob that reached the blind zone), s
+  balls:                      # the ball model: every ball seen, where it is, how it rolls, how sure, what the body does to it
+    radius_m: 0.036           # a ball's radius (the field's balls), m
+    mouth_half_width_m: 0.10  # the roller takes in a ball whose centre is this near the body's centreline, m
+    mouth_depth_m: 0.08       # ... once its centre is this far inside the body's front (less a radius), m
+    rest_walk_m2_s: 0.00001   # a resting ball's place grows this unsure per second (a bump unseen), m²/s
+    roll_accel_m2_s3: 0.5     # a rolling ball's speed wanders by this (the floor, a spin), m²/s³
+    rest_speed_sigma_mps: 0.01  # a resting ball's speed is 0 give or take this, m/s
+    rest_mps: 0.03            # a ball slower than this has stopped, m/s
+    roll_time_s: 0.3          # a rolling ball's speed falls by e in this long (the friction's prior: sightings of rolls teach it), s
+    roll_prior_weight: 3.0    # ... the prior counts as this many rolls seen, count
+    push_roll: 2.0            # a ball the body brushes rolls on at this times the push's speed (a guess: the floor and the ball decide), factor
+    push_roll_sigma: 1.5      # ... give or take this, factor
+    roll_max_mps: 0.5         # ... at most this fast, m/s
+    contact_sigma_m: 0.02     # a push moves a ball this unsurely each tick it lasts, m
+    frames_floor_m: 0.015     # a ball's own σ never falls below this however often seen (frames in a row err alike), m
+    gate: 3.0                 # a ball seen within this many σ of a track of its colour is that ball ..., σ
+    match_m: 0.15             # ... or within this distance, m
+    miss_frames: 8            # a blue ball the camera should see and does not for this many frames is not there, count
+    red_miss_frames: 1        # ... a red ball (what Remember red balls did: kept only where the camera cannot see), count
+    in_sigmas: 2.0            # a ball taken in counts as seen in when this many σ of its place across the mouth stay inside it, σ
   safety:
     max_observation_age_s: 0.1  # no frame arrived for this long: stop everything (3 frames at 30 fps), s
     max_latency_s: 0.3        # a frame that arrived this long after its capture is too old to steer by: stop, s
@@ -191,7 +211,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     line_up_band_m: 0.085     # ... pushes with the ball this near the centreline (the mouth takes 0.10), m
     taken_m: 0.40             # a surveyed ball this near the mouth when a push ends is the one taken in, m
     sure_within_m: 0.75       # a pick-up is seen when the pushed ball was last seen this near (it left the view ahead of the roller) ..., m
-    sure_band_m: 0.07         # ... and this near the mouth's middle (the mouth takes 0.10), m
+    sure_band_m: 0.07         # ... and this near the mouth's middle (the mouth takes 0.10), m (without the ball model)
+    repushes: 2               # a push that ends with the model's ball not in the mouth (beside it, pushed aside) is not counted: the ball is pushed again this many times, then counted unsure (Check pick-up looks), count
   avoid:                      # AvoidRed
     band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m
@@ -265,6 +286,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     guard_progress_m: 0.25    # ... by this much ..., m
     guard_far_m: 0.9          # ... while the goal is farther than this (near it, lining up and squaring up take time), m
     guard_keep_out_m: 0.30    # ... is routed anew, keeping this far from where it stalled, m
+    blue_clear_m: 0.30        # a route keeps the robot's centre this far from a blue ball's centre it is not going for, plus margins.sigmas σ of the ball model's place (brushed, a ball rolls off), m
     guard_ahead_m: 0.45       # ... that place being this far toward the goal from where the leg stood, m
   fetch:                      # Every ball held: balls not held when the plan is done are fetched before going home
     vantage: [[1.6, 0.0], [3.0, 0.8], [3.0, -0.8], [4.2, 0.0]]  # places a lost ball is looked for from, nearest first (world x, y), m

@@ -8,7 +8,8 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
     ├── Confirm balls — only balls seen in enough recent frames reach the decisions
     ├── Localise — a pose filter: the commands through latency and response, corrected by
     │   the landmarks seen; the pose with its covariance, the drive's gains and response
-    ├── Remember red balls — seen, kept by the pose in the blind zone, the survey's by pose
+    ├── Model the balls — each ball's place, roll and σ; the body's pushes and the mouth's
+    │   take-ins predicted; the red ones near the body for the decisions that keep off them
     ├── Watch pick-ups — a ball seen on the floor where one was taken in is missing
     └── Safely (Selector)
         ├── Safety guard — fresh observation and link up, else Stop (halts the run)
@@ -100,6 +101,7 @@ from corral.behaviours.align_goal import AlignToGoal, AtBasket
 from corral.behaviours.avoid_red import avoid_red
 from corral.behaviours.back_off import BackOff
 from corral.behaviours.ball_done import BallDone
+from corral.behaviours.balls import ModelBalls
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
 from corral.behaviours.fix_pose import FixPose
 from corral.behaviours.held import (
@@ -110,7 +112,7 @@ from corral.behaviours.held import (
     WatchPickups,
 )
 from corral.behaviours.localise import Localise
-from corral.behaviours.memory import ConfirmBalls, RememberRed
+from corral.behaviours.memory import ConfirmBalls
 from corral.behaviours.plan import Plan, Survey
 from corral.behaviours.release import Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
@@ -144,7 +146,7 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
     approach = Selector(f"Approach ball {tag}", memory=False, children=[
         *leg(index, settings),
         TrackBlue(index, parts.track, parts.drive, start=parts.arena.start,
-                  margins=parts.margins),
+                  margins=parts.margins, balls=parts.balls),
         BackOff(index, parts.search, start=parts.arena.start),
         SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
     return Selector(f"Ball {tag}", memory=False, children=[
@@ -160,9 +162,10 @@ def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     *watch, avoid = leg(FETCH_LEG, settings)  # the vantage search drives its own routes
     seen = Sequence("A blue ball seen", memory=False, children=[BlueInView(), Selector(
         "Reach it", memory=False, children=[
-            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start, margins=p.margins)])])
+            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start, margins=p.margins,
+                             balls=p.balls)])])
     fetch = Selector("Fetch the rest", memory=False, children=[
-        *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena)])
+        *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena, p.margins)])
     return Selector("Every ball held", memory=False, children=[
         AllHeld(n), SuccessIsRunning("Until all held", fetch),
         Success("Go home without the rest")])
@@ -198,7 +201,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                                                                         synchronise=False),
                     children=[ConfirmBalls(settings.confirm, parts.drive),
                               Localise(parts.localise, parts.arena, parts.drive),
-                              RememberRed(parts.memory),
+                              ModelBalls(parts.balls, parts.memory, parts.localise, parts.arena,
+                                         parts.fetch.match_m),
                               WatchPickups(parts.fetch, parts.memory, parts.arena.start), safely])
 
 

@@ -64,12 +64,14 @@ class Grid:
 
 
 def clearance_grid(reds: Sequence[Point], arena: ArenaSettings, route: RouteSettings,
-                   keep_out: Sequence[Point] = (), extra_m: float = 0.0) -> Grid:
+                   keep_out: Sequence[Point] = (), extra_m: float = 0.0,
+                   balls: Sequence[tuple[Point, float]] = ()) -> Grid:
     """The cells ``wall_clear_m`` off the walls, ``red_clear_m`` off every red ball.
 
     ``keep_out``: places a stalled leg could not get past (the progress guard's), kept
     ``guard_keep_out_m`` clear too. ``extra_m`` widens the walls' and red balls' gaps (the
-    pose's uncertainty: MarginSettings).
+    pose's uncertainty: MarginSettings). ``balls``: other balls to keep off, each with its
+    own clearance (blue balls not being taken in: the model's σ widens theirs).
     """
     g = route.grid_m
     nx, ny = max(1, round(arena.length_m / g)), max(1, round(arena.width_m / g))
@@ -79,7 +81,7 @@ def clearance_grid(reds: Sequence[Point], arena: ArenaSettings, route: RouteSett
     walls = np.minimum(np.minimum(xs, arena.length_m - xs), np.minimum(ys - y0, -y0 - ys))
     free = walls >= route.wall_clear_m + extra_m
     for (px, py), r in [*((p, route.red_clear_m + extra_m) for p in reds),
-                        *((p, route.guard_keep_out_m) for p in keep_out)]:
+                        *((p, route.guard_keep_out_m) for p in keep_out), *balls]:
         free &= np.hypot(xs - px, ys - py) >= r
     return Grid(free, g, y0)
 
