@@ -1,19 +1,10 @@
-"""The data-gathering memories: ConfirmBalls (what the decisions see) and RememberRed.
+"""ConfirmBalls (what the decisions see), and where the camera sees the floor.
 
 ConfirmBalls passes on only balls matched in enough recent frames (perception.confirm), a
 late frame's moved by the body's motion since its capture.
 
-RememberRed: red balls stay known after they leave the camera's view. The camera sees the
-floor only from about 0.55 m ahead of the robot's centre, so a red ball next to the path
-vanishes just when it matters. The balls are remembered in the world
-frame, placed by Localise's pose when seen, and handed out where the pose puts them now:
-red balls do not move, and the pose is corrected by landmarks where the commands alone
-drift. Each frame drops those the camera would see but does not, and adds what it sees.
-One seen in fewer than ``trust_frames`` frames is forgotten ``doubt_s`` after it was last
-seen (a false blob confirmed just before the blind zone is never seen again to be
-dropped). Red balls of the survey never move, so where the pose puts them
-fills what neither the view nor the memory holds (one never seen since the start, or one
-the memory lost).
+in_view: where the camera surely sees a ball on the floor (the ball model drops one it
+should see and does not).
 """
 
 from __future__ import annotations
@@ -26,11 +17,8 @@ from py_trees.common import Status
 
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
-    LANDMARKS,
     OBSERVATION,
-    POSE,
     RAW_OBSERVATION,
-    RED_MEMORY,
     SENT,
 )
 from corral.behaviours.settings import DriveCalibration, MemorySettings
@@ -59,55 +47,6 @@ def in_view(memory: MemorySettings, p: Point) -> bool:
     """True when the camera sees the floor at robot-frame point ``p``."""
     return memory.visible_from_m <= p[0] <= memory.visible_to_m and \
         abs(math.atan2(p[1], p[0])) <= math.radians(memory.half_fov_deg)
-
-
-class RememberRed(MissionBehaviour):
-    """Always SUCCESS; writes ``/perception/red_memory``."""
-
-    commands = False  # gathers data (or plans): never moves the robot
-    reads = (POSE, LANDMARKS)
-    writes = (RED_MEMORY,)
-
-    def __init__(self, memory: MemorySettings, name: str = "Remember red balls") -> None:
-        super().__init__(name)
-        self.memory = memory
-        self.last_frame: int | None = None
-        # remembered red balls: where (world frame), in how many frames seen, when last seen
-        self.world: list[tuple[Point, int, float]] = []
-
-    def surveyed(self, pose: Pose2) -> list[Point]:
-        """The survey's red balls where ``pose`` puts them, near enough to matter."""
-        at = [pose.relative((x, y))
-              for colour, x, y in self.bb.get(LANDMARKS) if colour == "red"]
-        return [p for p in at if math.hypot(*p) <= self.memory.forget_m]
-
-    def update(self) -> Status:
-        """Updates the red balls remembered, from the new frame and the pose."""
-        memory, pose, now = self.memory, self.bb.get(POSE), self.now
-        if pose is None:
-            self.feedback_message = "no pose yet"
-            return Status.SUCCESS
-        obs = self.obs
-        if obs is not None and obs.frame != self.last_frame:
-            self.last_frame = obs.frame
-            here = [(pose.relative(p), n, t) for p, n, t in self.world]
-            seen = []
-            for ball in obs.red:  # a ball seen again keeps its count of frames
-                near = [n for p, n, _ in here if math.dist(p, ball.xy) <= memory.match_m]
-                seen.append((ball.xy, max(near, default=0) + 1, now))
-            kept = [(p, n, t) for p, n, t in here
-                    if not in_view(memory, p) and math.hypot(*p) <= memory.forget_m
-                    and (n >= memory.trust_frames or now - t <= memory.doubt_s)
-                    and all(math.dist(p, q) > memory.match_m for q, _, _ in seen)]
-            known = seen + kept
-            filled = [(p, memory.trust_frames, now) for p in self.surveyed(pose)
-                      if not in_view(memory, p)
-                      and all(math.dist(p, q) > memory.landmark_match_m for q, _, _ in known)]
-            self.world = [(pose.apply(p), n, t) for p, n, t in known + filled]
-        here_now = [pose.relative(p) for p, _, _ in self.world]
-        self.bb.set(RED_MEMORY, tuple(p for p in here_now if math.hypot(*p) <= memory.forget_m))
-        self.feedback_message = f"{len(self.bb.get(RED_MEMORY))} red balls near"
-        return Status.SUCCESS
 
 
 class ConfirmBalls(MissionBehaviour):

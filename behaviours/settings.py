@@ -383,7 +383,7 @@ class BallSettings:
 
 @dataclass(frozen=True)
 class MemorySettings:
-    """Config key ``behaviours.memory``: RememberRed."""
+    """Config key ``behaviours.memory``: where the camera sees; how red balls are kept."""
     visible_from_m: float = field(metadata={"range": (0.0, 3.0)})
     half_fov_deg: float = field(metadata={"range": (1.0, 90.0)})
     visible_to_m: float = field(metadata={"range": (0.5, 10.0)})

@@ -149,7 +149,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
     clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
     near_m: 0.5               # it looks only with a red ball or a wall (by the pose) this near the body's front; in the open the leg drives on, m
-  memory:                     # RememberRed: red balls kept after they leave the view
+  memory:                     # the ball model (ModelBalls): where the camera surely sees, how long red balls are kept
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg
     visible_to_m: 4.0         # ... and up to this far, m
@@ -164,7 +164,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     mouth_depth_m: 0.08       # ... once its centre is this far inside the body's front (less a radius), m
     rest_walk_m2_s: 0.00001   # a resting ball's place grows this unsure per second (a bump unseen), m²/s
     roll_accel_m2_s3: 0.5     # a rolling ball's speed wanders by this (the floor, a spin), m²/s³
-    rest_speed_sigma_mps: 0.01  # a resting ball's speed is 0 give or take this, m/s
+    rest_speed_sigma_mps: 0.05  # a resting ball's speed is 0 give or take this (sightings that show it faster set it rolling), m/s
     rest_mps: 0.03            # a ball slower than this has stopped, m/s
     roll_time_s: 0.3          # a rolling ball's speed falls by e in this long (the friction's prior: sightings of rolls teach it), s
     roll_prior_weight: 3.0    # ... the prior counts as this many rolls seen, count

@@ -27,3 +27,40 @@ def sim_wheels(settings: Settings, *, response_s: float, latency_s: float = 0.0,
     faults.latency_s = latency_s  # exactly, not drawn from [0, latency_s]
     arena = Scenario("wheels", 5.0, 3.0, start, ((0.05, 0.3), (0.05, -0.3)), (), 0)
     return World(arena, sim, faults=None if faults.ideal else faults)
+
+
+def sim_arena(settings: Settings, balls: tuple[tuple[str, float, float], ...],
+              start: tuple[float, float, float] = (0.45, 0.0, 0.0), roll: float = 0.0
+              ) -> World:
+    """The ideal robot in an arena with these balls (colour, world x, y): the simulator's
+    own contacts push them (a brushed ball rolling on at ``roll`` times the push) and its
+    mouth takes them in."""
+    from corral.sim.scenario import ScenarioBall
+    arena = Scenario("balls", 5.0, 3.0, start, ((0.05, 0.3), (0.05, -0.3)),
+                     tuple(ScenarioBall(c, x, y) for c, x, y in balls), 0)
+    sim = settings.sim
+    faults = None
+    if roll > 0:
+        faults = Faults(dataclasses.replace(sim.worlds.ideal, roll=roll), 0, (5.0, 3.0),
+                        sim.wall_height_m)
+    return World(arena, sim, faults=faults)
+
+
+def seen(world: World, now: float, frame: int, near_m: float = 0.5, far_m: float = 4.0,
+         half_fov_deg: float = 34.0):
+    """What a plain camera on the world's robot sees now: its balls on the floor in view,
+    robot frame, exactly (the test's camera: the model perception's geometry, no noise)."""
+    import math
+
+    from corral.perception.geometry import Pose2
+    from corral.perception.observation import Observation
+    from tests.behaviour_harness import balls as make
+    pose = Pose2(*world.pose)
+    view: dict[str, list[tuple[float, float]]] = {"blue": [], "red": [], "green": []}
+    for b in world.balls:
+        rel = pose.relative((b.x, b.y))
+        if b.state == "floor" and near_m <= rel[0] <= far_m and \
+                abs(math.atan2(rel[1], rel[0])) <= math.radians(half_fov_deg):
+            view[b.color].append(rel)
+    return Observation(now, make(view["blue"]), make(view["red"]), make(view["green"]),
+                       frame=frame)

@@ -21,6 +21,7 @@ from py_trees.common import Access, Status
 
 from corral.behaviours.algorithms.limits import Limit
 from corral.behaviours.blackboard import (
+    BALLS,
     CLOCK,
     COMMAND,
     DRIVE_GAINS,
@@ -165,7 +166,12 @@ class Runner:
         route = self.watch.get(ROUTE)
         held = [{"at": round(h.at, 3), "place": places([h.place])[0], "sure": h.sure}
                 for h in self.watch.get(HELD)]
-        return {"held": held, "missing": places(self.watch.get(MISSING)),
+        balls = [{"id": b.id, "colour": b.colour, "place": places([b.xy])[0],
+                  "velocity": [round(b.vx, 3), round(b.vy, 3)], "state": b.state,
+                  "cov": [[round(v, 6) for v in row] for row in b.cov],
+                  "moved": b.moved_at is not None, "target": b.target}
+                 for b in self.watch.get(BALLS)]
+        return {"held": held, "missing": places(self.watch.get(MISSING)), "balls": balls,
                 "route": {"leg": route.leg, "points": places(route.points),
                           "replans": route.replans, "forced": route.forced,
                           "stalls": route.stalls, "handed": route.handed}}

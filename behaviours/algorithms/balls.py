@@ -91,9 +91,18 @@ class Track:
         """Its place."""
         return (float(self.m[0]), float(self.m[1]))
 
-    def cov(self) -> np.ndarray:
-        """The position's covariance: its own and the pose's share."""
-        return self.P[:2, :2] + self.pose_part
+    def own(self, floor_m: float) -> np.ndarray:
+        """The position's own covariance, never under ``floor_m``.
+
+        Frames in a row err alike (the mount, the floor): the filter's own shrinking is
+        not all to be believed.
+        """
+        return self.P[:2, :2] + np.eye(2) * max(0.0, floor_m * floor_m - min(self.P[0, 0],
+                                                                             self.P[1, 1]))
+
+    def cov(self, floor_m: float) -> np.ndarray:
+        """The position's covariance: its own (floored) and the pose's share."""
+        return self.own(floor_m) + self.pose_part
 
 
 def sighting_noise(sigma_m: float) -> np.ndarray:
@@ -150,27 +159,29 @@ class BallModel:
 
     # -- motion ---------------------------------------------------------------------------
     def predict(self, dt: float) -> None:
-        """Rolls every rolling ball on by ``dt``, slowing by the friction; σ grows."""
+        """Rolls every ball on by ``dt``, slowing by the friction; σ grows.
+
+        A resting ball's speed is 0 give or take ``rest_speed_sigma_mps`` (the steady state
+        of its own small wander), so sightings that show it moving unseen set it rolling.
+        """
         if dt <= 0.0:
             return
         s, tau = self.s, self.roll_time_s
         decay = math.exp(-dt / tau)
         a = tau * (1.0 - decay)
+        F = np.array([[1.0, 0.0, a, 0.0], [0.0, 1.0, 0.0, a],
+                      [0.0, 0.0, decay, 0.0], [0.0, 0.0, 0.0, decay]])
+        q = s.roll_accel_m2_s3
+        rolling = q * np.array([[dt ** 3 / 3, 0, dt ** 2 / 2, 0], [0, dt ** 3 / 3, 0, dt ** 2 / 2],
+                                [dt ** 2 / 2, 0, dt, 0], [0, dt ** 2 / 2, 0, dt]])
+        v = (1.0 - decay * decay) * s.rest_speed_sigma_mps ** 2  # keeps its σ where it is
+        resting = np.diag([s.rest_walk_m2_s * dt, s.rest_walk_m2_s * dt, v, v])
         for tr in self.tracks:
             if tr.state == IN:
                 continue
-            if tr.state == RESTING:
-                tr.P[0, 0] += s.rest_walk_m2_s * dt
-                tr.P[1, 1] += s.rest_walk_m2_s * dt
-                continue
-            F = np.array([[1.0, 0.0, a, 0.0], [0.0, 1.0, 0.0, a],
-                          [0.0, 0.0, decay, 0.0], [0.0, 0.0, 0.0, decay]])
             tr.m = F @ tr.m
-            q = s.roll_accel_m2_s3
-            Q = q * np.array([[dt ** 3 / 3, 0, dt ** 2 / 2, 0], [0, dt ** 3 / 3, 0, dt ** 2 / 2],
-                              [dt ** 2 / 2, 0, dt, 0], [0, dt ** 2 / 2, 0, dt]])
-            tr.P = F @ tr.P @ F.T + Q
-            if math.hypot(tr.m[2], tr.m[3]) < s.rest_mps:
+            tr.P = F @ tr.P @ F.T + (rolling if tr.state == ROLLING else resting)
+            if tr.state == ROLLING and math.hypot(tr.m[2], tr.m[3]) < s.rest_mps:
                 self.rest(tr)
 
     def rest(self, tr: Track) -> None:
@@ -204,7 +215,7 @@ class BallModel:
     def distance2(self, tr: Track, p: Point, R: np.ndarray, pose_part: np.ndarray) -> float:
         """The squared Mahalanobis distance of sighting ``p`` from track ``tr``."""
         d = np.array([p[0] - tr.m[0], p[1] - tr.m[1]])
-        S = tr.P[:2, :2] + R + tr.pose_part + pose_part
+        S = tr.own(self.s.frames_floor_m) + R + tr.pose_part + pose_part
         return float(d @ np.linalg.solve(S, d))
 
     def matches(self, colour: str, p: Point, R: np.ndarray, pose_part: np.ndarray
@@ -245,15 +256,14 @@ class BallModel:
         tr.m = tr.m + K @ (z - tr.m[:2])
         tr.P = (np.eye(4) - K @ np.array([[1, 0, 0, 0], [0, 1, 0, 0]])) @ tr.P
         tr.P = (tr.P + tr.P.T) / 2
-        floor = s.frames_floor_m ** 2  # frames in a row err alike: no σ below the floor
-        tr.P[0, 0], tr.P[1, 1] = max(tr.P[0, 0], floor), max(tr.P[1, 1], floor)
         tr.pose_part = pose_part.copy()
         tr.seen_at, tr.frames, tr.misses = now, tr.frames + 1, 0
+        speed = math.hypot(tr.m[2], tr.m[3])
+        if tr.state == RESTING and speed > s.rest_mps and \
+                speed > 2.0 * math.sqrt(tr.P[2, 2] + tr.P[3, 3]):
+            tr.state, tr.moved_at = ROLLING, now  # its sightings show it moving
         if tr.state == ROLLING:
             tr.rolled.append((now, p[0], p[1]))
-            if math.hypot(tr.m[2], tr.m[3]) < s.rest_mps and \
-                    math.sqrt(tr.P[2, 2] + tr.P[3, 3]) < s.rest_mps:
-                self.rest(tr)
 
     # -- the body -------------------------------------------------------------------------
     def touch(self, pose: Pose2, dt: float, mouth_open: bool, now: float,
@@ -279,7 +289,7 @@ class BallModel:
             if in_channel and bx <= hl and mouth_open:
                 # across the mouth, by its own σ: the pose's error placed it and the body alike
                 side = np.array([-math.sin(pose.yaw), math.cos(pose.yaw)])
-                var = float(side @ tr.P[:2, :2] @ side)
+                var = float(side @ tr.own(s.frames_floor_m) @ side)
                 tr.state, tr.in_at = IN, now
                 tr.in_doubt_m = abs(by) + s.in_sigmas * math.sqrt(max(0.0, var))
                 out.append((tr, IN))
@@ -320,7 +330,8 @@ class BallModel:
         """Every track as the blackboard holds it."""
         return tuple(BallEstimate(
             tr.id, tr.colour, float(tr.m[0]), float(tr.m[1]), float(tr.m[2]), float(tr.m[3]),
-            tuple(tuple(float(v) for v in row) for row in tr.cov()),  # type: ignore[misc]
+            tuple(tuple(float(v) for v in row)  # type: ignore[misc]
+                  for row in tr.cov(self.s.frames_floor_m)),
             tr.state, tr.seen_at, tr.frames, tr.moved_at, tr.target, tr.in_at, tr.in_doubt_m,
             self.roll_time_s)
             for tr in self.tracks)

@@ -1,5 +1,5 @@
-"""ConfirmBalls and RememberRed alone (behaviours/memory.py), against a blackboard the test
-writes."""
+"""ConfirmBalls (behaviours/memory.py) and the ball model's red balls (behaviours/balls.py)
+alone, against a blackboard the test writes."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import pytest
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.memory import RememberRed
+from corral.behaviours.balls import ModelBalls
 from corral.perception.geometry import to_frame
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
@@ -38,11 +38,16 @@ def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settin
     assert seen and all(x == pytest.approx(2.0, abs=0.01) for x in seen), seen
 
 
+def red_memory(b) -> ModelBalls:
+    """The ball model, whose red balls near the body are the red-ball memory."""
+    return ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+
+
 def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(b, board):
     """Kept in the world frame: as the corrected pose moves and turns, the ball stays put
     in the arena (a memory moved by the commands alone once drifted 0.2 m off a red ball
     in the blind zone while the pose, corrected by landmarks, stayed right)."""
-    memory = RememberRed(b.memory)
+    memory = red_memory(b)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     board.see(red=[(0.72, 0.1)], frame=1)  # last seen just before the blind zone
     board.tick(memory)
@@ -59,7 +64,7 @@ def test_red_memory_forgets_a_ball_seen_in_too_few_frames(b, board, frames):
     """Seen in two frames just before the blind zone, then never again: a false blob (one
     such held the robot off the basket for 90 s), forgotten ``doubt_s`` later. Seen in
     ``trust_frames`` frames, it is a ball, and stays."""
-    memory = RememberRed(b.memory)
+    memory = red_memory(b)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     for frame in range(frames):
         board.see(red=[(0.80, 0.1)], frame=frame)
@@ -74,7 +79,7 @@ def test_red_memory_forgets_a_ball_seen_in_too_few_frames(b, board, frames):
 
 
 def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
-    memory = RememberRed(b.memory)
+    memory = red_memory(b)
     board.see(red=[(1.5, 0.0)], frame=1)
     board.tick(memory)
     assert board.get(K.RED_MEMORY) == ((1.5, 0.0),)
@@ -84,7 +89,7 @@ def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
 
 
 def test_red_memory_keeps_a_doubtful_ball_until_its_doubt_time_then_forgets_it(b, board):
-    memory = RememberRed(b.memory)
+    memory = red_memory(b)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     for frame in range(2):  # two frames: fewer than trust_frames
         board.see(red=[(0.80, 0.1)], frame=frame)

@@ -20,7 +20,7 @@ from tests.mission_harness import Script
 def test_tree_has_the_mission_shape(settings):
     root = create_mission_tree(settings)
     text = py_trees.display.ascii_tree(root)
-    for name in ("Remember red balls", "Safety guard", "Stop", "Run", "Survey, then Plan",
+    for name in ("Model the balls", "Safety guard", "Stop", "Run", "Survey, then Plan",
                  "Rotate to ball 1", "AvoidRed 1", "TrackBlue 1", "SearchBlue 1",
                  "Ball 3", "Rotate home", "AvoidRed home", "AlignToGoal", "SearchGoal",
                  "Release", "FollowRoute 1", "Progress guard home", "Every ball held"):

@@ -16,7 +16,8 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
 - ``/health`` (JSON): link, observation age, frames;
-- ``/mission`` (JSON): where each ball held was taken in, the balls missing, the route;
+- ``/mission`` (JSON): where each ball held was taken in, the balls missing, the ball
+  model's balls (place, velocity, covariance, state), the route;
 - ``/camera/floor`` (JSON): the floor fitted in depth (the camera's pitch, roll, height and
   where they came from); the ``robot`` → ``camera`` transform follows it;
 - ``/tick`` (JSON, schema corral.tick/1, trees.logs.ticklog): everything the tree read each tick
@@ -224,7 +225,7 @@ class RunLog:
             "link_healthy": {"type": "boolean"}, "observation_age_s": {"type": "number"},
             "frames": {"type": "integer"}, "images_dropped": {"type": "integer"}}, ctx)
         self.mission = _json_channel("/mission", "corral.Mission", {
-            "held": {"type": "array"}, "missing": {"type": "array"},
+            "held": {"type": "array"}, "missing": {"type": "array"}, "balls": {"type": "array"},
             "route": {"type": "object"}}, ctx)
         self.floor = _json_channel("/camera/floor", "corral.Floor", {
             "pitch_deg": {"type": "number"}, "roll_deg": {"type": "number"},

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal
 
-from corral.behaviours.blackboard import HELD, PLAN, POSE, POSE_COV, RED_MEMORY, ROUTE
+from corral.behaviours.blackboard import BALLS, HELD, PLAN, POSE, POSE_COV, RED_MEMORY, ROUTE
 from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
@@ -29,7 +29,13 @@ from corral.trees.logs.ticklog import run_record
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner, stage_of
 from corral.trees.settings import Settings
-from corral.trees.tools.postmortem import PostMortem, TickTrace, pose_honesty, post_mortem
+from corral.trees.tools.postmortem import (
+    PostMortem,
+    TickTrace,
+    ball_honesty,
+    pose_honesty,
+    post_mortem,
+)
 
 
 @dataclasses.dataclass
@@ -218,6 +224,7 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
         summary["reason"] = failure.line()
     summary["failure"] = None if failure is None else failure.as_json()
     summary["pose"] = pose_honesty(trace)
+    summary["balls"] = ball_honesty(trace, [b.color for b in scenario.balls])
     result = SimResult(summary, runner, robot, timing, stages, trace, failure)
     if out is not None:
         _write_outputs(out, result, scenario, believed, stalls)
@@ -262,7 +269,7 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
                 robot.world.time, leaf.name, leaf.feedback_message, stage, pose,
                 robot.world.path[-1], runner.watch.get(RED_MEMORY), runner.last_filtered,
                 len(runner.watch.get(HELD)), robot.world.ball_places(),
-                runner.watch.get(POSE_COV)))
+                runner.watch.get(POSE_COV), runner.watch.get(BALLS)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)

@@ -54,6 +54,7 @@ class TickTrace:
     held: int  # balls believed held
     balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
     cov: tuple[tuple[float, ...], ...] | None = None  # /pose's covariance (x, y, yaw)
+    model: tuple = ()  # the ball model's balls (BallEstimate), /mission/balls
 
     @property
     def true(self) -> tuple[float, float, float]:
@@ -239,6 +240,27 @@ def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
         return short
     return PostMortem("other", f"{delivered} of {world.blue_total} delivered, "
                                f"{world.wall_hits} wall hits, tree {status}")
+
+
+def ball_honesty(trace: Sequence[TickTrace], colours: Sequence[str]) -> dict[str, float] | None:
+    """How honest the ball model's covariances were over a run.
+
+    On every tick, each ball the model holds on the floor against the nearest true ball of
+    its colour still on the floor (``colours``: the scenario's, in its order): the share
+    inside its 2σ ellipse (an honest Gaussian: 86.5 %), and the count.
+    """
+    inside = total = 0
+    for t in trace:
+        for b in t.model:
+            if b.state == "in":
+                continue
+            true = [p for p, c in zip(t.balls, colours, strict=False) if c == b.colour]
+            if not true:
+                continue
+            p = min(true, key=lambda q: math.dist(q, b.xy))
+            total += 1
+            inside += within_sigmas(b.cov, (p[0] - b.x, p[1] - b.y), 2.0)
+    return None if not total else {"in_2sigma": round(inside / total, 4), "ticks": total}
 
 
 def pose_honesty(trace: Sequence[TickTrace]) -> dict[str, float] | None:

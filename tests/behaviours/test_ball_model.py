@@ -1,0 +1,121 @@
+"""The ball model in the mission's behaviours, against the simulator's world: its balls, its
+contacts, its mouth. The body brushes a ball; a push ends with the ball beside the mouth; a
+blind push meets a ball drifting sideways; a route and a search keep off a blue ball."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import py_trees
+from py_trees.common import Status
+
+from corral.behaviours import blackboard as K
+from corral.behaviours.algorithms.balls import IN
+from corral.behaviours.balls import ModelBalls
+from corral.behaviours.base import MissionBehaviour
+from corral.behaviours.held import SearchFromVantage
+from corral.behaviours.track_blue import TrackBlue
+from corral.perception.geometry import Pose2
+from tests.behaviour_harness import Board
+from tests.sim_wheels import seen, sim_arena
+
+
+class Ahead(MissionBehaviour):
+    """The seam: a behaviour that only drives ahead (as any leg would past a ball)."""
+
+    def update(self) -> Status:
+        self.drive(forward=1.0)
+        return Status.RUNNING
+
+
+def modelled(b, *behaviours) -> py_trees.composites.Sequence:
+    """The ball model, then the behaviours, each tick (as the mission's Parallel ticks them)."""
+    model = ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    return py_trees.composites.Sequence("t", memory=False, children=[model, *behaviours])
+
+
+def run(board: Board, world, tree, seconds: float, until=None) -> None:
+    """Ticks ``tree`` on the world: the camera sees the world's balls, the pose is its own."""
+    frame = 0
+    while board.now < seconds and not (until is not None and until()):
+        board.set(K.OBSERVATION, seen(world, board.now, frame))
+        frame += 1
+        board.tick(tree)
+
+
+def test_a_brushed_ball_is_marked_moved_and_found_where_it_rolled(settings):
+    """Driving past a blue ball just wide of the mouth, the body's corner knocks it aside
+    (the world's contact; it rolls on at twice the push). The model, which saw it before it
+    left the view, marks it moved and has it where the world's ball came to rest."""
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 1.6, 0.17),), roll=2.0)
+    board = Board(wheels=world)
+    tree = modelled(b, Ahead("ahead"))
+    run(board, world, tree, 2.6)
+    run(board, world, tree.children[0], 3.6)  # stopped: the ball rolls to rest behind
+    ball = world.balls[0]
+    assert ball.touched and math.dist((ball.x, ball.y), (1.6, 0.17)) > 0.05
+    (est,) = [e for e in board.get(K.BALLS) if e.colour == "blue"]
+    assert est.moved_at is not None and est.state != IN
+    assert math.dist(est.stop(), (ball.x, ball.y)) < 0.08, (est.stop(), (ball.x, ball.y))
+
+
+def drifting(settings, vy: float, **track):
+    """A ball 0.62 m ahead drifting sideways at ``vy`` (a slow floor: it hardly slows), and
+    TrackBlue with these track settings, over the ball model."""
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 0.45 + 0.62, 0.0),))
+    world.ROLL_TIME_S = 5.0
+    world.balls[0].vy = vy
+    balls = dataclasses.replace(b.balls, roll_time_s=world.ROLL_TIME_S)
+    board = Board(wheels=world)
+    board.plan(targets=((0.62, 0.0),))
+    tb = TrackBlue(0, dataclasses.replace(b.track, **track), b.drive, start=Pose2(0.45, 0, 0),
+                   margins=b.margins, balls=balls)
+    model = ModelBalls(balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    return world, board, tb, py_trees.composites.Sequence("t", memory=False,
+                                                          children=[model, tb])
+
+
+def test_a_push_that_ends_with_the_ball_beside_the_mouth_is_not_counted_held(settings):
+    """A push that cannot strafe (no sideways command) meets a ball drifting off to the left:
+    the world's ball ends beside the mouth, and the model, having seen it drift, says so: the
+    push ends with nothing held and the stage not done."""
+    world, board, tb, tree = drifting(settings, 0.25, max_lateral=0.0, band_near_m=0.5,
+                                      line_up_band_m=0.5)
+    run(board, world, tree, 3.0, until=lambda: tb.repushed > 0)
+    assert tb.repushed == 1 and tb.feedback_message == "the push ended with the ball not in"
+    assert world.balls[0].state == "floor"
+    assert board.get(K.HELD) == () and board.get(K.COLLECTED) == 0
+    (est,) = [e for e in board.get(K.BALLS) if e.colour == "blue"]
+    assert est.state != IN
+    aside = Pose2(*world.pose).relative(est.xy)[1]
+    assert abs(aside) > settings.behaviours.balls.mouth_half_width_m
+
+
+def test_a_blind_push_strafes_onto_a_ball_that_drifts_sideways(settings):
+    """The ball drifts 0.15 m/s to the left as the push begins: out of view, the push strafes
+    by where the model says the ball will be when the mouth meets it, and the world's
+    mouth takes it in (held, and sure by the model)."""
+    world, board, tb, tree = drifting(settings, 0.15)
+    run(board, world, tree, 3.0, until=lambda: board.get(K.COLLECTED) > 0)
+    assert world.balls[0].state == "carried"
+    (held,) = board.get(K.HELD)
+    assert held.sure
+
+
+def test_a_vantage_search_keeps_off_a_blue_ball_on_its_way(settings):
+    """Fetching, the way to the first vantage point passes a blue ball the model holds: the
+    route goes round it, and the world's ball is never touched."""
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 1.05, 0.0),))
+    board = Board(wheels=world)
+    fetch = dataclasses.replace(b.fetch, vantage=((1.8, 0.0),), look_deg=10.0)
+    search = SearchFromVantage(fetch, b.route, b.drive, b.arena, b.margins)
+    model = ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    run(board, world, model, 0.3)  # seen first, standing still
+    tree = py_trees.composites.Sequence("t", memory=False, children=[model, search])
+    run(board, world, tree, 12.0, until=lambda: search.status == Status.FAILURE)
+    assert not world.balls[0].touched
+    assert math.dist(world.pose[:2], (1.8, 0.0)) < 0.3
