@@ -216,6 +216,7 @@ class TrackSettings:
     sure_within_m: float = field(metadata={"range": (0.0, 3.0)})
     sure_band_m: float = field(metadata={"range": (0.0, 0.5)})
     repushes: int = field(metadata={"range": (0, 10)})
+    repush_speed: float = field(metadata={"range": (0.0, 1.0)})
 
 
 @dataclass(frozen=True)

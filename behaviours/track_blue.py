@@ -228,41 +228,74 @@ class TrackBlue(MissionBehaviour):
         """Seconds that ``distance`` of push takes at ``push_speed`` and the learned gain."""
         return max(0.0, distance) / self.ground_speed()
 
+    def begin_push(self, at: Point, message: str) -> None:
+        """Starts the forced push of the ball at ``at`` (robot frame): its time, its flags."""
+        track = self.track
+        distance = at[0] - track.mouth_x_m + track.push_past_m
+        self.push_until = self.now + track.push_patience * self.push_time(distance) + \
+            self.cal.run_on_s(self.bb.get(RESPONSE_ERROR))
+        self.bb.set(PUSHING, True)
+        self.bb.set(PUSH_LEFT, self.push_until - self.now)
+        self.pushed, self.odometry = at, Odometry(self.cal, self.now, self.bb.get(SENT))
+        self.last_seen, self.blind = at, [0.0, 0.0, 0.0]
+        self.feedback_message = f"{message} {distance:.2f} m"
+
+    def again(self, ball: BallEstimate) -> bool:
+        """Pushes again at the model's ball when the push ended with it just ahead, not in.
+
+        Beside the mouth the front face shoves it along: strafing onto it there takes it in.
+        """
+        pose, track = self.bb.get(POSE), self.track
+        if pose is None:
+            return False
+        rel = to_frame(ball.xy, pose[:2], pose[2])
+        if not (0.0 < rel[0] <= track.near_m and abs(rel[1]) <= track.corridor_m):
+            return False
+        self.begin_push(rel, "the push ended with the ball not in: again at the model's ball,")
+        return True
+
+    def push_step(self) -> Status:
+        """One tick of the forced push: on, or ended (held by the model's account, or not)."""
+        track = self.track
+        left = self.follow()  # also dead-reckons the pushed ball
+        ball = self.model_ball()
+        if ball is None:
+            taken_in = self.pushed is not None and \
+                self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
+        else:  # the model's account: in, then pushed on past the roller
+            if ball.state == IN and self.in_until is None:
+                self.in_until = self.now + self.push_time(track.push_past_m)
+            taken_in = self.in_until is not None and self.now >= self.in_until
+        if taken_in or self.now >= self.push_until:
+            self.bb.set(PUSHING, False)
+            self.bb.set(PUSH_LEFT, None)
+            self.push_until = self.in_until = None
+            self.drive()
+            if ball is not None and ball.state != IN and self.repushed < track.repushes:
+                self.repushed += 1  # beside the mouth by the model: not held
+                if not self.again(ball):
+                    self.feedback_message = "the push ended with the ball not in"
+                return Status.RUNNING
+            self.repushed = 0
+            collected = self.bb.get(COLLECTED) + 1
+            self.bb.set(COLLECTED, collected)
+            self.mark_taken()
+            self.hold(ball)
+            done = stage_done(self.bb.get(PLAN), self.index, collected, self.bb.get(SKIPPED))
+            return Status.SUCCESS if done else Status.RUNNING
+        self.bb.set(PUSHING, True)  # a halt resumes with the time the rest should take
+        self.bb.set(PUSH_LEFT, self.push_until - self.now if self.pushed is None else
+                    self.push_time(self.pushed[0] - track.mouth_x_m + track.push_past_m))
+        off = ball is not None and self.pushed is not None and \
+            abs(self.pushed[1]) > track.band_near_m  # not yet on the mouth: creep, strafing
+        self.drive(forward=track.repush_speed if off else track.push_speed, left=left)
+        return Status.RUNNING
+
     def update(self) -> Status:
         """Approaches the target ball with sideways corrections, then pushes it in."""
         track = self.track
         if self.push_until is not None:
-            left = self.follow()  # also dead-reckons the pushed ball
-            ball = self.model_ball()
-            if ball is None:
-                taken_in = self.pushed is not None and \
-                    self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
-            else:  # the model's account: in, then pushed on past the roller
-                if ball.state == IN and self.in_until is None:
-                    self.in_until = self.now + self.push_time(track.push_past_m)
-                taken_in = self.in_until is not None and self.now >= self.in_until
-            if taken_in or self.now >= self.push_until:
-                self.bb.set(PUSHING, False)
-                self.bb.set(PUSH_LEFT, None)
-                self.push_until = self.in_until = None
-                self.drive()
-                if ball is not None and ball.state != IN and self.repushed < track.repushes:
-                    self.repushed += 1  # beside the mouth by the model: not held, again
-                    self.feedback_message = "the push ended with the ball not in"
-                    return Status.RUNNING
-                self.repushed = 0
-                collected = self.bb.get(COLLECTED) + 1
-                self.bb.set(COLLECTED, collected)
-                self.mark_taken()
-                self.hold(ball)
-                done = stage_done(self.bb.get(PLAN), self.index, collected,
-                                  self.bb.get(SKIPPED))
-                return Status.SUCCESS if done else Status.RUNNING
-            self.bb.set(PUSHING, True)  # a halt resumes with the time the rest should take
-            self.bb.set(PUSH_LEFT, self.push_until - self.now if self.pushed is None else
-                        self.push_time(self.pushed[0] - track.mouth_x_m + track.push_past_m))
-            self.drive(forward=track.push_speed, left=left)
-            return Status.RUNNING
+            return self.push_step()
         ball = self.choose()
         if ball is None:
             self.locked = None
@@ -278,16 +311,9 @@ class TrackBlue(MissionBehaviour):
         lined_up = track.band_near_m if self.lining_since is None or \
             self.now - self.lining_since < track.line_up_s else track.line_up_band_m
         if ball.x <= track.near_m and abs(ball.y) <= lined_up:
-            distance = ball.x - track.mouth_x_m + track.push_past_m
-            self.push_until = self.now + track.push_patience * self.push_time(distance) + \
-                self.cal.run_on_s(self.bb.get(RESPONSE_ERROR))
-            self.bb.set(PUSHING, True)
-            self.bb.set(PUSH_LEFT, self.push_until - self.now)
-            self.pushed, self.odometry = ball.xy, Odometry(self.cal, self.now, self.bb.get(SENT))
+            self.begin_push(ball.xy, "push")
             self.ball_id = self.find_in_model(ball)
-            self.last_seen, self.blind = ball.xy, [0.0, 0.0, 0.0]
             self.drive(forward=track.push_speed)
-            self.feedback_message = f"push {distance:.2f} m"
             return Status.RUNNING
         speed = track.far_speed if ball.x > track.far_m else track.medium_speed
         if abs(ball.y) > band:  # slow enough that the sideways correction ends by near_m

@@ -15,7 +15,7 @@ from py_trees.common import Status
 
 from corral.behaviours.algorithms.walls import room
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.blackboard import POSE, RED_MEMORY, SKIPPED, WANTED
+from corral.behaviours.blackboard import FINAL_LEFT, POSE, RED_MEMORY, SKIPPED, WANTED
 from corral.behaviours.settings import ArenaSettings, DriveCalibration, ProgressSettings
 from corral.perception.geometry import Point, Pose2, nearest_on_box, wrap
 
@@ -59,12 +59,14 @@ class Unstick(MissionBehaviour):
     moved less than ``progress_m`` and turned less than ``progress_deg``; at the end of a
     recovery FAILURE again, or, after ``max_recoveries`` for the ball of stage ``index``,
     SUCCESS with the stage given up (``/mission/skipped``). Toward the basket (``index``
-    None) it never gives up. The first child of its approach, so it watches every tick.
+    None) it never gives up, and it never interrupts the timed final approach
+    (``/mission/final_left``): resumed, that would end short of the basket. The first
+    child of its approach, so it watches every tick.
     """
 
     stage = "search"
 
-    reads = (POSE, WANTED, SKIPPED, RED_MEMORY)
+    reads = (POSE, WANTED, SKIPPED, RED_MEMORY, FINAL_LEFT)
     writes = (SKIPPED,)
 
     def __init__(self, progress: ProgressSettings, *, tag: str, index: int | None,
@@ -96,6 +98,8 @@ class Unstick(MissionBehaviour):
         w = self.bb.get(WANTED)
         wanting = abs(w.forward) + abs(w.left) > progress.min_command or \
             abs(w.turn) > progress.min_command
+        if self.bb.get(FINAL_LEFT) is not None:  # the timed final approach: never interrupted
+            wanting = False  # (a step out would leave the release short of the basket)
         if pose is None or not wanting or self.anchor is None or \
                 math.dist(pose[:2], self.anchor[1][:2]) > progress.progress_m or \
                 abs(wrap(pose[2] - self.anchor[1][2])) > math.radians(progress.progress_deg):

@@ -213,6 +213,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     sure_within_m: 0.75       # a pick-up is seen when the pushed ball was last seen this near (it left the view ahead of the roller) ..., m
     sure_band_m: 0.07         # ... and this near the mouth's middle (the mouth takes 0.10), m (without the ball model)
     repushes: 2               # a push that ends with the model's ball not in the mouth (beside it, pushed aside) is not counted: the ball is pushed again this many times, then counted unsure (Check pick-up looks), count
+    repush_speed: 0.3         # ... pushing again, or whenever the model's ball is off the mouth's middle (band_near_m), the push creeps at this forward command while it strafes onto it, fraction
   avoid:                      # AvoidRed
     band_m: 0.25              # a red ball within this lateral band ...
     trigger_m: 0.85           # ... and nearer than this triggers a dodge, m

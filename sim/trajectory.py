@@ -109,6 +109,7 @@ def _draw_paths(canvas: _Canvas, world: World, believed: Sequence[tuple[float, f
 
 
 STALL_BGR = (160, 40, 160)  # where the progress guard saw a leg stall
+MODEL_BGR = {"blue": (200, 90, 20), "red": (30, 30, 200)}  # the ball model's, at the end
 
 EVENT_MARKERS = {"touch": ((0, 0, 230), cv2.MARKER_TILTED_CROSS, 16),
                  "wall": ((0, 140, 255), cv2.MARKER_TRIANGLE_UP, 16),
@@ -150,7 +151,7 @@ def _draw_why(canvas: _Canvas, why: tuple[tuple[float, float], tuple[float, floa
 
 
 def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bool,
-                 ellipses: bool = False) -> None:
+                 ellipses: bool = False, model: bool = False) -> None:
     """The title and the legend, wrapped to the picture's width."""
     img, y0 = canvas.img, canvas.h + 18
     for k, line in enumerate(title):
@@ -165,7 +166,9 @@ def _draw_legend(canvas: _Canvas, title: list[str], with_believed: bool, why: bo
              ("wall hit: triangle", (0, 140, 255)), ("release: star", (0, 160, 0)),
              ("progress guard, new route round: diamond", STALL_BGR),
              *([("why it failed: where it truly was (black ring), believed (magenta)",
-                 WHY_BGR)] if why else [])]
+                 WHY_BGR)] if why else []),
+             *([("the ball model at the end: a dot and its 2-sigma ellipse per ball",
+                 MODEL_BGR["blue"])] if model else [])]
     u, v = 10, y0 + 24
     for text, color in items:
         width = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.4, 1)[0][0]
@@ -180,15 +183,19 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
                     believed: Sequence[tuple[float, float]] = (),
                     stalls: Sequence[tuple[float, float]] = (),
                     why: tuple[tuple[float, float], tuple[float, float] | None] | None = None,
-                    ellipses: Sequence[tuple[tuple[float, float], Cov]] = ()) -> None:
+                    ellipses: Sequence[tuple[tuple[float, float], Cov]] = (),
+                    model: Sequence[tuple[str, tuple[float, float], Cov]] = ()) -> None:
     """Draws the run from above and writes it to ``path``.
 
     ``stalls``: where the progress guard saw a leg stall (its next route kept off them);
     ``why``: where a failed run went wrong, truly and as the robot believed (post-mortem);
-    ``ellipses``: believed places with their covariance, drawn as 2σ ellipses.
+    ``ellipses``: believed places with their covariance, drawn as 2σ ellipses;
+    ``model``: the ball model's balls on the floor at the end (colour, place, covariance),
+    each a 2σ ellipse in its colour around a dot: where it believed they lay.
     """
     lines = _wrapped(title, _width(world) - 20, 0.5)
-    canvas = _Canvas(world, legend=70 + 20 * (len(lines) - 1) + (18 if why else 0))
+    canvas = _Canvas(world, legend=70 + 20 * (len(lines) - 1) + (18 if why else 0) +
+                     (18 if model else 0))
     _draw_arena(canvas, world)
     _draw_plan(canvas, world.scenario.start[:2], planned)
     _draw_paths(canvas, world, believed)
@@ -197,10 +204,17 @@ def draw_trajectory(world: World, planned: Sequence[tuple[float, float]], title:
         cv2.ellipse(canvas.img, canvas.px(*centre),
                     (max(1, round(major * PX_PER_M)), max(1, round(minor * PX_PER_M))),
                     -math.degrees(angle), 0, 360, ELLIPSE_BGR, 1, cv2.LINE_AA)
+    for colour, centre, cov in model:
+        major, minor, angle = ellipse(cov, 2.0)
+        bgr = MODEL_BGR.get(colour, (0, 0, 0))
+        cv2.ellipse(canvas.img, canvas.px(*centre),
+                    (max(2, round(major * PX_PER_M)), max(2, round(minor * PX_PER_M))),
+                    -math.degrees(angle), 0, 360, bgr, 1, cv2.LINE_AA)
+        cv2.circle(canvas.img, canvas.px(*centre), 2, bgr, -1, cv2.LINE_AA)
     _draw_events(canvas, world)
     for x, y in stalls:
         cv2.drawMarker(canvas.img, canvas.px(x, y), STALL_BGR, cv2.MARKER_DIAMOND, 18, 2)
     if why is not None:
         _draw_why(canvas, why)
-    _draw_legend(canvas, lines, len(believed) > 1, why is not None, bool(ellipses))
+    _draw_legend(canvas, lines, len(believed) > 1, why is not None, bool(ellipses), bool(model))
     cv2.imwrite(str(path), canvas.img)

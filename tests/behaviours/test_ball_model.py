@@ -85,7 +85,8 @@ def test_a_push_that_ends_with_the_ball_beside_the_mouth_is_not_counted_held(set
     world, board, tb, tree = drifting(settings, 0.25, max_lateral=0.0, band_near_m=0.5,
                                       line_up_band_m=0.5)
     run(board, world, tree, 3.0, until=lambda: tb.repushed > 0)
-    assert tb.repushed == 1 and tb.feedback_message == "the push ended with the ball not in"
+    assert tb.repushed == 1
+    assert tb.feedback_message.startswith("the push ended with the ball not in")
     assert world.balls[0].state == "floor"
     assert board.get(K.HELD) == () and board.get(K.COLLECTED) == 0
     (est,) = [e for e in board.get(K.BALLS) if e.colour == "blue"]

@@ -13,6 +13,8 @@ forward); in the simulator ``robot_true`` hangs off ``world`` too. Channels:
 - ``/arena`` (SceneUpdate, frame ``world``): walls and balls (simulator: the truth);
 - ``/tf`` (FrameTransforms), ``/pose/believed`` and, simulated, ``/pose/true`` (PoseInFrame);
 - ``/pose/uncertainty`` (SceneUpdate, frame ``world``): the believed pose's 2σ ellipse;
+- ``/balls/model`` (SceneUpdate, frame ``world``): each ball on the floor as the ball model
+  holds it, a 2σ ellipse in its colour;
 - ``/tree`` (JSON): the running path, what the deepest behaviour does, every status;
 - ``/command`` (JSON): the command sent and the filters that changed it;
 - ``/health`` (JSON): link, observation age, frames;
@@ -90,7 +92,7 @@ BALL_RGBA = {"blue": (0.1, 0.3, 1.0, 1.0), "red": (1.0, 0.15, 0.1, 1.0),
              "green": (0.1, 0.8, 0.2, 1.0)}
 TOPICS = ("/camera/image", "/camera/calibration", "/camera/depth", "/camera/detections",
           "/detections", "/arena", "/tf", "/pose/believed", "/pose/true", "/pose/uncertainty",
-          "/tree", "/command", "/health", "/camera/floor", "/tick", "/run")
+          "/balls/model", "/tree", "/command", "/health", "/camera/floor", "/tick", "/run")
 
 
 @dataclass(frozen=True)
@@ -215,6 +217,7 @@ class RunLog:
         self.believed = PoseInFrameChannel("/pose/believed", context=ctx)
         self.true = PoseInFrameChannel("/pose/true", context=ctx)
         self.uncertainty = SceneUpdateChannel("/pose/uncertainty", context=ctx)
+        self.model = SceneUpdateChannel("/balls/model", context=ctx)
         self.tree = _json_channel("/tree", "corral.Tree", {
             "running": {"type": "array"}, "doing": {"type": "string"},
             "statuses": {"type": "object"}}, ctx)
@@ -327,6 +330,7 @@ class RunLog:
         self._annotations(balls, ns, ts)
         self._arena(v.balls, ns, ts)
         self._uncertainty(v, ns, ts)
+        self._model(v, ns, ts)
         names = ("forward", "left", "turn", "roller", "lift")
         self.command.log({**dict(zip(names, v.command, strict=True)),
                           "filtered_by": list(v.filtered_by)}, log_time=ns)
@@ -395,6 +399,23 @@ class RunLog:
                           orientation=_yaw(angle)),
                 size=Vector3(x=2 * max(major, 0.005), y=2 * max(minor, 0.005), z=0.01),
                 bottom_scale=1.0, top_scale=1.0, color=_color((1.0, 0.6, 0.0, 0.35)))])]),
+            log_time=ns)
+
+    def _model(self, v: TickView, ns: int, ts: Timestamp) -> None:
+        """Each ball on the floor as the ball model holds it: its 2σ ellipse, in its colour."""
+        cylinders = []
+        for b in v.mission.get("balls", ()):
+            if b["state"] == "in":
+                continue
+            major, minor, angle = ellipse(b["cov"], 2.0)
+            cylinders.append(CylinderPrimitive(
+                pose=Pose(position=Vector3(x=b["place"][0], y=b["place"][1], z=0.004),
+                          orientation=_yaw(angle)),
+                size=Vector3(x=2 * max(major, 0.005), y=2 * max(minor, 0.005), z=0.008),
+                bottom_scale=1.0, top_scale=1.0,
+                color=_color((*BALL_RGBA[b["colour"]][:3], 0.3))))
+        self.model.log(SceneUpdate(entities=[SceneEntity(
+            timestamp=ts, frame_id="world", id="ball_model", cylinders=cylinders)]),
             log_time=ns)
 
     def _arena(self, balls: Sequence[ArenaBall], ns: int, ts: Timestamp) -> None:

@@ -157,8 +157,10 @@ def _write_outputs(out: Path, result: SimResult, scenario: Scenario,
                                                                     failure.believed_at)
     ellipses = [(t.believed[:2], t.cov) for t in once_a_second(result.trace)
                 if t.believed is not None and t.cov is not None]
+    last = result.trace[-1].model if result.trace else ()
+    model = [(b.colour, b.xy, b.cov) for b in last if b.state != "in"]
     draw_trajectory(result.robot.world, planned, title, out / "trajectory.png", believed,
-                    stalls, why, ellipses)
+                    stalls, why, ellipses, model)
 
 
 Link = Literal["tcp", "local"]
