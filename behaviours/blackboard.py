@@ -100,7 +100,7 @@ KEYS: tuple[Key, ...] = (
     Key(TURN_DONE, "dict[str, tuple[float, float]]", ("RotateRoughAngle",), ("RotateRoughAngle",),
         "each rough turn's (target heading rad, seconds still allowed), by behaviour name,"
         " so a paused turn resumes"),
-    Key(PUSHING, bool, ("TrackBlue",), ("FixPose", "FollowRoute", "RedInPath"),
+    Key(PUSHING, bool, ("TrackBlue",), ("BlueInView", "FixPose", "FollowRoute", "RedInPath"),
         "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None",
         ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "Detour", "FixPose", "FollowRoute",

@@ -22,15 +22,19 @@ from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
+    COLLECTED,
     HELD,
     LANDMARKS,
     MISSING,
     PLAN,
     POSE,
+    PUSHING,
     RED_MEMORY,
+    SKIPPED,
     TAKEN,
 )
 from corral.behaviours.memory import in_view
+from corral.behaviours.plan import stage_done
 from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
@@ -52,13 +56,14 @@ class WatchPickups(MissionBehaviour):
     """
 
     commands = False  # gathers data: never moves the robot
-    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS)
+    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS, COLLECTED, SKIPPED)
     writes = (HELD, MISSING)
 
     def __init__(self, fetch: FetchSettings, memory: MemorySettings, start: Pose2,
-                 name: str = "Watch pick-ups") -> None:
+                 expected: int = 3, name: str = "Watch pick-ups") -> None:
+        """``expected``: the blue balls the arena holds (held and on the floor together)."""
         super().__init__(name)
-        self.fetch, self.memory, self.start = fetch, memory, start
+        self.fetch, self.memory, self.start, self.expected = fetch, memory, start, expected
         self.unseen: dict[Point, int] = {}  # frames a missing ball's place was looked at
         self.last_frame: int | None = None
         self.last_at = -math.inf  # the newest pick-up already checked against the missing
@@ -69,6 +74,20 @@ class WatchPickups(MissionBehaviour):
         plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
         return [] if plan is None else [from_frame(t, self.start[:2], self.start[2])
                                         for k, t in enumerate(plan.targets) if k not in taken]
+
+    def believable(self, held: list[Held], on_floor: int) -> list[Held]:
+        """The pick-ups that the balls the model has on the floor leave possible.
+
+        The arena holds ``expected`` blue balls: with ``on_floor`` of them seen on the floor
+        (in enough frames), no more can be held; the pick-ups least sure, then the latest,
+        were not (a push counted on a ball that was not there, or one that slipped away).
+        """
+        room = max(0, self.expected - on_floor)
+        if len(held) <= room:
+            return held
+        ranked = sorted(held, key=lambda h: (h.sure, -h.at), reverse=True)
+        keep = ranked[:room]
+        return [h for h in held if h in keep]
 
     def update(self) -> Status:
         """Refutes pick-ups seen on the floor; keeps the missing balls where they are seen."""
@@ -99,10 +118,16 @@ class WatchPickups(MissionBehaviour):
             self.unseen[m] = self.unseen.get(m, 0) + in_view(self.memory, pose.relative(m))
             if self.unseen[m] < fetch.unseen_frames:
                 kept.append(m)
+        floor = [b.stop() for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
+                 and b.frames >= self.memory.trust_frames]
+        plan = self.bb.get(PLAN)
+        done = plan is not None and stage_done(plan, plan.stages - 1, self.bb.get(COLLECTED),
+                                               self.bb.get(SKIPPED))
+        if done:  # every stage is over: the planned balls still on the floor are missed too
+            others = []
+            held = self.believable(held, len(floor))
         self.modelled = tuple(  # the model's blue balls on the floor that no plan goes for
-            p for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
-            and b.frames >= self.memory.trust_frames
-            for p in (b.stop(),) if all(distance(p, o) > fetch.plan_match_m for o in others)
+            p for p in floor if all(distance(p, o) > fetch.plan_match_m for o in others)
             and all(distance(p, k) > fetch.match_m for k in kept))
         self.bb.set(HELD, tuple(held))
         self.bb.set(MISSING, (*kept, *self.modelled))
@@ -163,14 +188,20 @@ class CheckPickup(MissionBehaviour):
 
 
 class BlueInView(Condition):
-    """SUCCESS when a blue ball is in view: fetching, the reflexes act only then."""
+    """SUCCESS when a blue ball is in view, or one is being pushed in.
+
+    Fetching, the reflexes act only then (a push goes on blind, the ball too near to be seen).
+    """
+
+    reads = (PUSHING,)
 
     def __init__(self, name: str = "Blue ball in view?") -> None:
         super().__init__(name)
 
     def update(self) -> Status:
-        """SUCCESS when this tick's Observation shows a blue ball."""
-        return Status.SUCCESS if self.obs is not None and self.obs.blue else Status.FAILURE
+        """SUCCESS when this tick's Observation shows a blue ball, or a push is under way."""
+        seen = self.obs is not None and bool(self.obs.blue)
+        return Status.SUCCESS if seen or self.bb.get(PUSHING) else Status.FAILURE
 
 
 class AllHeld(Condition):

@@ -203,7 +203,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                               Localise(parts.localise, parts.arena, parts.drive),
                               ModelBalls(parts.balls, parts.memory, parts.localise, parts.arena,
                                          parts.fetch.match_m),
-                              WatchPickups(parts.fetch, parts.memory, parts.arena.start), safely])
+                              WatchPickups(parts.fetch, parts.memory, parts.arena.start,
+                                           settings.planner.expected_blue), safely])
 
 
 def command_filters(settings: Settings) -> list[CommandFilter]:
