@@ -100,11 +100,15 @@ class AlignToGoal(MissionBehaviour):
         if len(greens) == 1:  # aim beside it, where the middle of the basket must be
             g = greens[0]
             mid = self.middle_beside(g.xy)
-            # nearer than the hand-off the other one may be under the view: back up a little
+            # nearer than the hand-off the other one may be under the view: back up a little;
+            # in the band, turn toward the middle, and once facing it (the other still
+            # unseen: it is at the image's edge) back up too
+            bearing = math.atan2(mid[1], mid[0])
+            facing = abs(bearing) <= math.radians(align.square_tolerance_deg)
             forward = align.approach_speed if g.x > align.handoff_m else \
-                -align.approach_speed if g.x < align.handoff_m - align.back_band_m else 0.0
-            self.drive(forward=forward,
-                       turn=clamp(align.turn_gain * math.atan2(mid[1], mid[0]), align.max_turn))
+                -align.approach_speed if g.x < align.handoff_m - align.back_band_m or facing \
+                else 0.0
+            self.drive(forward=forward, turn=clamp(align.turn_gain * bearing, align.max_turn))
             self.feedback_message = "one green ball"
             return Status.RUNNING
         left, right = greens[0], greens[-1]

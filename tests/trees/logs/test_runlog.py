@@ -27,7 +27,7 @@ SCHEMAS = {"/camera/image": "foxglove.CompressedImage",
            "/detections": "foxglove.SceneUpdate", "/arena": "foxglove.SceneUpdate",
            "/tf": "foxglove.FrameTransforms", "/pose/believed": "foxglove.PoseInFrame",
            "/pose/true": "foxglove.PoseInFrame", "/pose/uncertainty": "foxglove.SceneUpdate",
-           "/tree": "corral.Tree",
+           "/balls/model": "foxglove.SceneUpdate", "/tree": "corral.Tree",
            "/command": "corral.Command", "/health": "corral.Health",
            "/camera/floor": "corral.Floor", "/mission": "corral.Mission",
            "/tick": "corral.Tick", "/run": "corral.Run"}
@@ -61,7 +61,7 @@ def test_run_mcap_holds_every_channel_with_its_schema_and_count(rendered_run):
     assert schemas == SCHEMAS  # no depth channel: off by default
     ticks = result.runner.ticks
     for topic in ("/tree", "/command", "/health", "/tf", "/detections", "/arena",
-                  "/camera/detections", "/pose/true", "/mission", "/tick"):
+                  "/camera/detections", "/pose/true", "/mission", "/tick", "/balls/model"):
         assert counts[topic] == ticks, topic
     assert counts["/run"] == 1
     assert counts["/pose/believed"] == counts["/pose/uncertainty"] == ticks  # from the first
