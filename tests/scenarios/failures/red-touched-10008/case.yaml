@@ -6,4 +6,4 @@ now:
   class: red touched
   evidence: 'during TrackBlue 1 (changed by Keep off the walls) at 16.5 s: believed 0.42 m off it, truly 0.01 m (pose 0.46 m wrong)'
   since: '#44 (made right: the filter, one account of the lag, filters that compose)'
-fixed: '#45 (the ball model: the red balls kept as the model's, the push aimed at the model's ball)'
+fixed: '#45 (the ball model: the red balls kept as the model''s, the push aimed at the model''s ball)'
