@@ -120,3 +120,24 @@ def test_a_vantage_search_keeps_off_a_blue_ball_on_its_way(settings):
     run(board, world, tree, 12.0, until=lambda: search.status == Status.FAILURE)
     assert not world.balls[0].touched
     assert math.dist(world.pose[:2], (1.8, 0.0)) < 0.3
+
+
+def test_a_route_keeps_off_a_blue_ball_it_is_not_going_for(settings):
+    """Fetching a ball beyond another (both the world's), the route goes round the nearer
+    one, which the model holds: it is never touched, and the leg reaches the far one."""
+    from corral.behaviours.route import FETCH, FollowRoute
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 1.5, 0.0), ("blue", 2.7, 0.0)))
+    board = Board(wheels=world)
+    board.set(K.MISSING, ((2.7, 0.0),))
+    model = ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    run(board, world, model, 0.3)  # both seen first, standing still
+    leg = FollowRoute(FETCH, b.route, b.drive, b.arena, b.align, b.fetch, b.margins)
+    tree = py_trees.composites.Sequence("t", memory=False, children=[model, leg])
+    run(board, world, tree, 15.0, until=lambda: leg.status == Status.FAILURE)
+    assert leg.status == Status.FAILURE, leg.feedback_message  # handed over: there
+    assert board.get(K.ROUTE).replans >= 1  # it did plan a route (round the nearer ball)
+    near = world.balls[0]  # where it lay, untouched, and not taken in on the way either
+    assert not near.touched and near.state == "floor" and math.dist((near.x, near.y),
+                                                                    (1.5, 0.0)) < 1e-9
+    assert math.dist(world.pose[:2], (2.7, 0.0)) <= b.route.fetch_approach_m + 0.15
