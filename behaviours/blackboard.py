@@ -68,6 +68,7 @@ ROUTE = "/mission/route"
 HELD = "/mission/held"
 MISSING = "/mission/missing"
 BALLS = "/mission/balls"
+HOMEWARD = "/mission/homeward"
 DRIVE_MOVES = "/calibration/moves"
 DRIVE_POSES = "/calibration/poses"
 
@@ -86,9 +87,10 @@ KEYS: tuple[Key, ...] = (
         ("BackOff", "BallDone", "FollowRoute", "Localise", "ModelBalls", "Plan", "ProgressGuard",
          "RotateRoughAngle", "SearchBlue", "SearchGoal", "TrackBlue", "WatchPickups"),
         "visiting order, rough angles, mode, predicted cost"),
-    Key(COLLECTED, int, ("TrackBlue",), ("BallDone", "TrackBlue"),
+    Key(COLLECTED, int, ("TrackBlue",), ("BallDone", "TrackBlue", "WatchPickups"),
         "planned stages whose ball was taken in"),
-    Key(SKIPPED, int, ("SearchBlue", "Unstick"), ("BallDone", "SearchBlue", "TrackBlue", "Unstick"),
+    Key(SKIPPED, int, ("SearchBlue", "Unstick"), ("BallDone", "SearchBlue", "TrackBlue", "Unstick",
+                                                "WatchPickups"),
         "stages given up after a full search or after being stuck too often"),
     Key(TAKEN, "tuple[int, ...]", ("TrackBlue",),
         ("BackOff", "FollowRoute", "Localise", "ModelBalls", "ProgressGuard", "RotateRoughAngle",
@@ -187,6 +189,9 @@ KEYS: tuple[Key, ...] = (
         "every ball the model holds (behaviours/algorithms/balls.py): where (world frame, m),"
         " how it rolls, how sure (its 2×2 covariance, the pose's share in), resting, rolling"
         " or taken in, whether the body moved it, and which planned ball it is"),
+    Key(HOMEWARD, bool, ("Homeward",), ("AllHeld", "WatchPickups"),
+        "the fetch is over and the robot heads home: what it holds is decided (a halt that"
+        " restarts the run does not send it fetching again, nor does a ball seen later)"),
     Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "MovesBegun", "ReturnToStart",
                                                       "TimedMove", "WiredAsConfigured"),
         "corral calibrate-drive: the scripted moves made so far, with their times"),
@@ -203,7 +208,7 @@ INITIAL: dict[str, object] = {
     WHEELS: None, RELEASING: False,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
-    HELD: (), MISSING: (), BALLS: (), DRIVE_MOVES: [],
+    HELD: (), MISSING: (), BALLS: (), HOMEWARD: False, DRIVE_MOVES: [],
     DRIVE_POSES: [],
 }
 

@@ -24,6 +24,7 @@ from corral.behaviours.blackboard import (
     BALLS,
     COLLECTED,
     HELD,
+    HOMEWARD,
     LANDMARKS,
     MISSING,
     PLAN,
@@ -56,7 +57,7 @@ class WatchPickups(MissionBehaviour):
     """
 
     commands = False  # gathers data: never moves the robot
-    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS, COLLECTED, SKIPPED)
+    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS, COLLECTED, SKIPPED, HOMEWARD)
     writes = (HELD, MISSING)
 
     def __init__(self, fetch: FetchSettings, memory: MemorySettings, start: Pose2,
@@ -125,7 +126,8 @@ class WatchPickups(MissionBehaviour):
                                                self.bb.get(SKIPPED))
         if done:  # every stage is over: the planned balls still on the floor are missed too
             others = []
-            held = self.believable(held, len(floor))
+            if not self.bb.get(HOMEWARD):  # (once home is next, what is held is decided)
+                held = self.believable(held, len(floor))
         self.modelled = tuple(  # the model's blue balls on the floor that no plan goes for
             p for p in floor if all(distance(p, o) > fetch.plan_match_m for o in others)
             and all(distance(p, k) > fetch.match_m for k in kept))
@@ -204,10 +206,25 @@ class BlueInView(Condition):
         return Status.SUCCESS if seen or self.bb.get(PUSHING) else Status.FAILURE
 
 
-class AllHeld(Condition):
-    """SUCCESS when every expected ball is held."""
+class Homeward(MissionBehaviour):
+    """SUCCESS at once; writes ``/mission/homeward``: the fetch is over, home is next."""
 
-    reads = (HELD,)
+    commands = False  # records a decision: never moves the robot
+    writes = (HOMEWARD,)
+
+    def __init__(self, name: str = "Homeward") -> None:
+        super().__init__(name)
+
+    def update(self) -> Status:
+        """Marks the decision made."""
+        self.bb.set(HOMEWARD, True)
+        return Status.SUCCESS
+
+
+class AllHeld(Condition):
+    """SUCCESS when every expected ball is held, or the robot already heads home."""
+
+    reads = (HELD, HOMEWARD)
 
     def __init__(self, expected: int, name: str = "Every ball held?") -> None:
         super().__init__(name)
@@ -217,7 +234,8 @@ class AllHeld(Condition):
         """SUCCESS when ``/mission/held`` has every ball."""
         held = len(self.bb.get(HELD))
         self.feedback_message = f"{held} of {self.expected} held"
-        return Status.SUCCESS if held >= self.expected else Status.FAILURE
+        return Status.SUCCESS if held >= self.expected or self.bb.get(HOMEWARD) else \
+            Status.FAILURE
 
 
 class SearchFromVantage(MissionBehaviour):

@@ -49,6 +49,7 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             │   │       │       └── TrackBlue 4
             │   │       └── SearchFromVantage — look again from vantage points
             │   └── Go home without the rest
+            ├── Homeward — what it holds is decided: a halt does not send it fetching again
             ├── Rotate home
             ├── Approach the basket
             │   ├── At the basket?
@@ -108,6 +109,7 @@ from corral.behaviours.held import (
     AllHeld,
     BlueInView,
     CheckPickup,
+    Homeward,
     SearchFromVantage,
     WatchPickups,
 )
@@ -192,7 +194,7 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         *(step for i in range(settings.planner.expected_blue) for step in (
             collect_ball(i, settings),
             CheckPickup(parts.fetch, parts.memory, f"Check pick-up {i + 1}"))),
-        fetch_the_rest(settings),
+        fetch_the_rest(settings), Homeward(),
         RotateRoughAngle(HOME, parts.rotate, parts.drive, basket=basket),
         home,
         Release(parts.release, parts.arena)])

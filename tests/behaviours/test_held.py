@@ -10,8 +10,16 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
+from corral.behaviours.algorithms.balls import RESTING, BallEstimate
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.held import AllHeld, BlueInView, CheckPickup, SearchFromVantage, WatchPickups
+from corral.behaviours.held import (
+    AllHeld,
+    BlueInView,
+    CheckPickup,
+    Homeward,
+    SearchFromVantage,
+    WatchPickups,
+)
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import distance
 from corral.transport.codec import STOP
@@ -111,6 +119,43 @@ def test_every_ball_held_counts_the_held(board):
     assert board.tick(held)[0] == Status.FAILURE
     board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0), (3.0, 0.0)))
     assert board.tick(held)[0] == Status.SUCCESS
+
+
+def test_once_homeward_a_halt_does_not_send_it_fetching_again(board):
+    """Homeward records that the fetch is over: a halt that restarts the run asks Every
+    ball held? again, and it holds, with a ball short, so the robot goes on home."""
+    held = AllHeld(3)
+    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0)))
+    assert board.tick(held)[0] == Status.FAILURE
+    assert board.tick(Homeward()) == (Status.SUCCESS, STOP)
+    assert board.get(K.HOMEWARD) is True
+    assert board.tick(held)[0] == Status.SUCCESS
+
+
+def _on_floor(x: float, y: float, frames: int = 10) -> BallEstimate:
+    """A blue ball the model has on the floor, seen in ``frames`` frames."""
+    return BallEstimate(7, "blue", x, y, 0.0, 0.0, ((1e-4, 0.0), (0.0, 1e-4)), RESTING, 0.0,
+                        frames, None, None, None)
+
+
+def test_no_more_pick_ups_are_believed_than_the_balls_on_the_floor_leave(b, board):
+    """Every stage over, three pick-ups believed, yet the model has a blue ball on the floor
+    (seen in many frames): one of the three was not, the least sure and latest; the ball
+    on the floor is to be fetched. Once homeward, the belief stands."""
+    board.plan(collected_by=(1, 2, 3))
+    board.set(K.COLLECTED, 3)
+    held = (Held((2.0, 0.0), True, 1.0), Held((3.0, 1.0), False, 2.0),
+            Held((3.0, -1.0), True, 3.0))
+    board.set(K.HELD, held)
+    board.set(K.BALLS, (_on_floor(4.2, 0.5),))
+    watch = _watch(b)
+    _frames(board, watch)
+    assert board.get(K.HELD) == (held[0], held[2])  # the unsure one was not taken in
+    assert (4.2, 0.5) in board.get(K.MISSING)
+    board.set(K.HELD, held)
+    board.set(K.HOMEWARD, True)
+    _frames(board, watch)
+    assert board.get(K.HELD) == held
 
 
 def test_with_a_ball_missing_it_goes_back_for_it(settings):
@@ -263,6 +308,9 @@ def test_blue_in_view_is_a_condition_on_this_tick_s_observation(board):
     assert board.tick(in_view) == (Status.FAILURE, STOP)
     board.see(blue=[(1.0, 0.2)])
     assert board.tick(in_view) == (Status.SUCCESS, STOP)  # it never commands
+    board.see(red=[(1.0, 0.0)])
+    board.set(K.PUSHING, True)  # a push goes on with its ball too near to be seen
+    assert board.tick(in_view) == (Status.SUCCESS, STOP)
 
 
 @pytest.mark.parametrize("doubt", [0.02, 0.30])
