@@ -12,19 +12,13 @@ Run: python benchmarks/bench_balls.py [--count 500] [--seed 10000] [--worlds var
 
 from __future__ import annotations
 
-import argparse
-import os
 import random
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from goals import Goals  # noqa: E402
-
-from corral.sim.scenario import generate, is_tuning_seed  # noqa: E402
-from corral.trees.settings import load_settings  # noqa: E402
-from corral.trees.tools.bench import run_bench  # noqa: E402
+from goals import Goals, tuning_missions  # noqa: E402
 
 
 def coverage(runs: list[dict]) -> float:
@@ -35,21 +29,8 @@ def coverage(runs: list[dict]) -> float:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=500, help="arenas per world (default 500)")
-    ap.add_argument("--seed", type=int, default=10000)
-    ap.add_argument("--worlds", nargs="+", default=["varied"])
-    ap.add_argument("--jobs", type=int, default=2)
-    args = ap.parse_args()
-    seeds = range(args.seed, args.seed + args.count)
-    if not all(is_tuning_seed(s) for s in seeds):
-        sys.exit(f"bench_balls: seeds {seeds.start}-{seeds.stop - 1} are not all tuning "
-                 "arenas (0-999, 10000-19999)")
     goals = Goals("bench_balls")
-    for world in args.worlds:
-        settings = load_settings(extra={"sim": {"world": world, "perception": "model"}})
-        runs = run_bench(settings, [generate(s) for s in seeds], ["optimal"], args.jobs,
-                         None, stream=open(os.devnull, "w"))["optimal"]  # noqa: SIM115
+    for world, seeds, runs in tuning_missions("bench_balls", __doc__, ["varied"]):
         share = coverage(runs)
         rng = random.Random(0)
         resampled = sorted(coverage(rng.choices(runs, k=len(runs))) for _ in range(400))

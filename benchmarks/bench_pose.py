@@ -12,8 +12,6 @@ Run: python benchmarks/bench_pose.py [--count 500] [--seed 10000] [--worlds real
 
 from __future__ import annotations
 
-import argparse
-import os
 import random
 import statistics
 import sys
@@ -21,29 +19,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from goals import Goals  # noqa: E402
+from goals import Goals, tuning_missions  # noqa: E402
 
-from corral.sim.scenario import generate, is_tuning_seed  # noqa: E402
-from corral.trees.settings import load_settings  # noqa: E402
-from corral.trees.tools.bench import pose_coverage, run_bench  # noqa: E402
+from corral.trees.tools.bench import pose_coverage  # noqa: E402
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=500, help="arenas per world (default 500)")
-    ap.add_argument("--seed", type=int, default=10000)
-    ap.add_argument("--worlds", nargs="+", default=["realistic", "harsh", "varied"])
-    ap.add_argument("--jobs", type=int, default=2)
-    args = ap.parse_args()
-    seeds = range(args.seed, args.seed + args.count)
-    if not all(is_tuning_seed(s) for s in seeds):
-        sys.exit(f"bench_pose: seeds {seeds.start}-{seeds.stop - 1} are not all tuning arenas "
-                 "(0-999, 10000-19999)")
     goals = Goals("bench_pose")
-    for world in args.worlds:
-        settings = load_settings(extra={"sim": {"world": world, "perception": "model"}})
-        runs = run_bench(settings, [generate(s) for s in seeds], ["optimal"], args.jobs,
-                         None, stream=open(os.devnull, "w"))["optimal"]  # noqa: SIM115
+    for world, seeds, runs in tuning_missions("bench_pose", __doc__,
+                                              ["realistic", "harsh", "varied"]):
         share = pose_coverage(runs)
         rng = random.Random(0)
         resampled = sorted(pose_coverage(rng.choices(runs, k=len(runs))) for _ in range(400))
