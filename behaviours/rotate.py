@@ -6,6 +6,7 @@ import math
 
 from py_trees.common import Status
 
+from corral.behaviours.algorithms.balls import IN
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     BALLS,
@@ -127,14 +128,37 @@ class RotateRoughAngle(MissionBehaviour):
         return (ux * scale, uy * scale)
 
     def other_blue(self, here: Pose2) -> list[Point]:
-        """The planned blue balls not taken in, but the aim, robot frame."""
-        plan = self.bb.get(PLAN)
-        if plan is None:
-            return []
-        taken = self.bb.get(TAKEN)
-        world = [self.start.apply(t) for k, t in enumerate(plan.targets) if k not in taken]
+        """The blue balls on the floor but the one it turns to, robot frame.
+
+        The model's (without one, the planned balls not taken in); the one it turns to is
+        the one within ``translate_clear_m`` of the aim.
+        """
+        balls = self.bb.get(BALLS)
+        if balls:
+            world = [b.xy for b in balls if b.colour == "blue" and b.state != IN]
+        else:
+            plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
+            world = [] if plan is None else [self.start.apply(t) for k, t in
+                                             enumerate(plan.targets) if k not in taken]
         return [here.relative(p) for p in world
-                if self.aim is None or math.dist(p, self.aim) > 1e-6]
+                if self.aim is None or math.dist(p, self.aim) > self.rotate.translate_clear_m]
+
+    def step_away(self) -> tuple[float, float]:
+        """The (forward, left) command off the nearest ball the turning corners would sweep.
+
+        A red ball, or a blue one it is not turning to, within ``sweep_clear_m`` of the
+        centre: the body steps straight away from it as it turns ((0, 0): none near).
+        """
+        pose = self.bb.get(POSE)
+        if pose is None:
+            return (0.0, 0.0)
+        near = [p for p in (*self.bb.get(RED_MEMORY), *self.other_blue(Pose2(*pose)))
+                if 0.0 < math.hypot(*p) < self.rotate.sweep_clear_m]
+        if not near:
+            return (0.0, 0.0)
+        x, y = min(near, key=lambda p: math.hypot(*p))
+        d = math.hypot(x, y)
+        return (-self.rotate.sweep_speed * x / d, -self.rotate.sweep_speed * y / d)
 
     def coast(self) -> float:
         """How far (rad) the body turns on if its turn command stops now.
@@ -177,6 +201,8 @@ class RotateRoughAngle(MissionBehaviour):
         if ahead * remaining < 0:  # it would coast past the aim: let it coast
             speed = 0.0
         forward, left = self.translation()
+        if (forward, left) == (0.0, 0.0):
+            forward, left = self.step_away()
         self.turning = math.copysign(speed, remaining)
         self.drive(forward=forward, left=left, turn=self.turning)
         self.feedback_message = f"{math.degrees(remaining):+.0f}° to go"

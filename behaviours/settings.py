@@ -189,6 +189,8 @@ class RotateSettings:
     translate_within_deg: float = field(metadata={"range": (0.0, 180.0)})
     translate_standoff_m: float = field(metadata={"range": (0.0, 5.0)})
     translate_clear_m: float = field(metadata={"range": (0.0, 2.0)})
+    sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
+    sweep_speed: float = field(metadata={"range": (0.0, 1.0)})
 
 
 @dataclass(frozen=True)

@@ -190,6 +190,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     translate_within_deg: 90.0  # ... once the aim is this near the heading (the body never backs toward what the camera has not faced), deg
     translate_standoff_m: 1.0 # ... until this far from the aim (home: the basket's approach point, align.handoff_m from the green balls), m
     translate_clear_m: 0.33   # ... only while the line to the aim passes red balls and other planned blue balls this far off (else the approach needs room to dodge), m
+    sweep_clear_m: 0.32       # a turn on the spot with a red ball, or a blue one it is not turning to, this near the centre (the corners sweep 0.25, a ball's radius, a margin) steps away from it as it turns, m
+    sweep_speed: 0.4          # ... at this command, fraction
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 from py_trees.common import Status
 
@@ -160,3 +161,32 @@ def test_a_turn_on_slow_wheels_stops_where_its_coast_ends_on_the_heading(b, sett
     tolerance = math.radians(b.rotate.tolerance_deg)
     assert abs(final["calibrated"]) <= tolerance
     assert final["uncalibrated"] > final["calibrated"] + tolerance
+
+
+def test_a_turn_beside_a_ball_steps_away_as_it_turns(settings):
+    """A blue ball lies just off the body's front corner (the world's ball, held in the ball
+    model): turning on the spot would sweep it. The turn steps away from it as it turns,
+    the world's ball is never touched, and the turn still ends on its heading."""
+    import py_trees
+
+    from corral.behaviours.balls import ModelBalls
+    from tests.sim_wheels import seen, sim_arena
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 0.45 + 0.21, -0.19),))  # 4 mm off the corner's arc
+    board = Board(wheels=world)
+    board.plan(angles=(math.radians(-90), 0.0, 0.0, 0.0), targets=((1.5, 1.0),))
+    model = ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    model.model.new_track("blue", (0.66, -0.19), np.eye(2) * 1e-4, np.zeros((2, 2)), 0.0,
+                          frames=10)  # seen before it came this near (the camera cannot now)
+    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    tree = py_trees.composites.Sequence("t", memory=False, children=[model, rot])
+    frame = 0
+    while rot.status != Status.SUCCESS and board.now < 6.0:
+        board.set(K.OBSERVATION, seen(world, board.now, frame))
+        frame += 1
+        board.tick(tree)
+    assert rot.status == Status.SUCCESS and rot.feedback_message == "facing the aim"
+    for _ in range(30):  # it ended for the coast still to come: the wheels run down
+        board.tick(model)
+    assert not world.balls[0].touched  # (turning on the spot, the corner sweeps it)
+    assert abs(wrap(world.pose[2] - rot.end)) < math.radians(5.0)
