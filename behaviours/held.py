@@ -222,17 +222,24 @@ class Homeward(MissionBehaviour):
 
 
 class AllHeld(Condition):
-    """SUCCESS when every expected ball is held, or the robot already heads home."""
+    """SUCCESS when every expected ball is held, or the robot already heads home.
 
-    reads = (HELD, HOMEWARD)
+    Held by the model's account too: with a blue ball the model has on the floor (seen in
+    ``trust_frames`` frames), not every ball is held, whatever the pushes counted.
+    """
 
-    def __init__(self, expected: int, name: str = "Every ball held?") -> None:
+    reads = (HELD, HOMEWARD, BALLS)
+
+    def __init__(self, expected: int, trust_frames: int = 1,
+                 name: str = "Every ball held?") -> None:
         super().__init__(name)
-        self.expected = expected
+        self.expected, self.trust_frames = expected, trust_frames
 
     def update(self) -> Status:
-        """SUCCESS when ``/mission/held`` has every ball."""
-        held = len(self.bb.get(HELD))
+        """SUCCESS when ``/mission/held`` has every ball and none is on the floor."""
+        floor = sum(1 for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
+                    and b.frames >= self.trust_frames)
+        held = min(len(self.bb.get(HELD)), self.expected - floor)
         self.feedback_message = f"{held} of {self.expected} held"
         return Status.SUCCESS if held >= self.expected or self.bb.get(HOMEWARD) else \
             Status.FAILURE

@@ -121,6 +121,18 @@ def test_every_ball_held_counts_the_held(board):
     assert board.tick(held)[0] == Status.SUCCESS
 
 
+def test_a_ball_the_model_has_on_the_floor_is_not_held_whatever_the_pushes_counted(board):
+    """Three pushes counted, yet the model sees a blue ball on the floor in many frames: not
+    every ball is held (one push was on a ball that was not there), so it fetches; one seen
+    in a frame or two (a blob) does not count."""
+    held = AllHeld(3, trust_frames=5)
+    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0), (3.0, 0.0)))
+    board.set(K.BALLS, (_on_floor(4.2, 0.5, frames=2),))
+    assert board.tick(held)[0] == Status.SUCCESS
+    board.set(K.BALLS, (_on_floor(4.2, 0.5, frames=12),))
+    assert board.tick(held)[0] == Status.FAILURE and held.feedback_message == "2 of 3 held"
+
+
 def test_once_homeward_a_halt_does_not_send_it_fetching_again(board):
     """Homeward records that the fetch is over: a halt that restarts the run asks Every
     ball held? again, and it holds, with a ball short, so the robot goes on home."""
