@@ -27,6 +27,9 @@ from corral.perception.geometry import Point, Pose2
 
 RESTING, ROLLING, IN = "resting", "rolling", "in"
 TAU_GRID = tuple(0.05 * 1.15 ** k for k in range(30))  # friction time constants tried, s
+FIT_SIGHTINGS, FIT_SPAN_S, FIT_TRAVEL_M = 5, 0.15, 0.05
+"""A roll teaches the friction only when seen this many times, over this long, this far: a
+shorter look lets the detector's noise choose τ."""
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,15 @@ class BallEstimate:
     def xy(self) -> Point:
         """Its place."""
         return (self.x, self.y)
+
+    def on_floor(self, trust_frames: int) -> bool:
+        """On the floor where the camera last put it.
+
+        Not taken in, seen in ``trust_frames`` frames, and seen since the body last moved
+        it (not only where a contact put it).
+        """
+        return self.state != IN and self.frames >= trust_frames and \
+            (self.moved_at is None or self.seen_at > self.moved_at)
 
     def stop(self) -> Point:
         """Where it comes to rest (a resting ball: where it is)."""
@@ -127,12 +139,12 @@ def fit_roll_time(rolled: list[tuple[float, float, float]]) -> float | None:
     p(t) = a + u e^(-(t - t0)/τ) on each axis: linear in a and u for each τ tried, so the τ
     of the least squares is found on a grid. None when the sightings are too few or too short.
     """
-    if len(rolled) < 5 or rolled[-1][0] - rolled[0][0] < 0.15:
+    if len(rolled) < FIT_SIGHTINGS or rolled[-1][0] - rolled[0][0] < FIT_SPAN_S:
         return None
     t = np.array([r[0] for r in rolled]) - rolled[0][0]
     xy = np.array([[r[1], r[2]] for r in rolled])
-    if float(np.linalg.norm(xy[-1] - xy[0])) < 0.05:
-        return None  # it hardly moved: the noise would choose τ
+    if float(np.linalg.norm(xy[-1] - xy[0])) < FIT_TRAVEL_M:
+        return None
     best, best_res = None, math.inf
     for tau in TAU_GRID:
         A = np.column_stack([np.ones_like(t), np.exp(-t / tau)])
