@@ -184,7 +184,7 @@ KEYS: tuple[Key, ...] = (
         "blue balls on the floor that must still be fetched (a missed pick-up), where last"
         " seen (world frame, m)"),
     Key(BALLS, "tuple[BallEstimate, ...]", ("ModelBalls",),
-        ("AllHeld", "BackOff", "FollowRoute", "ProgressGuard", "RotateRoughAngle", "SearchBlue",
+        ("BackOff", "FollowRoute", "ProgressGuard", "RotateRoughAngle", "SearchBlue",
          "SearchFromVantage", "SearchGoal", "TrackBlue", "WatchPickups"),
         "every ball the model holds (behaviours/algorithms/balls.py): where (world frame, m),"
         " how it rolls, how sure (its 2×2 covariance, the pose's share in), resting, rolling"

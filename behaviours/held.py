@@ -80,9 +80,8 @@ class WatchPickups(MissionBehaviour):
         """The pick-ups that the balls the model has on the floor leave possible.
 
         The arena holds ``expected`` blue balls: with ``on_floor`` of them seen on the floor
-        (in enough frames, and since any contact moved them), no more can be held; the
-        pick-ups least sure, then the latest, were not (a push counted on a ball that was
-        not there, or one that slipped away).
+        (in enough frames), no more can be held; the pick-ups least sure, then the latest,
+        were not (a push counted on a ball that was not there, or one that slipped away).
         """
         room = max(0, self.expected - on_floor)
         if len(held) <= room:
@@ -120,16 +119,15 @@ class WatchPickups(MissionBehaviour):
             self.unseen[m] = self.unseen.get(m, 0) + in_view(self.memory, pose.relative(m))
             if self.unseen[m] < fetch.unseen_frames:
                 kept.append(m)
-        blue = [b for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN]
-        floor = [b.stop() for b in blue if b.frames >= self.memory.trust_frames]
-        sighted = sum(1 for b in blue if b.on_floor(self.memory.trust_frames))
+        floor = [b.stop() for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
+                 and b.frames >= self.memory.trust_frames]
         plan = self.bb.get(PLAN)
         done = plan is not None and stage_done(plan, plan.stages - 1, self.bb.get(COLLECTED),
                                                self.bb.get(SKIPPED))
         if done:  # every stage is over: the planned balls still on the floor are missed too
             others = []
             if not self.bb.get(HOMEWARD):  # (once home is next, what is held is decided)
-                held = self.believable(held, sighted)
+                held = self.believable(held, len(floor))
         self.modelled = tuple(  # the model's blue balls on the floor that no plan goes for
             p for p in floor if all(distance(p, o) > fetch.plan_match_m for o in others)
             and all(distance(p, k) > fetch.match_m for k in kept))
@@ -224,25 +222,17 @@ class Homeward(MissionBehaviour):
 
 
 class AllHeld(Condition):
-    """SUCCESS when every expected ball is held, or the robot already heads home.
+    """SUCCESS when every expected ball is held, or the robot already heads home."""
 
-    Held by the model's account too: with a blue ball the camera has on the floor (the
-    model's, seen in ``trust_frames`` frames and since any contact), not every ball is
-    held, whatever the pushes counted.
-    """
+    reads = (HELD, HOMEWARD)
 
-    reads = (HELD, HOMEWARD, BALLS)
-
-    def __init__(self, expected: int, trust_frames: int = 1,
-                 name: str = "Every ball held?") -> None:
+    def __init__(self, expected: int, name: str = "Every ball held?") -> None:
         super().__init__(name)
-        self.expected, self.trust_frames = expected, trust_frames
+        self.expected = expected
 
     def update(self) -> Status:
-        """SUCCESS when ``/mission/held`` has every ball and none is on the floor."""
-        floor = sum(1 for b in self.bb.get(BALLS)
-                    if b.colour == "blue" and b.on_floor(self.trust_frames))
-        held = min(len(self.bb.get(HELD)), self.expected - floor)
+        """SUCCESS when ``/mission/held`` has every ball."""
+        held = len(self.bb.get(HELD))
         self.feedback_message = f"{held} of {self.expected} held"
         return Status.SUCCESS if held >= self.expected or self.bb.get(HOMEWARD) else \
             Status.FAILURE

@@ -169,7 +169,7 @@ def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     fetch = Selector("Fetch the rest", memory=False, children=[
         *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena, p.margins)])
     return Selector("Every ball held", memory=False, children=[
-        AllHeld(n, p.memory.trust_frames), SuccessIsRunning("Until all held", fetch),
+        AllHeld(n), SuccessIsRunning("Until all held", fetch),
         Success("Go home without the rest")])
 
 

@@ -65,15 +65,6 @@ class BallEstimate:
         """Its place."""
         return (self.x, self.y)
 
-    def on_floor(self, trust_frames: int) -> bool:
-        """On the floor where the camera last put it.
-
-        Not taken in, seen in ``trust_frames`` frames, and seen since the body last moved
-        it (not only where a contact put it).
-        """
-        return self.state != IN and self.frames >= trust_frames and \
-            (self.moved_at is None or self.seen_at > self.moved_at)
-
     def stop(self) -> Point:
         """Where it comes to rest (a resting ball: where it is)."""
         return (self.x + self.vx * self.roll_time_s, self.y + self.vy * self.roll_time_s)

@@ -3,7 +3,6 @@ they are seen, going back for one, and the vantage-point search."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import py_trees
@@ -120,22 +119,6 @@ def test_every_ball_held_counts_the_held(board):
     assert board.tick(held)[0] == Status.FAILURE
     board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0), (3.0, 0.0)))
     assert board.tick(held)[0] == Status.SUCCESS
-
-
-def test_a_ball_the_model_has_on_the_floor_is_not_held_whatever_the_pushes_counted(board):
-    """Three pushes counted, yet the model sees a blue ball on the floor in many frames: not
-    every ball is held (one push was on a ball that was not there), so it fetches; one seen
-    in a frame or two (a blob), or one only predicted where a contact put it, does not
-    count."""
-    held = AllHeld(3, trust_frames=5)
-    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0), (3.0, 0.0)))
-    board.set(K.BALLS, (_on_floor(4.2, 0.5, frames=2),))
-    assert board.tick(held)[0] == Status.SUCCESS
-    predicted = dataclasses.replace(_on_floor(4.2, 0.5, frames=12), moved_at=1.0)
-    board.set(K.BALLS, (predicted,))  # only where a contact put it, not seen since: it may
-    assert board.tick(held)[0] == Status.SUCCESS  # have gone in (the mouth's edge)
-    board.set(K.BALLS, (_on_floor(4.2, 0.5, frames=12),))
-    assert board.tick(held)[0] == Status.FAILURE and held.feedback_message == "2 of 3 held"
 
 
 def test_once_homeward_a_halt_does_not_send_it_fetching_again(board):
