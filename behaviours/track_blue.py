@@ -3,8 +3,9 @@
 The ball to line up with is the nearest in the corridor ahead, else the most central
 (``pick_target``). Far off, the robot curves toward it (a turn in proportion to its
 bearing) while sideways corrections close the offset; close in, it stops turning and lines
-up sideways only; then a forced push takes it in, the pushed ball dead-reckoned once it is
-too near to be seen.
+up sideways only; then a forced push takes it in, following the ball model's ball once it
+is too near to be seen (dead-reckoned, without a model), and counting it held only when
+the model says the mouth took it in.
 """
 
 from __future__ import annotations
@@ -46,14 +47,15 @@ from corral.perception.observation import Ball
 class TrackBlue(MissionBehaviour):
     """RUNNING while approaching or pushing; SUCCESS once the stage has all its balls.
 
-    RUNNING while approaching or pushing; each push counts one ball collected, and it is
-    SUCCESS once stage ``index`` has all its balls (a ball on the way is pushed in first).
+    RUNNING while approaching or pushing; each push the model says went in counts one ball
+    collected (one that ended with the ball just ahead pushes again, ``repushes`` times),
+    and it is SUCCESS once stage ``index`` has all its balls (a ball on the way first).
     Lining up near the ball that has not centred it within ``band_near_m`` after
     ``line_up_s`` (a red ball beside it that the filters keep the body off) pushes once it
     is within ``line_up_band_m``, still inside the mouth.
     FAILURE when this tick's Observation shows no blue ball. Before the push it steers only
-    by the current Observation; during the push it keeps the pushed ball, dead-reckoned from
-    the commands sent once the camera no longer sees it.
+    by the current Observation; during the push it strafes onto the model's ball where it
+    will be met (without the model: the pushed ball, dead-reckoned from the commands sent).
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
