@@ -21,7 +21,15 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import IN, BallModel, Body, pose_share, sighting_noise
+from corral.behaviours.algorithms.balls import (
+    IN,
+    BallModel,
+    Body,
+    on_floor,
+    pose_share,
+    sighting_noise,
+)
+from corral.behaviours.algorithms.walls import gap, walls
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
@@ -74,7 +82,7 @@ class ModelBalls(MissionBehaviour):
         for colour, balls in (("blue", obs.blue), ("red", obs.red)):
             for ball in balls:
                 p = pose.apply(ball.xy)
-                if not self.on_floor(p):
+                if not self.inside(p):
                     continue  # beyond a wall: not a ball of this arena (a blob, or the pose)
                 R = sighting_noise(self.localise.sigma_at(math.hypot(*ball.xy)))
                 part = pose_share(pose, cov, ball.xy)
@@ -98,10 +106,9 @@ class ModelBalls(MissionBehaviour):
         model.tracks = kept
         self.fill(pose)
 
-    def on_floor(self, p: tuple[float, float]) -> bool:
-        """True when world point ``p`` lies on the arena's floor, or within ``seen_beyond_m``."""
-        a, slack = self.arena, self.arena.seen_beyond_m
-        return -slack <= p[0] <= a.length_m + slack and abs(p[1]) <= a.width_m / 2 + slack
+    def inside(self, p: tuple[float, float]) -> bool:
+        """True when world point ``p`` lies inside the walls, or within ``seen_beyond_m``."""
+        return min(gap(w, [p]) for w in walls(self.arena)) >= -self.arena.seen_beyond_m
 
     def fill(self, pose: Pose2) -> None:
         """The survey's red balls, placed by the pose, where no track holds one."""
@@ -150,8 +157,8 @@ class ModelBalls(MissionBehaviour):
         self.tag()
         balls = self.model.estimates()
         self.bb.set(BALLS, balls)
-        reds = (pose.relative(b.xy) for b in balls if b.colour == "red" and b.state != IN)
+        reds = (pose.relative(b.xy) for b in on_floor(balls, "red"))
         self.bb.set(RED_MEMORY, tuple(p for p in reds if math.hypot(*p) <= self.memory.forget_m))
-        on_floor = sum(b.state != IN for b in balls)
-        self.feedback_message = f"{on_floor} balls on the floor, {len(balls) - on_floor} taken in"
+        floor = sum(b.state != IN for b in balls)
+        self.feedback_message = f"{floor} balls on the floor, {len(balls) - floor} taken in"
         return Status.SUCCESS

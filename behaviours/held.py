@@ -16,7 +16,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import IN
+from corral.behaviours.algorithms.balls import on_floor
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import Condition, MissionBehaviour
@@ -35,7 +35,7 @@ from corral.behaviours.blackboard import (
     TAKEN,
 )
 from corral.behaviours.memory import in_view
-from corral.behaviours.plan import stage_done
+from corral.behaviours.plan import planned_left, stage_done
 from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
@@ -45,7 +45,7 @@ from corral.behaviours.settings import (
     MemorySettings,
     RouteSettings,
 )
-from corral.perception.geometry import Point, Pose2, distance, from_frame
+from corral.perception.geometry import Point, Pose2, distance
 
 
 class WatchPickups(MissionBehaviour):
@@ -70,12 +70,6 @@ class WatchPickups(MissionBehaviour):
         self.last_at = -math.inf  # the newest pick-up already checked against the missing
         self.modelled: tuple[Point, ...] = ()  # the model's balls added to the missing last
 
-    def planned_left(self) -> list[Point]:
-        """The planned balls not yet taken in, world frame (another ball, not a missed one)."""
-        plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
-        return [] if plan is None else [from_frame(t, self.start[:2], self.start[2])
-                                        for k, t in enumerate(plan.targets) if k not in taken]
-
     def believable(self, held: list[Held], on_floor: int) -> list[Held]:
         """The pick-ups that the balls the model has on the floor leave possible.
 
@@ -99,7 +93,7 @@ class WatchPickups(MissionBehaviour):
         held = list(self.bb.get(HELD))
         missing = [m for m in self.bb.get(MISSING) if m not in self.modelled]
         seen = [pose.apply(b.xy) for b in obs.blue]
-        others = self.planned_left()
+        others = planned_left(self.bb.get(PLAN), self.start, self.bb.get(TAKEN))  # not missed
         floor = [q for q in seen if all(distance(q, o) > fetch.plan_match_m for o in others)]
         for h in [h for h in held if not h.sure and now - h.at <= fetch.recheck_s]:
             q = min(floor, key=lambda q: distance(h.place, q), default=None)
@@ -119,8 +113,8 @@ class WatchPickups(MissionBehaviour):
             self.unseen[m] = self.unseen.get(m, 0) + in_view(self.memory, pose.relative(m))
             if self.unseen[m] < fetch.unseen_frames:
                 kept.append(m)
-        floor = [b.stop() for b in self.bb.get(BALLS) if b.colour == "blue" and b.state != IN
-                 and b.frames >= self.memory.trust_frames]
+        floor = [b.stop() for b in on_floor(self.bb.get(BALLS), "blue")
+                 if b.frames >= self.memory.trust_frames]
         plan = self.bb.get(PLAN)
         done = plan is not None and stage_done(plan, plan.stages - 1, self.bb.get(COLLECTED),
                                                self.bb.get(SKIPPED))

@@ -76,6 +76,12 @@ def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
         collected + skipped >= plan.balls_after(stage)
 
 
+def planned_left(plan: object, start: Pose2, taken: tuple[int, ...]) -> list[Point]:
+    """The planned balls not taken in yet, where the survey saw them, world frame."""
+    return [] if plan is None else [from_frame(t, start[:2], start[2])
+                                    for k, t in enumerate(plan.targets) if k not in taken]
+
+
 def planned_target(plan: object, stage: int, start: Pose2, taken: tuple[int, ...] = (),
                    balls: tuple[BallEstimate, ...] = ()) -> Point | None:
     """Where stage ``stage``'s ball is, world frame, or None.

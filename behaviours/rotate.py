@@ -6,7 +6,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import IN
+from corral.behaviours.algorithms.balls import on_floor
 from corral.behaviours.base import MissionBehaviour, Odometry
 from corral.behaviours.blackboard import (
     BALLS,
@@ -20,7 +20,7 @@ from corral.behaviours.blackboard import (
     TURN_DONE,
     WHEELS,
 )
-from corral.behaviours.plan import planned_target
+from corral.behaviours.plan import planned_left, planned_target
 from corral.behaviours.settings import DriveCalibration, RotateSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 from corral.transport.codec import MotionCommand
@@ -134,12 +134,8 @@ class RotateRoughAngle(MissionBehaviour):
         the one within ``translate_clear_m`` of the aim.
         """
         balls = self.bb.get(BALLS)
-        if balls:
-            world = [b.xy for b in balls if b.colour == "blue" and b.state != IN]
-        else:
-            plan, taken = self.bb.get(PLAN), self.bb.get(TAKEN)
-            world = [] if plan is None else [self.start.apply(t) for k, t in
-                                             enumerate(plan.targets) if k not in taken]
+        world = [b.xy for b in on_floor(balls, "blue")] if balls else \
+            planned_left(self.bb.get(PLAN), self.start, self.bb.get(TAKEN))
         return [here.relative(p) for p in world
                 if self.aim is None or math.dist(p, self.aim) > self.rotate.translate_clear_m]
 

@@ -16,7 +16,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import IN, BallEstimate
+from corral.behaviours.algorithms.balls import BallEstimate, on_floor
 from corral.behaviours.algorithms.routes import (
     Route,
     clearance_grid,
@@ -38,7 +38,7 @@ from corral.behaviours.blackboard import (
     ROUTE,
     TAKEN,
 )
-from corral.behaviours.plan import planned_target
+from corral.behaviours.plan import planned_left, planned_target
 from corral.behaviours.settings import (
     AlignSettings,
     ArenaSettings,
@@ -71,9 +71,8 @@ def blues_kept_off(balls: tuple[BallEstimate, ...], route: RouteSettings,
     rolls off where the plan has it. The clearance grows by k σ of the model's place.
     """
     out = []
-    for b in balls:
-        if b.colour != "blue" or b.state == IN or \
-                (spare is not None and distance(b.xy, spare) <= spare_m):
+    for b in on_floor(balls, "blue"):
+        if spare is not None and distance(b.xy, spare) <= spare_m:
             continue
         extra = 0.0 if margins is None else margins.sigmas * min(sigma_max(b.cov), margins.cap_m)
         out.append((b.xy, route.blue_clear_m + extra))
@@ -163,11 +162,7 @@ class Leg(MissionBehaviour):
         balls = self.bb.get(BALLS)
         if balls:
             return blues_kept_off(balls, self.route, margins, target, self.fetch.match_m)
-        plan, start = self.bb.get(PLAN), self.arena.start
-        if plan is None:
-            return []
-        taken = self.bb.get(TAKEN)
-        world = [start.apply(t) for k, t in enumerate(plan.targets) if k not in taken]
+        world = planned_left(self.bb.get(PLAN), self.arena.start, self.bb.get(TAKEN))
         return [(p, self.route.blue_clear_m) for p in world
                 if distance(p, target) > self.fetch.match_m]
 

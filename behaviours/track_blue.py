@@ -14,7 +14,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import IN, BallEstimate
+from corral.behaviours.algorithms.balls import IN, BallEstimate, on_floor
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.targets import pick_target
 from corral.behaviours.base import MissionBehaviour, Odometry, clamp
@@ -147,8 +147,7 @@ class TrackBlue(MissionBehaviour):
         if self.balls is None or pose is None:
             return None
         at = from_frame(ball.xy, pose[:2], pose[2])
-        near = [(math.dist(b.xy, at), b.id) for b in self.bb.get(BALLS)
-                if b.colour == "blue" and b.state != IN]
+        near = [(math.dist(b.xy, at), b.id) for b in on_floor(self.bb.get(BALLS), "blue")]
         near = [n for n in near if n[0] <= self.track.lock_m]
         return min(near)[1] if near else None
 

@@ -70,6 +70,11 @@ class BallEstimate:
         return (self.x + self.vx * self.roll_time_s, self.y + self.vy * self.roll_time_s)
 
 
+def on_floor(balls: tuple[BallEstimate, ...], colour: str) -> list[BallEstimate]:
+    """The balls of ``colour`` the model has on the floor (not taken in)."""
+    return [b for b in balls if b.colour == colour and b.state != IN]
+
+
 @dataclass
 class Track:
     """The model's state of one ball (mutable: the model's own)."""
