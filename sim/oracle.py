@@ -51,6 +51,16 @@ def envelope(scenario: Scenario, sim: SimSettings,
                     zone=(sim.release_zone_m, min(ya, yb), max(ya, yb)))
 
 
+def kinematic_s(a: Sequence[float], b: Sequence[float], env: Envelope) -> float:
+    """The least time the bound's robot needs to go from pose a to pose b (x, y, yaw), s.
+
+    Its fastest ground speed over the translation; the turn, as in the bound, costs
+    nothing. Summed over a stage's ticks: the stage's *bound's share* (``corral bench``), so
+    a turn on the spot shows as seconds above it.
+    """
+    return math.dist(a[:2], b[:2]) / env.speed_mps
+
+
 def around(a: Point, b: Point, centre: Point, radius: float) -> float:
     """Length of the shortest path from a to b that stays out of a disc."""
     ax, ay = a[0] - centre[0], a[1] - centre[1]

@@ -18,6 +18,7 @@ from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
 from corral.sim.camera import Gates
+from corral.sim.oracle import envelope, kinematic_s
 from corral.sim.robot import SimulatedRobot
 from corral.sim.scenario import Scenario
 from corral.sim.trajectory import draw_trajectory
@@ -57,6 +58,8 @@ class SimResult:
     robot: SimulatedRobot
     timing: Timing
     stages: dict[str, float]  # simulated seconds that each stage ran (behaviours.base.STAGES)
+    stage_bounds: dict[str, float] = dataclasses.field(default_factory=dict)
+    # ... and the bound's share of each: its motion at the fastest pace (sim.oracle.kinematic_s)
     trace: list[TickTrace] = dataclasses.field(default_factory=list)
     failure: PostMortem | None = None  # why it failed (None: it succeeded)
 
@@ -213,8 +216,10 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
         with sim_link(settings, scenario, link) as (robot, client):
             stalls: list[tuple[float, float]] = []  # where the progress guard saw legs stall
             trace: list[TickTrace] = []
+            bounds: dict[str, float] = {}
             runner, reason, believed, stages = _run(settings, scenario, robot, client, runlog,
-                                                    timing, out, real_time, stalls, trace)
+                                                    timing, out, real_time, stalls, trace,
+                                                    bounds)
     finally:
         if runlog is not None:
             runlog.close()
@@ -227,7 +232,7 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     summary["failure"] = None if failure is None else failure.as_json()
     summary["pose"] = pose_honesty(trace)
     summary["balls"] = ball_honesty(trace, [b.color for b in scenario.balls])
-    result = SimResult(summary, runner, robot, timing, stages, trace, failure)
+    result = SimResult(summary, runner, robot, timing, stages, bounds, trace, failure)
     if out is not None:
         _write_outputs(out, result, scenario, believed, stalls)
     return result
@@ -236,13 +241,16 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
 def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
          client: MyRioClient | LocalLink,
          runlog: RunLog | None, timing: Timing, out: Path | None, real_time: bool,
-         stalls: list[tuple[float, float]], trace: list[TickTrace]
+         stalls: list[tuple[float, float]], trace: list[TickTrace], bounds: dict[str, float]
          ) -> tuple[Runner, str, list[tuple[float, float]], dict[str, float]]:
     """The mission's tick loop in lock-step with the world.
 
     It gives the runner, how the run ended, the believed poses and the seconds per stage;
-    ``trace`` gets what the controller did and believed each tick, for the post-mortem.
+    ``trace`` gets what the controller did and believed each tick, for the post-mortem, and
+    ``bounds`` each stage's bound's share (its true motion at the fastest pace).
     """
+    faults = robot.world.faults
+    fastest = envelope(scenario, settings.sim, faults.gains if faults is not None else (1, 1, 1))
     perceive = SimPerceive(settings, robot, runlog, timing)
 
     def send(cmd: MotionCommand) -> None:
@@ -282,9 +290,11 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
             reason = _ending(robot, runner, status.name)
             if reason is not None:
                 return runner, reason, believed, stages
-            before = robot.world.time
+            before, was = robot.world.time, robot.world.path[-1][1:]
             robot.advance()  # this tick's command runs until the next tick: its stage's time
             stages[stage] = stages.get(stage, 0.0) + robot.world.time - before
+            bounds[stage] = bounds.get(stage, 0.0) + kinematic_s(was, robot.world.path[-1][1:],
+                                                                 fastest)
     finally:
         if log is not None:
             log.close()

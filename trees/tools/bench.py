@@ -54,6 +54,7 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
     """The statistics of a set of runs: success with its interval, times, touches, reasons."""
     times = [r["time_s"] for r in runs]
     ok = sum(r["success"] for r in runs)
+    won = [r for r in runs if r["success"]]
     lo, hi = wilson(ok, len(runs))
     return {"runs": len(runs), "success": ok, "success_rate": ok / len(runs) if runs else 0.0,
             "success_ci95": [lo, hi], "mean_s": statistics.fmean(times),
@@ -69,7 +70,11 @@ def stats(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "mean_over_bound": statistics.fmean(r["time_s"] / r["bound_s"] for r in runs),
             "failures": dict(Counter(failure_class(r) for r in runs if not r["success"])),
             "pose_in_2sigma": pose_coverage(runs),
-            "failure_seeds": failure_seeds(runs), "stages_s": stage_means(runs)}
+            "failure_seeds": failure_seeds(runs), "stages_s": stage_means(runs),
+            "success_stages_s": stage_means(won), "success_bounds_s": stage_means(
+                won, "stage_bounds_s"),
+            "mean_success_bound_s": statistics.fmean(r["bound_s"] for r in won) if won
+            else math.nan}
 
 
 def pose_coverage(runs: list[dict[str, Any]]) -> float:
@@ -97,11 +102,15 @@ def failure_seeds(runs: list[dict[str, Any]]) -> dict[str, list[str]]:
     return dict(sorted(by_class.items(), key=lambda kv: -len(kv[1])))
 
 
-def stage_means(runs: list[dict[str, Any]]) -> dict[str, float]:
-    """Mean seconds per mission in each stage (STAGES' order, then any other), over ``runs``."""
+def stage_means(runs: list[dict[str, Any]], key: str = "stages_s") -> dict[str, float]:
+    """Mean seconds per mission in each stage (STAGES' order, then any other), over ``runs``.
+
+    ``key``: ``stages_s``, the seconds each stage ran, or ``stage_bounds_s``, each one's
+    bound's share (its motion at the fastest pace: ``sim.oracle.kinematic_s``).
+    """
     seen = {k for r in runs for k in r.get("stages_s", {})}
     names = [k for k in STAGES if k in seen] + sorted(seen - set(STAGES))
-    return {k: statistics.fmean(r.get("stages_s", {}).get(k, 0.0) for r in runs)
+    return {k: statistics.fmean(r.get(key, {}).get(k, 0.0) for r in runs)
             for k in names} if runs else {}
 
 
@@ -155,7 +164,9 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[s
             "bound_s": round(honest_bound(scenario, settings.sim, gains), 3),
             "bound_nearest_first_s": round(greedy, 3),
             "still_at_end_s": round(end_t - moved_t, 3),
-            "stages_s": {k: round(v, 3) for k, v in sorted(result.stages.items())}, "picture": (
+            "stages_s": {k: round(v, 3) for k, v in sorted(result.stages.items())},
+            "stage_bounds_s": {k: round(v, 3) for k, v in sorted(result.stage_bounds.items())},
+            "picture": (
         str(Path(out) / "trajectory.png") if out else None)}
 
 
@@ -246,6 +257,7 @@ def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
     for stage in dict.fromkeys(k for c in cols for k in table_stats[c]["stages_s"]):
         lines.append(f"| s per mission: {stage} | " + " | ".join(
             f"{table_stats[c]['stages_s'].get(stage, 0.0):.2f}" for c in cols) + " |")
+    lines += ["", *stage_table(table_stats[cols[0]], cols[0])]
     for c in cols:
         seeds = table_stats[c]["failure_seeds"]
         if not seeds:
@@ -257,6 +269,27 @@ def table(runs_by_planner: dict[str, list[dict[str, Any]]]) -> str:
             lines.append(f"| {kind} | {len(names)} | {shown}{more} |")
         lines.append(f"| every failure | {sum(len(n) for n in seeds.values())} | |")
     return "\n".join(lines) + "\n"
+
+
+def stage_table(s: dict[str, Any], planner: str) -> list[str]:
+    """Each stage's seconds per successful mission beside its bound's share, as table lines.
+
+    The bound's share is the stage's true motion at the fastest pace (driven, turned and
+    pushed: ``sim.oracle.kinematic_s``); the shares add up to at least the honest bound, as
+    the path driven is no shorter than the bound's.
+    """
+    spent, share = s["success_stages_s"], s["success_bounds_s"]
+    lines = [f"| stage ({planner}, successes) | s per mission | bound's share, s | × share |",
+             "|---|---|---|---|"]
+    for stage, sec in spent.items():
+        part = share.get(stage, 0.0)
+        ratio = f"{sec / part:.1f}" if part >= 0.01 else "—"
+        lines.append(f"| {stage} | {sec:.2f} | {part:.2f} | {ratio} |")
+    total, parts, bound = sum(spent.values()), sum(share.values()), s["mean_success_bound_s"]
+    lines.append(f"| every stage | {total:.2f} | {parts:.2f} | "
+                 f"{total / parts if parts else math.nan:.1f} |")
+    lines.append(f"| the honest bound | | {bound:.2f} | {total / bound:.2f} |")
+    return lines
 
 
 def histogram(runs_by_planner: dict[str, list[dict[str, Any]]], path: Path) -> None:
@@ -330,6 +363,41 @@ def stage_bars(bars: dict[str, dict[str, float]], path: Path,
     cv2.imwrite(str(path), img)
 
 
+def stage_bound_bars(s: dict[str, Any], path: Path,
+                     title: str = "seconds per successful mission: the bound's share, "
+                                  "and above it") -> None:
+    """Each stage's bar: its bound's share (full colour) and each second above it (pale).
+
+    A last bar puts the mission's time over the honest bound, so a person sees at a glance
+    which stage holds the seconds above the bound.
+    """
+    spent, share = s["success_stages_s"], s["success_bounds_s"]
+    rows = [*((k, v, share.get(k, 0.0), STAGE_COLOURS.get(k, (120, 120, 120)))
+              for k, v in spent.items()),
+            ("whole mission", sum(spent.values()), s["mean_success_bound_s"], (80, 80, 80))]
+    w, m, row = 900, 130, 30
+    img = np.full((60 + row * len(rows) + 40, w, 3), 255, np.uint8)
+    top = max((v for _, v, _, _ in rows if v == v), default=1.0) or 1.0
+    scale = (w - m - 200) / top
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    cv2.putText(img, title, (10, 25), font, 0.55, (0, 0, 0), 1, cv2.LINE_AA)
+    for k, (name, sec, part, colour) in enumerate(rows):
+        y0 = 45 + row * k + (12 if name == "whole mission" else 0)
+        pale = tuple(int(255 - (255 - c) * 0.3) for c in colour)
+        x_part, x_end = m + int(min(part, sec) * scale), m + int(sec * scale)
+        cv2.rectangle(img, (m, y0), (max(m, x_end), y0 + row - 8), pale, -1)
+        cv2.rectangle(img, (m, y0), (max(m, x_part), y0 + row - 8), colour, -1)
+        cv2.rectangle(img, (m, y0), (max(m, x_end), y0 + row - 8), colour, 1)
+        cv2.putText(img, name, (10, y0 + 16), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+        ratio = f", {sec / part:.1f}x" if part >= 0.01 else ""
+        cv2.putText(img, f"{sec:.2f} s (bound {part:.2f} s{ratio})", (x_end + 6, y0 + 16),
+                    font, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "full colour: the bound's share (the stage's motion at the fastest pace);"
+                " pale: the seconds above it", (10, img.shape[0] - 12), font, 0.42,
+                (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.imwrite(str(path), img)
+
+
 def tile(pictures: list[np.ndarray], columns: int = 2, width: int = 600) -> np.ndarray | None:
     """Pictures of any sizes as one grid (None for no picture).
 
@@ -385,7 +453,7 @@ def write_figures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path) -
 
 def write_pictures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
                    stream: TextIO = sys.stderr) -> list[Path]:
-    """histogram.png, stages.png and worst.png in ``out``; the ones written.
+    """histogram.png, stages.png, bound.png and worst.png in ``out``; the ones written.
 
     A picture that fails costs one warning line on ``stream``, never the others or the
     figures (written first, by ``write_figures``).
@@ -394,6 +462,8 @@ def write_pictures(runs_by_planner: dict[str, list[dict[str, Any]]], out: Path,
     drawings = {"histogram.png": lambda p: histogram(runs_by_planner, p),
                 "stages.png": lambda p: stage_bars(
                     {k: stage_means(runs) for k, runs in runs_by_planner.items()}, p),
+                "bound.png": lambda p: stage_bound_bars(stats(next(iter(
+                    runs_by_planner.values()))), p),
                 "worst.png": lambda p: worst_grid(every, p)}
     written = []
     for name, draw in drawings.items():

@@ -117,6 +117,10 @@ def test_no_simulated_run_beats_its_bound(settings, world):
         gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
         bound = honest_bound(sc, st.sim, gains)
         assert result.summary["time_s"] > bound, sc.name
+        if world == "ideal" and result.summary["success"]:  # no slip: the truth's own pace
+            shares = result.stage_bounds  # each stage's motion at the fastest pace
+            assert all(shares[k] <= result.stages[k] + 1e-9 for k in shares), sc.name
+            assert sum(shares.values()) > bound, sc.name  # the path driven is no shorter
 
 
 def test_a_mission_s_seconds_fall_into_its_stages(settings):
@@ -148,9 +152,11 @@ def test_bench_three_arenas_end_to_end(tmp_path):
     assert [r["scenario"] for r in runs["optimal"]] == [r["scenario"] for r in runs["greedy"]]
     assert all(r["bound_s"] < r["time_s"] for r in runs["optimal"])
     assert "honest bound, best order ÷ nearest first" in proc.stdout
-    for name in ("histogram.png", "stages.png", "worst.png"):
+    for name in ("histogram.png", "stages.png", "bound.png", "worst.png"):
         assert (tmp_path / name).stat().st_size > 1000
     assert "| s per mission: approach |" in proc.stdout
+    assert "| stage (optimal, successes) | s per mission | bound's share, s | × share |" \
+        in proc.stdout and "| the honest bound | |" in proc.stdout
     for r in runs["optimal"]:  # every simulated second is in exactly one stage
         assert sum(r["stages_s"].values()) == pytest.approx(r["time_s"], abs=0.01)
 
