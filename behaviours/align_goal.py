@@ -22,6 +22,7 @@ from corral.behaviours.blackboard import (
 )
 from corral.behaviours.settings import AlignSettings, ArenaSettings, DriveCalibration
 from corral.perception.geometry import to_frame
+from corral.perception.observation import Ball
 
 
 class AlignToGoal(MissionBehaviour):
@@ -85,15 +86,17 @@ class AlignToGoal(MissionBehaviour):
         distant = bool(greens) and sum(b.x for b in greens) / len(greens) > align.far_m
         self.stage = "home" if self.final_until is None and distant else "squaring up"
         if self.final_until is not None:
-            if len(greens) == 2:  # still in view: the rest of the approach from what is seen
+            turn = strafe = 0.0
+            if len(greens) == 2:  # still in view: the rest of the approach from what is seen,
                 self.final_until = self.final_time((greens[0].x + greens[1].x) / 2)
+                turn, strafe = self.square_up(greens[0], greens[-1])  # kept square on the way
             left = max(0.0, self.final_until - self.now)
             self.bb.set(FINAL_LEFT, left)
             lift = lift_up(self.bb, self.now) if left <= align.lift_before_s else 0.0
             if left <= 0.0:
                 self.drive(lift=lift)
                 return Status.SUCCESS
-            self.drive(forward=align.approach_speed, lift=lift)
+            self.drive(forward=align.approach_speed, turn=turn, left=strafe, lift=lift)
             return Status.RUNNING
         if not greens:
             return Status.FAILURE
@@ -122,17 +125,57 @@ class AlignToGoal(MissionBehaviour):
         skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
         square = abs(skew) <= math.radians(align.square_tolerance_deg)
         centred = abs(mid[1]) <= align.centre_tolerance_m
-        if square and centred and mid[0] <= align.handoff_m:
-            self.final_until = self.final_time(mid[0])
+        turn, strafe = self.square_up(left, right)
+        if mid[0] <= align.handoff_m and square and centred or self.in_time(mid, skew):
+            self.final_until = self.final_time(mid[0])  # squared, or squaring on the way in
             self.bb.set(FINAL_LEFT, max(0.0, self.final_until - self.now))
-            self.drive(forward=align.approach_speed)
+            self.drive(forward=align.approach_speed, turn=turn, left=strafe)
             self.feedback_message = f"final approach {mid[0] - align.final_range_m:.2f} m"
             return Status.RUNNING
-        forward = align.approach_speed if mid[0] > align.handoff_m else 0.0
-        self.drive(forward=forward, turn=clamp(-align.turn_gain * skew, align.max_turn),
-                   left=clamp(align.lateral_gain_per_m * mid[1], align.max_lateral))
+        self.drive(forward=align.approach_speed if mid[0] > align.handoff_m else 0.0,
+                   turn=turn, left=strafe)
         self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
         return Status.RUNNING
+
+    def square_up(self, left: Ball, right: Ball) -> tuple[float, float]:
+        """The (turn, left) commands that square up and centre on the two green balls."""
+        align = self.align
+        skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
+        return (clamp(-align.turn_gain * skew, align.max_turn),
+                clamp(align.lateral_gain_per_m * (left.y + right.y) / 2, align.max_lateral))
+
+    def in_time(self, mid: tuple[float, float], skew: float) -> bool:
+        """Whether squaring up can go on while closing in: done in time, it needs no stop.
+
+        True when ``square_on_way`` of the time left before the green balls leave the view
+        (``seen_to_m``, less the run-on were it to stop), at the approach's speed, would turn
+        out the skew at ``max_turn`` and strafe out the offset at ``max_lateral`` (each
+        beyond its tolerance), at the learned gains. Else it stops to square up in view.
+        """
+        align, cal, gains = self.align, self.cal, self.bb.get(DRIVE_GAINS)
+        speed = align.approach_speed * cal.forward_full_mps * gains[0]
+        room = mid[0] - align.seen_to_m - speed * cal.run_on_s(self.bb.get(RESPONSE_ERROR))
+        left_s = align.square_on_way * max(0.0, room) / speed
+        turn_s = settle_s(abs(skew), math.radians(align.square_tolerance_deg), align.turn_gain,
+                          align.max_turn, math.radians(cal.turn_full_deg_s) * gains[2])
+        strafe_s = settle_s(abs(mid[1]), align.centre_tolerance_m, align.lateral_gain_per_m,
+                            align.max_lateral, cal.lateral_full_mps * gains[1])
+        return max(turn_s, strafe_s) < left_s
+
+
+def settle_s(error: float, tolerance: float, gain: float, cap: float, full: float) -> float:
+    """How long a proportional correction takes to bring ``error`` within ``tolerance``, s.
+
+    The command is ``gain`` × error up to ``cap`` (a fraction of ``full``, the axis's speed
+    at command 1): at the cap the error falls steadily, below it exponentially.
+    """
+    if error <= tolerance:
+        return 0.0
+    if gain <= 0.0 or cap <= 0.0:
+        return math.inf
+    knee = max(tolerance, cap / gain)  # below this error the command is under the cap
+    rate = gain * full  # 1/s: the exponential fall's rate
+    return max(0.0, error - knee) / (cap * full) + math.log(min(error, knee) / tolerance) / rate
 
 
 def lift_up(bb: py_trees.blackboard.Client, now: float) -> float:

@@ -113,7 +113,7 @@ KEYS: tuple[Key, ...] = (
         "what to send this tick; None means STOP (the runner clears it each tick)"),
     Key(SENT, MotionCommand, ("Runner",),
         ("AlignToGoal", "ConfirmBalls", "Localise", "ModelBalls", "RedInPath", "Release",
-         "TrackBlue"),
+         "SlowNearRed", "TrackBlue"),
         "the command sent last tick, for dead reckoning"),
     Key(WANTED, MotionCommand, ("Runner",), ("Unstick",),
         "what the tree commanded last tick, before the command filters changed it"),
@@ -147,14 +147,15 @@ KEYS: tuple[Key, ...] = (
         "when the lift last went up and has stayed up since, mission clock s (None: down); "
         "what the final approach lifted, the release need not lift again"),
     Key(DRIVE_GAINS, "tuple[float, float, float]", ("Localise",),
-        ("AlignToGoal", "RotateRoughAngle", "TrackBlue"),
+        ("AlignToGoal", "RotateRoughAngle", "SlowNearRed", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
     Key(GAINS_SIGMA, "tuple[float, float, float]", ("Localise",), ("TrackBlue",),
         "how unsure the pose filter is of each drive gain (forward, lateral, turn), σ: the"
         " push's account of a ball out of view holds to it"),
     Key(RESPONSE_ERROR, float, ("Localise",),
-        ("AlignToGoal", "KeepOffRed", "KeepOffWalls", "RotateRoughAngle", "TrackBlue"),
+        ("AlignToGoal", "KeepOffRed", "KeepOffWalls", "RotateRoughAngle", "SlowNearRed",
+         "TrackBlue"),
         "how much slower than calibrated the wheels respond, s: the pose filter learns it;"
         " every brake and coast reads the drive's response and run-on through it"
         " (DriveCalibration.response_s, run_on_s)"),

@@ -14,12 +14,14 @@ from corral.behaviours.algorithms.lanes import nearest_in
 from corral.behaviours.algorithms.limits import Limit, allowed, box
 from corral.behaviours.algorithms.walls import corners, gap, walls
 from corral.behaviours.blackboard import (
+    DRIVE_GAINS,
     OBSERVATION,
     POSE,
     POSE_COV,
     RED_MEMORY,
     RELEASING,
     RESPONSE_ERROR,
+    SENT,
 )
 from corral.behaviours.settings import (
     ArenaSettings,
@@ -71,23 +73,45 @@ def within(cmd: MotionCommand, limits: list[Limit]) -> tuple[MotionCommand, list
 
 
 class SlowNearRed(LimitFilter):
-    """Caps the forward speed near a red ball ahead of the path.
+    """Caps the forward speed near a red ball ahead of the path, braking as late as it can.
 
-    A dodge that begins there then has room to clear the ball, whatever the drive's true
-    speed.
+    A dodge that begins at ``trigger_m`` then has room to clear the ball, whatever the
+    drive's true speed. The cap begins where the body, at the speed last sent, would run on
+    to the trigger before it had shed the speed above the cap (:meth:`brake_at_m`): a drive
+    with more lag brakes sooner, one with less brakes later, and none drives slowly for
+    longer than the run-on needs.
     """
 
     name = "Slow near red balls"
-    reads = (RED_MEMORY,)
+    reads = (RED_MEMORY, SENT, DRIVE_GAINS, RESPONSE_ERROR)
 
-    def __init__(self, avoid: AvoidSettings) -> None:
-        self.avoid = avoid
+    def __init__(self, avoid: AvoidSettings, drive: DriveCalibration | None = None) -> None:
+        """``drive``: the run-on it brakes by (None: none, the cap begins at the lead)."""
+        self.avoid, self.cal = avoid, drive
+
+    def brake_at_m(self, cmd: MotionCommand, values: dict[str, object]) -> float:
+        """How far ahead a red ball begins the cap on ``cmd``, m.
+
+        ``slow_lead_m`` before the dodge's trigger, plus the way the body needs to come
+        down to the cap from the faster of ``cmd`` and the command last sent
+        (``DriveCalibration.brake_m``: the loop's delay, the latency and the response, as
+        learned), at the learned gain.
+        """
+        avoid, cal = self.avoid, self.cal
+        if cal is None:
+            return avoid.trigger_m + avoid.slow_lead_m
+        sent: MotionCommand = values.get(SENT) or STOP  # type: ignore[assignment]
+        gains: tuple[float, float, float] = values.get(DRIVE_GAINS) or (1.0, 1.0, 1.0)  # type: ignore[assignment]
+        full = cal.forward_full_mps * gains[0]
+        return avoid.trigger_m + avoid.slow_lead_m + cal.brake_m(
+            max(0.0, cmd.forward, sent.forward) * full, avoid.slow_forward * full,
+            values.get(RESPONSE_ERROR))
 
     def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
         """The forward speed at most ``slow_forward`` near a red ball ahead."""
         avoid = self.avoid
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
-        if nearest_in(reds, avoid, avoid.slow_band_m, avoid.slow_within_m) is None:
+        if nearest_in(reds, avoid, avoid.slow_band_m, self.brake_at_m(cmd, values)) is None:
             return []
         return [Limit((1.0, 0.0), avoid.slow_forward, self.name)]
 

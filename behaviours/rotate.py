@@ -177,14 +177,19 @@ class RotateRoughAngle(MissionBehaviour):
 
         It ends within the tolerance, and no farther from the aim than one tick of its
         slowest turn: ended at the tolerance's edge, any error of the wheels' model would
-        leave the heading outside it.
+        leave the heading outside it. With ``handoff_deg`` it hands over sooner, at full
+        speed: the approach turns the rest as it drives (the turn, not a stop, between them).
         """
-        remaining = wrap(self.end - self.bb.get(POSE)[2])
+        pose = self.bb.get(POSE)
+        if self.aim is not None and self.index != 0:  # aimed from where the body is now: a
+            self.end = pose[2] + wrap(bearing(pose[:2], self.aim) - pose[2])  # turn that
+        remaining = wrap(self.end - pose[2])  # translates sees the aim's bearing move
         ahead = remaining - self.coast()  # what is left once the body has coasted
         gain = self.bb.get(DRIVE_GAINS)[2]
         tick = self.rate * gain * (0.0 if self.ticked_at is None else self.now - self.ticked_at)
         self.ticked_at = self.now  # one tick's turn at full speed, rad (from the clock)
-        tolerance = min(math.radians(self.rotate.tolerance_deg), SLOWEST * tick)
+        tolerance = max(min(math.radians(self.rotate.tolerance_deg), SLOWEST * tick),
+                        math.radians(self.rotate.handoff_deg))
         finished = abs(ahead) <= tolerance or self.now >= self.deadline
         done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
         done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)

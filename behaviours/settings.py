@@ -49,6 +49,19 @@ class DriveCalibration:
         """
         return self.loop_delay_s + self.latency_s + self.response_s(error)
 
+    def brake_m(self, from_mps: float, to_mps: float, error: object = 0.0,
+                within: float = 0.1) -> float:
+        """How far the body goes, from when its command drops from one speed to another,
+        until its speed is within ``within`` of the drop from the new one, m.
+
+        The same account as ``run_on_s``: the loop's delay and the latency at the old
+        speed, then the response's first-order fall (its time constant in effect).
+        """
+        dead, tau = self.loop_delay_s + self.latency_s, self.response_s(error)
+        drop = max(0.0, from_mps - to_mps)
+        fall_s = tau * math.log(1.0 / within) if drop > 0 else 0.0
+        return dead * from_mps + to_mps * fall_s + drop * tau * (1.0 - within)
+
     def full_speeds(self) -> dict[str, float]:
         """Each axis's speed at full scale, SI: forward and left m/s, turn rad/s."""
         return {"forward": self.forward_full_mps, "left": self.lateral_full_mps,
@@ -191,6 +204,7 @@ class RotateSettings:
     translate_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     sweep_speed: float = field(metadata={"range": (0.0, 1.0)})
+    handoff_deg: float = field(default=0.0, metadata={"range": (0.0, 30.0)})
 
 
 @dataclass(frozen=True)
@@ -245,7 +259,7 @@ class AvoidSettings:
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})
     sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
-    slow_within_m: float = field(metadata={"range": (0.0, 5.0)})
+    slow_lead_m: float = field(metadata={"range": (0.0, 5.0)})
     slow_band_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_forward: float = field(metadata={"range": (0.0, 1.0)})
     keep_off_m: float = field(metadata={"range": (0.0, 1.0)})
@@ -347,6 +361,8 @@ class AlignSettings:
     max_turn: float = field(metadata={"range": (0.0, 1.0)})
     max_lateral: float = field(metadata={"range": (0.0, 1.0)})
     lift_before_s: float = field(metadata={"range": (0.0, 10.0)})
+    square_on_way: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    seen_to_m: float = field(default=0.55, metadata={"range": (0.0, 3.0)})
 
 
 @dataclass(frozen=True)

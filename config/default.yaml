@@ -192,6 +192,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     translate_clear_m: 0.33   # ... only while the line to the aim passes red balls and other planned blue balls this far off (else the approach needs room to dodge), m
     sweep_clear_m: 0.32       # a turn on the spot with a red ball, or a blue one it is not turning to, this near the centre (the corners sweep 0.25, a ball's radius, a margin) steps away from it as it turns, m
     sweep_speed: 0.4          # ... at this command, fraction
+    handoff_deg: 0.0          # a rough turn hands over once its coasted heading is this near the aim: the approach (which turns as it drives) turns the rest while it translates, and the aim is well inside the view (memory.half_fov_deg) (0: it ends within tolerance_deg), deg
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
@@ -238,7 +239,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s
     sweep_clear_m: 0.32       # no turning back on the spot with a red ball this near the centre (the corners reach 0.25), m
-    slow_within_m: 1.3        # a red ball this near ahead ... (filter "Slow near red balls"), m
+    slow_lead_m: 0.15         # a red ball ahead nearer than trigger_m, plus this, plus the way the body needs to come down from the speed sent to slow_forward (the drive's delays and response, DriveCalibration.brake_m) ... (filter "Slow near red balls"), m
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
     keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
@@ -319,6 +320,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     max_turn: 0.4             # largest turn command, fraction
     max_lateral: 0.4          # largest sideways command, fraction
     lift_before_s: 0.8        # the final approach lifts the module this long before it ends, so the release finds it up (release.lift_s: the lift's own time), s
+    square_on_way: 0.5        # nearer than handoff_m it squares up and centres while it closes in, as long as this share of the time left before the green balls leave the view (seen_to_m, the run-on allowed for) would do it at max_turn and max_lateral (else it stops to; 0: always stops), fraction
+    seen_to_m: 0.55           # the green balls stay in the image until their middle is this near (at ±0.30 m aside they leave the ±34° view at 0.45 m), m
   release:                    # Release
     lift_s: 0.8               # the lift's own time to raise the module: the release waits until it has been up this long, s
     push_s: 0.4               # pushing in with the module up, the roller already reversing, s

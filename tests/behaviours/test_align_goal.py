@@ -93,3 +93,46 @@ def test_at_basket_once_the_final_approach_is_driven(board):
     for left, status in ((None, Status.FAILURE), (0.4, Status.FAILURE), (0.0, Status.SUCCESS)):
         board.set(K.FINAL_LEFT, left)
         assert board.tick(at_basket) == (status, MotionCommand())
+
+
+def _home_in(settings, square_on_way: float) -> tuple[list[float], object]:
+    """AlignToGoal drives the simulator's robot in from 1.4 m, 7° skewed and 9 cm off the
+    basket's middle; the true forward speed each tick, and the world at the end."""
+    import math
+
+    from tests.behaviour_harness import Board
+    from tests.sim_wheels import seen, sim_arena
+    b = settings.behaviours
+    align = dataclasses.replace(b.align, square_on_way=square_on_way)
+    world = sim_arena(settings, (), start=(1.45, 0.09, math.pi - math.radians(7.0)))
+    board = Board(wheels=world)
+    node, speeds, frame = AlignToGoal(align, b.drive, b.arena), [], 0
+    while node.status != Status.SUCCESS and board.now < 10.0:
+        board.set(K.OBSERVATION, seen(world, board.now, frame))
+        frame += 1
+        board.tick(node)
+        speeds.append(world.vel[0])
+    assert node.status == Status.SUCCESS
+    return speeds, world
+
+
+def test_the_final_approach_arrives_square_on_the_green_balls_without_a_stop(settings):
+    """Skewed and off the middle inside the hand-off, it squares up and centres while it
+    closes in (the simulator's wheels, its lag): the body never slows below half its speed
+    from the moment it is up to speed to the end of the final approach, and it arrives
+    square and centred on the two green balls. Told to stop for it (square_on_way 0), the
+    same approach stands still to square up."""
+    import math
+
+    from corral.perception.geometry import wrap
+    b = settings.behaviours
+    top = b.align.approach_speed * b.drive.forward_full_mps
+    speeds, world = _home_in(settings, square_on_way=b.align.square_on_way)
+    moving = speeds[next(i for i, v in enumerate(speeds) if v > 0.9 * top):]
+    assert min(moving) > 0.5 * top  # no stop on the way in
+    x, y, yaw = world.pose
+    assert abs(wrap(yaw - math.pi)) <= math.radians(b.align.square_tolerance_deg + 1.0)
+    assert abs(y) <= b.align.centre_tolerance_m + 0.02
+    assert x < 0.45 + b.align.final_range_m  # it reached the basket
+    stopping, _ = _home_in(settings, square_on_way=0.0)
+    assert min(stopping[next(i for i, v in enumerate(stopping) if v > 0.9 * top):]) < 0.1 * top

@@ -141,3 +141,33 @@ def test_a_route_keeps_off_a_blue_ball_it_is_not_going_for(settings):
     assert not near.touched and near.state == "floor" and math.dist((near.x, near.y),
                                                                     (1.5, 0.0)) < 1e-9
     assert math.dist(world.pose[:2], (2.7, 0.0)) <= b.route.fetch_approach_m + 0.15
+
+
+def test_a_pick_up_the_model_is_sure_of_is_driven_on_without_a_look(settings):
+    """A still ball 0.62 m ahead, 3 cm off the middle: the push takes it in (the world's
+    mouth), the model has it inside the mouth by its σ, so the pick-up is sure; Check
+    pick-up then passes in the tick the push ends, and the next leg drives on at once, the
+    body never backing off to look."""
+    from corral.behaviours.held import CheckPickup
+    b = settings.behaviours
+    world = sim_arena(settings, (("blue", 0.45 + 0.62, 0.03),))
+    board = Board(wheels=world)
+    board.plan(targets=((0.62, 0.03),))
+    tb = TrackBlue(0, b.track, b.drive, start=Pose2(0.45, 0, 0), margins=b.margins,
+                   balls=b.balls)
+    check = CheckPickup(b.fetch, b.memory, "Check pick-up 1")
+    steps = py_trees.composites.Sequence("steps", memory=True,
+                                         children=[tb, check, Ahead("next leg")])
+    tree = modelled(b, steps)
+    commands = []
+    frame = 0
+    while board.now < 4.0 and check.status != Status.SUCCESS:
+        board.set(K.OBSERVATION, seen(world, board.now, frame))
+        frame += 1
+        commands.append(board.tick(tree)[1])
+    assert world.balls[0].state == "carried"  # the world's mouth took it in
+    (held,) = board.get(K.HELD)
+    assert held.sure  # by the model: no look needed
+    assert check.feedback_message == "every pick-up seen"
+    assert commands[-1].forward == 1.0  # the next leg drove in the same tick
+    assert all(c.forward >= 0.0 for c in commands)  # never backed off to look

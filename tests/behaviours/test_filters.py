@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from corral.behaviours import blackboard as K
@@ -67,7 +69,7 @@ def test_keep_off_walls_leaves_commands_alone_in_the_open(b):
 
 
 @pytest.mark.parametrize(("red", "capped"), [
-    ((1.0, 0.1), True),    # ahead, near the path: capped
+    ((0.95, 0.1), True),   # ahead, near the path: capped
     ((1.0, 0.5), False),   # beside the path
     ((2.0, 0.0), False),   # too far ahead yet
 ])
@@ -172,3 +174,49 @@ def test_the_wall_gap_widens_with_the_pose_s_sigma_toward_the_wall(b):
     assert b.margins.extra(across, (0.0, 1.0)) == pytest.approx(b.margins.sigmas * 0.05)
     huge = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))  # lost: the cap holds
     assert b.margins.extra(huge) == pytest.approx(b.margins.sigmas * b.margins.cap_m)
+
+
+def _brake_toward_red(settings, response_s: float, latency_s: float) -> tuple[float, float]:
+    """Full ahead at a red ball 2.5 m ahead in the path, through "Slow near red balls", on
+    the simulator's wheels with this lag (the controller calibrated to it): how far ahead
+    the ball was when the cap began, and the true speed where the dodge would trigger."""
+    import dataclasses
+
+    from corral.behaviours.algorithms.lanes import nearest_in
+    from tests.sim_wheels import sim_wheels
+    b = settings.behaviours
+    drive = dataclasses.replace(b.drive, response_time_s=response_s, latency_s=latency_s)
+    world = sim_wheels(settings, response_s=response_s, latency_s=latency_s)
+    slow, red = SlowNearRed(b.avoid, drive), (0.45 + 2.5, 0.1)
+    sent, began, at_trigger, dt = MotionCommand(), None, None, 1 / 30
+    while at_trigger is None:
+        ahead = (red[0] - world.pose[0], red[1] - world.pose[1])
+        values = {K.RED_MEMORY: (ahead,), K.SENT: sent, K.DRIVE_GAINS: (1.0, 1.0, 1.0),
+                  K.RESPONSE_ERROR: 0.0}
+        sent = slow(MotionCommand(forward=1.0), values)
+        if sent.forward < 1.0 and began is None:
+            began = ahead[0]
+        if nearest_in((ahead,), b.avoid, b.avoid.band_m) is not None:  # a dodge begins here
+            at_trigger = world.vel[0]
+        world.step(sent, dt)
+    assert began is not None
+    return began, at_trigger
+
+
+def test_the_braking_point_near_a_red_ball_moves_with_the_wheels_lag(settings):
+    """Lazy wheels (0.45 s, 0.12 s late) begin braking for a red ball ahead farther out than
+    brisk ones (0.15 s, 0.03 s): each where the simulator's wheels, at the speed sent, come
+    down to the capped speed, within a tenth of what they shed, just where the dodge would
+    begin (``avoid.slow_lead_m`` before it), and no sooner."""
+    b = settings.behaviours
+    brisk, lazy = _brake_toward_red(settings, 0.15, 0.03), _brake_toward_red(settings, 0.45, 0.12)
+    shed = (1.0 - b.avoid.slow_forward) * b.drive.forward_full_mps
+    assert lazy[0] > brisk[0] + 0.2  # the braking point moved out with the lag
+    capped = b.avoid.slow_forward * b.drive.forward_full_mps
+    for began, speed in (brisk, lazy):
+        assert speed <= capped + 0.1 * shed
+    lead = dataclasses.replace(b.avoid, slow_lead_m=0.0)  # braking with no lead: the wheels
+    no_lead = dataclasses.replace(settings, behaviours=dataclasses.replace(b, avoid=lead))
+    for lag in ((0.15, 0.03), (0.45, 0.12)):  # are down to the cap, within a tenth and not
+        speed = _brake_toward_red(no_lead, *lag)[1]  # much below: no braking wasted
+        assert capped + 0.02 * shed <= speed <= capped + 0.1 * shed

@@ -190,3 +190,43 @@ def test_a_turn_beside_a_ball_steps_away_as_it_turns(settings):
         board.tick(model)
     assert not world.balls[0].touched  # (turning on the spot, the corner sweeps it)
     assert abs(wrap(world.pose[2] - rot.end)) < math.radians(5.0)
+
+
+def test_a_rough_turn_made_while_translating_ends_facing_the_ball_in_view(settings):
+    """After a push the next ball lies 56° to the left, 1.9 m off: the turn moves the
+    simulator's robot toward it while it turns (translate: all), hands over to the approach
+    at full speed within handoff_deg of it, and ends with the world's ball in the camera's
+    view, nearer than it began and no nearer than the standoff."""
+    from tests.sim_wheels import seen, sim_arena
+    b = settings.behaviours
+    rotate = dataclasses.replace(b.rotate, translate="all", handoff_deg=10.0)
+    world = sim_arena(settings, (("blue", 3.0, 1.2),), start=(1.5, 0.0, -0.3))
+    board = Board(wheels=world)
+    board.plan(targets=((1.0, -1.0), (2.55, 1.2), (3.0, -1.0)), angles=(0.0, 0.0, 0.0, 0.0))
+    board.set(K.TAKEN, (0,))
+    rot, moved, frame = RotateRoughAngle(1, rotate, b.drive, start=(0.45, 0.0, 0.0)), 0.0, 0
+    while rot.status != Status.SUCCESS and board.now < 4.0:
+        board.set(K.OBSERVATION, seen(world, board.now, frame))
+        frame += 1
+        before = tuple(world.pose[:2])
+        board.tick(rot)
+        moved += math.dist(before, world.pose[:2])
+    assert rot.status == Status.SUCCESS and rot.feedback_message == "facing the aim"
+    for _ in range(30):  # it ended for the coast still to come: the wheels run down
+        board.move(MotionCommand())
+        board.now += board.dt
+    x, y, yaw = world.pose
+    off = wrap(math.atan2(1.2 - y, 3.0 - x) - yaw)
+    assert abs(off) <= math.radians(rotate.handoff_deg + 3.0)  # facing it, the rest is the
+    assert moved > 0.15  # approach's; it moved toward the ball on the way round
+    assert rotate.translate_standoff_m - 0.1 < math.dist((x, y), (3.0, 1.2)) < math.dist(
+        (1.5, 0.0), (3.0, 1.2))
+    view = seen(world, board.now, frame)
+    assert len(view.blue) == 1  # the world's ball in the camera's view
+    spot = dataclasses.replace(rotate, translate="none")  # on the spot, it would not move
+    world = sim_arena(settings, (("blue", 3.0, 1.2),), start=(1.5, 0.0, -0.3))
+    board = Board(wheels=world)
+    board.plan(targets=((1.0, -1.0), (2.55, 1.2), (3.0, -1.0)), angles=(0.0, 0.0, 0.0, 0.0))
+    board.set(K.TAKEN, (0,))
+    _turn(board, RotateRoughAngle(1, spot, b.drive, start=(0.45, 0.0, 0.0)))
+    assert math.dist(world.pose[:2], (1.5, 0.0)) < 0.02
