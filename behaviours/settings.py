@@ -51,10 +51,10 @@ class DriveCalibration:
 
     def brake_m(self, from_mps: float, to_mps: float, error: object = 0.0,
                 within: float = 0.1) -> float:
-        """How far the body goes, from when its command drops from one speed to another,
-        until its speed is within ``within`` of the drop from the new one, m.
+        """How far the body goes while a drop of its command to a lower speed takes hold, m.
 
-        The same account as ``run_on_s``: the loop's delay and the latency at the old
+        From the command's drop until the speed is within ``within`` of the drop from the
+        new speed. The same account as ``run_on_s``: the loop's delay and the latency at the old
         speed, then the response's first-order fall (its time constant in effect).
         """
         dead, tau = self.loop_delay_s + self.latency_s, self.response_s(error)

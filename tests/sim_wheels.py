@@ -49,7 +49,8 @@ def sim_arena(settings: Settings, balls: tuple[tuple[str, float, float], ...],
 def seen(world: World, now: float, frame: int, near_m: float = 0.5, far_m: float = 4.0,
          half_fov_deg: float = 34.0):
     """What a plain camera on the world's robot sees now: its balls on the floor in view and
-    the basket's green balls, robot frame, exactly (the test's camera: the model perception's geometry, no noise)."""
+    the basket's green balls, robot frame, exactly (the test's camera: the model
+    perception's geometry, no noise)."""
     import math
 
     from corral.perception.geometry import Pose2
@@ -58,7 +59,8 @@ def seen(world: World, now: float, frame: int, near_m: float = 0.5, far_m: float
     pose = Pose2(*world.pose)
     view: dict[str, list[tuple[float, float]]] = {"blue": [], "red": [], "green": []}
     places = [(b.color, b.x, b.y) for b in world.balls if b.state == "floor"]
-    for colour, x, y in [*places, *(("green", x, y) for x, y in world.scenario.green)]:
+    greens = [("green", x, y) for x, y in world.scenario.green]
+    for colour, x, y in [*places, *greens]:
         rel = pose.relative((x, y))
         if near_m <= rel[0] <= far_m and \
                 abs(math.atan2(rel[1], rel[0])) <= math.radians(half_fov_deg):

@@ -212,5 +212,6 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
 def command_filters(settings: Settings) -> list[CommandFilter]:
     """What adjusts the tree's command on its way to the wheels, in order."""
     parts = settings.behaviours
-    return [SlowNearRed(parts.avoid, parts.drive), KeepOffRed(parts.avoid, parts.arena, parts.drive),
+    return [SlowNearRed(parts.avoid, parts.drive),
+            KeepOffRed(parts.avoid, parts.arena, parts.drive),
             KeepOffWalls(parts.arena, parts.drive, parts.margins, parts.release)]

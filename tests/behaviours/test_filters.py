@@ -213,7 +213,7 @@ def test_the_braking_point_near_a_red_ball_moves_with_the_wheels_lag(settings):
     shed = (1.0 - b.avoid.slow_forward) * b.drive.forward_full_mps
     assert lazy[0] > brisk[0] + 0.2  # the braking point moved out with the lag
     capped = b.avoid.slow_forward * b.drive.forward_full_mps
-    for began, speed in (brisk, lazy):
+    for _, speed in (brisk, lazy):
         assert speed <= capped + 0.1 * shed
     lead = dataclasses.replace(b.avoid, slow_lead_m=0.0)  # braking with no lead: the wheels
     no_lead = dataclasses.replace(settings, behaviours=dataclasses.replace(b, avoid=lead))
