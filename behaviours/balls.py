@@ -37,6 +37,7 @@ from corral.behaviours.blackboard import (
     PLAN,
     POSE,
     POSE_COV,
+    POSE_FIX,
     RED_MEMORY,
     SENT,
     TAKEN,
@@ -60,7 +61,7 @@ class ModelBalls(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/balls`` and ``/perception/red_memory``."""
 
     commands = False  # gathers data: never moves the robot
-    reads = (POSE, POSE_COV, SENT, LANDMARKS, PLAN, TAKEN)
+    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN)
     writes = (BALLS, RED_MEMORY)
 
     def __init__(self, balls: BallSettings, memory: MemorySettings, localise: LocaliseSettings,
@@ -150,6 +151,9 @@ class ModelBalls(MissionBehaviour):
             return Status.SUCCESS
         pose = Pose2(*pose)
         self.model.predict(dt)
+        fix = self.bb.get(POSE_FIX)
+        if fix is not None:  # what the wrong pose placed moves with its correction
+            self.model.carry(*fix, since=now - self.settings.carry_s)
         self.model.touch(pose, dt, mouth_open(self.bb.get(SENT)), now, self.bb.get(POSE_COV))
         if self.obs is not None and self.obs.frame != self.last_frame:
             self.last_frame = self.obs.frame

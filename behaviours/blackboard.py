@@ -56,6 +56,7 @@ POSE_COV = "/mission/pose_cov"
 GAINS_SIGMA = "/mission/drive_gains_sigma"
 RESPONSE_ERROR = "/mission/response_error"
 WHEELS = "/mission/wheels"
+POSE_FIX = "/mission/pose_fix"
 RELEASING = "/mission/releasing"
 LANDMARKS = "/mission/landmarks"
 DRIVE_GAINS = "/mission/drive_gains"
@@ -159,6 +160,9 @@ KEYS: tuple[Key, ...] = (
         "how much slower than calibrated the wheels respond, s: the pose filter learns it;"
         " every brake and coast reads the drive's response and run-on through it"
         " (DriveCalibration.response_s, run_on_s)"),
+    Key(POSE_FIX, "tuple[Pose2, Pose2] | None", ("Localise",), ("ModelBalls",),
+        "this tick's landmark fix: the pose the commands predicted and the pose it was"
+        " corrected to (None: no fix this tick); what was placed by the one moves with it"),
     Key(WHEELS, "Odometry", ("Localise",), ("RotateRoughAngle",),
         "the wheels as every command sent has set them (Localise's odometry: the commands"
         " still on their way, the speed they are at): a coast that begins mid-motion starts"
@@ -173,7 +177,8 @@ KEYS: tuple[Key, ...] = (
         ("BackOut", "Detour", "DetourAllowed", "LaneDodge", "SideOpen"),
         "per stage, what the last dodge left for the next: the side that did not clear, the"
         " side that did and when, whether it backed out"),
-    Key(ROUTE, Route, ("FollowRoute", "ProgressGuard"), ("FollowRoute", "ProgressGuard"),
+    Key(ROUTE, Route, ("FollowRoute", "ProgressGuard"),
+        ("FollowRoute", "ProgressGuard", "SlowNearRed"),
         "the leg being driven: its waypoints still ahead (world frame), its target, how often"
         " it was planned, and where the progress guard saw it stall"),
     Key(HELD, "tuple[Held, ...]", ("CheckPickup", "TrackBlue", "WatchPickups"),
@@ -206,7 +211,7 @@ INITIAL: dict[str, object] = {
     HEADING_CORRECTION: 0.0, TURN_DONE: {}, PUSHING: False, COMMAND: None,
     LINK_HEALTHY: False, SENT: MotionCommand(), WANTED: MotionCommand(), RED_MEMORY: (),
     CLOCK: 0.0, POSE: None, POSE_COV: None, GAINS_SIGMA: None, RESPONSE_ERROR: 0.0,
-    WHEELS: None, RELEASING: False,
+    WHEELS: None, POSE_FIX: None, RELEASING: False,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), MISSING: (), BALLS: (), HOMEWARD: False, DRIVE_MOVES: [],

@@ -21,6 +21,7 @@ from corral.behaviours.blackboard import (
     RED_MEMORY,
     RELEASING,
     RESPONSE_ERROR,
+    ROUTE,
     SENT,
 )
 from corral.behaviours.settings import (
@@ -83,7 +84,7 @@ class SlowNearRed(LimitFilter):
     """
 
     name = "Slow near red balls"
-    reads = (RED_MEMORY, SENT, DRIVE_GAINS, RESPONSE_ERROR)
+    reads = (RED_MEMORY, SENT, DRIVE_GAINS, RESPONSE_ERROR, ROUTE)
 
     def __init__(self, avoid: AvoidSettings, drive: DriveCalibration | None = None) -> None:
         """``drive``: the run-on it brakes by (None: none, the cap begins at the lead)."""
@@ -108,8 +109,15 @@ class SlowNearRed(LimitFilter):
             values.get(RESPONSE_ERROR))
 
     def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
-        """The forward speed at most ``slow_forward`` near a red ball ahead."""
+        """The forward speed at most ``slow_forward`` near a red ball ahead.
+
+        Not on a route (``/mission/route`` with waypoints ahead): it was planned round the
+        red balls with room for the pose's error, and no dodge begins while it is driven.
+        """
         avoid = self.avoid
+        route = values.get(ROUTE)
+        if route is not None and route.points:  # type: ignore[attr-defined]
+            return []
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         if nearest_in(reds, avoid, avoid.slow_band_m, self.brake_at_m(cmd, values)) is None:
             return []

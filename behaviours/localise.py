@@ -28,6 +28,7 @@ from corral.behaviours.blackboard import (
     PLAN,
     POSE,
     POSE_COV,
+    POSE_FIX,
     RESPONSE_ERROR,
     SENT,
     SURVEY,
@@ -50,7 +51,7 @@ class Localise(MissionBehaviour):
     commands = False  # gathers data (or plans): never moves the robot
     reads = (SENT, POSE, SURVEY, LANDMARKS, PLAN, TAKEN)
     writes = (POSE, POSE_COV, LANDMARKS, DRIVE_GAINS, GAINS_SIGMA, YAW_DRIFT, RESPONSE_ERROR,
-              WHEELS)
+              WHEELS, POSE_FIX)
 
     def __init__(self, localise: LocaliseSettings, arena: ArenaSettings, drive: DriveCalibration,
                  name: str = "Localise") -> None:
@@ -100,10 +101,12 @@ class Localise(MissionBehaviour):
         odo = self.odometry(now, sent, response_s=cal.response_s(self.filter.response_error))
         moving_s = dt if self.odometry.acting_moves else 0.0  # what the wheels act on drifts
         self.filter.predict(odo, moving_s, dt, self.odometry.per_response)
-        obs = self.obs
+        obs, predicted = self.obs, self.filter.pose
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
             self.correct(obs)
+        self.bb.set(POSE_FIX, None if self.filter.pose == predicted else
+                    (Pose2(*predicted), Pose2(*self.filter.pose)))
         self.bb.set(POSE, self.filter.pose)
         self.bb.set(POSE_COV, self.filter.cov)
         self.bb.set(DRIVE_GAINS, self.filter.gains)

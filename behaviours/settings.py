@@ -398,6 +398,7 @@ class BallSettings:
     miss_frames: int = field(metadata={"range": (1, 100)})
     red_miss_frames: int = field(metadata={"range": (1, 100)})
     in_sigmas: float = field(metadata={"range": (0.0, 10.0)})
+    carry_s: float = field(default=0.0, metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)

@@ -178,6 +178,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     miss_frames: 8            # a blue ball the camera should see and does not for this many frames is not there, count
     red_miss_frames: 1        # ... a red ball (what Remember red balls did: kept only where the camera cannot see), count
     in_sigmas: 2.0            # a ball taken in counts as seen in when this many σ of its place across the mouth stay inside it, σ
+    carry_s: 1.0              # a landmark fix moves the balls seen this recently with the pose it corrects (they were placed by the pose that erred; what the camera saw was where they lay from the body), s
   safety:
     max_observation_age_s: 0.1  # no frame arrived for this long: stop everything (3 frames at 30 fps), s
     max_latency_s: 0.3        # a frame that arrived this long after its capture is too old to steer by: stop, s

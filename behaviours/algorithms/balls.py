@@ -192,6 +192,21 @@ class BallModel:
             if tr.state == ROLLING and math.hypot(tr.m[2], tr.m[3]) < s.rest_mps:
                 self.rest(tr)
 
+    def carry(self, before: Pose2, after: Pose2, since: float) -> None:
+        """Moves the balls that the pose placed with its correction, ``before`` to ``after``.
+
+        A ball on the floor last seen at or after ``since`` was placed by a pose that erred
+        as ``before`` did: what the camera saw was where it lay from the body, so it keeps
+        that place from the corrected pose (its speed turned with the heading).
+        """
+        c, s_ = math.cos(after[2] - before[2]), math.sin(after[2] - before[2])
+        for tr in self.tracks:
+            if tr.state == IN or tr.seen_at < since:
+                continue
+            x, y = after.apply(before.relative(tr.xy))
+            vx, vy = tr.m[2], tr.m[3]
+            tr.m = np.array([x, y, c * vx - s_ * vy, s_ * vx + c * vy])
+
     def rest(self, tr: Track) -> None:
         """The ball has stopped: velocity 0, known to be 0; its roll teaches the friction."""
         tau = fit_roll_time(tr.rolled)

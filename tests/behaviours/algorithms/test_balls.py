@@ -100,3 +100,20 @@ def test_the_friction_is_learned_from_a_roll_seen_to_its_end(settings):
     assert tr.state == RESTING
     assert abs(m.roll_time_s - world.ROLL_TIME_S) < 0.5 * abs(prior - world.ROLL_TIME_S), \
         m.roll_time_s
+
+
+def test_a_landmark_fix_carries_the_balls_the_erring_pose_placed(settings):
+    """The pose erred 8 cm to the right when a ball just ahead was seen: the ball was placed
+    8 cm right of the world's too. A landmark fix corrects the pose; the ball seen a moment
+    ago moves with it onto the world's ball, where the camera saw it from the body. A ball
+    seen long before the pose went wrong stays where it was seen."""
+    from corral.perception.geometry import Pose2
+    world = sim_arena(settings, (("blue", 1.2, 0.3), ("blue", 3.0, -1.0)))
+    m, R = model(settings), sighting_noise(0.01)
+    true_pose, erring = Pose2(0.6, 0.3, 0.0), Pose2(0.6, 0.22, 0.0)
+    near, far = ((b.x, b.y) for b in world.balls)
+    old = m.new_track("blue", far, R, np.zeros((2, 2)), 0.0)  # seen at the start, right
+    new = m.new_track("blue", erring.apply(true_pose.relative(near)), R, np.zeros((2, 2)), 5.0)
+    assert math.dist(new.xy, near) > 0.07
+    m.carry(erring, true_pose, since=5.0 - settings.behaviours.balls.carry_s)
+    assert math.dist(new.xy, near) < 1e-9 and old.xy == far
