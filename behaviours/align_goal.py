@@ -116,6 +116,12 @@ class AlignToGoal(MissionBehaviour):
             return Status.RUNNING
         left, right = greens[0], greens[-1]
         mid = ((left.x + right.x) / 2, (left.y + right.y) / 2)
+        if mid[0] > align.far_m and align.far_aim == "point":
+            forward, strafe = self.toward_square(left, right)
+            self.drive(forward=forward, left=strafe,
+                       turn=clamp(align.turn_gain * math.atan2(mid[1], mid[0]), align.max_turn))
+            self.feedback_message = "far: toward the square hand-off, facing the basket"
+            return Status.RUNNING
         if mid[0] > align.far_m:
             far = max(greens, key=lambda b: b.range)
             self.drive(forward=align.far_speed,
@@ -136,6 +142,24 @@ class AlignToGoal(MissionBehaviour):
                    turn=turn, left=strafe)
         self.feedback_message = f"square {math.degrees(skew):+.1f}°, centre {mid[1]:+.2f} m"
         return Status.RUNNING
+
+    def toward_square(self, left: Ball, right: Ball) -> tuple[float, float]:
+        """The (forward, left) command toward the square hand-off, robot frame.
+
+        The point ``handoff_m`` out from the green balls' middle along their line's normal:
+        reached facing the middle, the body is square and centred. The way is kept within
+        ``far_within_deg`` of the heading (where the camera sees what is in it), and the
+        larger axis at ``far_speed`` (off the heading the drive is faster).
+        """
+        align = self.align
+        dx, dy = left.x - right.x, left.y - right.y
+        n = math.hypot(dx, dy) or 1.0
+        mx, my = (left.x + right.x) / 2, (left.y + right.y) / 2
+        px, py = mx + align.handoff_m * -dy / n, my + align.handoff_m * dx / n
+        px = max(px, 1e-9)
+        py = clamp(py, px * math.tan(math.radians(align.far_within_deg)))
+        scale = align.far_speed / max(px, abs(py))
+        return px * scale, py * scale
 
     def square_up(self, left: Ball, right: Ball) -> tuple[float, float]:
         """The (turn, left) commands that square up and centre on the two green balls."""

@@ -363,6 +363,8 @@ class AlignSettings:
     lift_before_s: float = field(metadata={"range": (0.0, 10.0)})
     square_on_way: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
     seen_to_m: float = field(default=0.55, metadata={"range": (0.0, 3.0)})
+    far_aim: str = field(default="farther", metadata={"choices": ("farther", "point")})
+    far_within_deg: float = field(default=30.0, metadata={"range": (0.0, 45.0)})
 
 
 @dataclass(frozen=True)
