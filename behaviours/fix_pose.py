@@ -3,7 +3,9 @@
 The gaps to red balls and walls grow with the pose's σ (MarginSettings), up to a cap;
 beyond it a wider gap would shut every way, and driving on would be guessing. So a leg
 whose pose is that unsure, with a red ball or a wall within ``near_m``, first turns on the
-spot toward the basket (its two green balls fix the pose alone) until a fix brings σ down,
+spot toward the basket (its two green balls fix the pose alone), on past it the same way
+round (with the basket out of range it had dithered about its bearing for 11 s: a varied
+robot, arena 11852), until a fix brings σ down,
 or it has turned ``look_deg`` (the angle by the pose, not the time); then the leg goes on
 either way, and the pose must grow by ``again_factor`` before it looks again. In the open,
 an unsure pose costs nothing yet: the leg drives on, and the landmarks it meets fix it.
@@ -39,6 +41,7 @@ class FixPose(MissionBehaviour):
         self.basket = (arena.green_x_m, 0.0)
         self.turned, self.last, self.began = 0.0, 0.0, 0.0  # rad turned, last yaw, when
         self.looking = False
+        self.sense = 1.0  # the look's way round: +1 counter-clockwise
         self.looked_at: float | None = None  # σ when it last gave up looking, m
 
     def needed(self, sigma: float) -> bool:
@@ -55,16 +58,34 @@ class FixPose(MissionBehaviour):
         walls = min(pose.x, arena.length_m - pose.x, half - pose.y, half + pose.y)
         return walls < reach or any(math.hypot(*r) < reach for r in self.bb.get(RED_MEMORY))
 
+    def busy(self) -> bool:
+        """True when a look would not change the plan: what the camera sees now steers.
+
+        A blue ball in view within ``busy_m`` (the approach to it needs no pose), or a green
+        ball in view (the basket's pair fixes the pose by itself).
+        """
+        obs = self.obs
+        return obs is not None and (bool(obs.green) or any(
+            b.range <= self.fix.busy_m for b in obs.blue))
+
     def update(self) -> Status:
         """Turns toward the basket while σ is over ``found_m``; FAILURE when not needed."""
         pose, sigma = self.bb.get(POSE), sigma_max(self.bb.get(POSE_COV))
         near_red = any(math.hypot(*r) < self.fix.clear_m for r in self.bb.get(RED_MEMORY))
+        if self.busy():  # not now, nor again until σ has grown (no look and search in turns)
+            if self.looking or self.needed(sigma):
+                self.looked_at = sigma
+            self.looking = False
+            return Status.FAILURE
         if pose is None or self.bb.get(PUSHING) or near_red or not (
                 self.looking or self.needed(sigma) and self.near(Pose2(*pose))):
             self.looking = False
             return Status.FAILURE
-        if not self.looking:
+        if not self.looking:  # the way round is the basket's, kept: turning toward it
             self.looking, self.turned, self.last, self.began = True, 0.0, pose[2], self.now
+            rel = Pose2(*pose).relative(self.basket)  # each tick, the body dithered about
+            self.sense = math.copysign(1.0, math.atan2(rel[1], rel[0]))  # its bearing
+
         self.turned += abs(wrap(pose[2] - self.last))  # the angle turned, by the pose
         self.last = pose[2]
         look = math.radians(self.fix.look_deg)
@@ -74,7 +95,6 @@ class FixPose(MissionBehaviour):
                 self.looked_at = sigma  # none in view: go on, and do not look again at once
             self.looking = False
             return Status.FAILURE
-        rel = Pose2(*pose).relative(self.basket)
-        self.drive(turn=math.copysign(self.fix.turn_speed, math.atan2(rel[1], rel[0])))
+        self.drive(turn=self.sense * self.fix.turn_speed)
         self.feedback_message = f"σ {sigma:.2f} m: looking for landmarks"
         return Status.RUNNING

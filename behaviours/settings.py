@@ -182,6 +182,7 @@ class FixPoseSettings:
     again_factor: float = field(metadata={"range": (1.0, 10.0)})
     clear_m: float = field(metadata={"range": (0.0, 2.0)})
     near_m: float = field(metadata={"range": (0.0, 5.0)})
+    busy_m: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
 
 
 @dataclass(frozen=True)

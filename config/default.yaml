@@ -149,6 +149,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
     clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
     near_m: 0.5               # it looks only with a red ball or a wall (by the pose) this near the body's front; in the open the leg drives on, m
+    busy_m: 1.0               # ... and never with a blue ball in view this near, nor a green one: the approach steers by what it sees (a look turned it off its ball, which a 400° search then missed), and the green balls fix the pose themselves, m
   memory:                     # the ball model (ModelBalls): where the camera surely sees, how long red balls are kept
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg

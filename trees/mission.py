@@ -58,7 +58,7 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             │   ├── Progress guard home
             │   ├── FollowRoute home
             │   ├── AvoidRed home
-            │   ├── AlignToGoal — square up on the two green balls
+            │   ├── AlignToGoal — square up on the two green balls, on the way in
             │   ├── Back off the basket — too near to see the green balls
             │   └── SearchGoal — never gives up: looks again from farther off
             └── Release
@@ -78,7 +78,8 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
 
     After the tree, in the runner's path to the wheels (never applied to STOP), each a
     limit on the command, all kept at once:
-    Slow near red balls: a red ball near the path ahead caps the forward command
+    Slow near red balls: a red ball near the path ahead caps the forward command, from
+    where the drive's lag brings it down to the cap by a dodge's start (not on a route)
     Keep off red balls: no motion toward a red ball beside the body, with room for the
     drive's run-on
     Keep off the walls: no motion toward a near wall, with room for the run-on and k σ of

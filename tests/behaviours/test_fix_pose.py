@@ -79,3 +79,31 @@ def test_a_look_that_cannot_turn_ends_after_twice_its_time(b, board):
         ticks += 1
     expected = 2 * math.radians(b.fix_pose.look_deg) / b.drive.turn_rate(b.fix_pose.turn_speed)
     assert ticks * board.dt == pytest.approx(expected, abs=2 * board.dt)
+
+
+def test_a_look_keeps_its_way_round_past_the_basket(b):
+    """The basket out of range ahead: the look turns one way, past its bearing, never
+    back and forth about it (it had dithered for 11 s, finding nothing)."""
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (4.5, 0.3, math.pi - 0.05))  # the basket 4.5 m off, just to the right
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    fix, turns = _fix(b), []
+    while (step := board.tick(fix))[0] == Status.RUNNING:
+        turns.append(step[1].turn)
+    assert turns and all(t == turns[0] for t in turns)  # one way round, to look_deg
+
+
+def test_no_look_interrupts_an_approach_to_a_ball_in_view(b, board):
+    """Near a wall with an unsure pose, a blue ball 0.6 m ahead in view: the approach
+    steers by the camera, so no look begins (it turned the robot off its ball); nor does
+    it begin again at once when the ball is under the camera, until the pose grows."""
+    board.set(K.POSE, (3.0, -1.0, 0.0))
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2))
+    fix = _fix(b)
+    board.see(blue=[(0.6, 0.02)])
+    assert board.tick(fix)[0] == Status.FAILURE
+    board.see()  # too near to be seen now: the push's
+    assert board.tick(fix)[0] == Status.FAILURE
+    board.set(K.POSE_COV, _cov(b.fix_pose.lost_m * 2 * b.fix_pose.again_factor * 1.1))
+    assert board.tick(fix)[0] == Status.RUNNING  # grown well past: it looks
