@@ -111,12 +111,13 @@ class SlowNearRed(LimitFilter):
     def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
         """The forward speed at most ``slow_forward`` near a red ball ahead.
 
-        Not on a route (``/mission/route`` with waypoints ahead): it was planned round the
-        red balls with room for the pose's error, and no dodge begins while it is driven.
+        Not on a route (``/mission/route`` with waypoints ahead) unless ``slow_on_routes``:
+        it was planned round the red balls with room for the pose's error, and no dodge
+        begins while it is driven.
         """
         avoid = self.avoid
         route = values.get(ROUTE)
-        if route is not None and route.points:  # type: ignore[attr-defined]
+        if not avoid.slow_on_routes and route is not None and route.points:  # type: ignore[attr-defined]
             return []
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
         if nearest_in(reds, avoid, avoid.slow_band_m, self.brake_at_m(cmd, values)) is None:

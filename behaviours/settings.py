@@ -271,6 +271,7 @@ class AvoidSettings:
     detour_reach_m: float = field(metadata={"range": (0.0, 3.0)})
     detour_speed: float = field(metadata={"range": (0.05, 1.0)})
     detour_corners: int = field(metadata={"range": (1, 20)})
+    slow_on_routes: bool = field(default=False)
 
 
 @dataclass(frozen=True)

@@ -244,6 +244,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     slow_lead_m: 0.15         # a red ball ahead nearer than trigger_m, plus this, plus the way the body needs to come down from the speed sent to slow_forward (the drive's delays and response, DriveCalibration.brake_m) ... (filter "Slow near red balls"), m
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
+    slow_on_routes: false     # ... on a route too (planned round the red balls, it starts no dodge), bool
     keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
     detour_grid_m: 0.05       # boxed in, a dodge plans its detour on a grid of this cell, m
     detour_reach_m: 0.45      # ... to this near the blue ball (home: align.handoff_m from the green balls' middle), m
