@@ -311,7 +311,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     check_speed: 0.6          # ... backing off at this command, fraction
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, head for the farther green ball (far_aim: farther) or ..., m
-    far_aim: farther          # ... move straight toward the square hand-off point, handoff_m out from their middle along its normal, facing the middle (point: arrives square), choice
+    far_aim: point            # ... move straight toward the square hand-off point, handoff_m out from their middle along its normal, facing the middle (point: arrives square), choice
     far_within_deg: 30.0      # ... its way kept this near the heading (the camera sees what is in it; off the heading the drive is faster), deg
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m
     back_band_m: 0.15         # one green ball seen between handoff_m less this and handoff_m: turn only (nearer: back up), m

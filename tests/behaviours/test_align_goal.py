@@ -17,10 +17,23 @@ def test_align_fails_without_green(b, board):
 
 
 def test_align_far_heads_for_the_farther_green_ball(b, board):
-    align = AlignToGoal(b.align, b.drive, b.arena)
+    align = AlignToGoal(dataclasses.replace(b.align, far_aim="farther"), b.drive, b.arena)
     board.see(green=[(2.0, 0.5), (2.4, -0.2)])
     cmd = board.tick(align)[1]
     assert cmd.forward == b.align.far_speed and cmd.turn < 0  # toward the right-hand one
+
+
+def test_align_far_moves_toward_the_square_hand_off_facing_the_middle(b, board):
+    """Far off and seeing the basket's line skewed (its right end farther): the square
+    hand-off point lies handoff_m out along the line's normal, to the right of the middle
+    here, so the body strafes right while it closes in and turns to keep the middle ahead
+    (on the left): moving off the heading, faster than straight ahead, within the view."""
+    align = AlignToGoal(dataclasses.replace(b.align, far_aim="point"), b.drive, b.arena)
+    board.see(green=[(2.0, 0.5), (2.4, -0.2)])
+    cmd = board.tick(align)[1]
+    assert cmd.forward == b.align.far_speed and cmd.left < 0 and cmd.turn > 0
+    import math
+    assert math.degrees(math.atan2(-cmd.left, cmd.forward)) <= b.align.far_within_deg + 1e-6
 
 
 def test_align_squares_up_and_centres(b, board):
@@ -95,7 +108,7 @@ def test_at_basket_once_the_final_approach_is_driven(board):
         assert board.tick(at_basket) == (status, MotionCommand())
 
 
-def _home_in(settings, square_on_way: float) -> tuple[list[float], object]:
+def _home_in(settings, **align_changes) -> tuple[list[float], object]:
     """AlignToGoal drives the simulator's robot in from 1.4 m, 7° skewed and 9 cm off the
     basket's middle; the true forward speed each tick, and the world at the end."""
     import math
@@ -103,7 +116,7 @@ def _home_in(settings, square_on_way: float) -> tuple[list[float], object]:
     from tests.behaviour_harness import Board
     from tests.sim_wheels import seen, sim_arena
     b = settings.behaviours
-    align = dataclasses.replace(b.align, square_on_way=square_on_way)
+    align = dataclasses.replace(b.align, **align_changes)
     world = sim_arena(settings, (), start=(1.45, 0.09, math.pi - math.radians(7.0)))
     board = Board(wheels=world)
     node, speeds, frame = AlignToGoal(align, b.drive, b.arena), [], 0
@@ -120,19 +133,20 @@ def test_the_final_approach_arrives_square_on_the_green_balls_without_a_stop(set
     """Skewed and off the middle inside the hand-off, it squares up and centres while it
     closes in (the simulator's wheels, its lag): the body never slows below half its speed
     from the moment it is up to speed to the end of the final approach, and it arrives
-    square and centred on the two green balls. Told to stop for it (square_on_way 0), the
-    same approach stands still to square up."""
+    square and centred on the two green balls. Told to stop for it (square_on_way 0, and
+    heading for the farther green ball while far), the same approach stands still to
+    square up."""
     import math
 
     from corral.perception.geometry import wrap
     b = settings.behaviours
     top = b.align.approach_speed * b.drive.forward_full_mps
-    speeds, world = _home_in(settings, square_on_way=b.align.square_on_way)
+    speeds, world = _home_in(settings)
     moving = speeds[next(i for i, v in enumerate(speeds) if v > 0.9 * top):]
     assert min(moving) > 0.5 * top  # no stop on the way in
     x, y, yaw = world.pose
     assert abs(wrap(yaw - math.pi)) <= math.radians(b.align.square_tolerance_deg + 1.0)
     assert abs(y) <= b.align.centre_tolerance_m + 0.02
     assert x < 0.45 + b.align.final_range_m  # it reached the basket
-    stopping, _ = _home_in(settings, square_on_way=0.0)
+    stopping, _ = _home_in(settings, square_on_way=0.0, far_aim="farther")
     assert min(stopping[next(i for i, v in enumerate(stopping) if v > 0.9 * top):]) < 0.1 * top
