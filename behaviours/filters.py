@@ -77,10 +77,10 @@ class SlowNearRed(LimitFilter):
     """Caps the forward speed near a red ball ahead of the path, braking as late as it can.
 
     A dodge that begins at ``trigger_m`` then has room to clear the ball, whatever the
-    drive's true speed. The cap begins where the body, at the speed last sent, would run on
-    to the trigger before it had shed the speed above the cap (:meth:`brake_at_m`): a drive
-    with more lag brakes sooner, one with less brakes later, and none drives slowly for
-    longer than the run-on needs.
+    drive's true speed. The cap begins where the body, at the speed wanted or last sent,
+    needs the way left to the trigger to come down to the cap (:meth:`brake_at_m`): a drive
+    with more lag brakes sooner, one with less later, and none drives slowly for longer
+    than its lag needs.
     """
 
     name = "Slow near red balls"

@@ -81,11 +81,10 @@ class FixPose(MissionBehaviour):
                 self.looking or self.needed(sigma) and self.near(Pose2(*pose))):
             self.looking = False
             return Status.FAILURE
-        if not self.looking:  # the way round is the basket's, kept: turning toward it
+        if not self.looking:  # the way round toward the basket, kept for the whole look
             self.looking, self.turned, self.last, self.began = True, 0.0, pose[2], self.now
-            rel = Pose2(*pose).relative(self.basket)  # each tick, the body dithered about
-            self.sense = math.copysign(1.0, math.atan2(rel[1], rel[0]))  # its bearing
-
+            rel = Pose2(*pose).relative(self.basket)  # (chosen each tick, it dithered)
+            self.sense = math.copysign(1.0, math.atan2(rel[1], rel[0]))
         self.turned += abs(wrap(pose[2] - self.last))  # the angle turned, by the pose
         self.last = pose[2]
         look = math.radians(self.fix.look_deg)
