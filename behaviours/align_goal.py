@@ -128,7 +128,7 @@ class AlignToGoal(MissionBehaviour):
                        turn=clamp(align.turn_gain * math.atan2(far.y, far.x), align.max_turn))
             self.feedback_message = "far: head for the farther green ball"
             return Status.RUNNING
-        skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
+        skew = skew_of(left, right)
         square = abs(skew) <= math.radians(align.square_tolerance_deg)
         centred = abs(mid[1]) <= align.centre_tolerance_m
         turn, strafe = self.square_up(left, right)
@@ -164,8 +164,7 @@ class AlignToGoal(MissionBehaviour):
     def square_up(self, left: Ball, right: Ball) -> tuple[float, float]:
         """The (turn, left) commands that square up and centre on the two green balls."""
         align = self.align
-        skew = math.atan2(left.x - right.x, left.y - right.y)  # 0 when square to the basket
-        return (clamp(-align.turn_gain * skew, align.max_turn),
+        return (clamp(-align.turn_gain * skew_of(left, right), align.max_turn),
                 clamp(align.lateral_gain_per_m * (left.y + right.y) / 2, align.max_lateral))
 
     def in_time(self, mid: tuple[float, float], skew: float) -> bool:
@@ -185,6 +184,11 @@ class AlignToGoal(MissionBehaviour):
         strafe_s = settle_s(abs(mid[1]), align.centre_tolerance_m, align.lateral_gain_per_m,
                             align.max_lateral, cal.lateral_full_mps * gains[1])
         return max(turn_s, strafe_s) < left_s
+
+
+def skew_of(left: Ball, right: Ball) -> float:
+    """How far the green balls' line is turned from square to the heading, rad (0: square)."""
+    return math.atan2(left.x - right.x, left.y - right.y)
 
 
 def settle_s(error: float, tolerance: float, gain: float, cap: float, full: float) -> float:
