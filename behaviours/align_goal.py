@@ -90,10 +90,10 @@ class AlignToGoal(MissionBehaviour):
             if len(greens) == 2:  # still in view: the rest of the approach from what is seen,
                 self.final_until = self.final_time((greens[0].x + greens[1].x) / 2)
                 turn, strafe = self.square_up(greens[0], greens[-1])  # kept square on the way
-            left = max(0.0, self.final_until - self.now)
-            self.bb.set(FINAL_LEFT, left)
-            lift = lift_up(self.bb, self.now) if left <= align.lift_before_s else 0.0
-            if left <= 0.0:
+            time_left = max(0.0, self.final_until - self.now)
+            self.bb.set(FINAL_LEFT, time_left)
+            lift = lift_up(self.bb, self.now) if time_left <= align.lift_before_s else 0.0
+            if time_left <= 0.0:
                 self.drive(lift=lift)
                 return Status.SUCCESS
             self.drive(forward=align.approach_speed, turn=turn, left=strafe, lift=lift)

@@ -53,7 +53,8 @@ class BackOff(MissionBehaviour):
         pose = self.bb.get(POSE)
         ball = None if pose is None else self.target(pose)
         reach = math.inf if ball is None else math.hypot(*ball)
-        if reach >= search.back_within_m or reach == 0.0 or self.spent > search.back_max_s:
+        if ball is None or reach >= search.back_within_m or reach == 0.0 or \
+                self.spent > search.back_max_s:
             return Status.FAILURE
         self.drive(forward=-search.back_speed * ball[0] / reach,
                    left=-search.back_speed * ball[1] / reach)

@@ -153,7 +153,8 @@ class ModelBalls(MissionBehaviour):
         self.model.predict(dt)
         fix = self.bb.get(POSE_FIX)
         if fix is not None:  # what the wrong pose placed moves with its correction
-            self.model.carry(*fix, since=now - self.settings.carry_s)
+            before, after = fix
+            self.model.carry(before, after, since=now - self.settings.carry_s)
         self.model.touch(pose, dt, mouth_open(self.bb.get(SENT)), now, self.bb.get(POSE_COV))
         if self.obs is not None and self.obs.frame != self.last_frame:
             self.last_frame = self.obs.frame

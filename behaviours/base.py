@@ -79,8 +79,9 @@ class Odometry:
         cal = self.cal
         self.sent.append((sent_at, (cmd.forward, cmd.left, cmd.turn)))
         while self.sent and self.sent[0][0] <= sent_at - cal.latency_s + 1e-9:
-            self.acting = tuple(0.0 if abs(v) < cal.dead_band else v  # type: ignore[assignment]
-                                for v in self.sent.popleft()[1])
+            forward, left, turn = (0.0 if abs(v) < cal.dead_band else v
+                                   for v in self.sent.popleft()[1])
+            self.acting = (forward, left, turn)
         tau = cal.response_time_s if response_s is None else max(0.0, response_s)
         mean, dmean, self.speed, self.dspeed = respond(self.speed, self.dspeed, self.acting,
                                                        tau, dt)
@@ -129,14 +130,14 @@ def respond(speed: Axes, dspeed: Axes, acting: Axes, tau: float, dt: float
     share = 0.0 if tau <= 0.0 else tau * (1.0 - decay) / dt  # mean of e^(-t/tau) over dt
     dshare = 1.0 / dt if tau <= 0.0 else (1.0 - decay) / dt - decay / tau  # d share / d tau
     dend = 0.0 if tau <= 0.0 else decay * dt / (tau * tau)  # d decay / d tau
-    mean, dmean, end, dnext = [], [], [], []
-    for v, w, c in zip(speed, dspeed, acting, strict=True):
-        gap = v - c
-        mean.append(c + gap * share)
-        dmean.append(w * share + gap * dshare)
-        end.append(c + gap * decay)
-        dnext.append(w * decay + gap * dend)
-    return tuple(mean), tuple(dmean), tuple(end), tuple(dnext)  # type: ignore[return-value]
+    gaps = [v - c for v, c in zip(speed, acting, strict=True)]
+
+    def axes(values: list[float]) -> Axes:
+        return values[0], values[1], values[2]
+    return (axes([c + gap * share for c, gap in zip(acting, gaps, strict=True)]),
+            axes([w * share + gap * dshare for w, gap in zip(dspeed, gaps, strict=True)]),
+            axes([c + gap * decay for c, gap in zip(acting, gaps, strict=True)]),
+            axes([w * decay + gap * dend for w, gap in zip(dspeed, gaps, strict=True)]))
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

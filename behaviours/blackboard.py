@@ -6,7 +6,9 @@ Observation in perception, MotionCommand in transport, Plan in behaviours.algori
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from corral.behaviours.algorithms.balls import BallEstimate
 from corral.behaviours.algorithms.order import Plan
@@ -14,6 +16,9 @@ from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import Route
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
+
+BlackboardValues = Mapping[str, Any]
+"""Some keys' values, by name, as a command filter is given them (each typed in KEYS)."""
 
 EVERY = "every mission behaviour"  # in ``readers``: each behaviour of the tree reads it
 

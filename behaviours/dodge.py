@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TypedDict, Unpack
 
 from py_trees.common import Status
 
@@ -34,13 +35,21 @@ class DodgeMemory:
     backed_out: bool = False  # the last dodge was boxed in and found no detour to drive
 
 
+class MemoryChange(TypedDict, total=False):
+    """The fields of a DodgeMemory that one :meth:`DodgeStep.remember` changes."""
+
+    blocked: float | None
+    cleared: tuple[float, float] | None
+    backed_out: bool
+
+
 
 class DodgeStep(MissionBehaviour):
     """What the dodge's parts share: the stage's DodgeMemory on the blackboard."""
 
     stage = "dodge"
 
-    reads = (DODGES,)
+    reads: tuple[str, ...] = (DODGES,)
 
     def __init__(self, avoid: AvoidSettings, arena: ArenaSettings, tag: str, name: str) -> None:
         super().__init__(name)
@@ -51,7 +60,7 @@ class DodgeStep(MissionBehaviour):
         """This stage's memory of its last dodge."""
         return self.bb.get(DODGES).get(self.tag, DodgeMemory())
 
-    def remember(self, **change: object) -> None:
+    def remember(self, **change: Unpack[MemoryChange]) -> None:
         """Changes this stage's memory (a new dict: the blackboard's value is not mutated)."""
         self.bb.set(DODGES, {**self.bb.get(DODGES),
                              self.tag: dataclasses.replace(self.memory, **change)})
@@ -165,13 +174,15 @@ class Detour(DodgeStep):
         avoid, goal = self.avoid, self.goal_reach_m is not None
         target = target_point(self.obs, goal, self.corridor_m)
         reach = avoid.detour_reach_m if self.goal_reach_m is None else self.goal_reach_m
-        corner = None if target is None or pose is None else \
-            detour(reds, target, reach, avoid, self.arena, Pose2(*pose))
+        if target is None or pose is None:
+            return False
+        pose = Pose2(*pose)
+        corner = detour(reds, target, reach, avoid, self.arena, pose)
         if corner is None:
             return False
         self.profile = self.cal.toward(*corner, avoid.detour_speed)
         self.side = math.copysign(1.0, self.profile[1])
-        self.corner, self.move = Pose2(*pose).apply(corner), corner
+        self.corner, self.move = pose.apply(corner), corner
         speed = math.hypot(*self.cal.motion(*self.profile, 0.0, 1.0)[:2])
         self.limit = self.now - self.since + \
             max(avoid.max_dodge_s, 2.0 * math.hypot(*corner) / speed)

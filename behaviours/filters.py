@@ -23,6 +23,7 @@ from corral.behaviours.blackboard import (
     RESPONSE_ERROR,
     ROUTE,
     SENT,
+    BlackboardValues,
 )
 from corral.behaviours.settings import (
     ArenaSettings,
@@ -49,11 +50,11 @@ class LimitFilter:
     name = ""
     reads: tuple[str, ...] = ()
 
-    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+    def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """The limits on ``cmd``'s (forward, left); ``values`` holds the keys in ``reads``."""
         raise NotImplementedError
 
-    def __call__(self, cmd: MotionCommand, values: dict[str, object]) -> MotionCommand:
+    def __call__(self, cmd: MotionCommand, values: BlackboardValues) -> MotionCommand:
         """``cmd`` within this filter's limits alone."""
         return within(cmd, self.limits(cmd, values))[0]
 
@@ -90,7 +91,7 @@ class SlowNearRed(LimitFilter):
         """``drive``: the run-on it brakes by (None: none, the cap begins at the lead)."""
         self.avoid, self.cal = avoid, drive
 
-    def brake_at_m(self, cmd: MotionCommand, values: dict[str, object]) -> float:
+    def brake_at_m(self, cmd: MotionCommand, values: BlackboardValues) -> float:
         """How far ahead a red ball begins the cap on ``cmd``, m.
 
         ``slow_lead_m`` before the dodge's trigger, plus the way the body needs to come
@@ -101,14 +102,14 @@ class SlowNearRed(LimitFilter):
         avoid, cal = self.avoid, self.cal
         if cal is None:
             return avoid.trigger_m + avoid.slow_lead_m
-        sent: MotionCommand = values.get(SENT) or STOP  # type: ignore[assignment]
-        gains: tuple[float, float, float] = values.get(DRIVE_GAINS) or (1.0, 1.0, 1.0)  # type: ignore[assignment]
+        sent: MotionCommand = values.get(SENT) or STOP
+        gains: tuple[float, float, float] = values.get(DRIVE_GAINS) or (1.0, 1.0, 1.0)
         full = cal.forward_full_mps * gains[0]
         return avoid.trigger_m + avoid.slow_lead_m + cal.brake_m(
             max(0.0, cmd.forward, sent.forward) * full, avoid.slow_forward * full,
             values.get(RESPONSE_ERROR))
 
-    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+    def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """The forward speed at most ``slow_forward`` near a red ball ahead.
 
         Not on a route (``/mission/route`` with waypoints ahead) unless ``slow_on_routes``:
@@ -117,9 +118,9 @@ class SlowNearRed(LimitFilter):
         """
         avoid = self.avoid
         route = values.get(ROUTE)
-        if not avoid.slow_on_routes and route is not None and route.points:  # type: ignore[attr-defined]
+        if not avoid.slow_on_routes and route is not None and route.points:
             return []
-        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()
         if nearest_in(reds, avoid, avoid.slow_band_m, self.brake_at_m(cmd, values)) is None:
             return []
         return [Limit((1.0, 0.0), avoid.slow_forward, self.name)]
@@ -151,9 +152,9 @@ class KeepOffRed(LimitFilter):
         self.avoid, self.cal = avoid, drive
         self.half_length, self.half_width = arena.body_length_m / 2, arena.body_width_m / 2
 
-    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+    def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """No translation toward each red ball near the outline (``keep_off_m`` plus run-on)."""
-        reds: tuple[Point, ...] = values[RED_MEMORY] or ()  # type: ignore[assignment]
+        reds: tuple[Point, ...] = values[RED_MEMORY] or ()
         cal, out = self.cal, []
         run_on_s = 0.0 if cal is None else cal.run_on_s(values.get(RESPONSE_ERROR))
         for px, py in reds:
@@ -194,13 +195,13 @@ class KeepOffWalls(LimitFilter):
         """
         self.arena, self.cal, self.margins, self.release = arena, drive, margins, release
 
-    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+    def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """No motion toward each near wall; inside the margin, a push away (soft)."""
         pose = values[POSE]
         if pose is None:
             return []
         arena, out = self.arena, []
-        pose = Pose2(*pose)  # type: ignore[misc]
+        pose = Pose2(*pose)
         body = corners(pose, arena)
         obs = values.get(OBSERVATION)
         seen = [] if not isinstance(obs, Observation) else [
@@ -214,9 +215,9 @@ class KeepOffWalls(LimitFilter):
             run_on = max(0.0, speed) * run_on_s
             near = gap(wall, body)
             margin = arena.wall_margin_m + (0.0 if self.margins is None else self.margins.extra(
-                values.get(POSE_COV), (nx, ny)))  # type: ignore[arg-type]
+                values.get(POSE_COV), (nx, ny)))
             if k == BASKET_WALL and values.get(RELEASING) and self.release is not None:
-                margin = self.releasing(margin, run_on)
+                margin = self.releasing(self.release, margin, run_on)
             if near >= margin + run_on:
                 continue
             centre_gap = nx * pose.x + ny * pose.y - off
@@ -227,12 +228,12 @@ class KeepOffWalls(LimitFilter):
                 out.append(Limit((-bx, -by), -arena.push_off, self.name, hard=False))
         return out
 
-    def releasing(self, margin: float, run_on: float) -> float:
+    def releasing(self, release: ReleaseSettings, margin: float, run_on: float) -> float:
         """The basket wall's margin while Release pushes in to it.
 
         Release pushes in until the body's front is within ``front_within_m`` by the pose:
         the wall must not take that motion out first, whatever σ adds; never below the
         base margin.
         """
-        reach = self.release.front_within_m - run_on - 0.01  # type: ignore[union-attr]
+        reach = release.front_within_m - run_on - 0.01
         return min(margin, max(self.arena.wall_margin_m, reach))

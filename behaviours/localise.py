@@ -224,7 +224,7 @@ class Localise(MissionBehaviour):
         off. It tries turns of up to ``search_deg`` either way and keeps the one under which
         most matches agree, if at least ``search_min_matches`` spread ones do.
         """
-        localise, best = self.localise, []
+        localise, best = self.localise, list[Pair]()
         seen = sum(b.range <= localise.max_range_m for c in COLORS for b in getattr(obs, c))
         if seen < localise.search_min_matches:
             return best  # too few balls in range for any heading to gather enough

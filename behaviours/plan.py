@@ -5,6 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import IN, BallEstimate
+from corral.behaviours.algorithms.order import Plan as Order
 from corral.behaviours.algorithms.order import PlannerSettings, Routed, make_plan
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import PLAN, SURVEY, SURVEY_FRAMES
@@ -66,7 +67,7 @@ class Plan(MissionBehaviour):
         return Status.SUCCESS
 
 
-def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
+def stage_done(plan: Order | None, stage: int, collected: int, skipped: int) -> bool:
     """True when stage ``stage`` needs no more work.
 
     Stage ``stage`` needs no more work: the plan has fewer stages, or enough balls were
@@ -76,13 +77,13 @@ def stage_done(plan: object, stage: int, collected: int, skipped: int) -> bool:
         collected + skipped >= plan.balls_after(stage)
 
 
-def planned_left(plan: object, start: Pose2, taken: tuple[int, ...]) -> list[Point]:
+def planned_left(plan: Order | None, start: Pose2, taken: tuple[int, ...]) -> list[Point]:
     """The planned balls not taken in yet, where the survey saw them, world frame."""
     return [] if plan is None else [from_frame(t, start[:2], start[2])
                                     for k, t in enumerate(plan.targets) if k not in taken]
 
 
-def planned_target(plan: object, stage: int, start: Pose2, taken: tuple[int, ...] = (),
+def planned_target(plan: Order | None, stage: int, start: Pose2, taken: tuple[int, ...] = (),
                    balls: tuple[BallEstimate, ...] = ()) -> Point | None:
     """Where stage ``stage``'s ball is, world frame, or None.
 

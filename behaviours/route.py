@@ -115,8 +115,8 @@ def steer(cal: DriveCalibration, route: RouteSettings, pose: Pose2, waypoint: Po
 class Leg(MissionBehaviour):
     """What the route's behaviours share: the leg's target and the red balls, world frame."""
 
-    reads = (POSE, RED_MEMORY, LANDMARKS, PLAN, TAKEN, MISSING, ROUTE, BALLS)
-    writes = (ROUTE,)
+    reads: tuple[str, ...] = (POSE, RED_MEMORY, LANDMARKS, PLAN, TAKEN, MISSING, ROUTE, BALLS)
+    writes: tuple[str, ...] = (ROUTE,)
 
     def __init__(self, name: str, leg: int | str, route: RouteSettings, arena: ArenaSettings,
                  align: AlignSettings, fetch: FetchSettings) -> None:
@@ -127,7 +127,7 @@ class Leg(MissionBehaviour):
             self.tag, route.approach_m)
 
     @property
-    def stage(self) -> str:  # type: ignore[override]
+    def stage(self) -> str:  # type: ignore[override]  # by phase: the base has a constant
         """The stage whose time a tick of this leg counts to."""
         return {HOME: "home", FETCH: "search"}.get(self.tag, "approach")
 

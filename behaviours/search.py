@@ -12,6 +12,7 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import BallEstimate
+from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.routes import path_blocked
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
@@ -35,7 +36,7 @@ from corral.behaviours.settings import (
 from corral.perception.geometry import IDENTITY, Point, Pose2, distance, to_frame
 
 
-def believed(plan: object, stage: int, start: Pose2, pose: Pose2,
+def believed(plan: Plan | None, stage: int, start: Pose2, pose: Pose2,
              taken: tuple[int, ...], balls: tuple[BallEstimate, ...] = ()) -> Point | None:
     """Where the pose puts stage ``stage``'s ball (see :func:`planned_target`), robot frame."""
     target = planned_target(plan, stage, start, taken, balls)
@@ -51,8 +52,8 @@ class Search(MissionBehaviour):
 
     stage = "search"
 
-    reads = (PLAN, HEADING_CORRECTION, POSE, TAKEN, BALLS)
-    writes = (HEADING_CORRECTION,)
+    reads: tuple[str, ...] = (PLAN, HEADING_CORRECTION, POSE, TAKEN, BALLS)
+    writes: tuple[str, ...] = (HEADING_CORRECTION,)
 
     def __init__(self, name: str, search: SearchSettings, drive: DriveCalibration,
                  index: int | None, start: Pose2 = IDENTITY) -> None:

@@ -34,14 +34,14 @@ class DriveCalibration:
     response_sigma_s: float = field(default=0.08, metadata={"range": (0.0, 1.0)})
     loop_delay_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
 
-    def response_s(self, error: object = 0.0) -> float:
+    def response_s(self, error: float | None = 0.0) -> float:
         """The wheels' response in effect: as calibrated plus the learned error, at least 0, s.
 
         ``error``: ``/mission/response_error`` (None: not learned yet, 0).
         """
-        return max(0.0, self.response_time_s + float(error or 0.0))  # type: ignore[arg-type]
+        return max(0.0, self.response_time_s + float(error or 0.0))
 
-    def run_on_s(self, error: object = 0.0) -> float:
+    def run_on_s(self, error: float | None = 0.0) -> float:
         """How long the body runs on at its speed after STOP is sent, s.
 
         The loop's own delay, the latency, then the response in effect (``response_s``):
@@ -49,7 +49,7 @@ class DriveCalibration:
         """
         return self.loop_delay_s + self.latency_s + self.response_s(error)
 
-    def brake_m(self, from_mps: float, to_mps: float, error: object = 0.0,
+    def brake_m(self, from_mps: float, to_mps: float, error: float | None = 0.0,
                 within: float = 0.1) -> float:
         """How far the body goes while a drop of its command to a lower speed takes hold, m.
 

@@ -88,14 +88,14 @@ class TrackBlue(MissionBehaviour):
         """Resumes a push that a halt interrupted."""
         left = self.bb.get(PUSH_LEFT)  # a push halted by the guard goes on where it stopped
         self.push_until = None if left is None else self.now + left
-        self.locked: tuple[float, float] | None = None
+        self.locked = None
         self.pushed = self.last_seen = None
         self.blind = [0.0, 0.0, 0.0]
-        self.lining_since: float | None = None  # when lining up before the push began
+        self.lining_since = None  # when lining up before the push began
         self.in_until = None
 
     @property
-    def stage(self) -> str:  # type: ignore[override]
+    def stage(self) -> str:  # type: ignore[override]  # by phase: the base has a constant
         """The push once it has begun, else the approach."""
         return "approach" if self.push_until is None else "push"
 
@@ -196,16 +196,16 @@ class TrackBlue(MissionBehaviour):
             return 0.0
         dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS),
                                      self.cal.response_s(self.bb.get(RESPONSE_ERROR)))
-        self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
+        pushed = self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
         self.blind = [self.blind[0] + abs(dx), self.blind[1] + abs(dy),
-                      self.blind[2] + abs(dyaw) * max(0.0, self.pushed[0])]
+                      self.blind[2] + abs(dyaw) * max(0.0, pushed[0])]
         seen = [b for b in self.obs.blue if b.x <= track.near_m
-                and math.dist(b.xy, self.pushed) <= track.lock_m]
+                and math.dist(b.xy, pushed) <= track.lock_m]
         if seen:  # only the ball being pushed: one farther on would pull the mouth off it
-            self.pushed = self.last_seen = min(seen, key=lambda b: math.dist(b.xy,
-                                                                           self.pushed)).xy
+            pushed = self.pushed = self.last_seen = min(
+                seen, key=lambda b: math.dist(b.xy, pushed)).xy
             self.blind = [0.0, 0.0, 0.0]
-        return clamp(track.lateral_gain_per_m * self.pushed[1], track.max_lateral)
+        return clamp(track.lateral_gain_per_m * pushed[1], track.max_lateral)
 
     def choose(self) -> Ball | None:
         """The ball to steer by: the target, or the one tracked last tick if still near.
@@ -213,11 +213,11 @@ class TrackBlue(MissionBehaviour):
         The target (see :func:`pick_target`), or the ball tracked last tick if it is still
         seen near where it was. Only the current position is used to steer.
         """
-        blues = self.obs.blue
+        blues, locked = self.obs.blue, self.locked
         ahead = [b for b in blues if abs(b.y) <= self.track.corridor_m]
-        if not ahead and self.locked is not None:
-            near = min(blues, key=lambda b: math.dist(b.xy, self.locked), default=None)
-            if near is not None and math.dist(near.xy, self.locked) <= self.track.lock_m:
+        if not ahead and locked is not None:
+            near = min(blues, key=lambda b: math.dist(b.xy, locked), default=None)
+            if near is not None and math.dist(near.xy, locked) <= self.track.lock_m:
                 return near
         return pick_target(blues, self.track.corridor_m)
 
@@ -255,8 +255,11 @@ class TrackBlue(MissionBehaviour):
         self.begin_push(rel, "the push ended with the ball not in: again at the model's ball,")
         return True
 
-    def push_step(self) -> Status:
-        """One tick of the forced push: on, or ended (held by the model's account, or not)."""
+    def push_step(self, push_until: float) -> Status:
+        """One tick of the forced push, due to end at ``push_until``: on, or ended.
+
+        Ended: held by the model's account, or not.
+        """
         track = self.track
         left = self.follow()  # also dead-reckons the pushed ball
         ball = self.model_ball()
@@ -267,7 +270,7 @@ class TrackBlue(MissionBehaviour):
             if ball.state == IN and self.in_until is None:
                 self.in_until = self.now + self.push_time(track.push_past_m)
             taken_in = self.in_until is not None and self.now >= self.in_until
-        if taken_in or self.now >= self.push_until:
+        if taken_in or self.now >= push_until:
             self.bb.set(PUSHING, False)
             self.bb.set(PUSH_LEFT, None)
             self.push_until = self.in_until = None
@@ -285,7 +288,7 @@ class TrackBlue(MissionBehaviour):
             done = stage_done(self.bb.get(PLAN), self.index, collected, self.bb.get(SKIPPED))
             return Status.SUCCESS if done else Status.RUNNING
         self.bb.set(PUSHING, True)  # a halt resumes with the time the rest should take
-        self.bb.set(PUSH_LEFT, self.push_until - self.now if self.pushed is None else
+        self.bb.set(PUSH_LEFT, push_until - self.now if self.pushed is None else
                     self.push_time(self.pushed[0] - track.mouth_x_m + track.push_past_m))
         off = ball is not None and self.pushed is not None and \
             abs(self.pushed[1]) > track.band_near_m  # not yet on the mouth: creep, strafing
@@ -296,7 +299,7 @@ class TrackBlue(MissionBehaviour):
         """Approaches the target ball with sideways corrections, then pushes it in."""
         track = self.track
         if self.push_until is not None:
-            return self.push_step()
+            return self.push_step(self.push_until)
         ball = self.choose()
         if ball is None:
             self.locked = None

@@ -55,6 +55,13 @@ class Fit:
 TIGHTER = ((5, 1.0), (3, 2.5), (1, 5.0), (0, 10.0))  # (hue margin, quantile) tried in turn
 
 
+def with_ranges(settings: DetectorSettings, ranges: dict[str, HsvRange]) -> DetectorSettings:
+    """``settings`` with the colour ranges in ``ranges`` put in place of its own."""
+    return dataclasses.replace(settings, blue=ranges.get("blue", settings.blue),
+                               red=ranges.get("red", settings.red),
+                               green=ranges.get("green", settings.green))
+
+
 class CalibrationError(ValueError):
     """A recording the calibration cannot use; the message is one line."""
 
@@ -304,13 +311,13 @@ def calibrate(frames: Iterable[Frame], settings: DetectorSettings, camera: Camer
         if not todo:
             break
         trial = dataclasses.replace(fit, hue_margin=margin, quantile=quantile)
-        ranges = _ranges({c: pixels[c] for c in todo}, dataclasses.replace(settings, **chosen),
+        ranges = _ranges({c: pixels[c] for c in todo}, with_ranges(settings, chosen),
                          trial)
         usable = {c: r for c, r in ranges.items() if isinstance(r, HsvRange)}
         why.update({c: r for c, r in ranges.items() if isinstance(r, str)})
         if not usable:
             continue
-        seen = detections(kept, dataclasses.replace(settings, **chosen, **usable), camera)
+        seen = detections(kept, with_ranges(settings, {**chosen, **usable}), camera)
         for c, r in usable.items():
             missed, confused = (sum(n) for n in zip(*(disagreements(f, d, c) for f, d in zip(
                 found_each, seen, strict=True)), strict=True))
@@ -325,7 +332,7 @@ def calibrate(frames: Iterable[Frame], settings: DetectorSettings, camera: Camer
         c = refused[0]
         raise CalibrationError(f"{c}: no range fits: {why.get(c, 'no margin fits')}; "
                                "nothing was written")
-    new = dataclasses.replace(settings, **chosen)
+    new = with_ranges(settings, chosen)
     fitted = tuple(c for c in COLORS if pixels[c])
     fitted_camera = camera if mount.frames >= fit.min_floor_frames else None
     return Calibration(old, new, counted, len(kept), fitted, mount, fitted_camera,

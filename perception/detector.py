@@ -44,8 +44,8 @@ class HsvRange:
         hi = (self.s_max, self.v_max)
         if self.h_min <= self.h_max:
             return cv2.inRange(hsv, (self.h_min, *lo), (self.h_max, *hi))
-        return cv2.inRange(hsv, (self.h_min, *lo), (180, *hi)) | cv2.inRange(
-            hsv, (0, *lo), (self.h_max, *hi))
+        return cv2.bitwise_or(cv2.inRange(hsv, (self.h_min, *lo), (180, *hi)),
+                              cv2.inRange(hsv, (0, *lo), (self.h_max, *hi)))
 
 
 @dataclass(frozen=True)
@@ -317,9 +317,9 @@ class Detector:
         # a plane's inverse depth is affine in the pixel: its centre's equals the sides' mean
         expected = float(1 / sphere[0] - (1 / sphere[1:]).mean())
         seen = self.depths_along(frame, rays, sphere, hw)
-        if any(z is None or z <= 0 for z in seen) or expected <= 0:
+        inverse = [0.0 if z is None or z <= 0 else 1 / z for z in seen]
+        if not all(inverse) or expected <= 0:
             return None
-        inverse = [1 / z for z in seen]  # type: ignore[operator]
         return (inverse[0] - sum(inverse[1:]) / 4) / expected
 
     def round_enough(self, frame: Frame, blob: Blob, centre: np.ndarray) -> bool:

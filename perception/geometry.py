@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple, overload
 
 import numpy as np
 
@@ -63,8 +63,12 @@ def segment_distance(p: Point, a: Point, b: Point) -> float:
     return abs(segment_offset(p, a, b)[1])
 
 
-def rotate(p: Point, yaw: float) -> Point:
-    """Vector ``p`` turned by ``yaw`` counter-clockwise (works on numpy arrays too)."""
+@overload
+def rotate(p: Point, yaw: float) -> Point: ...
+@overload
+def rotate(p: tuple[np.ndarray, np.ndarray], yaw: float) -> tuple[np.ndarray, np.ndarray]: ...
+def rotate(p: Any, yaw: float) -> Any:
+    """Vector ``p`` turned by ``yaw`` counter-clockwise (each part may be a numpy array)."""
     c, s = math.cos(yaw), math.sin(yaw)
     return (c * p[0] - s * p[1], s * p[0] + c * p[1])
 

@@ -40,11 +40,12 @@ class StreamSpec:
     depth_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
-def _rs_intrinsics(rs: object, intr: Intrinsics) -> object:
-    i = rs.intrinsics()  # type: ignore[attr-defined]
+def _rs_intrinsics(rs: Any, intr: Intrinsics) -> Any:
+    """``intr`` as pyrealsense2's intrinsics (``rs``: the module, imported by the caller)."""
+    i = rs.intrinsics()
     i.width, i.height = intr.width, intr.height
     i.fx, i.fy, i.ppx, i.ppy = intr.fx, intr.fy, intr.cx, intr.cy
-    i.model = rs.distortion.none  # type: ignore[attr-defined]
+    i.model = rs.distortion.none
     i.coeffs = [0.0] * 5
     return i
 
@@ -163,6 +164,7 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
     Write a ROS 1 ``.bag`` that librealsense plays back; uncompressed, because its
     reader fails on LZ4 chunks written by rosbags and crashes on BZ2.
     """
+    from rosbags.interfaces import Connection
     from rosbags.rosbag1 import Writer
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
@@ -171,7 +173,7 @@ def write_bag(path: str | Path, frames: Iterable[Pair], spec: StreamSpec,
     T = ts.types  # noqa: N806
     path = Path(path)
     path.unlink(missing_ok=True)
-    conns: dict[str, object] = {}
+    conns: dict[str, Connection] = {}
     with Writer(path) as writer:
         def put(topic: str, msgtype: str, msg: object, t_ns: int, extra: bytes = b"") -> None:
             if topic not in conns:

@@ -148,7 +148,8 @@ class SimCamera:
                                       seed=scenario.seed)
         mount = self.mounting(rounded=True)
         scene = self.scene()
-        color, depth = self._renderer.render(tuple(self.world.pose), scene, self.rng, mount)
+        x, y, yaw = self.world.pose
+        color, depth = self._renderer.render((x, y, yaw), scene, self.rng, mount)
         self._blur(color, scene, mount)
         self._paint_false_blobs(color)
         return Frame(color=color, depth=depth, intrinsics=self.camera.intrinsics,
@@ -308,7 +309,7 @@ class SimCamera:
         # robot → optical, as plain floats: a handful of balls per tick
         rot = camera_rotation(mount.pitch_rad, mount.roll_rad).tolist()
         off = (mount.forward_m, mount.left_m, mount.height_m)
-        seen = []
+        seen: list[list] = []
         for ball, n in zip(scene, noise, strict=True):
             dx, dy = ball.x - x, ball.y - y
             radius = BALL_RADIUS_M if ball.radius is None else ball.radius

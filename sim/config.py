@@ -71,7 +71,7 @@ class WorldRange:
         # the latency's range as drawn must stay a range
         values["camera_latency_max_s"] = max(values["camera_latency_min_s"],
                                              values["camera_latency_max_s"])
-        return WorldProfile(**values)  # type: ignore[arg-type]
+        return WorldProfile(**values)  # type: ignore[arg-type]  # each drawn as its field's type
 
 
 @dataclass(frozen=True)

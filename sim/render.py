@@ -90,7 +90,7 @@ class RenderNoise:
 
 def hsv_to_bgr(hsv: tuple[int, int, int]) -> np.ndarray:
     """An OpenCV HSV colour as a BGR pixel."""
-    pixel = np.uint8([[list(hsv)]])
+    pixel = np.array([[list(hsv)]], np.uint8)
     return cv2.cvtColor(pixel, cv2.COLOR_HSV2BGR)[0, 0].astype(np.float32)
 
 
@@ -174,7 +174,7 @@ class Renderer:
 
     @staticmethod
     def _flat(bgr: tuple[int, int, int], noise: np.ndarray) -> np.ndarray:
-        return np.clip(np.float32(bgr) + noise, 0, 255).astype(np.uint8)
+        return np.clip(np.asarray(bgr, np.float32) + noise, 0, 255).astype(np.uint8)
 
     def _noisy_color(self, base: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         noisy = base + rng.normal(0, self.noise.color_sigma, base.shape)

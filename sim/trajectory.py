@@ -70,9 +70,9 @@ def _draw_arena(canvas: _Canvas, world: World) -> None:
         cv2.circle(img, px(b.x, b.y), r, BGR[b.color], 1, cv2.LINE_AA)
     for g in scenario.green:
         cv2.circle(img, px(*g), r, BGR["green"], -1, cv2.LINE_AA)
-    for b in world.balls:  # where each ball ended (on the floor)
-        if b.state == "floor":
-            cv2.circle(img, px(b.x, b.y), r, BGR[b.color], -1, cv2.LINE_AA)
+    for ball in world.balls:  # where each ball ended (on the floor)
+        if ball.state == "floor":
+            cv2.circle(img, px(ball.x, ball.y), r, BGR[ball.color], -1, cv2.LINE_AA)
 
 
 def _draw_plan(canvas: _Canvas, start: tuple[float, float],

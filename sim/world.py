@@ -68,7 +68,8 @@ class World:
     def __post_init__(self) -> None:
         self.pose = list(self.scenario.start)
         self.balls = [SimBall(b.color, b.x, b.y) for b in self.scenario.balls]
-        self.path = [(0.0, *self.pose)]
+        x, y, yaw = self.pose
+        self.path = [(0.0, x, y, yaw)]
 
     # -- what the summary counts ---------------------------------------------------------
     def count(self, color: str, state: str) -> int:
@@ -132,7 +133,8 @@ class World:
         self._roll(dt)
         self._balls(cmd, dt)
         self._release(cmd)
-        self.path.append((self.time, *self.pose))
+        x, y, yaw = self.pose
+        self.path.append((self.time, x, y, yaw))
 
     def corners(self, pose: Pose2) -> list[tuple[float, float]]:
         """The body's four corners at ``pose``, world frame."""

@@ -6,8 +6,10 @@ The robot frame is REP 103 (forward, left, counter-clockwise); the myRIO's own c
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
+import socket
 import struct
 from dataclasses import dataclass, field
 
@@ -56,16 +58,19 @@ class FrameMap:
     lift_sign: int = field(metadata={"choices": (-1, 1)})
 
     def __post_init__(self) -> None:
-        slots = tuple((getattr(self, f"{c}_index"), getattr(self, f"{c}_sign"))
-                      for c in CHANNELS)
-        indices = [index for index, _ in slots]
+        indices = [index for index, _ in self.slots()]
         if len(set(indices)) != len(indices):
             raise ValueError(f"expected five different indices, got {indices}")
-        object.__setattr__(self, "_slots", slots)  # derived once; not a field
 
     def slots(self) -> tuple[tuple[int, int], ...]:
         """(index, sign) of forward, left, turn, roller and lift, in that order."""
         return self._slots
+
+    @functools.cached_property
+    def _slots(self) -> tuple[tuple[int, int], ...]:
+        """Derived once, on first use (cached in the instance, not a field)."""
+        return tuple((getattr(self, f"{c}_index"), getattr(self, f"{c}_sign"))
+                     for c in CHANNELS)
 
 
 def _clamp(v: float) -> float:
@@ -101,11 +106,11 @@ def raw_values(data: bytes) -> list[float]:
     return list(_STRUCT.unpack(data))
 
 
-def recv_frame(sock: object) -> bytes | None:
+def recv_frame(sock: socket.socket) -> bytes | None:
     """Read exactly one frame from a connected socket; None when the peer closed."""
     buf = bytearray()
     while len(buf) < FRAME_BYTES:
-        chunk = sock.recv(FRAME_BYTES - len(buf))  # type: ignore[attr-defined]
+        chunk = sock.recv(FRAME_BYTES - len(buf))
         if not chunk:
             return None
         buf += chunk

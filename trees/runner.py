@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Sequence
-from typing import Protocol, TextIO
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, Protocol, TextIO
 
 import py_trees
 from py_trees.common import Access, Status
@@ -39,8 +39,10 @@ from corral.behaviours.blackboard import (
     SENT,
     WANTED,
     YAW_DRIFT,
+    BlackboardValues,
 )
 from corral.behaviours.filters import within
+from corral.perception.geometry import Point
 from corral.perception.observation import Observation
 from corral.transport.codec import STOP, MotionCommand
 from corral.trees.logs.ticklog import TICK_SCHEMA, command_json, confirmed_json, observation_json
@@ -69,9 +71,13 @@ class CommandFilter(Protocol):
     """
 
     name: str
-    reads: tuple[str, ...]  # blackboard keys it needs
 
-    def limits(self, cmd: MotionCommand, values: dict[str, object]) -> list[Limit]:
+    @property
+    def reads(self) -> tuple[str, ...]:
+        """The blackboard keys it needs (read-only, so a filter may name any number)."""
+        ...
+
+    def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """The limits on ``cmd``; ``values`` holds the keys named in ``reads``."""
         ...
 
@@ -125,7 +131,7 @@ class Runner:
         self.nodes = list(root.iterate())  # the tree's shape never changes during a run
         self.paths = node_paths(root)
         self.statuses = [node.status for node in self.nodes]
-        self.record: dict[str, object] = {}  # the last tick's, as logged
+        self.record: dict[str, Any] = {}  # the last tick's, as logged (JSON)
         self.last_obs: Observation | None = None
         self.last_filtered: tuple[str, ...] = ()  # the filters that changed the last command
         self.bb = py_trees.blackboard.Client(name="Runner")
@@ -159,10 +165,10 @@ class Runner:
         """
         return stage_of(self.running_nodes()[-1])
 
-    def mission_state(self) -> dict[str, object]:
+    def mission_state(self) -> dict[str, Any]:
         """What the mission holds and drives, as the logs show it (world frame, m)."""
-        def places(points: object) -> list[list[float]]:
-            return [[round(x, 3), round(y, 3)] for x, y in points]  # type: ignore[attr-defined]
+        def places(points: Iterable[Point]) -> list[list[float]]:
+            return [[round(x, 3), round(y, 3)] for x, y in points]
         route = self.watch.get(ROUTE)
         held = [{"at": round(h.at, 3), "place": places([h.place])[0], "sure": h.sure}
                 for h in self.watch.get(HELD)]
@@ -222,7 +228,7 @@ class Runner:
         return out
 
     def make_record(self, now: float, obs: Observation | None, wanted: MotionCommand,
-                    cmd: MotionCommand) -> dict[str, object]:
+                    cmd: MotionCommand) -> dict[str, Any]:
         """The tick as the logs carry it (schema corral.tick/1, docs/contracts.md)."""
         nodes = self.running_nodes()
         fresh, self.last_obs = obs is not self.last_obs, obs

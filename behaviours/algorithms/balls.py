@@ -118,6 +118,11 @@ def sighting_noise(sigma_m: float) -> np.ndarray:
     return np.eye(2) * sigma_m * sigma_m
 
 
+def _cov2(cov: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
+    """A 2 × 2 covariance as the blackboard's nested tuple."""
+    return ((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1])))
+
+
 def pose_share(pose: Pose2, pose_cov: tuple[tuple[float, ...], ...] | None,
                rel: Point) -> np.ndarray:
     """The pose's covariance carried to a point ``rel`` (robot frame) it places: 2×2, world."""
@@ -353,8 +358,7 @@ class BallModel:
         """Every track as the blackboard holds it."""
         return tuple(BallEstimate(
             tr.id, tr.colour, float(tr.m[0]), float(tr.m[1]), float(tr.m[2]), float(tr.m[3]),
-            tuple(tuple(float(v) for v in row)  # type: ignore[misc]
-                  for row in tr.cov(self.s.frames_floor_m)),
+            _cov2(tr.cov(self.s.frames_floor_m)),
             tr.state, tr.seen_at, tr.frames, tr.moved_at, tr.target, tr.in_at, tr.in_doubt_m,
             self.roll_time_s)
             for tr in self.tracks)

@@ -355,8 +355,8 @@ def coupling(moves: list[Move], samples: list[tuple[float, Pose2]], rest_s: floa
     shows.
     """
     means = mean_shares(moves, samples, rest_s, full)
-    return tuple(tuple(0.0 if means[axis] is None else means[axis][a] for a in AXES)
-                 for axis in AXES)
+    rows = [means[axis] or dict.fromkeys(AXES, 0.0) for axis in AXES]
+    return tuple((row[AXES[0]], row[AXES[1]], row[AXES[2]]) for row in rows)
 
 
 def _fit_response(courses: list[tuple[np.ndarray, np.ndarray, float, float, float]],

@@ -34,7 +34,7 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast, get_args
 
 import numpy as np
 
@@ -42,13 +42,21 @@ from corral.perception.geometry import Point, bearing, distance, segment_offset,
 from corral.perception.observation import Observation
 
 Mode = Literal["optimal", "occluded", "greedy"]
+PlannerMode = Literal["optimal", "greedy"]  # the modes a user may ask for
+
+
+def planner_mode(name: str) -> PlannerMode:
+    """``name`` as a planner mode a user may ask for; ValueError for any other."""
+    if name not in get_args(PlannerMode):
+        raise ValueError(f"expected a planner mode (optimal or greedy), got {name!r}")
+    return cast(PlannerMode, name)  # checked against the Literal's values just above
 
 
 @dataclass(frozen=True)
 class PlannerSettings:
     """Weights of the cost model and rules of the plan (config key ``planner``)."""
 
-    mode: Literal["optimal", "greedy"]
+    mode: PlannerMode
     expected_blue: int = field(metadata={"range": (1, 12)})
     straight_speed_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_rate_deg_s: float = field(metadata={"range": (0.1, 720.0)})
@@ -245,8 +253,8 @@ def dynamic_program(model: CostModel) -> tuple[float, list[int]]:
     final = value[model.full] + turn[:, :, home].T + model.leg[:n, home][:, None]
     final = final + np.array([model.turn(heads[j, home], model.yaw_final) for j in range(n)])[
         :, None]
-    j, i = np.unravel_index(int(np.argmin(final)), final.shape)
-    return float(final[j, i]), _backtrack(model, value, turn, model.full, int(j), int(i))
+    j, i = (int(k) for k in np.unravel_index(int(np.argmin(final)), final.shape))
+    return float(final[j, i]), _backtrack(model, value, turn, model.full, j, i)
 
 
 def _backtrack(model: CostModel, value: np.ndarray, turn: np.ndarray, mask: int, j: int,

@@ -127,8 +127,8 @@ class PoseFilter:
     @property
     def gains_sigma(self) -> tuple[float, float, float]:
         """How unsure the filter is of each gain, σ (factor)."""
-        return tuple(math.sqrt(max(0.0, float(self.P[i, i])))  # type: ignore[return-value]
-                     for i in (GF, GL, GT))
+        forward, left, turn = (math.sqrt(max(0.0, float(self.P[i, i]))) for i in (GF, GL, GT))
+        return forward, left, turn
 
     @property
     def response_error(self) -> float:

@@ -12,10 +12,13 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from corral.trees.cli.options import WORLD_HELP, add_config, add_ray, settings_from, with_overrides
 from corral.trees.settings import SettingsError
+
+if TYPE_CHECKING:
+    from corral.behaviours.algorithms.order import PlannerMode
 
 DEFAULTS = {"count": 20, "seed": 0, "planner": "optimal", "perception": "model"}
 FROM_RUNS = ("count", "scenarios", "seed", "planner", "perception", "world")  # --compare's
@@ -108,10 +111,11 @@ def _earlier(args: argparse.Namespace) -> dict[str, list[dict[str, Any]]]:
 
 
 def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any]]] | None
-                 ) -> tuple[Any, list[Any], list[str]]:
+                 ) -> tuple[Any, list[Any], list[PlannerMode]]:
     """The settings, arenas and planners: the options', or those of ``--compare``'s runs."""
     import dataclasses
 
+    from corral.behaviours.algorithms.order import planner_mode
     from corral.trees.tools.bench import scenarios_from
 
     if earlier is None:
@@ -121,7 +125,8 @@ def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any
         if args.count < 1:
             raise SettingsError("bench: --count takes a whole number of at least 1")
         settings = with_overrides(settings_from(args), args)
-        planners = ["optimal", "greedy"] if args.planner == "both" else [args.planner]
+        planners = [planner_mode(args.planner)] if args.planner != "both" else \
+            [planner_mode("optimal"), planner_mode("greedy")]
         return settings, scenarios_from(args.count, args.seed, args.scenarios), planners
     from corral.sim.config import WorldProfile
     from corral.trees.tools.failures import arena_of
@@ -133,7 +138,7 @@ def _what_to_run(args: argparse.Namespace, earlier: dict[str, list[dict[str, Any
     if first["world"] == "fitted":  # a world file: its profile came with each run
         sim = dataclasses.replace(sim, worlds=dataclasses.replace(
             sim.worlds, fitted=WorldProfile(**first["profile"])))
-    planners = list(earlier)
+    planners = [planner_mode(name) for name in earlier]
     return dataclasses.replace(settings, sim=sim), \
         [arena_of(r) for r in earlier[planners[0]]], planners
 

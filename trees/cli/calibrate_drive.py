@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from corral.trees.cli.options import (
     WORLD_HELP,
@@ -15,6 +16,9 @@ from corral.trees.cli.options import (
     with_overrides,
 )
 from corral.trees.settings import Settings, SettingsError
+
+if TYPE_CHECKING:
+    from corral.trees.tools.calibrate_drive import CalibrateDriveRun
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -72,7 +76,8 @@ def handle(args: argparse.Namespace) -> int:
     return 0
 
 
-def _calibrate_drive_on_robot(settings: Settings, args: argparse.Namespace) -> object:
+def _calibrate_drive_on_robot(settings: Settings, args: argparse.Namespace
+                              ) -> CalibrateDriveRun:
     import time
 
     from corral.perception.feed import FrameFeed

@@ -150,7 +150,7 @@ def tick_view(runner: Runner, balls: Sequence[ArenaBall],
                     balls=balls, true_pose=None if true_pose is None else (
                         float(true_pose[0]), float(true_pose[1]), float(true_pose[2])),
                     pose_cov=runner.watch.get(POSE_COV),
-                    mission=runner.record.get("mission") or runner.mission_state(),  # type: ignore[arg-type]
+                    mission=runner.record.get("mission") or runner.mission_state(),
                     record=runner.record)
 
 

@@ -103,8 +103,9 @@ def picture(path: Path, at_s: float, length: float = 5.0, width: float = 3.0) ->
     """One moment of a run.mcap, at ``at_s`` seconds, as an image."""
     m = moment(path, at_s)
     top = _top_view(m, length, width)
-    if "/camera/image" in m:
-        cam = cv2.imdecode(np.frombuffer(m["/camera/image"].data, np.uint8), cv2.IMREAD_COLOR)
+    cam = None if "/camera/image" not in m else \
+        cv2.imdecode(np.frombuffer(m["/camera/image"].data, np.uint8), cv2.IMREAD_COLOR)
+    if cam is not None:
         for circle in getattr(m.get("/camera/detections"), "circles", ()):
             cv2.circle(cam, (int(circle.position.x), int(circle.position.y)),
                        max(3, int(circle.diameter / 2)), _color_of(circle.outline_color), 2,

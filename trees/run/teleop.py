@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from typing import Literal, TextIO
 
 import foxglove
-from foxglove.websocket import Capability, Client, ClientChannel, ServerListener, WebSocketServer
+from foxglove.websocket import Capability, Client, ServerListener, WebSocketServer
 
 from corral.behaviours.blackboard import INITIAL
 from corral.transport.client import MyRioClient
@@ -151,7 +151,7 @@ def _kitty_event(params: str) -> tuple[str, Event]:
     mods, _, kind = (fields[1] if len(fields) > 1 else "1").partition(":")
     ctrl = (int(mods or 1) - 1) & 4
     key = "\x03" if ctrl and code in (ord("c"), ord("C")) else chr(code)
-    event: Event = {"2": "repeat", "3": "release"}.get(kind, "press")  # type: ignore[assignment]
+    event: Event = "repeat" if kind == "2" else "release" if kind == "3" else "press"
     return key, event
 
 
@@ -191,8 +191,7 @@ class TeleopPanel(ServerListener):
         self.messages = 0
         self.received = threading.Event()  # set on each command taken (for watchers)
 
-    def on_message_data(self, client: Client, client_channel: ClientChannel,
-                        data: bytes) -> None:
+    def on_message_data(self, client: Client, client_channel_id: int, data: bytes) -> None:
         """A Twist from the panel counts as a key press; anything else is ignored."""
         cmd = twist_command(data, self.speed)
         if cmd is not None:
@@ -315,7 +314,7 @@ def run(client: MyRioClient, fmap: FrameMap, tick_hz: float, speed: float,
     server = None if panel is None else serve_panel(dead_man, speed, *panel)
     out.write("w/s forward/back, a/d left/right, q/e turn left/right, space STOP, "
               "Esc quits\r\n")
-    if server is not None:
+    if server is not None and panel is not None:
         out.write(f"Foxglove Teleop panel: ws://{panel[0]}:{server.port} (publish rate at "
                   "least 5 Hz; its speeds are fractions of full scale)\r\n")
     kitty = False

@@ -17,17 +17,21 @@ import time
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import cv2
 import numpy as np
 
+from corral.behaviours.algorithms.order import PlannerMode
 from corral.behaviours.base import STAGES
 from corral.sim.config import SimSettings
 from corral.sim.oracle import envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, generate, load_scenario
 from corral.trees.settings import Settings
 from corral.trees.tools.distributed import LOCAL, ray_map
+
+if TYPE_CHECKING:
+    from corral.trees.run.simulate import Link
 
 
 def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -139,7 +143,7 @@ def _worker_core() -> int:
     return ((identity[0] - 1) if identity else 0) % (os.cpu_count() or 1)
 
 
-def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[str, Any]:
+def _job(args: tuple[Settings, Scenario, str | None, int | None, Link]) -> dict[str, Any]:
     """Runs one mission in a worker process; in the pool, the worker pinned to its own core.
 
     Pinned, the tick loop's threads (the TCP link's sender) hand over without crossing
@@ -150,7 +154,7 @@ def _job(args: tuple[Settings, Scenario, str | None, int | None, str]) -> dict[s
         os.sched_setaffinity(0, {_worker_core()})
     from corral.trees.run.simulate import simulate
 
-    result = simulate(settings, scenario, Path(out) if out else None, link=link)  # type: ignore[arg-type]
+    result = simulate(settings, scenario, Path(out) if out else None, link=link)
     path = result.robot.world.path  # (t, x, y, yaw): how long it stood still at the end
     end_t, *end_pose = path[-1]
     moved_t = next((t for t, *pose in reversed(path)
@@ -184,9 +188,9 @@ def _progress(done: int, total: int, started: float, stream: TextIO, tty: bool) 
     stream.flush()
 
 
-def missions(work: list[tuple[Settings, Scenario, str | None]], jobs: int,
+def missions(work: Sequence[tuple[Settings, Scenario, str | None]], jobs: int,
              ray: str | None = None, stream: TextIO = sys.stderr,
-             link: str = "local") -> list[dict[str, Any]]:
+             link: Link = "local") -> list[dict[str, Any]]:
     """Each (settings, arena, run folder) as one mission, in ``work``'s order.
 
     In ``jobs`` processes of this machine, or as Ray tasks (``ray``: an address, or
@@ -209,9 +213,10 @@ def missions(work: list[tuple[Settings, Scenario, str | None]], jobs: int,
     return results
 
 
-def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[str], jobs: int,
+def run_bench(settings: Settings, scenarios: list[Scenario], planners: list[PlannerMode],
+              jobs: int,
               out: Path | None, stream: TextIO = sys.stderr,
-              ray: str | None = None, link: str = "local") -> dict[str, list[dict[str, Any]]]:
+              ray: str | None = None, link: Link = "local") -> dict[str, list[dict[str, Any]]]:
     """Runs every scenario with every planner, in ``jobs`` processes or on Ray."""
     work = []
     for planner in planners:

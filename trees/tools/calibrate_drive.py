@@ -40,7 +40,7 @@ import tty
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 import py_trees
 from py_trees.common import ParallelPolicy, Status
@@ -73,6 +73,9 @@ from corral.transport.codec import FrameMap
 from corral.trees.run.simulate import SimPerceive, Timing, sim_link
 from corral.trees.runner import Runner
 from corral.trees.settings import Settings
+
+if TYPE_CHECKING:
+    from corral.trees.run.robot import RobotLoop
 
 
 class CalibrateDriveError(RuntimeError):
@@ -272,21 +275,21 @@ def run_in_sim(settings: Settings, seed: int) -> CalibrateDriveRun:
                                  sim_truth(settings, scenario), robot.world.time, farthest, band)
 
 
-def run_on_robot(settings: Settings, loop_factory: Callable[..., object],
+def run_on_robot(settings: Settings, loop_factory: Callable[..., RobotLoop],
                  stop_requested: Callable[[], bool]) -> CalibrateDriveRun:
     """The calibration on the robot: ``loop_factory(root=..., until=...)`` is its RobotLoop."""
     def until(runner: Runner) -> str | None:
         return "a key was pressed" if stop_requested() else None
     loop = loop_factory(root=calibrate_drive_tree(settings), until=until)
     started = time.monotonic()
-    outcome = loop.run()  # type: ignore[attr-defined]
+    outcome = loop.run()
     if outcome.status == "FAILURE":
-        why = failed_because(loop.runner, settings)  # type: ignore[attr-defined]
+        why = failed_because(loop.runner, settings)
         raise CalibrateDriveError(f"calibrate-drive: {why}; the robot was stopped, nothing written")
     if outcome.status != "SUCCESS":
         raise CalibrateDriveError(f"calibrate-drive: stopped: {outcome.reason}; the robot was "
                                   "stopped, nothing written")
-    return CalibrateDriveRun(_fit(loop.runner, settings.calibrate_drive),  # type: ignore[attr-defined]
+    return CalibrateDriveRun(_fit(loop.runner, settings.calibrate_drive),
                              None, time.monotonic() - started)
 
 
@@ -294,13 +297,13 @@ def report(test: CalibrateDriveRun, configured: DriveCalibration) -> list[str]:
     """The measured drive against the configured one (and the truth, in the simulator)."""
     fit, truth = test.fit, test.truth
     rows = [("forward at full scale", "m/s", fit.forward.speed, fit.forward.uncertainty,
-             configured.forward_full_mps, truth and truth.forward_full_mps),
+             configured.forward_full_mps, None if truth is None else truth.forward_full_mps),
             ("sideways at full scale", "m/s", fit.left.speed, fit.left.uncertainty,
-             configured.lateral_full_mps, truth and truth.lateral_full_mps),
+             configured.lateral_full_mps, None if truth is None else truth.lateral_full_mps),
             ("turn at full scale", "deg/s", fit.turn.speed, fit.turn.uncertainty,
-             configured.turn_full_deg_s, truth and truth.turn_full_deg_s),
+             configured.turn_full_deg_s, None if truth is None else truth.turn_full_deg_s),
             ("response time", "s", fit.response_time_s, fit.response_uncertainty_s,
-             configured.response_time_s, truth and truth.response_time_s)]
+             configured.response_time_s, None if truth is None else truth.response_time_s)]
     lines = []
     quality = [fit.forward, fit.left, fit.turn, None]
     for (label, unit, value, spread, was, real), axis in zip(rows, quality, strict=True):

@@ -66,7 +66,7 @@ def write_failures(runs_by_planner: dict[str, list[dict[str, Any]]], settings: S
     """
     write_runs(runs_by_planner, folder)
     failed = [r for runs in runs_by_planner.values() for r in runs if not r["success"]]
-    work = []
+    work: list[tuple[Settings, Scenario, str]] = []
     for run in failed:
         planned = dataclasses.replace(settings, planner=dataclasses.replace(
             settings.planner, mode=run["planner"]))

@@ -286,8 +286,12 @@ def _still_balls(record: dict[str, Any]) -> list[tuple[str, float, float]]:
                    for x, y in confirmed.get(c, ()))]
 
 
-def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]
-             ) -> list[tuple[float, float, int, int, tuple[float, float, float]]]:
+Window = tuple[float, float, int, int, tuple[float, float, float],
+               list[tuple[tuple[float, float], tuple[float, float], float]]]
+"""A frame pair of :func:`_windows`: times, ticks, the motion the balls show, their pairs."""
+
+
+def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]) -> list[Window]:
     """Frame pairs with two or more still balls seen in both.
 
     Each as (t_a, t_b, tick_a, tick_b, the motion from a to b that the balls show: x, y in
@@ -494,9 +498,10 @@ def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
             meta = next(f for f in dataclasses.fields(WorldProfile) if f.name == name).metadata
             lo, hi = meta["range"]
             values[name] = min(hi, max(lo, float(est[name].value)))
-    learned = np.array([r.ticks[-1].get("gains", (1.0, 1.0, 1.0)) for r in runs])
+    forward, left, turn = np.array([r.ticks[-1].get("gains", (1.0, 1.0, 1.0))
+                                    for r in runs]).mean(axis=0)
     return Fit(len(runs), est, dataclasses.replace(base, **values),
-               tuple(float(g) for g in learned.mean(axis=0)))  # type: ignore[arg-type]
+               (float(forward), float(left), float(turn)))
 
 
 def overlay(fit: Fit) -> dict[str, Any]:

@@ -269,13 +269,13 @@ def pose_honesty(trace: Sequence[TickTrace]) -> dict[str, float] | None:
     The share of ticks whose true position lay inside the 2σ ellipse (an honest Gaussian:
     86.5 %), the median and largest σ, and the median error.
     """
-    ticks = [t for t in trace if t.cov is not None and t.believed is not None]
+    ticks = [(t.cov, (t.true[0] - t.believed[0], t.true[1] - t.believed[1]))
+             for t in trace if t.cov is not None and t.believed is not None]
     if not ticks:
         return None
-    inside = sum(within_sigmas(t.cov, (t.true[0] - t.believed[0], t.true[1] - t.believed[1]),
-                               2.0) for t in ticks)  # type: ignore[arg-type]
-    sigmas = sorted(sigma_max(t.cov) for t in ticks)
-    errors = sorted(math.dist(t.true[:2], t.believed[:2]) for t in ticks)  # type: ignore[index]
+    inside = sum(within_sigmas(cov, error, 2.0) for cov, error in ticks)
+    sigmas = sorted(sigma_max(cov) for cov, _ in ticks)
+    errors = sorted(math.hypot(*error) for _, error in ticks)
     return {"in_2sigma": round(inside / len(ticks), 4),
             "sigma_m_median": round(sigmas[len(sigmas) // 2], 4),
             "sigma_m_max": round(sigmas[-1], 4),

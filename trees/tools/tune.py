@@ -54,16 +54,24 @@ class Param:
         """This parameter's value for ``trial`` (an optuna.Trial)."""
         if self.choices is not None:
             return trial.suggest_categorical(self.key, list(self.choices))
+        low, high = self.bounds()
         if self.integer:
-            return trial.suggest_int(self.key, int(self.low), int(self.high),
-                                     step=int(self.step or 1), log=self.log)
-        return trial.suggest_float(self.key, self.low, self.high, step=self.step, log=self.log)
+            return trial.suggest_int(self.key, int(low), int(high), step=int(self.step or 1),
+                                     log=self.log)
+        return trial.suggest_float(self.key, low, high, step=self.step, log=self.log)
+
+    def bounds(self) -> tuple[float, float]:
+        """``low`` and ``high`` of a numeric parameter (the loader has checked both are set)."""
+        if self.low is None or self.high is None:
+            raise ValueError(f"{self.key}: a numeric parameter needs low and high")
+        return self.low, self.high
 
     def corners(self) -> list[Any]:
         """The values at the space's edges, checked against the config before a search."""
         if self.choices is not None:
             return list(self.choices)
-        return [int(self.low), int(self.high)] if self.integer else [self.low, self.high]
+        low, high = self.bounds()
+        return [int(low), int(high)] if self.integer else [low, high]
 
 
 def _param(path: Path, key: str, spec: Any) -> Param:
