@@ -116,17 +116,11 @@ class AlignToGoal(MissionBehaviour):
             return Status.RUNNING
         left, right = greens[0], greens[-1]
         mid = ((left.x + right.x) / 2, (left.y + right.y) / 2)
-        if mid[0] > align.far_m and align.far_aim == "point":
+        if mid[0] > align.far_m:
             forward, strafe = self.toward_square(left, right)
             self.drive(forward=forward, left=strafe,
                        turn=clamp(align.turn_gain * math.atan2(mid[1], mid[0]), align.max_turn))
             self.feedback_message = "far: toward the square hand-off, facing the basket"
-            return Status.RUNNING
-        if mid[0] > align.far_m:
-            far = max(greens, key=lambda b: b.range)
-            self.drive(forward=align.far_speed,
-                       turn=clamp(align.turn_gain * math.atan2(far.y, far.x), align.max_turn))
-            self.feedback_message = "far: head for the farther green ball"
             return Status.RUNNING
         skew = skew_of(left, right)
         square = abs(skew) <= math.radians(align.square_tolerance_deg)

@@ -112,13 +112,12 @@ class SlowNearRed(LimitFilter):
     def limits(self, cmd: MotionCommand, values: BlackboardValues) -> list[Limit]:
         """The forward speed at most ``slow_forward`` near a red ball ahead.
 
-        Not on a route (``/mission/route`` with waypoints ahead) unless ``slow_on_routes``:
-        it was planned round the red balls with room for the pose's error, and no dodge
-        begins while it is driven.
+        Not on a route (``/mission/route`` with waypoints ahead): it was planned round the
+        red balls with room for the pose's error, and no dodge begins while it is driven.
         """
         avoid = self.avoid
         route = values.get(ROUTE)
-        if not avoid.slow_on_routes and route is not None and route.points:
+        if route is not None and route.points:
             return []
         reds: tuple[Point, ...] = values[RED_MEMORY] or ()
         if nearest_in(reds, avoid, avoid.slow_band_m, self.brake_at_m(cmd, values)) is None:

@@ -109,7 +109,7 @@ class RotateRoughAngle(MissionBehaviour):
         to dodge.
         """
         rotate, pose = self.rotate, self.bb.get(POSE)
-        wanted = rotate.translate == "all" or (rotate.translate == "home" and self.index == HOME)
+        wanted = rotate.translate == "home" and self.index == HOME
         if self.aim is None or pose is None or rotate.translate_speed <= 0.0 or not wanted:
             return (0.0, 0.0)
         here = Pose2(*pose)
@@ -177,8 +177,7 @@ class RotateRoughAngle(MissionBehaviour):
 
         It ends within the tolerance, and no farther from the aim than one tick of its
         slowest turn: ended at the tolerance's edge, any error of the wheels' model would
-        leave the heading outside it. With ``handoff_deg`` it hands over sooner, at full
-        speed: the approach turns the rest as it drives (the turn, not a stop, between them).
+        leave the heading outside it.
         """
         pose = self.bb.get(POSE)
         if self.aim is not None and self.index != 0:  # aimed from where the body is now: a
@@ -188,8 +187,7 @@ class RotateRoughAngle(MissionBehaviour):
         gain = self.bb.get(DRIVE_GAINS)[2]
         tick = self.rate * gain * (0.0 if self.ticked_at is None else self.now - self.ticked_at)
         self.ticked_at = self.now  # one tick's turn at full speed, rad (from the clock)
-        tolerance = max(min(math.radians(self.rotate.tolerance_deg), SLOWEST * tick),
-                        math.radians(self.rotate.handoff_deg))
+        tolerance = min(math.radians(self.rotate.tolerance_deg), SLOWEST * tick)
         finished = abs(ahead) <= tolerance or self.now >= self.deadline
         done = dict(self.bb.get(TURN_DONE))  # a finished turn resumes as finished
         done[self.name] = (self.end, 0.0 if finished else self.deadline - self.now)

@@ -16,19 +16,12 @@ def test_align_fails_without_green(b, board):
     assert board.tick(AlignToGoal(b.align, b.drive, b.arena))[0] == Status.FAILURE
 
 
-def test_align_far_heads_for_the_farther_green_ball(b, board):
-    align = AlignToGoal(dataclasses.replace(b.align, far_aim="farther"), b.drive, b.arena)
-    board.see(green=[(2.0, 0.5), (2.4, -0.2)])
-    cmd = board.tick(align)[1]
-    assert cmd.forward == b.align.far_speed and cmd.turn < 0  # toward the right-hand one
-
-
 def test_align_far_moves_toward_the_square_hand_off_facing_the_middle(b, board):
     """Far off and seeing the basket's line skewed (its right end farther): the square
     hand-off point lies handoff_m out along the line's normal, to the right of the middle
     here, so the body strafes right while it closes in and turns to keep the middle ahead
     (on the left): moving off the heading, faster than straight ahead, within the view."""
-    align = AlignToGoal(dataclasses.replace(b.align, far_aim="point"), b.drive, b.arena)
+    align = AlignToGoal(b.align, b.drive, b.arena)
     board.see(green=[(2.0, 0.5), (2.4, -0.2)])
     cmd = board.tick(align)[1]
     assert cmd.forward == b.align.far_speed and cmd.left < 0 and cmd.turn > 0
@@ -108,16 +101,17 @@ def test_at_basket_once_the_final_approach_is_driven(board):
         assert board.tick(at_basket) == (status, MotionCommand())
 
 
-def _home_in(settings, **align_changes) -> tuple[list[float], object]:
-    """AlignToGoal drives the simulator's robot in from 1.4 m, 7° skewed and 9 cm off the
-    basket's middle; the true forward speed each tick, and the world at the end."""
+def _home_in(settings, skew_deg=7.0, off_m=0.09, **align_changes) -> tuple[list[float], object]:
+    """AlignToGoal drives the simulator's robot in from 1.4 m, ``skew_deg`` skewed and
+    ``off_m`` off the basket's middle; the true forward speed each tick, and the world at
+    the end."""
     import math
 
     from tests.behaviour_harness import Board
     from tests.sim_wheels import seen, sim_arena
     b = settings.behaviours
     align = dataclasses.replace(b.align, **align_changes)
-    world = sim_arena(settings, (), start=(1.45, 0.09, math.pi - math.radians(7.0)))
+    world = sim_arena(settings, (), start=(1.45, off_m, math.pi - math.radians(skew_deg)))
     board = Board(wheels=world)
     node, speeds, frame = AlignToGoal(align, b.drive, b.arena), [], 0
     while node.status != Status.SUCCESS and board.now < 10.0:
@@ -133,9 +127,9 @@ def test_the_final_approach_arrives_square_on_the_green_balls_without_a_stop(set
     """Skewed and off the middle inside the hand-off, it squares up and centres while it
     closes in (the simulator's wheels, its lag): the body never slows below half its speed
     from the moment it is up to speed to the end of the final approach, and it arrives
-    square and centred on the two green balls. Told to stop for it (square_on_way 0, and
-    heading for the farther green ball while far), the same approach stands still to
-    square up."""
+    square and centred on the two green balls. Told to stop for it (square_on_way 0, and no
+    far phase that squares it on the way: far_m beyond it), an approach more skewed stands
+    still to square up."""
     import math
 
     from corral.perception.geometry import wrap
@@ -148,5 +142,5 @@ def test_the_final_approach_arrives_square_on_the_green_balls_without_a_stop(set
     assert abs(wrap(yaw - math.pi)) <= math.radians(b.align.square_tolerance_deg + 1.0)
     assert abs(y) <= b.align.centre_tolerance_m + 0.02
     assert x < 0.45 + b.align.final_range_m  # it reached the basket
-    stopping, _ = _home_in(settings, square_on_way=0.0, far_aim="farther")
+    stopping, _ = _home_in(settings, skew_deg=20.0, off_m=0.25, square_on_way=0.0, far_m=2.0)
     assert min(stopping[next(i for i, v in enumerate(stopping) if v > 0.9 * top):]) < 0.1 * top

@@ -7,7 +7,7 @@ and their ranges::
     behaviours.progress.max_recoveries: {low: 1, high: 4, int: true}
     behaviours.rotate.speed: {low: 0.5, high: 1.0, step: 0.05}
     behaviours.safety.max_latency_s: {low: 0.1, high: 1.0, log: true}
-    behaviours.rotate.translate: {choices: [none, home, all]}
+    behaviours.rotate.translate: {choices: [none, home]}
 
 Each trial draws values (TPE), runs its missions in chunks (on Ray or in the process pool)
 and reports the objective after each chunk, so that a trial clearly worse than the median
