@@ -40,6 +40,7 @@ from corral.behaviours.blackboard import (
     POSE_FIX,
     RED_MEMORY,
     SENT,
+    SURVEY,
     TAKEN,
 )
 from corral.behaviours.memory import in_view
@@ -61,17 +62,20 @@ class ModelBalls(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/balls`` and ``/perception/red_memory``."""
 
     commands = False  # gathers data: never moves the robot
-    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN)
+    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN, SURVEY)
     writes = (BALLS, RED_MEMORY)
 
     def __init__(self, balls: BallSettings, memory: MemorySettings, localise: LocaliseSettings,
-                 arena: ArenaSettings, match_m: float,
+                 arena: ArenaSettings, match_m: float, ball_radius_m: float,
                  name: str = "Model the balls") -> None:
-        """``match_m``: a surveyed ball's track is this near its surveyed place."""
+        """``match_m``: a surveyed ball's track is this near its surveyed place.
+
+        ``ball_radius_m``: the balls' radius (the detector's diameter, halved).
+        """
         super().__init__(name)
         self.settings, self.memory, self.localise, self.arena = balls, memory, localise, arena
         self.match_m = match_m
-        self.model = BallModel(balls, Body(arena.body_length_m / 2, arena.body_width_m / 2))
+        self.model = BallModel(balls, Body.of(arena, ball_radius_m))
         self.last_frame: int | None = None
         self.last_t: float | None = None
 
@@ -112,9 +116,14 @@ class ModelBalls(MissionBehaviour):
         return min(gap(w, [p]) for w in walls(self.arena)) >= -self.arena.seen_beyond_m
 
     def fill(self, pose: Pose2) -> None:
-        """The survey's red balls, placed by the pose, where no track holds one."""
+        """The survey's red balls where no track holds one, as the survey saw them.
+
+        Their place is the survey's (from the known start, refined by agreeing fixes), so a
+        pose fix does not carry them: they were seen when the survey was made.
+        """
         memory, model = self.memory, self.model
-        cov = self.bb.get(POSE_COV)
+        cov, survey = self.bb.get(POSE_COV), self.bb.get(SURVEY)
+        surveyed_at = None if survey is None else survey.stamp
         for colour, x, y in self.bb.get(LANDMARKS):
             rel = pose.relative((x, y))
             if colour != "red" or math.hypot(*rel) > memory.forget_m or in_view(memory, rel):
@@ -123,7 +132,7 @@ class ModelBalls(MissionBehaviour):
                    for tr in model.tracks if tr.colour == "red"):
                 R = sighting_noise(self.localise.sigma_at(math.hypot(*rel)))
                 model.new_track("red", (x, y), R, pose_share(pose, cov, rel), self.now,
-                                frames=memory.trust_frames)
+                                frames=memory.trust_frames, seen_at=surveyed_at)
 
     def tag(self) -> None:
         """Gives each planned ball not yet taken in the track found near its surveyed place."""

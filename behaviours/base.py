@@ -90,21 +90,26 @@ class Odometry:
 
     def coast(self, gains: tuple[float, float, float] = (1.0, 1.0, 1.0),
               response_s: float | None = None, dt: float = 1 / 30) -> tuple[float, float, float]:
-        """Where the body comes to rest if STOP is sent from now: (forward m, left m, turn rad).
+        """Where the body comes to rest if it is told to stop now: (forward m, left m, turn rad).
 
         In the body's frame now.
 
-        The commands already on their way reach the wheels first, then the wheels slow down
-        with their response: where a responding robot must stop commanding to end on its mark.
+        The same account as ``DriveCalibration.run_on_s``: the command on the wire goes on for
+        the loop's own delay (what the body is seen to be doing now, it did that long ago),
+        the commands already on their way reach the wheels, then the wheels slow down with
+        their response: where a responding robot must stop commanding to end on its mark.
         """
         ghost = Odometry(self.cal, self.last or 0.0)
         ghost.speed, ghost.acting, ghost.sent = self.speed, self.acting, deque(self.sent)
+        on_wire = MotionCommand(*(self.sent[-1][1] if self.sent else self.acting))
         tau = self.cal.response_time_s if response_s is None else response_s
         x = y = yaw = 0.0  # in the body's frame now: each step along the heading it is at
-        t = ghost.last or 0.0
-        for _ in range(int((self.cal.latency_s + 5 * tau) / dt) + 1):
+        t = start = ghost.last or 0.0
+        steps = int((self.cal.loop_delay_s + self.cal.latency_s + 5 * tau) / dt) + 1
+        for _ in range(steps):
             t += dt
-            df, dl, dth = ghost(t, MotionCommand(), gains, response_s)
+            cmd = on_wire if t - start <= self.cal.loop_delay_s + 1e-9 else MotionCommand()
+            df, dl, dth = ghost(t, cmd, gains, response_s)
             mid = yaw + dth / 2
             x += df * math.cos(mid) - dl * math.sin(mid)
             y += df * math.sin(mid) + dl * math.cos(mid)

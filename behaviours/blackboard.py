@@ -87,7 +87,7 @@ KEYS: tuple[Key, ...] = (
         "the balls confirmed over frames: what every decision reads"),
     Key(SURVEY_FRAMES, "list[Observation]", ("Survey",), ("Survey",),
         "frames looked at before planning"),
-    Key(SURVEY, Observation, ("Survey",), ("Localise", "Plan"),
+    Key(SURVEY, Observation, ("Survey",), ("Localise", "ModelBalls", "Plan"),
         "the multi-frame average that Plan uses"),
     Key(PLAN, Plan, ("Plan",),
         ("BackOff", "BallDone", "FollowRoute", "Localise", "ModelBalls", "Plan", "ProgressGuard",

@@ -38,7 +38,7 @@ class FixPose(MissionBehaviour):
         """
         super().__init__(f"Fix the pose {tag}")
         self.fix, self.arena, self.rate = fix, arena, turn_rate
-        self.basket = (arena.green_x_m, 0.0)
+        self.basket = arena.basket
         self.turned, self.last, self.began = 0.0, 0.0, 0.0  # rad turned, last yaw, when
         self.looking = False
         self.sense = 1.0  # the look's way round: +1 counter-clockwise

@@ -134,7 +134,7 @@ class Leg(MissionBehaviour):
     def target(self, pose: Pose2) -> Point | None:
         """Where the leg goes, world frame: the ball (refined by a sighting), or the basket."""
         if self.leg == HOME:
-            return (self.arena.green_x_m, 0.0)
+            return self.arena.basket
         if self.leg == FETCH:
             known = self.bb.get(MISSING)
             known_at = min(known, key=lambda p: distance(p, pose.xy), default=None)

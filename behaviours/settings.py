@@ -28,11 +28,11 @@ class DriveCalibration:
     lateral_full_mps: float = field(metadata={"range": (0.01, 5.0)})
     turn_full_deg_s: float = field(metadata={"range": (1.0, 720.0)})
     response_time_s: float = field(metadata={"range": (0.0, 2.0)})
-    latency_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
-    dead_band: float = field(default=0.0, metadata={"range": (0.0, 0.5)})
-    gain_sigma: float = field(default=0.12, metadata={"range": (0.0, 1.0)})
-    response_sigma_s: float = field(default=0.08, metadata={"range": (0.0, 1.0)})
-    loop_delay_s: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    latency_s: float = field(metadata={"range": (0.0, 1.0)})
+    dead_band: float = field(metadata={"range": (0.0, 0.5)})
+    gain_sigma: float = field(metadata={"range": (0.0, 1.0)})
+    response_sigma_s: float = field(metadata={"range": (0.0, 1.0)})
+    loop_delay_s: float = field(metadata={"range": (0.0, 1.0)})
 
     def response_s(self, error: float | None = 0.0) -> float:
         """The wheels' response in effect: as calibrated plus the learned error, at least 0, s.
@@ -182,7 +182,7 @@ class FixPoseSettings:
     again_factor: float = field(metadata={"range": (1.0, 10.0)})
     clear_m: float = field(metadata={"range": (0.0, 2.0)})
     near_m: float = field(metadata={"range": (0.0, 5.0)})
-    busy_m: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    busy_m: float = field(metadata={"range": (0.0, 5.0)})
 
 
 @dataclass(frozen=True)
@@ -198,14 +198,13 @@ class RotateSettings:
     speed: float = field(metadata={"range": (0.05, 1.0)})
     tolerance_deg: float = field(metadata={"range": (0.1, 30.0)})
     patience: float = field(metadata={"range": (1.0, 10.0)})
-    translate: str = field(metadata={"choices": ("none", "home", "all")})
+    translate: str = field(metadata={"choices": ("none", "home")})
     translate_speed: float = field(metadata={"range": (0.0, 1.0)})
     translate_within_deg: float = field(metadata={"range": (0.0, 180.0)})
     translate_standoff_m: float = field(metadata={"range": (0.0, 5.0)})
     translate_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     sweep_speed: float = field(metadata={"range": (0.0, 1.0)})
-    handoff_deg: float = field(default=0.0, metadata={"range": (0.0, 30.0)})
 
 
 @dataclass(frozen=True)
@@ -224,7 +223,6 @@ class TrackSettings:
     push_speed: float = field(metadata={"range": (0.01, 1.0)})
     push_past_m: float = field(metadata={"range": (0.0, 1.0)})
     push_patience: float = field(metadata={"range": (1.0, 10.0)})
-    mouth_x_m: float = field(metadata={"range": (0.0, 1.0)})
     lock_m: float = field(metadata={"range": (0.0, 2.0)})
     corridor_m: float = field(metadata={"range": (0.0, 2.0)})
     line_up_s: float = field(metadata={"range": (0.0, 10.0)})
@@ -271,7 +269,6 @@ class AvoidSettings:
     detour_reach_m: float = field(metadata={"range": (0.0, 3.0)})
     detour_speed: float = field(metadata={"range": (0.05, 1.0)})
     detour_corners: int = field(metadata={"range": (1, 20)})
-    slow_on_routes: bool = field(default=False)
 
 
 @dataclass(frozen=True)
@@ -363,10 +360,9 @@ class AlignSettings:
     max_turn: float = field(metadata={"range": (0.0, 1.0)})
     max_lateral: float = field(metadata={"range": (0.0, 1.0)})
     lift_before_s: float = field(metadata={"range": (0.0, 10.0)})
-    square_on_way: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
-    seen_to_m: float = field(default=0.55, metadata={"range": (0.0, 3.0)})
-    far_aim: str = field(default="farther", metadata={"choices": ("farther", "point")})
-    far_within_deg: float = field(default=30.0, metadata={"range": (0.0, 45.0)})
+    square_on_way: float = field(metadata={"range": (0.0, 1.0)})
+    seen_to_m: float = field(metadata={"range": (0.0, 3.0)})
+    far_within_deg: float = field(metadata={"range": (0.0, 45.0)})
 
 
 @dataclass(frozen=True)
@@ -383,9 +379,6 @@ class ReleaseSettings:
 @dataclass(frozen=True)
 class BallSettings:
     """Config key ``behaviours.balls``: the ball model (behaviours/algorithms/balls.py)."""
-    radius_m: float = field(metadata={"range": (0.005, 0.5)})
-    mouth_half_width_m: float = field(metadata={"range": (0.005, 1.0)})
-    mouth_depth_m: float = field(metadata={"range": (0.0, 0.5)})
     rest_walk_m2_s: float = field(metadata={"range": (0.0, 0.1)})
     roll_accel_m2_s3: float = field(metadata={"range": (0.0, 100.0)})
     rest_speed_sigma_mps: float = field(metadata={"range": (0.0001, 1.0)})
@@ -402,7 +395,7 @@ class BallSettings:
     miss_frames: int = field(metadata={"range": (1, 100)})
     red_miss_frames: int = field(metadata={"range": (1, 100)})
     in_sigmas: float = field(metadata={"range": (0.0, 10.0)})
-    carry_s: float = field(default=0.0, metadata={"range": (0.0, 10.0)})
+    carry_s: float = field(metadata={"range": (0.0, 10.0)})
 
 
 @dataclass(frozen=True)
@@ -411,7 +404,6 @@ class MemorySettings:
     visible_from_m: float = field(metadata={"range": (0.0, 3.0)})
     half_fov_deg: float = field(metadata={"range": (1.0, 90.0)})
     visible_to_m: float = field(metadata={"range": (0.5, 10.0)})
-    match_m: float = field(metadata={"range": (0.01, 1.0)})
     forget_m: float = field(metadata={"range": (0.1, 10.0)})
     landmark_match_m: float = field(metadata={"range": (0.0, 2.0)})
     trust_frames: int = field(metadata={"range": (1, 100)})
@@ -434,11 +426,23 @@ class ArenaSettings:
     seen_beyond_m: float = field(metadata={"range": (0.0, 5.0)})
     green_x_m: float = field(metadata={"range": (-1.0, 50.0)})
     green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
+    mouth_half_width_m: float = field(metadata={"range": (0.005, 1.0)})
+    mouth_depth_m: float = field(metadata={"range": (0.0, 0.5)})
 
     @property
     def start(self) -> Pose2:
         """The start pose (world x, y in m, yaw in rad)."""
         return Pose2(self.start_x_m, self.start_y_m, math.radians(self.start_yaw_deg))
+
+    @property
+    def basket(self) -> Point:
+        """The basket's middle, between the two green balls (world frame), m."""
+        return (self.green_x_m, 0.0)
+
+    @property
+    def mouth_x_m(self) -> float:
+        """The roller mouth's middle, ahead of the centre: the front less half its depth, m."""
+        return self.body_length_m / 2 - self.mouth_depth_m / 2
 
 
 @dataclass(frozen=True)

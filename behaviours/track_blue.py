@@ -35,6 +35,7 @@ from corral.behaviours.blackboard import (
 )
 from corral.behaviours.plan import stage_done
 from corral.behaviours.settings import (
+    ArenaSettings,
     BallSettings,
     DriveCalibration,
     MarginSettings,
@@ -63,8 +64,9 @@ class TrackBlue(MissionBehaviour):
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
-                 start: Pose2 = IDENTITY, margins: MarginSettings | None = None,
-                 balls: BallSettings | None = None) -> None:
+                 arena: ArenaSettings, start: Pose2 = IDENTITY,
+                 margins: MarginSettings | None = None, balls: BallSettings | None = None
+                 ) -> None:
         """``margins``: the push's account of the ball is held to k σ (None: to its mean).
 
         ``balls``: the ball model's settings; with them the push follows the model's ball
@@ -72,6 +74,7 @@ class TrackBlue(MissionBehaviour):
         """
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
+        self.arena = arena  # the mouth's geometry
         self.margins, self.balls = margins, balls
         self.ball_id: int | None = None  # the pushed ball's track in the model
         self.in_until: float | None = None  # the model's ball went in: push on until then
@@ -108,7 +111,7 @@ class TrackBlue(MissionBehaviour):
         plan, pose = self.bb.get(PLAN), self.bb.get(POSE)
         if plan is None or pose is None:
             return
-        mouth = from_frame((self.track.mouth_x_m, 0.0), pose[:2], pose[2])
+        mouth = from_frame((self.arena.mouth_x_m, 0.0), pose[:2], pose[2])
         taken = self.bb.get(TAKEN)
         near = [(math.dist(mouth, from_frame(t, self.start[:2], self.start[2])), k)
                 for k, t in enumerate(plan.targets) if k not in taken]
@@ -126,9 +129,9 @@ class TrackBlue(MissionBehaviour):
         pose, track, last = self.bb.get(POSE), self.track, self.last_seen
         if pose is None:
             return
-        place = from_frame((track.mouth_x_m, 0.0), pose[:2], pose[2])
+        place = from_frame((self.arena.mouth_x_m, 0.0), pose[:2], pose[2])
         if ball is not None and self.balls is not None:
-            sure = ball.state == IN and ball.in_doubt_m <= self.balls.mouth_half_width_m
+            sure = ball.state == IN and ball.in_doubt_m <= self.arena.mouth_half_width_m
         else:
             sure = last is not None and last[0] <= track.sure_within_m and \
                 abs(last[1]) <= track.sure_band_m and self.pushed is not None and \
@@ -160,7 +163,7 @@ class TrackBlue(MissionBehaviour):
         rel = to_frame(ball.xy, pose[:2], pose[2])
         self.pushed = rel
         _, vy = rotate((ball.vx, ball.vy), -pose[2])
-        reach = max(0.0, rel[0] - self.track.mouth_x_m) / self.ground_speed()
+        reach = max(0.0, rel[0] - self.arena.mouth_x_m) / self.ground_speed()
         tau = ball.roll_time_s
         return rel[1] + vy * tau * (1.0 - math.exp(-reach / tau))
 
@@ -189,13 +192,15 @@ class TrackBlue(MissionBehaviour):
         a sideways drift, moves it off the mouth after the camera lost it).
         """
         track, ball, pose = self.track, self.model_ball(), self.bb.get(POSE)
+        # every tick, the model's ball or not: each step is then this tick's motion alone,
+        # and the dead-reckoned ball is current when the model's goes in or is lost
+        dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS),
+                                     self.cal.response_s(self.bb.get(RESPONSE_ERROR)))
         if ball is not None and ball.state != IN and pose is not None:
             return clamp(track.lateral_gain_per_m * self.aim(ball, Pose2(*pose)),
                          track.max_lateral)
         if self.pushed is None:
             return 0.0
-        dx, dy, dyaw = self.odometry(self.now, self.bb.get(SENT), self.bb.get(DRIVE_GAINS),
-                                     self.cal.response_s(self.bb.get(RESPONSE_ERROR)))
         pushed = self.pushed = to_frame(self.pushed, (dx, dy), dyaw)
         self.blind = [self.blind[0] + abs(dx), self.blind[1] + abs(dy),
                       self.blind[2] + abs(dyaw) * max(0.0, pushed[0])]
@@ -232,7 +237,7 @@ class TrackBlue(MissionBehaviour):
     def begin_push(self, at: Point, message: str) -> None:
         """Starts the forced push of the ball at ``at`` (robot frame): its time, its flags."""
         track = self.track
-        distance = at[0] - track.mouth_x_m + track.push_past_m
+        distance = at[0] - self.arena.mouth_x_m + track.push_past_m
         self.push_until = self.now + track.push_patience * self.push_time(distance) + \
             self.cal.run_on_s(self.bb.get(RESPONSE_ERROR))
         self.bb.set(PUSHING, True)
@@ -265,7 +270,7 @@ class TrackBlue(MissionBehaviour):
         ball = self.model_ball()
         if ball is None:
             taken_in = self.pushed is not None and \
-                self.pushed[0] + self.doubt()[0] <= track.mouth_x_m - track.push_past_m
+                self.pushed[0] + self.doubt()[0] <= self.arena.mouth_x_m - track.push_past_m
         else:  # the model's account: in, then pushed on past the roller
             if ball.state == IN and self.in_until is None:
                 self.in_until = self.now + self.push_time(track.push_past_m)
@@ -289,7 +294,7 @@ class TrackBlue(MissionBehaviour):
             return Status.SUCCESS if done else Status.RUNNING
         self.bb.set(PUSHING, True)  # a halt resumes with the time the rest should take
         self.bb.set(PUSH_LEFT, push_until - self.now if self.pushed is None else
-                    self.push_time(self.pushed[0] - track.mouth_x_m + track.push_past_m))
+                    self.push_time(self.pushed[0] - self.arena.mouth_x_m + track.push_past_m))
         off = ball is not None and self.pushed is not None and \
             abs(self.pushed[1]) > track.band_near_m  # not yet on the mouth: creep, strafing
         self.drive(forward=track.repush_speed if off else track.push_speed, left=left)

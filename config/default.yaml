@@ -102,6 +102,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     start_yaw_deg: 0.0        # ... facing into the arena, deg
     body_length_m: 0.40       # the robot body along x, m
     body_width_m: 0.30        # the robot body along y, m
+    mouth_half_width_m: 0.10  # the roller takes in a ball whose centre is this near the body's centreline (measure: half the opening's width), m
+    mouth_depth_m: 0.08       # ... between the body's front and this far behind it (less a radius); the mouth's middle, where a push aims, is half this behind the front (measure: front face to the back of the opening), m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
     seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
@@ -154,15 +156,11 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     visible_from_m: 0.75      # the camera surely sees a ball whole from this far ahead, m
     half_fov_deg: 25.0        # ... and within this bearing (the image edge is at 34), deg
     visible_to_m: 4.0         # ... and up to this far, m
-    match_m: 0.15             # a seen ball this near a remembered one replaces it, m
     forget_m: 2.0             # remembered balls farther than this are forgotten, m
     landmark_match_m: 0.30    # a surveyed red ball, placed by the pose, is added unless one seen or remembered is this near, m
     trust_frames: 5           # a red ball seen in fewer frames than this ..., count
     doubt_s: 1.0              # ... is forgotten this long after it was last seen (a false blob that reached the blind zone), s
   balls:                      # the ball model: every ball seen, where it is, how it rolls, how sure, what the body does to it
-    radius_m: 0.036           # a ball's radius (the field's balls), m
-    mouth_half_width_m: 0.10  # the roller takes in a ball whose centre is this near the body's centreline, m
-    mouth_depth_m: 0.08       # ... once its centre is this far inside the body's front (less a radius), m
     rest_walk_m2_s: 0.00001   # a resting ball's place grows this unsure per second (a bump unseen), m²/s
     roll_accel_m2_s3: 0.5     # a rolling ball's speed wanders by this (the floor, a spin), m²/s³
     rest_speed_sigma_mps: 0.05  # a resting ball's speed is 0 give or take this (sightings that show it faster set it rolling), m/s
@@ -187,14 +185,13 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     speed: 1.0                # turn command of the rough turns (full: the camera's survey is done), fraction
     tolerance_deg: 2.0        # a rough turn ends this near its end heading, deg
     patience: 2.0             # ... or after this many times the time it should take (+1 s), factor
-    translate: home           # which rough turns also move the body straight toward their aim: none, home (the basket) or all (balls too: measured slower and less sure, docs/evaluation.md)
+    translate: home           # which rough turns also move the body straight toward their aim: none, or home (the turn to the basket; the turns toward balls translating was measured less sure, docs/evaluation.md), choice
     translate_speed: 1.0      # ... at this command on the larger axis, fraction
     translate_within_deg: 90.0  # ... once the aim is this near the heading (the body never backs toward what the camera has not faced), deg
     translate_standoff_m: 1.0 # ... until this far from the aim (home: the basket's approach point, align.handoff_m from the green balls), m
     translate_clear_m: 0.33   # ... only while the line to the aim passes red balls and other planned blue balls this far off (else the approach needs room to dodge), m
     sweep_clear_m: 0.32       # a turn on the spot with a red ball, or a blue one it is not turning to, this near the centre (the corners sweep 0.25, a ball's radius, a margin) steps away from it as it turns, m
     sweep_speed: 0.4          # ... at this command, fraction
-    handoff_deg: 0.0          # a rough turn hands over once its coasted heading is this near the aim: the approach (which turns as it drives) turns the rest while it translates, and the aim is well inside the view (memory.half_fov_deg) (0: it ends within tolerance_deg), deg
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
@@ -209,7 +206,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     push_speed: 1.0           # forward command of the forced push: the ground speed at which the roller must take a ball in (lower it for a roller that bounces balls off), fraction
     push_past_m: 0.05         # the push ends when the ball, dead-reckoned from the commands sent, is this far past taking it in, m
     push_patience: 2.0        # ... or after this many times the time it should take at push_speed (+ the wheels' response), factor
-    mouth_x_m: 0.16           # the roller takes a ball in this far ahead of the centre, m
     lock_m: 0.25              # the tracked ball is the one within this of last tick's target, m
     corridor_m: 0.25          # the nearest blue ball this near the centreline is tracked first, m
     line_up_s: 1.0            # lining up for longer than this near the ball ..., s
@@ -244,7 +240,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     slow_lead_m: 0.15         # a red ball ahead nearer than trigger_m, plus this, plus the way the body needs to come down from the speed sent to slow_forward (the drive's delays and response, DriveCalibration.brake_m) ... (filter "Slow near red balls"), m
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction
-    slow_on_routes: false     # ... on a route too (planned round the red balls, it starts no dodge), bool
     keep_off_m: 0.10          # a red ball's centre this near the body's outline: no motion toward it (filter "Keep off red balls"; a ball's radius, the wheels' run-down and a margin), m
     detour_grid_m: 0.05       # boxed in, a dodge plans its detour on a grid of this cell, m
     detour_reach_m: 0.45      # ... to this near the blue ball (home: align.handoff_m from the green balls' middle), m
@@ -310,8 +305,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     check_s: 2.5              # ... for at most this long, s
     check_speed: 0.6          # ... backing off at this command, fraction
   align:                      # AlignToGoal
-    far_m: 1.2                # beyond this, head for the farther green ball (far_aim: farther) or ..., m
-    far_aim: point            # ... move straight toward the square hand-off point, handoff_m out from their middle along its normal, facing the middle (point: arrives square), choice
+    far_m: 1.2                # beyond this, move straight toward the square hand-off point, handoff_m out from the green balls' middle along its normal, facing the middle (it arrives square), m
     far_within_deg: 30.0      # ... its way kept this near the heading (the camera sees what is in it; off the heading the drive is faster), deg
     handoff_m: 0.75           # squared and centred this near: the final open-loop approach, m
     back_band_m: 0.15         # one green ball seen between handoff_m less this and handoff_m: turn only (nearer: back up), m

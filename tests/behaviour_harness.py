@@ -99,3 +99,12 @@ class Board:
             x, y, yaw = self.get(K.POSE)
             c, s = math.cos(yaw), math.sin(yaw)
             self.set(K.POSE, (x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw))
+
+
+def model_balls(settings, balls=None):
+    """The mission's ball model (ModelBalls) as trees/mission.py builds it from ``settings``
+    (``balls``: other ball-model settings)."""
+    from corral.behaviours.balls import ModelBalls
+    b = settings.behaviours
+    return ModelBalls(b.balls if balls is None else balls, b.memory, b.localise, b.arena,
+                      match_m=b.fetch.match_m, ball_radius_m=settings.detector.ball_diameter_m / 2)

@@ -148,7 +148,7 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
     parts, tag = settings.behaviours, f"{index + 1}"
     approach = Selector(f"Approach ball {tag}", memory=False, children=[
         *leg(index, settings),
-        TrackBlue(index, parts.track, parts.drive, start=parts.arena.start,
+        TrackBlue(index, parts.track, parts.drive, parts.arena, start=parts.arena.start,
                   margins=parts.margins, balls=parts.balls),
         BackOff(index, parts.search, start=parts.arena.start),
         SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
@@ -165,8 +165,8 @@ def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     *watch, avoid = leg(FETCH_LEG, settings)  # the vantage search drives its own routes
     seen = Sequence("A blue ball seen", memory=False, children=[BlueInView(), Selector(
         "Reach it", memory=False, children=[
-            avoid, TrackBlue(n, p.track, p.drive, start=p.arena.start, margins=p.margins,
-                             balls=p.balls)])])
+            avoid, TrackBlue(n, p.track, p.drive, p.arena, start=p.arena.start,
+                             margins=p.margins, balls=p.balls)])])
     fetch = Selector("Fetch the rest", memory=False, children=[
         *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena, p.margins)])
     return Selector("Every ball held", memory=False, children=[
@@ -184,10 +184,10 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         AtBasket(), *leg(HOME_LEG, settings),
         AlignToGoal(parts.align, parts.drive, parts.arena),
         BackOff(None, parts.search, start=parts.arena.start,
-                basket=(parts.arena.green_x_m, 0.0)),
+                basket=parts.arena.basket),
         SearchGoal(parts.search, parts.drive, parts.route, parts.arena, parts.fetch.match_m,
-                   basket=(parts.arena.green_x_m, 0.0))])
-    basket = (parts.arena.green_x_m + parts.align.handoff_m, 0.0)  # where the approach aims
+                   basket=parts.arena.basket)])
+    basket = (parts.arena.basket[0] + parts.align.handoff_m, 0.0)  # where the approach aims
     run = Sequence("Run", memory=True, children=[
         Sequence("Survey, then Plan", memory=True, children=[
             Survey(settings.survey), Plan(settings.planner, survey_routes(
@@ -205,7 +205,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                     children=[ConfirmBalls(settings.confirm, parts.drive),
                               Localise(parts.localise, parts.arena, parts.drive),
                               ModelBalls(parts.balls, parts.memory, parts.localise, parts.arena,
-                                         parts.fetch.match_m),
+                                         match_m=parts.fetch.match_m,
+                                         ball_radius_m=settings.detector.ball_diameter_m / 2),
                               WatchPickups(parts.fetch, parts.memory, parts.arena.start,
                                            settings.planner.expected_blue), safely])
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from corral.behaviours.settings import BallSettings
+from corral.behaviours.settings import ArenaSettings, BallSettings
 from corral.perception.geometry import Point, Pose2
 
 RESTING, ROLLING, IN = "resting", "rolling", "in"
@@ -34,10 +34,22 @@ shorter look lets the detector's noise choose τ."""
 
 @dataclass(frozen=True)
 class Body:
-    """The body's outline and mouth, robot frame: what the model checks contacts against."""
+    """The body's outline and mouth, robot frame, and the balls' radius: contacts' geometry.
+
+    Each from its one account: ``behaviours.arena`` and the detector's ball diameter.
+    """
 
     half_length: float
     half_width: float
+    mouth_half_width: float
+    mouth_depth: float
+    ball_radius: float
+
+    @classmethod
+    def of(cls, arena: ArenaSettings, ball_radius_m: float) -> Body:
+        """The body that ``arena`` describes, meeting balls of ``ball_radius_m``."""
+        return cls(arena.body_length_m / 2, arena.body_width_m / 2, arena.mouth_half_width_m,
+                   arena.mouth_depth_m, ball_radius_m)
 
 
 @dataclass(frozen=True)
@@ -229,13 +241,17 @@ class BallModel:
 
     # -- sightings ------------------------------------------------------------------------
     def new_track(self, colour: str, p: Point, R: np.ndarray, pose_part: np.ndarray,
-                  now: float, frames: int = 1) -> Track:
-        """A ball seen for the first time: resting where it was seen."""
+                  now: float, frames: int = 1, seen_at: float | None = None) -> Track:
+        """A ball seen for the first time: resting where it was seen.
+
+        ``seen_at``: when the sighting that placed it was made (None: ``now``); a ball
+        placed from the survey was seen then, not by the pose of now.
+        """
         P = np.zeros((4, 4))
         P[:2, :2] = R
         P[2, 2] = P[3, 3] = self.s.rest_speed_sigma_mps ** 2
         tr = Track(self.next_id, colour, np.array([p[0], p[1], 0.0, 0.0]), P, pose_part.copy(),
-                   seen_at=now, frames=frames)
+                   seen_at=now if seen_at is None else seen_at, frames=frames)
         self.next_id += 1
         self.tracks.append(tr)
         return tr
@@ -304,7 +320,7 @@ class BallModel:
         is (a pushed ball's place is as sure as the body's).
         """
         s, b = self.s, self.body
-        hl, hw, mw, r = b.half_length, b.half_width, s.mouth_half_width_m, s.radius_m
+        hl, hw, mw, r = b.half_length, b.half_width, b.mouth_half_width, b.ball_radius
         reach = math.hypot(hl, hw) + r
         out = []
         for tr in self.tracks:
@@ -313,7 +329,7 @@ class BallModel:
             bx, by = pose.relative(tr.xy)
             if abs(bx) > reach or abs(by) > reach:
                 continue
-            in_channel = abs(by) <= mw and bx >= hl - s.mouth_depth_m - r
+            in_channel = abs(by) <= mw and bx >= hl - b.mouth_depth - r
             if in_channel and bx <= hl and mouth_open:
                 # across the mouth, by its own σ: the pose's error placed it and the body alike
                 side = np.array([-math.sin(pose.yaw), math.cos(pose.yaw)])

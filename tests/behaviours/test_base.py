@@ -141,21 +141,27 @@ def test_odometry_s_dead_band_moves_neither_the_model_nor_the_world(settings, b)
     assert all(abs(m[1]) > 1e-4 and abs(w[1]) > 1e-4 for m, w in moving[31:45])
 
 
-@pytest.mark.parametrize(("response_s", "latency_s"), [(0.15, 0.03), (0.35, 0.10)])
-def test_odometry_s_coast_is_where_the_simulator_s_robot_comes_to_rest(settings, b,
-                                                                        response_s, latency_s):
-    """Forward then turning at speed, STOP sent: the coast the model predicts is the
-    world's to a centimetre and a degree."""
+@pytest.mark.parametrize(("response_s", "latency_s", "loop_ticks"),
+                         [(0.15, 0.03, 0), (0.35, 0.10, 0), (0.15, 0.03, 2)])
+def test_odometry_s_coast_is_where_the_simulator_s_robot_comes_to_rest(
+        settings, b, response_s, latency_s, loop_ticks):
+    """Forward then turning at speed, told to stop: the coast the model predicts is the
+    world's to a centimetre and a degree. With a loop delay, the command on the wire goes
+    on that long before STOP is sent."""
     from tests.sim_wheels import sim_wheels
+    dt = 1 / 30
     world = sim_wheels(settings, response_s=response_s, latency_s=latency_s)
-    drive = dataclasses.replace(b.drive, response_time_s=response_s, latency_s=latency_s)
-    odo, dt, cmd = Odometry(drive, now=0.0), 1 / 30, MotionCommand(forward=0.8, turn=0.5)
+    drive = dataclasses.replace(b.drive, response_time_s=response_s, latency_s=latency_s,
+                                loop_delay_s=loop_ticks * dt)
+    odo, cmd = Odometry(drive, now=0.0), MotionCommand(forward=0.8, turn=0.5)
     odo(0.0, MotionCommand())
     for k in range(1, 46):
         world.step(cmd, dt)
         odo(k * dt, cmd)
     coast = odo.coast()
     start = list(world.pose)
+    for _ in range(loop_ticks):  # the loop's delay: the command goes on
+        world.step(cmd, dt)
     for _ in range(120):  # four seconds of STOP: at rest
         world.step(MotionCommand(), dt)
     c, s = math.cos(start[2]), math.sin(start[2])

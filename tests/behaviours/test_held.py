@@ -43,7 +43,7 @@ def _frames(board, watch, blue=(), n=1):
 
 
 def test_a_push_that_ends_counts_its_ball_held_where_the_mouth_took_it(b, board):
-    track = TrackBlue(0, b.track, b.drive, start=b.arena.start)
+    track = TrackBlue(0, b.track, b.drive, b.arena, start=b.arena.start)
     board.plan()
     board.see(blue=[(b.track.near_m - 0.05, 0.0)])
     for _ in range(int(10 / board.dt)):
@@ -52,7 +52,7 @@ def test_a_push_that_ends_counts_its_ball_held_where_the_mouth_took_it(b, board)
             break
     held = board.get(K.HELD)
     assert len(held) == 1 and held[0].sure  # seen centred up to the edge of the view
-    assert distance(held[0].place, (0.45 + b.track.mouth_x_m, 0.0)) < 1e-9
+    assert distance(held[0].place, (0.45 + b.arena.mouth_x_m, 0.0)) < 1e-9
 
 
 def test_a_pick_up_seen_stays_held(b, board):
@@ -236,7 +236,7 @@ def test_given_up_it_goes_home_without_the_rest(settings):
 
 
 def test_a_push_lost_from_view_aside_is_not_sure(b, board):
-    track = TrackBlue(0, b.track, b.drive, start=b.arena.start)
+    track = TrackBlue(0, b.track, b.drive, b.arena, start=b.arena.start)
     board.plan()
     aside = (b.track.near_m - 0.05, b.track.line_up_band_m - 0.005)  # pushed, but off-centre
     for _ in range(int(10 / board.dt)):
@@ -325,7 +325,7 @@ def test_a_push_the_filter_doubts_is_unsure_and_looked_at(b, doubt):
     board = Board(drive=b.drive)
     board.plan()
     board.set(GAINS_SIGMA, (0.02, 0.02, doubt))
-    track = TrackBlue(0, b.track, b.drive, start=b.arena.start, margins=b.margins)
+    track = TrackBlue(0, b.track, b.drive, b.arena, start=b.arena.start, margins=b.margins)
     board.set(K.SENT, MotionCommand(turn=0.6))  # the rough turn's last tick
     board.see(blue=[(b.track.near_m - 0.05, 0.0)])
     for _ in range(int(10 / board.dt)):

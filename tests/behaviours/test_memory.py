@@ -12,7 +12,7 @@ from corral.behaviours.balls import ModelBalls
 from corral.perception.geometry import to_frame
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
-from tests.behaviour_harness import Board, balls
+from tests.behaviour_harness import Board, balls, model_balls
 
 
 def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settings):
@@ -38,16 +38,16 @@ def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settin
     assert seen and all(x == pytest.approx(2.0, abs=0.01) for x in seen), seen
 
 
-def red_memory(b) -> ModelBalls:
+def red_memory(settings) -> ModelBalls:
     """The ball model, whose red balls near the body are the red-ball memory."""
-    return ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    return model_balls(settings)
 
 
-def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(b, board):
+def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(settings, b, board):
     """Kept in the world frame: as the corrected pose moves and turns, the ball stays put
     in the arena (a memory moved by the commands alone once drifted 0.2 m off a red ball
     in the blind zone while the pose, corrected by landmarks, stayed right)."""
-    memory = red_memory(b)
+    memory = red_memory(settings)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     board.see(red=[(0.72, 0.1)], frame=1)  # last seen just before the blind zone
     board.tick(memory)
@@ -60,11 +60,11 @@ def test_red_memory_keeps_a_ball_that_left_the_view_where_the_pose_puts_it(b, bo
 
 
 @pytest.mark.parametrize("frames", [2, 5])
-def test_red_memory_forgets_a_ball_seen_in_too_few_frames(b, board, frames):
+def test_red_memory_forgets_a_ball_seen_in_too_few_frames(settings, b, board, frames):
     """Seen in two frames just before the blind zone, then never again: a false blob (one
     such held the robot off the basket for 90 s), forgotten ``doubt_s`` later. Seen in
     ``trust_frames`` frames, it is a ball, and stays."""
-    memory = red_memory(b)
+    memory = red_memory(settings)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     for frame in range(frames):
         board.see(red=[(0.80, 0.1)], frame=frame)
@@ -78,8 +78,8 @@ def test_red_memory_forgets_a_ball_seen_in_too_few_frames(b, board, frames):
     assert len(board.get(K.RED_MEMORY)) == (frames >= b.memory.trust_frames)
 
 
-def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
-    memory = red_memory(b)
+def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(settings, b, board):
+    memory = red_memory(settings)
     board.see(red=[(1.5, 0.0)], frame=1)
     board.tick(memory)
     assert board.get(K.RED_MEMORY) == ((1.5, 0.0),)
@@ -88,8 +88,8 @@ def test_red_memory_drops_a_ball_the_camera_should_see_but_does_not(b, board):
     assert board.get(K.RED_MEMORY) == ()
 
 
-def test_red_memory_keeps_a_doubtful_ball_until_its_doubt_time_then_forgets_it(b, board):
-    memory = red_memory(b)
+def test_red_memory_keeps_a_doubtful_ball_until_its_doubt_time_then_forgets_it(settings, b, board):
+    memory = red_memory(settings)
     board.set(K.POSE, (1.0, 0.0, 0.0))
     for frame in range(2):  # two frames: fewer than trust_frames
         board.see(red=[(0.80, 0.1)], frame=frame)

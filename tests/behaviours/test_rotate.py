@@ -18,7 +18,7 @@ from tests.behaviour_harness import Board
 
 def _instant(b):
     """The drive as the Board moves the body: at once (no latency, no response time)."""
-    return dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0)
+    return dataclasses.replace(b.drive, response_time_s=0.0, latency_s=0.0, loop_delay_s=0.0)
 
 
 def _turn(board, rot):
@@ -147,9 +147,10 @@ def test_a_turn_on_slow_wheels_stops_where_its_coast_ends_on_the_heading(b, sett
     early and coasts onto the planned 90° (within the tolerance once still); told 0.15 s
     wheels, it coasts well past."""
     from tests.sim_wheels import sim_wheels
-    calibrated = dataclasses.replace(b.drive, response_time_s=0.35, latency_s=0.10)
+    fresh = dataclasses.replace(b.drive, loop_delay_s=0.0)  # the Board's pose is current
+    calibrated = dataclasses.replace(fresh, response_time_s=0.35, latency_s=0.10)
     final = {}
-    for name, told in (("calibrated", calibrated), ("uncalibrated", b.drive)):
+    for name, told in (("calibrated", calibrated), ("uncalibrated", fresh)):
         wheels = sim_wheels(settings, response_s=0.35, latency_s=0.10)  # the world's robot
         board = Board(drive=told, wheels=wheels)
         board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
@@ -169,13 +170,13 @@ def test_a_turn_beside_a_ball_steps_away_as_it_turns(settings):
     the world's ball is never touched, and the turn still ends on its heading."""
     import py_trees
 
-    from corral.behaviours.balls import ModelBalls
+    from tests.behaviour_harness import model_balls
     from tests.sim_wheels import seen, sim_arena
     b = settings.behaviours
     world = sim_arena(settings, (("blue", 0.45 + 0.21, -0.19),))  # 4 mm off the corner's arc
     board = Board(wheels=world)
     board.plan(angles=(math.radians(-90), 0.0, 0.0, 0.0), targets=((1.5, 1.0),))
-    model = ModelBalls(b.balls, b.memory, b.localise, b.arena, b.fetch.match_m)
+    model = model_balls(settings)
     model.model.new_track("blue", (0.66, -0.19), np.eye(2) * 1e-4, np.zeros((2, 2)), 0.0,
                           frames=10)  # seen before it came this near (the camera cannot now)
     rot = RotateRoughAngle(0, b.rotate, b.drive)
@@ -192,41 +193,30 @@ def test_a_turn_beside_a_ball_steps_away_as_it_turns(settings):
     assert abs(wrap(world.pose[2] - rot.end)) < math.radians(5.0)
 
 
-def test_a_rough_turn_made_while_translating_ends_facing_the_ball_in_view(settings):
-    """After a push the next ball lies 56° to the left, 1.9 m off: the turn moves the
-    simulator's robot toward it while it turns (translate: all), hands over to the approach
-    at full speed within handoff_deg of it, and ends with the world's ball in the camera's
-    view, nearer than it began and no nearer than the standoff."""
-    from tests.sim_wheels import seen, sim_arena
-    b = settings.behaviours
-    rotate = dataclasses.replace(b.rotate, translate="all", handoff_deg=10.0)
-    world = sim_arena(settings, (("blue", 3.0, 1.2),), start=(1.5, 0.0, -0.3))
-    board = Board(wheels=world)
-    board.plan(targets=((1.0, -1.0), (2.55, 1.2), (3.0, -1.0)), angles=(0.0, 0.0, 0.0, 0.0))
-    board.set(K.TAKEN, (0,))
-    rot, moved, frame = RotateRoughAngle(1, rotate, b.drive, start=(0.45, 0.0, 0.0)), 0.0, 0
-    while rot.status != Status.SUCCESS and board.now < 4.0:
-        board.set(K.OBSERVATION, seen(world, board.now, frame))
-        frame += 1
-        before = tuple(world.pose[:2])
-        board.tick(rot)
-        moved += math.dist(before, world.pose[:2])
-    assert rot.status == Status.SUCCESS and rot.feedback_message == "facing the aim"
-    for _ in range(30):  # it ended for the coast still to come: the wheels run down
-        board.move(MotionCommand())
-        board.now += board.dt
-    x, y, yaw = world.pose
-    off = wrap(math.atan2(1.2 - y, 3.0 - x) - yaw)
-    assert abs(off) <= math.radians(rotate.handoff_deg + 3.0)  # facing it, the rest is the
-    assert moved > 0.15  # approach's; it moved toward the ball on the way round
-    assert rotate.translate_standoff_m - 0.1 < math.dist((x, y), (3.0, 1.2)) < math.dist(
-        (1.5, 0.0), (3.0, 1.2))
-    view = seen(world, board.now, frame)
-    assert len(view.blue) == 1  # the world's ball in the camera's view
-    spot = dataclasses.replace(rotate, translate="none")  # on the spot, it would not move
-    world = sim_arena(settings, (("blue", 3.0, 1.2),), start=(1.5, 0.0, -0.3))
-    board = Board(wheels=world)
-    board.plan(targets=((1.0, -1.0), (2.55, 1.2), (3.0, -1.0)), angles=(0.0, 0.0, 0.0, 0.0))
-    board.set(K.TAKEN, (0,))
-    _turn(board, RotateRoughAngle(1, spot, b.drive, start=(0.45, 0.0, 0.0)))
-    assert math.dist(world.pose[:2], (1.5, 0.0)) < 0.02
+def test_a_turn_read_late_by_the_loop_stops_by_the_loops_delay_too(b, settings):
+    """The pose a turn reads is two ticks old (the camera's latency and a tick: the loop's
+    own delay, the world's). Told that delay, the turn's coast ends on the planned 90°;
+    told none, its command ends that late and the world's robot turns past."""
+    from tests.sim_wheels import sim_wheels
+    lag_ticks, final = 2, {}
+    late_s = lag_ticks / 30
+    for told_s in (late_s, 0.0):
+        told = dataclasses.replace(b.drive, response_time_s=0.15, latency_s=0.03,
+                                   loop_delay_s=told_s)
+        wheels = sim_wheels(settings, response_s=0.15, latency_s=0.03)
+        board = Board(dt=1 / 30, drive=told, wheels=wheels)
+        history = [tuple(wheels.pose)]
+
+        def late_move(cmd, board=board, wheels=wheels, history=history):
+            wheels.step(cmd, board.dt)
+            history.append(tuple(wheels.pose))
+            board.set(K.POSE, history[max(0, len(history) - 1 - lag_ticks)])
+        board.move = late_move
+        board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
+        _turn(board, RotateRoughAngle(0, b.rotate, told))
+        for _ in range(60):  # two seconds of STOP: the body coasts to rest
+            wheels.step(MotionCommand(), board.dt)
+        final[told_s] = wrap(wheels.pose[2] - math.radians(90))
+    tolerance = math.radians(b.rotate.tolerance_deg)
+    assert abs(final[late_s]) <= tolerance
+    assert final[0.0] > tolerance  # past the planned heading, beyond the tolerance

@@ -16,12 +16,12 @@ from corral.transport.codec import STOP, MotionCommand
 
 def test_track_blue_fails_without_a_blue_ball(b, board):
     board.plan()
-    assert board.tick(TrackBlue(0, b.track, b.drive))[0] == Status.FAILURE
+    assert board.tick(TrackBlue(0, b.track, b.drive, b.arena))[0] == Status.FAILURE
 
 
 def test_track_blue_bands_and_speeds(b, board):
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(2.5, 0.10)])  # far, inside the wide band: no sideways move, fast,
     turn = b.track.turn_gain * math.atan2(0.10, 2.5)  # turning toward it (the curve)
     assert board.tick(track)[1] == MotionCommand(forward=b.track.far_speed,
@@ -40,13 +40,13 @@ def test_track_blue_turns_toward_its_ball_only_with_a_turn_gain(b, board):
     board.plan()
     sideways = dataclasses.replace(b.track, turn_gain=0.0)
     board.see(blue=[(2.5, 0.30)])
-    cmd = board.tick(TrackBlue(0, sideways, b.drive))[1]
+    cmd = board.tick(TrackBlue(0, sideways, b.drive, b.arena))[1]
     assert cmd.turn == 0.0 and cmd.left > 0
 
 
 def test_track_blue_forced_push_then_collected(b, board):
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(0.58, 0.02)])
     status, cmd = board.tick(track)
     assert status == Status.RUNNING and cmd == MotionCommand(forward=b.track.push_speed)
@@ -57,7 +57,7 @@ def test_track_blue_forced_push_then_collected(b, board):
         pushes += 1
     assert status == Status.SUCCESS and board.get(K.COLLECTED) == 1
     assert not board.get(K.PUSHING)
-    distance = 0.58 - b.track.mouth_x_m + b.track.push_past_m
+    distance = 0.58 - b.arena.mouth_x_m + b.track.push_past_m
     speed = b.track.push_speed * b.drive.forward_full_mps  # from rest: the wheels' lag too
     assert pushes == pytest.approx((distance / speed + b.drive.response_time_s) / board.dt,
                                    abs=1.5)
@@ -68,7 +68,7 @@ def test_track_blue_push_held_back_goes_on_until_the_ball_is_in(b, board):
     what was sent, is in, not at the time a full-speed push would take; and a push that
     never gets anywhere gives up after push_patience times that time."""
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(0.58, 0.0)])
     board.tick(track)
     board.see()
@@ -80,11 +80,11 @@ def test_track_blue_push_held_back_goes_on_until_the_ball_is_in(b, board):
         board.now += board.dt
         board.set(K.CLOCK, board.now)
         ticks += 1
-    distance = 0.58 - b.track.mouth_x_m + b.track.push_past_m
+    distance = 0.58 - b.arena.mouth_x_m + b.track.push_past_m
     full = distance / (b.track.push_speed * b.drive.forward_full_mps) / board.dt
     assert track.status == Status.SUCCESS and ticks > 1.8 * full
     board.see(blue=[(0.58, 0.0)])
-    stuck = TrackBlue(0, b.track, b.drive)
+    stuck = TrackBlue(0, b.track, b.drive, b.arena)
     board.tick(stuck)
     board.see()
     ticks = 0
@@ -100,7 +100,7 @@ def test_track_blue_push_held_back_goes_on_until_the_ball_is_in(b, board):
 
 def test_track_blue_ball_lost_mid_track_fails_at_once(b, board):
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(2.0, 0.0)])
     assert board.tick(track)[0] == Status.RUNNING
     board.see()  # lost at 2 m: no stale position is used
@@ -109,7 +109,7 @@ def test_track_blue_ball_lost_mid_track_fails_at_once(b, board):
 
 def test_track_blue_takes_the_nearest_ball_in_the_corridor(b, board):
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(2.4, -0.12), (3.2, 0.01)])  # far one nearer the image centre
     cmd = board.tick(track)[1]
     assert cmd.forward == b.track.far_speed and cmd.left == 0.0  # the near one is in band
@@ -122,7 +122,7 @@ def test_the_push_keeps_a_ball_it_no_longer_sees_on_the_mouth(b, board):
     after the ball has gone under the camera. The push steers by where that motion puts
     the ball, sideways to the right, instead of driving straight on past it."""
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.set(K.SENT, MotionCommand(turn=0.6))  # the last tick of the turn
     board.see(blue=[(0.58, 0.0)])
     status, cmd = board.tick(track)
@@ -137,7 +137,7 @@ def test_lining_up_that_cannot_finish_pushes_with_the_ball_inside_the_mouth(b, b
     red-ball filter holds it back): after line_up_s the push goes, the ball being inside
     the mouth all the same."""
     board.plan()
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(0.58, -0.08)])
     status, cmd = board.tick(track)
     assert cmd.forward == 0.0 and cmd.left < 0  # lining up first
@@ -155,8 +155,8 @@ def test_a_ball_taken_for_another_stage_is_not_looked_for_again(b, board):
     from corral.behaviours.plan import planned_target
     start = (0.45, 0.0, 0.0)
     plan = board.plan(targets=((2.0, 0.0), (3.0, 1.0), (3.0, -1.0)))
-    board.set(K.POSE, (3.45 - b.track.mouth_x_m - 0.02, 1.0, 0.0))  # mouth at stage 2's ball
-    track = TrackBlue(0, b.track, b.drive, start)
+    board.set(K.POSE, (3.45 - b.arena.mouth_x_m - 0.02, 1.0, 0.0))  # mouth at stage 2's ball
+    track = TrackBlue(0, b.track, b.drive, b.arena, start)
     board.see(blue=[(0.55, 0.0)])
     status = board.tick(track)[0]
     board.see()
@@ -169,7 +169,7 @@ def test_a_ball_taken_for_another_stage_is_not_looked_for_again(b, board):
 
 def test_track_blue_pushes_on_for_a_ball_on_the_way(b, board):
     board.plan(order=(1,), collected_by=(2,))  # stop 1 has a ball on the way
-    track = TrackBlue(0, b.track, b.drive)
+    track = TrackBlue(0, b.track, b.drive, b.arena)
     board.see(blue=[(0.58, 0.0)])
     while board.get(K.COLLECTED) == 0:
         status, _ = board.tick(track)
@@ -195,7 +195,7 @@ def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b
                                                       gains=(0.85, 1.0, 1.0)))
     board.plan()
     board.set(K.GAINS_SIGMA, (0.12, 0.12, 0.12))  # the pose filter's doubt, early on
-    track = TrackBlue(0, b.track, calibrated, margins=b.margins if margins else None)
+    track = TrackBlue(0, b.track, calibrated, b.arena, margins=b.margins if margins else None)
     ball = (0.45 + 0.58, 0.0)  # just inside the near band, ahead
     status = Status.RUNNING
     for _ in range(int(10 / board.dt)):
@@ -208,5 +208,5 @@ def test_the_push_goes_on_until_the_ball_is_in_on_a_weak_drive_and_slow_wheels(b
     pose = board.get(K.POSE)  # where the push ended (what comes next may back off)
     ahead = to_frame(ball, pose[:2], pose[2])[0]
     assert board.get(K.COLLECTED) == 1
-    past = b.track.mouth_x_m - b.track.push_past_m  # where the push means the ball to be
+    past = b.arena.mouth_x_m - b.track.push_past_m  # where the push means the ball to be
     assert (ahead <= past) == margins

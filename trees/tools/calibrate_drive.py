@@ -243,9 +243,14 @@ def sim_truth(settings: Settings, scenario: Scenario) -> DriveCalibration:
         sim.profile_for(scenario.seed), scenario.seed, (scenario.length, scenario.width),
         sim.wall_height_m)
     gains = faults.gains if faults is not None else (1.0, 1.0, 1.0)
-    return DriveCalibration(sim.forward_full_mps * gains[0], sim.lateral_full_mps * gains[1],
-                            sim.turn_full_deg_s * gains[2],
-                            sim.response_s(faults.p if faults is not None else None))
+    return DriveCalibration(  # known exactly: no σ; the world's robot has no controller's loop
+        forward_full_mps=sim.forward_full_mps * gains[0],
+        lateral_full_mps=sim.lateral_full_mps * gains[1],
+        turn_full_deg_s=sim.turn_full_deg_s * gains[2],
+        response_time_s=sim.response_s(faults.p if faults is not None else None),
+        latency_s=0.0 if faults is None else faults.latency_s,
+        dead_band=0.0 if faults is None else faults.p.dead_band,
+        gain_sigma=0.0, response_sigma_s=0.0, loop_delay_s=0.0)
 
 
 def run_in_sim(settings: Settings, seed: int) -> CalibrateDriveRun:

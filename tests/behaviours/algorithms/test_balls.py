@@ -20,7 +20,7 @@ DT = 1 / 30
 def model(settings, **changes) -> BallModel:
     b = settings.behaviours
     return BallModel(dataclasses.replace(b.balls, **changes),
-                     Body(b.arena.body_length_m / 2, b.arena.body_width_m / 2))
+                     Body.of(b.arena, settings.detector.ball_diameter_m / 2))
 
 
 def sigma(tr, floor_m: float) -> float:
