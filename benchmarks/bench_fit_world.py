@@ -34,7 +34,8 @@ from corral.sim.scenario import generate  # noqa: E402
 from corral.trees.cli.options import world_overlay  # noqa: E402
 from corral.trees.logs.reader import read_run, without_sim_only  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
-from corral.trees.tools.bench import missions, stats  # noqa: E402
+from corral.trees.tools.bench import missions  # noqa: E402
+from corral.trees.tools.bench_stats import stats  # noqa: E402
 from corral.trees.tools.fit_world import fit_world  # noqa: E402
 
 WORLDS = Path(__file__).resolve().parent / "worlds"

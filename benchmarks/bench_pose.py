@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from goals import Goals, tuning_missions  # noqa: E402
 
-from corral.trees.tools.bench import pose_coverage  # noqa: E402
+from corral.trees.tools.bench_stats import pose_coverage  # noqa: E402
 
 
 def main() -> int:

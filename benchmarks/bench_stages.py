@@ -20,7 +20,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from corral.trees.tools.bench import stage_bars, stage_means  # noqa: E402
+from corral.trees.tools.bench_pictures import stage_bars  # noqa: E402
+from corral.trees.tools.bench_stats import stage_means  # noqa: E402
 
 
 def runs_of(folder: Path) -> list[dict]:

@@ -170,7 +170,9 @@ def handle(args: argparse.Namespace) -> int:
     --compare's pairing, --failures' folders, and last the pictures, each of which can only
     cost a warning line. With --json, stdout holds the JSON alone.
     """
-    from corral.trees.tools.bench import run_bench, stats, table, write_figures, write_pictures
+    from corral.trees.tools.bench import run_bench, write_figures
+    from corral.trees.tools.bench_pictures import write_pictures
+    from corral.trees.tools.bench_stats import stats, table
 
     earlier = _earlier(args) if args.compare else None
     settings, scenarios, planners = _what_to_run(args, earlier)

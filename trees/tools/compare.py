@@ -14,7 +14,7 @@ import statistics
 from dataclasses import dataclass
 from typing import Any
 
-from corral.trees.tools.bench import failure_class
+from corral.trees.tools.bench_stats import failure_class
 
 
 def mcnemar_exact(broken: int, fixed: int) -> float:

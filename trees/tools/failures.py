@@ -20,7 +20,8 @@ import yaml
 from corral.config import merged
 from corral.sim.scenario import Scenario, parse
 from corral.trees.settings import Settings
-from corral.trees.tools.bench import failure_class, missions, write_runs
+from corral.trees.tools.bench import missions, write_runs
+from corral.trees.tools.bench_stats import failure_class
 
 SAME_RUN = ("success", "time_s", "blue_collected", "blue_delivered", "red_collected",
             "red_touched", "wall_hits", "ticks", "reason", "failure", "profile")

@@ -35,7 +35,8 @@ import yaml
 from corral.config import merged, read_yaml
 from corral.sim.scenario import TUNING_BLOCKS, Scenario, generate
 from corral.trees.settings import Settings, SettingsError, load_settings
-from corral.trees.tools.bench import missions, stats, table
+from corral.trees.tools.bench import missions
+from corral.trees.tools.bench_stats import stats, table
 
 
 @dataclasses.dataclass(frozen=True)

@@ -14,7 +14,7 @@ from corral.behaviours.base import STAGES
 from corral.sim.oracle import around, envelope, honest_bound, nearest_first, order_time
 from corral.sim.scenario import Scenario, ScenarioBall, generate, load_scenario
 from corral.trees.run.simulate import simulate
-from corral.trees.tools.bench import percentile, stats, table, wilson
+from corral.trees.tools.bench_stats import percentile, stats, table, wilson
 from tests.command import CORRAL
 from tests.files import SCENARIOS
 
@@ -194,7 +194,7 @@ def test_bench_s_default_arenas_are_tuning_arenas():
 
 def test_pictures_of_different_sizes_tile():
     """Trajectory pictures 443 and 455 rows high once crashed np.hstack after every mission."""
-    from corral.trees.tools.bench import tile
+    from corral.trees.tools.bench_pictures import tile
     pictures = [np.zeros((443, 600, 3), np.uint8), np.zeros((455, 600, 3), np.uint8),
                 np.zeros((300, 900, 3), np.uint8)]
     grid = tile(pictures)
@@ -205,17 +205,17 @@ def test_pictures_of_different_sizes_tile():
 def test_a_failing_picture_costs_one_warning_line_and_nothing_else(tmp_path, monkeypatch):
     import io
 
-    from corral.trees.tools import bench
+    from corral.trees.tools import bench, bench_pictures
     runs = {"optimal": [{"success": True, "time_s": 20.0, "red_touched": 0, "red_collected": 0,
                          "wall_hits": 0, "reason": "ok", "bound_s": 10.0,
                          "scenario": "seed-1", "ticks": 600, "picture": None}]}
 
     def broken(*_args):
         raise ValueError("all the input array dimensions except for the concatenation axis")
-    monkeypatch.setattr(bench, "histogram", broken)
+    monkeypatch.setattr(bench_pictures, "histogram", broken)
     stream = io.StringIO()
     bench.write_figures(runs, tmp_path)
-    written = bench.write_pictures(runs, tmp_path, stream)
+    written = bench_pictures.write_pictures(runs, tmp_path, stream)
     assert stream.getvalue().count("\n") == 1 and "histogram.png not drawn" in stream.getvalue()
     assert (tmp_path / "runs.json").is_file() and (tmp_path / "table.md").is_file()
     assert tmp_path / "stages.png" in written and tmp_path / "histogram.png" not in written
