@@ -20,7 +20,8 @@ from corral.behaviours.blackboard import (
     RESPONSE_ERROR,
     SENT,
 )
-from corral.behaviours.settings import AlignSettings, ArenaSettings, DriveCalibration
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import AlignSettings, ArenaSettings
 from corral.perception.geometry import to_frame
 from corral.perception.observation import Ball
 

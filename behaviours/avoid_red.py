@@ -21,7 +21,8 @@ from corral.behaviours.algorithms.targets import pick_target, target_bearing
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import HEADING_CORRECTION, PUSHING, RED_MEMORY, SENT
 from corral.behaviours.dodge import BackOut, Detour, DetourAllowed, LaneDodge, SideOpen
-from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import ArenaSettings, AvoidSettings
 
 
 class RedInPath(Condition):

@@ -43,13 +43,13 @@ from corral.behaviours.blackboard import (
     SURVEY,
     TAKEN,
 )
-from corral.behaviours.memory import in_view
 from corral.behaviours.settings import (
     ArenaSettings,
     BallSettings,
     LocaliseSettings,
     MemorySettings,
 )
+from corral.behaviours.view import in_view
 from corral.perception.geometry import Pose2, from_frame
 
 

@@ -16,7 +16,8 @@ from corral.behaviours.algorithms.calibrate_drive import Move, wiring_mistakes
 from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
-from corral.behaviours.settings import ArenaSettings, DriveCalibration
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import ArenaSettings
 from corral.perception.geometry import Pose2, wrap
 from corral.perception.observation import Observation
 

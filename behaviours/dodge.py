@@ -22,7 +22,8 @@ from corral.behaviours.algorithms.lanes import SHUT, detour, lane_dodge, lane_fr
 from corral.behaviours.algorithms.targets import target_point
 from corral.behaviours.base import Condition, MissionBehaviour
 from corral.behaviours.blackboard import DODGES, POSE, RED_MEMORY
-from corral.behaviours.settings import ArenaSettings, AvoidSettings, DriveCalibration
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import ArenaSettings, AvoidSettings
 from corral.perception.geometry import Point, Pose2
 
 

@@ -25,13 +25,8 @@ from corral.behaviours.blackboard import (
     SENT,
     BlackboardValues,
 )
-from corral.behaviours.settings import (
-    ArenaSettings,
-    AvoidSettings,
-    DriveCalibration,
-    MarginSettings,
-    ReleaseSettings,
-)
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import ArenaSettings, AvoidSettings, MarginSettings, ReleaseSettings
 from corral.perception.geometry import Point, Pose2, nearest_on_box
 from corral.perception.observation import Observation
 from corral.transport.codec import STOP, MotionCommand

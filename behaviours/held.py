@@ -1,13 +1,13 @@
-"""Knowing which balls it holds: WatchPickups, AllHeld, and the vantage-point search.
+"""Knowing which balls it holds: WatchPickups keeps the account, CheckPickup looks.
 
 A push that ends counts its ball held (TrackBlue adds where the mouth took it in to
 ``/mission/held``, and whether the camera saw it go in). WatchPickups checks one it did
 not see: a blue ball seen on the floor near that place soon after was not taken in, so it
-leaves ``/mission/held`` for ``/mission/missing``,
-where it is kept where it is seen (a ball that rolled) and dropped once the camera looks
-at its place and does not see it. Home waits for AllHeld; before that the rest is
-fetched: a route to a missing ball, else SearchFromVantage, which looks from places that
-cover the arena instead of spinning in one, and gives up after ``give_up_s``.
+leaves ``/mission/held`` for ``/mission/missing``, where it is kept where it is seen (a
+ball that rolled) and dropped once the camera looks at its place and does not see it.
+CheckPickup backs off to look at a pick-up the camera did not see go in. Home waits for
+AllHeld (behaviours/progress.py); before that the rest is fetched (SearchFromVantage, in
+behaviours/search.py).
 """
 
 from __future__ import annotations
@@ -18,33 +18,24 @@ from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import on_floor
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.algorithms.routes import path_blocked
-from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
     COLLECTED,
     HELD,
     HOMEWARD,
-    LANDMARKS,
     MISSING,
     PLAN,
     POSE,
-    PUSHING,
-    RED_MEMORY,
     SKIPPED,
     TAKEN,
 )
-from corral.behaviours.memory import in_view
 from corral.behaviours.plan import planned_left, stage_done
-from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
-    ArenaSettings,
-    DriveCalibration,
     FetchSettings,
-    MarginSettings,
     MemorySettings,
-    RouteSettings,
 )
+from corral.behaviours.view import in_view
 from corral.perception.geometry import Point, Pose2, distance
 
 
@@ -180,143 +171,4 @@ class CheckPickup(MissionBehaviour):
         self.drive(forward=0.0 if looking else -fetch.check_speed)
         self.feedback_message = "looking at the pick-up" if looking else \
             "backing off to look at the pick-up"
-        return Status.RUNNING
-
-
-class BlueInView(Condition):
-    """SUCCESS when a blue ball is in view, or one is being pushed in.
-
-    Fetching, the reflexes act only then (a push goes on blind, the ball too near to be seen).
-    """
-
-    reads = (PUSHING,)
-
-    def __init__(self, name: str = "Blue ball in view?") -> None:
-        super().__init__(name)
-
-    def update(self) -> Status:
-        """SUCCESS when this tick's Observation shows a blue ball, or a push is under way."""
-        seen = self.obs is not None and bool(self.obs.blue)
-        return Status.SUCCESS if seen or self.bb.get(PUSHING) else Status.FAILURE
-
-
-class Homeward(MissionBehaviour):
-    """SUCCESS at once; writes ``/mission/homeward``: the fetch is over, home is next."""
-
-    commands = False  # records a decision: never moves the robot
-    writes = (HOMEWARD,)
-
-    def __init__(self, name: str = "Homeward") -> None:
-        super().__init__(name)
-
-    def update(self) -> Status:
-        """Marks the decision made."""
-        self.bb.set(HOMEWARD, True)
-        return Status.SUCCESS
-
-
-class AllHeld(Condition):
-    """SUCCESS when every expected ball is held, or the robot already heads home."""
-
-    reads = (HELD, HOMEWARD)
-
-    def __init__(self, expected: int, name: str = "Every ball held?") -> None:
-        super().__init__(name)
-        self.expected = expected
-
-    def update(self) -> Status:
-        """SUCCESS when ``/mission/held`` has every ball."""
-        held = len(self.bb.get(HELD))
-        self.feedback_message = f"{held} of {self.expected} held"
-        return Status.SUCCESS if held >= self.expected or self.bb.get(HOMEWARD) else \
-            Status.FAILURE
-
-
-class SearchFromVantage(MissionBehaviour):
-    """RUNNING while driving to a vantage point or turning there; FAILURE once given up.
-
-    The vantage points are taken nearest first; at each the robot turns ``look_deg``. The
-    branches before it (tracking a blue ball seen) take over as soon as one shows. After
-    the last point, or ``give_up_s`` from its first tick, FAILURE: it goes home without.
-    """
-
-    stage = "search"
-
-    reads = (POSE, RED_MEMORY, LANDMARKS, BALLS)
-
-    def __init__(self, fetch: FetchSettings, route: RouteSettings, drive: DriveCalibration,
-                 arena: ArenaSettings, margins: MarginSettings | None = None) -> None:
-        """``margins``: the blue balls' gaps on the way grow with the model's σ."""
-        super().__init__("SearchFromVantage")
-        self.fetch, self.route, self.cal, self.arena = fetch, route, drive, arena
-        self.margins = margins
-        self.began: float | None = None
-        self.left: list[Point] = []
-        self.points: tuple[Point, ...] = ()
-        self.turned, self.last = 0.0, 0.0
-
-    def reds(self, pose: Pose2) -> list[Point]:
-        """The red balls remembered, world frame."""
-        return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
-                               self.fetch.match_m)
-
-    def plan(self, pose: Pose2) -> bool:
-        """Plans the way to the first vantage point not yet looked from; False if there is none.
-
-        A vantage point within the route's clearance of a red ball is no place to turn (the
-        body's corners sweep it), and one no route reaches is not driven to straight.
-        """
-        route = route_to_look(pose, self.left[0], self.reds(pose), self.arena, self.route,
-                              blues_kept_off(self.bb.get(BALLS), self.route, self.margins))
-        self.points = () if route is None else route
-        return route is not None
-
-    def next_point(self, pose: Pose2) -> None:
-        """Takes the nearest vantage point not yet looked from that a route reaches."""
-        self.left.sort(key=lambda p: distance(p, pose.xy))
-        while self.left and not self.plan(pose):
-            self.left.pop(0)
-        self.turned = 0.0
-
-    def update(self) -> Status:
-        """Drives to the next vantage point, then turns there; FAILURE once given up."""
-        pose, now, cfg = self.bb.get(POSE), self.now, self.route
-        if self.began is None:
-            self.began, self.left, self.last = now, list(self.fetch.vantage), now
-            if pose is not None:
-                self.next_point(pose)
-        dt, self.last = now - self.last, now
-        if not self.left or now - self.began > self.fetch.give_up_s:
-            self.drive()
-            self.feedback_message = f"given up after {now - self.began:.0f} s"
-            return Status.FAILURE
-        if pose is None:
-            self.drive()
-            return Status.RUNNING
-        while self.points and distance(pose.xy, self.points[0]) <= cfg.waypoint_m:
-            self.points = self.points[1:]
-        if self.points and path_blocked((pose.xy, *self.points), self.reds(pose), cfg.blocked_m) \
-                and not self.plan(pose):  # a red ball seen on the way: round it, or the next
-            self.left.pop(0)
-            if self.left:
-                self.next_point(pose)
-            self.drive()
-            return Status.RUNNING
-        if self.points:
-            forward, left, turn = steer(self.cal, cfg, pose, self.points[0], self.points[0])
-            self.drive(forward=forward, left=left, turn=turn)
-            self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
-            return Status.RUNNING
-        self.turned += self.cal.turn_rate(self.fetch.turn_speed) * min(dt, 0.5)
-        near = any(math.hypot(*r) < cfg.red_clear_m for r in self.bb.get(RED_MEMORY))
-        if self.turned >= math.radians(self.fetch.look_deg) or near:  # a red ball beside: on
-            self.left.pop(0)
-            if self.left:
-                self.next_point(pose)
-            self.drive()
-            self.feedback_message = "looked: on to the next"
-            return Status.RUNNING
-        self.drive(turn=self.fetch.turn_speed)
-        self.feedback_message = f"looking from ({self.left[0][0]:.1f}, " \
-            f"{self.left[0][1]:+.1f}): {math.degrees(self.turned):.0f}°"
         return Status.RUNNING

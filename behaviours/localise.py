@@ -19,7 +19,7 @@ from py_trees.common import Status
 
 from corral.behaviours.algorithms.fixes import Landmark, Pair, basket_pairs, fit_pose, spread
 from corral.behaviours.algorithms.pose_filter import PoseFilter
-from corral.behaviours.base import MissionBehaviour, Odometry
+from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     CLOCK,
     DRIVE_GAINS,
@@ -36,7 +36,8 @@ from corral.behaviours.blackboard import (
     WHEELS,
     YAW_DRIFT,
 )
-from corral.behaviours.settings import ArenaSettings, DriveCalibration, LocaliseSettings
+from corral.behaviours.drive import DriveCalibration, Odometry
+from corral.behaviours.settings import ArenaSettings, LocaliseSettings
 from corral.perception.geometry import Point, Pose2, from_frame
 from corral.perception.observation import COLORS, Observation
 

@@ -7,7 +7,7 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import on_floor
-from corral.behaviours.base import MissionBehaviour, Odometry
+from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
     DRIVE_GAINS,
@@ -20,8 +20,9 @@ from corral.behaviours.blackboard import (
     TURN_DONE,
     WHEELS,
 )
+from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.behaviours.plan import planned_left, planned_target
-from corral.behaviours.settings import DriveCalibration, RotateSettings
+from corral.behaviours.settings import RotateSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 from corral.transport.codec import MotionCommand
 

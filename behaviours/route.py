@@ -38,11 +38,11 @@ from corral.behaviours.blackboard import (
     ROUTE,
     TAKEN,
 )
+from corral.behaviours.drive import DriveCalibration
 from corral.behaviours.plan import planned_left, planned_target
 from corral.behaviours.settings import (
     AlignSettings,
     ArenaSettings,
-    DriveCalibration,
     FetchSettings,
     MarginSettings,
     RouteSettings,

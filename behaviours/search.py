@@ -1,8 +1,11 @@
-"""SearchBlue and SearchGoal: find a target that is out of view.
+"""The searches: for a target out of view, and from vantage points for the balls missing.
 
-They turn toward the target's side until it shows up (BackOff, in back_off.py, first steps
-away from a ball believed too near for the camera to see). SearchBlue gives its ball up;
-SearchGoal never gives up: it moves to look from farther off.
+SearchBlue and SearchGoal turn toward the target's side until it shows up (BackOff, in
+back_off.py, first steps away from a ball believed too near for the camera to see).
+SearchBlue gives its ball up; SearchGoal never gives up: it moves to look from farther
+off. SearchFromVantage, once the plan's stages are over, drives routes to places that
+cover the arena and looks from each, instead of spinning in one, and gives up after
+``give_up_s``.
 """
 
 from __future__ import annotations
@@ -25,11 +28,13 @@ from corral.behaviours.blackboard import (
     SKIPPED,
     TAKEN,
 )
+from corral.behaviours.drive import DriveCalibration
 from corral.behaviours.plan import planned_target
 from corral.behaviours.route import blues_kept_off, remembered_reds, route_to_look, steer
 from corral.behaviours.settings import (
     ArenaSettings,
-    DriveCalibration,
+    FetchSettings,
+    MarginSettings,
     RouteSettings,
     SearchSettings,
 )
@@ -207,4 +212,94 @@ class SearchGoal(Search):
         self.turned, self.last = 0.0, self.now
         self.feedback_message = "no green ball: to a vantage point" if self.vantage else \
             "no green ball, no vantage point clear of red balls: searching again here"
+        return Status.RUNNING
+
+
+class SearchFromVantage(MissionBehaviour):
+    """RUNNING while driving to a vantage point or turning there; FAILURE once given up.
+
+    The vantage points are taken nearest first; at each the robot turns ``look_deg``. The
+    branches before it (tracking a blue ball seen) take over as soon as one shows. After
+    the last point, or ``give_up_s`` from its first tick, FAILURE: it goes home without.
+    """
+
+    stage = "search"
+
+    reads = (POSE, RED_MEMORY, LANDMARKS, BALLS)
+
+    def __init__(self, fetch: FetchSettings, route: RouteSettings, drive: DriveCalibration,
+                 arena: ArenaSettings, margins: MarginSettings | None = None) -> None:
+        """``margins``: the blue balls' gaps on the way grow with the model's σ."""
+        super().__init__("SearchFromVantage")
+        self.fetch, self.route, self.cal, self.arena = fetch, route, drive, arena
+        self.margins = margins
+        self.began: float | None = None
+        self.left: list[Point] = []
+        self.points: tuple[Point, ...] = ()
+        self.turned, self.last = 0.0, 0.0
+
+    def reds(self, pose: Pose2) -> list[Point]:
+        """The red balls remembered, world frame."""
+        return remembered_reds(pose, self.bb.get(RED_MEMORY), self.bb.get(LANDMARKS),
+                               self.fetch.match_m)
+
+    def plan(self, pose: Pose2) -> bool:
+        """Plans the way to the first vantage point not yet looked from; False if there is none.
+
+        A vantage point within the route's clearance of a red ball is no place to turn (the
+        body's corners sweep it), and one no route reaches is not driven to straight.
+        """
+        route = route_to_look(pose, self.left[0], self.reds(pose), self.arena, self.route,
+                              blues_kept_off(self.bb.get(BALLS), self.route, self.margins))
+        self.points = () if route is None else route
+        return route is not None
+
+    def next_point(self, pose: Pose2) -> None:
+        """Takes the nearest vantage point not yet looked from that a route reaches."""
+        self.left.sort(key=lambda p: distance(p, pose.xy))
+        while self.left and not self.plan(pose):
+            self.left.pop(0)
+        self.turned = 0.0
+
+    def update(self) -> Status:
+        """Drives to the next vantage point, then turns there; FAILURE once given up."""
+        pose, now, cfg = self.bb.get(POSE), self.now, self.route
+        if self.began is None:
+            self.began, self.left, self.last = now, list(self.fetch.vantage), now
+            if pose is not None:
+                self.next_point(pose)
+        dt, self.last = now - self.last, now
+        if not self.left or now - self.began > self.fetch.give_up_s:
+            self.drive()
+            self.feedback_message = f"given up after {now - self.began:.0f} s"
+            return Status.FAILURE
+        if pose is None:
+            self.drive()
+            return Status.RUNNING
+        while self.points and distance(pose.xy, self.points[0]) <= cfg.waypoint_m:
+            self.points = self.points[1:]
+        if self.points and path_blocked((pose.xy, *self.points), self.reds(pose), cfg.blocked_m) \
+                and not self.plan(pose):  # a red ball seen on the way: round it, or the next
+            self.left.pop(0)
+            if self.left:
+                self.next_point(pose)
+            self.drive()
+            return Status.RUNNING
+        if self.points:
+            forward, left, turn = steer(self.cal, cfg, pose, self.points[0], self.points[0])
+            self.drive(forward=forward, left=left, turn=turn)
+            self.feedback_message = f"to vantage ({self.left[0][0]:.1f}, {self.left[0][1]:+.1f})"
+            return Status.RUNNING
+        self.turned += self.cal.turn_rate(self.fetch.turn_speed) * min(dt, 0.5)
+        near = any(math.hypot(*r) < cfg.red_clear_m for r in self.bb.get(RED_MEMORY))
+        if self.turned >= math.radians(self.fetch.look_deg) or near:  # a red ball beside: on
+            self.left.pop(0)
+            if self.left:
+                self.next_point(pose)
+            self.drive()
+            self.feedback_message = "looked: on to the next"
+            return Status.RUNNING
+        self.drive(turn=self.fetch.turn_speed)
+        self.feedback_message = f"looking from ({self.left[0][0]:.1f}, " \
+            f"{self.left[0][1]:+.1f}): {math.degrees(self.turned):.0f}°"
         return Status.RUNNING

@@ -17,7 +17,7 @@ from py_trees.common import Status
 from corral.behaviours.algorithms.balls import IN, BallEstimate, on_floor
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.targets import pick_target
-from corral.behaviours.base import MissionBehaviour, Odometry, clamp
+from corral.behaviours.base import MissionBehaviour, clamp
 from corral.behaviours.blackboard import (
     BALLS,
     COLLECTED,
@@ -33,14 +33,9 @@ from corral.behaviours.blackboard import (
     SKIPPED,
     TAKEN,
 )
+from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.behaviours.plan import stage_done
-from corral.behaviours.settings import (
-    ArenaSettings,
-    BallSettings,
-    DriveCalibration,
-    MarginSettings,
-    TrackSettings,
-)
+from corral.behaviours.settings import ArenaSettings, BallSettings, MarginSettings, TrackSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, rotate, to_frame
 from corral.perception.observation import Ball
 

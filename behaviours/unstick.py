@@ -16,7 +16,8 @@ from py_trees.common import Status
 from corral.behaviours.algorithms.walls import room
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import FINAL_LEFT, POSE, RED_MEMORY, SKIPPED, WANTED
-from corral.behaviours.settings import ArenaSettings, DriveCalibration, ProgressSettings
+from corral.behaviours.drive import DriveCalibration
+from corral.behaviours.settings import ArenaSettings, ProgressSettings
 from corral.perception.geometry import Point, Pose2, nearest_on_box, wrap
 
 # Body-frame directions a recovery may take, the preferred first: back, back and aside, aside.

@@ -1,4 +1,4 @@
-"""ConfirmBalls (what the decisions see), and where the camera sees the floor.
+"""What the decisions see: ConfirmBalls, and where the camera sees the floor.
 
 ConfirmBalls passes on only balls matched in enough recent frames (perception.confirm), a
 late frame's moved by the body's motion since its capture.
@@ -15,13 +15,14 @@ from collections import deque
 
 from py_trees.common import Status
 
-from corral.behaviours.base import MissionBehaviour, Odometry
+from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     OBSERVATION,
     RAW_OBSERVATION,
     SENT,
 )
-from corral.behaviours.settings import DriveCalibration, MemorySettings
+from corral.behaviours.drive import DriveCalibration, Odometry
+from corral.behaviours.settings import MemorySettings
 from corral.perception.confirm import Confirmer, ConfirmSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2
 from corral.perception.observation import Ball, Observation

@@ -102,30 +102,23 @@ from corral.behaviours.algorithms.routes import survey_routes
 from corral.behaviours.align_goal import AlignToGoal, AtBasket
 from corral.behaviours.avoid_red import avoid_red
 from corral.behaviours.back_off import BackOff
-from corral.behaviours.ball_done import BallDone
 from corral.behaviours.balls import ModelBalls
 from corral.behaviours.filters import KeepOffRed, KeepOffWalls, SlowNearRed
 from corral.behaviours.fix_pose import FixPose
-from corral.behaviours.held import (
-    AllHeld,
-    BlueInView,
-    CheckPickup,
-    Homeward,
-    SearchFromVantage,
-    WatchPickups,
-)
+from corral.behaviours.held import CheckPickup, WatchPickups
 from corral.behaviours.localise import Localise
-from corral.behaviours.memory import ConfirmBalls
 from corral.behaviours.plan import Plan, Survey
+from corral.behaviours.progress import AllHeld, BallDone, BlueInView, Homeward
 from corral.behaviours.release import Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
 from corral.behaviours.route import FETCH as FETCH_LEG
 from corral.behaviours.route import HOME as HOME_LEG
 from corral.behaviours.route import FollowRoute, ProgressGuard
 from corral.behaviours.safety import SafeToMove, Stop
-from corral.behaviours.search import SearchBlue, SearchGoal
+from corral.behaviours.search import SearchBlue, SearchFromVantage, SearchGoal
 from corral.behaviours.track_blue import TrackBlue
 from corral.behaviours.unstick import Unstick
+from corral.behaviours.view import ConfirmBalls
 from corral.trees.runner import CommandFilter
 from corral.trees.settings import Settings
 

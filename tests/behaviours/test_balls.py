@@ -1,6 +1,7 @@
-"""The ball model in the mission's behaviours, against the simulator's world: its balls, its
-contacts, its mouth. The body brushes a ball; a push ends with the ball beside the mouth; a
-blind push meets a ball drifting sideways; a route and a search keep off a blue ball."""
+"""The ball model (ModelBalls) in the mission's behaviours, against the simulator's world:
+its balls, its contacts, its mouth. The body brushes a ball; a push ends with the ball
+beside the mouth; a blind push meets a ball drifting sideways; a route and a search keep
+off a blue ball."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from py_trees.common import Status
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.balls import IN
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.held import SearchFromVantage
+from corral.behaviours.search import SearchFromVantage
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import Pose2
 from tests.behaviour_harness import Board, model_balls

@@ -10,7 +10,8 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.base import Condition, MissionBehaviour, Odometry, clamp
+from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.drive import Odometry
 from corral.transport.codec import MotionCommand
 
 

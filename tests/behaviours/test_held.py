@@ -12,17 +12,9 @@ from py_trees.common import Status
 from corral.behaviours import blackboard as K
 from corral.behaviours.algorithms.balls import RESTING, BallEstimate
 from corral.behaviours.algorithms.pickups import Held
-from corral.behaviours.held import (
-    AllHeld,
-    BlueInView,
-    CheckPickup,
-    Homeward,
-    SearchFromVantage,
-    WatchPickups,
-)
+from corral.behaviours.held import CheckPickup, WatchPickups
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import distance
-from corral.transport.codec import STOP
 from corral.trees.mission import fetch_the_rest
 
 
@@ -113,25 +105,6 @@ def test_a_missing_ball_out_of_view_is_kept(b, board):
     assert board.get(K.MISSING) == ((0.45, 1.0),)
 
 
-def test_every_ball_held_counts_the_held(board):
-    held = AllHeld(3)
-    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0)))
-    assert board.tick(held)[0] == Status.FAILURE
-    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0), (3.0, 0.0)))
-    assert board.tick(held)[0] == Status.SUCCESS
-
-
-def test_once_homeward_a_halt_does_not_send_it_fetching_again(board):
-    """Homeward records that the fetch is over: a halt that restarts the run asks Every
-    ball held? again, and it holds, with a ball short, so the robot goes on home."""
-    held = AllHeld(3)
-    board.set(K.HELD, _held((1.0, 0.0), (2.0, 0.0)))
-    assert board.tick(held)[0] == Status.FAILURE
-    assert board.tick(Homeward()) == (Status.SUCCESS, STOP)
-    assert board.get(K.HOMEWARD) is True
-    assert board.tick(held)[0] == Status.SUCCESS
-
-
 def _on_floor(x: float, y: float, frames: int = 10) -> BallEstimate:
     """A blue ball the model has on the floor, seen in ``frames`` frames."""
     return BallEstimate(7, "blue", x, y, 0.0, 0.0, ((1e-4, 0.0), (0.0, 1e-4)), RESTING, 0.0,
@@ -181,43 +154,6 @@ def test_with_a_ball_missing_it_goes_back_for_it(settings):
 def test_all_held_it_goes_home(settings, board):
     board.set(K.HELD, _held((2.0, 0.5), (3.0, -0.5), (1.0, 0.0)))
     assert board.tick(fetch_the_rest(settings))[0] == Status.SUCCESS
-
-
-def _search(b) -> SearchFromVantage:
-    return SearchFromVantage(b.fetch, b.route, b.drive, b.arena)
-
-
-def test_the_search_looks_from_each_vantage_point_nearest_first(b):
-    from tests.behaviour_harness import Board
-    board = Board(drive=b.drive)
-    board.set(K.POSE, (4.5, -0.2, 0.0))
-    search = _search(b)
-    visits, turned_at = [], []
-    for _ in range(int(b.fetch.give_up_s / board.dt)):
-        status, cmd = board.tick(search)
-        if status != Status.RUNNING:
-            break
-        if "looking" in search.feedback_message:
-            point = search.left[0]
-            if not visits or visits[-1] != point:
-                visits.append(point)
-                turned_at.append(board.get(K.POSE)[:2])
-            assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0  # turning on the spot
-    assert visits[0] == (4.2, 0.0)  # the nearest
-    assert len(visits) >= 3 and len(set(visits)) == len(visits)  # in give_up_s
-    assert all(distance(p, q) <= 2 * b.route.waypoint_m + b.route.grid_m
-               for p, q in zip(visits, turned_at, strict=True))
-
-
-def test_the_search_gives_up_after_its_time(b, board):
-    search = _search(b)
-    status = Status.RUNNING
-    for _ in range(int((b.fetch.give_up_s + 1) / board.dt)):
-        status = board.tick(search)[0]
-        if status != Status.RUNNING:
-            break
-    assert status == Status.FAILURE and "given up" in search.feedback_message
-    assert board.now <= b.fetch.give_up_s + 2 * board.dt
 
 
 def test_given_up_it_goes_home_without_the_rest(settings):
@@ -278,39 +214,6 @@ def test_an_unsure_pick_up_seen_on_the_floor_is_missing(b):
         if board.tick(check)[0] != Status.RUNNING:
             break
     assert board.get(K.HELD) == () and len(board.get(K.MISSING)) == 1
-
-
-def test_the_search_goes_round_a_red_ball_it_meets_on_the_way(b):
-    """A red ball seen on the straight way between two vantage points: planned round,
-    never met, and the search goes on to the next point."""
-    import dataclasses
-
-    from tests.behaviour_harness import Board
-    board = Board(drive=b.drive)
-    board.set(K.POSE, (3.0, 0.8, 0.0))  # at the first point: next, (4.2, 0.0)
-    search = SearchFromVantage(dataclasses.replace(b.fetch, give_up_s=60.0), b.route,
-                               b.drive, b.arena)
-    red = (3.6, 0.4)  # half way between them
-    trail = []
-    look_s = b.fetch.look_deg / (b.fetch.turn_speed * b.drive.turn_full_deg_s)
-    for _ in range(int(20 / board.dt)):  # it looks first, then sets off; the red one is
-        late = board.now > look_s + 0.5  # seen only once it is on its way
-        board.set(K.LANDMARKS, (("red", *red),) if late else ())
-        assert board.tick(search)[0] == Status.RUNNING
-        trail.append(board.get(K.POSE)[:2])
-    assert min(distance(p, red) for p in trail) >= b.route.pass_m
-    assert min(distance(p, (4.2, 0.0)) for p in trail) <= 2 * b.route.waypoint_m
-
-
-def test_blue_in_view_is_a_condition_on_this_tick_s_observation(board):
-    in_view = BlueInView()
-    board.see(red=[(1.0, 0.0)])
-    assert board.tick(in_view) == (Status.FAILURE, STOP)
-    board.see(blue=[(1.0, 0.2)])
-    assert board.tick(in_view) == (Status.SUCCESS, STOP)  # it never commands
-    board.see(red=[(1.0, 0.0)])
-    board.set(K.PUSHING, True)  # a push goes on with its ball too near to be seen
-    assert board.tick(in_view) == (Status.SUCCESS, STOP)
 
 
 @pytest.mark.parametrize("doubt", [0.02, 0.30])

@@ -1,4 +1,4 @@
-"""SearchBlue and SearchGoal alone (behaviours/search.py)."""
+"""SearchBlue, SearchGoal and SearchFromVantage alone (behaviours/search.py)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.search import SearchBlue, SearchGoal
+from corral.behaviours.search import SearchBlue, SearchFromVantage, SearchGoal
+from corral.perception.geometry import distance
 
 
 def test_search_blue_turns_toward_the_believed_ball_then_gives_up(b, board):
@@ -114,3 +115,62 @@ def test_search_goal_skips_a_vantage_point_beside_a_red_ball(b, board):
     search = _search_goal(b)
     _after_a_full_turn(b, board, search, (0.6, 0.9, 0.0))
     assert search.vantage == (b.arena.green_x_m + b.search.vantage_m[1], 0.0)
+
+
+def _search(b) -> SearchFromVantage:
+    return SearchFromVantage(b.fetch, b.route, b.drive, b.arena)
+
+
+def test_the_search_looks_from_each_vantage_point_nearest_first(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (4.5, -0.2, 0.0))
+    search = _search(b)
+    visits, turned_at = [], []
+    for _ in range(int(b.fetch.give_up_s / board.dt)):
+        status, cmd = board.tick(search)
+        if status != Status.RUNNING:
+            break
+        if "looking" in search.feedback_message:
+            point = search.left[0]
+            if not visits or visits[-1] != point:
+                visits.append(point)
+                turned_at.append(board.get(K.POSE)[:2])
+            assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0  # turning on the spot
+    assert visits[0] == (4.2, 0.0)  # the nearest
+    assert len(visits) >= 3 and len(set(visits)) == len(visits)  # in give_up_s
+    assert all(distance(p, q) <= 2 * b.route.waypoint_m + b.route.grid_m
+               for p, q in zip(visits, turned_at, strict=True))
+
+
+def test_the_search_gives_up_after_its_time(b, board):
+    search = _search(b)
+    status = Status.RUNNING
+    for _ in range(int((b.fetch.give_up_s + 1) / board.dt)):
+        status = board.tick(search)[0]
+        if status != Status.RUNNING:
+            break
+    assert status == Status.FAILURE and "given up" in search.feedback_message
+    assert board.now <= b.fetch.give_up_s + 2 * board.dt
+
+
+def test_the_search_goes_round_a_red_ball_it_meets_on_the_way(b):
+    """A red ball seen on the straight way between two vantage points: planned round,
+    never met, and the search goes on to the next point."""
+    import dataclasses
+
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (3.0, 0.8, 0.0))  # at the first point: next, (4.2, 0.0)
+    search = SearchFromVantage(dataclasses.replace(b.fetch, give_up_s=60.0), b.route,
+                               b.drive, b.arena)
+    red = (3.6, 0.4)  # half way between them
+    trail = []
+    look_s = b.fetch.look_deg / (b.fetch.turn_speed * b.drive.turn_full_deg_s)
+    for _ in range(int(20 / board.dt)):  # it looks first, then sets off; the red one is
+        late = board.now > look_s + 0.5  # seen only once it is on its way
+        board.set(K.LANDMARKS, (("red", *red),) if late else ())
+        assert board.tick(search)[0] == Status.RUNNING
+        trail.append(board.get(K.POSE)[:2])
+    assert min(distance(p, red) for p in trail) >= b.route.pass_m
+    assert min(distance(p, (4.2, 0.0)) for p in trail) <= 2 * b.route.waypoint_m

@@ -1,4 +1,4 @@
-"""ConfirmBalls (behaviours/memory.py) and the ball model's red balls (behaviours/balls.py)
+"""ConfirmBalls (behaviours/view.py) and the ball model's red balls (behaviours/balls.py)
 alone, against a blackboard the test writes."""
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from tests.behaviour_harness import Board, balls, model_balls
 def test_confirm_balls_moves_a_late_frame_by_the_motion_since_its_capture(settings):
     """Driving ahead at 0.5 m/s, a frame captured 0.1 s ago shows a ball about 5 cm farther
     than it now is; ConfirmBalls hands it out where it stands now."""
-    from corral.behaviours.memory import ConfirmBalls
+    from corral.behaviours.view import ConfirmBalls
     board = Board()
     confirm = ConfirmBalls(settings.confirm, settings.behaviours.drive)
     board.set(K.RAW_OBSERVATION, None)

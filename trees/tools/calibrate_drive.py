@@ -64,9 +64,10 @@ from corral.behaviours.calibrate_drive import (
     TimedMove,
     WiredAsConfigured,
 )
-from corral.behaviours.memory import ConfirmBalls
+from corral.behaviours.drive import DriveCalibration
 from corral.behaviours.safety import SafeToMove, Stop
-from corral.behaviours.settings import CalibrateDriveSettings, DriveCalibration
+from corral.behaviours.settings import CalibrateDriveSettings
+from corral.behaviours.view import ConfirmBalls
 from corral.sim.faults import Faults
 from corral.sim.scenario import Scenario, generate
 from corral.transport.codec import FrameMap

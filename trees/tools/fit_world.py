@@ -31,8 +31,7 @@ from typing import Any
 import numpy as np
 
 from corral.behaviours.algorithms.fixes import fit_pose
-from corral.behaviours.base import Odometry
-from corral.behaviours.settings import DriveCalibration
+from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.perception.geometry import from_frame
 from corral.perception.observation import COLORS
 from corral.sim.config import WorldProfile
