@@ -1,13 +1,15 @@
 """Is the ball model honest? Whole missions on tuning arenas (model perception), and on every
-tick, for each ball the model holds on the floor, whether the simulator's ball lay inside the
-model's 2σ ellipse.
+tick, the simulator's balls on the floor paired with the model's, whether each true ball lay
+inside its model ball's 2σ ellipse; a ball the model lost or believes taken in, and a model
+ball with no true one, count outside (``postmortem.ball_honesty``).
 
 An honest Gaussian puts the truth inside its 2σ ellipse 86.5 % of the time; the goal is
-85-99 % (issue #45): fewer, and the routes' and the pushes' σ are too thin; more, and the
-model's σ is inflated. Printed: the share of ball-ticks (all runs pooled) with a 95 %
-interval from resampling the runs, and the runs below 50 %.
+80-92 % in every world (issue #51): fewer, and the routes' and the pushes' σ are too thin;
+more, and the model's σ is inflated. Printed: the share of ball-ticks (all runs pooled)
+with a 95 % interval from resampling the runs, and the runs below 50 %.
 
-Run: python benchmarks/bench_balls.py [--count 500] [--seed 10000] [--worlds varied]
+Run: python benchmarks/bench_balls.py [--count 500] [--seed 10000]
+     [--worlds realistic harsh varied]
 """
 
 from __future__ import annotations
@@ -30,7 +32,8 @@ def coverage(runs: list[dict]) -> float:
 
 def main() -> int:
     goals = Goals("bench_balls")
-    for world, seeds, runs in tuning_missions("bench_balls", __doc__, ["varied"]):
+    for world, seeds, runs in tuning_missions("bench_balls", __doc__,
+                                              ["realistic", "harsh", "varied"]):
         share = coverage(runs)
         rng = random.Random(0)
         resampled = sorted(coverage(rng.choices(runs, k=len(runs))) for _ in range(400))
@@ -38,9 +41,9 @@ def main() -> int:
         below = sum(1 for r in runs if r.get("balls") and r["balls"]["in_2sigma"] < 0.5)
         print(f"{len(runs)} {world} missions, seeds {seeds.start}-{seeds.stop - 1}, "
               "model perception")
-        met = goals.check(0.85 <= share <= 0.99, f"{world} ball coverage 85-99 %")
+        met = goals.check(0.80 <= share <= 0.92, f"{world} ball coverage 80-92 %")
         print(f"  true ball inside the model's 2σ ellipse: {100 * share:.1f} % of ball-ticks "
-              f"[{100 * low:.1f}, {100 * high:.1f}] (goal 85-99 %: {met}; an honest "
+              f"[{100 * low:.1f}, {100 * high:.1f}] (goal 80-92 %: {met}; an honest "
               "Gaussian: 86.5 %)")
         print(f"  runs with under 50 % inside: {below} of {len(runs)}")
         print(f"  success {sum(r['success'] for r in runs)} of {len(runs)}", flush=True)

@@ -61,6 +61,7 @@ class World:
     faults: Faults | None = None  # None: the ideal robot
     chassis_pitch: float = 0.0  # the body pitched nose-down by braking, rad
     _places: tuple[tuple[float, float], ...] | None = None  # every ball's place, while unmoved
+    _floor: tuple[bool, ...] = ()  # ... and whether it is on the floor, alike
 
     ROLL_TIME_S = 0.3  # a rolling ball's speed decays with this time constant, s
     ROLL_MAX_MPS = 0.5  # a push sets a ball rolling at most this fast, m/s
@@ -85,7 +86,13 @@ class World:
         """Every ball's place, scenario order: the same tuple until a ball moves."""
         if self._places is None:
             self._places = tuple((b.x, b.y) for b in self.balls)
+            self._floor = tuple(b.state == "floor" for b in self.balls)
         return self._places
+
+    def balls_on_floor(self) -> tuple[bool, ...]:
+        """Whether each ball lies on the floor, scenario order (as :meth:`ball_places`)."""
+        self.ball_places()
+        return self._floor
 
     @property
     def blue_total(self) -> int:
@@ -179,6 +186,7 @@ class World:
             in_channel = abs(by) <= mw and bx >= hl - md - r
             if down and in_channel and bx <= hl:
                 ball.state = "carried"
+                self._places = None
                 self.events.append(Event(self.time, "pickup", ball.x, ball.y, ball.color,
                                          ball=index))
                 continue

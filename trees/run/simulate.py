@@ -279,7 +279,8 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
                 robot.world.time, leaf.name, leaf.feedback_message, stage, pose,
                 robot.world.path[-1], runner.watch.get(RED_MEMORY), runner.last_filtered,
                 len(runner.watch.get(HELD)), robot.world.ball_places(),
-                runner.watch.get(POSE_COV), runner.watch.get(BALLS)))
+                robot.world.balls_on_floor(), runner.watch.get(POSE_COV),
+                runner.watch.get(BALLS)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)
             if runlog is not None:
                 balls = [*greens, *(ArenaBall(b.color, b.x, b.y, b.state)

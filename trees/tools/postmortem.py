@@ -49,10 +49,11 @@ class TickTrace:
     stage: str
     believed: tuple[float, float, float] | None  # /pose, world frame
     at: tuple[float, float, float, float]  # the world's path point: (t, x, y, yaw)
-    red_memory: tuple[tuple[float, float], ...]  # robot frame, as /memory/red holds it
+    red_memory: tuple[tuple[float, float], ...]  # robot frame, as /perception/red_memory holds it
     filtered: tuple[str, ...]  # the command filters that changed this tick's command
     held: int  # balls believed held
     balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
+    on_floor: tuple[bool, ...] = ()  # ... and whether it lies on the floor
     cov: tuple[tuple[float, ...], ...] | None = None  # /pose's covariance (x, y, yaw)
     model: tuple = ()  # the ball model's balls (BallEstimate), /mission/balls
 
@@ -245,21 +246,36 @@ def post_mortem(world: World, trace: Sequence[TickTrace], status: str,
 def ball_honesty(trace: Sequence[TickTrace], colours: Sequence[str]) -> dict[str, float] | None:
     """How honest the ball model's covariances were over a run.
 
-    On every tick, each ball the model holds on the floor against the nearest true ball of
-    its colour still on the floor (``colours``: the scenario's, in its order): the share
-    inside its 2σ ellipse (an honest Gaussian: 86.5 %), and the count.
+    On every tick, the true balls on the floor that the model has seen (``colours``: the
+    scenario's, in its order) and the model's balls on the floor are paired one to one,
+    nearest first, by colour. A pair counts inside when the true ball lies inside the
+    model ball's 2σ ellipse (an honest Gaussian: 86.5 %); a true ball the model holds
+    nowhere on the floor (missed, or believed taken in) and a model ball with no true one
+    (a phantom) count outside. Returns the share inside and the count.
     """
     inside = total = 0
+    seen: set[int] = set()  # true balls the model has held: before that, not its miss
     for t in trace:
-        for b in t.model:
-            if b.state == "in":
-                continue
-            true = [p for p, c in zip(t.balls, colours, strict=False) if c == b.colour]
-            if not true:
-                continue
-            p = min(true, key=lambda q: math.dist(q, b.xy))
-            total += 1
-            inside += within_sigmas(b.cov, (p[0] - b.x, p[1] - b.y), 2.0)
+        floor = [b for b in t.model if b.state != "in"]
+        for colour in set(colours):
+            true = [(k, p) for k, (p, c, on) in enumerate(zip(t.balls, colours, t.on_floor,
+                                                               strict=False))
+                    if c == colour and on]
+            mine = [b for b in floor if b.colour == colour]
+            pairs = sorted((math.dist(p, b.xy), k, j) for k, p in true
+                           for j, b in enumerate(mine))
+            used_true: set[int] = set()
+            used_mine: set[int] = set()
+            for _, k, j in pairs:
+                if k in used_true or j in used_mine:
+                    continue
+                used_true.add(k)
+                used_mine.add(j)
+                seen.add(k)
+                b, p = mine[j], t.balls[k]
+                inside += within_sigmas(b.cov, (p[0] - b.x, p[1] - b.y), 2.0)
+            total += len(used_true) + (len(mine) - len(used_mine)) + \
+                sum(1 for k, _ in true if k not in used_true and k in seen)
     return None if not total else {"in_2sigma": round(inside / total, 4), "ticks": total}
 
 
