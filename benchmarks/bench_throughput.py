@@ -29,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from goals import Goals  # noqa: E402
+from goals import Goals, side_by_side_options  # noqa: E402
 
 from corral.sim.scenario import generate  # noqa: E402
 from corral.trees.settings import load_settings  # noqa: E402
@@ -77,12 +77,7 @@ def old_rate(site: Path, world: str, seed: int, count: int, jobs: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=50, help="arenas per world (default 50)")
-    ap.add_argument("--seed", type=int, default=500, help="first tuning arena (default 500)")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--against", default=BEFORE_POST_MORTEMS,
-                    help="the git revision to measure against (default: before the "
-                         "post-mortems)")
+    side_by_side_options(ap, 50, BEFORE_POST_MORTEMS)
     args = ap.parse_args()
     goals = Goals("bench_throughput")
     base = load_settings()

@@ -35,6 +35,19 @@ class Goals:
         sys.exit(1 if missed or not self.checked else 0)
 
 
+def side_by_side_options(ap, count: int, against: str) -> None:  # noqa: ANN001
+    """The options of a benchmark that runs this version beside an earlier one.
+
+    ``--count`` arenas from ``--seed`` (tuning arenas), ``--jobs`` workers, and
+    ``--against``, the git revision measured beside this one (default ``against``).
+    """
+    ap.add_argument("--count", type=int, default=count, help=f"arenas (default {count})")
+    ap.add_argument("--seed", type=int, default=500, help="first tuning arena (default 500)")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--against", default=against,
+                    help=f"the git revision to measure against (default {against})")
+
+
 def tuning_missions(name: str, doc: str, worlds: list[str]):  # noqa: ANN201
     """Each world's whole missions on tuning arenas (model perception), from the command line.
 
