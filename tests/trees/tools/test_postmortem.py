@@ -129,3 +129,35 @@ def test_every_class_is_documented_in_the_module_and_the_contract():
     for kind in CLASSES:
         assert f"``{kind}``" in module.__doc__ and f"`{kind}`" in contract, kind
 
+
+
+def test_ball_honesty_counts_a_lost_ball_and_a_phantom_as_outside():
+    """Table-style: two true blue balls on the floor, the model's balls beside them. A model
+    ball within 2σ of its true one is inside; once the model has lost a ball it held, that
+    ball counts outside; a model ball with no true one counts outside; a true ball the
+    model has never held is not counted."""
+    from corral.behaviours.algorithms.balls import IN, RESTING, BallEstimate
+    from corral.trees.tools.postmortem import ball_honesty
+
+    def est(k, x, y, sigma=0.02, state=RESTING):
+        return BallEstimate(k, "blue", x, y, 0.0, 0.0, ((sigma ** 2, 0.0), (0.0, sigma ** 2)),
+                            state, 0.0, 5, None, None, None)
+
+    def tick(model, on_floor=(True, True)):
+        return dataclasses.replace(_tick(0.0, balls=((1.0, 0.0), (2.0, 0.0))),
+                                   on_floor=on_floor, model=tuple(model))
+    colours = ("blue", "blue")
+    both = tick([est(0, 1.01, 0.0), est(1, 2.0, 0.01)])
+    assert ball_honesty([both], colours) == {"in_2sigma": 1.0, "ticks": 2}
+    lost = tick([est(0, 1.01, 0.0)])  # ball 1 held before, gone from the model now
+    assert ball_honesty([both, lost], colours) == {"in_2sigma": 0.75, "ticks": 4}
+    believed_in = tick([est(0, 1.01, 0.0), est(1, 2.0, 0.0, state=IN)])  # truly still there
+    assert ball_honesty([both, believed_in], colours)["in_2sigma"] == 0.75
+    phantom = tick([est(0, 1.01, 0.0), est(1, 2.0, 0.0), est(2, 3.0, 1.0)])
+    assert ball_honesty([phantom], colours) == {"in_2sigma": round(2 / 3, 4), "ticks": 3}
+    never = tick([est(0, 1.01, 0.0)])  # ball 1 never held: not the model's miss
+    assert ball_honesty([never], colours) == {"in_2sigma": 1.0, "ticks": 1}
+    taken = tick([est(0, 1.01, 0.0)], on_floor=(True, False))  # the world's mouth took it
+    assert ball_honesty([both, taken], colours) == {"in_2sigma": 1.0, "ticks": 3}
+    far = tick([est(0, 1.2, 0.0), est(1, 2.0, 0.0)])  # 0.2 m off at σ 2 cm: outside
+    assert ball_honesty([far], colours) == {"in_2sigma": 0.5, "ticks": 2}
