@@ -154,9 +154,9 @@ TUNING_BLOCKS = (range(0, 1000), range(10000, 20000))
 """Tuning arenas: tests, tuning, choosing between versions by paired runs."""
 TUNING_SEEDS = TUNING_BLOCKS[0]  # the first block, where benches and tests start
 # Evaluation arenas come in blocks of 200, each run for one round of reported figures only,
-# then spent: 1000-1999 (every block spent), then 4000-4999 (4000, 4200, ... in that order).
-EVALUATION_SEEDS = (range(1000, 2000), range(4000, 5000))
-EVALUATION_BLOCKS = tuple(range(start, start + 200) for start in range(4000, 5000, 200))
+# then spent: 1000-1999 (every block spent), then 4000-5999 (4000, 4200, ... in that order).
+EVALUATION_SEEDS = (range(1000, 2000), range(4000, 6000))
+EVALUATION_BLOCKS = tuple(range(start, start + 200) for start in range(4000, 6000, 200))
 TUNING_ONLY = "CORRAL_TUNING_ONLY"  # set (the test suite sets it): evaluation arenas refused
 
 
@@ -173,7 +173,7 @@ def is_evaluation_seed(seed: int) -> bool:
 def generate(seed: int, blue: int = 3, red: int = 3) -> Scenario:
     """A random legal arena (the field rules of docs/contracts.md) that depends only on ``seed``."""
     if is_evaluation_seed(seed) and os.environ.get(TUNING_ONLY):
-        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999 and 4000-4999), and "
+        raise ScenarioError(f"seed {seed}: an evaluation arena (1000-1999 and 4000-5999), and "
                             f"{TUNING_ONLY} is set: tests and tuning use seeds 0-999 and "
                             "10000-19999")
     rng = random.Random(seed)

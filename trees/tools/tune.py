@@ -135,7 +135,7 @@ def tuning_arenas(seed: int, count: int) -> list[Scenario]:
     if not any(seed in block and seed + count <= block.stop for block in TUNING_BLOCKS):
         raise SettingsError(f"tune: arenas {seed}-{seed + count - 1} are not all tuning "
                             "arenas: tune on seeds 0-999 or 10000-19999 (evaluation blocks "
-                            "1000-1999 and 4000-4999 are for figures only)")
+                            "1000-1999 and 4000-5999 are for figures only)")
     return [generate(seed + k) for k in range(count)]
 
 

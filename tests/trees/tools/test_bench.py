@@ -162,7 +162,7 @@ def test_bench_three_arenas_end_to_end(tmp_path):
 
 
 def test_the_suite_never_runs_evaluation_arenas():
-    """The protocol: evaluation seeds (1000-1999, spent, and 4000-4999, every block) are
+    """The protocol: evaluation seeds (1000-1999, spent, and 4000-5999, every block) are
     refused while tests run, in this process and in every process it starts."""
     from corral.sim.scenario import EVALUATION_BLOCKS, EVALUATION_SEEDS, ScenarioError, generate
     spent = EVALUATION_SEEDS[0]  # 1000-1999
@@ -174,10 +174,10 @@ def test_the_suite_never_runs_evaluation_arenas():
         proc = subprocess.run([*CORRAL, "sim", "--seed", str(seed), "--perception", "model"],
                               capture_output=True, text=True, timeout=120)
         assert proc.returncode == 2 and "evaluation arena" in proc.stderr
-    assert [block.start for block in EVALUATION_BLOCKS] == [4000, 4200, 4400, 4600, 4800]
+    assert [block.start for block in EVALUATION_BLOCKS] == list(range(4000, 6000, 200))
     generate(999)  # tuning arenas are fine, and so are seeds outside every block
     generate(2000)
-    generate(5000)
+    generate(6000)
 
 
 def test_bench_s_default_arenas_are_tuning_arenas():
