@@ -78,9 +78,11 @@ class TurnBack(MissionBehaviour):
     writes = (HEADING_CORRECTION,)
 
     def __init__(self, avoid: AvoidSettings, drive: DriveCalibration, corridor_m: float,
-                 goal: bool, name: str) -> None:
+                 goal: bool, name: str, sweep_clear_m: float) -> None:
+        """``sweep_clear_m``: a turn on the spot sweeps a red ball this near the centre."""
         super().__init__(name)
         self.avoid, self.cal, self.corridor_m, self.goal = avoid, drive, corridor_m, goal
+        self.sweep_clear_m = sweep_clear_m
         self.since = self.last = self.turned = self.turn_dir = 0.0
 
     def initialise(self) -> None:
@@ -99,7 +101,7 @@ class TurnBack(MissionBehaviour):
         self.turned += self.turn_dir * self.cal.turn_rate(avoid.turn_speed) * (now - self.last)
         self.last = now
         bearing = target_bearing(self.obs, self.goal, self.corridor_m)
-        swept = any(math.hypot(*p) < avoid.sweep_clear_m for p in self.bb.get(RED_MEMORY))
+        swept = any(math.hypot(*p) < self.sweep_clear_m for p in self.bb.get(RED_MEMORY))
         if bearing is None or abs(bearing) <= math.radians(avoid.turn_back_deg) or swept or \
                 now - self.since > avoid.max_turn_back_s:
             self.feedback_message = "facing it" if bearing is not None else "target not seen"
@@ -129,5 +131,6 @@ def avoid_red(avoid: AvoidSettings, drive: DriveCalibration, arena: ArenaSetting
     steps = Sequence(f"Dodge red {tag}", memory=True, children=[
         RedInPath(avoid, f"Red in path {tag}?", None if goal else corridor_m, goal),
         strategies,
-        TurnBack(avoid, drive, corridor_m, goal, f"Turn back {tag}")])
+        TurnBack(avoid, drive, corridor_m, goal, f"Turn back {tag}",
+                 sweep_clear_m=arena.sweep_clear_m)])
     return SuccessIsFailure(f"AvoidRed {tag}", steps)

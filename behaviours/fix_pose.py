@@ -71,7 +71,8 @@ class FixPose(MissionBehaviour):
     def update(self) -> Status:
         """Turns toward the basket while σ is over ``found_m``; FAILURE when not needed."""
         pose, sigma = self.bb.get(POSE), sigma_max(self.bb.get(POSE_COV))
-        near_red = any(math.hypot(*r) < self.fix.clear_m for r in self.bb.get(RED_MEMORY))
+        near_red = any(math.hypot(*r) < self.arena.sweep_clear_m
+                       for r in self.bb.get(RED_MEMORY))
         if self.busy():  # not now, nor again until σ has grown (no look and search in turns)
             if self.looking or self.needed(sigma):
                 self.looked_at = sigma

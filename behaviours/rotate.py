@@ -22,7 +22,7 @@ from corral.behaviours.blackboard import (
 )
 from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.behaviours.plan import planned_left, planned_target
-from corral.behaviours.settings import RotateSettings
+from corral.behaviours.settings import ArenaSettings, RotateSettings
 from corral.perception.geometry import IDENTITY, Point, Pose2, bearing, segment_distance, wrap
 from corral.transport.codec import MotionCommand
 
@@ -57,10 +57,12 @@ class RotateRoughAngle(MissionBehaviour):
     writes = (HEADING_CORRECTION, TURN_DONE)
 
     def __init__(self, index: int, rotate: RotateSettings, drive: DriveCalibration,
-                 basket: tuple[float, float] = (0.0, 0.0),
+                 arena: ArenaSettings, basket: tuple[float, float] = (0.0, 0.0),
                  start: Pose2 = IDENTITY) -> None:
+        """``arena``: the body, whose turn on the spot sweeps ``arena.sweep_clear_m``."""
         super().__init__("Rotate home" if index == HOME else f"Rotate to ball {index + 1}")
         self.index, self.rotate, self.basket, self.start = index, rotate, basket, start
+        self.sweep_clear_m = arena.sweep_clear_m
         self.rate = drive.turn_rate(rotate.speed)
         self.cal = drive
         self.turning = 0.0  # the turn command sent last tick, fraction
@@ -143,14 +145,14 @@ class RotateRoughAngle(MissionBehaviour):
     def step_away(self) -> tuple[float, float]:
         """The (forward, left) command off the nearest ball the turning corners would sweep.
 
-        A red ball, or a blue one it is not turning to, within ``sweep_clear_m`` of the
+        A red ball, or a blue one it is not turning to, within ``arena.sweep_clear_m`` of the
         centre: the body steps straight away from it as it turns ((0, 0): none near).
         """
         pose = self.bb.get(POSE)
         if pose is None:
             return (0.0, 0.0)
         near = [p for p in (*self.bb.get(RED_MEMORY), *self.other_blue(Pose2(*pose)))
-                if 0.0 < math.hypot(*p) < self.rotate.sweep_clear_m]
+                if 0.0 < math.hypot(*p) < self.sweep_clear_m]
         if not near:
             return (0.0, 0.0)
         x, y = min(near, key=lambda p: math.hypot(*p))

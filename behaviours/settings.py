@@ -98,7 +98,6 @@ class FixPoseSettings:
     look_deg: float = field(metadata={"range": (10.0, 720.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     again_factor: float = field(metadata={"range": (1.0, 10.0)})
-    clear_m: float = field(metadata={"range": (0.0, 2.0)})
     near_m: float = field(metadata={"range": (0.0, 5.0)})
     busy_m: float = field(metadata={"range": (0.0, 5.0)})
 
@@ -121,7 +120,6 @@ class RotateSettings:
     translate_within_deg: float = field(metadata={"range": (0.0, 180.0)})
     translate_standoff_m: float = field(metadata={"range": (0.0, 5.0)})
     translate_clear_m: float = field(metadata={"range": (0.0, 2.0)})
-    sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     sweep_speed: float = field(metadata={"range": (0.0, 1.0)})
 
 
@@ -175,7 +173,6 @@ class AvoidSettings:
     turn_back_deg: float = field(metadata={"range": (0.5, 90.0)})
     turn_speed: float = field(metadata={"range": (0.05, 1.0)})
     max_turn_back_s: float = field(metadata={"range": (0.1, 20.0)})
-    sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_lead_m: float = field(metadata={"range": (0.0, 5.0)})
     slow_band_m: float = field(metadata={"range": (0.0, 2.0)})
     slow_forward: float = field(metadata={"range": (0.0, 1.0)})
@@ -346,6 +343,7 @@ class ArenaSettings:
     green_half_spacing_m: float = field(metadata={"range": (0.01, 5.0)})
     mouth_half_width_m: float = field(metadata={"range": (0.005, 1.0)})
     mouth_depth_m: float = field(metadata={"range": (0.0, 0.5)})
+    sweep_clear_m: float = field(metadata={"range": (0.0, 2.0)})
 
     @property
     def start(self) -> Pose2:

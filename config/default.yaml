@@ -104,6 +104,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     body_width_m: 0.30        # the robot body along y, m
     mouth_half_width_m: 0.10  # the roller takes in a ball whose centre is this near the body's centreline (measure: half the opening's width), m
     mouth_depth_m: 0.08       # ... between the body's front and this far behind it (less a radius); the mouth's middle, where a push aims, is half this behind the front (measure: front face to the back of the opening), m
+    sweep_clear_m: 0.32       # a turn on the spot sweeps a ball this near the centre (the corners reach 0.25, a ball's radius 0.036, a margin): rough turns step away from it, the turn back after a dodge and FixPose's look do not begin, m
     wall_margin_m: 0.08       # the body keeps this far from the walls, m
     push_off: 0.2             # sideways command that eases a body inside the margin away, fraction
     seen_beyond_m: 0.15       # a ball seen this far beyond a believed wall: the pose is wrong, keep off it no more, m
@@ -149,7 +150,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     look_deg: 180.0           # ... or it has turned this far (then the leg goes on), deg
     turn_speed: 0.35          # ... at this turn command, fraction
     again_factor: 1.5         # after a look that found nothing, it looks again only once σ has grown this many times, factor
-    clear_m: 0.37             # no turning on the spot with a red ball this near the centre (the corners sweep 0.25), m
     near_m: 0.5               # it looks only with a red ball or a wall (by the pose) this near the body's front; in the open the leg drives on, m
     busy_m: 1.0               # ... and never with a blue ball in view this near, nor a green one: the approach steers by what it sees (a look turned it off its ball, which a 400° search then missed), and the green balls fix the pose themselves, m
   memory:                     # the ball model (ModelBalls): where the camera surely sees, how long red balls are kept
@@ -190,8 +190,7 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     translate_within_deg: 90.0  # ... once the aim is this near the heading (the body never backs toward what the camera has not faced), deg
     translate_standoff_m: 1.0 # ... until this far from the aim (home: the basket's approach point, align.handoff_m from the green balls), m
     translate_clear_m: 0.33   # ... only while the line to the aim passes red balls and other planned blue balls this far off (else the approach needs room to dodge), m
-    sweep_clear_m: 0.32       # a turn on the spot with a red ball, or a blue one it is not turning to, this near the centre (the corners sweep 0.25, a ball's radius, a margin) steps away from it as it turns, m
-    sweep_speed: 0.4          # ... at this command, fraction
+    sweep_speed: 0.4          # a turn on the spot steps away from a ball within arena.sweep_clear_m at this command, fraction
   track:                      # TrackBlue
     far_m: 1.0                # beyond this the wide band applies, m
     near_m: 0.6               # nearer than this: the forced push, m (2019: 0.5; a ball leaves the image at ~0.53)
@@ -236,7 +235,6 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     turn_back_deg: 2.0        # turning back ends when the target is this near the centre, deg
     turn_speed: 0.3           # turn command while turning back, fraction
     max_turn_back_s: 3.0      # longest turn back, s
-    sweep_clear_m: 0.32       # no turning back on the spot with a red ball this near the centre (the corners reach 0.25), m
     slow_lead_m: 0.15         # a red ball ahead nearer than trigger_m, plus this, plus the way the body needs to come down from the speed sent to slow_forward (the drive's delays and response, DriveCalibration.brake_m) ... (filter "Slow near red balls"), m
     slow_band_m: 0.35         # ... and this near the path caps the forward command, m
     slow_forward: 0.5         # ... at this, fraction

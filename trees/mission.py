@@ -148,7 +148,8 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
     return Selector(f"Ball {tag}", memory=False, children=[
         BallDone(index),
         Sequence(f"Collect ball {tag}", memory=True, children=[
-            RotateRoughAngle(index, parts.rotate, parts.drive, start=parts.arena.start),
+            RotateRoughAngle(index, parts.rotate, parts.drive, parts.arena,
+                             start=parts.arena.start),
             approach])])
 
 
@@ -189,7 +190,7 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
             collect_ball(i, settings),
             CheckPickup(parts.fetch, parts.memory, f"Check pick-up {i + 1}"))),
         fetch_the_rest(settings), Homeward(),
-        RotateRoughAngle(HOME, parts.rotate, parts.drive, basket=basket),
+        RotateRoughAngle(HOME, parts.rotate, parts.drive, parts.arena, basket=basket),
         home,
         Release(parts.release, parts.arena)])
     safely = Selector("Safely", memory=False, children=[guard, run])

@@ -250,7 +250,8 @@ def test_no_dodge_during_the_forced_push(b, board):
 
 
 def test_turn_back_turns_to_the_target_and_records_the_turn(b, board):
-    turn = TurnBack(b.avoid, b.drive, b.track.corridor_m, goal=False, name="Turn back 1")
+    turn = TurnBack(b.avoid, b.drive, b.track.corridor_m, goal=False, name="Turn back 1",
+                    sweep_clear_m=b.arena.sweep_clear_m)
     board.see(blue=[(1.0, 0.5)])  # to the left
     status, cmd = board.tick(turn)
     assert status == Status.RUNNING and cmd.turn == b.avoid.turn_speed
@@ -261,7 +262,8 @@ def test_turn_back_turns_to_the_target_and_records_the_turn(b, board):
 
 
 def test_turn_back_does_not_turn_with_a_red_ball_by_the_corners(b, board):
-    turn = TurnBack(b.avoid, b.drive, b.track.corridor_m, goal=False, name="Turn back 1")
+    turn = TurnBack(b.avoid, b.drive, b.track.corridor_m, goal=False, name="Turn back 1",
+                    sweep_clear_m=b.arena.sweep_clear_m)
     board.see(blue=[(1.0, 0.5)])
     board.set(K.RED_MEMORY, ((0.2, 0.2),))
     assert board.tick(turn) == (Status.SUCCESS, MotionCommand())

@@ -36,7 +36,7 @@ def test_rotate_ends_on_the_heading_whatever_the_drive_really_turns(b, gain):
     still ends within the tolerance of the planned 45°."""
     board = Board(drive=b.drive, gains=(1.0, 1.0, gain))
     board.plan(angles=(math.radians(45), 0.0, 0.0, 0.0))
-    ticks = _turn(board, RotateRoughAngle(0, b.rotate, _instant(b)))
+    ticks = _turn(board, RotateRoughAngle(0, b.rotate, _instant(b), b.arena))
     assert all(c.turn > 0 for c in ticks if c.turn != 0)  # counter-clockwise
     assert board.get(K.POSE)[2] == pytest.approx(math.radians(45),
                                                  abs=math.radians(b.rotate.tolerance_deg))
@@ -48,7 +48,7 @@ def test_rotate_adds_and_clears_heading_correction(b):
     board = Board(drive=b.drive)
     board.plan(angles=(0.0, 0.0, 0.0, 0.0))
     board.set(K.HEADING_CORRECTION, -0.3)
-    rot = RotateRoughAngle(0, b.rotate, _instant(b))
+    rot = RotateRoughAngle(0, b.rotate, _instant(b), b.arena)
     status, cmd = board.tick(rot)
     assert status == Status.RUNNING and cmd.turn == -b.rotate.speed
     assert board.get(K.HEADING_CORRECTION) == 0.0
@@ -59,7 +59,7 @@ def test_rotate_adds_and_clears_heading_correction(b):
 def test_a_halted_rotation_resumes_where_it_stopped(b):
     board = Board(drive=b.drive)
     board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
-    rot = RotateRoughAngle(0, b.rotate, _instant(b))
+    rot = RotateRoughAngle(0, b.rotate, _instant(b), b.arena)
     for _ in range(10):
         board.tick(rot)
     rot.stop(Status.INVALID)  # the safety guard halts it
@@ -79,7 +79,7 @@ def test_rotate_home_faces_the_basket_from_the_pose_whatever_the_plan(b):
     board = Board(drive=b.drive)
     board.plan(unseen=1)
     board.set(K.POSE, (2.0, 1.0, 0.0))
-    _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))
+    _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena, basket=(0.8, 0.0)))
     facing = math.atan2(0.0 - 1.0, 0.8 - 2.0)
     assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
 
@@ -91,12 +91,12 @@ def test_rotate_home_also_moves_toward_the_basket_once_it_is_not_behind(b):
     board = Board(drive=b.drive)
     board.plan(unseen=1)  # its ball at (2, 0) lies on the way: no move while it is there
     board.set(K.POSE, (3.0, 0.0, math.pi / 2))
-    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))[1]
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena, basket=(0.8, 0.0)))[1]
     assert cmd.turn > 0 and cmd.forward == cmd.left == 0.0
     board.set(K.TAKEN, (0, 1, 2))  # every planned ball is in
     board.set(K.TURN_DONE, ())
     board.set(K.POSE, (3.0, 0.0, 0.0))  # facing away from the basket at (0.8, 0)
-    ticks = _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))
+    ticks = _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena, basket=(0.8, 0.0)))
     assert ticks[0].forward == 0.0 and ticks[0].left == 0.0  # the basket is behind: turn only
     moving = [c for c in ticks if c.forward != 0.0 or c.left != 0.0]
     assert moving and all(c.forward >= 0.0 for c in moving)  # never backwards
@@ -105,12 +105,12 @@ def test_rotate_home_also_moves_toward_the_basket_once_it_is_not_behind(b):
     assert board.get(K.POSE)[0] < 3.0 - 0.2  # it got nearer on the way round
     board.set(K.POSE, (0.8 + b.rotate.translate_standoff_m - 0.1, 0.0, math.pi / 2))
     board.set(K.TURN_DONE, ())
-    near = _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))
+    near = _turn(board, RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena, basket=(0.8, 0.0)))
     assert all(c.forward == 0.0 and c.left == 0.0 for c in near)  # within the standoff
     on_the_spot = dataclasses.replace(b.rotate, translate="none")
     board.set(K.POSE, (3.0, 0.0, math.pi / 2))
     board.set(K.TURN_DONE, ())
-    spot = _turn(board, RotateRoughAngle(HOME, on_the_spot, b.drive, basket=(0.8, 0.0)))
+    spot = _turn(board, RotateRoughAngle(HOME, on_the_spot, b.drive, b.arena, basket=(0.8, 0.0)))
     assert all(c.forward == 0.0 and c.left == 0.0 for c in spot)
 
 
@@ -120,11 +120,12 @@ def test_rotate_home_does_not_move_toward_a_red_ball_on_the_way(b):
     board.set(K.TAKEN, (0, 1, 2))
     board.set(K.POSE, (3.0, 0.0, -math.pi / 2))  # the basket to the right, a red ball too
     board.set(K.RED_MEMORY, ((0.1, -1.0),))  # robot frame: 1 m to the right, on the line
-    status, cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))
+    status, cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena,
+                                              basket=(0.8, 0.0)))
     assert status == Status.RUNNING and cmd.turn < 0 and cmd.forward == cmd.left == 0.0
     board.set(K.RED_MEMORY, ((0.1, 0.6),))  # behind its other side: free to move
     board.set(K.TURN_DONE, ())
-    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), basket=(0.8, 0.0)))[1]
+    cmd = board.tick(RotateRoughAngle(HOME, b.rotate, _instant(b), b.arena, basket=(0.8, 0.0)))[1]
     assert cmd.left < 0 and cmd.turn < 0
 
 
@@ -136,7 +137,7 @@ def test_rotate_to_a_later_ball_faces_where_the_survey_saw_it(b):
     board.set(K.HEADING_CORRECTION, 0.4)
     board.set(K.POSE, (2.2, 0.3, 0.5))
     start = (0.45, 0.0, 0.0)
-    _turn(board, RotateRoughAngle(1, b.rotate, _instant(b), start=start))
+    _turn(board, RotateRoughAngle(1, b.rotate, _instant(b), b.arena, start=start))
     facing = math.atan2(1.0 - 0.3, 3.45 - 2.2)  # the ball at (3, 1) from the start, in world
     assert abs(wrap(board.get(K.POSE)[2] - facing)) <= math.radians(b.rotate.tolerance_deg)
     assert board.get(K.HEADING_CORRECTION) == 0.0
@@ -154,7 +155,7 @@ def test_a_turn_on_slow_wheels_stops_where_its_coast_ends_on_the_heading(b, sett
         wheels = sim_wheels(settings, response_s=0.35, latency_s=0.10)  # the world's robot
         board = Board(drive=told, wheels=wheels)
         board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
-        _turn(board, RotateRoughAngle(0, b.rotate, told))
+        _turn(board, RotateRoughAngle(0, b.rotate, told, b.arena))
         for _ in range(60):  # two seconds of STOP: the body coasts to rest
             board.move(MotionCommand())
             board.now += board.dt
@@ -179,7 +180,7 @@ def test_a_turn_beside_a_ball_steps_away_as_it_turns(settings):
     model = model_balls(settings)
     model.model.new_track("blue", (0.66, -0.19), np.eye(2) * 1e-4, np.zeros((2, 2)), 0.0,
                           frames=10)  # seen before it came this near (the camera cannot now)
-    rot = RotateRoughAngle(0, b.rotate, b.drive)
+    rot = RotateRoughAngle(0, b.rotate, b.drive, b.arena)
     tree = py_trees.composites.Sequence("t", memory=False, children=[model, rot])
     frame = 0
     while rot.status != Status.SUCCESS and board.now < 6.0:
@@ -213,7 +214,7 @@ def test_a_turn_read_late_by_the_loop_stops_by_the_loops_delay_too(b, settings):
             board.set(K.POSE, history[max(0, len(history) - 1 - lag_ticks)])
         board.move = late_move
         board.plan(angles=(math.radians(90), 0.0, 0.0, 0.0))
-        _turn(board, RotateRoughAngle(0, b.rotate, told))
+        _turn(board, RotateRoughAngle(0, b.rotate, told, b.arena))
         for _ in range(60):  # two seconds of STOP: the body coasts to rest
             wheels.step(MotionCommand(), board.dt)
         final[told_s] = wrap(wheels.pose[2] - math.radians(90))
