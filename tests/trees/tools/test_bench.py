@@ -174,7 +174,8 @@ def test_the_suite_never_runs_evaluation_arenas():
         proc = subprocess.run([*CORRAL, "sim", "--seed", str(seed), "--perception", "model"],
                               capture_output=True, text=True, timeout=120)
         assert proc.returncode == 2 and "evaluation arena" in proc.stderr
-    assert [block.start for block in EVALUATION_BLOCKS] == list(range(4000, 6000, 200))
+    assert [block.start for block in EVALUATION_BLOCKS] == [4000, 4200, 4400, 4600, 4800, 5000,
+                                                            5200, 5400, 5600, 5800]
     generate(999)  # tuning arenas are fine, and so are seeds outside every block
     generate(2000)
     generate(6000)
