@@ -101,8 +101,9 @@ def test_at_basket_once_the_final_approach_is_driven(board):
         assert board.tick(at_basket) == (status, MotionCommand())
 
 
-def _home_in(settings, skew_deg=7.0, off_m=0.09, **align_changes) -> tuple[list[float], object]:
-    """AlignToGoal drives the simulator's robot in from 1.4 m, ``skew_deg`` skewed and
+def _home_in(settings, skew_deg=7.0, off_m=0.09, x_m=1.45, **align_changes
+             ) -> tuple[list[float], object]:
+    """AlignToGoal drives the simulator's robot in from ``x_m``, ``skew_deg`` skewed and
     ``off_m`` off the basket's middle; the true forward speed each tick, and the world at
     the end."""
     import math
@@ -111,7 +112,7 @@ def _home_in(settings, skew_deg=7.0, off_m=0.09, **align_changes) -> tuple[list[
     from tests.sim_wheels import seen, sim_arena
     b = settings.behaviours
     align = dataclasses.replace(b.align, **align_changes)
-    world = sim_arena(settings, (), start=(1.45, off_m, math.pi - math.radians(skew_deg)))
+    world = sim_arena(settings, (), start=(x_m, off_m, math.pi - math.radians(skew_deg)))
     board = Board(wheels=world)
     node, speeds, frame = AlignToGoal(align, b.drive, b.arena), [], 0
     while node.status != Status.SUCCESS and board.now < 10.0:
@@ -144,3 +145,19 @@ def test_the_final_approach_arrives_square_on_the_green_balls_without_a_stop(set
     assert x < 0.45 + b.align.final_range_m  # it reached the basket
     stopping, _ = _home_in(settings, skew_deg=20.0, off_m=0.25, square_on_way=0.0, far_m=2.0)
     assert min(stopping[next(i for i, v in enumerate(stopping) if v > 0.9 * top):]) < 0.1 * top
+
+
+def test_squaring_on_the_way_in_keeps_the_approach_from_slowing_to_square_up(settings):
+    """Inside the far phase already (0.9 m from the green balls), 10° skewed: with
+    ``square_on_way`` the final approach begins while the corrections still settle in view,
+    and the body never falls to half its speed; told to stop for it (0), the same approach
+    slows below half its speed to square up first."""
+    b = settings.behaviours
+    top = b.align.approach_speed * b.drive.forward_full_mps
+
+    def slowest(**changes) -> float:
+        speeds, _ = _home_in(settings, skew_deg=10.0, off_m=0.03, x_m=0.95, **changes)
+        return min(speeds[next(i for i, v in enumerate(speeds) if v > 0.9 * top):]) / top
+    assert slowest() > 0.55
+    assert slowest(square_on_way=0.0) < 0.5
+
