@@ -44,7 +44,6 @@ class MemoryChange(TypedDict, total=False):
     backed_out: bool
 
 
-
 class DodgeStep(MissionBehaviour):
     """What the dodge's parts share: the stage's DodgeMemory on the blackboard."""
 

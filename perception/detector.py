@@ -317,9 +317,10 @@ class Detector:
         # a plane's inverse depth is affine in the pixel: its centre's equals the sides' mean
         expected = float(1 / sphere[0] - (1 / sphere[1:]).mean())
         seen = self.depths_along(frame, rays, sphere, hw)
-        inverse = [0.0 if z is None or z <= 0 else 1 / z for z in seen]
-        if not all(inverse) or expected <= 0:
+        depths = [z for z in seen if z is not None and z > 0]
+        if len(depths) < len(seen) or expected <= 0:
             return None
+        inverse = [1 / z for z in depths]
         return (inverse[0] - sum(inverse[1:]) / 4) / expected
 
     def round_enough(self, frame: Frame, blob: Blob, centre: np.ndarray) -> bool:
