@@ -11,7 +11,7 @@ from typing import ClassVar
 import py_trees
 from py_trees.common import Access
 
-from corral.behaviours.blackboard import CLOCK, COMMAND, OBSERVATION
+from corral.behaviours.blackboard import CLOCK, COMMAND, OBSERVATION, Client
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
 
@@ -40,7 +40,8 @@ class MissionBehaviour(py_trees.behaviour.Behaviour):
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
-        self.bb = self.attach_blackboard_client(name=name)
+        self.bb = Client(name=name)  # as attach_blackboard_client, with the quicker client
+        self.blackboards.append(self.bb)
         for key in (CLOCK, OBSERVATION, *self.reads):
             self.bb.register_key(key=key, access=Access.READ)
         for key in ((COMMAND,) if self.commands else ()) + tuple(self.writes):

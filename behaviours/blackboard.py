@@ -10,6 +10,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import py_trees
+
 from corral.behaviours.algorithms.balls import BallEstimate
 from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.pickups import Held
@@ -21,6 +23,41 @@ BlackboardValues = Mapping[str, Any]
 """Some keys' values, by name, as a command filter is given them (each typed in KEYS)."""
 
 EVERY = "every mission behaviour"  # in ``readers``: each behaviour of the tree reads it
+
+
+class Client(py_trees.blackboard.Client):
+    """py_trees' blackboard client, with a quicker way through its checks for a plain key.
+
+    A mission tick reads some 85 keys and writes 20. py_trees' own ``get`` and ``set``
+    go through its attribute protocol and its namespace arithmetic each time (4-5 µs), a
+    sixth of the tree's tick. For a plain absolute key (the only kind ``KEYS`` has) and no
+    activity stream, the same checks are made straight from the client's own sets: read
+    or write access, then the remapping; a key not yet on the blackboard, a dotted or
+    relative name, a denied access, or a stream being recorded goes py_trees' own way,
+    with its errors and activity items.
+    """
+
+    def get(self, name: str) -> Any:
+        """The key's value, as ``py_trees.blackboard.Client.get``."""
+        board = py_trees.blackboard.Blackboard
+        if board.activity_stream is None and name[:1] == "/" and "." not in name:
+            own = object.__getattribute__
+            if name in own(self, "read") or name in own(self, "write") \
+                    or name in own(self, "exclusive"):
+                remapped = own(self, "remappings")[name]
+                if remapped in board.storage:
+                    return board.storage[remapped]
+        return super().get(name)
+
+    def set(self, name: str, value: Any, overwrite: bool = True) -> bool:
+        """Writes the key, as ``py_trees.blackboard.Client.set``."""
+        board = py_trees.blackboard.Blackboard
+        if overwrite and board.activity_stream is None and name[:1] == "/" and "." not in name:
+            own = object.__getattribute__
+            if name in own(self, "write") or name in own(self, "exclusive"):
+                board.storage[own(self, "remappings")[name]] = value
+                return True
+        return super().set(name, value, overwrite)
 
 
 @dataclass(frozen=True)

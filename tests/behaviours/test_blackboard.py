@@ -109,3 +109,28 @@ def test_corral_tree_shows_the_dodge_strategies_and_the_contract(capsys):
     contract = capsys.readouterr().out
     assert f"{K.DODGES}  (dict[str, DodgeMemory])" in contract
     assert "written by BackOut, Detour, LaneDodge" in contract
+
+
+def test_the_quicker_client_keeps_py_trees_checks_and_its_activity_stream():
+    py_trees.blackboard.Blackboard.clear()
+    writer = K.Client(name="writer")
+    writer.register_key(key=K.CLOCK, access=py_trees.common.Access.WRITE)
+    reader = K.Client(name="reader")
+    reader.register_key(key=K.CLOCK, access=py_trees.common.Access.READ)
+    with pytest.raises(KeyError, match="does not yet exist"):
+        reader.get(K.CLOCK)
+    assert writer.set(K.CLOCK, 1.5) and reader.get(K.CLOCK) == 1.5
+    with pytest.raises(AttributeError, match="does not have read/write access"):
+        reader.get(K.POSE)
+    with pytest.raises(AttributeError, match="does not have write access"):
+        reader.set(K.CLOCK, 2.0)
+    assert not writer.set(K.CLOCK, 3.0, overwrite=False) and reader.get(K.CLOCK) == 1.5
+    py_trees.blackboard.Blackboard.enable_activity_stream()
+    try:
+        writer.set(K.CLOCK, 4.0)
+        assert reader.get(K.CLOCK) == 4.0
+        kinds = [item.activity_type for item in py_trees.blackboard.Blackboard.activity_stream.data]
+        assert kinds == ["WRITE", "READ"]
+    finally:
+        py_trees.blackboard.Blackboard.disable_activity_stream()
+        py_trees.blackboard.Blackboard.clear()
