@@ -6,9 +6,11 @@ simulator writes, fit a world from what is left (``corral fit-world``, base real
 and compare the fitted values with the true ones; then bench the same arenas under the
 fitted world and under the true one.
 
-Goals (issue #31):
+Goals (issues #31, #51):
 - camera latency's mean within 10 ms; frame drop within 0.02; misses within 0.03; false
-  blobs within 0.1 a frame; each drive gain within 5 %; the mounting's pitch within 0.5°;
+  blobs within 0.1 a frame; each drive gain within 5 % of the mean of the gains the logged
+  runs truly had (each run draws its own in a world with a gain spread), and the spread
+  within 0.08; the wheels' response within 0.03 s; the mounting's pitch within 0.5°;
 - 10 logs fitted in ≤ 60 s on 2 cores;
 - a bench of 200 arenas under the fitted world: success within 3 points and mean time
   within 5 % of the same bench under the true world.
@@ -28,8 +30,11 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from corral.sim.faults import Faults  # noqa: E402
 from corral.sim.scenario import generate  # noqa: E402
 from corral.trees.cli.options import world_overlay  # noqa: E402
 from corral.trees.logs.reader import read_run, without_sim_only  # noqa: E402
@@ -42,7 +47,10 @@ WORLDS = Path(__file__).resolve().parent / "worlds"
 GOALS = {  # key: (what is compared, tolerance, relative?)
     "camera latency mean (s)": 0.010, "frame_drop": 0.02, "miss": 0.03, "false_blobs": 0.1,
     "gain_forward": 0.05, "gain_lateral": 0.05, "gain_turn": 0.05,
-    "mount pitch (deg)": 0.5}
+    "gain_spread": 0.08, "response (s)": 0.03, "mount pitch (deg)": 0.5}
+
+
+RELATIVE = ("gain_forward", "gain_lateral", "gain_turn")  # errors as a fraction of the truth
 
 
 def in_world(path: Path, perception: str):
@@ -54,8 +62,11 @@ def in_world(path: Path, perception: str):
     return settings, settings.sim.worlds.fitted
 
 
-def compared(fit, truth) -> dict[str, tuple[float, float, float]]:
-    """(fitted, true, error) for each goal's quantity; gains' errors are relative."""
+def compared(fit, truth, sim, seeds) -> dict[str, tuple[float, float, float]]:
+    """(fitted, true, error) for each goal's quantity; gains' errors are relative.
+
+    The true gains are the mean of those the simulator drew for the logged runs (``seeds``).
+    """
     e = fit.estimates
     rows = {"camera latency mean (s)": (e["camera_latency_mean_s"].value,
                                         (truth.camera_latency_min_s + truth.camera_latency_max_s)
@@ -65,10 +76,13 @@ def compared(fit, truth) -> dict[str, tuple[float, float, float]]:
             "false_blobs": (e["false_blobs"].value, truth.false_blobs),
             "mount pitch (deg)": (e["mount_pitch_offset_deg"].value,
                                   truth.mount_pitch_offset_deg)}
-    for axis in ("forward", "lateral", "turn"):
-        true_gain = truth.gain_bias * getattr(truth, f"gain_{axis}")
-        rows[f"gain_{axis}"] = (e[f"gain_{axis}"].value, true_gain)
-    return {k: (f, t, abs(f - t) / t if k.startswith("gain") else abs(f - t))
+    drawn = np.mean([Faults(truth, s, (5.0, 3.0), sim.wall_height_m).gains for s in seeds],
+                    axis=0)
+    for axis, true_gain in zip(("forward", "lateral", "turn"), drawn, strict=True):
+        rows[f"gain_{axis}"] = (e[f"gain_{axis}"].value, float(true_gain))
+    rows["gain_spread"] = (e["gain_spread"].value, truth.gain_spread)
+    rows["response (s)"] = (e["response_time_s"].value, sim.response_s(truth))
+    return {k: (f, t, abs(f - t) / t if k in RELATIVE else abs(f - t))
             for k, (f, t) in rows.items()}
 
 
@@ -78,7 +92,7 @@ def main() -> int:
     ap.add_argument("--logs", type=int, default=10, help="missions to fit from (default 10)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--perception", default="model", choices=("model", "render"))
-    ap.add_argument("--worlds", nargs="*", default=["fit-a", "fit-b", "fit-c"])
+    ap.add_argument("--worlds", nargs="*", default=["fit-a", "fit-b", "fit-c", "fit-d"])
     args = ap.parse_args()
     all_met = True
     for name in args.worlds:
@@ -97,10 +111,11 @@ def main() -> int:
         print(f"\n## {name} ({args.perception}): fitted from {args.logs} logs in {fit_s:.1f} s "
               f"(goal ≤ 60 s for 10: {'yes' if fast else 'NO'})")
         print(f"{'quantity':26} {'fitted':>9} {'true':>9} {'error':>9} {'goal':>7}  met")
-        for key, (f, t, err) in compared(fit, truth).items():
+        for key, (f, t, err) in compared(fit, truth, settings.sim,
+                                         [900 + k for k in range(args.logs)]).items():
             met = err <= GOALS[key]
             all_met &= met
-            unit = " (rel)" if key.startswith("gain") else ""
+            unit = " (rel)" if key in RELATIVE else ""
             print(f"{key:26} {f:9.4f} {t:9.4f} {err:9.4f} {GOALS[key]:7.3f}  "
                   f"{'yes' if met else 'NO'}{unit}")
         fitted = dataclasses.replace(settings, sim=dataclasses.replace(

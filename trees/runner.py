@@ -25,6 +25,7 @@ from corral.behaviours.blackboard import (
     CLOCK,
     COMMAND,
     DRIVE_GAINS,
+    GAINS_SIGMA,
     HELD,
     INITIAL,
     KEYS,
@@ -40,6 +41,7 @@ from corral.behaviours.blackboard import (
     WANTED,
     YAW_DRIFT,
     BlackboardValues,
+    Client,
 )
 from corral.behaviours.filters import within
 from corral.perception.geometry import Point
@@ -134,17 +136,17 @@ class Runner:
         self.record: dict[str, Any] = {}  # the last tick's, as logged (JSON)
         self.last_obs: Observation | None = None
         self.last_filtered: tuple[str, ...] = ()  # the filters that changed the last command
-        self.bb = py_trees.blackboard.Client(name="Runner")
+        self.bb = Client(name="Runner")
         for key in (CLOCK, RAW_OBSERVATION, LINK_HEALTHY, COMMAND, SENT, WANTED):
             self.bb.register_key(key=key, access=Access.WRITE)
-        self.watch = py_trees.blackboard.Client(name="Logs")  # what the logs show; reads only
+        self.watch = Client(name="Logs")  # what the logs show; reads only
         for key in (k.name for k in KEYS):
             self.watch.register_key(key=key, access=Access.READ)
         fresh = py_trees.blackboard.Client(name="Fresh mission")
         for key, value in INITIAL.items():  # a fresh mission, whatever ran before
             fresh.register_key(key=key, access=Access.WRITE)
             fresh.set(key, value.copy() if isinstance(value, dict | list) else value)
-        self.reader = py_trees.blackboard.Client(name="Command filters")
+        self.reader = Client(name="Command filters")
         for key in {k for f in self.filters for k in f.reads}:
             self.reader.register_key(key=key, access=Access.READ)
 
@@ -243,6 +245,8 @@ class Runner:
             "pose": None if pose is None else [float(v) for v in pose],
             "pose_cov": None if cov is None else [[float(v) for v in row] for row in cov],
             "gains": list(self.watch.get(DRIVE_GAINS)), "drift": self.watch.get(YAW_DRIFT),
+            "gains_sigma": None if (sigma := self.watch.get(GAINS_SIGMA)) is None
+            else [float(v) for v in sigma],
             "response_error": self.watch.get(RESPONSE_ERROR),
             "mission": self.mission_state()}
 

@@ -13,11 +13,13 @@ and the drive's configured settings; never ``sim``). The simulator's truth (``/p
   by the controller's pose) is a false blob;
 - range noise: the jitter of still balls' positions while the robot stands still;
 - the drive: the motion that pairs of frames show (two or more red or green balls seen in
-  both: visual odometry by ``fit_pose``) against the motion the commands imply at the
-  calibration: the gain per axis, and a yaw drift while moving per run;
+  both: visual odometry by ``fit_pose``) against the motion the commands imply: per run,
+  the dead band and the wheels' response that fit it best, then its forward and turn gains
+  and yaw drift while moving; the lateral gain pooled over the runs. Each gain is then
+  weighed with the one the pose filter learned (``learned_gains``);
 - the mounting: the floor fit's pitch, roll and height against the configured ones.
 
-Everything else (slip, dead band, command latency, contact) stays as in the base world.
+Everything else (slip, command latency, contact) stays as in the base world.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import dataclasses
 import math
 import statistics
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -48,6 +51,8 @@ EDGE_DEG = 10.0  # ... and this far inside the image's edges
 ODO_WINDOW_S = 1.5  # frames paired for visual odometry are at least this far apart
 ODO_MATCH_M = 0.35  # a still ball is the same in both frames when this near where predicted
 DEAD_BANDS = tuple(round(0.01 * k, 2) for k in range(11))  # the drive's dead bands tried
+TURN_MODEL_RAD = 0.01  # how far a window's turn is off its fit (slip, drift), rad
+RESPONSES = tuple(round(0.01 * k, 2) for k in range(51))  # the wheels' responses tried, s
 NEEDED = ("observation", "fresh", "command", "pose", "confirmed")  # the /tick fields it reads
 
 
@@ -67,7 +72,7 @@ class Fit:
     logs: int
     estimates: dict[str, Estimate]
     profile: WorldProfile
-    turned_gains: tuple[float, float, float]  # Localise's own learned gains, for comparison
+    sources: dict[str, tuple[Estimate, Estimate]]  # each gain: (frame pairs, pose filter)
 
 
 def _mean_pm(values: list[float]) -> Estimate:
@@ -219,7 +224,8 @@ def _jitter_run(run: RunData) -> list[tuple[float, float]]:
     The robot's motion between them (at calibration, a few mm) is taken out; what is left
     is twice each frame's position noise, per axis.
     """
-    clock, steps = _odometry(run)
+    odometry = _odometry(run)
+    clock, steps = odometry
     fps = float(run.run["settings"]["camera"]["fps"])
     ticks = _fresh(run)
     out = []
@@ -229,10 +235,10 @@ def _jitter_run(run: RunData) -> list[tuple[float, float]]:
             continue
         ka, kb = (int(np.searchsorted(clock, t, side="right")) for t in (a["stamp"], b["stamp"]))
         dx, dy, dyaw = (float(v) for v in steps[ka:kb, :3].sum(axis=0))
-        for c, x, y in _still_balls(rb):
+        for c, x, y in _still_balls(rb, odometry):
             px, py = from_frame((x, y), (dx, dy), dyaw)
             near = [(math.hypot(x2 - px, y2 - py), x2, y2, math.hypot(x2, y2))
-                    for c2, x2, y2 in _still_balls(ra) if c2 == c]
+                    for c2, x2, y2 in _still_balls(ra, odometry) if c2 == c]
             if near and min(near)[0] < 0.1:
                 d, _, _, rng = min(near)
                 out.append((rng, d * d / 2.0))
@@ -255,34 +261,46 @@ def fit_range_noise(runs: list[RunData]) -> dict[str, Estimate]:
 
 
 # -- the drive ----------------------------------------------------------------------------
-def _odometry(run: RunData, dead_band: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def _odometry(run: RunData, **drive: float) -> tuple[np.ndarray, np.ndarray]:
     """Each tick's clock, and the motion since the last as Localise dead-reckons it.
 
-    The motion at calibration: forward m, left m, turn rad, and the seconds of it moving;
-    a command smaller than ``dead_band`` moves nothing.
+    The motion at calibration, or at the calibration changed by ``drive`` (a dead band, a
+    response, a latency tried): forward m, left m, turn rad, and the seconds of it moving.
     """
-    drive = DriveCalibration(**run.run["settings"]["behaviours"]["drive"])
-    odo, sent = Odometry(drive), MotionCommand()
+    cal = dataclasses.replace(DriveCalibration(**run.run["settings"]["behaviours"]["drive"]),
+                              **drive)
+    odo, sent = Odometry(cal), MotionCommand()
     clock, steps = [], []
     for r in run.ticks:
         now = float(r["clock"])
         last = odo.last
         dx, dy, dyaw = odo(now, sent)
-        moving = 0.0 if last is None or not any(sent.values()[:3]) else now - last
+        moving = last is not None and any(abs(v) >= cal.dead_band for v in sent.values()[:3]
+                                          if v)
         clock.append(now)
-        steps.append((dx, dy, dyaw, moving))
-        fwd, left, turn, roller, lift = (0.0 if abs(v) < dead_band else v
-                                         for v in r["command"])
-        sent = MotionCommand(fwd, left, turn, r["command"][3], r["command"][4])
+        steps.append((dx, dy, dyaw, now - last if moving and last is not None else 0.0))
+        sent = MotionCommand(*r["command"][:5])
     return np.array(clock), np.array(steps)
 
 
-def _still_balls(record: dict[str, Any]) -> list[tuple[str, float, float]]:
-    """The red and green balls detected in a tick's frame that a track confirms (no blob)."""
+def _still_balls(record: dict[str, Any], odometry: tuple[np.ndarray, np.ndarray]
+                 ) -> list[tuple[str, float, float]]:
+    """The red and green balls detected in a tick's frame that a track confirms (no blob).
+
+    The tracks are the tick's, where the body is now; the frame is as old as its latency.
+    So each track is first carried back by the motion since the frame's capture
+    (``odometry``: :func:`_odometry`'s), else a turning robot's detections miss their tracks
+    and the pairs kept are those of the slower turns.
+    """
     obs, confirmed = record["observation"], record["confirmed"] or {}
+    clock, steps = odometry
+    ka, kb = (int(np.searchsorted(clock, t, side="right"))
+              for t in (obs["stamp"], float(record["clock"])))
+    dx, dy, dyaw = (float(v) for v in steps[ka:kb, :3].sum(axis=0))
+    tracks = {c: [from_frame((x, y), (dx, dy), dyaw) for x, y in confirmed.get(c, ())]
+              for c in ("red", "green")}
     return [(c, d["x"], d["y"]) for c in ("red", "green") for d in obs[c]
-            if any(math.hypot(d["x"] - x, d["y"] - y) < FALSE_RADIUS_M
-                   for x, y in confirmed.get(c, ()))]
+            if any(math.hypot(d["x"] - x, d["y"] - y) < FALSE_RADIUS_M for x, y in tracks[c])]
 
 
 Window = tuple[float, float, int, int, tuple[float, float, float],
@@ -315,10 +333,10 @@ def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]) -> list[Wind
         fwd = float(steps[ka:kb, 0].sum())
         pairs = []
         guess = (fwd, 0.0, turn)
-        for c, x, y in _still_balls(rb):
+        for c, x, y in _still_balls(rb, odometry):
             px, py = from_frame((x, y), guess[:2], guess[2])
             near = [(math.hypot(x2 - px, y2 - py), x2, y2)
-                    for c2, x2, y2 in _still_balls(ra) if c2 == c]
+                    for c2, x2, y2 in _still_balls(ra, odometry) if c2 == c]
             if near and min(near)[0] < ODO_MATCH_M:
                 _, x2, y2 = min(near)
                 pairs.append(((x, y), (x2, y2), 1.0))
@@ -328,10 +346,11 @@ def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]) -> list[Wind
     return out
 
 
-def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
+def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
     """Least squares, then again without rows off by more than 3 robust sigmas.
 
-    With the second fit's residuals' RMS.
+    With the second fit's residuals' RMS, and each value's variance (inf where no row
+    holds it).
     """
     x = np.linalg.lstsq(a, b, rcond=None)[0]
     res = b - a @ x
@@ -339,7 +358,35 @@ def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
     keep = np.abs(res) <= 3 * sigma
     x = np.linalg.lstsq(a[keep], b[keep], rcond=None)[0]
     res = b[keep] - a[keep] @ x
-    return x, float(np.sqrt(np.mean(res ** 2)))
+    rms = float(np.sqrt(np.mean(res ** 2)))
+    held = np.abs(a[keep]).sum(axis=0) > 0
+    var = np.full(a.shape[1], np.inf)
+    normal = a[keep][:, held].T @ a[keep][:, held]
+    var[held] = np.diag(np.linalg.pinv(normal)) * rms ** 2
+    return x, rms, var
+
+
+def _runs_mean(values: np.ndarray, variances: np.ndarray, with_se: bool = False) -> Any:
+    """The mean of per-run values over the robot's runs, each weighed by how well it is known.
+
+    A random-effects mean (DerSimonian and Laird): the runs' own spread (their gains truly
+    differ) added to each run's variance, so a run that fixes its value poorly (no turn
+    with two balls kept in view) counts little, and well-fixed runs count alike. With
+    ``with_se``: (the mean, its standard error).
+    """
+    known = np.isfinite(variances) & (variances > 0)
+    if not known.any():
+        mean = float(np.mean(values))
+        return (mean, float(np.std(values) / math.sqrt(len(values)))) if with_se else mean
+    v, var = values[known], variances[known]
+    w = 1.0 / var
+    mean = float((w * v).sum() / w.sum())
+    q = float((w * (v - mean) ** 2).sum())
+    spread = max(0.0, (q - (len(v) - 1)) / (w.sum() - (w ** 2).sum() / w.sum())) \
+        if len(v) > 1 else 0.0
+    w = 1.0 / (var + spread)
+    mean = float((w * v).sum() / w.sum())
+    return (mean, math.sqrt(1.0 / float(w.sum()))) if with_se else mean
 
 
 Windows = list[tuple[np.ndarray, list[Any]]]  # per run: its odometry steps, its frame pairs
@@ -358,89 +405,154 @@ def _sigmas(pairs: list[Any], noise_per_m: float) -> tuple[float, float, float]:
     return pos, math.hypot(pos, reach * turn), turn
 
 
-def _turns(per: Windows, noise_per_m: float) -> tuple[float, np.ndarray, float]:
-    """The turn gain (pooled), each run's yaw drift while moving (rad/s), the residual."""
+def _turns(per: Windows, noise_per_m: float
+           ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+    """Each run's turn gain and yaw drift while moving (rad/s), the residual, the gains' variances.
+
+    Each run is fitted its own gain: a robot's gains differ from run to run (its battery,
+    its floor), and one gain pooled over runs that differ leaks their differences into
+    the other axes.
+    """
+    n = len(per)
     rows, rhs = [], []
     for i, (steps, wins) in enumerate(per):
         for _, _, ka, kb, seen, pairs in wins:
             w = 1.0 / _sigmas(pairs, noise_per_m)[2]
-            row = [float(steps[ka:kb, 2].sum()) * w] + [0.0] * len(per)
-            row[1 + i] = float(steps[ka:kb, 3].sum()) * w
+            row = [0.0] * (2 * n)
+            row[i] = float(steps[ka:kb, 2].sum()) * w
+            row[n + i] = float(steps[ka:kb, 3].sum()) * w
             rows.append(row)
             rhs.append(seen[2] * w)
-    x, rms = _robust_lstsq(np.array(rows), np.array(rhs))
-    return float(x[0]), x[1:], rms
+    x, rms, var = _robust_lstsq(np.array(rows), np.array(rhs))
+    return x[:n], x[n:], rms, var[:n]
 
 
-def _travel(per: Windows, turn_gain: float, drifts: np.ndarray,
-            noise_per_m: float) -> tuple[np.ndarray, float]:
-    """The forward and lateral gains (pooled) that carry the commands onto the pairs' motion.
+def _travel(per: Windows, turn_gains: np.ndarray, drifts: np.ndarray,
+            noise_per_m: float) -> tuple[np.ndarray, float, np.ndarray]:
+    """Each run's forward gain, then the lateral gain (pooled); the residual; the variances.
 
-    With the residual, weighted m.
+    The gains that carry the commands onto the pairs' motion; the residual weighted, m.
+    The sideways motion a run commands is a few tenths of its forward travel, too little to
+    fit a gain per run: the lateral gain is one over the runs, each run's forward gain
+    taken out first.
     """
+    n = len(per)
     rows, rhs = [], []
     for i, (steps, wins) in enumerate(per):
-        for _, _, ka, kb, seen, pairs in wins:
-            f, lat = np.zeros(2), np.zeros(2)
-            heading = 0.0
+        for _, _, ka, kb, _, pairs in wins:
             window = steps[ka:kb]
-            told = turn_gain * window[:, 2] + drifts[i] * window[:, 3]
-            # the turn as the balls show it, spread over the window as the commands turned
-            # (the rest over the time moving): heading errors would leak forward into lateral
-            moving_s = float(window[:, 3].sum())
-            told += (seen[2] - float(told.sum())) * (window[:, 3] / moving_s if moving_s > 0
-                                                     else 1.0 / len(window))
-            for (dx, dy, _, _), step in zip(window, told, strict=True):
-                mid = heading + step / 2
-                f += (math.cos(mid) * dx, math.sin(mid) * dx)
-                lat += (-math.sin(mid) * dy, math.cos(mid) * dy)
-                heading += step
-            along, across, _ = _sigmas(pairs, noise_per_m)
-            rows += [[f[0] / along, lat[0] / along], [f[1] / across, lat[1] / across]]
-            rhs += [seen[0] / along, seen[1] / across]
+            told = turn_gains[i] * window[:, 2] + drifts[i] * window[:, 3]
+            mid = np.cumsum(told) - told / 2  # each step along its mid-step heading
+            cos, sin, dx, dy = np.cos(mid), np.sin(mid), window[:, 0], window[:, 1]
+            f = ((cos * dx).sum(), (sin * dx).sum())
+            lat = ((-sin * dy).sum(), (cos * dy).sum())
+            # what the balls' centroid says of the travel, turned by the fitted turn: not
+            # the fitted pose's travel, whose error is the balls' range × its turn's error
+            # and shares that error with the turn itself
+            now = np.mean([p[0] for p in pairs], axis=0)
+            then = np.mean([p[1] for p in pairs], axis=0)
+            c, s = math.cos(float(told.sum())), math.sin(float(told.sum()))
+            seen = then - (c * now[0] - s * now[1], s * now[0] + c * now[1])
+            reach = float(np.hypot(*then))
+            sigma = math.hypot(math.hypot(0.003, noise_per_m * reach) * math.sqrt(2.0 / len(pairs)),
+                               reach * TURN_MODEL_RAD)
+            for k in (0, 1):
+                row = [0.0] * (n + 1)
+                row[i], row[n] = f[k] / sigma, lat[k] / sigma
+                rows.append(row)
+                rhs.append(float(seen[k]) / sigma)
     return _robust_lstsq(np.array(rows), np.array(rhs))
 
 
-def _drive(per: Windows, noise_per_m: float) -> tuple[np.ndarray, tuple[float, float]]:
-    """(forward, lateral, turn) gains, then each run's drift, rad/s; the two residuals."""
-    turn_gain, drifts, turn_rms = _turns(per, noise_per_m)
-    travel, travel_rms = _travel(per, turn_gain, drifts, noise_per_m)
-    return np.concatenate([travel, [turn_gain], drifts]), (turn_rms, travel_rms)
+def _drive(per: Windows, noise_per_m: float) -> tuple[np.ndarray, np.ndarray, tuple[float, float]]:
+    """The (forward, lateral, turn) gains over the runs, each run's, and the two residuals.
+
+    Over the runs by ``_runs_mean``; each run's as (forward, lateral, turn, drift rad/s).
+    """
+    turns, drifts, turn_rms, turn_var = _turns(per, noise_per_m)
+    travel, travel_rms, travel_var = _travel(per, turns, drifts, noise_per_m)
+    runs = np.column_stack([travel[:-1], np.full(len(per), travel[-1]), turns, drifts])
+    gains = np.array([_runs_mean(travel[:-1], travel_var[:-1]), travel[-1],
+                      _runs_mean(turns, turn_var)])
+    return gains, runs, (turn_rms, travel_rms)
+
+
+def _timing(runs: list[RunData], wins: list[list[Window]], noise_per_m: float
+            ) -> tuple[float, list[float]]:
+    """The dead band (the robot's: one over the runs) and each run's response, s.
+
+    Those whose odometry the frame pairs fit best, each trial's gains fitted afresh and
+    scored by each run's two residuals (turn, travel) against those at the calibration:
+    the band over the runs at the calibrated response, each run's response at that band,
+    then the band again at those responses.
+    """
+    cal = [DriveCalibration(**r.run["settings"]["behaviours"]["drive"]) for r in runs]
+    scores: dict[tuple[int, float, float], tuple[float, float]] = {}
+
+    def residuals(i: int, band: float, response: float) -> tuple[float, float]:
+        if (i, band, response) not in scores:
+            steps = _odometry(runs[i], dead_band=band, response_time_s=response)[1]
+            scores[i, band, response] = _drive([(steps, wins[i])], noise_per_m)[2]
+        return scores[i, band, response]
+
+    def cost(i: int, band: float, response: float) -> float:
+        base = residuals(i, cal[i].dead_band, cal[i].response_time_s)
+        return sum(r / b for r, b in zip(residuals(i, band, response), base, strict=True))
+
+    def over_runs(band: float, each: list[float]) -> float:
+        return sum(cost(i, band, t) for i, t in enumerate(each))
+
+    each = [c.response_time_s for c in cal]
+    band = cal[0].dead_band
+    for _ in range(2):
+        band = min(DEAD_BANDS, key=lambda d: over_runs(d, each))
+        each = [min(RESPONSES, key=partial(cost, i, band)) for i in range(len(runs))]
+    return band, each
 
 
 def fit_drive(runs: list[RunData], noise_per_m: float = 0.006) -> dict[str, Estimate]:
-    """The gain per axis (one robot: pooled over runs) and the yaw drift while moving.
+    """The gain per axis, the wheels' timing and the yaw drift while moving.
 
-    The ± of the gains is the jackknife's over runs (frame pairs of one run are not
-    independent); the drift's bound is from the spread of the runs' drifts.
+    The dead band (one over the runs) and each run's response (``_timing``), then each
+    run's gains at those (``_drive``); the response is the runs' mean. The ± of the gains
+    is the jackknife's over runs (frame pairs of one run are not independent), of the
+    response the runs' spread;
+    the drift's bound is from the spread of the runs' drifts. The latency is the
+    calibration's: frame pairs 1.5 s apart show the latency and the response only as their
+    sum (a dead time and a time constant both delay the travel a window sees), so the
+    response is fitted at the calibrated latency and holds what the latency is off by.
     """
-    plain = [_odometry(r) for r in runs]  # no dead band: the pairs, and the first trial
+    plain = [_odometry(r) for r in runs]  # at calibration: the frame pairs' first guess
     wins = [_windows(r, o) for r, o in zip(runs, plain, strict=True)]
     pairs = sum(len(w) for w in wins)
     if pairs < 10:
         raise LogError(f"{runs[0].path}: fewer than 10 stretches with two still balls in view: "
                        "the drive cannot be fitted")
-    fits = {}
-    for band in DEAD_BANDS:  # the dead band whose odometry the balls' motion fits best
-        per = [((o if band == 0.0 else _odometry(r, band))[1], w)
-               for r, o, w in zip(runs, plain, wins, strict=True)]
-        fits[band] = (per, *_drive(per, noise_per_m))
-    base = fits[0.0][2]
-    band = min(fits, key=lambda d: fits[d][2][0] / base[0] + fits[d][2][1] / base[1])
-    per, full, _ = fits[band]
+    kept = [k for k, w in enumerate(wins) if w]
+    band, responses = _timing([runs[k] for k in kept], [wins[k] for k in kept], noise_per_m)
+    per = [(_odometry(runs[k], dead_band=band, response_time_s=t)[1], wins[k])
+           for k, t in zip(kept, responses, strict=True)]
+    gains, each, _ = _drive(per, noise_per_m)
     n = len(per)
     if n > 1:
-        rest = np.array([_drive(per[:i] + per[i + 1:], noise_per_m)[0][:3] for i in range(n)])
+        rest = np.array([_drive(per[:i] + per[i + 1:], noise_per_m)[0] for i in range(n)])
         pm = np.sqrt((n - 1) / n * ((rest - rest.mean(axis=0)) ** 2).sum(axis=0))
     else:
         pm = np.zeros(3)
-    drifts = np.degrees(full[3:])
+    drifts = np.degrees(each[:, 3])
     bound = math.sqrt(3.0 * float(np.mean(drifts ** 2)))  # a drift drawn in ±Y: E[d²] = Y²/3
-    return {"gain_forward": Estimate(float(full[0]), float(pm[0]), pairs),
-            "gain_lateral": Estimate(float(full[1]), float(pm[1]), pairs),
-            "gain_turn": Estimate(float(full[2]), float(pm[2]), pairs),
-            "yaw_drift_deg_s": Estimate(bound, bound / math.sqrt(2 * n), n),
-            "dead_band": Estimate(band, DEAD_BANDS[1] - DEAD_BANDS[0], pairs)}
+    out = {f"gain_{axis}": Estimate(float(gains[k]), float(pm[k]), pairs)
+           for k, axis in enumerate(("forward", "lateral", "turn"))}
+    response = _mean_pm(responses)
+    step = RESPONSES[1] - RESPONSES[0]
+    # the gains' spread from run to run, by the forward gain's (each run fixes its own to a
+    # fraction of a per cent): a gain drawn in 1 ± s has a standard deviation of s / √3
+    spread = math.sqrt(3.0) * float(np.std(each[:, 0], ddof=1) / np.mean(each[:, 0])) \
+        if n > 1 else 0.0
+    out["gain_spread"] = Estimate(spread, spread / math.sqrt(2 * max(1, n - 1)), n)
+    return {**out, "yaw_drift_deg_s": Estimate(bound, bound / math.sqrt(2 * n), n),
+            "dead_band": Estimate(band, DEAD_BANDS[1] - DEAD_BANDS[0], pairs),
+            "response_time_s": Estimate(response.value, max(response.pm, step / 2), n)}
 
 
 # -- the mounting -------------------------------------------------------------------------
@@ -474,16 +586,73 @@ def fit_mounting(runs: list[RunData]) -> dict[str, Estimate]:
 # -- the whole fit --------------------------------------------------------------------------
 FITTED = ("camera_latency_min_s", "camera_latency_max_s", "camera_latency_jitter_s",
           "frame_drop", "stalls_per_min", "stall_max_s", "miss", "false_blobs",
-          "gain_forward", "gain_lateral", "gain_turn", "yaw_drift_deg_s", "dead_band",
+          "gain_forward", "gain_lateral", "gain_turn", "gain_spread", "yaw_drift_deg_s",
+          "dead_band", "response_time_s",
           "mount_pitch_offset_deg", "mount_roll_offset_deg", "mount_height_offset_m",
           "mount_pitch_deg", "mount_roll_deg", "mount_height_m", "range_noise_per_m")
+
+
+def learned_gains(runs: list[RunData]) -> dict[str, Estimate]:
+    """The gains the pose filter learned in the runs, over the runs ± its standard error.
+
+    The filter reads every sighting, through its contact and timing models, but starts
+    each run at the calibration (1 ± ``drive.gain_sigma``, its variance growing by
+    ``localise.gain_walk_per_s``), so an axis a run seldom drives ends near it. Each run's
+    last gain and σ are freed of that start (a Gaussian's posterior divided by its prior:
+    what the sightings alone said, and how sure), then weighed over the runs
+    (``_runs_mean``). A log without σ gives the plain mean.
+    """
+    values: list[list[float]] = [[], [], []]
+    variances: list[list[float]] = [[], [], []]
+    for run in runs:
+        last = run.ticks[-1]
+        sigma = last.get("gains_sigma")
+        behaviours = run.run["settings"]["behaviours"]
+        prior = behaviours["drive"]["gain_sigma"] ** 2 + behaviours["localise"][
+            "gain_walk_per_s"] * (float(last["clock"]) - float(run.ticks[0]["clock"]))
+        for k, gain in enumerate(last.get("gains") or (1.0, 1.0, 1.0)):
+            if sigma is None:
+                values[k].append(float(gain))
+                variances[k].append(math.inf)
+                continue
+            info = 1.0 / max(float(sigma[k]) ** 2, 1e-12) - 1.0 / prior
+            if info <= 1e-9:
+                continue  # the sightings said nothing of this axis
+            values[k].append((float(gain) / float(sigma[k]) ** 2 - 1.0 / prior) / info)
+            variances[k].append(1.0 / info)
+    out = {}
+    for k, axis in enumerate(("forward", "lateral", "turn")):
+        v, var = np.array(values[k]), np.array(variances[k])
+        if not len(v):
+            continue
+        if np.isinf(var).all():
+            out[f"gain_{axis}"] = _mean_pm([float(x) for x in v])
+        else:
+            mean, se = _runs_mean(v, var, with_se=True)
+            out[f"gain_{axis}"] = Estimate(mean, se, len(v))
+    return out
+
+
+def _together(a: Estimate, b: Estimate) -> Estimate:
+    """Two estimates of one value as one, each weighed by its inverse variance."""
+    if a.pm <= 0 or b.pm <= 0:
+        return a if a.pm <= 0 else b
+    wa, wb = 1.0 / a.pm ** 2, 1.0 / b.pm ** 2
+    return Estimate((wa * a.value + wb * b.value) / (wa + wb), math.sqrt(1.0 / (wa + wb)),
+                    a.n + b.n)
 
 
 def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
     """The world the logs show, over ``base`` for what they cannot show.
 
     The range noise fitted is all the jitter seen (the simulator's perception model adds
-    about 0.0007 m/m of its own, well inside its ±).
+    about 0.0007 m/m of its own, well inside its ±). Each drive gain is two estimates
+    weighed as one: the frame pairs' (``fit_drive``: independent of the controller, but
+    from few stretches of a sideways or turning drive with two balls kept in view) and the
+    pose filter's (``learned_gains``: every sighting, but drawn toward the calibration on
+    an axis seldom driven). On tuning logs of robots with known gains, each alone was off
+    by up to 16 % on some axis; together within 5 % but for a robot 20 % off its
+    calibration sideways (docs/evaluation.md, #51).
     """
     for run in runs:
         check(run)
@@ -491,16 +660,18 @@ def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
     jitter = noise["range_noise_per_m"].value if noise else 0.006
     est = {**fit_camera(runs), **fit_detection(runs), **fit_drive(runs, jitter),
            **fit_mounting(runs), **noise}
-    values: dict[str, Any] = {"gain_bias": 1.0, "gain_spread": 0.0}
+    filtered = learned_gains(runs)
+    sources = {k: (est[k], filtered[k]) for k in filtered}
+    est.update({k: _together(*pair) for k, pair in sources.items()})
+    values: dict[str, Any] = {"gain_bias": 1.0}
     for name in FITTED:
         if name in est:
             meta = next(f for f in dataclasses.fields(WorldProfile) if f.name == name).metadata
             lo, hi = meta["range"]
+            if name == "response_time_s":  # a world's 0 is "the simulator's own": none is 1 ms
+                lo = 0.001
             values[name] = min(hi, max(lo, float(est[name].value)))
-    forward, left, turn = np.array([r.ticks[-1].get("gains", (1.0, 1.0, 1.0))
-                                    for r in runs]).mean(axis=0)
-    return Fit(len(runs), est, dataclasses.replace(base, **values),
-               (float(forward), float(left), float(turn)))
+    return Fit(len(runs), est, dataclasses.replace(base, **values), sources)
 
 
 def overlay(fit: Fit) -> dict[str, Any]:
@@ -524,10 +695,10 @@ def table(fit: Fit, base_name: str, base: WorldProfile) -> str:
     mean = fit.estimates["camera_latency_mean_s"]
     lines.append(f"{'camera latency (mean)':28} {mean.value:10.4f} {mean.pm:8.4f} "
                  f"{(base.camera_latency_min_s + base.camera_latency_max_s) / 2:10.4f}")
-    g = fit.turned_gains
-    lines.append(f"Localise's own learned gains (forward, lateral, turn): "
-                 f"{g[0]:.3f}, {g[1]:.3f}, {g[2]:.3f}")
+    for name, (pairs, filtered) in fit.sources.items():
+        lines.append(f"{name + ' from':28} frame pairs {pairs.value:.3f} ± {pairs.pm:.3f}, "
+                     f"the pose filter {filtered.value:.3f} ± {filtered.pm:.3f}")
     kept = [f.name for f in dataclasses.fields(WorldProfile)
-            if f.name not in FITTED and f.name not in ("gain_bias", "gain_spread")]
+            if f.name not in FITTED and f.name != "gain_bias"]
     lines.append(f"kept from {base_name}: {', '.join(kept)}")
     return "\n".join(lines)

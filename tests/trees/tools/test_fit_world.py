@@ -24,9 +24,11 @@ from corral.trees.tools.fit_world import fit_world
 from tests.command import CORRAL
 
 TRUTH = dict(camera_latency_min_s=0.09, camera_latency_max_s=0.09, camera_latency_jitter_s=0.01,
-             frame_drop=0.05, miss=0.07, false_blobs=0.4, gain_spread=0.0, gain_forward=0.93,
-             gain_lateral=1.08, gain_turn=1.06, mount_pitch_deg=0.0, mount_pitch_offset_deg=1.5,
-             range_noise_per_m=0.005, dead_band=0.03)
+             frame_drop=0.05, miss=0.07, false_blobs=0.4, gain_bias=0.92, gain_spread=0.2,
+             gain_forward=0.95, gain_lateral=1.08, gain_turn=1.06, mount_pitch_deg=0.0,
+             mount_pitch_offset_deg=1.5, range_noise_per_m=0.005, dead_band=0.03,
+             response_time_s=0.25)  # the calibration says 0.15 s
+SEEDS = range(300, 308)
 
 
 @pytest.mark.parametrize("latency,jitter,drop", [(0.07, 0.01, 0.05), (0.12, 0.02, 0.1),
@@ -63,11 +65,18 @@ def logged(tmp_path_factory):
     settings = dataclasses.replace(base, sim=dataclasses.replace(
         base.sim, perception="model", world="fitted",
         worlds=dataclasses.replace(base.sim.worlds, fitted=profile)))
-    missions([(settings, generate(300 + k), str(folder / f"{k}")) for k in range(8)], 2,
+    missions([(settings, generate(s), str(folder / f"{k}")) for k, s in enumerate(SEEDS)], 2,
              stream=open("/dev/null", "w"))  # noqa: SIM115
     for k in range(8):
         without_sim_only(folder / f"{k}" / "run.mcap", folder / f"{k}" / "robot.mcap")
     return folder, profile
+
+
+def true_gains(profile) -> np.ndarray:
+    """The mean over the logged runs of the gains the simulator drew for each (the truth)."""
+    sim = dataclasses.replace(load_settings().sim, world="fitted")
+    return np.mean([Faults(profile, s, (5.0, 3.0), sim.wall_height_m).gains for s in SEEDS],
+                   axis=0)
 
 
 def test_the_fit_gives_the_world_back_from_logs_without_the_simulators_truth(logged):
@@ -83,9 +92,10 @@ def test_the_fit_gives_the_world_back_from_logs_without_the_simulators_truth(log
     assert e["miss"].value == pytest.approx(truth.miss, abs=0.03)
     assert e["false_blobs"].value == pytest.approx(truth.false_blobs, abs=0.1)
     assert e["mount_pitch_offset_deg"].value == pytest.approx(1.5, abs=0.5)
-    for axis in ("forward", "lateral", "turn"):
-        true_gain = getattr(truth, f"gain_{axis}")
-        assert e[f"gain_{axis}"].value == pytest.approx(true_gain, rel=0.06), axis
+    for axis, true_gain in zip(("forward", "lateral", "turn"), true_gains(truth), strict=True):
+        assert e[f"gain_{axis}"].value == pytest.approx(true_gain, rel=0.05), axis
+    assert e["response_time_s"].value == pytest.approx(truth.response_time_s, abs=0.03)
+    assert e["gain_spread"].value == pytest.approx(truth.gain_spread, abs=0.1)
     assert e["range_noise_per_m"].value == pytest.approx(truth.range_noise_per_m, abs=0.002)
     assert e["dead_band"].value == pytest.approx(truth.dead_band, abs=0.015)
     # what the logs cannot show is the base world's
