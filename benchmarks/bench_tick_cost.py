@@ -8,11 +8,13 @@ process of its own; the CPU is the workers' (user + system, from ``getrusage``),
 simulated time the runs' own ``time_s``. The earlier version (default 9fabfd3, before the
 post-mortems) had only the loopback TCP link: this version runs over it too, and over the
 in-process link the benches use. The figures include the simulated world's own steps,
-which both versions share. Goal (#51): this version's CPU per simulated second over TCP
-≤ 1.0× the earlier one's; it exits 1 otherwise.
+which both versions share. The machine's own speed drifts by a fifth from one minute to
+the next, so the versions run in turn, ``--rounds`` times (the order swapped each round),
+and the ratio is the rounds' median. Goal (#51): this version's CPU per simulated second
+over TCP ≤ 1.0× the earlier one's; it exits 1 otherwise.
 
 Run: python benchmarks/bench_tick_cost.py [--count 60] [--seed 500] [--world realistic]
-     [--jobs 2] [--against REV]
+     [--jobs 2] [--against REV] [--rounds 3]
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -74,24 +77,37 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     side_by_side_options(ap, 60, BEFORE_POST_MORTEMS)
     ap.add_argument("--world", default="realistic")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="rounds of both versions, in turn (default 3): the ratio is their median")
     args = ap.parse_args()
     goals = Goals("bench_tick_cost")
+    old_name = f"{args.against}, TCP"
+    rounds: list[dict[str, dict[str, float]]] = []
     with tempfile.TemporaryDirectory() as now_dir, tempfile.TemporaryDirectory() as old_dir:
         now, old = this_tree(Path(now_dir)), old_tree(args.against, Path(old_dir))
-        figures = {"this, in-process": measure(now, args, "local"),
-                   "this, TCP": measure(now, args, "tcp"),
-                   f"{args.against}, TCP": measure(old, args, "tcp")}
+        for k in range(args.rounds):  # in turn, the order swapped each round: the machine's
+            # own drift (its clock, other work) falls on both versions alike
+            order = [("this, TCP", now), (old_name, old)]
+            got = {name: measure(site, args, "tcp") for name, site in
+                   (order if k % 2 == 0 else order[::-1])}
+            if k == 0:
+                got["this, in-process"] = measure(now, args, "local")
+            rounds.append(got)
     print(f"{args.count} {args.world} tuning arenas from {args.seed}, model perception, "
-          f"{args.jobs} jobs")
-    print(f"{'version':>20} {'CPU s':>8} {'sim s':>8} {'CPU / sim s':>12} {'CPU / tick':>11} "
-          f"{'successes':>10}")
-    for name, f in figures.items():
-        print(f"{name:>20} {f['cpu_s']:>8.1f} {f['sim_s']:>8.1f} {f['cpu_s'] / f['sim_s']:>12.4f} "
-              f"{1000 * f['cpu_s'] / f['ticks']:>9.2f}ms {int(f['success']):>10}")
-    per = {name: f["cpu_s"] / f["sim_s"] for name, f in figures.items()}
-    ratio = per["this, TCP"] / per[f"{args.against}, TCP"]
-    print(f"this ÷ {args.against}, CPU per simulated second over TCP: {ratio:.2f}× "
-          f"(in-process: {per['this, in-process'] / per[f'{args.against}, TCP']:.2f}×)")
+          f"{args.jobs} jobs, {args.rounds} rounds")
+    print(f"{'round':>5} {'version':>20} {'CPU s':>8} {'sim s':>8} {'CPU / sim s':>12} "
+          f"{'CPU / tick':>11} {'successes':>10}")
+    ratios = []
+    for k, figures in enumerate(rounds):
+        for name, f in figures.items():
+            print(f"{k + 1:>5} {name:>20} {f['cpu_s']:>8.1f} {f['sim_s']:>8.1f} "
+                  f"{f['cpu_s'] / f['sim_s']:>12.4f} {1000 * f['cpu_s'] / f['ticks']:>9.2f}ms "
+                  f"{int(f['success']):>10}")
+        per = {name: f["cpu_s"] / f["sim_s"] for name, f in figures.items()}
+        ratios.append(per["this, TCP"] / per[old_name])
+    ratio = statistics.median(ratios)
+    print(f"this ÷ {args.against}, CPU per simulated second over TCP, by round: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)}; median {ratio:.2f}×")
     print(f"goal: ≤ 1.0×: {goals.check(ratio <= 1.0, 'CPU per simulated second ≤ 1.0×')}")
     goals.exit()
 
