@@ -235,10 +235,11 @@ def _jitter_run(run: RunData) -> list[tuple[float, float]]:
             continue
         ka, kb = (int(np.searchsorted(clock, t, side="right")) for t in (a["stamp"], b["stamp"]))
         dx, dy, dyaw = (float(v) for v in steps[ka:kb, :3].sum(axis=0))
+        before = _still_balls(ra, odometry)
         for c, x, y in _still_balls(rb, odometry):
             px, py = from_frame((x, y), (dx, dy), dyaw)
             near = [(math.hypot(x2 - px, y2 - py), x2, y2, math.hypot(x2, y2))
-                    for c2, x2, y2 in _still_balls(ra, odometry) if c2 == c]
+                    for c2, x2, y2 in before if c2 == c]
             if near and min(near)[0] < 0.1:
                 d, _, _, rng = min(near)
                 out.append((rng, d * d / 2.0))
@@ -275,10 +276,9 @@ def _odometry(run: RunData, **drive: float) -> tuple[np.ndarray, np.ndarray]:
         now = float(r["clock"])
         last = odo.last
         dx, dy, dyaw = odo(now, sent)
-        moving = last is not None and any(abs(v) >= cal.dead_band for v in sent.values()[:3]
-                                          if v)
+        moves = any(abs(v) >= cal.dead_band for v in sent.values()[:3] if v)
         clock.append(now)
-        steps.append((dx, dy, dyaw, now - last if moving and last is not None else 0.0))
+        steps.append((dx, dy, dyaw, now - last if last is not None and moves else 0.0))
         sent = MotionCommand(*r["command"][:5])
     return np.array(clock), np.array(steps)
 
@@ -333,10 +333,11 @@ def _windows(run: RunData, odometry: tuple[np.ndarray, np.ndarray]) -> list[Wind
         fwd = float(steps[ka:kb, 0].sum())
         pairs = []
         guess = (fwd, 0.0, turn)
+        before = _still_balls(ra, odometry)
         for c, x, y in _still_balls(rb, odometry):
             px, py = from_frame((x, y), guess[:2], guess[2])
             near = [(math.hypot(x2 - px, y2 - py), x2, y2)
-                    for c2, x2, y2 in _still_balls(ra, odometry) if c2 == c]
+                    for c2, x2, y2 in before if c2 == c]
             if near and min(near)[0] < ODO_MATCH_M:
                 _, x2, y2 = min(near)
                 pairs.append(((x, y), (x2, y2), 1.0))
@@ -366,18 +367,18 @@ def _robust_lstsq(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float, np.n
     return x, rms, var
 
 
-def _runs_mean(values: np.ndarray, variances: np.ndarray, with_se: bool = False) -> Any:
+def _runs_mean(values: np.ndarray, variances: np.ndarray) -> tuple[float, float]:
     """The mean of per-run values over the robot's runs, each weighed by how well it is known.
 
     A random-effects mean (DerSimonian and Laird): the runs' own spread (their gains truly
     differ) added to each run's variance, so a run that fixes its value poorly (no turn
-    with two balls kept in view) counts little, and well-fixed runs count alike. With
-    ``with_se``: (the mean, its standard error).
+    with two balls kept in view) counts little, and well-fixed runs count alike. With its
+    standard error; with no run's variance known, the plain mean (``_mean_pm``).
     """
     known = np.isfinite(variances) & (variances > 0)
     if not known.any():
-        mean = float(np.mean(values))
-        return (mean, float(np.std(values) / math.sqrt(len(values)))) if with_se else mean
+        plain = _mean_pm([float(v) for v in values])
+        return plain.value, plain.pm
     v, var = values[known], variances[known]
     w = 1.0 / var
     mean = float((w * v).sum() / w.sum())
@@ -385,11 +386,18 @@ def _runs_mean(values: np.ndarray, variances: np.ndarray, with_se: bool = False)
     spread = max(0.0, (q - (len(v) - 1)) / (w.sum() - (w ** 2).sum() / w.sum())) \
         if len(v) > 1 else 0.0
     w = 1.0 / (var + spread)
-    mean = float((w * v).sum() / w.sum())
-    return (mean, math.sqrt(1.0 / float(w.sum()))) if with_se else mean
+    return float((w * v).sum() / w.sum()), math.sqrt(1.0 / float(w.sum()))
 
 
 Windows = list[tuple[np.ndarray, list[Any]]]  # per run: its odometry steps, its frame pairs
+
+
+def _frame_noise(reach: float, noise_per_m: float) -> float:
+    """How far off one frame puts a still ball at ``reach`` m, per axis, m.
+
+    A floor of 3 mm, and the range noise.
+    """
+    return math.hypot(0.003, noise_per_m * reach)
 
 
 def _sigmas(pairs: list[Any], noise_per_m: float) -> tuple[float, float, float]:
@@ -400,7 +408,7 @@ def _sigmas(pairs: list[Any], noise_per_m: float) -> tuple[float, float, float]:
     """
     reach = statistics.fmean(math.hypot(*p[1]) for p in pairs)
     spread = max(math.dist(p[1], q[1]) for p in pairs for q in pairs)
-    pos = math.hypot(0.003, noise_per_m * reach) * math.sqrt(2.0)  # both frames' noise
+    pos = _frame_noise(reach, noise_per_m) * math.sqrt(2.0)  # both frames' noise
     turn = pos / spread
     return pos, math.hypot(pos, reach * turn), turn
 
@@ -454,7 +462,7 @@ def _travel(per: Windows, turn_gains: np.ndarray, drifts: np.ndarray,
             c, s = math.cos(float(told.sum())), math.sin(float(told.sum()))
             seen = then - (c * now[0] - s * now[1], s * now[0] + c * now[1])
             reach = float(np.hypot(*then))
-            sigma = math.hypot(math.hypot(0.003, noise_per_m * reach) * math.sqrt(2.0 / len(pairs)),
+            sigma = math.hypot(_frame_noise(reach, noise_per_m) * math.sqrt(2.0 / len(pairs)),
                                reach * TURN_MODEL_RAD)
             for k in (0, 1):
                 row = [0.0] * (n + 1)
@@ -472,8 +480,8 @@ def _drive(per: Windows, noise_per_m: float) -> tuple[np.ndarray, np.ndarray, tu
     turns, drifts, turn_rms, turn_var = _turns(per, noise_per_m)
     travel, travel_rms, travel_var = _travel(per, turns, drifts, noise_per_m)
     runs = np.column_stack([travel[:-1], np.full(len(per), travel[-1]), turns, drifts])
-    gains = np.array([_runs_mean(travel[:-1], travel_var[:-1]), travel[-1],
-                      _runs_mean(turns, turn_var)])
+    gains = np.array([_runs_mean(travel[:-1], travel_var[:-1])[0], travel[-1],
+                      _runs_mean(turns, turn_var)[0]])
     return gains, runs, (turn_rms, travel_rms)
 
 
@@ -516,8 +524,8 @@ def fit_drive(runs: list[RunData], noise_per_m: float = 0.006) -> dict[str, Esti
     The dead band (one over the runs) and each run's response (``_timing``), then each
     run's gains at those (``_drive``); the response is the runs' mean. The ± of the gains
     is the jackknife's over runs (frame pairs of one run are not independent), of the
-    response the runs' spread;
-    the drift's bound is from the spread of the runs' drifts. The latency is the
+    response the runs' spread; the drift's bound is from the spread of the runs' drifts,
+    the gains' spread from the forward gains' (each run fixes its own). The latency is the
     calibration's: frame pairs 1.5 s apart show the latency and the response only as their
     sum (a dead time and a time constant both delay the travel a window sees), so the
     response is fitted at the calibrated latency and holds what the latency is off by.
@@ -622,14 +630,9 @@ def learned_gains(runs: list[RunData]) -> dict[str, Estimate]:
             variances[k].append(1.0 / info)
     out = {}
     for k, axis in enumerate(("forward", "lateral", "turn")):
-        v, var = np.array(values[k]), np.array(variances[k])
-        if not len(v):
-            continue
-        if np.isinf(var).all():
-            out[f"gain_{axis}"] = _mean_pm([float(x) for x in v])
-        else:
-            mean, se = _runs_mean(v, var, with_se=True)
-            out[f"gain_{axis}"] = Estimate(mean, se, len(v))
+        if values[k]:
+            mean, se = _runs_mean(np.array(values[k]), np.array(variances[k]))
+            out[f"gain_{axis}"] = Estimate(mean, se, len(values[k]))
     return out
 
 
@@ -651,8 +654,7 @@ def fit_world(runs: list[RunData], base: WorldProfile) -> Fit:
     from few stretches of a sideways or turning drive with two balls kept in view) and the
     pose filter's (``learned_gains``: every sighting, but drawn toward the calibration on
     an axis seldom driven). On tuning logs of robots with known gains, each alone was off
-    by up to 16 % on some axis; together within 5 % but for a robot 20 % off its
-    calibration sideways (docs/evaluation.md, #51).
+    by up to 14 % on some axis; together within 3 % (docs/evaluation.md, #51).
     """
     for run in runs:
         check(run)
