@@ -416,7 +416,7 @@ sim:                          # the embedded world: `corral sim` and every missi
       range_noise_per_m: 0.0  # extra position noise sigma = this × range, per axis, m/m
       miss: 0.0               # probability that a ball in view is not detected in a frame, fraction
       false_blobs: 0.0        # false blobs per frame on the floor (mean of a Poisson draw), count
-      distractors: 0          # coloured things outside the arena, seen over the walls, count
+      distractors: 0           # coloured things outside the arena, seen over the walls, count
       frame_drop: 0.0         # probability that a frame does not come, fraction
       stalls_per_min: 0.0     # camera stalls (no frame at all) per minute, 1/min
       stall_max_s: 0.0        # a stall lasts up to this, s
@@ -436,6 +436,18 @@ sim:                          # the embedded world: `corral sim` and every missi
       mount_pitch_offset_deg: 0.0  # the camera's real pitch is off its configured one by this, on top of the drawn error (a bracket bent one way), deg
       mount_roll_offset_deg: 0.0  # ... its roll, deg
       mount_height_offset_m: 0.0  # ... its height, m
+      refuse_slow: 0.0           # the roller refuses (knocks back out) a ball it meets slowly and centred with this probability, fraction
+      refuse_above_mps: 0.0      # ... and more often when the mouth meets the ball faster than this, m/s
+      refuse_per_mps: 0.0        # ... by this much probability per m/s faster (0: speed does not matter), 1/(m/s)
+      refuse_edge: 0.0           # ... and by this much more at the mouth's edge (growing with the offset squared), fraction
+      bounce: 0.0                # a refused ball leaves the mouth at this times the speed it was met at, ahead and toward its side, factor
+      lift_travel_s: 0.0         # the lift takes this long to come down or go up (the mouth takes balls in only once it is down), s
+      roller_travel_s: 0.0       # the roller takes this long to turn from taking in to letting out, s
+      roll_time_s: 0.0           # on this floor a rolling ball's speed falls by e in this long (0: sim's own, 0.3 s), s
+      roll_max_mps: 0.0          # ... and a push or knock sets it rolling at most this fast (0: sim's own, 0.5 m/s), m/s
+      knock: 0.0                 # balls that meet knock each other apart, keeping this fraction of their closing speed (0: they pass through), factor
+      release_interval_s: 0.0    # the released balls leave the mouth one every this long, the roller reversing (0: all at once), s
+      release_spill: 0.0         # a ball let go at the basket bounces back onto the floor in front of it with this probability, fraction
     realistic:                # a real omni-wheel robot on a real floor (the default)
       gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
@@ -466,6 +478,18 @@ sim:                          # the embedded world: `corral sim` and every missi
       mount_pitch_offset_deg: 0.0  # deg
       mount_roll_offset_deg: 0.0  # deg
       mount_height_offset_m: 0.0  # m
+      refuse_slow: 0.02         # fraction
+      refuse_above_mps: 0.25    # m/s
+      refuse_per_mps: 1.6       # 1/(m/s)
+      refuse_edge: 0.3          # fraction
+      bounce: 0.5               # factor
+      lift_travel_s: 0.3        # s
+      roller_travel_s: 0.15     # s
+      roll_time_s: 0.5          # s
+      roll_max_mps: 0.6         # m/s
+      knock: 0.7                # factor
+      release_interval_s: 0.25  # s
+      release_spill: 0.01       # fraction
     harsh:                    # a tired battery, a dusty floor, a busy room
       gain_bias: 1.0          # factor
       gain_spread: 0.25       # fraction
@@ -496,6 +520,18 @@ sim:                          # the embedded world: `corral sim` and every missi
       mount_pitch_offset_deg: 0.0  # deg
       mount_roll_offset_deg: 0.0  # deg
       mount_height_offset_m: 0.0  # m
+      refuse_slow: 0.05         # fraction
+      refuse_above_mps: 0.2     # m/s
+      refuse_per_mps: 2.5       # 1/(m/s)
+      refuse_edge: 0.5          # fraction
+      bounce: 0.7               # factor
+      lift_travel_s: 0.5        # s
+      roller_travel_s: 0.25     # s
+      roll_time_s: 0.8          # s
+      roll_max_mps: 0.8         # m/s
+      knock: 0.8                # factor
+      release_interval_s: 0.35  # s
+      release_spill: 0.03       # fraction
     fitted:                   # a world fitted to a real robot's logs: corral fit-world --out writes over it (until then, the realistic robot)
       gain_bias: 1.0          # factor
       gain_spread: 0.15       # fraction
@@ -526,6 +562,18 @@ sim:                          # the embedded world: `corral sim` and every missi
       mount_pitch_offset_deg: 0.0  # deg
       mount_roll_offset_deg: 0.0  # deg
       mount_height_offset_m: 0.0  # m
+      refuse_slow: 0.02         # fraction
+      refuse_above_mps: 0.25    # m/s
+      refuse_per_mps: 1.6       # 1/(m/s)
+      refuse_edge: 0.3          # fraction
+      bounce: 0.5               # factor
+      lift_travel_s: 0.3        # s
+      roller_travel_s: 0.15     # s
+      roll_time_s: 0.5          # s
+      roll_max_mps: 0.6         # m/s
+      knock: 0.7                # factor
+      release_interval_s: 0.25  # s
+      release_spill: 0.01       # fraction
     varied:                   # a family of robots, none of them tuned on: each run draws every fault between low and high, from its seed
       low:                    # the mildest of each (units as above)
         gain_bias: 0.85           # factor
@@ -557,6 +605,18 @@ sim:                          # the embedded world: `corral sim` and every missi
         mount_pitch_offset_deg: 0.0  # deg
         mount_roll_offset_deg: 0.0  # deg
         mount_height_offset_m: 0.0  # m
+        refuse_slow: 0.0            # fraction
+        refuse_above_mps: 0.15      # m/s
+        refuse_per_mps: 0.0         # 1/(m/s)
+        refuse_edge: 0.0            # fraction
+        bounce: 0.1                 # factor
+        lift_travel_s: 0.0          # s
+        roller_travel_s: 0.0        # s
+        roll_time_s: 0.2            # s
+        roll_max_mps: 0.3           # m/s
+        knock: 0.0                  # factor
+        release_interval_s: 0.0     # s
+        release_spill: 0.0          # fraction
       high:                   # the worst of each
         gain_bias: 1.15           # factor
         gain_spread: 0.15         # fraction
@@ -587,3 +647,15 @@ sim:                          # the embedded world: `corral sim` and every missi
         mount_pitch_offset_deg: 0.0  # deg
         mount_roll_offset_deg: 0.0  # deg
         mount_height_offset_m: 0.0  # m
+        refuse_slow: 0.06           # fraction
+        refuse_above_mps: 0.5       # m/s
+        refuse_per_mps: 3.0         # 1/(m/s)
+        refuse_edge: 0.6            # fraction
+        bounce: 0.8                 # factor
+        lift_travel_s: 0.5          # s
+        roller_travel_s: 0.3        # s
+        roll_time_s: 0.9            # s
+        roll_max_mps: 0.9           # m/s
+        knock: 0.9                  # factor
+        release_interval_s: 0.4     # s
+        release_spill: 0.03         # fraction

@@ -45,6 +45,19 @@ class WorldProfile:
     mount_pitch_offset_deg: float = field(default=0.0, metadata={"range": (-20.0, 20.0)})
     mount_roll_offset_deg: float = field(default=0.0, metadata={"range": (-20.0, 20.0)})
     mount_height_offset_m: float = field(default=0.0, metadata={"range": (-0.2, 0.2)})
+    # contacts (#52): every one 0 is today's perfect roller and floor
+    refuse_slow: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    refuse_above_mps: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    refuse_per_mps: float = field(default=0.0, metadata={"range": (0.0, 20.0)})
+    refuse_edge: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    bounce: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    lift_travel_s: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    roller_travel_s: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    roll_time_s: float = field(default=0.0, metadata={"range": (0.0, 10.0)})
+    roll_max_mps: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    knock: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
+    release_interval_s: float = field(default=0.0, metadata={"range": (0.0, 5.0)})
+    release_spill: float = field(default=0.0, metadata={"range": (0.0, 1.0)})
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,10 @@ Drive: gains per axis around 1, slip noise per step, a slow yaw drift while movi
 command latency on top of the wheels' response and a dead band of small commands.
 Camera: frames that do not come (drops and stalls), balls not detected, extra position
 noise growing with range, false blobs on the floor and coloured things outside the arena
-seen over the walls. Contact: a brushed ball rolls on. The camera as mounted: its pitch,
+seen over the walls. Contact: a brushed ball rolls on; the roller refuses some balls it
+meets (more when met fast or off its middle) and knocks them back out; the lift and the
+roller take time to move; balls knock each other; released balls leave one by one, and
+one may bounce back out of the basket. The camera as mounted: its pitch,
 roll and height off the configured ones (the controller is told only the configured
 mounting), the chassis pitching with acceleration, frames that reach the controller late
 (stamped at capture) and, in render mode, motion blur over the exposure. The ideal profile
@@ -69,6 +72,23 @@ class Faults:
         self.camera_latency_s = float(camera.uniform(p.camera_latency_min_s,
                                                      p.camera_latency_max_s))
         self._last_delivery = -math.inf
+        self.contact_rng = np.random.default_rng([seed, 23])  # apart: the draws above stay
+
+    # -- contacts ----------------------------------------------------------------------
+    def refuses(self, meet_mps: float, off: float) -> bool:
+        """True when the roller refuses a ball met at ``meet_mps``, ``off`` of its half width.
+
+        The chance grows past ``refuse_above_mps`` with the speed, and with the offset
+        squared toward the mouth's edge, from ``refuse_slow`` met slowly and centred.
+        """
+        p = self.p
+        chance = p.refuse_slow + p.refuse_per_mps * max(0.0, meet_mps - p.refuse_above_mps) + \
+            p.refuse_edge * min(1.0, off) ** 2
+        return chance > 0 and self.contact_rng.random() < chance
+
+    def spills(self) -> bool:
+        """True when a ball let go at the basket bounces back onto the floor."""
+        return self.p.release_spill > 0 and self.contact_rng.random() < self.p.release_spill
 
     def delivery(self, captured: float) -> float:
         """When a frame captured at ``captured`` reaches the controller.

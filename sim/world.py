@@ -62,6 +62,9 @@ class World:
     chassis_pitch: float = 0.0  # the body pitched nose-down by braking, rad
     _places: tuple[tuple[float, float], ...] | None = None  # every ball's place, while unmoved
     _floor: tuple[bool, ...] = ()  # ... and whether it is on the floor, alike
+    lift: float = 0.0  # where the lift is: 0 down (the mouth takes balls in) to 1 up
+    letting_out_since: float | None = None  # when the roller was last told to let balls out
+    _next_out: float | None = None  # when the next released ball leaves the mouth
 
     ROLL_TIME_S = 0.3  # a rolling ball's speed decays with this time constant, s
     ROLL_MAX_MPS = 0.5  # a push sets a ball rolling at most this fast, m/s
@@ -137,9 +140,11 @@ class World:
                 self.events.append(Event(self.time, "wall", x, y))
             self.in_wall_contact = True
             self.vel = [0.0, 0.0, 0.0]
+        self._mechanism(cmd, dt)
         self._roll(dt)
-        self._balls(cmd, dt)
-        self._release(cmd)
+        self._balls(dt)
+        self._knock()
+        self._release()
         x, y, yaw = self.pose
         self.path.append((self.time, x, y, yaw))
 
@@ -158,9 +163,45 @@ class World:
         r, half = BALL_RADIUS_M, self.scenario.width / 2
         return min(max(x, r), self.scenario.length - r), min(max(y, -half + r), half - r)
 
+    def _contact(self, name: str) -> float:
+        """The profile's contact setting ``name`` (0 without faults: the perfect contact)."""
+        return float(getattr(self.faults.p, name)) if self.faults is not None else 0.0
+
+    @property
+    def roll_time_s(self) -> float:
+        """On this floor a rolling ball's speed falls by e in this long, s."""
+        return self._contact("roll_time_s") or self.ROLL_TIME_S
+
+    @property
+    def roll_max_mps(self) -> float:
+        """A brush sets a ball rolling at most this fast, m/s."""
+        return self._contact("roll_max_mps") or self.ROLL_MAX_MPS
+
+    def _mechanism(self, cmd: MotionCommand, dt: float) -> None:
+        """The lift moves toward its command over its travel time; the roller turns."""
+        travel, target = self._contact("lift_travel_s"), 1.0 if cmd.lift >= 0.5 else 0.0
+        step = 1.0 if travel <= 0 else dt / travel
+        self.lift = min(target, self.lift + step) if target > self.lift else \
+            max(target, self.lift - step)
+        if cmd.roller < 0.5:
+            self.letting_out_since = None
+        elif self.letting_out_since is None:
+            self.letting_out_since = self.time
+
+    @property
+    def mouth_down(self) -> bool:
+        """The lift is down: the roller takes in a ball whose centre crosses it."""
+        return self.lift <= 1e-9
+
+    def letting_out(self) -> bool:
+        """The lift is up and the roller has turned to let balls out."""
+        since = self.letting_out_since
+        return self.lift >= 1.0 - 1e-9 and since is not None and \
+            self.time - since >= self._contact("roller_travel_s") - 1e-9
+
     def _roll(self, dt: float) -> None:
         """Balls set rolling by a push roll on, slowing down, and stop at the walls."""
-        r, decay = BALL_RADIUS_M, math.exp(-dt / self.ROLL_TIME_S)
+        r, decay = BALL_RADIUS_M, math.exp(-dt / self.roll_time_s)
         for ball in self.balls:
             if ball.state != "floor" or (ball.vx == 0.0 and ball.vy == 0.0):
                 continue
@@ -174,16 +215,44 @@ class World:
             if not (inside_x and inside_y) or math.hypot(ball.vx, ball.vy) < 0.01:
                 ball.vx = ball.vy = 0.0
 
-    def _balls(self, cmd: MotionCommand, dt: float) -> None:
+    def _refused(self, index: int, ball: SimBall, body: Pose2, by: float) -> bool:
+        """Whether the roller refuses the ball whose centre crossed it; if so, knocks it out.
+
+        Met at the mouth's speed toward it, ``by`` off the middle: refused, the ball leaves
+        the roller line at the body's speed plus ``bounce`` times that, ahead and toward
+        its side.
+        """
+        if self.faults is None:
+            return False
+        hl, mw = self.sim.body_length_m / 2, self.sim.mouth_width_m / 2
+        c, s = math.cos(body.yaw), math.sin(body.yaw)
+        meet = max(0.0, self.vel[0] - (ball.vx * c + ball.vy * s))
+        off = abs(by) / mw
+        if not self.faults.refuses(meet, off):
+            return False
+        side = math.copysign(off, by)
+        ux, uy = 1.0 / math.hypot(1.0, side), side / math.hypot(1.0, side)
+        out = self.faults.p.bounce * meet
+        fx, fy = self.vel[0] + out * ux, self.vel[1] + out * uy  # body frame
+        ball.x, ball.y = self._on_floor(*body.apply((hl + BALL_RADIUS_M, by)))
+        ball.vx, ball.vy = c * fx - s * fy, s * fx + c * fy
+        self._places = None
+        self.events.append(Event(self.time, "refuse", ball.x, ball.y, ball.color,
+                                 detail=f"met at {meet:.2f} m/s, {off:.2f} off", ball=index))
+        return True
+
+    def _balls(self, dt: float) -> None:
         body = Pose2(*self.pose)
         hl, hw = self.sim.body_length_m / 2, self.sim.body_width_m / 2
         mw, md, r = self.sim.mouth_width_m / 2, self.sim.mouth_depth_m, BALL_RADIUS_M
-        down = cmd.lift < 0.5
+        down = self.mouth_down
         for index, ball in enumerate(self.balls):
             if ball.state != "floor":
                 continue
             bx, by = body.relative((ball.x, ball.y))  # body frame
             in_channel = abs(by) <= mw and bx >= hl - md - r
+            if down and in_channel and bx <= hl and self._refused(index, ball, body, by):
+                continue
             if down and in_channel and bx <= hl:
                 ball.state = "carried"
                 self._places = None
@@ -211,7 +280,7 @@ class World:
             if roll > 0 and dt > 0:  # a brushed ball rolls on, a little
                 vx, vy = roll * (ball.x - old[0]) / dt, roll * (ball.y - old[1]) / dt
                 speed = math.hypot(vx, vy)
-                k = min(1.0, self.ROLL_MAX_MPS / speed) if speed > 0 else 0.0
+                k = min(1.0, self.roll_max_mps / speed) if speed > 0 else 0.0
                 ball.vx, ball.vy = vx * k, vy * k
             ball.x, ball.y = self._on_floor(ball.x, ball.y)
             if not ball.touched:
@@ -219,10 +288,52 @@ class World:
                 self.events.append(Event(self.time, "touch", ball.x, ball.y, ball.color,
                                          ball=index))
 
-    def _release(self, cmd: MotionCommand) -> None:
-        carried = [b for b in self.balls if b.state == "carried"]
-        if not carried or cmd.lift < 0.5 or cmd.roller < 0.5:
+    def _knock(self) -> None:
+        """Balls on the floor that overlap knock each other apart (``knock``: 0 pass through).
+
+        Equal balls: each is moved out by half the overlap along the line of centres, and
+        their closing speed along it is turned round, ``knock`` of it kept.
+        """
+        e, r = self._contact("knock"), BALL_RADIUS_M
+        if e <= 0:
             return
+        floor = [(i, b) for i, b in enumerate(self.balls) if b.state == "floor"]
+        for k, (i, a) in enumerate(floor):
+            for j, b in floor[k + 1:]:
+                dx, dy = b.x - a.x, b.y - a.y
+                d = math.hypot(dx, dy)
+                if d >= 2 * r or d < 1e-9:
+                    continue
+                nx, ny = dx / d, dy / d
+                push = (2 * r - d) / 2
+                a.x, a.y = self._on_floor(a.x - nx * push, a.y - ny * push)
+                b.x, b.y = self._on_floor(b.x + nx * push, b.y + ny * push)
+                self._places = None
+                closing = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny
+                if closing > 0:
+                    dv = (1 + e) * closing / 2
+                    a.vx, a.vy = a.vx - dv * nx, a.vy - dv * ny
+                    b.vx, b.vy = b.vx + dv * nx, b.vy + dv * ny
+                    self.events.append(Event(self.time, "knock", b.x, b.y, b.color,
+                                             detail=f"by the {a.color} ball {i}", ball=j))
+
+    def _release(self) -> None:
+        """Balls leave the mouth while it lets them out: all at once, or one by one.
+
+        At the basket a ball is delivered (or, ``release_spill`` of the time, bounces back
+        onto the floor in front of the basket wall); elsewhere it drops in front of the mouth.
+        """
+        carried = [b for b in self.balls if b.state == "carried"]
+        if not carried or not self.letting_out():
+            self._next_out = None
+            return
+        interval = self._contact("release_interval_s")
+        if self._next_out is None:
+            self._next_out = self.time + interval
+        if self.time < self._next_out - 1e-9:
+            return
+        self._next_out += interval
+        leaving = carried if interval <= 0 else carried[:1]
         mx, my = self.mouth()
         (_, ya), (_, yb) = self.scenario.green
         at_basket = mx <= self.sim.release_zone_m and min(ya, yb) <= my <= max(ya, yb)
@@ -230,14 +341,15 @@ class World:
         ahead = self.sim.body_length_m / 2 + BALL_RADIUS_M + 0.01
         delivered = 0
         self._places = None
-        for ball in carried:
-            if at_basket:
+        for ball in leaving:
+            if at_basket and not (self.faults is not None and self.faults.spills()):
                 ball.state, ball.x, ball.y = "delivered", mx, my
                 delivered += 1
-            else:  # dropped on the floor in front of the mouth
+            else:  # on the floor in front of the mouth: dropped, or bounced back out
                 ball.state = "floor"
                 ball.x, ball.y = self._on_floor(self.pose[0] + ahead * math.cos(yaw),
                                                 self.pose[1] + ahead * math.sin(yaw))
-        kind = "release" if at_basket else "drop"
+        kind = "release" if at_basket and delivered == len(leaving) else \
+            "spill" if at_basket else "drop"
         self.events.append(Event(self.time, kind, mx, my,
-                                 detail=f"{delivered} delivered of {len(carried)}"))
+                                 detail=f"{delivered} delivered of {len(leaving)}"))
