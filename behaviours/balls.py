@@ -10,6 +10,12 @@ balls, where the pose puts them, fill what no track holds, and red balls farther
 balls are tagged with their plan index as their track is found near the surveyed place,
 so each leg goes where the model says its ball is.
 
+A take-in the model predicts is a hypothesis: a blue ball seen where the model keeps
+none, near where the mouth took one in, refutes it, and the roller's reliability at the
+speed it met the ball is learned from that (``/mission/contacts``); one not refuted in
+``intake.settle_s`` counts softly as taken. The mouth takes balls in only once the lift,
+told down, has had its travel time.
+
 It writes the model (``/mission/balls``) and, for the decisions that keep off red balls,
 the red ones near the body in its frame (``/perception/red_memory``): one place for each
 ball.
@@ -19,20 +25,26 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import (
     IN,
     BallModel,
     Body,
+    Track,
     on_floor,
     pose_share,
     sighting_noise,
 )
+from corral.behaviours.algorithms.intake import Contacts, IntakeBelief
 from corral.behaviours.algorithms.walls import gap, walls
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
+    CONTACTS,
+    DRIVE_GAINS,
+    HELD,
     LANDMARKS,
     PLAN,
     POSE,
@@ -43,18 +55,20 @@ from corral.behaviours.blackboard import (
     SURVEY,
     TAKEN,
 )
+from corral.behaviours.drive import DriveCalibration
 from corral.behaviours.settings import (
     ArenaSettings,
     BallSettings,
+    IntakeSettings,
     LocaliseSettings,
     MemorySettings,
 )
 from corral.behaviours.view import in_view
-from corral.perception.geometry import Pose2, from_frame
+from corral.perception.geometry import Point, Pose2, from_frame
 
 
 def mouth_open(cmd: object) -> bool:
-    """The lift down and the roller taking in: the mouth takes a ball it covers."""
+    """The lift told down and the roller taking in: the mouth takes a ball it covers."""
     return getattr(cmd, "lift", 0.0) < 0.5 and getattr(cmd, "roller", 0.0) < 0.5
 
 
@@ -62,22 +76,28 @@ class ModelBalls(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/balls`` and ``/perception/red_memory``."""
 
     commands = False  # gathers data: never moves the robot
-    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN, SURVEY)
-    writes = (BALLS, RED_MEMORY)
+    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN, SURVEY, DRIVE_GAINS, HELD)
+    writes = (BALLS, RED_MEMORY, CONTACTS)
 
     def __init__(self, balls: BallSettings, memory: MemorySettings, localise: LocaliseSettings,
-                 arena: ArenaSettings, match_m: float, ball_radius_m: float,
-                 name: str = "Model the balls") -> None:
+                 arena: ArenaSettings, intake: IntakeSettings, drive: DriveCalibration,
+                 match_m: float, ball_radius_m: float, name: str = "Model the balls") -> None:
         """``match_m``: a surveyed ball's track is this near its surveyed place.
 
-        ``ball_radius_m``: the balls' radius (the detector's diameter, halved).
+        ``ball_radius_m``: the balls' radius (the detector's diameter, halved). ``intake``:
+        the roller's prior and how a take-in is refuted; ``drive``: the speed a command gives.
         """
         super().__init__(name)
         self.settings, self.memory, self.localise, self.arena = balls, memory, localise, arena
+        self.intake, self.drive = intake, drive
         self.match_m = match_m
         self.model = BallModel(balls, Body.of(arena, ball_radius_m))
+        self.belief = IntakeBelief.prior(intake)
+        self.refused: list[tuple[float, float]] = []  # (when, the speed met at): refutations
+        self.counted: set[tuple[int, float | None]] = set()  # take-ins learned from
         self.last_frame: int | None = None
         self.last_t: float | None = None
+        self.down_since = -math.inf  # when the lift was last told down (down from the start)
 
     def sight(self, pose: Pose2) -> None:
         """Folds in this frame's balls; those that should have been seen and were not miss."""
@@ -95,6 +115,8 @@ class ModelBalls(MissionBehaviour):
                 if near:
                     model.update(near[0][1], p, R, part, now)
                     seen.add(near[0][1].id)
+                elif colour == "blue" and (tr := self.refute(p, R, part)) is not None:
+                    seen.add(tr.id)
                 else:
                     seen.add(model.new_track(colour, p, R, part, now).id)
         kept = []
@@ -110,6 +132,58 @@ class ModelBalls(MissionBehaviour):
                 kept.append(tr)
         model.tracks = kept
         self.fill(pose)
+
+    def refute(self, p: Point, R: np.ndarray, part: np.ndarray) -> Track | None:
+        """A blue ball seen where the model keeps none: a take-in near it refuted, if any.
+
+        The refusal is learned at the speed the mouth met it.
+        """
+        tr = self.model.refute(p, R, part, self.now, self.intake.refute_m)
+        if tr is not None and tr.in_speed is not None:
+            self.counted.add((tr.id, tr.in_at))
+            self.belief = self.belief.observe(tr.in_speed, 0.0)
+            self.refused.append((self.now, tr.in_speed))
+        if tr is not None:
+            tr.in_speed, tr.in_place = None, None
+        return tr
+
+    def learn(self) -> None:
+        """Each pick-up decided teaches the roller how often it takes balls in.
+
+        A look that found it gone in counts one push in; one held unlooked, ``settle_s`` on
+        with no refused ball seen, its soft count (P(in | not seen)). Each take-in once (by
+        its track and time); a refutation counts at once (:meth:`refute`).
+        """
+        tracks = {tr.id: tr for tr in self.model.tracks}
+        for h in self.bb.get(HELD):
+            tr = tracks.get(h.ball) if h.ball is not None else None
+            if tr is None or tr.state != IN or tr.in_speed is None or \
+                    (tr.id, tr.in_at) in self.counted:
+                continue
+            if h.looked:
+                self.belief = self.belief.observe(tr.in_speed, 1.0)
+            elif h.sure and self.now - h.at >= self.intake.settle_s:
+                self.belief = self.belief.observe(
+                    tr.in_speed, self.belief.believed(tr.in_speed, self.intake.unseen_refused))
+            else:
+                continue
+            self.counted.add((tr.id, tr.in_at))
+
+    def mouth_takes(self) -> bool:
+        """The mouth takes balls in: told open, and the lift down for its travel (+2 σ)."""
+        sent = self.bb.get(SENT)
+        if getattr(sent, "lift", 0.0) >= 0.5:
+            self.down_since = math.inf
+        elif self.down_since == math.inf:
+            self.down_since = self.now
+        travel = self.intake.lift_travel_s + 2 * self.intake.lift_travel_sigma_s
+        return mouth_open(sent) and (self.down_since == -math.inf or
+                                     self.now - self.down_since >= travel)
+
+    def meet_speed(self) -> float:
+        """The speed the mouth moves forward at, by the command sent and the learned gain."""
+        return max(0.0, getattr(self.bb.get(SENT), "forward", 0.0)) * \
+            self.drive.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
 
     def inside(self, p: tuple[float, float]) -> bool:
         """True when world point ``p`` lies inside the walls, or within ``seen_beyond_m``."""
@@ -164,13 +238,17 @@ class ModelBalls(MissionBehaviour):
         if fix is not None:  # what the wrong pose placed moves with its correction
             before, after = fix
             self.model.carry(before, after, since=now - self.settings.carry_s)
-        self.model.touch(pose, dt, mouth_open(self.bb.get(SENT)), now, self.bb.get(POSE_COV))
+        self.model.touch(pose, dt, self.mouth_takes(), now, self.bb.get(POSE_COV),
+                         self.meet_speed())
         if self.obs is not None and self.obs.frame != self.last_frame:
             self.last_frame = self.obs.frame
             self.sight(pose)
+        self.learn()
         self.tag()
         balls = self.model.estimates()
         self.bb.set(BALLS, balls)
+        self.bb.set(CONTACTS, Contacts(self.belief, self.model.roll_time_s,
+                                       self.model.roll_time_sigma))
         reds = (pose.relative(b.xy) for b in on_floor(balls, "red"))
         self.bb.set(RED_MEMORY, tuple(p for p in reds if math.hypot(*p) <= self.memory.forget_m))
         floor = sum(b.state != IN for b in balls)

@@ -13,6 +13,7 @@ from typing import Any
 import py_trees
 
 from corral.behaviours.algorithms.balls import BallEstimate
+from corral.behaviours.algorithms.intake import Contacts
 from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import Route
@@ -109,8 +110,10 @@ PUSH_LEFT = "/mission/push_left"
 DODGES = "/mission/dodges"
 ROUTE = "/mission/route"
 HELD = "/mission/held"
+DELIVERED = "/mission/delivered"
 MISSING = "/mission/missing"
 BALLS = "/mission/balls"
+CONTACTS = "/mission/contacts"
 HOMEWARD = "/mission/homeward"
 DRIVE_MOVES = "/calibration/moves"
 DRIVE_POSES = "/calibration/poses"
@@ -148,9 +151,9 @@ KEYS: tuple[Key, ...] = (
     Key(PUSHING, bool, ("TrackBlue",), ("BlueInView", "FixPose", "FollowRoute", "RedInPath"),
         "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None",
-        ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "Detour", "FixPose", "FollowRoute",
-         "LaneDodge", "ProgressGuard", "Release", "ReturnToStart", "RotateRoughAngle", "Runner",
-         "SearchBlue",
+        ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "CheckRelease", "Detour", "FixPose",
+         "FollowRoute", "LaneDodge", "ProgressGuard", "Release", "ReturnToStart",
+         "RotateRoughAngle", "Runner", "SearchBlue",
          "SearchFromVantage", "SearchGoal", "SeeGreens", "Stop", "Survey", "TimedMove", "TrackBlue",
          "TurnBack", "Unstick"), ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
@@ -169,10 +172,10 @@ KEYS: tuple[Key, ...] = (
         "the ball model's red balls near the body (robot frame, m): seen, and kept by the"
         " pose in the camera's blind zone (one seen in few frames only for a second)"),
     Key(POSE, "Pose2 | None", ("Localise",),
-        ("AlignToGoal", "BackOff", "CheckPickup", "Detour", "FixPose", "FollowRoute",
-         "KeepOffWalls", "LaneDodge", "Localise", "ModelBalls", "ProgressGuard", "Release",
-         "RotateRoughAngle", "SearchBlue", "SearchFromVantage", "SearchGoal", "SideOpen",
-         "TrackBlue", "Unstick", "WatchPickups"),
+        ("AlignToGoal", "BackOff", "CheckPickup", "CheckRelease", "Detour", "FixPose",
+         "FollowRoute", "KeepOffWalls", "LaneDodge", "Localise", "ModelBalls", "ProgressGuard",
+         "Release", "RotateRoughAngle", "SearchBlue", "SearchFromVantage", "SearchGoal",
+         "SideOpen", "TrackBlue", "Unstick", "WatchPickups"),
         "world pose (x, y, yaw): dead reckoning between sightings, corrected by landmarks"),
     Key(POSE_COV, "tuple[tuple[float, ...], ...]", ("Localise",),
         ("FixPose", "FollowRoute", "KeepOffWalls", "ModelBalls"),
@@ -190,7 +193,7 @@ KEYS: tuple[Key, ...] = (
         "when the lift last went up and has stayed up since, mission clock s (None: down); "
         "what the final approach lifted, the release need not lift again"),
     Key(DRIVE_GAINS, "tuple[float, float, float]", ("Localise",),
-        ("AlignToGoal", "RotateRoughAngle", "SlowNearRed", "TrackBlue"),
+        ("AlignToGoal", "ModelBalls", "RotateRoughAngle", "SlowNearRed", "TrackBlue"),
         "how the drive really moves against its calibration (forward, lateral, turn), learned"
         " from landmark fixes; every dead reckoning and open-loop move uses it"),
     Key(GAINS_SIGMA, "tuple[float, float, float]", ("Localise",), ("TrackBlue",),
@@ -223,10 +226,14 @@ KEYS: tuple[Key, ...] = (
         ("FollowRoute", "ProgressGuard", "SlowNearRed"),
         "the leg being driven: its waypoints still ahead (world frame), its target, how often"
         " it was planned, and where the progress guard saw it stall"),
-    Key(HELD, "tuple[Held, ...]", ("CheckPickup", "TrackBlue", "WatchPickups"),
-        ("AllHeld", "CheckPickup", "TrackBlue", "WatchPickups"),
+    Key(HELD, "tuple[Held, ...]", ("CheckPickup", "Release", "TrackBlue", "WatchPickups"),
+        ("AllHeld", "CheckPickup", "ModelBalls", "Release", "TrackBlue", "WatchPickups"),
         "each ball believed held: where (world frame, m) and when it was taken in, and"
         " whether the camera saw it go in; one seen on the floor there soon after is not"),
+    Key(DELIVERED, int, ("CheckRelease", "Release"),
+        ("AllHeld", "CheckRelease", "Release", "WatchPickups"),
+        "blue balls believed let go into the basket: a release counts what it held, and a"
+        " ball seen spilled back in front of the basket is taken off again"),
     Key(MISSING, "tuple[tuple[float, float], ...]", ("WatchPickups",),
         ("FollowRoute", "ProgressGuard", "WatchPickups"),
         "blue balls on the floor that must still be fetched (a missed pick-up), where last"
@@ -237,7 +244,12 @@ KEYS: tuple[Key, ...] = (
         "every ball the model holds (behaviours/algorithms/balls.py): where (world frame, m),"
         " how it rolls, how sure (its 2×2 covariance, the pose's share in), resting, rolling"
         " or taken in, whether the body moved it, and which planned ball it is"),
-    Key(HOMEWARD, bool, ("Homeward",), ("AllHeld", "WatchPickups"),
+    Key(CONTACTS, "Contacts | None", ("ModelBalls",), ("TrackBlue",),
+        "what the robot learned of its contacts (behaviours/algorithms/intake.py): how"
+        " reliably the roller takes a ball in, by the speed it meets it (from the pushes the"
+        " camera refuted or did not, and the looks), and the floor's roll time; None before"
+        " the first tick"),
+    Key(HOMEWARD, bool, ("CheckRelease", "Homeward"), ("AllHeld", "WatchPickups"),
         "the fetch is over and the robot heads home: what it holds is decided (a halt that"
         " restarts the run does not send it fetching again, nor does a ball seen later)"),
     Key(DRIVE_MOVES, "list[Move]", ("TimedMove",), ("MoveDone", "MovesBegun", "ReturnToStart",
@@ -256,9 +268,9 @@ INITIAL: dict[str, object] = {
     WHEELS: None, POSE_FIX: None, RELEASING: False,
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
-    HELD: (), MISSING: (), BALLS: (), HOMEWARD: False, DRIVE_MOVES: [],
-    DRIVE_POSES: [],
+    HELD: (), DELIVERED: 0, MISSING: (), BALLS: (), CONTACTS: None, HOMEWARD: False,
+    DRIVE_MOVES: [], DRIVE_POSES: [],
 }
 
-__all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Key", "MotionCommand",
-           "Observation", "Plan", "Route"]
+__all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Contacts", "Key",
+           "MotionCommand", "Observation", "Plan", "Route"]

@@ -3,7 +3,8 @@
 A push that ends counts its ball held (TrackBlue adds where the mouth took it in to
 ``/mission/held``, and whether the camera saw it go in). WatchPickups checks one it did
 not see: a blue ball seen on the floor near that place soon after was not taken in, so it
-leaves ``/mission/held`` for ``/mission/missing``, where it is kept where it is seen (a
+leaves ``/mission/held`` for ``/mission/missing``, as does one whose take-in the ball
+model has since refuted (a refused ball seen), where it is kept where it is seen (a
 ball that rolled) and dropped once the camera looks at its place and does not see it.
 CheckPickup backs off to look at a pick-up the camera did not see go in. Home waits for
 AllHeld (behaviours/progress.py); before that the rest is fetched (SearchFromVantage, in
@@ -12,16 +13,18 @@ behaviours/search.py).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.balls import on_floor
+from corral.behaviours.algorithms.balls import IN, on_floor
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
     COLLECTED,
+    DELIVERED,
     HELD,
     HOMEWARD,
     MISSING,
@@ -35,7 +38,7 @@ from corral.behaviours.settings import (
     FetchSettings,
     MemorySettings,
 )
-from corral.behaviours.view import in_view
+from corral.behaviours.view import in_view, looks_at
 from corral.perception.geometry import Point, Pose2, distance
 
 
@@ -48,7 +51,7 @@ class WatchPickups(MissionBehaviour):
     """
 
     commands = False  # gathers data: never moves the robot
-    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS, COLLECTED, SKIPPED, HOMEWARD)
+    reads = (HELD, MISSING, POSE, PLAN, TAKEN, BALLS, COLLECTED, SKIPPED, HOMEWARD, DELIVERED)
     writes = (HELD, MISSING)
 
     def __init__(self, fetch: FetchSettings, memory: MemorySettings, start: Pose2,
@@ -68,7 +71,7 @@ class WatchPickups(MissionBehaviour):
         (in enough frames), no more can be held; the pick-ups least sure, then the latest,
         were not (a push counted on a ball that was not there, or one that slipped away).
         """
-        room = max(0, self.expected - on_floor)
+        room = max(0, self.expected - self.bb.get(DELIVERED) - on_floor)
         if len(held) <= room:
             return held
         ranked = sorted(held, key=lambda h: (h.sure, -h.at), reverse=True)
@@ -86,6 +89,10 @@ class WatchPickups(MissionBehaviour):
         seen = [pose.apply(b.xy) for b in obs.blue]
         others = planned_left(self.bb.get(PLAN), self.start, self.bb.get(TAKEN))  # not missed
         floor = [q for q in seen if all(distance(q, o) > fetch.plan_match_m for o in others)]
+        model = {b.id: b for b in self.bb.get(BALLS)}
+        for h in [h for h in held if h.ball in model and model[h.ball].state != IN]:
+            held.remove(h)  # the model's take-in refuted: the ball is on the floor again
+            missing.append(model[h.ball].xy)
         for h in [h for h in held if not h.sure and now - h.at <= fetch.recheck_s]:
             q = min(floor, key=lambda q: distance(h.place, q), default=None)
             if q is not None and distance(h.place, q) <= fetch.lost_m:
@@ -143,9 +150,9 @@ class CheckPickup(MissionBehaviour):
         self.checking: Held | None = None
         self.began, self.frames, self.last_frame = 0.0, 0, -1
 
-    def confirm(self, h: Held) -> None:
-        """Marks ``h`` sure."""
-        self.bb.set(HELD, tuple(Held(x.place, True, x.at) if x == h else x
+    def confirm(self, h: Held, looked: bool) -> None:
+        """Marks ``h`` sure; ``looked``: the camera watched its place and saw no ball."""
+        self.bb.set(HELD, tuple(dataclasses.replace(x, sure=True, looked=looked) if x == h else x
                                 for x in self.bb.get(HELD)))
 
     def update(self) -> Status:
@@ -159,13 +166,12 @@ class CheckPickup(MissionBehaviour):
         if h != self.checking:
             self.checking, self.began, self.frames = h, now, 0
         rel = pose.relative(h.place)
-        looking = rel[0] >= fetch.look_from_m and \
-            abs(math.atan2(rel[1], rel[0])) <= math.radians(self.memory.half_fov_deg)
+        looking = looks_at(rel, fetch.look_from_m, self.memory.half_fov_deg)
         if looking and self.obs is not None and self.obs.frame != self.last_frame:
             self.frames += 1
         self.last_frame = -1 if self.obs is None else self.obs.frame
         if self.frames >= fetch.look_frames or now - self.began > fetch.check_s:
-            self.confirm(h)
+            self.confirm(h, looked=self.frames >= fetch.look_frames)
             self.feedback_message = "not on the floor: held"
             return Status.SUCCESS
         self.drive(forward=0.0 if looking else -fetch.check_speed)

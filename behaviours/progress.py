@@ -11,7 +11,15 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from corral.behaviours.base import Condition, MissionBehaviour
-from corral.behaviours.blackboard import COLLECTED, HELD, HOMEWARD, PLAN, PUSHING, SKIPPED
+from corral.behaviours.blackboard import (
+    COLLECTED,
+    DELIVERED,
+    HELD,
+    HOMEWARD,
+    PLAN,
+    PUSHING,
+    SKIPPED,
+)
 from corral.behaviours.plan import stage_done
 
 
@@ -64,9 +72,9 @@ class Homeward(MissionBehaviour):
 
 
 class AllHeld(Condition):
-    """SUCCESS when every expected ball is held, or the robot already heads home."""
+    """SUCCESS when every expected ball is held or let go, or the robot already heads home."""
 
-    reads = (HELD, HOMEWARD)
+    reads = (HELD, HOMEWARD, DELIVERED)
 
     def __init__(self, expected: int, name: str = "Every ball held?") -> None:
         super().__init__(name)
@@ -74,7 +82,7 @@ class AllHeld(Condition):
 
     def update(self) -> Status:
         """SUCCESS when ``/mission/held`` has every ball."""
-        held = len(self.bb.get(HELD))
-        self.feedback_message = f"{held} of {self.expected} held"
+        held = len(self.bb.get(HELD)) + self.bb.get(DELIVERED)
+        self.feedback_message = f"{held} of {self.expected} held or let go"
         return Status.SUCCESS if held >= self.expected or self.bb.get(HOMEWARD) else \
             Status.FAILURE

@@ -1,14 +1,34 @@
-"""Release: lift the module, push in until the mouth is at the basket, then reverse the roller."""
+"""Release: lift the module, push in until the mouth is at the basket, reverse the roller; look.
+
+Release counts what it held let go; CheckRelease backs off and looks for a ball that
+bounced back out.
+"""
 
 from __future__ import annotations
+
+import math
 
 from py_trees.common import Status
 
 from corral.behaviours.align_goal import lift_up, lifted_for
 from corral.behaviours.base import MissionBehaviour
-from corral.behaviours.blackboard import LIFTED_AT, POSE, RELEASING, SENT
-from corral.behaviours.settings import ArenaSettings, ReleaseSettings
-from corral.perception.geometry import Pose2
+from corral.behaviours.blackboard import (
+    DELIVERED,
+    HELD,
+    HOMEWARD,
+    LIFTED_AT,
+    POSE,
+    RELEASING,
+    SENT,
+)
+from corral.behaviours.settings import (
+    ArenaSettings,
+    FetchSettings,
+    MemorySettings,
+    ReleaseSettings,
+)
+from corral.behaviours.view import looks_at
+from corral.perception.geometry import Point, Pose2
 
 
 class Release(MissionBehaviour):
@@ -23,8 +43,8 @@ class Release(MissionBehaviour):
     """
 
     stage = "release"
-    reads = (SENT, LIFTED_AT, POSE)
-    writes = (LIFTED_AT, RELEASING)
+    reads = (SENT, LIFTED_AT, POSE, DELIVERED, HELD)
+    writes = (LIFTED_AT, RELEASING, DELIVERED, HELD)
 
     def __init__(self, release: ReleaseSettings, arena: ArenaSettings | None = None,
                  name: str = "Release") -> None:
@@ -76,6 +96,62 @@ class Release(MissionBehaviour):
             self.feedback_message = "reverse the roller"
         else:
             self.drive(lift=1.0)
+            self.bb.set(DELIVERED, self.bb.get(DELIVERED) + len(self.bb.get(HELD)))
+            self.bb.set(HELD, ())
             self.feedback_message = "released"
             return Status.SUCCESS
+        return Status.RUNNING
+
+
+class CheckRelease(MissionBehaviour):
+    """RUNNING while backing off to look where the mouth let go; SUCCESS if no ball is there.
+
+    A ball let go at the basket may bounce back out onto the floor just in front of it,
+    where the camera cannot see from the basket. So the robot backs straight off until the
+    place the mouth let go is ``fetch.look_from_m`` ahead and watches ``fetch.look_frames``
+    frames (``fetch.check_s`` at most). A blue ball seen within ``spill_m`` of that place
+    spilled: it is no longer counted let go, the robot no longer heads home, and FAILURE
+    sends the delivery round again (the fetch finds the ball the model now has on the floor).
+    """
+
+    stage = "release"
+    reads = (POSE, DELIVERED)
+    writes = (DELIVERED, HOMEWARD)
+
+    def __init__(self, release: ReleaseSettings, fetch: FetchSettings, memory: MemorySettings,
+                 arena: ArenaSettings, name: str = "Check the release") -> None:
+        super().__init__(name)
+        self.release, self.fetch, self.memory, self.arena = release, fetch, memory, arena
+        self.place: Point | None = None
+        self.began, self.frames, self.last_frame = 0.0, 0, -1
+
+    def initialise(self) -> None:
+        """Looks at where the mouth is now: where it let go."""
+        pose = self.bb.get(POSE)
+        self.place = None if pose is None else Pose2(*pose).apply((self.arena.mouth_x_m, 0.0))
+        self.began, self.frames, self.last_frame = self.now, 0, -1
+
+    def update(self) -> Status:
+        """Backs off and looks; FAILURE when a blue ball lies where the mouth let go."""
+        pose, fetch, place = self.bb.get(POSE), self.fetch, self.place
+        if pose is None or place is None:
+            return Status.SUCCESS
+        pose = Pose2(*pose)
+        spilled = [b for b in self.obs.blue if math.dist(pose.apply(b.xy), place)
+                   <= self.release.spill_m] if self.obs is not None else []
+        if spilled:
+            self.bb.set(DELIVERED, max(0, self.bb.get(DELIVERED) - len(spilled)))
+            self.bb.set(HOMEWARD, False)
+            self.feedback_message = f"{len(spilled)} spilled: fetch again"
+            return Status.FAILURE
+        looking = looks_at(pose.relative(place), fetch.look_from_m, self.memory.half_fov_deg)
+        if looking and self.obs is not None and self.obs.frame != self.last_frame:
+            self.frames += 1
+        self.last_frame = -1 if self.obs is None else self.obs.frame
+        if self.frames >= fetch.look_frames or self.now - self.began > fetch.check_s:
+            self.feedback_message = "none spilled"
+            return Status.SUCCESS
+        self.drive(forward=0.0 if looking else -fetch.check_speed, lift=1.0)
+        self.feedback_message = "looking at the basket" if looking else \
+            "backing off to look at the basket"
         return Status.RUNNING

@@ -289,6 +289,8 @@ class ReleaseSettings:
     reverse_s: float = field(metadata={"range": (0.0, 20.0)})
     front_within_m: float = field(metadata={"range": (0.0, 2.0)})
     reach_max_s: float = field(metadata={"range": (0.0, 10.0)})
+    spill_m: float = field(metadata={"range": (0.0, 2.0)})
+    retries: int = field(metadata={"range": (0, 10)})
 
 
 @dataclass(frozen=True)
@@ -300,6 +302,7 @@ class BallSettings:
     rest_mps: float = field(metadata={"range": (0.0, 1.0)})
     roll_time_s: float = field(metadata={"range": (0.01, 10.0)})
     roll_prior_weight: float = field(metadata={"range": (0.0, 1000.0)})
+    roll_fit_sigma: float = field(metadata={"range": (0.01, 5.0)})
     push_roll: float = field(metadata={"range": (0.0, 20.0)})
     push_roll_sigma: float = field(metadata={"range": (0.0, 20.0)})
     roll_max_mps: float = field(metadata={"range": (0.0, 5.0)})
@@ -311,6 +314,28 @@ class BallSettings:
     red_miss_frames: int = field(metadata={"range": (1, 100)})
     in_sigmas: float = field(metadata={"range": (0.0, 10.0)})
     carry_s: float = field(metadata={"range": (0.0, 10.0)})
+
+
+@dataclass(frozen=True)
+class IntakeSettings:
+    """Config key ``behaviours.intake``: the roller's reliability (algorithms/intake.py)."""
+    bands_mps: tuple[float, ...] = field(metadata={"range": (0.01, 5.0)})
+    prior_taken: tuple[float, ...] = field(metadata={"range": (0.01, 0.999)})
+    prior_weight: tuple[float, ...] = field(metadata={"range": (0.1, 1000.0)})
+    spread_mps: float = field(metadata={"range": (0.001, 5.0)})
+    want: float = field(metadata={"range": (0.0, 1.0)})
+    believe: float = field(metadata={"range": (0.0, 1.0)})
+    unseen_refused: float = field(metadata={"range": (0.0, 1.0)})
+    refute_m: float = field(metadata={"range": (0.05, 3.0)})
+    settle_s: float = field(metadata={"range": (0.0, 10.0)})
+    lift_travel_s: float = field(metadata={"range": (0.0, 5.0)})
+    lift_travel_sigma_s: float = field(metadata={"range": (0.0, 5.0)})
+
+    def __post_init__(self) -> None:
+        if not (len(self.bands_mps) == len(self.prior_taken) == len(self.prior_weight)):
+            raise ValueError("bands_mps, prior_taken and prior_weight must be as long")
+        if list(self.bands_mps) != sorted(self.bands_mps):
+            raise ValueError("bands_mps must rise")
 
 
 @dataclass(frozen=True)
@@ -371,6 +396,7 @@ class BehaviourSettings:
     fix_pose: FixPoseSettings
     memory: MemorySettings
     balls: BallSettings
+    intake: IntakeSettings
     safety: SafetySettings
     rotate: RotateSettings
     track: TrackSettings

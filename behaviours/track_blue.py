@@ -21,6 +21,7 @@ from corral.behaviours.base import MissionBehaviour, clamp
 from corral.behaviours.blackboard import (
     BALLS,
     COLLECTED,
+    CONTACTS,
     DRIVE_GAINS,
     GAINS_SIGMA,
     HELD,
@@ -35,7 +36,13 @@ from corral.behaviours.blackboard import (
 )
 from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.behaviours.plan import stage_done
-from corral.behaviours.settings import ArenaSettings, BallSettings, MarginSettings, TrackSettings
+from corral.behaviours.settings import (
+    ArenaSettings,
+    BallSettings,
+    IntakeSettings,
+    MarginSettings,
+    TrackSettings,
+)
 from corral.perception.geometry import IDENTITY, Point, Pose2, from_frame, rotate, to_frame
 from corral.perception.observation import Ball
 
@@ -55,17 +62,19 @@ class TrackBlue(MissionBehaviour):
     """
 
     reads = (COLLECTED, PLAN, SKIPPED, DRIVE_GAINS, GAINS_SIGMA, PUSH_LEFT, SENT, POSE, TAKEN,
-             RESPONSE_ERROR, HELD, BALLS)
+             RESPONSE_ERROR, HELD, BALLS, CONTACTS)
     writes = (COLLECTED, PUSHING, PUSH_LEFT, TAKEN, HELD)
 
     def __init__(self, index: int, track: TrackSettings, drive: DriveCalibration,
                  arena: ArenaSettings, start: Pose2 = IDENTITY,
-                 margins: MarginSettings | None = None, balls: BallSettings | None = None
-                 ) -> None:
+                 margins: MarginSettings | None = None, balls: BallSettings | None = None,
+                 intake: IntakeSettings | None = None) -> None:
         """``margins``: the push's account of the ball is held to k σ (None: to its mean).
 
         ``balls``: the ball model's settings; with them the push follows the model's ball
-        and counts it held only when the model says the mouth took it in.
+        and counts it held only when the model says the mouth took it in. ``intake``: the
+        push meets the ball no faster than the roller takes it reliably (None: push_speed),
+        and a take-in counts as seen in only when the roller's learned reliability allows.
         """
         super().__init__(f"TrackBlue {index + 1}")
         self.index, self.track, self.cal, self.start = index, track, drive, start
@@ -81,6 +90,8 @@ class TrackBlue(MissionBehaviour):
         self.last_seen: Point | None = None  # ... and where the camera saw it last
         self.lining_since: float | None = None
         self.odometry = Odometry(drive)
+        self.intake = intake
+        self.push_command = track.push_speed  # this push's forward command
 
     def initialise(self) -> None:
         """Resumes a push that a halt interrupted."""
@@ -125,13 +136,21 @@ class TrackBlue(MissionBehaviour):
         if pose is None:
             return
         place = from_frame((self.arena.mouth_x_m, 0.0), pose[:2], pose[2])
+        learned = self.bb.get(CONTACTS)
+        belief = None if learned is None else learned.intake
         if ball is not None and self.balls is not None:
             sure = ball.state == IN and ball.in_doubt_m <= self.arena.mouth_half_width_m
+            if sure and belief is not None and self.intake is not None and \
+                    ball.in_speed is not None:  # nothing can see a refused ball just ahead
+                sure = belief.believed(ball.in_speed, self.intake.unseen_refused) >= \
+                    self.intake.believe
         else:
             sure = last is not None and last[0] <= track.sure_within_m and \
                 abs(last[1]) <= track.sure_band_m and self.pushed is not None and \
                 abs(self.pushed[1]) + self.doubt()[1] <= track.sure_band_m
-        self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now)))
+        self.bb.set(HELD, (*self.bb.get(HELD), Held(place, sure, self.now,
+                                                     None if ball is None or ball.state != IN
+                                                     else ball.id)))
 
     def model_ball(self) -> BallEstimate | None:
         """The pushed ball as the model holds it now (None: no model, or it lost the ball)."""
@@ -164,7 +183,19 @@ class TrackBlue(MissionBehaviour):
 
     def ground_speed(self) -> float:
         """The push's speed over the floor, m/s, at the learned gain."""
-        return self.track.push_speed * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return self.push_command * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+
+    def intake_command(self) -> float:
+        """The push's forward command: ``push_speed``, or slower where the roller refused.
+
+        The fastest meeting speed the learned reliability allows (``intake.want``).
+        """
+        learned, full = self.bb.get(CONTACTS), self.track.push_speed
+        if learned is None or self.intake is None:
+            return full
+        belief = learned.intake
+        top = full * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+        return full * belief.fastest(self.intake.want, top) / top
 
     def doubt(self) -> tuple[float, float]:
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.
@@ -232,6 +263,7 @@ class TrackBlue(MissionBehaviour):
     def begin_push(self, at: Point, message: str) -> None:
         """Starts the forced push of the ball at ``at`` (robot frame): its time, its flags."""
         track = self.track
+        self.push_command = self.intake_command()
         distance = at[0] - self.arena.mouth_x_m + track.push_past_m
         self.push_until = self.now + track.push_patience * self.push_time(distance) + \
             self.cal.run_on_s(self.bb.get(RESPONSE_ERROR))
@@ -292,7 +324,8 @@ class TrackBlue(MissionBehaviour):
                     self.push_time(self.pushed[0] - self.arena.mouth_x_m + track.push_past_m))
         off = ball is not None and self.pushed is not None and \
             abs(self.pushed[1]) > track.band_near_m  # not yet on the mouth: creep, strafing
-        self.drive(forward=track.repush_speed if off else track.push_speed, left=left)
+        self.drive(forward=min(track.repush_speed, self.push_command) if off else
+                   self.push_command, left=left)
         return Status.RUNNING
 
     def update(self) -> Status:
@@ -317,7 +350,7 @@ class TrackBlue(MissionBehaviour):
         if ball.x <= track.near_m and abs(ball.y) <= lined_up:
             self.begin_push(ball.xy, "push")
             self.ball_id = self.find_in_model(ball)
-            self.drive(forward=track.push_speed)
+            self.drive(forward=self.push_command)
             return Status.RUNNING
         speed = track.far_speed if ball.x > track.far_m else track.medium_speed
         if abs(ball.y) > band:  # slow enough that the sideways correction ends by near_m

@@ -93,3 +93,8 @@ class ConfirmBalls(MissionBehaviour):
                                                            self.moved))
             self.moved = IDENTITY
         return Status.SUCCESS
+
+
+def looks_at(rel: Point, from_m: float, half_fov_deg: float) -> bool:
+    """True when a place ``rel`` (robot frame) on the floor is in view: ahead, far enough."""
+    return rel[0] >= from_m and abs(math.atan2(rel[1], rel[0])) <= math.radians(half_fov_deg)

@@ -165,11 +165,12 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     roll_accel_m2_s3: 0.5     # a rolling ball's speed wanders by this (the floor, a spin), m²/s³
     rest_speed_sigma_mps: 0.05  # a resting ball's speed is 0 give or take this (sightings that show it faster set it rolling), m/s
     rest_mps: 0.03            # a ball slower than this has stopped, m/s
-    roll_time_s: 0.3          # a rolling ball's speed falls by e in this long (the friction's prior: sightings of rolls teach it), s
-    roll_prior_weight: 3.0    # ... the prior counts as this many rolls seen, count
-    push_roll: 2.0            # a ball the body brushes rolls on at this times the push's speed (a guess: the floor and the ball decide), factor
+    roll_time_s: 0.5          # a rolling ball's speed falls by e in this long: the friction's prior, the realistic floor's (measure: roll a ball across the floor in view and fit its slowing, as the model does; sightings of rolls teach it), s
+    roll_prior_weight: 1.0    # ... the prior counts as this many rolls seen (one: a floor not yet measured, σ 0.3 in log τ), count
+    roll_fit_sigma: 0.3       # one roll's fitted τ is off by this in log τ (so the learned τ's σ is this / √(rolls, the prior's weight in)), log s
+    push_roll: 2.0            # a ball the body brushes rolls on at this times the push's speed (the realistic floor's; measure: brush a ball with the body's side at a known speed and watch its roll), factor
     push_roll_sigma: 1.5      # ... give or take this, factor
-    roll_max_mps: 0.5         # ... at most this fast, m/s
+    roll_max_mps: 0.6         # ... at most this fast (the realistic floor's, give or take 0.2; measured as push_roll), m/s
     contact_sigma_m: 0.02     # a push moves a ball this unsurely each tick it lasts, m
     frames_floor_m: 0.015     # a ball's own σ never falls below this however often seen (frames in a row err alike), m
     gate: 3.0                 # a ball seen within this many σ of a track of its colour is that ball ..., σ
@@ -178,6 +179,18 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     red_miss_frames: 1        # ... a red ball (what Remember red balls did: kept only where the camera cannot see), count
     in_sigmas: 2.0            # a ball taken in counts as seen in when this many σ of its place across the mouth stay inside it, σ
     carry_s: 1.0              # a landmark fix moves the balls seen this recently with the pose it corrects (they were placed by the pose that erred; what the camera saw was where they lay from the body), s
+  intake:                     # the roller's reliability: how often it takes in a ball it meets, by the speed it meets it (learned from sightings and Check pick-up's looks)
+    bands_mps: [0.15, 0.25, 0.35, 0.45, 0.55]  # the speed bands, each by its fastest meeting speed, m/s
+    prior_taken: [0.98, 0.96, 0.93, 0.86, 0.76]  # ... the chance a ball met in each goes in, before any push: a roller not yet measured, the mean of 60 varied-world robots (seeds 10000-10059, 15 pushes a band each; docs/evaluation.md). Measure yours: push a few balls at each speed and count them in, fraction
+    prior_weight: [10.0, 9.0, 5.5, 4.3, 2.3]  # ... that prior counts as this many pushes seen: the same robots' spread (its σ: a prior of p and weight n has σ √(p(1-p)/(n+1))); a roller measured with k balls a band: k, count
+    spread_mps: 0.1           # a refusal at one speed counts at a slower band by e^(-Δv / this) (a roller that refuses fast refuses a little slower too), m/s
+    want: 0.95                # the push meets its ball at the fastest band whose learned chance is at least this, fraction
+    believe: 0.97             # a take-in nothing refuted counts as seen in when P(in | no refused ball seen) is at least this; else Check pick-up looks, fraction
+    unseen_refused: 0.95      # a refused ball stays where the camera cannot see it (just ahead of the mouth, inside the 0.53 m the image starts at; the next turn swings the view away) this often, unless Check pick-up looks (followed on realistic arenas 10000-10003: every refused ball unseen), fraction
+    refute_m: 0.9             # a blue ball seen where the model keeps none, this near where the mouth took one in, is that ball refused, m
+    settle_s: 1.0             # a take-in not refuted this long after it counts as not seen refused (the soft count), s
+    lift_travel_s: 0.3        # the lift takes this long to come down: the model's mouth takes balls in only after (measure: film the lift coming down), s
+    lift_travel_sigma_s: 0.15  # ... give or take this (the model waits the travel plus 2 σ), s
   safety:
     max_observation_age_s: 0.1  # no frame arrived for this long: stop everything (3 frames at 30 fps), s
     max_latency_s: 0.3        # a frame that arrived this long after its capture is too old to steer by: stop, s
@@ -326,6 +339,8 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     reverse_s: 1.5            # roller reversed, from the moment the module is up, s
     front_within_m: 0.22      # the roller reverses once the body's front is this near the basket wall by the pose (the mouth, 0.04 behind it, then inside the 0.30 the basket takes); until then it pushes in, m
     reach_max_s: 1.5          # ... for at most this long, s
+    spill_m: 0.45             # after the release the robot backs off to look (as Check pick-up does, fetch.look_from_m): a blue ball seen this near where the mouth let go bounced back out, m
+    retries: 2                # ... and is fetched and released again, at most this many times, count
 
 myrio:                        # TCP link to the NI myRIO
   host: 172.16.0.1            # myRIO address (the PC is the TCP client)

@@ -107,4 +107,5 @@ def model_balls(settings, balls=None):
     from corral.behaviours.balls import ModelBalls
     b = settings.behaviours
     return ModelBalls(b.balls if balls is None else balls, b.memory, b.localise, b.arena,
+                      b.intake, b.drive,
                       match_m=b.fetch.match_m, ball_radius_m=settings.detector.ball_diameter_m / 2)

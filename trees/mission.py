@@ -34,34 +34,37 @@ two to each other); ``i`` stands for each planned ball (1, 2, 3), and ``<leg>`` 
             │           ├── Back off ball i — too near to be seen
             │           └── SearchBlue i
             ├── Check pick-up i (after each ball) — an unsure pick-up is looked at
-            ├── Every ball held
-            │   ├── Every ball held?
-            │   ├── Until all held (SuccessIsRunning)
-            │   │   └── Fetch the rest
-            │   │       ├── Fix the pose fetch
-            │   │       ├── Unstick fetch
-            │   │       ├── Progress guard fetch
-            │   │       ├── FollowRoute fetch — a route to a ball known missing
-            │   │       ├── A blue ball seen
-            │   │       │   ├── Blue ball in view?
-            │   │       │   └── Reach it
-            │   │       │       ├── AvoidRed fetch
-            │   │       │       └── TrackBlue 4
-            │   │       └── SearchFromVantage — look again from vantage points
-            │   └── Go home without the rest
-            ├── Homeward — what it holds is decided: a halt does not send it fetching again
-            ├── Rotate home
-            ├── Approach the basket
-            │   ├── At the basket?
-            │   ├── Fix the pose home
-            │   ├── Unstick home
-            │   ├── Progress guard home
-            │   ├── FollowRoute home
-            │   ├── AvoidRed home
-            │   ├── AlignToGoal — square up on the two green balls, on the way in
-            │   ├── Back off the basket — too near to see the green balls
-            │   └── SearchGoal — never gives up: looks again from farther off
-            └── Release
+            └── Until none spilled (Retry: a spill found goes round again)
+                └── Deliver (Sequence, memory)
+                    ├── Every ball held
+                    │   ├── Every ball held? (held or let go)
+                    │   ├── Until all held (SuccessIsRunning)
+                    │   │   └── Fetch the rest
+                    │   │       ├── Fix the pose fetch
+                    │   │       ├── Unstick fetch
+                    │   │       ├── Progress guard fetch
+                    │   │       ├── FollowRoute fetch — a route to a ball known missing
+                    │   │       ├── A blue ball seen
+                    │   │       │   ├── Blue ball in view?
+                    │   │       │   └── Reach it
+                    │   │       │       ├── AvoidRed fetch
+                    │   │       │       └── TrackBlue 4
+                    │   │       └── SearchFromVantage — look again from vantage points
+                    │   └── Go home without the rest
+                    ├── Homeward — what it holds is decided: a halt does not fetch again
+                    ├── Rotate home
+                    ├── Approach the basket
+                    │   ├── At the basket?
+                    │   ├── Fix the pose home
+                    │   ├── Unstick home
+                    │   ├── Progress guard home
+                    │   ├── FollowRoute home
+                    │   ├── AvoidRed home
+                    │   ├── AlignToGoal — square up on the two green balls, on the way in
+                    │   ├── Back off the basket — too near to see the green balls
+                    │   └── SearchGoal — never gives up: looks again from farther off
+                    ├── Release
+                    └── Check the release — back off, look: a ball bounced back out?
 
     AvoidRed <leg> (SuccessIsFailure: a dodge done lets the leg's next child drive)
     └── Dodge red <leg>
@@ -96,7 +99,7 @@ import py_trees
 from py_trees.behaviours import Success
 from py_trees.common import ParallelPolicy
 from py_trees.composites import Parallel, Selector, Sequence
-from py_trees.decorators import Inverter, SuccessIsRunning
+from py_trees.decorators import Inverter, Retry, SuccessIsRunning
 
 from corral.behaviours.algorithms.routes import survey_routes
 from corral.behaviours.align_goal import AlignToGoal, AtBasket
@@ -109,7 +112,7 @@ from corral.behaviours.held import CheckPickup, WatchPickups
 from corral.behaviours.localise import Localise
 from corral.behaviours.plan import Plan, Survey
 from corral.behaviours.progress import AllHeld, BallDone, BlueInView, Homeward
-from corral.behaviours.release import Release
+from corral.behaviours.release import CheckRelease, Release
 from corral.behaviours.rotate import HOME, RotateRoughAngle
 from corral.behaviours.route import FETCH as FETCH_LEG
 from corral.behaviours.route import HOME as HOME_LEG
@@ -142,7 +145,7 @@ def collect_ball(index: int, settings: Settings) -> py_trees.behaviour.Behaviour
     approach = Selector(f"Approach ball {tag}", memory=False, children=[
         *leg(index, settings),
         TrackBlue(index, parts.track, parts.drive, parts.arena, start=parts.arena.start,
-                  margins=parts.margins, balls=parts.balls),
+                  margins=parts.margins, balls=parts.balls, intake=parts.intake),
         BackOff(index, parts.search, start=parts.arena.start),
         SearchBlue(index, parts.search, parts.drive, start=parts.arena.start)])
     return Selector(f"Ball {tag}", memory=False, children=[
@@ -160,7 +163,7 @@ def fetch_the_rest(settings: Settings) -> py_trees.behaviour.Behaviour:
     seen = Sequence("A blue ball seen", memory=False, children=[BlueInView(), Selector(
         "Reach it", memory=False, children=[
             avoid, TrackBlue(n, p.track, p.drive, p.arena, start=p.arena.start,
-                             margins=p.margins, balls=p.balls)])])
+                             margins=p.margins, balls=p.balls, intake=p.intake)])])
     fetch = Selector("Fetch the rest", memory=False, children=[
         *watch, seen, SearchFromVantage(p.fetch, p.route, p.drive, p.arena, p.margins)])
     return Selector("Every ball held", memory=False, children=[
@@ -189,17 +192,20 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
         *(step for i in range(settings.planner.expected_blue) for step in (
             collect_ball(i, settings),
             CheckPickup(parts.fetch, parts.memory, f"Check pick-up {i + 1}"))),
-        fetch_the_rest(settings), Homeward(),
-        RotateRoughAngle(HOME, parts.rotate, parts.drive, parts.arena, basket=basket),
-        home,
-        Release(parts.release, parts.arena)])
+        Retry("Until none spilled", Sequence("Deliver", memory=True, children=[
+            fetch_the_rest(settings), Homeward(),
+            RotateRoughAngle(HOME, parts.rotate, parts.drive, parts.arena, basket=basket),
+            home,
+            Release(parts.release, parts.arena),
+            CheckRelease(parts.release, parts.fetch, parts.memory, parts.arena)]),
+            num_failures=parts.release.retries + 1)])
     safely = Selector("Safely", memory=False, children=[guard, run])
     return Parallel("Mission", policy=ParallelPolicy.SuccessOnSelected([safely],
                                                                         synchronise=False),
                     children=[ConfirmBalls(settings.confirm, parts.drive),
                               Localise(parts.localise, parts.arena, parts.drive),
                               ModelBalls(parts.balls, parts.memory, parts.localise, parts.arena,
-                                         match_m=parts.fetch.match_m,
+                                         parts.intake, parts.drive, match_m=parts.fetch.match_m,
                                          ball_radius_m=settings.detector.ball_diameter_m / 2),
                               WatchPickups(parts.fetch, parts.memory, parts.arena.start,
                                            settings.planner.expected_blue), safely])

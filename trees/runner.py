@@ -24,6 +24,7 @@ from corral.behaviours.blackboard import (
     BALLS,
     CLOCK,
     COMMAND,
+    CONTACTS,
     DRIVE_GAINS,
     GAINS_SIGMA,
     HELD,
@@ -172,7 +173,8 @@ class Runner:
         def places(points: Iterable[Point]) -> list[list[float]]:
             return [[round(x, 3), round(y, 3)] for x, y in points]
         route = self.watch.get(ROUTE)
-        held = [{"at": round(h.at, 3), "place": places([h.place])[0], "sure": h.sure}
+        held = [{"at": round(h.at, 3), "place": places([h.place])[0], "sure": h.sure,
+                 "ball": h.ball, "looked": h.looked}
                 for h in self.watch.get(HELD)]
         balls = [{"id": b.id, "colour": b.colour, "place": places([b.xy])[0],
                   "velocity": [round(b.vx, 3), round(b.vy, 3)], "state": b.state,
@@ -248,6 +250,8 @@ class Runner:
             "gains_sigma": None if (sigma := self.watch.get(GAINS_SIGMA)) is None
             else [float(v) for v in sigma],
             "response_error": self.watch.get(RESPONSE_ERROR),
+            "contacts": None if (learned := self.watch.get(CONTACTS)) is None
+            else learned.as_json(),
             "mission": self.mission_state()}
 
     def filtered(self, cmd: MotionCommand) -> tuple[MotionCommand, list[str]]:

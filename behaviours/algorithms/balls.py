@@ -11,8 +11,9 @@ shrink it. The reported covariance is their sum.
 The model knows the body's outline and its mouth (as B-Human's model knows the feet): a
 ball the outline overlaps is pushed out with it and set rolling (marked moved, its σ
 grown by the contact's doubt); a ball the mouth covers with the lift down and the roller
-taking in is taken in (``IN``). Pure functions of the inputs: the behaviour
-(behaviours/balls.py) feeds it the pose, the frames and the commands.
+taking in is taken in (``IN``): a hypothesis, which a blue ball seen where the model keeps
+none, near where it went in, refutes (the roller refused it). Pure functions of the
+inputs: the behaviour (behaviours/balls.py) feeds it the pose, the frames and the commands.
 """
 
 from __future__ import annotations
@@ -69,8 +70,9 @@ class BallEstimate:
     moved_at: float | None  # when the body last pushed it (None: not since it was seen)
     target: int | None  # the plan's index of this ball (None: not a planned ball)
     in_at: float | None  # when the mouth took it in (None: on the floor)
-    in_doubt_m: float = 0.0  # how far off the mouth's middle it may have been (k σ), m
-    roll_time_s: float = 0.3  # the friction the model has learned: speed falls by e in this, s
+    in_doubt_m: float  # how far off the mouth's middle it may have been (k σ), m
+    roll_time_s: float  # the friction the model has learned: speed falls by e in this, s
+    in_speed: float | None  # the speed the mouth met it at, taken in (None: on the floor), m/s
 
     @property
     def xy(self) -> Point:
@@ -104,6 +106,8 @@ class Track:
     target: int | None = None
     in_at: float | None = None
     in_doubt_m: float = 0.0
+    in_speed: float | None = None  # taken in: the speed the mouth met it at, m/s
+    in_place: Point | None = None  # ... and where (world frame, m)
     rolled: list[tuple[float, float, float]] = field(default_factory=list)  # sightings rolling
 
     @property
@@ -181,6 +185,11 @@ class BallModel:
         # means the pose or its place is wrong (the filters keep the body off it), and moving
         # it off the body would only say it is farther than it is
         self.pushable = ("blue",)
+
+    @property
+    def roll_time_sigma(self) -> float:
+        """The learned friction's σ in log τ: one roll's, over √(the rolls, the prior's in)."""
+        return self.s.roll_fit_sigma / math.sqrt(max(self.roll_weight, 1e-9))
 
     # -- motion ---------------------------------------------------------------------------
     def predict(self, dt: float) -> None:
@@ -310,14 +319,38 @@ class BallModel:
             tr.rolled.append((now, p[0], p[1]))
 
     # -- the body -------------------------------------------------------------------------
+    def refute(self, p: Point, R: np.ndarray, pose_part: np.ndarray, now: float,
+               within_m: float) -> Track | None:
+        """The ball taken in whose place is nearest ``p``, within ``within_m``, put back there.
+
+        A blue ball seen where the model keeps none, near where the mouth took one in, is
+        that ball refused and knocked out: its take-in was a hypothesis, and this sighting
+        refutes it. None when no take-in is that near.
+        """
+        near = [(math.dist(tr.in_place, p), tr) for tr in self.tracks
+                if tr.state == IN and tr.colour == "blue" and tr.in_place is not None]
+        near = [n for n in near if n[0] <= within_m]
+        if not near:
+            return None
+        tr = min(near, key=lambda n: n[0])[1]
+        P = np.zeros((4, 4))
+        P[:2, :2] = R
+        P[2, 2] = P[3, 3] = (self.s.roll_max_mps / 2) ** 2  # knocked out: it may be rolling
+        tr.m, tr.P, tr.pose_part = np.array([p[0], p[1], 0.0, 0.0]), P, pose_part.copy()
+        tr.state, tr.in_at, tr.moved_at, tr.seen_at, tr.misses = ROLLING, None, now, now, 0
+        tr.rolled = [(now, p[0], p[1])]
+        return tr
+
     def touch(self, pose: Pose2, dt: float, mouth_open: bool, now: float,
-              pose_cov: tuple[tuple[float, ...], ...] | None = None) -> list[tuple[Track, str]]:
+              pose_cov: tuple[tuple[float, ...], ...] | None = None,
+              meet_mps: float = 0.0) -> list[tuple[Track, str]]:
         """What the body at ``pose`` does to each floor ball: taken in, pushed, or nothing.
 
         As the outline overlaps a ball it pushes it out along the nearest side and sets it
         rolling at ``push_roll`` times the push (at most ``roll_max_mps``); the mouth, open,
-        takes in a ball whose centre crosses its roller. ``pose_cov``: how sure the pose
-        is (a pushed ball's place is as sure as the body's).
+        takes in a ball whose centre crosses its roller, meeting it at ``meet_mps`` (a
+        take-in that a later sighting may refute). ``pose_cov``: how sure the pose is (a
+        pushed ball's place is as sure as the body's).
         """
         s, b = self.s, self.body
         hl, hw, mw, r = b.half_length, b.half_width, b.mouth_half_width, b.ball_radius
@@ -334,7 +367,9 @@ class BallModel:
                 # across the mouth, by its own σ: the pose's error placed it and the body alike
                 side = np.array([-math.sin(pose.yaw), math.cos(pose.yaw)])
                 var = float(side @ tr.own(s.frames_floor_m) @ side)
-                tr.state, tr.in_at = IN, now
+                tr.state, tr.in_at, tr.in_place = IN, now, tr.xy
+                tr.in_speed = max(0.0, meet_mps - (tr.m[2] * math.cos(pose.yaw)
+                                                   + tr.m[3] * math.sin(pose.yaw)))
                 tr.in_doubt_m = abs(by) + s.in_sigmas * math.sqrt(max(0.0, var))
                 out.append((tr, IN))
                 continue
@@ -376,5 +411,5 @@ class BallModel:
             tr.id, tr.colour, float(tr.m[0]), float(tr.m[1]), float(tr.m[2]), float(tr.m[3]),
             _cov2(tr.cov(self.s.frames_floor_m)),
             tr.state, tr.seen_at, tr.frames, tr.moved_at, tr.target, tr.in_at, tr.in_doubt_m,
-            self.roll_time_s)
+            self.roll_time_s, tr.in_speed if tr.state == IN else None)
             for tr in self.tracks)

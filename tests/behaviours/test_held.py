@@ -108,7 +108,7 @@ def test_a_missing_ball_out_of_view_is_kept(b, board):
 def _on_floor(x: float, y: float, frames: int = 10) -> BallEstimate:
     """A blue ball the model has on the floor, seen in ``frames`` frames."""
     return BallEstimate(7, "blue", x, y, 0.0, 0.0, ((1e-4, 0.0), (0.0, 1e-4)), RESTING, 0.0,
-                        frames, None, None, None)
+                        frames, None, None, None, 0.0, 0.3, None)
 
 
 def test_no_more_pick_ups_are_believed_than_the_balls_on_the_floor_leave(b, board):

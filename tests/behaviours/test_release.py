@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from py_trees.common import Status
 
 from corral.behaviours import blackboard as K
-from corral.behaviours.release import Release
+from corral.behaviours.release import CheckRelease, Release
+from corral.perception.geometry import Pose2
 from corral.transport.codec import STOP, MotionCommand
 
 
@@ -67,3 +70,39 @@ def test_release_pushes_in_to_the_basket_before_it_lets_the_balls_go(b):
     # not the push's time limit
     assert b.release.front_within_m - 2 * step <= front <= b.release.front_within_m + 0.01
     assert pushed * board.dt < b.release.reach_max_s - 0.2 and release.at_wall()
+
+
+def _at_the_basket(b):
+    from tests.behaviour_harness import Board
+    board = Board(drive=b.drive)
+    board.set(K.POSE, (0.42, 0.0, math.pi))  # the mouth at the basket, facing its wall
+    board.set(K.DELIVERED, 3)
+    board.set(K.HOMEWARD, True)
+    return board, CheckRelease(b.release, b.fetch, b.memory, b.arena)
+
+
+def test_after_the_release_it_backs_off_to_look_and_finds_nothing_spilled(b):
+    board, check = _at_the_basket(b)
+    backed, status = False, Status.RUNNING
+    for frame in range(int(2 * b.fetch.check_s / board.dt)):
+        board.see(frame=frame)
+        status, cmd = board.tick(check)
+        backed |= cmd.forward < 0
+        if status != Status.RUNNING:
+            break
+    assert status == Status.SUCCESS and backed
+    assert board.get(K.DELIVERED) == 3 and board.get(K.HOMEWARD)
+
+
+def test_a_ball_seen_where_the_mouth_let_go_spilled_and_sends_the_delivery_round_again(b):
+    board, check = _at_the_basket(b)
+    mouth = Pose2(0.42, 0.0, math.pi).apply((b.arena.mouth_x_m + 0.05, 0.0))
+    status = Status.RUNNING
+    for frame in range(int(2 * b.fetch.check_s / board.dt)):
+        ahead = Pose2(*board.get(K.POSE)).relative(mouth)
+        board.see(blue=[ahead] if ahead[0] >= b.fetch.look_from_m else [], frame=frame)
+        status, _ = board.tick(check)
+        if status != Status.RUNNING:
+            break
+    assert status == Status.FAILURE
+    assert board.get(K.DELIVERED) == 2 and not board.get(K.HOMEWARD)

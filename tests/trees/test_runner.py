@@ -60,7 +60,7 @@ def test_tick_log_lines(settings):
     assert set(last) == {"schema", "tick", "t", "clock", "link", "observation", "fresh",
                          "wanted", "command", "filtered", "running", "doing", "transitions",
                          "confirmed", "pose", "pose_cov", "gains", "gains_sigma", "drift",
-                         "response_error", "mission"}  # docs/contracts.md
+                         "contacts", "response_error", "mission"}  # docs/contracts.md
     assert last["running"][0] == "Mission" and len(last["command"]) == 5
     assert len(last["observation"]["blue"]) == 3
     assert last["mission"]["held"] == [] and last["mission"]["missing"] == []

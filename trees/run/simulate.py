@@ -13,7 +13,19 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal
 
-from corral.behaviours.blackboard import BALLS, HELD, PLAN, POSE, POSE_COV, RED_MEMORY, ROUTE
+from corral.behaviours.algorithms.intake import Contacts
+from corral.behaviours.blackboard import (
+    BALLS,
+    CONTACTS,
+    DELIVERED,
+    DRIVE_GAINS,
+    HELD,
+    PLAN,
+    POSE,
+    POSE_COV,
+    RED_MEMORY,
+    ROUTE,
+)
 from corral.perception.detector import Detector
 from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
@@ -34,6 +46,7 @@ from corral.trees.tools.postmortem import (
     PostMortem,
     TickTrace,
     ball_honesty,
+    contact_honesty,
     pose_honesty,
     post_mortem,
 )
@@ -199,6 +212,14 @@ def sim_link(settings: Settings, scenario: Scenario, link: Link = "tcp"
         robot.close()
 
 
+def push_speed_mps(settings: Settings, learned: Contacts | None,
+                   gains: tuple[float, float, float]) -> float:
+    """The ground speed the robot would push a ball at now, by what it learned, m/s."""
+    p = settings.behaviours
+    top = p.track.push_speed * p.drive.forward_full_mps * gains[0]
+    return top if learned is None else learned.intake.fastest(p.intake.want, top)
+
+
 def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
              live: bool = False, real_time: bool = False,
              live_host: str = "127.0.0.1", link: Link = "tcp") -> SimResult:
@@ -232,6 +253,11 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     summary["failure"] = None if failure is None else failure.as_json()
     summary["pose"] = pose_honesty(trace)
     summary["balls"] = ball_honesty(trace, [b.color for b in scenario.balls])
+    summary["believed_held"] = trace[-1].held if trace else 0
+    summary["contacts"] = contact_honesty(
+        learned := runner.watch.get(CONTACTS), robot.world,
+        push_speed_mps(settings, learned, runner.watch.get(DRIVE_GAINS)),
+        settings.behaviours.track.push_past_m)
     result = SimResult(summary, runner, robot, timing, stages, bounds, trace, failure)
     if out is not None:
         _write_outputs(out, result, scenario, believed, stalls)
@@ -278,7 +304,8 @@ def _run(settings: Settings, scenario: Scenario, robot: SimulatedRobot,
             trace.append(TickTrace(  # references, no copies: a trace of every tick is cheap
                 robot.world.time, leaf.name, leaf.feedback_message, stage, pose,
                 robot.world.path[-1], runner.watch.get(RED_MEMORY), runner.last_filtered,
-                len(runner.watch.get(HELD)), robot.world.ball_places(),
+                len(runner.watch.get(HELD)) + runner.watch.get(DELIVERED),
+                robot.world.ball_places(),
                 robot.world.balls_on_floor(), runner.watch.get(POSE_COV),
                 runner.watch.get(BALLS)))
             stalls.extend(p for p in runner.watch.get(ROUTE).keep_out if p not in stalls)

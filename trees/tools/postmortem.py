@@ -12,8 +12,11 @@ The classes, in the order they are tried (the first that holds is the run's):
 ``wall hit``             the body hit a wall
 ``gave up``              the tree returned FAILURE: which leaf, after what
 ``time limit``           the time ran out: the stage where the time went
-``home short: not taken in``  a blue ball was pushed but never taken in
 ``home short: lost after``    a blue ball was taken in, then dropped outside the basket
+``home short: spilled``       a blue ball let go at the basket bounced back onto the floor
+``home short: refused``       the roller refused a blue ball (knocked it back out); never in
+``home short: knocked``       a blue ball knocked on by another ball; never taken in
+``home short: not taken in``  a blue ball was pushed but never taken in
 ``home short: not found``     a blue ball was never reached
 ``other``                none of these (a defect of the post-mortem: it should not occur)
 ======================== ===========================================================
@@ -24,14 +27,17 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
+from corral.behaviours.algorithms.intake import Contacts
 from corral.perception.geometry import Pose2, nearest_on_box, sigma_max, within_sigmas
+from corral.sim.contacts import push_in, roll_time_s
 from corral.sim.scenario import BALL_RADIUS_M
 from corral.sim.world import Event, World
 
 CLASSES = ("red collected", "red touched", "wall hit", "gave up", "time limit",
-           "home short: not taken in", "home short: lost after", "home short: not found",
-           "other")
+           "home short: lost after", "home short: spilled", "home short: refused",
+           "home short: knocked", "home short: not taken in", "home short: not found", "other")
 """Every class a post-mortem gives, in the order they are tried."""
 
 
@@ -51,7 +57,7 @@ class TickTrace:
     at: tuple[float, float, float, float]  # the world's path point: (t, x, y, yaw)
     red_memory: tuple[tuple[float, float], ...]  # robot frame, as /perception/red_memory holds it
     filtered: tuple[str, ...]  # the command filters that changed this tick's command
-    held: int  # balls believed held
+    held: int  # balls believed held or let go into the basket or let go into the basket
     balls: tuple[tuple[float, float], ...] = ()  # every ball's true place, scenario order
     on_floor: tuple[bool, ...] = ()  # ... and whether it lies on the floor
     cov: tuple[tuple[float, ...], ...] | None = None  # /pose's covariance (x, y, yaw)
@@ -161,12 +167,34 @@ def _short(world: World, trace: Sequence[TickTrace], half: tuple[float, float]
                               f"{tag} taken in at {picked.t if picked else 0.0:.1f} s and still "
                               f"held at the end, not released into the basket; the robot "
                               f"believed it held {believed}")
+        spill = next((e for e in events if e.kind == "spill" and picked is not None
+                      and e.t >= picked.t), None)
+        if spill is not None:
+            return PostMortem("home short: spilled",
+                              f"{tag} let go at the basket at {spill.t:.1f} s bounced back out "
+                              f"onto the floor ({spill.detail}); the robot believed it held "
+                              f"{believed}")
         if picked is not None:
             drop = next((e for e in events if e.kind == "drop" and e.t >= picked.t), None)
             where = (f"dropped at ({drop.x:.2f}, {drop.y:.2f}) at {drop.t:.1f} s, outside the "
                      "basket") if drop is not None else "lost"
             return PostMortem("home short: lost after",
                               f"{tag} taken in at {picked.t:.1f} s, {where}")
+        refused = [e for e in events if e.kind == "refuse" and e.ball == index]
+        if refused:
+            tick = _at(trace, refused[0].t)
+            return PostMortem("home short: refused",
+                              f"{tag}: the roller refused it {len(refused)} time"
+                              f"{'s' if len(refused) > 1 else ''}, first at {refused[0].t:.1f} s "
+                              f"({refused[0].detail}) during {_driver(tick)}; at the end at "
+                              f"({ball.x:.2f}, {ball.y:.2f}); the robot believed it held "
+                              f"{believed}", **_where(tick))
+        knock = next((e for e in events if e.kind == "knock" and e.ball == index), None)
+        if knock is not None:
+            return PostMortem("home short: knocked",
+                              f"{tag} knocked at {knock.t:.1f} s {knock.detail}, to "
+                              f"({ball.x:.2f}, {ball.y:.2f}) at the end, never taken in; the "
+                              f"robot believed it held {believed}")
         if ball.touched:
             return PostMortem("home short: not taken in", _pushed(number, index, world, trace,
                                                                   believed))
@@ -296,3 +324,28 @@ def pose_honesty(trace: Sequence[TickTrace]) -> dict[str, float] | None:
             "sigma_m_median": round(sigmas[len(sigmas) // 2], 4),
             "sigma_m_max": round(sigmas[-1], 4),
             "error_m_median": round(errors[len(errors) // 2], 4)}
+
+
+def contact_honesty(learned: Contacts | None, world: World, speed_mps: float, run_on_m: float,
+                    pushes: int = 40) -> dict[str, Any] | None:
+    """What the robot learned of its contacts against the world's truth, at the end of a run.
+
+    The roller's reliability at ``speed_mps``, the speed it would push at now (its band's
+    learned mean and σ, and the share of ``pushes`` balls the world takes in at that
+    speed, each run on ``run_on_m``), and the floor's roll time (learned, its σ in log τ,
+    the world's); each within its 2σ or not.
+    """
+    if learned is None:
+        return None
+    profile = world.faults.p if world.faults is not None else None
+    mean, sigma = learned.intake.reliability(speed_mps)
+    truth = push_in(world.sim, profile, speed_mps, pushes, world.scenario.seed, run_on_m)
+    tau = roll_time_s(profile)
+    log_error = abs(math.log(learned.roll_time_s) - math.log(tau))
+    return {"speed_mps": round(speed_mps, 3), "intake": round(mean, 4),
+            "intake_sigma": round(sigma, 4), "intake_truth": round(truth, 4),
+            "intake_in_2sigma": abs(mean - truth) <= 2 * sigma,
+            "roll_time_s": round(learned.roll_time_s, 4),
+            "roll_time_sigma_log": round(learned.roll_time_sigma, 4),
+            "roll_time_truth_s": round(tau, 4),
+            "roll_in_2sigma": log_error <= 2 * learned.roll_time_sigma}

@@ -114,6 +114,34 @@ def test_a_ball_taken_in_and_dropped_outside_the_basket_is_lost_after(settings):
                            "outside the basket")
 
 
+def test_a_ball_the_roller_refused_is_refused_not_merely_pushed(settings):
+    w = _world(settings)
+    w.balls[0].touched = True
+    w.events += [Event(4.0, "refuse", 3.0, 1.0, "blue", "met at 0.50 m/s, 0.10 off", ball=0)]
+    pm = post_mortem(w, [_tick(4.0, held=1)], "SUCCESS", {}, 120.0)
+    assert pm.kind == "home short: refused"
+    assert pm.evidence.startswith("blue ball 1: the roller refused it 1 time, first at 4.0 s "
+                                  "(met at 0.50 m/s, 0.10 off)")
+    assert pm.evidence.endswith("the robot believed it held 1")
+
+
+def test_a_ball_knocked_by_another_is_knocked(settings):
+    w = _world(settings)
+    w.events += [Event(5.0, "knock", 3.1, 1.0, "blue", "by the red ball 1", ball=0)]
+    pm = post_mortem(w, [_tick(5.0, held=0)], "SUCCESS", {}, 120.0)
+    assert pm.kind == "home short: knocked"
+    assert pm.evidence.startswith("blue ball 1 knocked at 5.0 s by the red ball 1")
+
+
+def test_a_ball_let_go_at_the_basket_that_bounced_out_is_spilled(settings):
+    w = _world(settings)
+    w.events += [Event(4.0, "pickup", 3.0, 1.0, "blue", ball=0),
+                 Event(9.0, "spill", 0.2, 0.0, detail="0 delivered of 1")]
+    pm = post_mortem(w, [_tick(9.0, held=1)], "SUCCESS", {}, 120.0)
+    assert pm.kind == "home short: spilled"
+    assert pm.evidence.startswith("blue ball 1 let go at the basket at 9.0 s bounced back out")
+
+
 def test_a_ball_never_reached_is_not_found(settings):
     w = _world(settings)
     pm = post_mortem(w, [_tick(1.0, held=0)], "SUCCESS", {}, 120.0)
@@ -141,7 +169,7 @@ def test_ball_honesty_counts_a_lost_ball_and_a_phantom_as_outside():
 
     def est(k, x, y, sigma=0.02, state=RESTING):
         return BallEstimate(k, "blue", x, y, 0.0, 0.0, ((sigma ** 2, 0.0), (0.0, sigma ** 2)),
-                            state, 0.0, 5, None, None, None)
+                            state, 0.0, 5, None, None, None, 0.0, 0.3, None)
 
     def tick(model, on_floor=(True, True)):
         return dataclasses.replace(_tick(0.0, balls=((1.0, 0.0), (2.0, 0.0))),

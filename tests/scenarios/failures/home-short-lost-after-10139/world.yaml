@@ -1,5 +1,6 @@
 # corral bench --failures: this run's robot (sim.worlds.fitted: the profile it was
 # drawn with) and the bench's settings; use it as corral sim --world FILE
+# (mined before #52: its contacts perfect, as every world's were then)
 sim:
   perception: model
   worlds:
@@ -33,5 +34,17 @@ sim:
       mount_pitch_offset_deg: 0.0
       mount_roll_offset_deg: 0.0
       mount_height_offset_m: 0.0
+      refuse_slow: 0.0
+      refuse_above_mps: 0.0
+      refuse_per_mps: 0.0
+      refuse_edge: 0.0
+      bounce: 0.0
+      lift_travel_s: 0.0
+      roller_travel_s: 0.0
+      roll_time_s: 0.0
+      roll_max_mps: 0.0
+      knock: 0.0
+      release_interval_s: 0.0
+      release_spill: 0.0
 planner:
   mode: optimal
