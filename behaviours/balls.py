@@ -89,7 +89,7 @@ class ModelBalls(MissionBehaviour):
         """
         super().__init__(name)
         self.settings, self.memory, self.localise, self.arena = balls, memory, localise, arena
-        self.intake, self.drive = intake, drive
+        self.intake, self.cal = intake, drive
         self.match_m = match_m
         self.model = BallModel(balls, Body.of(arena, ball_radius_m))
         self.belief = IntakeBelief.prior(intake)
@@ -183,7 +183,7 @@ class ModelBalls(MissionBehaviour):
     def meet_speed(self) -> float:
         """The speed the mouth moves forward at, by the command sent and the learned gain."""
         return max(0.0, getattr(self.bb.get(SENT), "forward", 0.0)) * \
-            self.drive.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
+            self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
 
     def inside(self, p: tuple[float, float]) -> bool:
         """True when world point ``p`` lies inside the walls, or within ``seen_beyond_m``."""
