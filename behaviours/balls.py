@@ -43,6 +43,7 @@ from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     BALLS,
     CONTACTS,
+    DELIVERED,
     DRIVE_GAINS,
     HELD,
     LANDMARKS,
@@ -76,7 +77,8 @@ class ModelBalls(MissionBehaviour):
     """Always SUCCESS; writes ``/mission/balls`` and ``/perception/red_memory``."""
 
     commands = False  # gathers data: never moves the robot
-    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN, SURVEY, DRIVE_GAINS, HELD)
+    reads = (POSE, POSE_COV, POSE_FIX, SENT, LANDMARKS, PLAN, TAKEN, SURVEY, DRIVE_GAINS, HELD,
+             DELIVERED)
     writes = (BALLS, RED_MEMORY, CONTACTS)
 
     def __init__(self, balls: BallSettings, memory: MemorySettings, localise: LocaliseSettings,
@@ -98,6 +100,7 @@ class ModelBalls(MissionBehaviour):
         self.last_frame: int | None = None
         self.last_t: float | None = None
         self.down_since = -math.inf  # when the lift was last told down (down from the start)
+        self.delivered = 0  # the balls the releases have let go
 
     def sight(self, pose: Pose2) -> None:
         """Folds in this frame's balls; those that should have been seen and were not miss."""
@@ -146,6 +149,13 @@ class ModelBalls(MissionBehaviour):
         if tr is not None:
             tr.in_speed, tr.in_place = None, None
         return tr
+
+    def let_go(self) -> None:
+        """The balls taken in leave the model once the release has let them go."""
+        delivered = self.bb.get(DELIVERED)
+        if delivered > self.delivered:
+            self.model.tracks = [tr for tr in self.model.tracks if tr.state != IN]
+        self.delivered = delivered
 
     def learn(self) -> None:
         """Each pick-up decided teaches the roller how often it takes balls in.
@@ -244,6 +254,7 @@ class ModelBalls(MissionBehaviour):
             self.last_frame = self.obs.frame
             self.sight(pose)
         self.learn()
+        self.let_go()
         self.tag()
         balls = self.model.estimates()
         self.bb.set(BALLS, balls)

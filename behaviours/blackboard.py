@@ -231,7 +231,7 @@ KEYS: tuple[Key, ...] = (
         "each ball believed held: where (world frame, m) and when it was taken in, and"
         " whether the camera saw it go in; one seen on the floor there soon after is not"),
     Key(DELIVERED, int, ("CheckRelease", "Release"),
-        ("AllHeld", "CheckRelease", "Release", "WatchPickups"),
+        ("AllHeld", "CheckRelease", "ModelBalls", "Release", "WatchPickups"),
         "blue balls believed let go into the basket: a release counts what it held, and a"
         " ball seen spilled back in front of the basket is taken off again"),
     Key(MISSING, "tuple[tuple[float, float], ...]", ("WatchPickups",),

@@ -108,8 +108,8 @@ class CheckRelease(MissionBehaviour):
 
     A ball let go at the basket may bounce back out onto the floor just in front of it,
     where the camera cannot see from the basket. So the robot backs straight off until the
-    place the mouth let go is ``fetch.look_from_m`` ahead and watches ``fetch.look_frames``
-    frames (``fetch.check_s`` at most). A blue ball seen within ``spill_m`` of that place
+    place the mouth let go is ``look_from_m`` ahead and watches ``fetch.look_frames``
+    frames (``look_s`` at most). A blue ball seen within ``spill_m`` of that place
     spilled: it is no longer counted let go, the robot no longer heads home, and FAILURE
     sends the delivery round again (the fetch finds the ball the model now has on the floor).
     """
@@ -144,11 +144,12 @@ class CheckRelease(MissionBehaviour):
             self.bb.set(HOMEWARD, False)
             self.feedback_message = f"{len(spilled)} spilled: fetch again"
             return Status.FAILURE
-        looking = looks_at(pose.relative(place), fetch.look_from_m, self.memory.half_fov_deg)
+        looking = looks_at(pose.relative(place), self.release.look_from_m,
+                           self.memory.half_fov_deg)
         if looking and self.obs is not None and self.obs.frame != self.last_frame:
             self.frames += 1
         self.last_frame = -1 if self.obs is None else self.obs.frame
-        if self.frames >= fetch.look_frames or self.now - self.began > fetch.check_s:
+        if self.frames >= fetch.look_frames or self.now - self.began > self.release.look_s:
             self.feedback_message = "none spilled"
             return Status.SUCCESS
         self.drive(forward=0.0 if looking else -fetch.check_speed, lift=1.0)

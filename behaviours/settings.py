@@ -290,6 +290,8 @@ class ReleaseSettings:
     front_within_m: float = field(metadata={"range": (0.0, 2.0)})
     reach_max_s: float = field(metadata={"range": (0.0, 10.0)})
     spill_m: float = field(metadata={"range": (0.0, 2.0)})
+    look_from_m: float = field(metadata={"range": (0.3, 3.0)})
+    look_s: float = field(metadata={"range": (0.0, 20.0)})
     retries: int = field(metadata={"range": (0, 10)})
 
 

@@ -311,10 +311,10 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     plan_match_m: 0.30        # ... unless it is this near another planned ball not yet taken in, m
     match_m: 0.40             # a ball on the floor seen again this near where it was known has moved there, m
     unseen_frames: 8          # a ball on the floor where the camera looks and does not see it for this many frames is not there, count
-    look_from_m: 0.62         # a pick-up the camera did not see go in is looked at: back off until its place is this far ahead (a ball there is in the image: TrackBlue sees them to 0.55 m) ..., m
+    look_from_m: 0.48         # a pick-up the camera did not see go in is looked at: back off until its place is this far ahead (a ball refused there lies a ball's radius or more past it, so from 0.53 m on: in the image) ..., m
     look_frames: 4            # ... and watch this many frames (a ball there is confirmed in two), count
     check_s: 2.5              # ... for at most this long, s
-    check_speed: 0.6          # ... backing off at this command, fraction
+    check_speed: 1.0          # ... backing off at this command (the place is straight ahead: the body backs away from it), fraction
   align:                      # AlignToGoal
     far_m: 1.2                # beyond this, move straight toward the square hand-off point, handoff_m out from the green balls' middle along its normal, facing the middle (it arrives square), m
     far_within_deg: 30.0      # ... its way kept this near the heading (the camera sees what is in it; off the heading the drive is faster), deg
@@ -339,7 +339,9 @@ behaviours:                   # the mission behaviours; speeds are fractions of 
     reverse_s: 1.5            # roller reversed, from the moment the module is up, s
     front_within_m: 0.22      # the roller reverses once the body's front is this near the basket wall by the pose (the mouth, 0.04 behind it, then inside the 0.30 the basket takes); until then it pushes in, m
     reach_max_s: 1.5          # ... for at most this long, s
-    spill_m: 0.45             # after the release the robot backs off to look (as Check pick-up does, fetch.look_from_m): a blue ball seen this near where the mouth let go bounced back out, m
+    spill_m: 0.45             # after the release the robot backs off to look: a blue ball seen this near where the mouth let go bounced back out, m
+    look_from_m: 1.0          # ... backing off until that place is this far ahead (a ball bounced out beside the body is then in view), watching fetch.look_frames frames, m
+    look_s: 4.0               # ... for at most this long (backing off at fetch.check_speed), s
     retries: 2                # ... and is fetched and released again, at most this many times, count
 
 myrio:                        # TCP link to the NI myRIO

@@ -320,8 +320,9 @@ class World:
     def _release(self) -> None:
         """Balls leave the mouth while it lets them out: all at once, or one by one.
 
-        At the basket a ball is delivered (or, ``release_spill`` of the time, bounces back
-        onto the floor in front of the basket wall); elsewhere it drops in front of the mouth.
+        At the basket a ball is delivered (or, ``release_spill`` of the time, bounces off the
+        rim back onto the floor beside the body, rolling away from the wall); elsewhere it
+        drops in front of the mouth.
         """
         carried = [b for b in self.balls if b.state == "carried"]
         if not carried or not self.letting_out():
@@ -342,10 +343,19 @@ class World:
         delivered = 0
         self._places = None
         for ball in leaving:
-            if at_basket and not (self.faults is not None and self.faults.spills()):
+            spilled = at_basket and self.faults is not None and self.faults.spills()
+            if at_basket and not spilled:
                 ball.state, ball.x, ball.y = "delivered", mx, my
                 delivered += 1
-            else:  # on the floor in front of the mouth: dropped, or bounced back out
+            elif spilled:  # bounced off the basket's rim, out past the body's side
+                side = 1.0 if self.faults is not None and self.faults.contact_rng.random() < 0.5 \
+                    else -1.0
+                out = self.sim.body_width_m / 2 + BALL_RADIUS_M + 0.02
+                ball.state = "floor"
+                ball.x, ball.y = self._on_floor(mx - out * side * math.sin(yaw),
+                                                my + out * side * math.cos(yaw))
+                ball.vx, ball.vy = -0.3 * math.cos(yaw), -0.3 * math.sin(yaw)  # away from the wall
+            else:  # dropped on the floor in front of the mouth
                 ball.state = "floor"
                 ball.x, ball.y = self._on_floor(self.pose[0] + ahead * math.cos(yaw),
                                                 self.pose[1] + ahead * math.sin(yaw))

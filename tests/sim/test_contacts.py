@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from corral.perception.geometry import Pose2
 from corral.sim.faults import Faults
 from corral.sim.scenario import Scenario, ScenarioBall
 from corral.sim.world import World
@@ -126,8 +127,11 @@ def test_released_balls_leave_the_mouth_one_by_one(settings):
     assert all(b.state == "delivered" for b in w.balls)
 
 
-def test_a_release_that_spills_leaves_a_ball_on_the_floor_before_the_basket(settings):
+def test_a_release_that_spills_leaves_a_ball_on_the_floor_beside_the_body(settings):
     w = _at_basket(settings, release_spill=1.0)
     _drive(w, MotionCommand(lift=1.0, roller=1.0), 0.2)
     assert all(b.state == "floor" for b in w.balls) and w.events[-1].kind == "spill"
-    assert all(b.x < w.pose[0] for b in w.balls)  # between the body and the basket wall
+    _drive(w, MotionCommand(lift=1.0), 2.0)
+    for b in w.balls:  # beside the body, rolled out from the basket wall
+        rel = Pose2(*w.pose).relative((b.x, b.y))
+        assert abs(rel[1]) > settings.sim.body_width_m / 2 and b.x > 0.1, (rel, b.x)
