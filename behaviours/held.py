@@ -133,8 +133,9 @@ class CheckPickup(MissionBehaviour):
     """RUNNING while backing off to look where an unsure pick-up was made; else SUCCESS.
 
     A pick-up the camera did not see go in (``Held.sure`` false) is looked at: the robot
-    backs straight off until the place is ``look_from_m`` ahead (where the camera sees a
-    ball on the floor), and watches ``look_frames`` frames. WatchPickups takes a ball seen
+    turns to face its place if it is aside (a look resumed after a halt, far from it), backs
+    straight off until the place is ``look_from_m`` ahead (where the camera sees a ball on
+    the floor), and watches ``look_frames`` frames. WatchPickups takes a ball seen
     there out of ``/mission/held``; none seen, the pick-up is sure. After ``check_s`` it
     counts as sure either way.
     """
@@ -174,6 +175,11 @@ class CheckPickup(MissionBehaviour):
             self.confirm(h, looked=self.frames >= fetch.look_frames)
             self.feedback_message = "not on the floor: held"
             return Status.SUCCESS
+        bearing = math.atan2(rel[1], rel[0])
+        if abs(bearing) > math.radians(self.memory.half_fov_deg):  # aside or behind: face it
+            self.drive(turn=math.copysign(fetch.check_speed, bearing))
+            self.feedback_message = "turning to look at the pick-up"
+            return Status.RUNNING
         self.drive(forward=0.0 if looking else -fetch.check_speed)
         self.feedback_message = "looking at the pick-up" if looking else \
             "backing off to look at the pick-up"
