@@ -187,7 +187,8 @@ KEYS: tuple[Key, ...] = (
         " later fixes) and the green ones"),
     Key(PUSH_LEFT, "float | None", ("TrackBlue",), ("TrackBlue",),
         "seconds of the forced push still to drive (None: not pushing)"),
-    Key(FINAL_LEFT, "float | None", ("AlignToGoal",), ("AlignToGoal", "AtBasket", "Unstick"),
+    Key(FINAL_LEFT, "float | None", ("AlignToGoal", "CheckRelease"),
+        ("AlignToGoal", "AtBasket", "Unstick"),
         "seconds of the final approach to the basket still to drive (None: not begun)"),
     Key(LIFTED_AT, "float | None", ("AlignToGoal", "Release"), ("AlignToGoal", "Release"),
         "when the lift last went up and has stayed up since, mission clock s (None: down); "

@@ -14,6 +14,7 @@ from corral.behaviours.align_goal import lift_up, lifted_for
 from corral.behaviours.base import MissionBehaviour
 from corral.behaviours.blackboard import (
     DELIVERED,
+    FINAL_LEFT,
     HELD,
     HOMEWARD,
     LIFTED_AT,
@@ -110,13 +111,14 @@ class CheckRelease(MissionBehaviour):
     where the camera cannot see from the basket. So the robot backs straight off until the
     place the mouth let go is ``look_from_m`` ahead and watches ``fetch.look_frames``
     frames (``look_s`` at most). A blue ball seen within ``spill_m`` of that place
-    spilled: it is no longer counted let go, the robot no longer heads home, and FAILURE
-    sends the delivery round again (the fetch finds the ball the model now has on the floor).
+    spilled: it is no longer counted let go, the robot no longer heads home nor is at the
+    basket, and FAILURE sends the delivery round again (the fetch finds the ball the model
+    now has on the floor).
     """
 
     stage = "release"
     reads = (POSE, DELIVERED)
-    writes = (DELIVERED, HOMEWARD)
+    writes = (DELIVERED, HOMEWARD, FINAL_LEFT)
 
     def __init__(self, release: ReleaseSettings, fetch: FetchSettings, memory: MemorySettings,
                  arena: ArenaSettings, name: str = "Check the release") -> None:
@@ -142,6 +144,7 @@ class CheckRelease(MissionBehaviour):
         if spilled:
             self.bb.set(DELIVERED, max(0, self.bb.get(DELIVERED) - len(spilled)))
             self.bb.set(HOMEWARD, False)
+            self.bb.set(FINAL_LEFT, None)  # the way back to the basket is driven again
             self.feedback_message = f"{len(spilled)} spilled: fetch again"
             return Status.FAILURE
         looking = looks_at(pose.relative(place), self.release.look_from_m,
