@@ -25,14 +25,12 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import (
     IN,
     BallModel,
     Body,
-    Track,
     on_floor,
     pose_share,
     sighting_noise,
@@ -65,7 +63,7 @@ from corral.behaviours.settings import (
     MemorySettings,
 )
 from corral.behaviours.view import in_view
-from corral.perception.geometry import Point, Pose2, from_frame
+from corral.perception.geometry import Pose2, from_frame
 
 
 def mouth_open(cmd: object) -> bool:
@@ -118,8 +116,6 @@ class ModelBalls(MissionBehaviour):
                 if near:
                     model.update(near[0][1], p, R, part, now)
                     seen.add(near[0][1].id)
-                elif colour == "blue" and (tr := self.refute(p, R, part)) is not None:
-                    seen.add(tr.id)
                 else:
                     seen.add(model.new_track(colour, p, R, part, now).id)
         kept = []
@@ -136,19 +132,35 @@ class ModelBalls(MissionBehaviour):
         model.tracks = kept
         self.fill(pose)
 
-    def refute(self, p: Point, R: np.ndarray, part: np.ndarray) -> Track | None:
-        """A blue ball seen where the model keeps none: a take-in near it refuted, if any.
+    def refute(self) -> None:
+        """Take-ins refuted by a blue ball seen where the model keeps none, near where in.
 
-        The refusal is learned at the speed the mouth met it.
+        A track born after a take-in, seen in ``memory.trust_frames`` frames (not a blob),
+        within ``intake.refute_m`` of where the mouth took that ball in, and no older floor
+        ball as near (that one, moved), is the refused ball: the take-in's track goes back
+        to the floor there, and the refusal is learned at the speed the mouth met it.
         """
-        tr = self.model.refute(p, R, part, self.now, self.intake.refute_m)
-        if tr is not None and tr.in_speed is not None:
-            self.counted.add((tr.id, tr.in_at))
-            self.belief = self.belief.observe(tr.in_speed, 0.0)
-            self.refused.append((self.now, tr.in_speed))
-        if tr is not None:
-            tr.in_speed, tr.in_place = None, None
-        return tr
+        model, within = self.model, self.intake.refute_m
+        for new in [t for t in model.tracks if t.colour == "blue" and t.state != IN
+                    and t.frames >= self.memory.trust_frames]:
+            near = [(math.dist(t.in_place, new.xy), t) for t in model.tracks if t.state == IN
+                    and t.in_place is not None and t.in_at is not None
+                    and new.born > t.in_at and math.dist(t.in_place, new.xy) <= within]
+            older = [t for t in model.tracks if t is not new and t.colour == "blue"
+                     and t.state != IN and t.born < new.born
+                     and math.dist(t.xy, new.xy) <= within]
+            if not near or older:
+                continue
+            tr = min(near, key=lambda n: n[0])[1]
+            if tr.in_speed is not None:
+                self.belief = self.belief.observe(tr.in_speed, 0.0)
+                self.refused.append((self.now, tr.in_speed))
+                self.counted.add((tr.id, tr.in_at))
+            tr.m, tr.P, tr.pose_part = new.m.copy(), new.P.copy(), new.pose_part.copy()
+            tr.state, tr.in_at, tr.in_speed, tr.in_place = new.state, None, None, None
+            tr.seen_at, tr.frames, tr.misses, tr.moved_at = new.seen_at, new.frames, 0, self.now
+            tr.rolled = list(new.rolled)
+            model.tracks.remove(new)
 
     def let_go(self) -> None:
         """The balls taken in leave the model once the release has let them go."""
@@ -253,6 +265,7 @@ class ModelBalls(MissionBehaviour):
         if self.obs is not None and self.obs.frame != self.last_frame:
             self.last_frame = self.obs.frame
             self.sight(pose)
+        self.refute()
         self.learn()
         self.let_go()
         self.tag()

@@ -108,6 +108,7 @@ class Track:
     in_doubt_m: float = 0.0
     in_speed: float | None = None  # taken in: the speed the mouth met it at, m/s
     in_place: Point | None = None  # ... and where (world frame, m)
+    born: float = 0.0  # when it was first seen, mission clock s
     rolled: list[tuple[float, float, float]] = field(default_factory=list)  # sightings rolling
 
     @property
@@ -260,7 +261,7 @@ class BallModel:
         P[:2, :2] = R
         P[2, 2] = P[3, 3] = self.s.rest_speed_sigma_mps ** 2
         tr = Track(self.next_id, colour, np.array([p[0], p[1], 0.0, 0.0]), P, pose_part.copy(),
-                   seen_at=now if seen_at is None else seen_at, frames=frames)
+                   seen_at=now if seen_at is None else seen_at, frames=frames, born=now)
         self.next_id += 1
         self.tracks.append(tr)
         return tr
@@ -319,28 +320,6 @@ class BallModel:
             tr.rolled.append((now, p[0], p[1]))
 
     # -- the body -------------------------------------------------------------------------
-    def refute(self, p: Point, R: np.ndarray, pose_part: np.ndarray, now: float,
-               within_m: float) -> Track | None:
-        """The ball taken in whose place is nearest ``p``, within ``within_m``, put back there.
-
-        A blue ball seen where the model keeps none, near where the mouth took one in, is
-        that ball refused and knocked out: its take-in was a hypothesis, and this sighting
-        refutes it. None when no take-in is that near.
-        """
-        near = [(math.dist(tr.in_place, p), tr) for tr in self.tracks
-                if tr.state == IN and tr.colour == "blue" and tr.in_place is not None]
-        near = [n for n in near if n[0] <= within_m]
-        if not near:
-            return None
-        tr = min(near, key=lambda n: n[0])[1]
-        P = np.zeros((4, 4))
-        P[:2, :2] = R
-        P[2, 2] = P[3, 3] = (self.s.roll_max_mps / 2) ** 2  # knocked out: it may be rolling
-        tr.m, tr.P, tr.pose_part = np.array([p[0], p[1], 0.0, 0.0]), P, pose_part.copy()
-        tr.state, tr.in_at, tr.moved_at, tr.seen_at, tr.misses = ROLLING, None, now, now, 0
-        tr.rolled = [(now, p[0], p[1])]
-        return tr
-
     def touch(self, pose: Pose2, dt: float, mouth_open: bool, now: float,
               pose_cov: tuple[tuple[float, ...], ...] | None = None,
               meet_mps: float = 0.0) -> list[tuple[Track, str]]:
