@@ -81,16 +81,18 @@ class ModelBalls(MissionBehaviour):
 
     def __init__(self, balls: BallSettings, memory: MemorySettings, localise: LocaliseSettings,
                  arena: ArenaSettings, intake: IntakeSettings, drive: DriveCalibration,
-                 match_m: float, ball_radius_m: float, name: str = "Model the balls") -> None:
+                 match_m: float, ball_radius_m: float, expected: int,
+                 name: str = "Model the balls") -> None:
         """``match_m``: a surveyed ball's track is this near its surveyed place.
 
-        ``ball_radius_m``: the balls' radius (the detector's diameter, halved). ``intake``:
+        ``ball_radius_m``: the balls' radius (the detector's diameter, halved); ``expected``:
+        the blue balls the arena holds. ``intake``:
         the roller's prior and how a take-in is refuted; ``drive``: the speed a command gives.
         """
         super().__init__(name)
         self.settings, self.memory, self.localise, self.arena = balls, memory, localise, arena
         self.intake, self.cal = intake, drive
-        self.match_m = match_m
+        self.match_m, self.expected = match_m, expected
         self.model = BallModel(balls, Body.of(arena, ball_radius_m))
         self.belief = IntakeBelief.prior(intake)
         self.refused: list[tuple[float, float]] = []  # (when, the speed met at): refutations
@@ -137,7 +139,8 @@ class ModelBalls(MissionBehaviour):
 
         A track born after a take-in, seen in ``memory.trust_frames`` frames (not a blob),
         within ``intake.refute_m`` of where the mouth took that ball in, and no older floor
-        ball as near (that one, moved), is the refused ball: the take-in's track goes back
+        ball as near (that one, moved), while the model holds every blue ball the arena has
+        (else it may be one the model lost), is the refused ball: the take-in's track goes back
         to the floor there, and the refusal is learned at the speed the mouth met it.
         """
         model, within = self.model, self.intake.refute_m
@@ -149,8 +152,10 @@ class ModelBalls(MissionBehaviour):
             older = [t for t in model.tracks if t is not new and t.colour == "blue"
                      and t.state != IN and t.born < new.born
                      and math.dist(t.xy, new.xy) <= within]
-            if not near or older:
-                continue
+            others = sum(1 for t in model.tracks if t is not new and t.colour == "blue"
+                         and (t.state == IN or t.frames >= self.memory.trust_frames))
+            if not near or older or others < self.expected:
+                continue  # a ball the model lost (dropped unseen, or moved) may be this one
             tr = min(near, key=lambda n: n[0])[1]
             if tr.in_speed is not None:
                 self.belief = self.belief.observe(tr.in_speed, 0.0)

@@ -108,4 +108,5 @@ def model_balls(settings, balls=None):
     b = settings.behaviours
     return ModelBalls(b.balls if balls is None else balls, b.memory, b.localise, b.arena,
                       b.intake, b.drive,
-                      match_m=b.fetch.match_m, ball_radius_m=settings.detector.ball_diameter_m / 2)
+                      match_m=b.fetch.match_m, ball_radius_m=settings.detector.ball_diameter_m / 2,
+                      expected=settings.planner.expected_blue)

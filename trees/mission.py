@@ -206,7 +206,8 @@ def create_mission_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
                               Localise(parts.localise, parts.arena, parts.drive),
                               ModelBalls(parts.balls, parts.memory, parts.localise, parts.arena,
                                          parts.intake, parts.drive, match_m=parts.fetch.match_m,
-                                         ball_radius_m=settings.detector.ball_diameter_m / 2),
+                                         ball_radius_m=settings.detector.ball_diameter_m / 2,
+                                         expected=settings.planner.expected_blue),
                               WatchPickups(parts.fetch, parts.memory, parts.arena.start,
                                            settings.planner.expected_blue), safely])
 
