@@ -30,19 +30,19 @@ def sim_wheels(settings: Settings, *, response_s: float, latency_s: float = 0.0,
 
 
 def sim_arena(settings: Settings, balls: tuple[tuple[str, float, float], ...],
-              start: tuple[float, float, float] = (0.45, 0.0, 0.0), roll: float = 0.0
-              ) -> World:
+              start: tuple[float, float, float] = (0.45, 0.0, 0.0), roll: float = 0.0,
+              roll_time_s: float = 0.0) -> World:
     """The ideal robot in an arena with these balls (colour, world x, y): the simulator's
-    own contacts push them (a brushed ball rolling on at ``roll`` times the push) and its
-    mouth takes them in."""
+    own contacts push them (a brushed ball rolling on at ``roll`` times the push, on a floor
+    of ``roll_time_s``, 0: the simulator's own) and its mouth takes them in."""
     from corral.sim.scenario import ScenarioBall
     arena = Scenario("balls", 5.0, 3.0, start, ((0.05, 0.3), (0.05, -0.3)),
                      tuple(ScenarioBall(c, x, y) for c, x, y in balls), 0)
     sim = settings.sim
     faults = None
-    if roll > 0:
-        faults = Faults(dataclasses.replace(sim.worlds.ideal, roll=roll), 0, (5.0, 3.0),
-                        sim.wall_height_m)
+    if roll > 0 or roll_time_s > 0:
+        faults = Faults(dataclasses.replace(sim.worlds.ideal, roll=roll, roll_time_s=roll_time_s),
+                        0, (5.0, 3.0), sim.wall_height_m)
     return World(arena, sim, faults=faults)
 
 

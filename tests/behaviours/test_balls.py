@@ -46,9 +46,11 @@ def run(board: Board, world, tree, seconds: float, until=None) -> None:
 
 def test_a_brushed_ball_is_marked_moved_and_found_where_it_rolled(settings):
     """Driving past a blue ball just wide of the mouth, the body's corner knocks it aside
-    (the world's contact; it rolls on at twice the push). The model, which saw it before it
-    left the view, marks it moved and has it where the world's ball came to rest."""
-    world = sim_arena(settings, (("blue", 1.6, 0.17),), roll=2.0)
+    (the world's contact; it rolls on at twice the push, on a floor as measured). The model,
+    which saw it before it left the view, marks it moved and has it where the world's ball
+    came to rest."""
+    world = sim_arena(settings, (("blue", 1.6, 0.17),), roll=2.0,
+                      roll_time_s=settings.behaviours.balls.roll_time_s)
     board = Board(wheels=world)
     tree = modelled(settings, Ahead("ahead"))
     run(board, world, tree, 2.6)
