@@ -110,3 +110,17 @@ def model_balls(settings, balls=None):
                       b.intake, b.drive,
                       match_m=b.fetch.match_m, ball_radius_m=settings.detector.ball_diameter_m / 2,
                       expected=settings.planner.expected_blue)
+
+
+def look_until_done(board: Board, behaviour: py_trees.behaviour.Behaviour, seconds: float
+                    ) -> tuple[py_trees.common.Status, bool]:
+    """Ticks ``behaviour`` with a new (empty) frame each tick until it ends or ``seconds``
+    pass: its last status, and whether it ever backed off."""
+    backed, status = False, py_trees.common.Status.RUNNING
+    for frame in range(int(seconds / board.dt)):
+        board.see(frame=frame)
+        status, cmd = board.tick(behaviour)
+        backed |= cmd.forward < 0
+        if status != py_trees.common.Status.RUNNING:
+            break
+    return status, backed

@@ -16,6 +16,7 @@ from corral.behaviours.held import CheckPickup, WatchPickups
 from corral.behaviours.track_blue import TrackBlue
 from corral.perception.geometry import distance
 from corral.trees.mission import fetch_the_rest
+from tests.behaviour_harness import look_until_done
 
 
 def _held(*places) -> tuple[Held, ...]:
@@ -191,13 +192,7 @@ def test_an_unsure_pick_up_backs_off_to_look_and_is_then_sure(b):
     from tests.behaviour_harness import Board
     board = Board(drive=b.drive)
     check = _check(b, board, (0.61, 0.0))  # the mouth's place: under the camera's view
-    backed, status = False, Status.RUNNING
-    for frame in range(int(2 * b.fetch.check_s / board.dt)):
-        board.see(frame=frame)
-        status, cmd = board.tick(check)
-        backed |= cmd.forward < 0
-        if status != Status.RUNNING:
-            break
+    status, backed = look_until_done(board, check, 2 * b.fetch.check_s)
     assert backed and status == Status.SUCCESS and board.get(K.HELD)[0].sure
     assert board.get(K.POSE)[0] < 0.45 - 0.05  # it backed off to see the place
     assert board.now < b.fetch.check_s  # it saw the place: no need to wait out the time

@@ -11,6 +11,7 @@ from corral.behaviours import blackboard as K
 from corral.behaviours.release import CheckRelease, Release
 from corral.perception.geometry import Pose2
 from corral.transport.codec import STOP, MotionCommand
+from tests.behaviour_harness import look_until_done
 
 
 def test_release_counts_the_lift_already_up_and_not_one_broken_by_a_stop(b, board):
@@ -83,13 +84,7 @@ def _at_the_basket(b):
 
 def test_after_the_release_it_backs_off_to_look_and_finds_nothing_spilled(b):
     board, check = _at_the_basket(b)
-    backed, status = False, Status.RUNNING
-    for frame in range(int(2 * b.fetch.check_s / board.dt)):
-        board.see(frame=frame)
-        status, cmd = board.tick(check)
-        backed |= cmd.forward < 0
-        if status != Status.RUNNING:
-            break
+    status, backed = look_until_done(board, check, 2 * b.release.look_s)
     assert status == Status.SUCCESS and backed
     assert board.get(K.DELIVERED) == 3 and board.get(K.HOMEWARD)
 
