@@ -14,7 +14,8 @@ def test_sim_json_is_exactly_the_fixed_summary(tmp_path):
     s = json.loads(proc.stdout)
     assert list(s) == ["scenario", "success", "time_s", "blue_collected", "blue_delivered",
                        "red_collected", "red_touched", "wall_hits", "ticks", "planner",
-                       "world", "reason", "profile", "failure", "pose", "balls"]  # the fixed first
+                       "world", "reason", "profile", "failure", "pose", "balls",
+                       "believed_held", "contacts"]  # the fixed first
     assert s["world"] == "realistic"  # the default world
     assert s["failure"] is None if s["success"] else s["reason"].startswith(
         s["failure"]["class"] + ": ")

@@ -7,9 +7,7 @@ mined: corral bench --count 2000 --seed 10000 --world varied --failures DIR (see
 # succeeds, in 59.3 s, because the rough turns now stop by the loop's delay as well
 # (Odometry.coast): the turns end elsewhere and that fix is not made. The wrong landmark
 # fix itself is not mended: the case stays to show it if it comes back.
-# #52 broke it again: the roller not yet measured, its first pick-up is looked at, and
-# Check pick-up 1 backs into a red ball at 24.0 s with the pose 0.37 m wrong (the same
-# wrong landmark fix). Not fixed: the wrong fix is the defect, and it is not mended.
-now:
-  class: red touched
-  evidence: 'during Check pick-up 1 at 24.0 s: believed 0.40 m off it, truly 0.01 m (pose 0.37 m wrong)'
+# #52 broke it for a while (Check pick-up backed into a red ball on the same wrong
+# landmark fix); since a take-in is refuted only by a trusted new ball it succeeds again,
+# in 82.1 s. The wrong landmark fix itself is not mended.
+fixed: '#51, and again #52 (a changed way, not the wrong fix mended)'
