@@ -86,8 +86,8 @@ class ModelBalls(MissionBehaviour):
         """``match_m``: a surveyed ball's track is this near its surveyed place.
 
         ``ball_radius_m``: the balls' radius (the detector's diameter, halved); ``expected``:
-        the blue balls the arena holds. ``intake``:
-        the roller's prior and how a take-in is refuted; ``drive``: the speed a command gives.
+        the blue balls the arena holds; ``intake``: the roller's prior and how a take-in is
+        refuted; ``drive``: the speed a command gives.
         """
         super().__init__(name)
         self.settings, self.memory, self.localise, self.arena = balls, memory, localise, arena

@@ -38,7 +38,7 @@ from corral.behaviours.settings import (
     FetchSettings,
     MemorySettings,
 )
-from corral.behaviours.view import in_view, looks_at
+from corral.behaviours.view import Watch, in_view, looks_at
 from corral.perception.geometry import Point, Pose2, distance
 
 
@@ -149,7 +149,7 @@ class CheckPickup(MissionBehaviour):
         super().__init__(name)
         self.fetch, self.memory = fetch, memory
         self.checking: Held | None = None
-        self.began, self.frames, self.last_frame = 0.0, 0, -1
+        self.began, self.watch = 0.0, Watch()
 
     def confirm(self, h: Held, looked: bool) -> None:
         """Marks ``h`` sure; ``looked``: the camera watched its place and saw no ball."""
@@ -165,14 +165,12 @@ class CheckPickup(MissionBehaviour):
             return Status.SUCCESS
         h = unsure[-1]
         if h != self.checking:
-            self.checking, self.began, self.frames = h, now, 0
+            self.checking, self.began, self.watch.frames = h, now, 0
         rel = pose.relative(h.place)
         looking = looks_at(rel, fetch.look_from_m, self.memory.half_fov_deg)
-        if looking and self.obs is not None and self.obs.frame != self.last_frame:
-            self.frames += 1
-        self.last_frame = -1 if self.obs is None else self.obs.frame
-        if self.frames >= fetch.look_frames or now - self.began > fetch.check_s:
-            self.confirm(h, looked=self.frames >= fetch.look_frames)
+        frames = self.watch.see(looking, self.obs)
+        if frames >= fetch.look_frames or now - self.began > fetch.check_s:
+            self.confirm(h, looked=frames >= fetch.look_frames)
             self.feedback_message = "not on the floor: held"
             return Status.SUCCESS
         bearing = math.atan2(rel[1], rel[0])

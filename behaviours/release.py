@@ -28,7 +28,7 @@ from corral.behaviours.settings import (
     MemorySettings,
     ReleaseSettings,
 )
-from corral.behaviours.view import looks_at
+from corral.behaviours.view import Watch, looks_at
 from corral.perception.geometry import Point, Pose2
 
 
@@ -125,13 +125,13 @@ class CheckRelease(MissionBehaviour):
         super().__init__(name)
         self.release, self.fetch, self.memory, self.arena = release, fetch, memory, arena
         self.place: Point | None = None
-        self.began, self.frames, self.last_frame = 0.0, 0, -1
+        self.began, self.watch = 0.0, Watch()
 
     def initialise(self) -> None:
         """Looks at where the mouth is now: where it let go."""
         pose = self.bb.get(POSE)
         self.place = None if pose is None else Pose2(*pose).apply((self.arena.mouth_x_m, 0.0))
-        self.began, self.frames, self.last_frame = self.now, 0, -1
+        self.began, self.watch = self.now, Watch()
 
     def update(self) -> Status:
         """Backs off and looks; FAILURE when a blue ball lies where the mouth let go."""
@@ -149,10 +149,8 @@ class CheckRelease(MissionBehaviour):
             return Status.FAILURE
         looking = looks_at(pose.relative(place), self.release.look_from_m,
                            self.memory.half_fov_deg)
-        if looking and self.obs is not None and self.obs.frame != self.last_frame:
-            self.frames += 1
-        self.last_frame = -1 if self.obs is None else self.obs.frame
-        if self.frames >= fetch.look_frames or self.now - self.began > self.release.look_s:
+        if self.watch.see(looking, self.obs) >= fetch.look_frames or \
+                self.now - self.began > self.release.look_s:
             self.feedback_message = "none spilled"
             return Status.SUCCESS
         self.drive(forward=0.0 if looking else -fetch.check_speed, lift=1.0)

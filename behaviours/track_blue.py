@@ -15,6 +15,7 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.balls import IN, BallEstimate, on_floor
+from corral.behaviours.algorithms.intake import push_speed_mps
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.targets import pick_target
 from corral.behaviours.base import MissionBehaviour, clamp
@@ -193,9 +194,8 @@ class TrackBlue(MissionBehaviour):
         learned, full = self.bb.get(CONTACTS), self.track.push_speed
         if learned is None or self.intake is None:
             return full
-        belief = learned.intake
         top = full * self.cal.forward_full_mps * self.bb.get(DRIVE_GAINS)[0]
-        return full * belief.fastest(self.intake.want, top) / top
+        return full * push_speed_mps(learned, self.intake.want, top) / top
 
     def doubt(self) -> tuple[float, float]:
         """K σ of the pushed ball's place, ahead and aside, from the drive's doubt since seen.

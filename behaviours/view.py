@@ -44,10 +44,14 @@ def since_capture(obs: Observation, motion: Pose2) -> Observation:
                                green=moved(obs.green))
 
 
+def _in_sector(p: Point, from_m: float, to_m: float, half_fov_deg: float) -> bool:
+    """True when robot-frame point ``p`` is ``from_m`` to ``to_m`` ahead, within the bearing."""
+    return from_m <= p[0] <= to_m and abs(math.atan2(p[1], p[0])) <= math.radians(half_fov_deg)
+
+
 def in_view(memory: MemorySettings, p: Point) -> bool:
     """True when the camera sees the floor at robot-frame point ``p``."""
-    return memory.visible_from_m <= p[0] <= memory.visible_to_m and \
-        abs(math.atan2(p[1], p[0])) <= math.radians(memory.half_fov_deg)
+    return _in_sector(p, memory.visible_from_m, memory.visible_to_m, memory.half_fov_deg)
 
 
 class ConfirmBalls(MissionBehaviour):
@@ -97,4 +101,19 @@ class ConfirmBalls(MissionBehaviour):
 
 def looks_at(rel: Point, from_m: float, half_fov_deg: float) -> bool:
     """True when a place ``rel`` (robot frame) on the floor is in view: ahead, far enough."""
-    return rel[0] >= from_m and abs(math.atan2(rel[1], rel[0])) <= math.radians(half_fov_deg)
+    return _in_sector(rel, from_m, math.inf, half_fov_deg)
+
+
+@dataclasses.dataclass
+class Watch:
+    """How many frames a place was looked at: each new frame counted once (a look's count)."""
+
+    frames: int = 0
+    last_frame: int = -1
+
+    def see(self, looking: bool, obs: Observation | None) -> int:
+        """Counts this tick's frame if it is new and the place is in view; the count so far."""
+        if looking and obs is not None and obs.frame != self.last_frame:
+            self.frames += 1
+        self.last_frame = -1 if obs is None else obs.frame
+        return self.frames

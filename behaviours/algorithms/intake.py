@@ -31,7 +31,7 @@ cent, and a ball met just over the edge would count in the next band."""
 
 @dataclass(frozen=True)
 class IntakeBelief:
-    """The roller's reliability per speed band (``/mission/intake``): Beta(ins, outs) each."""
+    """The roller's reliability per speed band (``/mission/contacts``): Beta(ins, outs) each."""
 
     edges: tuple[float, ...]  # each band's fastest meeting speed, m/s (slowest band first)
     ins: tuple[float, ...]  # pushes taken in, the prior's included
@@ -104,3 +104,12 @@ class Contacts:
                            for e in self.intake.edges],
                 "roll_time_s": round(self.roll_time_s, 4),
                 "roll_time_sigma_log": round(self.roll_time_sigma, 4)}
+
+
+def push_speed_mps(learned: Contacts | None, want: float, top_mps: float) -> float:
+    """The ground speed a push meets its ball at, m/s.
+
+    The fastest, at most ``top_mps``, that the learned roller takes in ``want`` of the time
+    (``top_mps`` before anything is learned).
+    """
+    return top_mps if learned is None else learned.intake.fastest(want, top_mps)

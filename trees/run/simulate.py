@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal
 
-from corral.behaviours.algorithms.intake import Contacts
+from corral.behaviours.algorithms.intake import push_speed_mps
 from corral.behaviours.blackboard import (
     BALLS,
     CONTACTS,
@@ -212,14 +212,6 @@ def sim_link(settings: Settings, scenario: Scenario, link: Link = "tcp"
         robot.close()
 
 
-def push_speed_mps(settings: Settings, learned: Contacts | None,
-                   gains: tuple[float, float, float]) -> float:
-    """The ground speed the robot would push a ball at now, by what it learned, m/s."""
-    p = settings.behaviours
-    top = p.track.push_speed * p.drive.forward_full_mps * gains[0]
-    return top if learned is None else learned.intake.fastest(p.intake.want, top)
-
-
 def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
              live: bool = False, real_time: bool = False,
              live_host: str = "127.0.0.1", link: Link = "tcp") -> SimResult:
@@ -254,10 +246,12 @@ def simulate(settings: Settings, scenario: Scenario, out: Path | None = None,
     summary["pose"] = pose_honesty(trace)
     summary["balls"] = ball_honesty(trace, [b.color for b in scenario.balls])
     summary["believed_held"] = trace[-1].held if trace else 0
-    summary["contacts"] = contact_honesty(
-        learned := runner.watch.get(CONTACTS), robot.world,
-        push_speed_mps(settings, learned, runner.watch.get(DRIVE_GAINS)),
-        settings.behaviours.track.push_past_m)
+    p = settings.behaviours
+    learned = runner.watch.get(CONTACTS)
+    top = p.track.push_speed * p.drive.forward_full_mps * runner.watch.get(DRIVE_GAINS)[0]
+    summary["contacts"] = contact_honesty(learned, robot.world,
+                                          push_speed_mps(learned, p.intake.want, top),
+                                          p.track.push_past_m)
     result = SimResult(summary, runner, robot, timing, stages, bounds, trace, failure)
     if out is not None:
         _write_outputs(out, result, scenario, believed, stalls)
