@@ -13,10 +13,11 @@ from typing import Any
 import py_trees
 
 from corral.behaviours.algorithms.balls import BallEstimate
-from corral.behaviours.algorithms.intake import Contacts
+from corral.behaviours.algorithms.intake import Contacts, CountedPush
 from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import Route
+from corral.perception.geometry import Pose2
 from corral.perception.observation import Observation
 from corral.transport.codec import MotionCommand
 
@@ -117,6 +118,9 @@ CONTACTS = "/mission/contacts"
 HOMEWARD = "/mission/homeward"
 DRIVE_MOVES = "/calibration/moves"
 DRIVE_POSES = "/calibration/poses"
+INTAKE_PUSHES = "/calibration/pushes"
+INTAKE_TRAVEL = "/calibration/travel"
+INTAKE_ORIGIN = "/calibration/push_origin"
 
 KEYS: tuple[Key, ...] = (
     Key(CLOCK, float, ("Runner",), (EVERY,),
@@ -151,14 +155,15 @@ KEYS: tuple[Key, ...] = (
     Key(PUSHING, bool, ("TrackBlue",), ("BlueInView", "FixPose", "FollowRoute", "RedInPath"),
         "true during the forced push: no dodging then"),
     Key(COMMAND, "MotionCommand | None",
-        ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "CheckRelease", "Detour", "FixPose",
-         "FollowRoute", "LaneDodge", "ProgressGuard", "Release", "ReturnToStart",
-         "RotateRoughAngle", "Runner", "SearchBlue",
-         "SearchFromVantage", "SearchGoal", "SeeGreens", "Stop", "Survey", "TimedMove", "TrackBlue",
-         "TurnBack", "Unstick"), ("Runner",),
+        ("AlignToGoal", "BackOff", "BackOut", "CheckPickup", "CheckRelease", "ConfirmIn",
+         "Detour", "DriveAlong", "FixPose", "FollowRoute", "LaneDodge", "LetOut", "LineUp",
+         "LookForRefused", "ProgressGuard", "PushAt", "Release", "ReturnToStart",
+         "RotateRoughAngle", "Runner", "SearchBlue", "SearchFromVantage", "SearchGoal",
+         "SeeGreens", "Stop", "Survey", "TimedMove", "TrackBlue", "TurnBack", "Unstick"),
+        ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
     Key(SENT, MotionCommand, ("Runner",),
-        ("AlignToGoal", "ConfirmBalls", "Localise", "ModelBalls", "RedInPath", "Release",
+        ("AlignToGoal", "ConfirmBalls", "DeadReckon", "Localise", "ModelBalls", "RedInPath", "Release",
          "SlowNearRed", "TrackBlue"),
         "the command sent last tick, for dead reckoning"),
     Key(WANTED, MotionCommand, ("Runner",), ("Unstick",),
@@ -259,6 +264,17 @@ KEYS: tuple[Key, ...] = (
     Key(DRIVE_POSES, "list[tuple[float, Pose2]]", ("MeasurePose",),
         ("MeasurePose", "ReturnToStart", "WiredAsConfigured"),
         "corral calibrate-drive: each frame's capture time and the pose its green balls give"),
+    Key(INTAKE_PUSHES, "list[CountedPush]", ("ConfirmIn", "LookForRefused"),
+        ("ConfirmIn", "Counted", "LookForRefused", "Refused"),
+        "corral calibrate-intake: each push made so far, its meeting speed and what the camera"
+        " saw of its ball (in, refused, or unclear)"),
+    Key(INTAKE_TRAVEL, "Pose2", ("DeadReckon",), ("DriveAlong", "DeadReckon", "PushAt"),
+        "corral calibrate-intake: where the commands sent moved the body since the"
+        " calibration began, as calibrated (that start's frame, m and rad)"),
+    Key(INTAKE_ORIGIN, "tuple[float, Pose2] | None", ("PushAt",),
+        ("ConfirmIn", "DriveAlong", "LookForRefused"),
+        "corral calibrate-intake: when and where the push under way began (INTAKE_TRAVEL's"
+        " frame); the drives back and to let the ball out are measured from it"),
 )
 
 INITIAL: dict[str, object] = {
@@ -270,8 +286,9 @@ INITIAL: dict[str, object] = {
     OBSERVATION: None, LANDMARKS: (), DRIVE_GAINS: (1.0, 1.0, 1.0), YAW_DRIFT: 0.0,
     FINAL_LEFT: None, LIFTED_AT: None, PUSH_LEFT: None, DODGES: {}, ROUTE: Route(""),
     HELD: (), DELIVERED: 0, MISSING: (), BALLS: (), CONTACTS: None, HOMEWARD: False,
-    DRIVE_MOVES: [], DRIVE_POSES: [],
+    DRIVE_MOVES: [], DRIVE_POSES: [], INTAKE_PUSHES: [], INTAKE_TRAVEL: Pose2(0.0, 0.0, 0.0),
+    INTAKE_ORIGIN: None,
 }
 
-__all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Contacts", "Key",
+__all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Contacts", "CountedPush", "Key",
            "MotionCommand", "Observation", "Plan", "Route"]

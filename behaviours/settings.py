@@ -433,3 +433,30 @@ class CalibrateDriveSettings:
     rmse_floor_m: float = field(metadata={"range": (0.0, 0.2)})
     rmse_floor_deg: float = field(metadata={"range": (0.0, 10.0)})
 
+
+@dataclass(frozen=True)
+class CalibrateIntakeSettings:
+    """Config key ``calibrate_intake``: the pushes of ``corral calibrate-intake``."""
+
+    pushes_per_band: int = field(metadata={"range": (1, 50)})
+    retries: int = field(metadata={"range": (0, 20)})
+    start_m: float = field(metadata={"range": (0.4, 2.0)})
+    near_m: float = field(metadata={"range": (0.3, 2.0)})
+    far_m: float = field(metadata={"range": (0.5, 2.0)})
+    centre_m: float = field(metadata={"range": (0.002, 0.1)})
+    line_up_speed: float = field(metadata={"range": (0.05, 1.0)})
+    push_past_m: float = field(metadata={"range": (0.0, 0.3)})
+    back_speed: float = field(metadata={"range": (0.05, 1.0)})
+    look_s: float = field(metadata={"range": (0.1, 10.0)})
+    seen_frames: int = field(metadata={"range": (1, 100)})
+    seen_within_m: float = field(metadata={"range": (0.01, 0.5)})
+    refused_wide_m: float = field(metadata={"range": (0.1, 3.0)})
+    drop_m: float = field(metadata={"range": (0.1, 1.0)})
+    let_out_s: float = field(metadata={"range": (0.1, 10.0)})
+    hand_s: float = field(metadata={"range": (0.1, 60.0)})
+    sim_start_x_m: float = field(metadata={"range": (0.5, 3.0)})
+    sim_limit_s: float = field(metadata={"range": (1.0, 3600.0)})
+
+    def __post_init__(self) -> None:
+        if not self.near_m <= self.start_m <= self.far_m:
+            raise ValueError("near_m ≤ start_m ≤ far_m expected")

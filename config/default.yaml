@@ -392,6 +392,26 @@ calibrate_drive:                   # corral calibrate-drive: scripted moves watc
   rmse_floor_m: 0.01          # ... though a miss this small is always accepted (a camera with next to no jitter), m
   rmse_floor_deg: 0.5         # ... and a turn's this small, deg
 
+calibrate_intake:             # corral calibrate-intake: one blue ball pushed at each speed band's pace, counted in or refused by the camera (behaviours.intake's prior)
+  pushes_per_band: 4          # this many pushes counted at each band of behaviours.intake.bands_mps (the robot's speed at each: the band's fastest, less a margin), count
+  retries: 3                  # a push whose outcome the camera could not tell (the ball lost) is made again this many times, then left out, count
+  start_m: 0.75               # each push begins with the ball this far ahead of the body's centre (the run-up: the body reaches its pace well before the mouth; the ball leaves the image at ~0.53), m
+  near_m: 0.6                 # ... a ball nearer than this is backed away from first, m
+  far_m: 1.6                  # ... and one farther (up to 2 m, straight ahead) is driven up to, m
+  centre_m: 0.012             # ... and the ball is centred on the mouth within this sideways before the push, m
+  line_up_speed: 0.3          # lining up (sideways, forward or back) is at most this command, fraction
+  push_past_m: 0.05           # the push ends this far past where the mouth takes the ball in (behaviours.track.push_past_m: as the mission's), m
+  back_speed: 0.5             # the drives back to the push's start, and to let the ball out, at this command, fraction
+  look_s: 1.0                 # after each push, from its start, the camera looks this long for the ball refused ahead or beside; after letting it out, as long for it, s
+  seen_frames: 6             # ... a ball is there when seen in this many of the look's frames at one place (a false blob comes and goes: harsh world 0.8 a frame), count
+  seen_within_m: 0.08         # ... within this of each other, m
+  refused_wide_m: 1.0         # a blue ball seen this far either side of the centreline, ahead of the mouth, is the ball refused, m
+  drop_m: 0.25                # a ball let out lands this far ahead of the body's centre: the robot lets it out this much short of where it began, so it is pushed again from there (measure: let one out, tape from the centre), m
+  let_out_s: 1.5              # the lift up and the roller reversed for this long let the ball out (measure: film it; the lift's travel and the roller's turn), s
+  hand_s: 2.0                 # --sim: the ball unseen this long while the robot waits for it, the simulated user puts it back ahead, s
+  sim_start_x_m: 1.2          # --sim: the robot starts this far from the basket's wall, facing into the arena, m
+  sim_limit_s: 900.0          # --sim: pushes not done by then are refused (5 bands of 4 take about 200), simulated s
+
 log:                          # run.mcap (corral sim/bench --out/run) and the live view (--live), for Foxglove
   mcap: true                  # write run.mcap beside the other files of a run, bool
   image_every: 1              # colour image every this many frames into the log, count (0 = none)

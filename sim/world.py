@@ -109,6 +109,20 @@ class World:
         return (x + ahead * math.cos(yaw), y + ahead * math.sin(yaw))
 
     # -- one step ------------------------------------------------------------------------
+    def place(self, index: int, x: float, y: float) -> None:
+        """A hand puts ball ``index`` down at (x, y), at rest on the floor (from anywhere)."""
+        ball = self.balls[index]
+        ball.state, ball.vx, ball.vy = "floor", 0.0, 0.0
+        ball.x, ball.y = self._on_floor(x, y)
+        self._places = None
+        self.events.append(Event(self.time, "placed", ball.x, ball.y, ball.color, ball=index))
+
+    def carry(self, x: float, y: float, yaw: float) -> None:
+        """A hand lifts the robot and sets it down at (x, y), facing ``yaw``, at rest."""
+        self.pose, self.vel = [x, y, yaw], [0.0, 0.0, 0.0]
+        self._places = None
+        self.events.append(Event(self.time, "carried", x, y))
+
     def step(self, cmd: MotionCommand, dt: float) -> None:
         """Moves the world on by ``dt`` under ``cmd``."""
         self.command = cmd

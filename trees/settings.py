@@ -19,7 +19,11 @@ from pathlib import Path
 from typing import Any, Literal
 
 from corral.behaviours.algorithms.order import PlannerSettings
-from corral.behaviours.settings import BehaviourSettings, CalibrateDriveSettings
+from corral.behaviours.settings import (
+    BehaviourSettings,
+    CalibrateDriveSettings,
+    CalibrateIntakeSettings,
+)
 from corral.config import key_name, read_yaml
 from corral.perception.confirm import ConfirmSettings
 from corral.perception.detector import DetectorSettings
@@ -64,6 +68,7 @@ class Settings:
     log: LogSettings
     teleop: TeleopSettings
     calibrate_drive: CalibrateDriveSettings
+    calibrate_intake: CalibrateIntakeSettings
     source: str  # the file(s) the settings came from, for start-up reports
 
 

@@ -106,6 +106,30 @@ class Contacts:
                 "roll_time_sigma_log": round(self.roll_time_sigma, 4)}
 
 
+@dataclass(frozen=True)
+class CountedPush:
+    """One push of ``corral calibrate-intake``: its slot, its meeting speed, what the camera saw.
+
+    ``outcome``: ``in`` (no ball seen refused, and the ball came out when let out),
+    ``refused`` (seen ahead of or beside the mouth after the push) or ``unclear`` (neither:
+    the ball lost; not counted). ``began``: when the push began, the controller's clock, s.
+    """
+
+    slot: int
+    speed_mps: float
+    outcome: str
+    began: float
+
+
+def measured(prior: IntakeBelief, pushes: list[CountedPush]) -> IntakeBelief:
+    """The belief after the pushes the camera counted, each a whole in or out."""
+    belief = prior
+    for push in pushes:
+        if push.outcome != "unclear":
+            belief = belief.observe(push.speed_mps, 1.0 if push.outcome == "in" else 0.0)
+    return belief
+
+
 def push_speed_mps(learned: Contacts | None, want: float, top_mps: float) -> float:
     """The ground speed a push meets its ball at, m/s.
 

@@ -12,6 +12,7 @@ from corral.behaviours.base import Condition, MissionBehaviour
 from corral.trees.mission import command_filters, create_mission_tree
 from corral.trees.runner import Runner
 from corral.trees.tools.calibrate_drive import calibrate_drive_tree
+from corral.trees.tools.calibrate_intake import calibrate_intake_tree
 
 
 def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], set[str]]:
@@ -22,8 +23,9 @@ def derived_access(settings) -> tuple[dict[str, set[str]], dict[str, set[str]], 
                     link_healthy=lambda: True, filters=filters)
     writers, readers = collections.defaultdict(set), collections.defaultdict(set)
     behaviours = set()
-    calibration = calibrate_drive_tree(settings)  # corral calibrate-drive's tree shares the board
-    for node in [*root.iterate(), *calibration.iterate()]:
+    calibrations = (calibrate_drive_tree(settings), calibrate_intake_tree(settings))  # the
+    # calibrations' trees share the board
+    for node in [*root.iterate(), *(n for tree in calibrations for n in tree.iterate())]:
         if isinstance(node, MissionBehaviour):
             behaviours.add(type(node).__name__)
         for client in node.blackboards:

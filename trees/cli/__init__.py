@@ -21,6 +21,7 @@ from corral.trees.cli import (
     bench,
     calibrate,
     calibrate_drive,
+    calibrate_intake,
     check,
     fit_world,
     myrio_stub,
@@ -36,13 +37,14 @@ from corral.trees.logs.runlog import LiveViewError
 from corral.trees.runner import MissionError
 from corral.trees.settings import SettingsError
 from corral.trees.tools.calibrate_drive import CalibrateDriveError
+from corral.trees.tools.calibrate_intake import CalibrateIntakeError
 
 USER_ERRORS: tuple[type[Exception], ...] = (SettingsError, CameraError, ScenarioError,
                                             CalibrationError, LiveViewError, MissionError,
-                                            CalibrateDriveError)
+                                            CalibrateDriveError, CalibrateIntakeError)
 # in the order ``corral --help`` lists them
 COMMANDS = (myrio_stub, perceive, calibrate, sim, bench, tune, replay, fit_world, tree, run,
-            check, teleop, calibrate_drive)
+            check, teleop, calibrate_drive, calibrate_intake)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -350,25 +350,37 @@ RESPONSE_SIGMA_FLOOR_S = 0.02
 """... nor a calibrated response time better than this, s."""
 
 
-def overlay(fit: DriveFit) -> str:
-    """The ``--config`` overlay with the measured ``behaviours.drive``.
+def measured_drive(configured: DriveCalibration, fit: DriveFit) -> DriveCalibration:
+    """``configured`` with what the fit measured: what the overlay holds.
 
     With the fit's own uncertainty (``gain_sigma``, ``response_sigma_s``): the pose filter's
     priors, so a calibrated robot starts sure of its drive and an uncalibrated one does not.
     """
     gain_sigma = max(GAIN_SIGMA_FLOOR, *(axis.uncertainty / axis.speed
                                          for axis in (fit.forward, fit.left, fit.turn)))
-    response_sigma = max(RESPONSE_SIGMA_FLOOR_S, fit.response_uncertainty_s)
+    return dataclasses.replace(
+        configured, forward_full_mps=round(fit.forward.speed, 4),
+        lateral_full_mps=round(fit.left.speed, 4), turn_full_deg_s=round(fit.turn.speed, 3),
+        response_time_s=round(fit.response_time_s, 3),
+        latency_s=round(max(0.0, fit.dead_time_s), 3),
+        dead_band=configured.dead_band if fit.dead_band is None else round(fit.dead_band, 3),
+        gain_sigma=round(gain_sigma, 4),
+        response_sigma_s=round(max(RESPONSE_SIGMA_FLOOR_S, fit.response_uncertainty_s), 4))
+
+
+def overlay(fit: DriveFit) -> str:
+    """The ``--config`` overlay with the measured ``behaviours.drive`` (``measured_drive``)."""
+    d = measured_drive(DriveCalibration(1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), fit)
     return ("# corral calibrate-drive: the drive as the camera measured it\n"
             "behaviours:\n  drive:\n"
-            f"    forward_full_mps: {fit.forward.speed:.4f}\n"
-            f"    lateral_full_mps: {fit.left.speed:.4f}\n"
-            f"    turn_full_deg_s: {fit.turn.speed:.3f}\n"
-            f"    response_time_s: {fit.response_time_s:.3f}\n"
-            f"    latency_s: {max(0.0, fit.dead_time_s):.3f}\n"
-            + ("" if fit.dead_band is None else f"    dead_band: {fit.dead_band:.3f}\n")
-            + f"    gain_sigma: {gain_sigma:.4f}\n"
-            f"    response_sigma_s: {response_sigma:.4f}\n")
+            f"    forward_full_mps: {d.forward_full_mps:.4f}\n"
+            f"    lateral_full_mps: {d.lateral_full_mps:.4f}\n"
+            f"    turn_full_deg_s: {d.turn_full_deg_s:.3f}\n"
+            f"    response_time_s: {d.response_time_s:.3f}\n"
+            f"    latency_s: {d.latency_s:.3f}\n"
+            + ("" if fit.dead_band is None else f"    dead_band: {d.dead_band:.3f}\n")
+            + f"    gain_sigma: {d.gain_sigma:.4f}\n"
+            f"    response_sigma_s: {d.response_sigma_s:.4f}\n")
 
 
 def write_overlay(path: Path, fit: DriveFit) -> None:
