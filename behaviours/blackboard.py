@@ -13,7 +13,7 @@ from typing import Any
 import py_trees
 
 from corral.behaviours.algorithms.balls import BallEstimate
-from corral.behaviours.algorithms.intake import Contacts, CountedPush
+from corral.behaviours.algorithms.intake import Contacts, CountedPush, PushStart
 from corral.behaviours.algorithms.order import Plan
 from corral.behaviours.algorithms.pickups import Held
 from corral.behaviours.algorithms.routes import Route
@@ -163,8 +163,8 @@ KEYS: tuple[Key, ...] = (
         ("Runner",),
         "what to send this tick; None means STOP (the runner clears it each tick)"),
     Key(SENT, MotionCommand, ("Runner",),
-        ("AlignToGoal", "ConfirmBalls", "DeadReckon", "Localise", "ModelBalls", "RedInPath", "Release",
-         "SlowNearRed", "TrackBlue"),
+        ("AlignToGoal", "ConfirmBalls", "DeadReckon", "Localise", "ModelBalls", "RedInPath",
+         "Release", "SlowNearRed", "TrackBlue"),
         "the command sent last tick, for dead reckoning"),
     Key(WANTED, MotionCommand, ("Runner",), ("Unstick",),
         "what the tree commanded last tick, before the command filters changed it"),
@@ -268,13 +268,15 @@ KEYS: tuple[Key, ...] = (
         ("ConfirmIn", "Counted", "LookForRefused", "Refused"),
         "corral calibrate-intake: each push made so far, its meeting speed and what the camera"
         " saw of its ball (in, refused, or unclear)"),
-    Key(INTAKE_TRAVEL, "Pose2", ("DeadReckon",), ("DriveAlong", "DeadReckon", "PushAt"),
+    Key(INTAKE_TRAVEL, "Pose2", ("DeadReckon",),
+        ("ConfirmIn", "DriveAlong", "DeadReckon", "LookForRefused", "PushAt"),
         "corral calibrate-intake: where the commands sent moved the body since the"
         " calibration began, as calibrated (that start's frame, m and rad)"),
-    Key(INTAKE_ORIGIN, "tuple[float, Pose2] | None", ("PushAt",),
-        ("ConfirmIn", "DriveAlong", "LookForRefused"),
+    Key(INTAKE_ORIGIN, "PushStart | None", ("PushAt",),
+        ("ConfirmIn", "DriveAlong", "LookForRefused", "PushAt"),
         "corral calibrate-intake: when and where the push under way began (INTAKE_TRAVEL's"
-        " frame); the drives back and to let the ball out are measured from it"),
+        " frame), and the other blue things in view then; the drives back and to let the"
+        " ball out are measured from it"),
 )
 
 INITIAL: dict[str, object] = {
@@ -291,4 +293,4 @@ INITIAL: dict[str, object] = {
 }
 
 __all__ = ["EVERY", "KEYS", "INITIAL", "BallEstimate", "Held", "Contacts", "CountedPush", "Key",
-           "MotionCommand", "Observation", "Plan", "Route"]
+           "PushStart", "MotionCommand", "Observation", "Plan", "Route"]

@@ -13,7 +13,7 @@ import math
 
 from py_trees.common import Status
 
-from corral.behaviours.algorithms.intake import CountedPush
+from corral.behaviours.algorithms.intake import CountedPush, PushStart
 from corral.behaviours.base import Condition, MissionBehaviour, clamp
 from corral.behaviours.blackboard import INTAKE_ORIGIN, INTAKE_PUSHES, INTAKE_TRAVEL, SENT
 from corral.behaviours.drive import DriveCalibration, Odometry
@@ -33,9 +33,13 @@ def blue_ahead(obs: Observation | None, beyond_m: float, wide_m: float) -> list[
             if beyond_m < b.xy[0] and abs(b.xy[1]) <= wide_m and b.range <= AHEAD_MAX_M]
 
 
-def toward(error: float, full: float, largest: float) -> float:
-    """A proportional command closing ``error`` (SI) on an axis of speed ``full`` at scale 1."""
-    return clamp(GAIN_PER_S * error / full, largest)
+def toward(error: float, full: float, largest: float, least: float = 0.0) -> float:
+    """A proportional command closing ``error`` (SI) on an axis of speed ``full`` at scale 1.
+
+    At least ``least`` (the dead band and a little: smaller would not move the wheels).
+    """
+    command = clamp(GAIN_PER_S * error / full, largest)
+    return math.copysign(max(abs(command), least), command) if command else 0.0
 
 
 class DeadReckon(MissionBehaviour):
@@ -102,8 +106,10 @@ class LineUp(MissionBehaviour):
             self.drive()
             self.feedback_message = f"the ball {x:.2f} m ahead, centred"
             return Status.SUCCESS
-        self.drive(forward=toward(ex, self.cal.forward_full_mps, test.line_up_speed),
-                   left=toward(y, self.cal.lateral_full_mps, test.line_up_speed),
+        least = self.cal.dead_band + 0.02
+        self.drive(forward=toward(ex, self.cal.forward_full_mps, test.line_up_speed, least),
+                   left=toward(y, self.cal.lateral_full_mps, test.line_up_speed,
+                               least if abs(y) > test.centre_m / 2 else 0.0),
                    turn=toward(bearing, math.radians(self.cal.turn_full_deg_s),
                                test.line_up_speed))
         self.feedback_message = f"lining up on the ball at ({x:.2f}, {y:+.3f}) m"
@@ -118,7 +124,7 @@ class PushAt(MissionBehaviour):
     Writes where it began (``/calibration/push_origin``).
     """
 
-    reads = (INTAKE_TRAVEL,)
+    reads = (INTAKE_TRAVEL, INTAKE_ORIGIN)
     writes = (INTAKE_ORIGIN,)
 
     def __init__(self, name: str, speed_mps: float, test: CalibrateIntakeSettings,
@@ -138,9 +144,18 @@ class PushAt(MissionBehaviour):
     def update(self) -> Status:
         """Pushes until the dead-reckoned ball is past the mouth."""
         here: Pose2 = self.bb.get(INTAKE_TRAVEL)
-        if self.ball is None:
-            self.bb.set(INTAKE_ORIGIN, (self.now, here))
         seen = blue_ahead(self.obs, 0.0, self.half_m)
+        if seen:  # the other blue things in view while the ball is, in the travel's frame
+            target = min(seen, key=lambda p: p[0])
+            start = self.bb.get(INTAKE_ORIGIN) if self.ball is not None else \
+                PushStart(self.now, here)
+            others = [*start.others]
+            for p in blue_ahead(self.obs, 0.0, AHEAD_MAX_M):
+                q = here.apply(p)
+                if p != target and all(math.dist(q, o) > 0.1 for o in others):
+                    others.append(q)
+            self.bb.set(INTAKE_ORIGIN, PushStart(start.began, start.pose, tuple(others),
+                                                 start.ball or here.apply(target)))
         if seen:
             self.ball = here.apply(min(seen, key=lambda p: p[0]))
         if self.ball is None:
@@ -162,28 +177,41 @@ class PushAt(MissionBehaviour):
 class DriveAlong(MissionBehaviour):
     """RUNNING while driving to ``along_m`` ahead of where the push began, facing as it did.
 
-    SUCCESS within ``tolerance_m`` (and 2° of the heading), dead-reckoned.
+    SUCCESS within ``tolerance_m`` and ``tolerance_deg``, dead-reckoned, or after ``max_s``
+    (a wheel that will not creep the last centimetres).
     """
 
     reads = (INTAKE_TRAVEL, INTAKE_ORIGIN)
 
     def __init__(self, name: str, along_m: float, speed: float, drive: DriveCalibration,
-                 tolerance_m: float = 0.01) -> None:
+                 tolerance_m: float = 0.015, tolerance_deg: float = 2.0,
+                 max_s: float = 8.0) -> None:
         super().__init__(name)
-        self.along, self.speed, self.cal, self.tolerance = along_m, speed, drive, tolerance_m
+        self.along, self.speed, self.cal = along_m, speed, drive
+        self.tolerance, self.tolerance_yaw = tolerance_m, math.radians(tolerance_deg)
+        self.max_s, self.began = max_s, 0.0
+
+    def initialise(self) -> None:
+        """Starts the clock."""
+        self.began = self.now
 
     def update(self) -> Status:
         """Drives toward the place; SUCCESS there."""
         here: Pose2 = self.bb.get(INTAKE_TRAVEL)
-        _, origin = self.bb.get(INTAKE_ORIGIN)
+        origin = self.bb.get(INTAKE_ORIGIN).pose
         ex, ey = here.relative(origin.apply((self.along, 0.0)))
         eyaw = wrap(origin.yaw - here.yaw)
-        if math.hypot(ex, ey) <= self.tolerance and abs(eyaw) <= math.radians(2.0):
+        if (math.hypot(ex, ey) <= self.tolerance and abs(eyaw) <= self.tolerance_yaw) or \
+                self.now - self.began > self.max_s:
             self.drive()
             return Status.SUCCESS
-        self.drive(forward=toward(ex, self.cal.forward_full_mps, self.speed),
-                   left=toward(ey, self.cal.lateral_full_mps, self.speed),
-                   turn=toward(eyaw, math.radians(self.cal.turn_full_deg_s), self.speed))
+        least = self.cal.dead_band + 0.02
+        self.drive(forward=toward(ex, self.cal.forward_full_mps, self.speed,
+                                  least if abs(ex) > self.tolerance / 2 else 0.0),
+                   left=toward(ey, self.cal.lateral_full_mps, self.speed,
+                               least if abs(ey) > self.tolerance / 2 else 0.0),
+                   turn=toward(eyaw, math.radians(self.cal.turn_full_deg_s), self.speed,
+                               least if abs(eyaw) > self.tolerance_yaw / 2 else 0.0))
         self.feedback_message = f"{math.hypot(ex, ey):.2f} m to go"
         return Status.RUNNING
 
@@ -191,12 +219,14 @@ class DriveAlong(MissionBehaviour):
 class Look(MissionBehaviour):
     """RUNNING, still, for ``look_s`` or until a blue ball is seen in its area; SUCCESS.
 
+    Blue things in view when the push began, other than its ball, are not it.
+
     On success it records the push (``/calibration/pushes``): ``seen`` if a ball was seen
     in ``frames`` frames within ``within_m`` of one place (a still ball; a false blob
     comes and goes, elsewhere), else ``unseen`` (None: record nothing).
     """
 
-    reads = (INTAKE_PUSHES, INTAKE_ORIGIN)
+    reads = (INTAKE_PUSHES, INTAKE_ORIGIN, INTAKE_TRAVEL)
     writes = (INTAKE_PUSHES,)
 
     def __init__(self, name: str, slot: int, speed_mps: float, test: CalibrateIntakeSettings,
@@ -212,11 +242,12 @@ class Look(MissionBehaviour):
         """Starts the look."""
         self.began, self.last_frame, self.sightings = self.now, None, []
 
-    def still_ball(self) -> bool:
-        """Whether one place holds a sighting in ``seen_frames`` frames (the body still)."""
+    def still_ball(self) -> Point | None:
+        """A place with a sighting in ``seen_frames`` frames (the body still), or None."""
         frames, within = self.test.seen_frames, self.test.seen_within_m
-        return any(sum(any(math.dist(p, q) <= within for q in frame) for frame in self.sightings)
-                   >= frames for frame in self.sightings for p in frame)
+        return next((p for frame in self.sightings for p in frame
+                     if sum(any(math.dist(p, q) <= within for q in f) for f in self.sightings)
+                     >= frames), None)
 
     def update(self) -> Status:
         """Gathers the frames' sightings in the area."""
@@ -224,9 +255,14 @@ class Look(MissionBehaviour):
         if obs is not None and obs.frame != self.last_frame:
             self.last_frame = obs.frame
             beyond, to, wide = self.area
-            self.sightings.append([p for p in blue_ahead(obs, beyond, wide) if p[0] <= to])
-        if self.still_ball():
-            self.record(self.seen)
+            here: Pose2 = self.bb.get(INTAKE_TRAVEL)
+            others = [here.relative(q) for q in self.bb.get(INTAKE_ORIGIN).others]
+            self.sightings.append([p for p in blue_ahead(obs, beyond, wide) if p[0] <= to and
+                                   all(math.dist(p, q) > 2 * self.test.seen_within_m
+                                       for q in others)])
+        place = self.still_ball()
+        if place is not None:
+            self.record(self.seen if not self.unmoved(place) else "unclear")
             return Status.SUCCESS
         self.drive()
         if self.now - self.began < self.test.look_s:
@@ -236,16 +272,32 @@ class Look(MissionBehaviour):
             self.record(self.unseen)
         return Status.SUCCESS
 
+    def unmoved(self, place: Point) -> bool:
+        """Whether ``place`` (robot frame) is where the push's ball was: not reached, not refused.
+
+        Only a look for a refused ball asks (a refused ball is knocked on ahead).
+        """
+        return False
+
     def record(self, outcome: str) -> None:
         """Appends this push's outcome."""
-        began, _ = self.bb.get(INTAKE_ORIGIN)
-        push = CountedPush(self.slot, self.speed, outcome, began)
+        push = CountedPush(self.slot, self.speed, outcome, self.bb.get(INTAKE_ORIGIN).began)
         self.bb.set(INTAKE_PUSHES, [*self.bb.get(INTAKE_PUSHES), push])
         self.feedback_message = outcome
 
 
 class LookForRefused(Look):
-    """After the push, from its start: a blue ball ahead of the mouth or beside is refused."""
+    """After the push, from its start: a blue ball ahead of the mouth or beside is refused.
+
+    One still where the push's ball was is the ball not reached (the push fell short, or
+    went aside): unclear, made again.
+    """
+
+    def unmoved(self, place: Point) -> bool:
+        """Whether ``place`` is within 2 ``seen_within_m`` of the push's ball at its start."""
+        start, here = self.bb.get(INTAKE_ORIGIN), self.bb.get(INTAKE_TRAVEL)
+        return start.ball is not None and \
+            math.dist(here.apply(place), start.ball) <= 2 * self.test.seen_within_m
 
 
 class ConfirmIn(Look):

@@ -397,7 +397,7 @@ calibrate_intake:             # corral calibrate-intake: one blue ball pushed at
   retries: 3                  # a push whose outcome the camera could not tell (the ball lost) is made again this many times, then left out, count
   start_m: 0.75               # each push begins with the ball this far ahead of the body's centre (the run-up: the body reaches its pace well before the mouth; the ball leaves the image at ~0.53), m
   near_m: 0.6                 # ... a ball nearer than this is backed away from first, m
-  far_m: 1.6                  # ... and one farther (up to 2 m, straight ahead) is driven up to, m
+  far_m: 1.1                  # ... and one farther (up to 2 m) is driven up to start_m (a long push drifts off its line), m
   centre_m: 0.012             # ... and the ball is centred on the mouth within this sideways before the push, m
   line_up_speed: 0.3          # lining up (sideways, forward or back) is at most this command, fraction
   push_past_m: 0.05           # the push ends this far past where the mouth takes the ball in (behaviours.track.push_past_m: as the mission's), m

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 from corral.behaviours.settings import IntakeSettings
+from corral.perception.geometry import Pose2
 
 UNDER_EDGE = 0.95
 """A push aims at this times its band's fastest speed: the learned gain errs by a few per
@@ -119,6 +120,21 @@ class CountedPush:
     speed_mps: float
     outcome: str
     began: float
+
+
+@dataclass(frozen=True)
+class PushStart:
+    """Where a push of ``corral calibrate-intake`` began (``/calibration/push_origin``).
+
+    ``began`` on the controller's clock, s; ``pose`` in the travel's frame; ``others``: the
+    other blue things in view then (the travel's frame, m): a distractor still there after
+    the push is not the ball refused.
+    """
+
+    began: float
+    pose: Pose2
+    others: tuple[tuple[float, float], ...] = ()
+    ball: tuple[float, float] | None = None  # where its ball was first seen (travel frame)
 
 
 def measured(prior: IntakeBelief, pushes: list[CountedPush]) -> IntakeBelief:

@@ -167,10 +167,20 @@ def sim_scenario(settings: Settings, seed: int) -> Scenario:
                                balls=(ScenarioBall("blue", x0 + test.start_m, 0.0),))
 
 
-def world_outcome(events: list[Event], began: float) -> str:
-    """The world's own account of the push begun at ``began``: its first contact."""
+def doing(runner: Runner) -> str:
+    """What the running leaf is doing, in its own words."""
+    leaves = [n for n in runner.root.iterate() if n.status == Status.RUNNING and not n.children
+              and not isinstance(n, (ConfirmBalls, DeadReckon))]
+    return "; ".join(f"{n.name}: {n.feedback_message}" for n in leaves) or "nothing running"
+
+
+def world_outcome(events: list[Event], began: float, until: float) -> str:
+    """The world's own account of the push begun at ``began``: its first contact before ``until``.
+
+    ``none``: the push did not reach its ball.
+    """
     for e in events:
-        if e.t >= began and e.ball == 0 and e.kind in ("pickup", "refuse"):
+        if began <= e.t < until and e.ball == 0 and e.kind in ("pickup", "refuse"):
             return "in" if e.kind == "pickup" else "refused"
     return "none"
 
@@ -217,9 +227,11 @@ def run_in_sim(settings: Settings, seed: int, drive_first: bool = True) -> Calib
             if status == Status.FAILURE:
                 raise CalibrateIntakeError("calibrate-intake: the pushes failed; nothing written")
             if world.time > test.sim_limit_s:
-                raise CalibrateIntakeError(f"calibrate-intake: the pushes did not finish within "
-                                           f"{test.sim_limit_s:.0f} s of simulated time; nothing "
-                                           "written")
+                done = sum(p.outcome != "unclear" for p in runner.watch.get(INTAKE_PUSHES))
+                raise CalibrateIntakeError(
+                    f"calibrate-intake: the pushes did not finish within {test.sim_limit_s:.0f} "
+                    f"s of simulated time ({done} counted; at the end: {doing(runner)}); "
+                    "nothing written")
             if world.time - placed > test.hand_s and any(
                     n.status == Status.RUNNING and (n.unseen_s() > test.hand_s or
                                                     astray(world, scenario)) for n in waiting):
@@ -231,7 +243,9 @@ def run_in_sim(settings: Settings, seed: int, drive_first: bool = True) -> Calib
                             y + test.start_m * math.sin(yaw) + off * math.cos(yaw))
             robot.advance()
         pushes = list(runner.watch.get(INTAKE_PUSHES))
-        truth = tuple(world_outcome(world.events, p.began) for p in pushes)
+        ends = [p.began for p in pushes[1:]] + [math.inf]
+        truth = tuple(world_outcome(world.events, p.began, end)
+                      for p, end in zip(pushes, ends, strict=True))
         profile = None if settings.sim.world == "ideal" else settings.sim.profile_for(seed)
         true_taken = tuple(push_in(settings.sim, profile, pace, 100, seed, test.push_past_m)
                            for pace in paces(settings))
