@@ -28,7 +28,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def handle(args: argparse.Namespace) -> int:
     """Prints one line per check; exits 1 when any check fails, else 0."""
     from corral.perception.realsense import RealSenseCamera, Recording
-    from corral.trees.tools.check import Line, camera_lines, first_frames, link_line
+    from corral.trees.settings import load_settings
+    from corral.trees.tools.check import (
+        Line,
+        calibration_lines,
+        camera_lines,
+        first_frames,
+        link_line,
+    )
 
     settings = settings_from(args)
     link = link_from(settings, args)
@@ -46,6 +53,7 @@ def handle(args: argparse.Namespace) -> int:
         finally:
             source.close()
     lines.append(link_line(link.host, link.port, settings))
+    lines += calibration_lines(settings, load_settings())
     for line in lines:
         print(line, flush=True)
     return 1 if any(line.level == "fail" for line in lines) else 0

@@ -121,6 +121,35 @@ def link_line(host: str, port: int, settings: Settings) -> Line:
     return Line("ok", "link", f"{host}:{port} accepted the connection and a STOP frame")
 
 
+def calibration_lines(settings: Settings, defaults: Settings) -> list[Line]:
+    """Whether the drive and the roller were measured: ``warn`` where they are the defaults.
+
+    A drive or a roller left as ``config/default.yaml`` has them is a guess: the missions
+    then start unsure of them (the drive's gains within ``gain_sigma``, the roller a family's).
+    """
+    lines = []
+    drive, intake = settings.behaviours.drive, settings.behaviours.intake
+    if drive == defaults.behaviours.drive:
+        lines.append(Line("warn", "drive", "behaviours.drive is the default, not measured on "
+                                           "this robot: run corral calibrate-drive --out "
+                                           "drive.yaml, and use it with --config"))
+    else:
+        lines.append(Line("ok", "drive", f"measured: forward {drive.forward_full_mps:g} m/s, "
+                                         f"sideways {drive.lateral_full_mps:g} m/s, turn "
+                                         f"{drive.turn_full_deg_s:g} deg/s at full scale"))
+    if (intake.prior_taken, intake.prior_weight) == (defaults.behaviours.intake.prior_taken,
+                                                      defaults.behaviours.intake.prior_weight):
+        lines.append(Line("warn", "roller", "behaviours.intake's prior is a roller not yet "
+                                            "measured: run corral calibrate-intake --out "
+                                            "intake.yaml (after the drive), and use it with "
+                                            "--config"))
+    else:
+        taken = ", ".join(f"{p:.2f}" for p in intake.prior_taken)
+        edges = ", ".join(f"{e:g}" for e in intake.bands_mps)
+        lines.append(Line("ok", "roller", f"measured: taken in {taken} up to {edges} m/s"))
+    return lines
+
+
 def first_frames(frames: Iterator[Frame], count: int = FRAMES) -> list[Frame]:
     """Up to ``count`` frames from a source."""
     out = []

@@ -57,6 +57,8 @@ def test_a_good_recording_and_a_listener_pass_and_only_stop_is_sent(settings, re
     assert all(ln.split()[0] in {"ok", "warn"} for ln in lines), lines
     assert any(ln.startswith("ok   floor: pitch ") for ln in lines), lines
     assert any(ln.startswith("ok   link") for ln in lines)
+    assert any(ln.startswith("warn roller: ") and "corral calibrate-intake" in ln
+               for ln in lines)  # the default config: the roller not measured
     got[0].join(10)
     sent = got[1]
     assert len(sent) == FRAME_BYTES and decode(sent, settings.myrio.frame) == STOP
@@ -88,3 +90,20 @@ def test_no_camera_is_a_failing_line_not_a_traceback(listener):
     assert proc.returncode == 1 and proc.stderr == ""
     first = proc.stdout.splitlines()[0]
     assert first.startswith("fail camera: no RealSense camera connected")
+
+
+def test_the_check_says_whether_the_drive_and_the_roller_were_measured(settings, tmp_path):
+    from corral.trees.settings import load_settings
+    from corral.trees.tools.check import calibration_lines
+
+    lines = [str(line) for line in calibration_lines(settings, settings)]
+    assert [line.split(":")[0] for line in lines] == ["warn drive", "warn roller"]
+    overlay = tmp_path / "robot.yaml"
+    overlay.write_text("behaviours:\n  drive: {forward_full_mps: 0.47}\n"
+                       "  intake: {prior_taken: [0.99, 0.97, 0.9, 0.6, 0.3],"
+                       " prior_weight: [14, 13, 9, 8, 6]}\n")
+    lines = [str(line) for line in calibration_lines(load_settings(overlay), settings)]
+    assert lines[0].startswith("ok   drive: measured: forward 0.47 m/s")
+    assert lines[1] == "ok   roller: measured: taken in 0.99, 0.97, 0.90, 0.60, 0.30 up to " \
+        "0.15, 0.25, 0.35, 0.45, 0.55 m/s"
+
