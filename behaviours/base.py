@@ -6,6 +6,7 @@ Observation, and writing the one command of the tick.
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 import py_trees
@@ -23,6 +24,18 @@ STAGES = ("survey", "rough turns", "approach", "push", "dodge", "home", "squarin
 def clamp(v: float, limit: float) -> float:
     """``v`` limited to [-limit, limit]."""
     return max(-limit, min(limit, v))
+
+
+def proportional(error: float, full: float, gain: float, largest: float,
+                 least: float = 0.0) -> float:
+    """A command closing ``error`` (SI) at ``gain`` per second, on an axis ``full`` fast at 1.
+
+    At most ``largest``, and at least ``least`` (a dead band's worth: smaller would not move
+    the wheels); none for no error.
+    """
+    if error == 0.0:
+        return 0.0
+    return math.copysign(max(least, min(largest, gain * abs(error) / full)), error)
 
 
 class MissionBehaviour(py_trees.behaviour.Behaviour):

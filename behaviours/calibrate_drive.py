@@ -14,7 +14,7 @@ from py_trees.common import Status
 
 from corral.behaviours.algorithms.calibrate_drive import Move, wiring_mistakes
 from corral.behaviours.algorithms.fixes import basket_pairs, fit_pose
-from corral.behaviours.base import Condition, MissionBehaviour
+from corral.behaviours.base import Condition, MissionBehaviour, proportional
 from corral.behaviours.blackboard import DRIVE_MOVES, DRIVE_POSES, RAW_OBSERVATION
 from corral.behaviours.drive import DriveCalibration
 from corral.behaviours.settings import ArenaSettings
@@ -182,8 +182,7 @@ class ReturnToStart(MissionBehaviour):
         """A proportional command toward ``error`` (in units of ``full`` per second)."""
         if abs(error) <= tolerance:
             return 0.0
-        size = max(self.min_command, min(self.max_command, self.gain * abs(error) / full))
-        return math.copysign(size, error)
+        return proportional(error, full, self.gain, self.max_command, self.min_command)
 
     def update(self) -> Status:
         """Drives toward the first pose until within the tolerances."""

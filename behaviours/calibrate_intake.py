@@ -14,7 +14,7 @@ import math
 from py_trees.common import Status
 
 from corral.behaviours.algorithms.intake import CountedPush, PushStart
-from corral.behaviours.base import Condition, MissionBehaviour, clamp
+from corral.behaviours.base import Condition, MissionBehaviour, proportional
 from corral.behaviours.blackboard import INTAKE_ORIGIN, INTAKE_PUSHES, INTAKE_TRAVEL, SENT
 from corral.behaviours.drive import DriveCalibration, Odometry
 from corral.behaviours.settings import ArenaSettings, CalibrateIntakeSettings
@@ -23,6 +23,7 @@ from corral.perception.observation import Observation
 
 GAIN_PER_S = 2.0  # the drives to a place close this share of their error per second, 1/s
 AHEAD_MAX_M = 2.0  # a blue ball farther than this is not the calibration's, m
+CREEP_ABOVE_DEAD_BAND = 0.02  # the drives' last centimetres are at least this over it
 
 
 def blue_ahead(obs: Observation | None, beyond_m: float, wide_m: float) -> list[Point]:
@@ -34,12 +35,13 @@ def blue_ahead(obs: Observation | None, beyond_m: float, wide_m: float) -> list[
 
 
 def toward(error: float, full: float, largest: float, least: float = 0.0) -> float:
-    """A proportional command closing ``error`` (SI) on an axis of speed ``full`` at scale 1.
+    """The calibration's proportional command closing ``error`` (``GAIN_PER_S``)."""
+    return proportional(error, full, GAIN_PER_S, largest, least)
 
-    At least ``least`` (the dead band and a little: smaller would not move the wheels).
-    """
-    command = clamp(GAIN_PER_S * error / full, largest)
-    return math.copysign(max(abs(command), least), command) if command else 0.0
+
+def creep(drive: DriveCalibration) -> float:
+    """The least command that still moves the wheels: the dead band and a little."""
+    return drive.dead_band + CREEP_ABOVE_DEAD_BAND
 
 
 class DeadReckon(MissionBehaviour):
@@ -106,7 +108,7 @@ class LineUp(MissionBehaviour):
             self.drive()
             self.feedback_message = f"the ball {x:.2f} m ahead, centred"
             return Status.SUCCESS
-        least = self.cal.dead_band + 0.02
+        least = creep(self.cal)
         self.drive(forward=toward(ex, self.cal.forward_full_mps, test.line_up_speed, least),
                    left=toward(y, self.cal.lateral_full_mps, test.line_up_speed,
                                least if abs(y) > test.centre_m / 2 else 0.0),
@@ -154,10 +156,9 @@ class PushAt(MissionBehaviour):
                 q = here.apply(p)
                 if p != target and all(math.dist(q, o) > 0.1 for o in others):
                     others.append(q)
+            self.ball = here.apply(target)
             self.bb.set(INTAKE_ORIGIN, PushStart(start.began, start.pose, tuple(others),
-                                                 start.ball or here.apply(target)))
-        if seen:
-            self.ball = here.apply(min(seen, key=lambda p: p[0]))
+                                                 start.ball or self.ball))
         if self.ball is None:
             self.feedback_message = "no ball ahead to push"
             return Status.FAILURE
@@ -205,7 +206,7 @@ class DriveAlong(MissionBehaviour):
                 self.now - self.began > self.max_s:
             self.drive()
             return Status.SUCCESS
-        least = self.cal.dead_band + 0.02
+        least = creep(self.cal)
         self.drive(forward=toward(ex, self.cal.forward_full_mps, self.speed,
                                   least if abs(ex) > self.tolerance / 2 else 0.0),
                    left=toward(ey, self.cal.lateral_full_mps, self.speed,

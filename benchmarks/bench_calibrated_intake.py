@@ -34,15 +34,10 @@ def calibrated(settings: Settings, seed: int) -> tuple[Settings, int, int, float
     except CalibrateDriveError as exc:  # the drive's fit refused: the roller measured anyway
         print(f"{seed}: {exc}; the roller measured with the drive as configured")
         test = run_in_sim(settings, seed, drive_first=False)
-    belief = test.belief
-    intake = dataclasses.replace(
-        settings.behaviours.intake,
-        prior_taken=tuple(min(0.999, max(0.01, belief.reliability(e)[0])) for e in belief.edges),
-        prior_weight=tuple(i + o for i, o in zip(belief.ins, belief.outs, strict=True)))
     counted = [(p.outcome, t) for p, t in zip(test.pushes, test.truth or (), strict=True)
                if p.outcome != "unclear"]
     out = dataclasses.replace(settings, behaviours=dataclasses.replace(settings.behaviours,
-                                                                       intake=intake))
+                                                                       intake=test.intake))
     return out, sum(o == t for o, t in counted), len(counted), test.sim_time_s
 
 

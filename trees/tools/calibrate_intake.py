@@ -56,6 +56,7 @@ from corral.behaviours.calibrate_intake import (
     Refused,
 )
 from corral.behaviours.safety import SafeToMove, Stop
+from corral.behaviours.settings import IntakeSettings
 from corral.behaviours.view import ConfirmBalls
 from corral.sim.contacts import push_in
 from corral.sim.scenario import Scenario, ScenarioBall, generate
@@ -67,9 +68,6 @@ from corral.trees.tools import calibrate_drive
 
 if TYPE_CHECKING:
     from corral.trees.run.robot import RobotLoop
-
-BALL_RADIUS_M = 0.036  # the look beyond the mouth starts a ball's radius past the body, m
-
 
 class CalibrateIntakeError(RuntimeError):
     """The calibration could not finish; the message is one line, and nothing is written."""
@@ -94,7 +92,8 @@ def calibrate_intake_tree(settings: Settings) -> py_trees.behaviour.Behaviour:
     """The calibration's tree (see the drawing above)."""
     parts, test = settings.behaviours, settings.calibrate_intake
     drive, arena = parts.drive, parts.arena
-    front = arena.body_length_m / 2 + BALL_RADIUS_M
+    front = arena.body_length_m / 2 + settings.detector.ball_diameter_m / 2  # a ball's
+    # centre ahead of the body's front: where the looks beyond the mouth begin
     safe = SafeToMove(parts.safety)
     guard = Sequence("Safety guard", memory=False, children=[
         Inverter("Unsafe?", safe), Stop("Stop", why=safe)])
@@ -142,6 +141,7 @@ class CalibrateIntakeRun:
     pushes: tuple[CountedPush, ...]
     belief: IntakeBelief
     prior: IntakeBelief
+    intake: IntakeSettings  # behaviours.intake with the belief as its prior: the overlay's
     sim_time_s: float = 0.0
     truth: tuple[str, ...] | None = None  # in the simulator: each push's outcome, the world's
     true_taken: tuple[float, ...] | None = None  # ... and each band's true chance at its pace
@@ -155,7 +155,9 @@ def _result(settings: Settings, pushes: list[CountedPush], sim_time_s: float = 0
         raise CalibrateIntakeError("calibrate-intake: no push was counted (the ball was never "
                                    "seen after a push); nothing written")
     prior = IntakeBelief.prior(settings.behaviours.intake)
-    return CalibrateIntakeRun(tuple(pushes), measured(prior, pushes), prior, sim_time_s,
+    belief = measured(prior, pushes)
+    return CalibrateIntakeRun(tuple(pushes), belief, prior,
+                              measured_intake(settings.behaviours.intake, belief), sim_time_s,
                               truth, true_taken)
 
 
@@ -292,17 +294,26 @@ def report(test: CalibrateIntakeRun) -> list[str]:
     return lines
 
 
+def measured_intake(configured: IntakeSettings, belief: IntakeBelief) -> IntakeSettings:
+    """``configured`` with the measured roller as its prior: what the overlay holds.
+
+    Each band's chance within the prior's range, its weight the pushes the belief counts.
+    """
+    return dataclasses.replace(
+        configured,
+        prior_taken=tuple(min(0.999, max(0.01, belief.reliability(e)[0])) for e in belief.edges),
+        prior_weight=tuple(i + o for i, o in zip(belief.ins, belief.outs, strict=True)))
+
+
 def overlay(test: CalibrateIntakeRun) -> str:
     """The ``--config`` overlay: ``behaviours.intake``'s prior, now the roller measured."""
-    belief = test.belief
-    taken = [min(0.999, max(0.01, belief.reliability(e)[0])) for e in belief.edges]
-    weight = [i + o for i, o in zip(belief.ins, belief.outs, strict=True)]
+    intake = test.intake
     counted = sum(p.outcome != "unclear" for p in test.pushes)
     return ("# corral calibrate-intake: the roller as the camera counted it "
             f"({counted} pushes)\n"
             "behaviours:\n  intake:\n"
-            f"    prior_taken: [{', '.join(f'{v:.4f}' for v in taken)}]\n"
-            f"    prior_weight: [{', '.join(f'{v:.2f}' for v in weight)}]\n")
+            f"    prior_taken: [{', '.join(f'{v:.4f}' for v in intake.prior_taken)}]\n"
+            f"    prior_weight: [{', '.join(f'{v:.2f}' for v in intake.prior_weight)}]\n")
 
 
 def write_overlay(path: Path, test: CalibrateIntakeRun) -> None:
